@@ -1,0 +1,64 @@
+# kickscope: offline analysis of robot-soccer match logs, with a simulator and the robot firmware it checks.
+cmake_minimum_required(VERSION 3.25)
+project(kickscope VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(KICKSCOPE_WERROR "Treat warnings as errors in kickscope's own targets" ON)
+option(KICKSCOPE_BUILD_TESTS "Build the test suite" ON)
+option(KICKSCOPE_BUILD_BENCH "Build the benchmarks" ON)
+set(KICKSCOPE_SANITIZE "" CACHE STRING "Sanitizers for all targets, e.g. address,undefined")
+
+if(KICKSCOPE_SANITIZE)
+  add_compile_options(-fsanitize=${KICKSCOPE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${KICKSCOPE_SANITIZE})
+endif()
+
+# Warnings for our own targets only; generated protobuf code gets none of them.
+function(kickscope_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+                                           -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual)
+  if(KICKSCOPE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Threads REQUIRED)
+
+# One static library per folder from <folder>/src/*.cpp, public headers in <folder>/include/kickscope/<folder>/.
+function(kickscope_library name folder)
+  cmake_parse_arguments(ARG "" "" "DEPS;SOURCES" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/src/*.cpp)
+  add_library(${name} STATIC ${srcs} ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/${folder}/include)
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+  kickscope_warnings(${name})
+endfunction()
+
+foreach(dir core firmware importers analyzer reports sim cli)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+if(KICKSCOPE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(KICKSCOPE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,11 @@
+# cli: the `kickscope` command; each subcommand is one cmd_<name>.cpp, a few lines over the libraries.
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(kickscope ${cli_srcs})
+kickscope_warnings(kickscope)
+target_link_libraries(kickscope PRIVATE Boost::program_options nlohmann_json::nlohmann_json)
+foreach(lib core firmware importers analyzer reports sim)
+  if(TARGET kickscope_${lib})
+    target_link_libraries(kickscope PRIVATE kickscope_${lib})
+  endif()
+endforeach()
+target_compile_definitions(kickscope PRIVATE KICKSCOPE_VERSION="${PROJECT_VERSION}")

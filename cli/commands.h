@@ -1,0 +1,23 @@
+// The kickscope subcommands; each takes the arguments after its name and returns the process exit code.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace kickscope::cli {
+
+/// Exit codes, documented in the README.
+enum ExitCode : int {
+  kExitOk = 0,           ///< everything read and done
+  kExitInputProblems = 1,///< some input was bad (records skipped, file truncated); results cover the rest
+  kExitUsage = 2,        ///< bad command line
+  kExitUnreadable = 3,   ///< an input could not be read at all (missing, not a log, unsupported version)
+  kExitFailure = 4,      ///< environment failure (disk full, out of memory, ...)
+};
+
+using Args = std::vector<std::string>;
+
+int cmd_info(const Args& args);
+int cmd_demo(const Args& args);
+
+}  // namespace kickscope::cli

@@ -1,0 +1,59 @@
+// Entry point of the `kickscope` command: dispatches to a subcommand and catches environment failures once.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <string_view>
+
+#include "commands.h"
+
+namespace {
+
+struct Subcommand {
+  std::string_view name;
+  int (*run)(const kickscope::cli::Args&);
+  std::string_view summary;
+};
+
+constexpr Subcommand kSubcommands[] = {
+    {"demo", kickscope::cli::cmd_demo, "simulate a short match, analyse it and write the report into out/demo/"},
+    {"info", kickscope::cli::cmd_info, "summarise SSL log files (records, cameras, teams, score, events)"},
+};
+
+void print_usage(std::FILE* out) {
+  std::fprintf(out, "usage: kickscope <command> [options]\n\ncommands:\n");
+  for (const auto& c : kSubcommands) {
+    std::fprintf(out, "  %-10.*s %.*s\n", static_cast<int>(c.name.size()), c.name.data(),
+                 static_cast<int>(c.summary.size()), c.summary.data());
+  }
+  std::fprintf(out, "\nRun 'kickscope <command> --help' for the options of a command.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    print_usage(stderr);
+    return kickscope::cli::kExitUsage;
+  }
+  const std::string_view name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_usage(stdout);
+    return kickscope::cli::kExitOk;
+  }
+  if (name == "--version") {
+    std::printf("kickscope %s\n", KICKSCOPE_VERSION);
+    return kickscope::cli::kExitOk;
+  }
+  for (const auto& c : kSubcommands) {
+    if (c.name != name) continue;
+    try {
+      return c.run(kickscope::cli::Args(argv + 2, argv + argc));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "kickscope %s: %s\n", argv[1], e.what());
+      return kickscope::cli::kExitFailure;
+    }
+  }
+  std::fprintf(stderr, "kickscope: unknown command '%s'\n\n", argv[1]);
+  print_usage(stderr);
+  return kickscope::cli::kExitUsage;
+}

@@ -1,0 +1,52 @@
+// Protobuf payloads of SSL log records <-> core types. Converts units at this boundary: mm -> m,
+// microseconds -> seconds. The only place outside importers/src that touches protobuf is none: .pb.h stay here.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "kickscope/core/referee.h"
+#include "kickscope/core/result.h"
+#include "kickscope/core/telemetry.h"
+#include "kickscope/core/world.h"
+
+namespace kickscope::ssl_log {
+
+/// Decodes record payloads into reusable core objects (the protobuf messages are reused across calls, and
+/// `out`'s vectors keep their capacity). Errors name the message type that failed; the caller adds
+/// "path:offset: ".
+class MessageDecoder {
+ public:
+  MessageDecoder();
+  ~MessageDecoder();
+  MessageDecoder(MessageDecoder&&) noexcept;
+  MessageDecoder& operator=(MessageDecoder&&) noexcept;
+
+  /// Type 4 (`legacy` false) or type 2 (`legacy` true, 2010 geometry layout).
+  Status decode_vision(std::span<const uint8_t> payload, bool legacy, VisionPacket& out);
+  /// Type 3.
+  Status decode_referee(std::span<const uint8_t> payload, RefereeMessage& out);
+  /// Type 5.
+  Status decode_tracker(std::span<const uint8_t> payload, TrackedFrame& out);
+  /// kickscope's private type 10100.
+  Status decode_telemetry(std::span<const uint8_t> payload, std::vector<RobotTelemetry>& out);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Encoders for the simulator and for tests; the output parses back to the same core values (up to the
+/// float precision of the wire format).
+std::string encode_vision(const VisionPacket& packet, bool legacy = false);
+std::string encode_referee(const RefereeMessage& message);
+std::string encode_tracker(const TrackedFrame& frame);
+std::string encode_telemetry(std::span<const RobotTelemetry> samples);
+
+/// Geometry from a current-layout geometry packet; FieldGeometry::kind is kFromLog unless it matches a
+/// known division within 10 % (the rules' tolerance).
+FieldKind classify_field(const FieldGeometry& field);
+
+}  // namespace kickscope::ssl_log
