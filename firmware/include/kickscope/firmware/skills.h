@@ -49,7 +49,8 @@ Vec2f avoid_obstacles(const Vec2f& from, const Vec2f& to, std::span<const Vec2f>
 
 /// Global velocity that brings a robot at `pos_m` to rest at `target_m`: towards the target at
 /// min(max_vel, sqrt(2 * max_acc * distance), gain * distance) (so it brakes in time), zero within `tol_m`.
-Vec2f velocity_to(const Vec2f& pos_m, const Vec2f& target_m, const control::ProfileLimits& limits, float tol_m = 0.01f);
+Vec2f velocity_to(const Vec2f& pos_m, const Vec2f& target_m, const control::ProfileLimits& limits, float tol_m = 0.01f,
+                  float gain_per_s = 4.0f);
 
 /// Angular velocity turning `heading_rad` towards `target_rad` (P control, wrapped, limited).
 float omega_to(float heading_rad, float target_rad, float gain_per_s, float max_omega_radps);

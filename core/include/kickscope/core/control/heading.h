@@ -18,11 +18,17 @@ class HeadingHold {
   explicit HeadingHold(const PidConfig& pid) : pid_(pid) {}
   /// Returns omega (rad/s, CCW) that turns `heading_rad` towards `target_rad` by the shorter way.
   float update(float target_rad, float heading_rad, float dt_s);
-  void reset() { pid_.reset(); }
+  void reset() {
+    pid_.reset();
+    primed_ = false;
+  }
   const Pid& pid() const { return pid_; }
 
  private:
   Pid pid_;
+  float unwrapped_rad_ = 0.0f;  ///< continuous heading, so the derivative on the measurement never sees a wrap
+  float last_heading_rad_ = 0.0f;
+  bool primed_ = false;
 };
 
 /// Powers of the two diagonal motor pairs of an X-configured 4-wheel RoboCupJunior robot.
@@ -49,13 +55,13 @@ WheelSpeeds rcj_rotation_mix(const WheelSpeeds& cmd, const std::array<MotorSide,
 class RcjHeadingMixer {
  public:
   RcjHeadingMixer() = default;
-  RcjHeadingMixer(const PidConfig& pid, const std::array<MotorSide, kMaxWheels>& side) : pid_(pid), side_(side) {}
+  RcjHeadingMixer(const PidConfig& pid, const std::array<MotorSide, kMaxWheels>& side) : heading_(pid), side_(side) {}
   /// Motor commands for wheels [front-left, front-right, rear-right, rear-left]: the front-left/rear-right pair
   /// gets diag_right, the front-right/rear-left pair diag_left; then mixed towards `target_heading_rad`.
   WheelSpeeds update(float drive_rad, float power, float target_heading_rad, float compass_rad, float dt_s);
 
  private:
-  Pid pid_;
+  HeadingHold heading_;
   std::array<MotorSide, kMaxWheels> side_{MotorSide::kLeft, MotorSide::kRight, MotorSide::kRight, MotorSide::kLeft};
 };
 
