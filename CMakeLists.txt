@@ -36,13 +36,25 @@ find_package(SQLite3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# OpenCV: only core, imgproc and imgcodecs (Debian's per-module -dev packages ship no CMake config).
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(module core imgproc imgcodecs)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  add_library(OpenCV::${module} UNKNOWN IMPORTED)
+  set_target_properties(OpenCV::${module} PROPERTIES IMPORTED_LOCATION ${OPENCV_${module}_LIBRARY}
+                                                     INTERFACE_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR})
+endforeach()
 find_package(Threads REQUIRED)
 
 # One static library per folder from <folder>/src/*.cpp, public headers in <folder>/include/kickscope/<folder>/.
 function(kickscope_library name folder)
   cmake_parse_arguments(ARG "" "" "DEPS;SOURCES" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/src/*.cpp)
+  if(NOT srcs AND NOT ARG_SOURCES)
+    # A folder with headers only: give the static library one empty translation unit from the build tree.
+    set(srcs ${CMAKE_BINARY_DIR}/${name}_headers_only.cpp)
+    file(WRITE ${srcs} "// ${name} has no source files yet.\n")
+  endif()
   add_library(${name} STATIC ${srcs} ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/${folder}/include)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})

@@ -1,0 +1,188 @@
+// Plain-file and gzip byte sources for the log reader (see byte_source.h).
+#include "byte_source.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <cerrno>
+#include <cstring>
+#include <vector>
+
+namespace kickscope::ssl_log {
+
+UniqueFd& UniqueFd::operator=(UniqueFd&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = o.release();
+  }
+  return *this;
+}
+
+UniqueFd::~UniqueFd() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Result<UniqueFd> open_for_reading(const std::string& path, uint64_t& size) {
+  UniqueFd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  if (fd.get() < 0) return Error{path + ": cannot open: " + std::strerror(errno)};
+  struct stat st {};
+  if (::fstat(fd.get(), &st) != 0) return Error{path + ": cannot stat: " + std::strerror(errno)};
+  if (S_ISDIR(st.st_mode)) return Error{path + ": is a directory"};
+  size = S_ISREG(st.st_mode) ? static_cast<uint64_t>(st.st_size) : 0;
+  return fd;
+}
+
+namespace {
+
+class FileSource final : public ByteSource {
+ public:
+  FileSource(std::string path, UniqueFd fd) : path_(std::move(path)), fd_(std::move(fd)) {
+    struct stat st {};
+    seekable_ = ::fstat(fd_.get(), &st) == 0 && S_ISREG(st.st_mode);
+  }
+
+  size_t read(uint8_t* dst, size_t n) override {
+    if (fault_) return 0;
+    for (;;) {
+      const ssize_t r = ::read(fd_.get(), dst, n);
+      if (r >= 0) {
+        offset_ += static_cast<uint64_t>(r);
+        return static_cast<size_t>(r);
+      }
+      if (errno == EINTR) continue;
+      fault_ = SourceFault{ReadEnd::kIoError,
+                           path_ + ":" + std::to_string(offset_) + ": read failed: " + std::strerror(errno)};
+      return 0;
+    }
+  }
+
+  uint64_t file_offset() const override { return offset_; }
+  bool seekable() const override { return seekable_; }
+
+  Status seek(uint64_t offset) override {
+    if (::lseek(fd_.get(), static_cast<off_t>(offset), SEEK_SET) < 0) {
+      return Error{path_ + ":" + std::to_string(offset) + ": seek failed: " + std::strerror(errno)};
+    }
+    offset_ = offset;
+    fault_.reset();
+    return Ok{};
+  }
+
+  Status pread_exact(uint64_t offset, void* dst, size_t n) override {
+    auto* p = static_cast<uint8_t*>(dst);
+    size_t done = 0;
+    while (done < n) {
+      const ssize_t r = ::pread(fd_.get(), p + done, n - done, static_cast<off_t>(offset + done));
+      if (r < 0 && errno == EINTR) continue;
+      if (r < 0) return Error{path_ + ":" + std::to_string(offset) + ": read failed: " + std::strerror(errno)};
+      if (r == 0) return Error{path_ + ":" + std::to_string(offset + done) + ": unexpected end of file"};
+      done += static_cast<size_t>(r);
+    }
+    return Ok{};
+  }
+
+ private:
+  std::string path_;
+  UniqueFd fd_;
+  uint64_t offset_ = 0;
+  bool seekable_ = false;
+};
+
+// gzip via zlib's inflate (windowBits 15 + 16: gzip wrapper with CRC-32 and length check). Concatenated
+// members are read as one stream, as gzip(1) does.
+class GzipSource final : public ByteSource {
+ public:
+  GzipSource(std::string path, std::unique_ptr<ByteSource> file)
+      : path_(std::move(path)), file_(std::move(file)), in_(kInputChunk) {
+    zs_.zalloc = Z_NULL;
+    zs_.zfree = Z_NULL;
+    zs_.opaque = Z_NULL;
+    if (inflateInit2(&zs_, 15 + 16) != Z_OK) throw std::runtime_error("zlib inflateInit2 failed");
+  }
+  ~GzipSource() override { inflateEnd(&zs_); }
+  GzipSource(const GzipSource&) = delete;
+  GzipSource& operator=(const GzipSource&) = delete;
+
+  size_t read(uint8_t* dst, size_t n) override {
+    if (fault_ || done_ || n == 0) return 0;
+    zs_.next_out = dst;
+    zs_.avail_out = static_cast<uInt>(std::min<size_t>(n, 1u << 30));
+    const uInt want = zs_.avail_out;
+    while (zs_.avail_out == want) {
+      if (zs_.avail_in == 0) {
+        if (!refill()) {
+          if (fault_) break;
+          // End of file inside a member (or before any member: the file was empty after the magic check).
+          fault_ = SourceFault{ReadEnd::kTruncated,
+                               path_ + ":" + std::to_string(compressed_offset()) +
+                                   ": gzip stream is truncated (" + std::to_string(total_out_ + (want - zs_.avail_out)) +
+                                   " bytes were decompressed before the end of the file)"};
+          break;
+        }
+      }
+      const int rc = inflate(&zs_, Z_NO_FLUSH);
+      if (rc == Z_STREAM_END) {
+        // Another member may follow; anything that is not a gzip member is corrupt trailing data.
+        if (zs_.avail_in == 0 && !refill()) {
+          if (!fault_) done_ = true;
+          break;
+        }
+        if (zs_.avail_in >= 1 && zs_.next_in[0] != 0x1f) {
+          fault_ = SourceFault{ReadEnd::kCorrupt, path_ + ":" + std::to_string(compressed_offset()) +
+                                                      ": data after the end of the gzip stream is not gzip"};
+          break;
+        }
+        inflateReset(&zs_);
+        continue;
+      }
+      if (rc == Z_OK || rc == Z_BUF_ERROR) continue;
+      const char* what = zs_.msg != nullptr ? zs_.msg : "inflate failed";
+      fault_ = SourceFault{rc == Z_MEM_ERROR ? ReadEnd::kIoError : ReadEnd::kCorrupt,
+                           path_ + ":" + std::to_string(compressed_offset()) + ": gzip data is corrupt (" + what +
+                               ")"};
+      break;
+    }
+    const size_t got = want - zs_.avail_out;
+    total_out_ += got;
+    return got;
+  }
+
+  uint64_t file_offset() const override { return file_->file_offset(); }
+
+ private:
+  static constexpr size_t kInputChunk = size_t{1} << 18;
+
+  uint64_t compressed_offset() const { return file_->file_offset() - zs_.avail_in; }
+
+  bool refill() {
+    const size_t got = file_->read(in_.data(), in_.size());
+    if (got == 0) {
+      if (file_->fault()) fault_ = file_->fault();
+      return false;
+    }
+    zs_.next_in = in_.data();
+    zs_.avail_in = static_cast<uInt>(got);
+    return true;
+  }
+
+  std::string path_;
+  std::unique_ptr<ByteSource> file_;
+  std::vector<uint8_t> in_;
+  z_stream zs_{};
+  uint64_t total_out_ = 0;
+  bool done_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd fd) {
+  return std::make_unique<FileSource>(path, std::move(fd));
+}
+
+std::unique_ptr<ByteSource> make_gzip_source(const std::string& path, std::unique_ptr<ByteSource> file) {
+  return std::make_unique<GzipSource>(path, std::move(file));
+}
+
+}  // namespace kickscope::ssl_log

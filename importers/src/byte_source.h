@@ -1,0 +1,68 @@
+// Sequential byte sources under the log reader: a plain file, and a gzip stream decompressed with zlib.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "kickscope/core/result.h"
+#include "kickscope/importers/ssl_log.h"
+
+namespace kickscope::ssl_log {
+
+/// A fault that ended a source: its kind and the complete "path:offset: what" message.
+struct SourceFault {
+  ReadEnd kind = ReadEnd::kIoError;
+  std::string message;
+};
+
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  /// Reads up to n bytes into dst; returns the count, 0 at the end of the data or after a fault (see fault()).
+  virtual size_t read(uint8_t* dst, size_t n) = 0;
+  /// Bytes of the underlying file consumed so far.
+  virtual uint64_t file_offset() const = 0;
+  const std::optional<SourceFault>& fault() const { return fault_; }
+
+  /// Random access for plain files only; false for compressed sources.
+  virtual bool seekable() const { return false; }
+  virtual Status seek(uint64_t /*offset*/) { return Error{"seek is not possible in a compressed stream"}; }
+  /// Reads exactly n bytes at `offset` without moving the stream (plain files only).
+  virtual Status pread_exact(uint64_t /*offset*/, void* /*dst*/, size_t /*n*/) {
+    return Error{"random access is not possible in a compressed stream"};
+  }
+
+ protected:
+  std::optional<SourceFault> fault_;
+};
+
+/// A file descriptor owned by RAII.
+class UniqueFd {
+ public:
+  UniqueFd() = default;
+  explicit UniqueFd(int fd) : fd_(fd) {}
+  UniqueFd(const UniqueFd&) = delete;
+  UniqueFd& operator=(const UniqueFd&) = delete;
+  UniqueFd(UniqueFd&& o) noexcept : fd_(o.release()) {}
+  UniqueFd& operator=(UniqueFd&& o) noexcept;
+  ~UniqueFd();
+  int get() const { return fd_; }
+  int release() {
+    const int fd = fd_;
+    fd_ = -1;
+    return fd;
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+/// Opens `path` for reading; the size is returned through `size`.
+Result<UniqueFd> open_for_reading(const std::string& path, uint64_t& size);
+
+std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd fd);
+std::unique_ptr<ByteSource> make_gzip_source(const std::string& path, std::unique_ptr<ByteSource> file);
+
+}  // namespace kickscope::ssl_log
