@@ -122,7 +122,15 @@ class TeamAi {
   int handler_plan_target_ = -1;
   Vec2f handler_plan_point_ = Vec2f::Zero();
   std::array<float, kMaxTeamRobots> run_offset_y_m_{};  ///< per attacker lane offset, redrawn now and then
+  std::array<float, kMaxTeamRobots> run_offset_u_m_{};  ///< per attacker depth beyond the opponents' line
   float runs_redrawn_t_s_ = -1.0f;
+  float pass_kick_t_s_ = 0.0f;
+  float plan_kick_speed_mps_ = 0.0f;
+  bool plan_chip_ = false;
+  int dribble_robot_id_ = -1;
+  Vec2f dribble_start_m_ = Vec2f::Zero();
+  bool dribble_exhausted_ = false;
+  float support_side_ = 1.0f;
 };
 
 }  // namespace kickscope::firmware
