@@ -1,6 +1,7 @@
 # cli: the `kickscope` command; each subcommand is one cmd_<name>.cpp, a few lines over the libraries.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(kickscope ${cli_srcs})
+set_target_properties(kickscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 kickscope_warnings(kickscope)
 target_link_libraries(kickscope PRIVATE Boost::program_options nlohmann_json::nlohmann_json)
 foreach(lib core firmware importers analyzer reports sim)

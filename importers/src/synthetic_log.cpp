@@ -108,9 +108,10 @@ Result<SyntheticLogStats> write_synthetic_log(const std::string& path, const Syn
     return writer->write(s_to_ns(o.start_unix_s + t_s + 0.004), type, payload);
   };
 
-  const double cam_dt = 1.0 / o.camera_hz;
+  // Event times are counters over rates (no accumulated rounding): the n-th frame is at n / rate.
+  uint64_t n_cam = 0, n_tracker = 0, n_referee = 0, n_geometry = 0;
   double next_cam = 0.0;
-  double next_tracker = 0.0;
+  double next_tracker = o.tracker_hz > 0 ? 0.0 : 1e300;
   double next_referee = 0.0;
   double next_geometry = 0.0;
   double next_legacy = 0.5;
@@ -142,7 +143,7 @@ Result<SyntheticLogStats> write_synthetic_log(const std::string& path, const Syn
       vp.geometry = geometry;
       vp.source = 2;
       if (auto s = write(t, kVision2014, encode_vision(vp)); !s) return s.error();
-      next_geometry += o.geometry_period_s;
+      next_geometry = static_cast<double>(++n_geometry) * o.geometry_period_s;
       continue;
     }
     if (t == next_cam) {
@@ -190,7 +191,7 @@ Result<SyntheticLogStats> write_synthetic_log(const std::string& path, const Syn
         if (auto s = write(t, 1003, blob.substr(0, 9)); !s) return s.error();
         next_unknown += 0.5;
       }
-      next_cam += cam_dt;
+      next_cam = static_cast<double>(++n_cam) / o.camera_hz;
       continue;
     }
     if (t == next_tracker) {
@@ -204,7 +205,7 @@ Result<SyntheticLogStats> write_synthetic_log(const std::string& path, const Syn
         tf.robots.push_back(TrackedRobot{r.team, r.id, r.pos(t), std::atan2(v.y(), v.x()), v, 0.0, 1.0});
       }
       if (auto s = write(t, kTracker2020, encode_tracker(tf)); !s) return s.error();
-      next_tracker = o.tracker_hz > 0 ? next_tracker + 1.0 / o.tracker_hz : 1e300;
+      next_tracker = static_cast<double>(++n_tracker) / o.tracker_hz;
       continue;
     }
     // Referee: HALT, STOP, kick-off, running; a goal for alternating teams every 20 s, with a GOAL event.
@@ -244,7 +245,7 @@ Result<SyntheticLogStats> write_synthetic_log(const std::string& path, const Syn
     ref.command_t_s = o.start_unix_s + command_t;
     ref.blue_team_on_positive_half = true;
     if (auto s = write(t, kRefbox2013, encode_referee(ref)); !s) return s.error();
-    next_referee += 1.0 / o.referee_hz;
+    next_referee = static_cast<double>(++n_referee) / o.referee_hz;
   }
   SyntheticLogStats stats{writer->records_written(), writer->bytes_written()};
   if (auto s = writer->finish(); !s) return s.error();
