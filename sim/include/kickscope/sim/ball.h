@@ -1,0 +1,67 @@
+// The simulated ball: two-phase straight rolling model, a simple chip model, and collisions with the
+// boundary walls and the goal frames.
+#pragma once
+
+#include <vector>
+
+#include "kickscope/core/field.h"
+
+namespace kickscope::sim {
+
+/// Ball model parameters. Decelerations are positive magnitudes in m/s^2.
+///
+/// Defaults: the ER-Force tracker's figures for a real field (robotics-erlangen/framework
+/// config/field-properties, summarised in shared/specs/sim-field-control.md 1.2): sliding 2.79 m/s^2,
+/// rolling 0.33 m/s^2, switch at 0.7 of the initial speed (a solid sphere starts rolling without slip at 5/7
+/// of its initial speed; 0.7 is the measured value, close to 5/7 = 0.714).
+struct BallParams {
+  double acc_slide_mps2 = 2.79;
+  double acc_roll_mps2 = 0.33;
+  double k_switch = 0.7;
+  double radius_m = 0.0215;
+  double stop_speed_mps = 0.01;    ///< below this the ball is at rest
+  double wall_restitution = 0.5;   ///< boundary walls and goal frames (normal component)
+  double robot_restitution = 0.6;  ///< robot bodies (ER-Force measured 0.60)
+  double gravity_mps2 = 9.81;
+  double chip_damping_z = 0.5;   ///< vertical speed kept on each bounce of a chip
+  double chip_damping_xy = 0.7;  ///< horizontal speed kept on each bounce of a chip
+};
+
+/// Ball state in the field frame. `phase_start_speed_mps` is the speed when the current sliding phase began
+/// (at a kick or a collision); the ball rolls once its speed drops to k_switch times that.
+struct BallState {
+  Vec2 pos_m = Vec2::Zero();
+  Vec2 vel_mps = Vec2::Zero();
+  double z_m = 0.0;
+  double vz_mps = 0.0;
+  double phase_start_speed_mps = 0.0;
+  bool rolling = true;
+  bool airborne() const { return z_m > 0.0 || vz_mps > 0.0; }
+};
+
+/// Starts a new sliding phase at the current speed (after a kick or a bounce).
+void restart_slide(BallState& ball);
+
+/// Sets the ball velocity as a kick does: horizontal velocity `vel_mps`, vertical speed `vz_mps` (0 = flat).
+void kick_ball(BallState& ball, const Vec2& vel_mps, double vz_mps);
+
+/// Advances the free ball by dt_s (deceleration of the current phase, chip flight and bounces).
+void step_ball_motion(BallState& ball, const BallParams& params, double dt_s);
+
+/// A line segment with a thickness: a wall face or a goal frame part.
+struct WallSegment {
+  Vec2 a_m;
+  Vec2 b_m;
+  double half_thickness_m = 0.0;
+};
+
+/// The walls of an SSL field: the four boundary walls (inside faces) and for each goal the two side walls and
+/// the back wall (0.02 m thick, inner faces at the goal width/depth of `field`).
+std::vector<WallSegment> field_walls(const FieldGeometry& field);
+
+/// Pushes the ball out of any wall it penetrates and reflects the normal velocity component with the wall
+/// restitution. Returns true when a bounce happened. Airborne balls above the goal height pass over goal walls.
+bool collide_ball_with_walls(BallState& ball, const BallParams& params, const std::vector<WallSegment>& walls,
+                             double goal_height_m);
+
+}  // namespace kickscope::sim

@@ -1,0 +1,67 @@
+// Running a whole simulated match: configuration, validation, and the log + ground-truth files it writes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "kickscope/core/result.h"
+#include "kickscope/sim/ball.h"
+#include "kickscope/sim/robot_model.h"
+#include "kickscope/sim/truth.h"
+#include "kickscope/sim/vision.h"
+
+namespace kickscope::sim {
+
+/// Unix time of the simulated clock's zero: 2026-07-01 10:00:00 UTC (fixed, so files are deterministic).
+inline constexpr double kSimEpochUnixS = 1782900000.0;
+
+struct SimConfig {
+  char division = 'B';       ///< 'A' or 'B'
+  int players_per_team = 6;  ///< 1..11
+  uint64_t seed = 1;
+  double duration_s = 600.0;  ///< playing time of both halves together (breaks and kick-off set-up extra)
+  std::string out_path;       ///< <name>.log or <name>.log.gz (gzip from the name); truth: <name>.truth.jsonl
+  bool tracker = false;       ///< also write tracker packets (type 5) from the true state
+  VisionNoise noise;
+  double camera_overlap_m = 0.4;
+  std::string yellow_name = "KS Yellow";
+  std::string blue_name = "KS Blue";
+  double half_time_break_s = 10.0;
+  double physics_hz = 400.0;  ///< internal step; the robot controllers run at the same rate
+  double ai_hz = 60.0;        ///< team AI per team, on the delayed noisy vision view
+  double vision_hz = 60.0;    ///< per camera
+  double referee_hz = 20.0;
+  double telemetry_hz = 100.0;         ///< decimated control-rate telemetry (type 10100)
+  double vision_processing_s = 0.005;  ///< capture -> sent
+  double network_delay_s = 0.001;      ///< sent -> received (the log's receiver time)
+  double ai_view_delay_s = 0.03;       ///< age of the world view the team AI acts on
+  BallParams ball;
+  RobotParams robot;
+};
+
+/// Everything a finished run reports; counts come from the ground truth.
+struct SimSummary {
+  uint32_t yellow_score = 0;
+  uint32_t blue_score = 0;
+  TruthCounts counts;
+  double simulated_s = 0.0;  ///< log time span, breaks included
+  uint64_t records = 0;
+  uint64_t log_bytes = 0;  ///< uncompressed
+  std::string log_path;
+  std::string truth_path;
+};
+
+/// Checks a configuration; errors read "<option>: <what>" with the option's command-line name.
+Status validate(const SimConfig& config);
+
+/// `<name>.truth.jsonl` for `<name>.log` or `<name>.log.gz`.
+std::string truth_path_for(const std::string& log_path);
+
+/// Simulates the match and writes the log and the truth file (both appear only when complete).
+/// Errors: invalid configuration (see validate), output not writable.
+Result<SimSummary> run_match(const SimConfig& config);
+
+/// A short default match for `kickscope demo`: Division B, 6 v 6, 120 s of play, seed 7, plain log.
+SimConfig demo_config(const std::string& out_path);
+
+}  // namespace kickscope::sim

@@ -1,0 +1,106 @@
+// Ground truth of a simulated match: touches, kicks with intent, passes (with the true offside situation),
+// shots with outcome, goals, ball out, possession changes and referee commands, written as JSON lines.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kickscope/core/field.h"
+#include "kickscope/core/referee.h"
+#include "kickscope/core/result.h"
+#include "kickscope/core/world.h"
+
+namespace kickscope::sim {
+
+/// What the kicking robot meant (from the team AI's RobotIntent::action).
+enum class KickIntent : uint8_t { kOther, kPass, kShot, kClear };
+
+std::string_view to_string(KickIntent intent);
+
+/// A robot's position at the moment of a kick (for the offside truth).
+struct RobotSnapshot {
+  TeamColor team = TeamColor::kUnknown;
+  uint32_t id = 0;
+  Vec2 pos_m = Vec2::Zero();
+};
+
+struct KickInfo {
+  double t_s = 0.0;  ///< Unix seconds
+  TeamColor team = TeamColor::kUnknown;
+  uint32_t robot = 0;
+  Vec2 pos_m = Vec2::Zero();  ///< ball position at the kick
+  Vec2 vel_mps = Vec2::Zero();
+  double vz_mps = 0.0;
+  KickIntent intent = KickIntent::kOther;
+  std::optional<uint32_t> target_robot;  ///< pass receiver the kicker aimed at
+  std::optional<Vec2> target_m;
+  int attack_sign = 1;  ///< +1: the kicking team attacks the goal at +x
+  uint32_t opponent_keeper = 0;
+  std::vector<RobotSnapshot> robots;  ///< every robot at the kick
+};
+
+/// Counts over a whole match.
+struct TruthCounts {
+  uint32_t touches = 0;
+  uint32_t kicks = 0;
+  uint32_t passes = 0;  ///< kicks with pass intent
+  uint32_t passes_completed = 0;
+  uint32_t interceptions = 0;  ///< a kick's next touch by the other team
+  uint32_t steals = 0;         ///< possession taken without a kick in between
+  uint32_t possession_changes = 0;
+  uint32_t shots = 0;
+  uint32_t shots_on_target = 0;  ///< goal or saved
+  uint32_t goals = 0;
+  uint32_t ball_outs = 0;
+  uint32_t offside_passes = 0;  ///< completed passes whose receiver was offside at the kick
+  uint32_t referee_commands = 0;
+};
+
+/// Collects ground-truth events in time order of occurrence and writes them sorted by their time "t".
+class TruthRecorder {
+ public:
+  /// `half_length_m` locates the halves for the offside test.
+  explicit TruthRecorder(double half_length_m);
+
+  void touch(double t_s, TeamColor team, uint32_t robot, const Vec2& pos_m);
+  void kick(const KickInfo& kick);
+  /// `scoring` is the team credited; `kicking` / `bot` the last kicker.
+  void goal(double t_s, TeamColor scoring, TeamColor kicking, std::optional<uint32_t> bot, const Vec2& pos_m,
+            std::optional<Vec2> kick_pos_m);
+  void ball_out(double t_s, bool goal_line, TeamColor last_touch, const Vec2& pos_m);
+  /// The ball came to rest (or play was stopped) while a kick was unresolved.
+  void ball_stopped(double t_s, const Vec2& pos_m);
+  void referee_command(double t_s, Command command, uint32_t counter, Stage stage);
+  void stage(double t_s, Stage stage);
+  void game_event(double t_s, const GameEvent& event);
+  /// Play stops (STOP/HALT): unresolved kicks end as stopped, possession is reset.
+  void play_stopped(double t_s, const Vec2& ball_pos_m);
+
+  const TruthCounts& counts() const { return counts_; }
+  /// The events as JSON lines sorted by "t" (stable), one event per line.
+  std::string to_jsonl() const;
+  size_t size() const { return events_.size(); }
+
+ private:
+  struct Event {
+    double t_s;
+    std::string json;
+  };
+  void resolve_kick(double t_s, const std::string& outcome, std::optional<RobotSnapshot> toucher, const Vec2& pos_m);
+  void push(double t_s, std::string json) { events_.push_back(Event{t_s, std::move(json)}); }
+
+  double half_length_m_;
+  std::vector<Event> events_;
+  std::optional<KickInfo> pending_;
+  TeamColor possession_ = TeamColor::kUnknown;
+  std::optional<uint32_t> possession_robot_;
+  bool last_touch_was_kick_ = false;
+  TruthCounts counts_;
+};
+
+/// Writes `text` to `path` through a temporary file in the same folder renamed into place (no half files).
+Status write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace kickscope::sim

@@ -1,0 +1,713 @@
+// The match loop: physics at a fixed step, firmware controllers, team AIs, referee, vision, logging and truth.
+#include "kickscope/sim/match.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <limits>
+#include <queue>
+#include <string_view>
+
+#include "kickscope/core/units.h"
+#include "kickscope/firmware/robot_controller.h"
+#include "kickscope/firmware/team_ai.h"
+#include "kickscope/importers/ssl_log.h"
+#include "kickscope/importers/ssl_messages.h"
+#include "kickscope/sim/game_controller.h"
+
+namespace kickscope::sim {
+
+namespace {
+
+constexpr double kMaxKickMps = 6.5;  // SSL rules: ball speed limit
+constexpr double kKickerRechargeS = 0.3;
+constexpr double kDribbleCaptureMps = 1.5;  // relative ball speed the dribbler can still catch
+constexpr double kDribbleLoseOmegaRadps = 10.0;
+constexpr double kTouchMarginM = 0.002;
+constexpr double kChipAngleRad = kPi / 4.0;
+constexpr double kViewVelocityNoiseMps = 0.02;
+
+struct SimRobot {
+  TeamColor team = TeamColor::kUnknown;
+  uint32_t id = 0;
+  RobotBody body;
+  Sensors sensors;
+  firmware::RobotController controller{firmware::ControllerConfig::match()};
+  firmware::MotionCommand command;
+  firmware::RobotIntent intent;
+  firmware::ActuatorOutputs out;
+  SensorReading reading;
+  bool new_command = false;
+  double kicker_ready_s = 0.0;
+  bool ball_contact = false;
+};
+
+struct RobotPose {
+  Vec2 pos_m;
+  double theta_rad;
+  Vec2 vel_mps;
+  double omega_radps;
+};
+
+struct Snapshot {
+  Vec2 ball_pos_m;
+  Vec2 ball_vel_mps;
+  std::vector<RobotPose> robots;
+};
+
+struct QueuedRecord {
+  int64_t receiver_ns;
+  uint64_t seq;
+  int32_t type;
+  std::string payload;
+  bool operator>(const QueuedRecord& o) const {
+    return receiver_ns != o.receiver_ns ? receiver_ns > o.receiver_ns : seq > o.seq;
+  }
+};
+
+/// Orders records by receiver time (sources produce them with different delays).
+class RecordQueue {
+ public:
+  void push(int64_t ns, int32_t type, std::string payload) {
+    q_.push(QueuedRecord{ns, seq_++, type, std::move(payload)});
+  }
+  Status flush_until(int64_t ns, ssl_log::LogWriter& w) {
+    while (!q_.empty() && q_.top().receiver_ns <= ns) {
+      const QueuedRecord& r = q_.top();
+      Status s = w.write(r.receiver_ns, r.type, std::string_view(r.payload));
+      if (!s.ok()) return s;
+      q_.pop();
+    }
+    return Ok{};
+  }
+
+ private:
+  std::priority_queue<QueuedRecord, std::vector<QueuedRecord>, std::greater<>> q_;
+  uint64_t seq_ = 0;
+};
+
+bool ends_with(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+Vec2 rotate(const Vec2& v, double a) {
+  const double c = std::cos(a);
+  const double s = std::sin(a);
+  return Vec2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+}
+
+Vec2 heading(double theta) {
+  return Vec2(std::cos(theta), std::sin(theta));
+}
+
+control::Vec2f to_f(const Vec2& v) {
+  return control::Vec2f(static_cast<float>(v.x()), static_cast<float>(v.y()));
+}
+
+firmware::GameSituation situation_for(Command c, TeamColor team, bool in_play, bool* normal_start) {
+  using firmware::GameSituation;
+  *normal_start = false;
+  const TeamColor for_team = command_team(c);
+  const bool ours = for_team == team;
+  switch (c) {
+    case Command::kHalt:
+    case Command::kTimeoutYellow:
+    case Command::kTimeoutBlue:
+      return GameSituation::kHalt;
+    case Command::kStop:
+    case Command::kGoalYellow:
+    case Command::kGoalBlue:
+      return GameSituation::kStop;
+    case Command::kPrepareKickoffYellow:
+    case Command::kPrepareKickoffBlue:
+      return ours ? GameSituation::kOurKickoff : GameSituation::kTheirKickoff;
+    case Command::kPreparePenaltyYellow:
+    case Command::kPreparePenaltyBlue:
+      return ours ? GameSituation::kOurPenalty : GameSituation::kTheirPenalty;
+    case Command::kDirectFreeYellow:
+    case Command::kDirectFreeBlue:
+    case Command::kIndirectFreeYellow:
+    case Command::kIndirectFreeBlue:
+      if (in_play) return GameSituation::kRunning;
+      return ours ? GameSituation::kOurFreeKick : GameSituation::kTheirFreeKick;
+    case Command::kBallPlacementYellow:
+    case Command::kBallPlacementBlue:
+      return ours ? GameSituation::kOurBallPlacement : GameSituation::kTheirBallPlacement;
+    case Command::kNormalStart:
+    case Command::kForceStart:
+      break;
+  }
+  return GameSituation::kRunning;
+}
+
+KickIntent intent_of(firmware::Action a) {
+  switch (a) {
+    case firmware::Action::kPass:
+      return KickIntent::kPass;
+    case firmware::Action::kShoot:
+      return KickIntent::kShot;
+    case firmware::Action::kClear:
+      return KickIntent::kClear;
+    default:
+      return KickIntent::kOther;
+  }
+}
+
+RobotStatus status_of(uint8_t bits) {
+  if (bits & firmware::kStatusNoLink) return RobotStatus::kNoAiLink;
+  if (bits & firmware::kStatusLowBattery) return RobotStatus::kLowBattery;
+  return RobotStatus::kOk;
+}
+
+/// Closest point of the robot hull (circle of radius `radius` cut by the flat front at x = `front`) to the
+/// local point p; returns the outward normal and the signed distance (negative inside).
+double hull_distance(const Vec2& p, double radius, double front, Vec2* normal) {
+  const double w = std::sqrt(std::max(0.0, radius * radius - front * front));
+  const double n = p.norm();
+  if (p.x() >= front - 1e-9 && std::abs(p.y()) <= w) {
+    *normal = Vec2(1.0, 0.0);
+    return p.x() - front;
+  }
+  if (n < 1e-9) {
+    *normal = Vec2(1.0, 0.0);
+    return -radius;
+  }
+  Vec2 q = p * (radius / n);
+  if (q.x() > front) q = Vec2(front, p.y() >= 0 ? w : -w);
+  const Vec2 d = p - q;
+  const double dist = d.norm();
+  if (n < radius && p.x() < front) {
+    *normal = p / n;
+    return n - radius;
+  }
+  *normal = dist > 1e-9 ? Vec2(d / dist) : Vec2(p / n);
+  return dist;
+}
+
+std::vector<Vec2> formation(const FieldGeometry& f, int n, int side) {
+  std::vector<Vec2> pos;
+  const double s = static_cast<double>(side);
+  pos.push_back(Vec2(s * (f.half_length() - 0.25), 0.0));
+  const int rows = std::max(1, (n - 1 + 2) / 3);
+  const double spacing = std::min(1.0, f.width_m / (rows + 1));
+  for (int k = 1; k < n; ++k) {
+    const int col = (k - 1) % 3;
+    const int row = (k - 1) / 3;
+    const double x = s * (0.6 + col * (f.half_length() - 1.2) / 3.0);
+    const double y = (row - 0.5 * (rows - 1)) * spacing + (col == 1 ? 0.3 : -0.3);
+    pos.push_back(Vec2(x, y));
+  }
+  return pos;
+}
+
+}  // namespace
+
+Status validate(const SimConfig& c) {
+  if (c.division != 'A' && c.division != 'B') {
+    return Error{std::string("division: must be A or B, got '") + c.division + "'"};
+  }
+  if (c.players_per_team < 1 || c.players_per_team > 11) {
+    return Error{"players: must be between 1 and 11, got " + std::to_string(c.players_per_team)};
+  }
+  if (!(c.duration_s > 0.0) || !std::isfinite(c.duration_s)) {
+    return Error{"duration: must be a positive number of seconds, got " + std::to_string(c.duration_s)};
+  }
+  if (c.out_path.empty()) return Error{"out: an output file is required"};
+  if (!ends_with(c.out_path, ".log") && !ends_with(c.out_path, ".log.gz")) {
+    return Error{"out: must end in .log or .log.gz, got '" + c.out_path + "'"};
+  }
+  if (!(c.noise.position_sigma_m >= 0.0) || !(c.noise.orientation_sigma_rad >= 0.0)) {
+    return Error{"noise-mm: must not be negative"};
+  }
+  if (!(c.noise.miss_rate >= 0.0 && c.noise.miss_rate < 1.0)) {
+    return Error{"miss-rate: must be in [0, 1), got " + std::to_string(c.noise.miss_rate)};
+  }
+  if (!(c.physics_hz >= 200.0)) return Error{"physics-hz: must be at least 200"};
+  return Ok{};
+}
+
+std::string truth_path_for(const std::string& log_path) {
+  std::string base = log_path;
+  if (ends_with(base, ".gz")) base.resize(base.size() - 3);
+  if (ends_with(base, ".log")) base.resize(base.size() - 4);
+  return base + ".truth.jsonl";
+}
+
+SimConfig demo_config(const std::string& out_path) {
+  SimConfig c;
+  c.division = 'B';
+  c.players_per_team = 6;
+  c.seed = 7;
+  c.duration_s = 120.0;
+  c.half_time_break_s = 5.0;
+  c.out_path = out_path;
+  return c;
+}
+
+Result<SimSummary> run_match(const SimConfig& cfg) {
+  if (Status s = validate(cfg); !s.ok()) return s.error();
+  const FieldGeometry field = cfg.division == 'A' ? ssl_2024::division_a() : ssl_2024::division_b();
+  ssl_log::WriterOptions wopt;
+  wopt.gzip = ends_with(cfg.out_path, ".gz");
+  auto writer_r = ssl_log::LogWriter::create(cfg.out_path, wopt);
+  if (!writer_r.ok()) return writer_r.error();
+  ssl_log::LogWriter writer = std::move(writer_r).value();
+
+  Rng master(cfg.seed);
+  Rng vision_rng = master.split();
+  Rng sensor_rng = master.split();
+  Rng view_rng = master.split();
+
+  const double dt = 1.0 / cfg.physics_hz;
+  const float dt_f = static_cast<float>(dt);
+  const control::WheelGeometry geometry = firmware::ControllerConfig::match().geometry;
+  const std::vector<WallSegment> walls = field_walls(field);
+  std::vector<WallSegment> goal_walls;
+  for (const WallSegment& w : walls) {
+    if (w.half_thickness_m > 0.0) goal_walls.push_back(w);
+  }
+  const double ball_r = cfg.ball.radius_m;
+  const double robot_r = cfg.robot.radius_m;
+  const double front = cfg.robot.center_to_dribbler_m;
+
+  GameControllerConfig gcc;
+  gcc.field = field;
+  gcc.start_t_s = kSimEpochUnixS;
+  gcc.half_duration_s = 0.5 * cfg.duration_s;
+  gcc.half_time_break_s = cfg.half_time_break_s;
+  gcc.yellow_name = cfg.yellow_name;
+  gcc.blue_name = cfg.blue_name;
+  gcc.ball_radius_m = ball_r;
+  GameController gc(gcc);
+
+  std::vector<SimRobot> robots;
+  for (TeamColor team : {TeamColor::kYellow, TeamColor::kBlue}) {
+    const int side = gc.defended_side(team);
+    const std::vector<Vec2> spots = formation(field, cfg.players_per_team, side);
+    for (int k = 0; k < cfg.players_per_team; ++k) {
+      SimRobot r;
+      r.team = team;
+      r.id = static_cast<uint32_t>(k);
+      r.body.pos_m = spots[k];
+      r.body.theta_rad = side > 0 ? kPi : 0.0;
+      robots.push_back(std::move(r));
+    }
+  }
+  auto make_ai = [&](TeamColor team) {
+    firmware::TeamAiConfig ac;
+    ac.seed = static_cast<uint32_t>(master.next_u64() >> 32) | 1u;
+    ac.robot_radius_m = static_cast<float>(robot_r);
+    ac.ball_radius_m = static_cast<float>(ball_r);
+    ac.dribbler_front_m = static_cast<float>(front);
+    ac.ball_decel_mps2 = static_cast<float>(cfg.ball.acc_roll_mps2);
+    (void)team;
+    return firmware::TeamAi(ac);
+  };
+  firmware::TeamAi yellow_ai = make_ai(TeamColor::kYellow);
+  firmware::TeamAi blue_ai = make_ai(TeamColor::kBlue);
+
+  std::vector<Camera> cameras = make_cameras(field, cfg.camera_overlap_m);
+  std::vector<double> next_frame_s(cameras.size());
+  for (size_t i = 0; i < cameras.size(); ++i) next_frame_s[i] = cameras[i].offset_s;
+  const GeometryPacket geometry_msg = geometry_packet(field, cameras, cfg.ball);
+
+  TruthRecorder truth(field.half_length());
+  RecordQueue queue;
+  BallState ball;
+  int held_by = -1;
+  GameInput gin;
+  bool kickoff_pending = false;
+  TeamColor kickoff_team = TeamColor::kUnknown;
+  Vec2 kickoff_spot = Vec2::Zero();
+  std::deque<Snapshot> snapshots;
+  const size_t view_delay_ticks = static_cast<size_t>(std::max(0L, std::lround(cfg.ai_view_delay_s * cfg.ai_hz)));
+  double next_ai_s = 0.0;
+  double next_referee_s = 0.0;
+  double next_geometry_s = 0.0;
+  double next_telemetry_s = 0.0;
+  double next_tracker_s = 0.0;
+  uint32_t tracker_frame = 0;
+  const int64_t epoch_ns = static_cast<int64_t>(kSimEpochUnixS) * 1000000000LL;
+  const int64_t network_ns = s_to_ns(cfg.network_delay_s);
+  const double max_sim_s = cfg.duration_s + cfg.half_time_break_s + 120.0;
+
+  auto kick_info = [&](const SimRobot& r, const Vec2& vel, double vz, double t_unix) {
+    KickInfo k;
+    k.t_s = t_unix;
+    k.team = r.team;
+    k.robot = r.id;
+    k.pos_m = ball.pos_m;
+    k.vel_mps = vel;
+    k.vz_mps = vz;
+    k.intent = intent_of(r.intent.action);
+    if (k.intent == KickIntent::kPass && r.intent.target_robot_id >= 0) {
+      k.target_robot = static_cast<uint32_t>(r.intent.target_robot_id);
+    }
+    if (r.intent.action != firmware::Action::kNone) {
+      k.target_m = Vec2(r.intent.target_m.x(), r.intent.target_m.y());
+    }
+    k.attack_sign = -gc.defended_side(r.team);
+    k.opponent_keeper = gc.team(other(r.team)).goalkeeper;
+    for (const SimRobot& o : robots) k.robots.push_back(RobotSnapshot{o.team, o.id, o.body.pos_m});
+    return k;
+  };
+  auto note_touch = [&](SimRobot& r, double t_unix) {
+    truth.touch(t_unix, r.team, r.id, ball.pos_m);
+    gin.last_touch_team = r.team;
+    gin.last_touch_bot = r.id;
+  };
+
+  int64_t step = 0;
+  double sim_t = 0.0;
+  for (;; ++step) {
+    sim_t = static_cast<double>(step) * dt;
+    const double t_unix = kSimEpochUnixS + sim_t;
+    const int64_t now_ns = epoch_ns + s_to_ns(sim_t);
+    if (gc.finished() || sim_t > max_sim_s) break;
+
+    // Referee.
+    gin.ball_pos_m = ball.pos_m;
+    gin.ball_vel_mps = ball.vel_mps;
+    gin.ball_z_m = ball.z_m;
+    gin.ball_held = held_by >= 0;
+    const GameAction action = gc.update(t_unix, gin);
+    if (action.teleport_ball_m) {
+      ball = BallState{};
+      ball.pos_m = *action.teleport_ball_m;
+      held_by = -1;
+    }
+    for (const GameNote& n : gc.take_notes()) {
+      if (n.stage) truth.stage(n.t_s, *n.stage);
+      if (n.event) {
+        const GameEvent& e = *n.event;
+        truth.game_event(n.t_s, e);
+        if (e.type == GameEventType::kGoal) {
+          truth.goal(n.t_s, e.by_team, e.kicking_team.value_or(TeamColor::kUnknown), e.by_bot,
+                     e.location_m.value_or(ball.pos_m), e.kick_location_m);
+        } else if (e.type == GameEventType::kBallLeftFieldGoalLine ||
+                   e.type == GameEventType::kBallLeftFieldTouchLine) {
+          truth.ball_out(n.t_s, e.type == GameEventType::kBallLeftFieldGoalLine, e.by_team,
+                         e.location_m.value_or(ball.pos_m));
+        }
+      }
+      if (n.command) {
+        truth.referee_command(n.t_s, *n.command, gc.packet(n.t_s).command_counter, gc.stage());
+        const Command c = *n.command;
+        if (c == Command::kStop || c == Command::kHalt) truth.play_stopped(n.t_s, ball.pos_m);
+        if (c == Command::kPrepareKickoffYellow || c == Command::kPrepareKickoffBlue) {
+          kickoff_pending = true;
+          kickoff_spot = Vec2::Zero();
+          kickoff_team = command_team(c);
+        } else if (c != Command::kNormalStart) {
+          kickoff_pending = false;
+        }
+      }
+    }
+    if (kickoff_pending && gc.command() == Command::kNormalStart && (ball.pos_m - kickoff_spot).norm() > 0.05) {
+      kickoff_pending = false;
+    }
+
+    // Team AIs on the delayed, noisy view.
+    if (sim_t >= next_ai_s) {
+      next_ai_s += 1.0 / cfg.ai_hz;
+      Snapshot now;
+      now.ball_pos_m = ball.pos_m;
+      now.ball_vel_mps = ball.vel_mps;
+      for (const SimRobot& r : robots) {
+        now.robots.push_back(RobotPose{r.body.pos_m, r.body.theta_rad, r.body.vel_mps, r.body.omega_radps});
+      }
+      snapshots.push_back(std::move(now));
+      while (snapshots.size() > view_delay_ticks + 1) snapshots.pop_front();
+      const Snapshot& view = snapshots.front();
+      const double ps = cfg.noise.position_sigma_m;
+      for (TeamColor team : {TeamColor::kYellow, TeamColor::kBlue}) {
+        firmware::WorldView w;
+        w.t_s = static_cast<float>(sim_t);
+        for (size_t i = 0; i < robots.size(); ++i) {
+          const RobotPose& p = view.robots[i];
+          firmware::RobotView rv;
+          rv.id = static_cast<int>(robots[i].id);
+          rv.pos_m = to_f(Vec2(view_rng.normal(p.pos_m.x(), ps), view_rng.normal(p.pos_m.y(), ps)));
+          rv.orientation_rad =
+              static_cast<float>(wrap_angle(view_rng.normal(p.theta_rad, cfg.noise.orientation_sigma_rad)));
+          rv.vel_mps = to_f(Vec2(view_rng.normal(p.vel_mps.x(), kViewVelocityNoiseMps),
+                                 view_rng.normal(p.vel_mps.y(), kViewVelocityNoiseMps)));
+          rv.omega_radps = static_cast<float>(p.omega_radps);
+          if (robots[i].team == team) {
+            w.own[static_cast<size_t>(w.num_own++)] = rv;
+          } else {
+            w.opponents[static_cast<size_t>(w.num_opponents++)] = rv;
+          }
+        }
+        w.ball_pos_m = to_f(Vec2(view_rng.normal(view.ball_pos_m.x(), ps), view_rng.normal(view.ball_pos_m.y(), ps)));
+        w.ball_vel_mps = to_f(Vec2(view_rng.normal(view.ball_vel_mps.x(), kViewVelocityNoiseMps),
+                                   view_rng.normal(view.ball_vel_mps.y(), kViewVelocityNoiseMps)));
+        w.field_half_length_m = static_cast<float>(field.half_length());
+        w.field_half_width_m = static_cast<float>(field.half_width());
+        w.goal_width_m = static_cast<float>(field.goal_width_m);
+        w.defense_depth_m = static_cast<float>(field.defense_depth_m);
+        w.defense_width_m = static_cast<float>(field.defense_width_m);
+        w.attack_sign = -gc.defended_side(team);
+        bool normal_start = false;
+        w.situation = situation_for(gc.command(), team, gc.ball_in_play(), &normal_start);
+        if (kickoff_pending && gc.command() == Command::kNormalStart) {
+          // The kick-off is being taken: the prepare command named the team that kicks.
+          w.situation =
+              kickoff_team == team ? firmware::GameSituation::kOurKickoff : firmware::GameSituation::kTheirKickoff;
+          normal_start = true;
+        }
+        w.normal_start = normal_start;
+        if (gc.designated_position()) w.placement_pos_m = to_f(*gc.designated_position());
+        w.goalkeeper_id = static_cast<int>(gc.team(team).goalkeeper);
+        firmware::TeamAi& ai = team == TeamColor::kYellow ? yellow_ai : blue_ai;
+        const firmware::TeamCommands& cmds = ai.tick(w);
+        int k = 0;
+        for (SimRobot& r : robots) {
+          if (r.team != team) continue;
+          if (k < cmds.count) {
+            r.intent = cmds.intents[static_cast<size_t>(k)];
+            r.command = r.intent.command;
+            r.new_command = true;
+          }
+          ++k;
+        }
+      }
+    }
+
+    // Firmware control ticks and robot dynamics.
+    for (SimRobot& r : robots) {
+      r.reading = r.sensors.read(r.body, cfg.robot, geometry.num_wheels, dt, sensor_rng);
+      firmware::RobotSensors s;
+      s.t_s = static_cast<float>(sim_t);
+      s.wheel_speed_radps = r.reading.wheel_speed_radps;
+      s.gyro_z_radps = r.reading.gyro_z_radps;
+      s.accel_x_mps2 = r.reading.accel_x_mps2;
+      s.accel_y_mps2 = r.reading.accel_y_mps2;
+      s.battery_v = static_cast<float>(16.4 - 0.8 * sim_t / max_sim_s);
+      s.link_ok = r.new_command;
+      r.new_command = false;
+      r.out = r.controller.tick(r.command, s, dt_f);
+      step_robot(r.body, cfg.robot, geometry, r.out.wheel_speed_radps, dt);
+    }
+    // Robot-robot and robot-wall contacts (inelastic).
+    const Rect inner = field.wall_area();
+    for (size_t i = 0; i < robots.size(); ++i) {
+      RobotBody& a = robots[i].body;
+      for (size_t j = i + 1; j < robots.size(); ++j) {
+        RobotBody& b = robots[j].body;
+        const Vec2 d = b.pos_m - a.pos_m;
+        const double dist2 = d.squaredNorm();
+        if (dist2 >= 4.0 * robot_r * robot_r) continue;
+        const double dist = std::sqrt(dist2);
+        const Vec2 n = dist > 1e-9 ? Vec2(d / dist) : Vec2(1.0, 0.0);
+        const double overlap = 2.0 * robot_r - dist;
+        a.pos_m -= 0.5 * overlap * n;
+        b.pos_m += 0.5 * overlap * n;
+        const double vn = (b.vel_mps - a.vel_mps).dot(n);
+        if (vn < 0.0) {
+          a.vel_mps += 0.5 * vn * n;
+          b.vel_mps -= 0.5 * vn * n;
+        }
+      }
+      for (int axis = 0; axis < 2; ++axis) {
+        const double lo = inner.min_m[axis] + robot_r;
+        const double hi = inner.max_m[axis] - robot_r;
+        if (a.pos_m[axis] < lo) {
+          a.pos_m[axis] = lo;
+          a.vel_mps[axis] = std::max(0.0, a.vel_mps[axis]);
+        } else if (a.pos_m[axis] > hi) {
+          a.pos_m[axis] = hi;
+          a.vel_mps[axis] = std::min(0.0, a.vel_mps[axis]);
+        }
+      }
+      for (const WallSegment& w : goal_walls) {
+        const Vec2 ab = w.b_m - w.a_m;
+        const double t = std::clamp((a.pos_m - w.a_m).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        const Vec2 diff = a.pos_m - (w.a_m + t * ab);
+        const double dist = diff.norm();
+        const double reach = robot_r + w.half_thickness_m;
+        if (dist >= reach || dist < 1e-9) continue;
+        const Vec2 n = diff / dist;
+        a.pos_m += (reach - dist) * n;
+        const double vn = a.vel_mps.dot(n);
+        if (vn < 0.0) a.vel_mps -= vn * n;
+      }
+    }
+
+    // Ball: dribbler hold, free motion, kicks, robot contacts, walls.
+    if (held_by >= 0) {
+      SimRobot& h = robots[static_cast<size_t>(held_by)];
+      if (h.out.dribbler_rpm <= 0.0f || std::abs(h.body.omega_radps) > kDribbleLoseOmegaRadps) {
+        held_by = -1;
+        restart_slide(ball);
+      } else {
+        ball.pos_m = dribbler_point(h.body, cfg.robot, ball_r);
+        const Vec2 arm = ball.pos_m - h.body.pos_m;
+        ball.vel_mps = h.body.vel_mps + h.body.omega_radps * Vec2(-arm.y(), arm.x());
+        ball.z_m = 0.0;
+        ball.vz_mps = 0.0;
+      }
+    }
+    if (held_by < 0) step_ball_motion(ball, cfg.ball, dt);
+
+    for (size_t i = 0; i < robots.size(); ++i) {
+      SimRobot& r = robots[i];
+      const Vec2 local = rotate(ball.pos_m - r.body.pos_m, -r.body.theta_rad);
+      const bool holder = held_by == static_cast<int>(i);
+      const bool at_dribbler =
+          holder || (!ball.airborne() && local.x() >= front + ball_r - 0.01 && local.x() <= front + ball_r + 0.02 &&
+                     std::abs(local.y()) < 0.5 * cfg.robot.dribbler_width_m - 0.005);
+      const Vec2 arm = ball.pos_m - r.body.pos_m;
+      const Vec2 contact_vel = r.body.vel_mps + r.body.omega_radps * Vec2(-arm.y(), arm.x());
+      if (at_dribbler && r.out.kick_speed_mps > 0.0f && sim_t >= r.kicker_ready_s) {
+        const double speed = std::min(static_cast<double>(r.out.kick_speed_mps), kMaxKickMps);
+        const double horizontal = r.out.chip ? speed * std::cos(kChipAngleRad) : speed;
+        const double vz = r.out.chip ? speed * std::sin(kChipAngleRad) : 0.0;
+        const Vec2 vel = r.body.vel_mps + horizontal * heading(r.body.theta_rad);
+        if (holder) held_by = -1;
+        ball.pos_m = dribbler_point(r.body, cfg.robot, ball_r);
+        kick_ball(ball, vel, vz);
+        r.kicker_ready_s = sim_t + kKickerRechargeS;
+        r.ball_contact = true;
+        truth.kick(kick_info(r, vel, vz, t_unix));
+        gin.last_touch_team = r.team;
+        gin.last_touch_bot = r.id;
+        gin.last_kick_team = r.team;
+        gin.last_kick_bot = r.id;
+        gin.last_kick_pos_m = ball.pos_m;
+        continue;
+      }
+      if (holder) continue;
+      if (held_by < 0 && at_dribbler && r.out.dribbler_rpm > 0.0f &&
+          (ball.vel_mps - contact_vel).norm() < kDribbleCaptureMps) {
+        held_by = static_cast<int>(i);
+        if (!r.ball_contact) note_touch(r, t_unix);
+        r.ball_contact = true;
+        continue;
+      }
+      if (ball.z_m > 0.15) {  // flies over the robot
+        r.ball_contact = false;
+        continue;
+      }
+      Vec2 n_local;
+      const double dist = hull_distance(local, robot_r, front, &n_local);
+      const bool contact = dist < ball_r + kTouchMarginM;
+      if (dist < ball_r) {
+        if (held_by >= 0 && robots[static_cast<size_t>(held_by)].team != r.team) {
+          held_by = -1;  // an opponent knocks the ball off the dribbler
+        } else if (held_by >= 0) {
+          r.ball_contact = contact;
+          continue;
+        }
+        const Vec2 n = rotate(n_local, r.body.theta_rad);
+        ball.pos_m += (ball_r - dist) * n;
+        const double vn = (ball.vel_mps - contact_vel).dot(n);
+        if (vn < 0.0) {
+          ball.vel_mps -= (1.0 + cfg.ball.robot_restitution) * vn * n;
+          restart_slide(ball);
+        }
+      }
+      if (contact && !r.ball_contact) note_touch(r, t_unix);
+      r.ball_contact = contact;
+    }
+    collide_ball_with_walls(ball, cfg.ball, walls, field.goal_height_m);
+    if (held_by < 0 && ball.vel_mps.norm() < 0.05) truth.ball_stopped(t_unix, ball.pos_m);
+
+    // Outputs.
+    if (sim_t >= next_telemetry_s) {
+      next_telemetry_s += 1.0 / cfg.telemetry_hz;
+      std::vector<RobotTelemetry> samples;
+      samples.reserve(robots.size());
+      for (const SimRobot& r : robots) {
+        RobotTelemetry s;
+        s.t_s = t_unix;
+        s.team = r.team;
+        s.id = r.id;
+        s.cmd_local_vel = Vec3(r.command.vx_mps, r.command.vy_mps, r.command.omega_radps);
+        s.cmd_kick_speed_mps = r.command.kick_speed_mps;
+        s.cmd_chip = r.command.chip;
+        s.cmd_dribbler_rpm = r.command.dribbler_rpm;
+        s.num_wheels = geometry.num_wheels;
+        for (int w = 0; w < geometry.num_wheels; ++w) s.wheel_speed_radps[w] = r.reading.wheel_speed_radps[w];
+        s.gyro_z_radps = r.reading.gyro_z_radps;
+        s.accel_local_mps2 = Vec2(r.reading.accel_x_mps2, r.reading.accel_y_mps2);
+        const firmware::ControllerTelemetry& ct = r.controller.telemetry();
+        s.est_local_vel = Vec3(ct.est_vx_mps, ct.est_vy_mps, ct.est_omega_radps);
+        s.battery_v = 16.4 - 0.8 * sim_t / max_sim_s;
+        s.status = status_of(ct.status);
+        samples.push_back(s);
+      }
+      queue.push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, ssl_log::encode_telemetry(samples));
+    }
+    std::vector<VisionRobot> seen;
+    for (size_t c = 0; c < cameras.size(); ++c) {
+      if (sim_t < next_frame_s[c]) continue;
+      next_frame_s[c] += 1.0 / cfg.vision_hz;
+      if (seen.empty()) {
+        for (const SimRobot& r : robots) seen.push_back(VisionRobot{r.team, r.id, r.body.pos_m, r.body.theta_rad});
+      }
+      VisionPacket p;
+      p.detection = detect(cameras[c], t_unix, cfg.vision_processing_s, ball, seen, cfg.noise, vision_rng);
+      queue.push(now_ns + s_to_ns(cfg.vision_processing_s) + network_ns, ssl_log::kVision2014,
+                 ssl_log::encode_vision(p));
+    }
+    if (sim_t >= next_geometry_s) {
+      next_geometry_s += 1.0;
+      VisionPacket p;
+      p.geometry = geometry_msg;
+      queue.push(now_ns + network_ns, ssl_log::kVision2014, ssl_log::encode_vision(p));
+    }
+    if (sim_t >= next_referee_s) {
+      next_referee_s += 1.0 / cfg.referee_hz;
+      queue.push(now_ns + network_ns, ssl_log::kRefbox2013, ssl_log::encode_referee(gc.packet(t_unix)));
+    }
+    if (cfg.tracker && sim_t >= next_tracker_s) {
+      next_tracker_s += 1.0 / cfg.vision_hz;
+      TrackedFrame f;
+      f.uuid = "kickscope-sim-" + std::to_string(cfg.seed);
+      f.source_name = "kickscope-sim";
+      f.frame_number = tracker_frame++;
+      f.t_s = t_unix;
+      TrackedBall tb;
+      tb.pos_m = Vec3(vision_rng.normal(ball.pos_m.x(), 0.001), vision_rng.normal(ball.pos_m.y(), 0.001), ball.z_m);
+      tb.vel_mps = Vec3(ball.vel_mps.x(), ball.vel_mps.y(), ball.vz_mps);
+      tb.visibility = 1.0;
+      f.balls.push_back(tb);
+      for (const SimRobot& r : robots) {
+        TrackedRobot tr;
+        tr.team = r.team;
+        tr.id = r.id;
+        tr.pos_m = Vec2(vision_rng.normal(r.body.pos_m.x(), 0.001), vision_rng.normal(r.body.pos_m.y(), 0.001));
+        tr.orientation_rad = r.body.theta_rad;
+        tr.vel_mps = r.body.vel_mps;
+        tr.vel_angular_radps = r.body.omega_radps;
+        tr.visibility = 1.0;
+        f.robots.push_back(tr);
+      }
+      queue.push(now_ns + s_to_ns(0.01), ssl_log::kTracker2020, ssl_log::encode_tracker(f));
+    }
+    if (Status s = queue.flush_until(now_ns, writer); !s.ok()) return s.error();
+  }
+  if (Status s = queue.flush_until(std::numeric_limits<int64_t>::max(), writer); !s.ok()) return s.error();
+
+  SimSummary summary;
+  summary.records = writer.records_written();
+  summary.log_bytes = writer.bytes_written();
+  const std::string truth_path = truth_path_for(cfg.out_path);
+  if (Status s = write_file_atomically(truth_path, truth.to_jsonl()); !s.ok()) return s.error();
+  if (Status s = writer.finish(); !s.ok()) {
+    std::error_code ec;
+    std::filesystem::remove(truth_path, ec);
+    return s.error();
+  }
+  summary.yellow_score = gc.team(TeamColor::kYellow).score;
+  summary.blue_score = gc.team(TeamColor::kBlue).score;
+  summary.counts = truth.counts();
+  summary.simulated_s = sim_t;
+  summary.log_path = cfg.out_path;
+  summary.truth_path = truth_path;
+  return summary;
+}
+
+}  // namespace kickscope::sim

@@ -1,0 +1,112 @@
+// Omni-wheel robot dynamics with motor torque and traction limits, and the encoder/IMU model.
+#include "kickscope/sim/robot_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kickscope/core/units.h"
+
+namespace kickscope::sim {
+
+namespace {
+
+Vec2 rotate(const Vec2& v, double a) {
+  const double c = std::cos(a);
+  const double s = std::sin(a);
+  return Vec2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+}
+
+double sign(double x) {
+  return x > 0.0 ? 1.0 : x < 0.0 ? -1.0 : 0.0;
+}
+
+}  // namespace
+
+void step_robot(RobotBody& body, const RobotParams& params, const control::WheelGeometry& geometry,
+                const std::array<float, control::kMaxWheels>& wheel_setpoints_radps, double dt_s) {
+  const int n = geometry.num_wheels;
+  const double r = geometry.wheel_radius_m;
+  const double big_r = geometry.robot_radius_m;
+  const double normal_n = params.mass_kg * params.gravity_mps2 / n;
+  const double grip_limit = params.friction_static * normal_n;
+  const double slide_force = params.friction_kinetic * normal_n;
+  const double kv = params.motor_gain_nm_per_radps;
+  const double j = params.wheel_inertia_kgm2;
+
+  const Vec2 v_local = rotate(body.vel_mps, -body.theta_rad);
+  std::array<Vec2, control::kMaxWheels> dir{};
+  Vec2 force_local = Vec2::Zero();
+  double torque = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double a = geometry.angle_rad[i];
+    dir[i] = Vec2(-std::sin(a), std::cos(a));
+    const double floor_speed = dir[i].dot(v_local) + big_r * body.omega_radps;  // rim speed for no slip
+    const double set = wheel_setpoints_radps[i];
+    double& w = body.wheel_omega_radps[i];
+    double f = 0.0;
+    if (!body.slipping[i]) {
+      w = floor_speed / r;
+      f = std::clamp(kv * (set - w), -params.motor_max_torque_nm, params.motor_max_torque_nm) / r;
+      if (std::abs(f) > grip_limit) body.slipping[i] = true;
+    }
+    if (body.slipping[i]) {
+      const double slip = r * w - floor_speed;
+      f = slide_force * sign(slip);
+      // Wheel: J dw/dt = tau - r f, motor term implicit (the wheel inertia is tiny against the gain).
+      double w_new = (w + dt_s / j * (kv * set - r * f)) / (1.0 + dt_s * kv / j);
+      const double tau = kv * (set - w_new);
+      if (std::abs(tau) > params.motor_max_torque_nm) {
+        w_new = w + dt_s / j * (sign(tau) * params.motor_max_torque_nm - r * f);
+      }
+      w = w_new;
+    }
+    force_local += f * dir[i];
+    torque += big_r * f;
+  }
+  const Vec2 accel = rotate(force_local / params.mass_kg, body.theta_rad);
+  body.accel_mps2 = accel;
+  body.vel_mps += accel * dt_s;
+  body.omega_radps += torque / params.inertia_kgm2 * dt_s;
+  body.pos_m += body.vel_mps * dt_s;
+  body.theta_rad = wrap_angle(body.theta_rad + body.omega_radps * dt_s);
+
+  // Re-grip when the rim and floor speeds have met (the slip changed sign or vanished).
+  const Vec2 v_after = rotate(body.vel_mps, -body.theta_rad);
+  for (int i = 0; i < n; ++i) {
+    const double floor_speed = dir[i].dot(v_after) + big_r * body.omega_radps;
+    if (body.slipping[i]) {
+      const double slip = r * body.wheel_omega_radps[i] - floor_speed;
+      const double f_sign = sign(r * body.wheel_omega_radps[i] - floor_speed);
+      if (std::abs(slip) < 0.01 || f_sign == 0.0) body.slipping[i] = false;
+    }
+    if (!body.slipping[i]) body.wheel_omega_radps[i] = floor_speed / r;
+    body.wheel_angle_rad[i] += body.wheel_omega_radps[i] * dt_s;
+  }
+}
+
+SensorReading Sensors::read(const RobotBody& body, const RobotParams& params, int num_wheels, double dt_s, Rng& rng) {
+  SensorReading s;
+  const double quantum = 2.0 * kPi / params.encoder_counts_per_rev;
+  for (int i = 0; i < num_wheels; ++i) {
+    const auto counts = static_cast<long long>(std::floor(body.wheel_angle_rad[i] / quantum));
+    if (primed_) {
+      s.wheel_speed_radps[i] = static_cast<float>(static_cast<double>(counts - last_counts_[i]) * quantum / dt_s);
+    } else {
+      s.wheel_speed_radps[i] = static_cast<float>(body.wheel_omega_radps[i]);
+    }
+    last_counts_[i] = counts;
+  }
+  primed_ = true;
+  s.gyro_z_radps = static_cast<float>(rng.normal(body.omega_radps, params.gyro_noise_radps));
+  const Vec2 a_local = rotate(body.accel_mps2, -body.theta_rad);
+  s.accel_x_mps2 = static_cast<float>(rng.normal(a_local.x(), params.accel_noise_mps2));
+  s.accel_y_mps2 = static_cast<float>(rng.normal(a_local.y(), params.accel_noise_mps2));
+  return s;
+}
+
+Vec2 dribbler_point(const RobotBody& body, const RobotParams& params, double ball_radius_m) {
+  const double d = params.center_to_dribbler_m + ball_radius_m;
+  return body.pos_m + d * Vec2(std::cos(body.theta_rad), std::sin(body.theta_rad));
+}
+
+}  // namespace kickscope::sim

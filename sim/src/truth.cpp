@@ -1,0 +1,293 @@
+// Ground-truth event collection and JSON-lines output (field list in docs/sim.md).
+#include "kickscope/sim/truth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+namespace kickscope::sim {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+double round_to(double v, double q) {
+  return std::round(v / q) * q;
+}
+double t_json(double t_s) {
+  return round_to(t_s, 1e6);
+}
+Json xy(const Vec2& p) {
+  return Json::array({round_to(p.x(), 1e4), round_to(p.y(), 1e4)});
+}
+std::string team_name(TeamColor t) {
+  return std::string(to_string(t));
+}
+
+Json header(double t_s, const char* type) {
+  Json j;
+  j["t"] = t_json(t_s);
+  j["type"] = type;
+  return j;
+}
+
+}  // namespace
+
+std::string_view to_string(KickIntent intent) {
+  switch (intent) {
+    case KickIntent::kPass:
+      return "pass";
+    case KickIntent::kShot:
+      return "shot";
+    case KickIntent::kClear:
+      return "clear";
+    case KickIntent::kOther:
+      return "other";
+  }
+  return "other";
+}
+
+TruthRecorder::TruthRecorder(double half_length_m) : half_length_m_(half_length_m) {}
+
+void TruthRecorder::touch(double t_s, TeamColor team, uint32_t robot, const Vec2& pos_m) {
+  counts_.touches += 1;
+  Json j = header(t_s, "touch");
+  j["team"] = team_name(team);
+  j["robot"] = robot;
+  j["pos"] = xy(pos_m);
+  push(t_s, j.dump());
+  const bool after_kick = pending_.has_value();
+  if (pending_) resolve_kick(t_s, "", RobotSnapshot{team, robot, pos_m}, pos_m);
+  if (team != possession_) {
+    const char* reason = possession_ == TeamColor::kUnknown ? "restart" : after_kick ? "interception" : "steal";
+    if (possession_ != TeamColor::kUnknown) counts_.possession_changes += 1;
+    if (possession_ != TeamColor::kUnknown && !after_kick) counts_.steals += 1;
+    Json p = header(t_s, "possession");
+    p["team"] = team_name(team);
+    p["robot"] = robot;
+    p["from_team"] = team_name(possession_);
+    p["reason"] = reason;
+    p["pos"] = xy(pos_m);
+    push(t_s, p.dump());
+    possession_ = team;
+  }
+  possession_robot_ = robot;
+  last_touch_was_kick_ = false;
+}
+
+void TruthRecorder::kick(const KickInfo& k) {
+  if (pending_) resolve_kick(k.t_s, "", RobotSnapshot{k.team, k.robot, k.pos_m}, k.pos_m);
+  counts_.kicks += 1;
+  Json j = header(k.t_s, "kick");
+  j["team"] = team_name(k.team);
+  j["robot"] = k.robot;
+  j["pos"] = xy(k.pos_m);
+  j["vel"] = xy(k.vel_mps);
+  j["speed"] = round_to(std::hypot(k.vel_mps.norm(), k.vz_mps), 1e4);
+  j["chip"] = k.vz_mps > 0.0;
+  j["intent"] = std::string(to_string(k.intent));
+  if (k.target_robot) j["target_robot"] = *k.target_robot;
+  if (k.target_m) j["target"] = xy(*k.target_m);
+  push(k.t_s, j.dump());
+  if (k.intent == KickIntent::kPass) counts_.passes += 1;
+  if (k.intent == KickIntent::kShot) counts_.shots += 1;
+  pending_ = k;
+  if (possession_ != k.team) {
+    // A kick is a touch too: the kicker's team has the ball.
+    possession_ = k.team;
+  }
+  possession_robot_ = k.robot;
+  last_touch_was_kick_ = true;
+}
+
+void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std::optional<RobotSnapshot> toucher,
+                                 const Vec2& pos_m) {
+  const KickInfo k = *pending_;
+  pending_.reset();
+  std::string outcome = outcome_in;
+  const bool same_team = toucher && toucher->team == k.team;
+  const bool same_robot = same_team && toucher->id == k.robot;
+  if (outcome.empty()) {
+    if (k.intent == KickIntent::kShot) {
+      if (!toucher || same_team) {
+        outcome = "missed";
+      } else {
+        outcome = toucher->id == k.opponent_keeper ? "saved" : "blocked";
+      }
+    } else {
+      outcome = same_robot ? "retouched" : same_team ? "complete" : "intercepted";
+    }
+  }
+  if (toucher && !same_team) counts_.interceptions += 1;
+  if (k.intent == KickIntent::kShot) {
+    if (outcome == "goal" || outcome == "saved") counts_.shots_on_target += 1;
+    Json j = header(k.t_s, "shot");
+    j["team"] = team_name(k.team);
+    j["robot"] = k.robot;
+    j["pos"] = xy(k.pos_m);
+    j["speed"] = round_to(k.vel_mps.norm(), 1e4);
+    if (k.target_m) j["target"] = xy(*k.target_m);
+    j["outcome"] = outcome;
+    j["t_end"] = t_json(t_s);
+    j["end_pos"] = xy(pos_m);
+    if (toucher) {
+      j["by_team"] = team_name(toucher->team);
+      j["by_robot"] = toucher->id;
+    }
+    push(k.t_s, j.dump());
+    return;
+  }
+  // Every kick that is not a shot and reaches a teammate, and every kick meant as a pass, is a pass.
+  const bool completed = outcome == "complete";
+  if (k.intent != KickIntent::kPass && !completed) return;
+  if (completed) counts_.passes_completed += 1;
+  if (k.intent != KickIntent::kPass) counts_.passes += 1;
+  // Offside line: attack-frame x of the defending team's second-rearmost robot (goalkeeper counted).
+  const double a = static_cast<double>(k.attack_sign);
+  std::vector<double> defenders;
+  for (const RobotSnapshot& r : k.robots) {
+    if (r.team != k.team) defenders.push_back(a * r.pos_m.x());
+  }
+  std::sort(defenders.begin(), defenders.end(), std::greater<>());
+  const double line_a = defenders.size() >= 2 ? defenders[1] : half_length_m_;
+  const double ball_a = a * k.pos_m.x();
+  auto offside_position = [&](uint32_t id, Vec2* pos) {
+    for (const RobotSnapshot& r : k.robots) {
+      if (r.team != k.team || r.id != id) continue;
+      *pos = r.pos_m;
+      const double xa = a * r.pos_m.x();
+      return xa > 0.0 && xa > ball_a && xa > line_a;
+    }
+    return false;
+  };
+  Json j = header(k.t_s, "pass");
+  j["team"] = team_name(k.team);
+  j["robot"] = k.robot;
+  j["pos"] = xy(k.pos_m);
+  j["speed"] = round_to(k.vel_mps.norm(), 1e4);
+  j["intended"] = k.intent == KickIntent::kPass;
+  if (k.target_robot) j["target_robot"] = *k.target_robot;
+  j["outcome"] = outcome;
+  j["t_end"] = t_json(t_s);
+  j["end_pos"] = xy(pos_m);
+  if (toucher) {
+    j["by_team"] = team_name(toucher->team);
+    j["by_robot"] = toucher->id;
+  }
+  j["offside_line_x"] = round_to(a * line_a, 1e4);
+  const std::optional<uint32_t> judged = completed ? std::optional<uint32_t>(toucher->id) : k.target_robot;
+  bool offside = false;
+  if (judged) {
+    Vec2 p = Vec2::Zero();
+    const bool position = offside_position(*judged, &p);
+    offside = position && completed;
+    j["receiver"] = *judged;
+    j["receiver_pos_at_kick"] = xy(p);
+    j["receiver_offside_position"] = position;
+  }
+  j["receiver_offside"] = offside;
+  if (offside) counts_.offside_passes += 1;
+  push(k.t_s, j.dump());
+}
+
+void TruthRecorder::goal(double t_s, TeamColor scoring, TeamColor kicking, std::optional<uint32_t> bot,
+                         const Vec2& pos_m, std::optional<Vec2> kick_pos_m) {
+  if (pending_) resolve_kick(t_s, "goal", std::nullopt, pos_m);
+  counts_.goals += 1;
+  Json j = header(t_s, "goal");
+  j["by_team"] = team_name(scoring);
+  j["kicking_team"] = team_name(kicking);
+  if (bot) j["kicking_bot"] = *bot;
+  j["location"] = xy(pos_m);
+  if (kick_pos_m) j["kick_location"] = xy(*kick_pos_m);
+  push(t_s, j.dump());
+  possession_ = TeamColor::kUnknown;
+}
+
+void TruthRecorder::ball_out(double t_s, bool goal_line, TeamColor last_touch, const Vec2& pos_m) {
+  if (pending_) resolve_kick(t_s, pending_->intent == KickIntent::kShot ? "missed" : "out", std::nullopt, pos_m);
+  counts_.ball_outs += 1;
+  Json j = header(t_s, "ball_out");
+  j["line"] = goal_line ? "goal" : "touch";
+  j["last_touch_team"] = team_name(last_touch);
+  j["pos"] = xy(pos_m);
+  push(t_s, j.dump());
+  possession_ = TeamColor::kUnknown;
+}
+
+void TruthRecorder::ball_stopped(double t_s, const Vec2& pos_m) {
+  if (pending_) resolve_kick(t_s, pending_->intent == KickIntent::kShot ? "missed" : "stopped", std::nullopt, pos_m);
+}
+
+void TruthRecorder::play_stopped(double t_s, const Vec2& ball_pos_m) {
+  ball_stopped(t_s, ball_pos_m);
+  possession_ = TeamColor::kUnknown;
+  possession_robot_.reset();
+}
+
+void TruthRecorder::referee_command(double t_s, Command command, uint32_t counter, Stage stage) {
+  counts_.referee_commands += 1;
+  Json j = header(t_s, "referee_command");
+  j["command"] = std::string(to_string(command));
+  j["counter"] = counter;
+  j["stage"] = std::string(to_string(stage));
+  push(t_s, j.dump());
+}
+
+void TruthRecorder::stage(double t_s, Stage stage) {
+  Json j = header(t_s, "stage");
+  j["stage"] = std::string(to_string(stage));
+  push(t_s, j.dump());
+}
+
+void TruthRecorder::game_event(double t_s, const GameEvent& e) {
+  Json j = header(t_s, "game_event");
+  j["event"] = std::string(to_string(e.type));
+  if (e.by_team != TeamColor::kUnknown) j["by_team"] = team_name(e.by_team);
+  if (e.by_bot) j["by_bot"] = *e.by_bot;
+  if (e.location_m) j["location"] = xy(*e.location_m);
+  push(t_s, j.dump());
+}
+
+std::string TruthRecorder::to_jsonl() const {
+  std::vector<const Event*> order;
+  order.reserve(events_.size());
+  for (const Event& e : events_) order.push_back(&e);
+  std::stable_sort(order.begin(), order.end(), [](const Event* a, const Event* b) { return a->t_s < b->t_s; });
+  std::string out;
+  for (const Event* e : order) {
+    out += e->json;
+    out += '\n';
+  }
+  return out;
+}
+
+Status write_file_atomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp");
+  {
+    std::ofstream f(temp, std::ios::binary | std::ios::trunc);
+    if (!f) return Error{path + ": cannot create file"};
+    f.write(text.data(), static_cast<std::streamsize>(text.size()));
+    f.flush();
+    if (!f) {
+      f.close();
+      std::error_code ec;
+      std::filesystem::remove(temp, ec);
+      return Error{path + ": write failed"};
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, target, ec);
+  if (ec) {
+    std::filesystem::remove(temp, ec);
+    return Error{path + ": cannot rename the temporary file into place"};
+  }
+  return Ok{};
+}
+
+}  // namespace kickscope::sim
