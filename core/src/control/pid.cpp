@@ -95,7 +95,7 @@ float Pid::update(float setpoint, float measurement, float feedforward, float dt
       const float u = other + integral_;
       const float u_sat = std::clamp(u, lo, hi);
       float tt = config_.tracking_time_s;
-      if (tt <= 0.0f) tt = g.ki > 0.0f && g.kp > 0.0f ? g.kp / g.ki : 1.0f;
+      if (tt <= 0.0f) tt = g.ki > 0.0f && g.kp > 0.0f ? 0.2f * g.kp / g.ki : 1.0f;
       integral_ += (u_sat - u) * std::min(1.0f, dt_s / tt);
       break;
     }

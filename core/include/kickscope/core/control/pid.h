@@ -32,7 +32,7 @@ struct PidConfig {
   float output_min = -std::numeric_limits<float>::infinity();
   float output_max = std::numeric_limits<float>::infinity();
   AntiWindup anti_windup = AntiWindup::kClamping;
-  float tracking_time_s = 0.0f;          ///< back-calculation Tt; <= 0 uses Ti = Kp / Ki
+  float tracking_time_s = 0.0f;          ///< back-calculation Tt; <= 0 uses 0.2 Ti (Ti = Kp / Ki)
   float derivative_filter_tau_s = 0.0f;  ///< low-pass time constant on the measurement derivative; 0 = none
   float setpoint_weight = 1.0f;          ///< b in the proportional term
 };
