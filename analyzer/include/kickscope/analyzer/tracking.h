@@ -1,0 +1,118 @@
+// Multi-camera tracking: raw detections of all cameras merged into one ball track and one track per robot.
+//
+// Each object is a constant-velocity Kalman filter on (x, y, vx, vy) with white-acceleration process noise
+// (Bar-Shalom, "Estimation with Applications to Tracking", section 6.2.2). Ball candidates start their own
+// tracks; only a track confirmed by several detections can be the ball, so isolated false candidates never
+// are. Tracks survive missed detections up to a timeout (gaps are bridged by prediction), and the same
+// object seen by two overlapping cameras updates one track.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "kickscope/analyzer/config.h"
+#include "kickscope/core/world.h"
+
+namespace kickscope::analysis {
+
+/// Constant-velocity Kalman filter in the plane. Units: m, m/s, s.
+class KalmanCv {
+ public:
+  KalmanCv() = default;
+  KalmanCv(double t_s, const Vec2& pos_m, double meas_noise_m, double accel_noise_mps2);
+
+  /// Predicts the state to t_s; times earlier than the filter's time leave it unchanged (out-of-order
+  /// cameras are treated as simultaneous).
+  void predict(double t_s);
+  /// Measurement update with a position; returns the normalised innovation squared before the update.
+  double update(const Vec2& pos_m);
+  /// Normalised innovation squared of a measurement against the current prediction.
+  double nis(const Vec2& pos_m) const;
+  /// Makes the velocity uncertain again (after a kick the model does not hold).
+  void inflate_velocity(double vel_sigma_mps);
+
+  Vec2 pos_m() const { return x_.head<2>(); }
+  Vec2 vel_mps() const { return x_.tail<2>(); }
+  double t_s() const { return t_s_; }
+  double pos_sigma_m() const;
+
+ private:
+  Eigen::Vector4d x_ = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d p_ = Eigen::Matrix4d::Identity();
+  double t_s_ = 0.0;
+  double r_ = 1e-5;  ///< measurement variance, m^2
+  double q_ = 1.0;   ///< acceleration spectral density, m^2/s^3
+};
+
+/// The estimate of the ball after an update.
+struct BallEstimate {
+  double t_s = 0.0;
+  Vec2 pos_m = Vec2::Zero();
+  Vec2 vel_mps = Vec2::Zero();
+  Vec2 measured_m = Vec2::Zero();  ///< the raw detection that produced this estimate
+  std::optional<double> z_m;       ///< height when the source reports it
+};
+
+struct RobotEstimate {
+  TeamColor team = TeamColor::kUnknown;
+  uint32_t id = 0;
+  double t_s = 0.0;  ///< time of the last detection
+  Vec2 pos_m = Vec2::Zero();
+  Vec2 vel_mps = Vec2::Zero();
+  double orientation_rad = 0.0;  ///< unwrapped (continuous, not limited to [-pi, pi))
+};
+
+/// Ball tracking with candidate tracks; feed it the ball detections of each camera frame in log order.
+class BallTracker {
+ public:
+  explicit BallTracker(const TrackingConfig& config) : config_(config) {}
+
+  /// Processes one camera frame's ball candidates; returns the ball estimate when the primary track was
+  /// updated by one of them.
+  std::optional<BallEstimate> add_frame(double t_s, const std::vector<BallDetection>& balls);
+
+  /// Number of candidate detections that were not used for the ball (false or secondary candidates).
+  uint64_t rejected() const { return rejected_; }
+  size_t track_count() const { return tracks_.size(); }
+
+ private:
+  struct Track {
+    KalmanCv kf;
+    int hits = 0;
+    double last_update_s = 0.0;
+    uint64_t id = 0;
+  };
+  double gate_m(const Track& track, double t_s) const;
+
+  TrackingConfig config_;
+  std::vector<Track> tracks_;
+  std::optional<uint64_t> primary_;
+  uint64_t next_id_ = 0;
+  uint64_t rejected_ = 0;
+};
+
+/// Robot tracking by (team, id); detections without an id are ignored.
+class RobotTracker {
+ public:
+  explicit RobotTracker(const TrackingConfig& config) : config_(config) {}
+
+  void add_frame(double t_s, const std::vector<RobotDetection>& robots);
+  /// Robots seen within the timeout, predicted to t_s; yellow before blue, ascending id.
+  std::vector<RobotEstimate> robots_at(double t_s) const;
+
+ private:
+  struct Track {
+    TeamColor team;
+    uint32_t id;
+    KalmanCv kf;
+    double orientation_rad = 0.0;
+    double last_update_s = 0.0;
+  };
+  TrackingConfig config_;
+  std::vector<Track> tracks_;
+};
+
+}  // namespace kickscope::analysis

@@ -1,0 +1,539 @@
+// The streaming stage of the match analysis: tracking, then kick, touch, ball-out and third detectors over a
+// one-second window of estimates, referee bookkeeping, and running-play sampling; finish() classifies.
+#include "kickscope/analyzer/match_analyzer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <set>
+#include <string>
+#include <utility>
+
+#include "kickscope/analyzer/tracking.h"
+#include "kickscope/core/units.h"
+#include "pipeline.h"
+
+namespace kickscope::analysis {
+
+namespace {
+
+/// One moment of the world: the ball estimate and the robots predicted to its time.
+struct Sample {
+  uint64_t seq = 0;
+  BallEstimate ball;
+  std::vector<RobotEstimate> robots;
+};
+
+/// Least-squares line through (t, p) of samples [first, last] about t0: returns (position at t0, velocity).
+struct LineFit {
+  Vec2 pos_m = Vec2::Zero();
+  Vec2 vel_mps = Vec2::Zero();
+  int n = 0;
+};
+
+LineFit fit_line(const std::deque<Sample>& s, size_t first, size_t last, double t0) {
+  LineFit f;
+  double st = 0, stt = 0;
+  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
+  for (size_t i = first; i <= last; ++i) {
+    const double t = s[i].ball.t_s - t0;
+    st += t;
+    stt += t * t;
+    sp += s[i].ball.measured_m;
+    stp += t * s[i].ball.measured_m;
+    ++f.n;
+  }
+  const double n = f.n;
+  const double den = n * stt - st * st;
+  if (f.n < 2 || den <= 1e-12) {
+    f.pos_m = sp / std::max(1.0, n);
+    return f;
+  }
+  f.vel_mps = (n * stp - st * sp) / den;
+  f.pos_m = (sp - f.vel_mps * st) / n;
+  return f;
+}
+
+const RobotEstimate* nearest_robot(const std::vector<RobotEstimate>& robots, const Vec2& p, double* dist) {
+  const RobotEstimate* best = nullptr;
+  double best_d = 1e18;
+  for (const auto& r : robots) {
+    const double d = (r.pos_m - p).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = &r;
+    }
+  }
+  if (dist) *dist = best_d;
+  return best;
+}
+
+const RobotEstimate* find_robot(const std::vector<RobotEstimate>& robots, TeamColor team, uint32_t id) {
+  for (const auto& r : robots) {
+    if (r.team == team && r.id == id) return &r;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+struct MatchAnalyzer::Impl {
+  explicit Impl(const AnalysisConfig& c) : config(c), field(c.field), balls(c.tracking), robots(c.tracking) {}
+
+  AnalysisConfig config;
+  FieldGeometry field;
+  BallModel ball_model;
+  BallTracker balls;
+  RobotTracker robots;
+  MatchResult result;
+  detail::RawEvents raw;
+
+  // Clock: the latest vision (or tracker) time; referee messages take effect at it.
+  std::optional<double> now_s;
+  std::optional<double> last_tracked_s;
+  std::string tracker_source;
+
+  // Window of recent samples.
+  std::deque<Sample> window;
+  uint64_t next_seq = 0;
+  uint64_t next_eval_seq = 0;  ///< next kick-onset candidate to evaluate
+
+  // Kick candidate being grown (the onset with the largest velocity change).
+  struct KickCandidate {
+    uint64_t seq;
+    double score;
+    double t_s;
+  };
+  std::optional<KickCandidate> kick_candidate;
+  double last_kick_s = -1e18;
+  double last_candidate_s = -1e18;
+
+  // Contact in progress and contacts waiting for their after-window.
+  struct Contact {
+    TeamColor team;
+    uint32_t id;
+    double t_start_s;
+    double t_last_s;
+    Vec2 pos_m;
+    double slow_s = 0.0;
+    double last_t_s;
+    bool controlled = false;
+    Vec2 v_before = Vec2::Zero();
+  };
+  std::optional<Contact> contact;
+  std::vector<Contact> pending_contacts;
+
+  // Ball inside the field / inside a third.
+  bool ball_inside = false;
+  std::optional<Vec2> last_ball_pos;
+  int third_side = 0;
+  double third_enter_s = 0.0;
+
+  // Referee state.
+  std::optional<uint32_t> command_counter;
+  Command command = Command::kHalt;
+  bool running = false;
+  std::optional<uint32_t> yellow_score, blue_score;
+  std::optional<bool> blue_on_positive;
+  uint32_t yellow_keeper = 0, blue_keeper = 0;
+  bool have_keepers = false;
+  std::set<std::string> seen_event_keys;
+
+  // Inferred sides: running sum of (mean x of blue) - (mean x of yellow).
+  double side_evidence = 0.0;
+
+  double next_offside_s = -1e18;
+  double next_tracked_s = -1e18;
+
+  void on_sample(Sample sample);
+  void evaluate_kicks(bool flush);
+  void emit_kick(const KickCandidate& cand);
+  void update_contact(const Sample& s, bool flush);
+  void finalize_contacts(double t_now, bool flush);
+  void update_ball_regions(const Sample& s);
+  void sample_running_play(const Sample& s);
+  int current_attack_dir(TeamColor team) const;
+  LineFit fit_before(size_t idx) const;
+  LineFit fit_after(size_t idx) const;
+  std::optional<size_t> index_of(uint64_t seq) const {
+    if (window.empty() || seq < window.front().seq || seq > window.back().seq) return std::nullopt;
+    return static_cast<size_t>(seq - window.front().seq);
+  }
+};
+
+int MatchAnalyzer::Impl::current_attack_dir(TeamColor team) const {
+  const bool blue_pos = blue_on_positive.value_or(side_evidence > 0.0);
+  // The team defending +x attacks -x.
+  const bool team_defends_pos = team == TeamColor::kBlue ? blue_pos : !blue_pos;
+  return team_defends_pos ? -1 : 1;
+}
+
+LineFit MatchAnalyzer::Impl::fit_before(size_t idx) const {
+  // Samples within fit_window before the onset (the onset included), at least two, no older than 0.3 s.
+  const double t0 = window[idx].ball.t_s;
+  size_t first = idx;
+  while (first > 0 && t0 - window[first - 1].ball.t_s <= config.events.fit_window_s) --first;
+  if (first == idx && idx > 0 && t0 - window[idx - 1].ball.t_s <= 0.3) first = idx - 1;
+  LineFit f = fit_line(window, first, idx, t0);
+  if (first == idx) f.vel_mps.setZero();  // the ball was hidden before: held or at rest
+  return f;
+}
+
+LineFit MatchAnalyzer::Impl::fit_after(size_t idx) const {
+  const double t0 = window[idx].ball.t_s;
+  size_t last = idx;
+  while (last + 1 < window.size() && window[last + 1].ball.t_s - t0 <= config.events.fit_window_s) ++last;
+  return fit_line(window, idx, last, t0);
+}
+
+void MatchAnalyzer::Impl::on_sample(Sample sample) {
+  sample.seq = next_seq++;
+  ++result.stats.ball_estimates;
+  // Side evidence from the robots (used only when the referee never says).
+  double yx = 0, bx = 0;
+  int yn = 0, bn = 0;
+  for (const auto& r : sample.robots) {
+    if (r.team == TeamColor::kYellow) yx += r.pos_m.x(), ++yn;
+    if (r.team == TeamColor::kBlue) bx += r.pos_m.x(), ++bn;
+  }
+  if (yn > 0 && bn > 0) side_evidence += bx / bn - yx / yn;
+
+  window.push_back(std::move(sample));
+  const Sample& s = window.back();
+  // A command sent before the ball was ever seen takes the first ball position after it.
+  if (!raw.commands.empty() && !raw.commands.back().ball_pos_m) raw.commands.back().ball_pos_m = s.ball.pos_m;
+  update_ball_regions(s);
+  update_contact(s, false);
+  evaluate_kicks(false);
+  finalize_contacts(s.ball.t_s, false);
+  sample_running_play(s);
+  // Keep one second (and always the samples still to be evaluated).
+  while (window.size() > 2 && s.ball.t_s - window.front().ball.t_s > 1.0 && window.front().seq + 1 < next_eval_seq) {
+    window.pop_front();
+  }
+}
+
+void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
+  const EventConfig& ec = config.events;
+  while (auto idx = index_of(next_eval_seq)) {
+    const double t0 = window[*idx].ball.t_s;
+    if (!flush && window.back().ball.t_s - t0 < ec.fit_window_s) break;
+    const LineFit before = fit_before(*idx);
+    const LineFit after = fit_after(*idx);
+    // The velocity gained along the new direction: a kick or a deflection, never a ball being stopped.
+    const double after_speed = after.vel_mps.norm();
+    const double score = after_speed > 1e-9 ? (after.vel_mps - before.vel_mps).dot(after.vel_mps / after_speed) : 0.0;
+    // Onsets within the refractory time of the last candidate are the same kick seen by straddling windows.
+    const bool is_candidate = after.n >= 3 && score >= ec.kick_min_dv_mps &&
+                              after.vel_mps.norm() >= ec.kick_min_speed_mps &&
+                              (kick_candidate || t0 - last_candidate_s >= ec.kick_refractory_s);
+    if (kick_candidate && !is_candidate) {
+      emit_kick(*kick_candidate);
+      kick_candidate.reset();
+    }
+    if (is_candidate && (!kick_candidate || score > kick_candidate->score)) {
+      kick_candidate = KickCandidate{window[*idx].seq, score, t0};
+    }
+    if (is_candidate) last_candidate_s = t0;
+    ++next_eval_seq;
+  }
+  if (flush && kick_candidate) {
+    emit_kick(*kick_candidate);
+    kick_candidate.reset();
+  }
+}
+
+void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
+  const EventConfig& ec = config.events;
+  const auto idx = index_of(cand.seq);
+  if (!idx) return;
+  const Sample& s = window[*idx];
+  const LineFit after = fit_after(*idx);
+  Kick k;
+  k.t_s = s.ball.t_s;
+  k.pos_m = after.pos_m;
+  k.dir = after.vel_mps.normalized();
+  // The window-average speed lags the initial speed by the sliding deceleration over half the window.
+  k.speed_mps = after.vel_mps.norm() + std::abs(ball_model.acc_slide_mps2) * 0.5 * ec.fit_window_s;
+  for (size_t i = *idx; i < window.size() && window[i].ball.t_s - k.t_s <= 3 * ec.fit_window_s; ++i) {
+    if (window[i].ball.z_m && *window[i].ball.z_m >= ec.chip_min_height_m) k.chipped = true;
+  }
+  if (!s.robots.empty()) {
+    double d = 0;
+    const RobotEstimate* r = nearest_robot(s.robots, k.pos_m, &d);
+    // The ball may have been hidden by the kicker: move the onset back along the path to the kicker.
+    const bool hidden_before = *idx == 0 || k.t_s - window[*idx - 1].ball.t_s > 0.05;
+    if (hidden_before && r != nullptr) {
+      // Back to where the ball touched the kicker's front: robot radius plus ball radius from its centre.
+      const double along = (k.pos_m - r->pos_m).dot(k.dir) - field.max_robot_radius_m - field.ball_radius_m;
+      const double s_back = std::clamp(along, 0.0, 1.0);
+      const Vec2 p = k.pos_m - k.dir * s_back;
+      const double dp = (p - r->pos_m).norm();
+      if (dp < d) {
+        k.pos_m = p;
+        k.t_s -= s_back / std::max(k.speed_mps, 0.1);
+        d = dp;
+      }
+    }
+    if (r == nullptr || d > ec.kick_robot_distance_m) return;  // a bounce off a wall or a post
+    k.team = r->team;
+    k.robot_id = r->id;
+  }
+  for (const auto& r : s.robots) k.robots.push_back(RobotSnapshot{r.team, r.id, r.pos_m});
+  last_kick_s = cand.t_s;
+  raw.kicks.push_back(std::move(k));
+}
+
+void MatchAnalyzer::Impl::update_contact(const Sample& s, bool flush) {
+  const EventConfig& ec = config.events;
+  const Vec2 p = s.ball.pos_m;
+  if (contact) {
+    const RobotEstimate* r = find_robot(s.robots, contact->team, contact->id);
+    double d_other = 0;
+    const RobotEstimate* other_r = nearest_robot(s.robots, p, &d_other);
+    const double d = r ? (r->pos_m - p).norm() : 1e18;
+    const bool released =
+        d > ec.release_distance_m || (other_r != r && d_other < ec.touch_distance_m && d > ec.touch_distance_m);
+    if (released || flush) {
+      pending_contacts.push_back(*contact);
+      contact.reset();
+    } else {
+      const double dt = s.ball.t_s - contact->last_t_s;
+      if (r && (s.ball.vel_mps - r->vel_mps).norm() < ec.control_max_speed_mps && dt < 0.2) {
+        contact->slow_s += dt;
+        if (contact->slow_s >= ec.control_min_s) contact->controlled = true;
+      } else {
+        contact->slow_s = 0.0;
+      }
+      contact->last_t_s = s.ball.t_s;
+      if (d <= ec.touch_distance_m) contact->t_last_s = s.ball.t_s;
+    }
+  }
+  if (!contact && !flush) {
+    double d = 0;
+    const RobotEstimate* r = nearest_robot(s.robots, p, &d);
+    if (r && d < ec.touch_distance_m) {
+      const auto idx = index_of(s.seq);
+      Contact c{r->team, r->id, s.ball.t_s, s.ball.t_s, p, 0.0, s.ball.t_s, false, Vec2::Zero()};
+      if (idx && *idx > 0) c.v_before = fit_before(*idx - 1).vel_mps;
+      contact = c;
+    }
+  }
+}
+
+void MatchAnalyzer::Impl::finalize_contacts(double t_now, bool flush) {
+  const EventConfig& ec = config.events;
+  std::erase_if(pending_contacts, [&](const Contact& c) {
+    if (!flush && t_now - c.t_last_s < ec.fit_window_s) return false;
+    // Velocity after the contact: a fit from the first sample after its end.
+    Vec2 v_after = c.v_before;
+    for (size_t i = 0; i < window.size(); ++i) {
+      if (window[i].ball.t_s > c.t_last_s) {
+        v_after = fit_after(i).vel_mps;
+        break;
+      }
+    }
+    const bool kicked = std::any_of(raw.kicks.rbegin(), raw.kicks.rend(), [&](const Kick& k) {
+      return k.team == c.team && k.robot_id == c.id && k.t_s >= c.t_start_s - ec.fit_window_s &&
+             k.t_s <= c.t_last_s + ec.fit_window_s;
+    });
+    if (c.controlled || kicked || (v_after - c.v_before).norm() >= ec.touch_min_dv_mps) {
+      raw.touches.push_back(Touch{c.t_start_s, c.t_last_s, c.team, c.id, c.pos_m, c.controlled});
+    }
+    return true;
+  });
+}
+
+void MatchAnalyzer::Impl::update_ball_regions(const Sample& s) {
+  const Vec2 p = s.ball.pos_m;
+  const double hl = field.half_length(), hw = field.half_width();
+  const double r = field.ball_radius_m;
+  const bool inside = std::abs(p.x()) <= hl + r && std::abs(p.y()) <= hw + r;
+  if (ball_inside && !inside && last_ball_pos) {
+    detail::BallOut out;
+    out.t_s = s.ball.t_s;
+    const Vec2 q = *last_ball_pos;
+    if (std::abs(p.x()) > hl + r) {
+      out.side = p.x() > 0 ? 1 : -1;
+      const double xl = out.side * hl;
+      const double a = std::abs(p.x() - q.x()) > 1e-9 ? (xl - q.x()) / (p.x() - q.x()) : 1.0;
+      out.pos_m = q + std::clamp(a, 0.0, 1.0) * (p - q);
+      out.between_posts = std::abs(out.pos_m.y()) <= 0.5 * field.goal_width_m;
+    } else {
+      out.side = 0;
+      out.pos_m = p;
+    }
+    raw.outs.push_back(out);
+  }
+  ball_inside = inside;
+  last_ball_pos = p;
+
+  const double third = field.length_m / 6.0;
+  const int side = p.x() > third ? 1 : p.x() < -third ? -1 : 0;
+  if (side != third_side) {
+    if (third_side != 0) raw.visits.push_back(detail::ThirdVisit{third_side, third_enter_s, s.ball.t_s});
+    third_side = side;
+    third_enter_s = s.ball.t_s;
+  }
+}
+
+void MatchAnalyzer::Impl::sample_running_play(const Sample& s) {
+  const double t = s.ball.t_s;
+  if (config.sampling.tracked_sample_hz > 0 && t >= next_tracked_s) {
+    const double period = 1.0 / config.sampling.tracked_sample_hz;
+    next_tracked_s = next_tracked_s + period < t ? t + period : next_tracked_s + period;
+    result.tracked.push_back(TrackedSample{t, TeamColor::kUnknown, 0, s.ball.pos_m, s.ball.vel_mps});
+    for (const auto& r : s.robots) result.tracked.push_back(TrackedSample{t, r.team, r.id, r.pos_m, r.vel_mps});
+  }
+  if (!running || config.sampling.offside_sample_hz <= 0 || t < next_offside_s) return;
+  const double period = 1.0 / config.sampling.offside_sample_hz;
+  next_offside_s = next_offside_s + period < t ? t + period : next_offside_s + period;
+  for (TeamColor defending : {TeamColor::kYellow, TeamColor::kBlue}) {
+    const int dir = current_attack_dir(other(defending));
+    std::vector<double> xs;
+    for (const auto& r : s.robots) {
+      if (r.team == defending) xs.push_back(FieldGeometry::to_attack_frame(r.pos_m, dir).x());
+    }
+    if (xs.size() < 2) continue;
+    std::sort(xs.begin(), xs.end(), std::greater<>());
+    result.offside_samples.push_back(OffsideSample{t, defending, xs[1]});
+  }
+}
+
+MatchAnalyzer::MatchAnalyzer(const AnalysisConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+MatchAnalyzer::~MatchAnalyzer() = default;
+MatchAnalyzer::MatchAnalyzer(MatchAnalyzer&&) noexcept = default;
+MatchAnalyzer& MatchAnalyzer::operator=(MatchAnalyzer&&) noexcept = default;
+
+void MatchAnalyzer::add_geometry(const GeometryPacket& geometry) {
+  if (geometry.field.length_m > 0 && geometry.field.width_m > 0) impl_->field = geometry.field;
+  if (geometry.ball_model) impl_->ball_model = *geometry.ball_model;
+}
+
+void MatchAnalyzer::add_detection(const DetectionFrame& frame) {
+  Impl& m = *impl_;
+  ++m.result.stats.detection_frames;
+  const double t = frame.t_capture_s;
+  if (!m.now_s) m.result.info.t_first_s = t;
+  m.now_s = std::max(m.now_s.value_or(t), t);
+  m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);
+  m.robots.add_frame(t, frame.robots);
+  auto ball = m.balls.add_frame(t, frame.balls);
+  m.result.stats.ball_candidates_rejected = m.balls.rejected();
+  const bool tracker_active = m.config.tracking.use_tracker_packets && m.last_tracked_s &&
+                              *m.now_s - *m.last_tracked_s <= m.config.tracking.tracker_timeout_s;
+  if (!ball || tracker_active) return;
+  Sample s;
+  s.ball = *ball;
+  s.robots = m.robots.robots_at(t);
+  m.on_sample(std::move(s));
+}
+
+void MatchAnalyzer::add_tracked(const TrackedFrame& frame) {
+  Impl& m = *impl_;
+  ++m.result.stats.tracked_frames;
+  if (!m.config.tracking.use_tracker_packets) return;
+  const std::string source = frame.source_name.value_or("") + "/" + frame.uuid;
+  if (m.tracker_source.empty()) m.tracker_source = source;
+  if (source != m.tracker_source) return;  // one tracker only; several may publish
+  const double t = frame.t_s;
+  m.last_tracked_s = t;
+  if (!m.now_s) m.result.info.t_first_s = t;
+  m.now_s = std::max(m.now_s.value_or(t), t);
+  m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);
+  if (frame.balls.empty()) return;
+  Sample s;
+  const TrackedBall& b = frame.balls.front();
+  s.ball.t_s = t;
+  s.ball.pos_m = b.pos_m.head<2>();
+  s.ball.measured_m = s.ball.pos_m;
+  s.ball.vel_mps = b.vel_mps ? Vec2(b.vel_mps->head<2>()) : Vec2::Zero();
+  s.ball.z_m = b.pos_m.z();
+  for (const auto& r : frame.robots) {
+    s.robots.push_back(RobotEstimate{r.team, r.id, t, r.pos_m, r.vel_mps.value_or(Vec2::Zero()), r.orientation_rad});
+  }
+  std::sort(s.robots.begin(), s.robots.end(), [](const RobotEstimate& a, const RobotEstimate& c) {
+    return a.team != c.team ? a.team < c.team : a.id < c.id;
+  });
+  m.on_sample(std::move(s));
+}
+
+void MatchAnalyzer::add_referee(const RefereeMessage& msg) {
+  Impl& m = *impl_;
+  ++m.result.stats.referee_messages;
+  m.raw.have_referee = true;
+  const double t = m.now_s.value_or(msg.packet_t_s);
+  MatchInfo& info = m.result.info;
+  info.yellow_name = msg.yellow.name;
+  info.blue_name = msg.blue.name;
+  info.yellow_score = msg.yellow.score;
+  info.blue_score = msg.blue.score;
+  if (!m.now_s && info.t_first_s == 0.0) info.t_first_s = t;
+
+  auto score_change = [&](std::optional<uint32_t>& prev, uint32_t now, TeamColor team) {
+    if (prev && now != *prev) {
+      const int delta = static_cast<int>(now) - static_cast<int>(*prev);
+      const int step = delta > 0 ? 1 : -1;
+      for (int i = 0; i != delta; i += step) m.raw.scores.push_back(detail::ScoreChange{t, team, step});
+    }
+    prev = now;
+  };
+  score_change(m.yellow_score, msg.yellow.score, TeamColor::kYellow);
+  score_change(m.blue_score, msg.blue.score, TeamColor::kBlue);
+
+  if (msg.blue_team_on_positive_half && msg.blue_team_on_positive_half != m.blue_on_positive) {
+    m.blue_on_positive = msg.blue_team_on_positive_half;
+    m.raw.sides.push_back(detail::SidesChange{t, *msg.blue_team_on_positive_half});
+  }
+  if (!m.have_keepers || msg.yellow.goalkeeper != m.yellow_keeper) {
+    m.raw.goalkeepers.push_back(detail::GoalkeeperChange{t, TeamColor::kYellow, msg.yellow.goalkeeper});
+  }
+  if (!m.have_keepers || msg.blue.goalkeeper != m.blue_keeper) {
+    m.raw.goalkeepers.push_back(detail::GoalkeeperChange{t, TeamColor::kBlue, msg.blue.goalkeeper});
+  }
+  m.have_keepers = true;
+  m.yellow_keeper = msg.yellow.goalkeeper;
+  m.blue_keeper = msg.blue.goalkeeper;
+
+  if (!m.command_counter || *m.command_counter != msg.command_counter) {
+    m.command_counter = msg.command_counter;
+    m.command = msg.command;
+    m.running = detail::is_running_command(msg.command);
+    RefereeCommandEvent ev;
+    ev.t_s = t;
+    ev.command = msg.command;
+    ev.team = command_team(msg.command);
+    ev.stage = msg.stage;
+    if (m.last_ball_pos) ev.ball_pos_m = *m.last_ball_pos;
+    ev.designated_pos_m = msg.designated_position_m;
+    m.raw.commands.push_back(ev);
+  }
+  for (const auto& ge : msg.game_events) {
+    std::string key = ge.id.value_or("");
+    if (key.empty()) {
+      key = std::to_string(static_cast<int>(ge.type)) + "@" +
+            std::to_string(ge.created_t_s ? s_to_us(*ge.created_t_s) : int64_t{-1});
+    }
+    if (!m.seen_event_keys.insert(key).second) continue;
+    m.raw.game_events.push_back(GameEventRecord{t, ge});
+  }
+}
+
+MatchResult MatchAnalyzer::finish() {
+  Impl& m = *impl_;
+  if (!m.window.empty()) {
+    m.update_contact(m.window.back(), true);
+    m.evaluate_kicks(true);
+    m.finalize_contacts(m.window.back().ball.t_s, true);
+    if (m.third_side != 0) {
+      m.raw.visits.push_back(detail::ThirdVisit{m.third_side, m.third_enter_s, m.window.back().ball.t_s});
+    }
+  }
+  m.raw.inferred_blue_on_positive_half = m.side_evidence > 0.0;
+  MatchResult out = std::move(m.result);
+  out.info.field_kind = m.field.kind;
+  detail::classify(m.config, m.field, m.raw, out);
+  return out;
+}
+
+}  // namespace kickscope::analysis

@@ -1,0 +1,196 @@
+// Kalman tracking of the ball (candidate tracks, confirmation, gating) and of the robots (by team and id).
+#include "kickscope/analyzer/tracking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include "kickscope/core/units.h"
+
+namespace kickscope::analysis {
+
+KalmanCv::KalmanCv(double t_s, const Vec2& pos_m, double meas_noise_m, double accel_noise_mps2)
+    : t_s_(t_s), r_(meas_noise_m * meas_noise_m), q_(accel_noise_mps2 * accel_noise_mps2) {
+  x_ << pos_m.x(), pos_m.y(), 0.0, 0.0;
+  p_.setZero();
+  p_(0, 0) = p_(1, 1) = r_;
+  // Velocity unknown at birth: a few m/s covers a rolling ball and a driving robot.
+  p_(2, 2) = p_(3, 3) = 4.0;
+}
+
+void KalmanCv::predict(double t_s) {
+  const double dt = t_s - t_s_;
+  if (dt <= 0.0) return;
+  Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
+  f(0, 2) = f(1, 3) = dt;
+  // Discretised white-acceleration model, per axis q * [dt^3/3 dt^2/2; dt^2/2 dt].
+  const double q11 = q_ * dt * dt * dt / 3.0;
+  const double q12 = q_ * dt * dt / 2.0;
+  const double q22 = q_ * dt;
+  Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
+  q(0, 0) = q(1, 1) = q11;
+  q(0, 2) = q(2, 0) = q(1, 3) = q(3, 1) = q12;
+  q(2, 2) = q(3, 3) = q22;
+  x_ = f * x_;
+  p_ = f * p_ * f.transpose() + q;
+  t_s_ = t_s;
+}
+
+double KalmanCv::nis(const Vec2& pos_m) const {
+  const Vec2 innovation = pos_m - x_.head<2>();
+  const Eigen::Matrix2d s = p_.topLeftCorner<2, 2>() + Eigen::Matrix2d::Identity() * r_;
+  return innovation.dot(s.ldlt().solve(innovation));
+}
+
+double KalmanCv::update(const Vec2& pos_m) {
+  const Vec2 innovation = pos_m - x_.head<2>();
+  const Eigen::Matrix2d s = p_.topLeftCorner<2, 2>() + Eigen::Matrix2d::Identity() * r_;
+  const Eigen::Matrix<double, 4, 2> k = p_.leftCols<2>() * s.inverse();
+  const double nis_value = innovation.dot(s.ldlt().solve(innovation));
+  x_ += k * innovation;
+  Eigen::Matrix<double, 2, 4> h = Eigen::Matrix<double, 2, 4>::Zero();
+  h(0, 0) = h(1, 1) = 1.0;
+  p_ = (Eigen::Matrix4d::Identity() - k * h) * p_;
+  p_ = 0.5 * (p_ + p_.transpose());
+  return nis_value;
+}
+
+void KalmanCv::inflate_velocity(double vel_sigma_mps) {
+  p_(2, 2) += vel_sigma_mps * vel_sigma_mps;
+  p_(3, 3) += vel_sigma_mps * vel_sigma_mps;
+}
+
+double KalmanCv::pos_sigma_m() const {
+  return std::sqrt(0.5 * (p_(0, 0) + p_(1, 1)));
+}
+
+double BallTracker::gate_m(const Track& track, double t_s) const {
+  // The gate covers one frame of motion; beyond a nominal frame interval (50 ms) it grows with the
+  // fastest plausible ball so that a ball re-appearing after a gap is picked up again.
+  const double silent_s = std::max(0.0, t_s - track.last_update_s - 0.05);
+  return std::min(config_.ball_max_gate_m, config_.ball_gate_m + config_.ball_max_speed_mps * silent_s);
+}
+
+std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector<BallDetection>& balls) {
+  // Tracks silent for too long are dropped.
+  std::erase_if(tracks_, [&](const Track& tr) { return t_s - tr.last_update_s > config_.ball_track_timeout_s; });
+  if (primary_ && std::none_of(tracks_.begin(), tracks_.end(), [&](const Track& tr) { return tr.id == *primary_; })) {
+    primary_.reset();
+  }
+  for (auto& tr : tracks_) tr.kf.predict(t_s);
+
+  // Greedy nearest-neighbour association, one detection per track per frame.
+  struct Pair {
+    double d;
+    size_t det;
+    size_t track;
+  };
+  std::vector<Pair> pairs;
+  std::vector<size_t> candidates;
+  for (size_t i = 0; i < balls.size(); ++i) {
+    if (balls[i].confidence < config_.ball_min_confidence) {
+      ++rejected_;
+      continue;
+    }
+    candidates.push_back(i);
+    for (size_t j = 0; j < tracks_.size(); ++j) {
+      const double d = (balls[i].pos_m - tracks_[j].kf.pos_m()).norm();
+      if (d <= gate_m(tracks_[j], t_s)) pairs.push_back({d, i, j});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
+  std::vector<bool> det_used(balls.size(), false);
+  // The detection applied to each track in this frame (new tracks: the one they were born from).
+  std::vector<std::optional<size_t>> track_det(tracks_.size());
+  for (const auto& p : pairs) {
+    if (det_used[p.det] || track_det[p.track]) continue;
+    det_used[p.det] = true;
+    track_det[p.track] = p.det;
+    Track& tr = tracks_[p.track];
+    // A large innovation means the constant-velocity model broke (kick, bounce): re-open the velocity.
+    if (tr.kf.nis(balls[p.det].pos_m) > 16.0) tr.kf.inflate_velocity(3.0);
+    tr.kf.update(balls[p.det].pos_m);
+    ++tr.hits;
+    tr.last_update_s = t_s;
+  }
+  for (size_t i : candidates) {
+    if (det_used[i]) continue;
+    Track tr;
+    tr.kf = KalmanCv(t_s, balls[i].pos_m, config_.ball_meas_noise_m, config_.ball_accel_noise_mps2);
+    tr.hits = 1;
+    tr.last_update_s = t_s;
+    tr.id = next_id_++;
+    tracks_.push_back(tr);
+    track_det.push_back(i);
+  }
+
+  // The primary track: kept while alive and recent; otherwise the confirmed track updated most recently
+  // (ties: the one with more detections).
+  std::optional<size_t> primary;
+  for (size_t j = 0; j < tracks_.size(); ++j) {
+    if (primary_ && tracks_[j].id == *primary_) primary = j;
+  }
+  if (!primary || t_s - tracks_[*primary].last_update_s > config_.ball_switch_s) {
+    for (size_t j = 0; j < tracks_.size(); ++j) {
+      const Track& tr = tracks_[j];
+      if (tr.hits < config_.ball_confirm_hits) continue;
+      if (!primary || tr.last_update_s > tracks_[*primary].last_update_s ||
+          (tr.last_update_s == tracks_[*primary].last_update_s && tr.hits > tracks_[*primary].hits)) {
+        primary = j;
+      }
+    }
+    if (primary) primary_ = tracks_[*primary].id;
+  }
+  std::optional<BallEstimate> out;
+  if (primary && track_det[*primary] && tracks_[*primary].hits >= config_.ball_confirm_hits) {
+    const Track& tr = tracks_[*primary];
+    const BallDetection& det = balls[*track_det[*primary]];
+    out = BallEstimate{t_s, tr.kf.pos_m(), tr.kf.vel_mps(), det.pos_m, det.z_m};
+  }
+  // Candidates that did not update the ball: false balls, second balls, candidates below the confidence.
+  rejected_ += candidates.size() - (out ? 1 : 0);
+  return out;
+}
+
+void RobotTracker::add_frame(double t_s, const std::vector<RobotDetection>& robots) {
+  std::erase_if(tracks_, [&](const Track& tr) { return t_s - tr.last_update_s > config_.robot_timeout_s; });
+  for (const auto& det : robots) {
+    if (!det.id || det.team == TeamColor::kUnknown) continue;
+    auto it = std::find_if(tracks_.begin(), tracks_.end(),
+                           [&](const Track& tr) { return tr.team == det.team && tr.id == *det.id; });
+    if (it != tracks_.end()) {
+      it->kf.predict(t_s);
+      if ((det.pos_m - it->kf.pos_m()).norm() > config_.robot_gate_m) {
+        // A jump no robot can make: a misdetection or a robot put elsewhere; restart the track.
+        it->kf = KalmanCv(t_s, det.pos_m, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2);
+      } else {
+        it->kf.update(det.pos_m);
+      }
+      if (det.orientation_rad) it->orientation_rad = unwrap_angle(it->orientation_rad, *det.orientation_rad);
+      it->last_update_s = t_s;
+      continue;
+    }
+    Track tr{det.team, *det.id, KalmanCv(t_s, det.pos_m, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2),
+             det.orientation_rad.value_or(0.0), t_s};
+    tracks_.push_back(tr);
+  }
+}
+
+std::vector<RobotEstimate> RobotTracker::robots_at(double t_s) const {
+  std::vector<RobotEstimate> out;
+  out.reserve(tracks_.size());
+  for (const auto& tr : tracks_) {
+    if (t_s - tr.last_update_s > config_.robot_timeout_s) continue;
+    KalmanCv kf = tr.kf;
+    kf.predict(t_s);
+    out.push_back(RobotEstimate{tr.team, tr.id, tr.last_update_s, kf.pos_m(), kf.vel_mps(), tr.orientation_rad});
+  }
+  std::sort(out.begin(), out.end(), [](const RobotEstimate& a, const RobotEstimate& b) {
+    return a.team != b.team ? a.team < b.team : a.id < b.id;
+  });
+  return out;
+}
+
+}  // namespace kickscope::analysis

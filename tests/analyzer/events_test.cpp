@@ -1,0 +1,277 @@
+// Events on scripted scenarios: kicks, possession hysteresis, passes and interceptions, shots and their
+// outcomes, goals, attack starts, zones and offside decisions.
+#include <gtest/gtest.h>
+
+#include "scenario.h"
+
+namespace kickscope::analysis {
+namespace {
+
+using testing::Scenario;
+using testing::ScenarioOptions;
+using testing::ScriptRobot;
+
+/// Yellow attacks +x (blue defends +x). Y1 at (0.5, 0), Y2 at (2.0, 1.2), blue keeper B0 on its goal line,
+/// B1 and B2 defenders.
+Scenario base_scenario(ScenarioOptions options = {}) {
+  Scenario s(options);
+  s.robots = {{TeamColor::kYellow, 1, Vec2(0.5, 0.0)},
+              {TeamColor::kYellow, 2, Vec2(2.0, 1.2)},
+              {TeamColor::kBlue, 0, Vec2(4.4, 0.0)},
+              {TeamColor::kBlue, 1, Vec2(3.0, -1.5)},
+              {TeamColor::kBlue, 2, Vec2(1.0, -2.5)}};
+  s.blue_keeper = 0;
+  return s;
+}
+
+TEST(events_test, kick_is_found_with_kicker_and_speed) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.give_ball(0, Vec2(2.0, 1.2));
+  s.run(a, 0.2);
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(Vec2(2.0, 1.2), 4.0);
+  s.run(a, 1.5);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.kicks.size(), 1u);
+  const Kick& k = r.kicks[0];
+  EXPECT_EQ(k.team, TeamColor::kYellow);
+  EXPECT_EQ(k.robot_id, 1u);
+  EXPECT_NEAR(k.speed_mps, 4.0, 0.25);
+  EXPECT_NEAR(k.t_s, 1000.0 + 0.7, 0.04);
+  EXPECT_LT((k.pos_m - Vec2(0.5, 0.0)).norm(), 0.15);
+  EXPECT_FALSE(k.chipped);
+}
+
+TEST(events_test, completed_pass_and_interception) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.give_ball(0, Vec2(2.0, 1.2));
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(Vec2(2.0, 1.2), 3.5);  // Y1 -> Y2
+  s.run(a, 1.5);
+  s.kick(Vec2(1.0, -2.5), 3.0);  // Y2 -> straight at B2: intercepted
+  s.run(a, 2.0);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.kicks.size(), 2u);
+  ASSERT_EQ(r.passes.size(), 2u);
+  EXPECT_EQ(r.passes[0].outcome, PassOutcome::kCompleted);
+  EXPECT_EQ(r.passes[0].receiver_id, 2u);
+  EXPECT_EQ(r.passes[1].outcome, PassOutcome::kIntercepted);
+  EXPECT_EQ(r.passes[1].receiver_team, TeamColor::kBlue);
+  EXPECT_EQ(r.passes[1].receiver_id, 2u);
+  EXPECT_TRUE(r.shots.empty());
+  // Possession: yellow from the force start, then blue won the ball at B2.
+  ASSERT_GE(r.possessions.size(), 2u);
+  EXPECT_EQ(r.possessions[0].team, TeamColor::kYellow);
+  EXPECT_EQ(r.possessions[0].cause, StartCause::kForceStart);
+  EXPECT_EQ(r.possessions[1].team, TeamColor::kBlue);
+  EXPECT_EQ(r.possessions[1].cause, StartCause::kWon);
+  EXPECT_LT((r.possessions[1].start_pos_m - Vec2(1.0, -2.5)).norm(), 0.2);
+}
+
+TEST(events_test, ball_rolling_past_an_opponent_does_not_change_possession) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  // B2 stands 0.13 m beside the pass line: inside the touch distance, but the ball is not deflected.
+  const Vec2 dir = Vec2(1.5, 1.2).normalized();
+  s.robots[4].pos_m = Vec2(0.5, 0.0) + dir * 1.0 + Vec2(-dir.y(), dir.x()) * 0.13;
+  s.give_ball(0, Vec2(2.0, 1.2));
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(Vec2(2.0, 1.2), 4.0);
+  s.run(a, 1.5);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.passes.size(), 1u);
+  EXPECT_EQ(r.passes[0].outcome, PassOutcome::kCompleted);
+  ASSERT_EQ(r.possessions.size(), 1u);
+  EXPECT_EQ(r.possessions[0].team, TeamColor::kYellow);
+}
+
+TEST(events_test, stoppage_ends_possession_and_kicks_in_stoppage_are_not_passes) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.give_ball(0, Vec2(2.0, 1.2));
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.referee(Command::kStop);
+  s.run(a, 0.2);
+  s.kick(Vec2(2.0, 1.2), 3.5);  // during STOP (ball placement, say)
+  s.run(a, 1.5);
+  const MatchResult r = a.finish();
+  EXPECT_EQ(r.kicks.size(), 1u);
+  EXPECT_TRUE(r.passes.empty());
+  ASSERT_EQ(r.possessions.size(), 1u);
+  EXPECT_EQ(r.possessions[0].end, EndCause::kStoppage);
+}
+
+TEST(events_test, shot_saved_by_goalkeeper_and_blocked_by_defender) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.robots[1].pos_m = Vec2(3.0, 0.4);  // Y2 shoots from close range
+  s.give_ball(1, Vec2(4.5, 0.0));
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(Vec2(4.5, 0.0), 5.0);  // straight at the keeper B0
+  s.run(a, 1.0);
+  s.give_ball(1, Vec2(4.5, -0.3));
+  s.robots[3].pos_m = Vec2(3.9, -0.02);  // B1 steps into the path
+  s.run(a, 0.5);
+  s.kick(Vec2(4.5, -0.3), 5.0);
+  s.run(a, 1.0);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.shots.size(), 2u);
+  EXPECT_EQ(r.shots[0].outcome, ShotOutcome::kSaved);
+  EXPECT_EQ(r.shots[1].outcome, ShotOutcome::kBlocked);
+  EXPECT_EQ(r.shots[0].zone, (Zone{Third::kAttacking, Lane::kCenter, false}));
+  EXPECT_EQ(zone_name(r.shots[0].zone), "AT-Center");
+}
+
+TEST(events_test, goal_from_score_matched_to_the_shot) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.robots[2].pos_m = Vec2(4.4, 1.5);   // keeper out of position
+  s.robots[1].pos_m = Vec2(3.7, -1.1);  // Y2 in the near band, right lane
+  s.give_ball(1, Vec2(4.5, 0.2));
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(Vec2(4.5, 0.2), 5.0);
+  s.run(a, 1.0);
+  s.referee(Command::kStop);
+  s.score(TeamColor::kYellow);
+  s.run(a, 0.5);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.goals.size(), 1u);
+  EXPECT_EQ(r.goals[0].team, TeamColor::kYellow);
+  ASSERT_TRUE(r.goals[0].kick);
+  ASSERT_EQ(r.shots.size(), 1u);
+  EXPECT_EQ(r.shots[0].outcome, ShotOutcome::kGoal);
+  EXPECT_EQ(zone_name(r.shots[0].zone), "AT-Near-Right");
+  EXPECT_EQ(r.info.yellow_score, 1u);
+  // The phase reached the attacking third and ended in a shot: one attack start, at the force start.
+  ASSERT_EQ(r.attack_starts.size(), 1u);
+  EXPECT_EQ(r.attack_starts[0].cause, StartCause::kForceStart);
+  EXPECT_LT((r.attack_starts[0].pos_m - Vec2(3.7, -1.1)).norm(), 0.2);
+}
+
+TEST(events_test, revoked_goal_is_marked) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.run(a, 0.2);
+  s.score(TeamColor::kBlue);
+  s.run(a, 0.2);
+  s.blue_score = 0;
+  s.score(TeamColor::kYellow);  // sends blue 0 (revoked) and yellow 1
+  s.run(a, 0.2);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.goals.size(), 2u);
+  EXPECT_EQ(r.goals[0].team, TeamColor::kBlue);
+  EXPECT_TRUE(r.goals[0].revoked);
+  EXPECT_EQ(r.goals[1].team, TeamColor::kYellow);
+  EXPECT_FALSE(r.goals[1].revoked);
+}
+
+TEST(events_test, free_kick_starts_an_attack_at_the_ball) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.robots[0].pos_m = Vec2(-1.0, 0.5);
+  s.robots[1].pos_m = Vec2(2.0, 0.5);
+  s.give_ball(0, Vec2(2.0, 0.5));
+  s.referee(Command::kStop);
+  s.run(a, 0.5);
+  s.referee(Command::kDirectFreeYellow);
+  s.run(a, 0.3);
+  s.kick(Vec2(2.0, 0.5), 4.0);  // into the attacking third (x > 1.5)
+  s.run(a, 1.5);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.attack_starts.size(), 1u);
+  EXPECT_EQ(r.attack_starts[0].cause, StartCause::kFreeKick);
+  EXPECT_EQ(r.attack_starts[0].team, TeamColor::kYellow);
+  EXPECT_LT((r.attack_starts[0].pos_m - Vec2(-0.89, 0.5)).norm(), 0.05);
+  EXPECT_EQ(zone_name(r.attack_starts[0].zone), "MT-Center");
+}
+
+TEST(events_test, offside_decisions) {
+  AnalysisConfig cfg;
+  // Defenders (blue, defending +x): keeper at 4.4, B1 at 3.0, B2 at 1.0. Second-rearmost: B1 at x = 3.0.
+  for (const double receiver_x : {3.4, 2.6}) {
+    MatchAnalyzer a(cfg);
+    Scenario s = base_scenario();
+    s.robots[1].pos_m = Vec2(receiver_x, 1.5);
+    s.give_ball(0, s.robots[1].pos_m);
+    s.referee(Command::kForceStart);
+    s.run(a, 0.5);
+    s.kick(s.robots[1].pos_m, 4.5);
+    s.run(a, 1.5);
+    const MatchResult r = a.finish();
+    ASSERT_EQ(r.passes.size(), 1u) << receiver_x;
+    ASSERT_TRUE(r.passes[0].offside) << receiver_x;
+    const OffsideDecision& od = *r.passes[0].offside;
+    EXPECT_NEAR(od.line_x_m, 3.0, 0.02);
+    EXPECT_NEAR(od.receiver_x_m, receiver_x, 0.02);
+    EXPECT_EQ(od.offside, receiver_x > 3.0) << receiver_x;
+  }
+}
+
+TEST(events_test, receiver_behind_the_ball_or_in_own_half_is_not_offside) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  // Two defenders far back in their own half: the line is at -1.0; receiver in its own half at -0.5.
+  s.robots = {{TeamColor::kYellow, 1, Vec2(-2.0, 0.0)},
+              {TeamColor::kYellow, 2, Vec2(-0.5, 1.5)},
+              {TeamColor::kBlue, 0, Vec2(-1.0, -2.0)},
+              {TeamColor::kBlue, 1, Vec2(-1.5, -2.5)}};
+  s.give_ball(0, s.robots[1].pos_m);
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(s.robots[1].pos_m, 4.0);
+  s.run(a, 1.5);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.passes.size(), 1u);
+  ASSERT_TRUE(r.passes[0].offside);
+  EXPECT_NEAR(r.passes[0].offside->line_x_m, -1.5, 0.02);
+  EXPECT_FALSE(r.passes[0].offside->offside);
+}
+
+TEST(events_test, offside_line_is_sampled_during_running_play_only) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.referee(Command::kStop);
+  s.run(a, 1.0);
+  s.referee(Command::kForceStart);
+  s.run(a, 1.0);
+  const MatchResult r = a.finish();
+  size_t blue = 0;
+  for (const auto& o : r.offside_samples) {
+    EXPECT_GE(o.t_s, 1001.0);
+    if (o.defending == TeamColor::kBlue) {
+      ++blue;
+      EXPECT_NEAR(o.line_x_m, 3.0, 0.02);
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(blue), 10.0, 1.0);  // 10 Hz for one second
+}
+
+TEST(events_test, zones_follow_the_attack_direction) {
+  const FieldGeometry f = ssl_2024::division_b();
+  EXPECT_EQ(zone_name(zone_of(f, Vec2(4.0, 0.2), 1)), "AT-Near-Center");
+  EXPECT_EQ(zone_name(zone_of(f, Vec2(-4.0, -0.2), -1)), "AT-Near-Center");
+  EXPECT_EQ(zone_name(zone_of(f, Vec2(2.0, 2.0), 1)), "AT-Left");
+  EXPECT_EQ(zone_name(zone_of(f, Vec2(2.0, 2.0), -1)), "DT-Right");
+  EXPECT_EQ(zone_name(zone_of(f, Vec2(0.0, -1.2), 1)), "MT-Right");
+}
+
+}  // namespace
+}  // namespace kickscope::analysis

@@ -1,0 +1,154 @@
+// Tracking: noise reduction, false candidates, bridged gaps, camera overlap, robot orientation unwrapping.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "kickscope/analyzer/tracking.h"
+#include "kickscope/core/units.h"
+
+namespace kickscope::analysis {
+namespace {
+
+/// A ball rolling at 2 m/s along x from (-3, 0.5), with per-detection noise.
+struct RollingBall {
+  Vec2 at(double t) const { return Vec2(-3.0 + 2.0 * t, 0.5); }
+};
+
+TEST(tracking_test, kalman_filter_reduces_noise) {
+  TrackingConfig cfg;
+  BallTracker tracker(cfg);
+  RollingBall ball;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  double raw_sq = 0, est_sq = 0, vel_sq = 0;
+  int n = 0;
+  for (int i = 0; i < 600; ++i) {
+    const double t = i / 60.0;
+    BallDetection d;
+    d.confidence = 0.9;
+    d.pos_m = ball.at(t) + Vec2(noise(rng), noise(rng));
+    auto e = tracker.add_frame(t, {d});
+    if (!e || i < 30) continue;
+    raw_sq += (d.pos_m - ball.at(t)).squaredNorm();
+    est_sq += (e->pos_m - ball.at(t)).squaredNorm();
+    vel_sq += (e->vel_mps - Vec2(2.0, 0.0)).squaredNorm();
+    ++n;
+  }
+  ASSERT_GT(n, 500);
+  EXPECT_LT(std::sqrt(est_sq / n), 0.85 * std::sqrt(raw_sq / n));
+  // Differencing raw detections would give sqrt(2) * 5 mm * 60 Hz = 0.42 m/s of velocity noise per axis.
+  EXPECT_LT(std::sqrt(vel_sq / n), 0.15);
+}
+
+TEST(tracking_test, false_candidates_never_become_the_ball) {
+  TrackingConfig cfg;
+  BallTracker tracker(cfg);
+  RollingBall ball;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int estimates = 0;
+  for (int i = 0; i < 180; ++i) {
+    const double t = i / 60.0;
+    BallDetection real;
+    real.confidence = 0.9;
+    real.pos_m = ball.at(t);
+    BallDetection fake;
+    fake.confidence = 0.9;
+    fake.pos_m = Vec2(4.0 * u(rng), 3.0 * u(rng));  // a new spot every frame (reflections, socks)
+    auto e =
+        tracker.add_frame(t, i % 2 ? std::vector<BallDetection>{fake, real} : std::vector<BallDetection>{real, fake});
+    if (!e) continue;
+    ++estimates;
+    EXPECT_LT((e->pos_m - ball.at(t)).norm(), 0.05) << "at frame " << i;
+  }
+  EXPECT_GT(estimates, 170);
+  EXPECT_GE(tracker.rejected(), 175u);
+}
+
+TEST(tracking_test, low_confidence_candidates_are_ignored) {
+  TrackingConfig cfg;
+  cfg.ball_min_confidence = 0.5;
+  BallTracker tracker(cfg);
+  for (int i = 0; i < 10; ++i) {
+    BallDetection d;
+    d.confidence = 0.2;
+    d.pos_m = Vec2(1.0, 1.0);
+    EXPECT_FALSE(tracker.add_frame(i / 60.0, {d}));
+  }
+  EXPECT_EQ(tracker.track_count(), 0u);
+}
+
+TEST(tracking_test, gap_is_bridged_by_the_same_track) {
+  TrackingConfig cfg;
+  BallTracker tracker(cfg);
+  RollingBall ball;
+  std::optional<BallEstimate> after_gap;
+  for (int i = 0; i < 120; ++i) {
+    const double t = i / 60.0;
+    if (i >= 40 && i < 70) {
+      EXPECT_FALSE(tracker.add_frame(t, {}));  // 0.5 s hidden behind a robot
+      continue;
+    }
+    BallDetection d;
+    d.confidence = 0.9;
+    d.pos_m = ball.at(t);
+    auto e = tracker.add_frame(t, {d});
+    if (i == 70) after_gap = e;
+  }
+  // Picked up again at the first detection after the gap (no new confirmation needed), one track only.
+  ASSERT_TRUE(after_gap);
+  EXPECT_LT((after_gap->pos_m - ball.at(70 / 60.0)).norm(), 0.05);
+  EXPECT_EQ(tracker.track_count(), 1u);
+}
+
+TEST(tracking_test, overlapping_cameras_update_one_track) {
+  TrackingConfig cfg;
+  BallTracker tracker(cfg);
+  RollingBall ball;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  for (int i = 0; i < 120; ++i) {
+    const double t = i / 60.0;
+    for (int cam = 0; cam < 2; ++cam) {
+      BallDetection d;
+      d.confidence = 0.9;
+      // Camera 1 is calibrated 2 cm off and captures 2 ms later.
+      d.pos_m = ball.at(t) + Vec2(noise(rng) + (cam == 1 ? 0.02 : 0.0), noise(rng));
+      auto e = tracker.add_frame(t + cam * 0.002, {d});
+      if (i > 20) {
+        ASSERT_TRUE(e);
+        EXPECT_LT((e->pos_m - ball.at(t)).norm(), 0.03);
+      }
+    }
+  }
+  EXPECT_EQ(tracker.track_count(), 1u);
+}
+
+TEST(tracking_test, robots_are_tracked_by_id_with_unwrapped_orientation) {
+  TrackingConfig cfg;
+  RobotTracker tracker(cfg);
+  double angle = 0.0;
+  for (int i = 0; i < 120; ++i) {
+    const double t = i / 60.0;
+    angle += 0.1;  // 6 rad/s: wraps around several times
+    RobotDetection r;
+    r.team = TeamColor::kBlue;
+    r.id = 3;
+    r.confidence = 0.9;
+    r.pos_m = Vec2(1.0 * t, 0.0);
+    r.orientation_rad = wrap_angle(angle);
+    RobotDetection no_id = r;
+    no_id.id.reset();
+    tracker.add_frame(t, {r, no_id});
+  }
+  const auto robots = tracker.robots_at(119 / 60.0);
+  ASSERT_EQ(robots.size(), 1u);
+  EXPECT_EQ(robots[0].id, 3u);
+  EXPECT_NEAR(robots[0].orientation_rad, angle, 1e-9);
+  EXPECT_NEAR(robots[0].vel_mps.x(), 1.0, 0.1);
+  EXPECT_TRUE(tracker.robots_at(119 / 60.0 + 2.0).empty());  // timed out
+}
+
+}  // namespace
+}  // namespace kickscope::analysis
