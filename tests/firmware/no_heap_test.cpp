@@ -1,0 +1,139 @@
+// Proves that the firmware allocates nothing: global operator new/delete are replaced by counting versions and
+// a full control tick of the robot controller and of the team AI must not call them.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include "kickscope/firmware/robot_controller.h"
+#include "kickscope/firmware/team_ai.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+
+void* counted_alloc(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* counted_aligned_alloc(std::size_t n, std::align_val_t al) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t a = static_cast<std::size_t>(al);
+  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+
+void* operator new(std::size_t n) {
+  return counted_alloc(n);
+}
+void* operator new[](std::size_t n) {
+  return counted_alloc(n);
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n == 0 ? 1 : n);
+}
+void* operator new(std::size_t n, std::align_val_t al) {
+  return counted_aligned_alloc(n, al);
+}
+void* operator new[](std::size_t n, std::align_val_t al) {
+  return counted_aligned_alloc(n, al);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+
+namespace kickscope::firmware {
+namespace {
+
+TEST(no_heap_test, counting_new_works) {
+  const long before = g_allocations.load();
+  auto* p = new int(3);
+  EXPECT_EQ(g_allocations.load() - before, 1);
+  delete p;
+}
+
+TEST(no_heap_test, controller_tick_allocates_nothing) {
+  RobotController controller(ControllerConfig::match());
+  RobotSensors s;
+  s.battery_v = 16.0f;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 2000; ++k) {
+    s.t_s = 0.001f * static_cast<float>(k);
+    s.link_ok = k < 1500;
+    const ActuatorOutputs out = controller.tick({1.0f, 0.5f, 2.0f, 3.0f, false, 1000.0f}, s, 0.001f);
+    s.wheel_speed_radps = out.wheel_speed_radps;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+TEST(no_heap_test, team_ai_tick_allocates_nothing) {
+  TeamAi ai(TeamAiConfig{});
+  WorldView w;
+  w.num_own = kMaxTeamRobots;
+  w.num_opponents = kMaxTeamRobots;
+  for (int i = 0; i < kMaxTeamRobots; ++i) {
+    w.own[i].id = i;
+    w.own[i].pos_m = {-0.4f * static_cast<float>(i), 0.3f * static_cast<float>(i % 5) - 0.6f};
+    w.opponents[i].id = i;
+    w.opponents[i].pos_m = {0.4f * static_cast<float>(i), 0.35f * static_cast<float>(i % 4) - 0.5f};
+  }
+  w.ball_vel_mps = {0.8f, 0.2f};
+  const GameSituation all[] = {GameSituation::kHalt,
+                               GameSituation::kStop,
+                               GameSituation::kOurKickoff,
+                               GameSituation::kTheirKickoff,
+                               GameSituation::kOurFreeKick,
+                               GameSituation::kTheirFreeKick,
+                               GameSituation::kOurBallPlacement,
+                               GameSituation::kTheirBallPlacement,
+                               GameSituation::kRunning,
+                               GameSituation::kOurPenalty,
+                               GameSituation::kTheirPenalty};
+  const long before = g_allocations.load();
+  float t = 0.0f;
+  for (GameSituation sit : all) {
+    w.situation = sit;
+    for (bool start : {false, true}) {
+      w.normal_start = start;
+      for (int k = 0; k < 30; ++k) {
+        w.t_s = t;
+        t += 1.0f / 60.0f;
+        w.ball_pos_m = {0.05f * static_cast<float>(k) - 0.7f, 0.02f * static_cast<float>(k)};
+        const TeamCommands& out = ai.tick(w);
+        EXPECT_EQ(out.count, kMaxTeamRobots);
+      }
+    }
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+}  // namespace
+}  // namespace kickscope::firmware
