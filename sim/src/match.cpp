@@ -20,13 +20,12 @@ namespace kickscope::sim {
 
 namespace {
 
-constexpr double kMaxKickMps = 6.5;  // SSL rules: ball speed limit
 constexpr double kKickerRechargeS = 0.3;
 constexpr double kDribbleCaptureMps = 1.5;  // relative ball speed the dribbler can still catch
 constexpr double kDribbleLoseOmegaRadps = 10.0;
 constexpr double kTouchMarginM = 0.002;
-constexpr double kChipAngleRad = kPi / 4.0;
 constexpr double kViewVelocityNoiseMps = 0.02;
+constexpr double kNearSquaredM2 = 0.2 * 0.2;  // beyond this the ball cannot touch a robot (0.09 + 0.0215 + margin)
 
 struct SimRobot {
   TeamColor team = TeamColor::kUnknown;
@@ -89,16 +88,6 @@ class RecordQueue {
 
 bool ends_with(const std::string& s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-Vec2 rotate(const Vec2& v, double a) {
-  const double c = std::cos(a);
-  const double s = std::sin(a);
-  return Vec2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
-}
-
-Vec2 heading(double theta) {
-  return Vec2(std::cos(theta), std::sin(theta));
 }
 
 control::Vec2f to_f(const Vec2& v) {
@@ -224,6 +213,7 @@ Status validate(const SimConfig& c) {
     return Error{"miss-rate: must be in [0, 1), got " + std::to_string(c.noise.miss_rate)};
   }
   if (!(c.physics_hz >= 200.0)) return Error{"physics-hz: must be at least 200"};
+  if (c.control_divider < 1 || c.control_divider > 4) return Error{"control-divider: must be between 1 and 4"};
   return Ok{};
 }
 
@@ -260,8 +250,9 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   Rng view_rng = master.split();
 
   const double dt = 1.0 / cfg.physics_hz;
-  const float dt_f = static_cast<float>(dt);
+  const double control_dt = dt * cfg.control_divider;
   const control::WheelGeometry geometry = firmware::ControllerConfig::match().geometry;
+  const DriveModel drive = make_drive(geometry);
   const std::vector<WallSegment> walls = field_walls(field);
   std::vector<WallSegment> goal_walls;
   for (const WallSegment& w : walls) {
@@ -289,8 +280,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       SimRobot r;
       r.team = team;
       r.id = static_cast<uint32_t>(k);
-      r.body.pos_m = spots[k];
-      r.body.theta_rad = side > 0 ? kPi : 0.0;
+      r.body.set_pose(spots[k], side > 0 ? kPi : 0.0);
       robots.push_back(std::move(r));
     }
   }
@@ -421,28 +411,35 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       while (snapshots.size() > view_delay_ticks + 1) snapshots.pop_front();
       const Snapshot& view = snapshots.front();
       const double ps = cfg.noise.position_sigma_m;
+      // Both teams see the same vision (as in SSL): one noisy copy of the delayed state.
+      std::vector<firmware::RobotView> views(robots.size());
+      for (size_t i = 0; i < robots.size(); ++i) {
+        const RobotPose& p = view.robots[i];
+        firmware::RobotView& rv = views[i];
+        rv.id = static_cast<int>(robots[i].id);
+        rv.pos_m = to_f(Vec2(view_rng.normal(p.pos_m.x(), ps), view_rng.normal(p.pos_m.y(), ps)));
+        rv.orientation_rad =
+            static_cast<float>(wrap_angle(view_rng.normal(p.theta_rad, cfg.noise.orientation_sigma_rad)));
+        rv.vel_mps = to_f(Vec2(view_rng.normal(p.vel_mps.x(), kViewVelocityNoiseMps),
+                               view_rng.normal(p.vel_mps.y(), kViewVelocityNoiseMps)));
+        rv.omega_radps = static_cast<float>(p.omega_radps);
+      }
+      const control::Vec2f view_ball_pos =
+          to_f(Vec2(view_rng.normal(view.ball_pos_m.x(), ps), view_rng.normal(view.ball_pos_m.y(), ps)));
+      const control::Vec2f view_ball_vel = to_f(Vec2(view_rng.normal(view.ball_vel_mps.x(), kViewVelocityNoiseMps),
+                                                     view_rng.normal(view.ball_vel_mps.y(), kViewVelocityNoiseMps)));
       for (TeamColor team : {TeamColor::kYellow, TeamColor::kBlue}) {
         firmware::WorldView w;
         w.t_s = static_cast<float>(sim_t);
         for (size_t i = 0; i < robots.size(); ++i) {
-          const RobotPose& p = view.robots[i];
-          firmware::RobotView rv;
-          rv.id = static_cast<int>(robots[i].id);
-          rv.pos_m = to_f(Vec2(view_rng.normal(p.pos_m.x(), ps), view_rng.normal(p.pos_m.y(), ps)));
-          rv.orientation_rad =
-              static_cast<float>(wrap_angle(view_rng.normal(p.theta_rad, cfg.noise.orientation_sigma_rad)));
-          rv.vel_mps = to_f(Vec2(view_rng.normal(p.vel_mps.x(), kViewVelocityNoiseMps),
-                                 view_rng.normal(p.vel_mps.y(), kViewVelocityNoiseMps)));
-          rv.omega_radps = static_cast<float>(p.omega_radps);
           if (robots[i].team == team) {
-            w.own[static_cast<size_t>(w.num_own++)] = rv;
+            w.own[static_cast<size_t>(w.num_own++)] = views[i];
           } else {
-            w.opponents[static_cast<size_t>(w.num_opponents++)] = rv;
+            w.opponents[static_cast<size_t>(w.num_opponents++)] = views[i];
           }
         }
-        w.ball_pos_m = to_f(Vec2(view_rng.normal(view.ball_pos_m.x(), ps), view_rng.normal(view.ball_pos_m.y(), ps)));
-        w.ball_vel_mps = to_f(Vec2(view_rng.normal(view.ball_vel_mps.x(), kViewVelocityNoiseMps),
-                                   view_rng.normal(view.ball_vel_mps.y(), kViewVelocityNoiseMps)));
+        w.ball_pos_m = view_ball_pos;
+        w.ball_vel_mps = view_ball_vel;
         w.field_half_length_m = static_cast<float>(field.half_length());
         w.field_half_width_m = static_cast<float>(field.half_width());
         w.goal_width_m = static_cast<float>(field.goal_width_m);
@@ -476,8 +473,13 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
     }
 
     // Firmware control ticks and robot dynamics.
+    const bool control_tick = step % cfg.control_divider == 0;
     for (SimRobot& r : robots) {
-      r.reading = r.sensors.read(r.body, cfg.robot, geometry.num_wheels, dt, sensor_rng);
+      if (!control_tick) {
+        step_robot(r.body, cfg.robot, drive, r.out.wheel_speed_radps, dt);
+        continue;
+      }
+      r.reading = r.sensors.read(r.body, cfg.robot, geometry.num_wheels, control_dt, sensor_rng);
       firmware::RobotSensors s;
       s.t_s = static_cast<float>(sim_t);
       s.wheel_speed_radps = r.reading.wheel_speed_radps;
@@ -487,8 +489,8 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       s.battery_v = static_cast<float>(16.4 - 0.8 * sim_t / max_sim_s);
       s.link_ok = r.new_command;
       r.new_command = false;
-      r.out = r.controller.tick(r.command, s, dt_f);
-      step_robot(r.body, cfg.robot, geometry, r.out.wheel_speed_radps, dt);
+      r.out = r.controller.tick(r.command, s, static_cast<float>(control_dt));
+      step_robot(r.body, cfg.robot, drive, r.out.wheel_speed_radps, dt);
     }
     // Robot-robot and robot-wall contacts (inelastic).
     const Rect inner = field.wall_area();
@@ -521,7 +523,9 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
           a.vel_mps[axis] = std::min(0.0, a.vel_mps[axis]);
         }
       }
+      const double goal_zone_x = field.half_length() - robot_r - 0.05;
       for (const WallSegment& w : goal_walls) {
+        if (std::abs(a.pos_m.x()) < goal_zone_x) break;
         const Vec2 ab = w.b_m - w.a_m;
         const double t = std::clamp((a.pos_m - w.a_m).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
         const Vec2 diff = a.pos_m - (w.a_m + t * ab);
@@ -553,18 +557,23 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
 
     for (size_t i = 0; i < robots.size(); ++i) {
       SimRobot& r = robots[i];
-      const Vec2 local = rotate(ball.pos_m - r.body.pos_m, -r.body.theta_rad);
       const bool holder = held_by == static_cast<int>(i);
+      if (!holder && (ball.pos_m - r.body.pos_m).squaredNorm() > kNearSquaredM2) {
+        r.ball_contact = false;
+        continue;
+      }
+      const Vec2 rel = ball.pos_m - r.body.pos_m;
+      const double cs = r.body.cos_theta;
+      const double sn = r.body.sin_theta;
+      const Vec2 local(cs * rel.x() + sn * rel.y(), -sn * rel.x() + cs * rel.y());
       const bool at_dribbler =
           holder || (!ball.airborne() && local.x() >= front + ball_r - 0.01 && local.x() <= front + ball_r + 0.02 &&
                      std::abs(local.y()) < 0.5 * cfg.robot.dribbler_width_m - 0.005);
       const Vec2 arm = ball.pos_m - r.body.pos_m;
       const Vec2 contact_vel = r.body.vel_mps + r.body.omega_radps * Vec2(-arm.y(), arm.x());
       if (at_dribbler && r.out.kick_speed_mps > 0.0f && sim_t >= r.kicker_ready_s) {
-        const double speed = std::min(static_cast<double>(r.out.kick_speed_mps), kMaxKickMps);
-        const double horizontal = r.out.chip ? speed * std::cos(kChipAngleRad) : speed;
-        const double vz = r.out.chip ? speed * std::sin(kChipAngleRad) : 0.0;
-        const Vec2 vel = r.body.vel_mps + horizontal * heading(r.body.theta_rad);
+        double vz = 0.0;
+        const Vec2 vel = kick_velocity(r.body, r.out.kick_speed_mps, r.out.chip, &vz);
         if (holder) held_by = -1;
         ball.pos_m = dribbler_point(r.body, cfg.robot, ball_r);
         kick_ball(ball, vel, vz);
@@ -600,7 +609,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
           r.ball_contact = contact;
           continue;
         }
-        const Vec2 n = rotate(n_local, r.body.theta_rad);
+        const Vec2 n(cs * n_local.x() - sn * n_local.y(), sn * n_local.x() + cs * n_local.y());
         ball.pos_m += (ball_r - dist) * n;
         const double vn = (ball.vel_mps - contact_vel).dot(n);
         if (vn < 0.0) {

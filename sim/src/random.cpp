@@ -3,8 +3,6 @@
 
 #include <cmath>
 
-#include "kickscope/core/units.h"
-
 namespace kickscope::sim {
 
 namespace {
@@ -53,13 +51,19 @@ double Rng::normal(double mean, double sigma) {
     has_spare_ = false;
     return mean + sigma * spare_;
   }
-  double u1 = uniform();
-  while (u1 <= 0.0) u1 = uniform();
-  const double u2 = uniform();
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  spare_ = r * std::sin(2.0 * kPi * u2);
+  // Marsaglia's polar form of Box-Muller: no trigonometry, a point in the unit disc instead.
+  double u = 0.0;
+  double v = 0.0;
+  double s = 0.0;
+  do {
+    u = 2.0 * uniform() - 1.0;
+    v = 2.0 * uniform() - 1.0;
+    s = u * u + v * v;
+  } while (s >= 1.0 || s == 0.0);
+  const double f = std::sqrt(-2.0 * std::log(s) / s);
+  spare_ = v * f;
   has_spare_ = true;
-  return mean + sigma * r * std::cos(2.0 * kPi * u2);
+  return mean + sigma * u * f;
 }
 
 Rng Rng::split() {

@@ -10,20 +10,25 @@ namespace kickscope::sim {
 
 namespace {
 
-Vec2 rotate(const Vec2& v, double a) {
-  const double c = std::cos(a);
-  const double s = std::sin(a);
-  return Vec2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
-}
-
 double sign(double x) {
   return x > 0.0 ? 1.0 : x < 0.0 ? -1.0 : 0.0;
 }
 
 }  // namespace
 
-void step_robot(RobotBody& body, const RobotParams& params, const control::WheelGeometry& geometry,
+DriveModel make_drive(const control::WheelGeometry& geometry) {
+  DriveModel d;
+  d.geometry = geometry;
+  for (int i = 0; i < geometry.num_wheels; ++i) {
+    d.dir[i] = Vec2(-std::sin(geometry.angle_rad[i]), std::cos(geometry.angle_rad[i]));
+  }
+  return d;
+}
+
+void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& drive,
                 const std::array<float, control::kMaxWheels>& wheel_setpoints_radps, double dt_s) {
+  const control::WheelGeometry& geometry = drive.geometry;
+  const auto& dir = drive.dir;
   const int n = geometry.num_wheels;
   const double r = geometry.wheel_radius_m;
   const double big_r = geometry.robot_radius_m;
@@ -33,13 +38,12 @@ void step_robot(RobotBody& body, const RobotParams& params, const control::Wheel
   const double kv = params.motor_gain_nm_per_radps;
   const double j = params.wheel_inertia_kgm2;
 
-  const Vec2 v_local = rotate(body.vel_mps, -body.theta_rad);
-  std::array<Vec2, control::kMaxWheels> dir{};
+  const double c0 = body.cos_theta;
+  const double s0 = body.sin_theta;
+  const Vec2 v_local(c0 * body.vel_mps.x() + s0 * body.vel_mps.y(), -s0 * body.vel_mps.x() + c0 * body.vel_mps.y());
   Vec2 force_local = Vec2::Zero();
   double torque = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double a = geometry.angle_rad[i];
-    dir[i] = Vec2(-std::sin(a), std::cos(a));
     const double floor_speed = dir[i].dot(v_local) + big_r * body.omega_radps;  // rim speed for no slip
     const double set = wheel_setpoints_radps[i];
     double& w = body.wheel_omega_radps[i];
@@ -63,7 +67,8 @@ void step_robot(RobotBody& body, const RobotParams& params, const control::Wheel
     force_local += f * dir[i];
     torque += big_r * f;
   }
-  const Vec2 accel = rotate(force_local / params.mass_kg, body.theta_rad);
+  const Vec2 a_local = force_local / params.mass_kg;
+  const Vec2 accel(c0 * a_local.x() - s0 * a_local.y(), s0 * a_local.x() + c0 * a_local.y());
   body.accel_mps2 = accel;
   body.vel_mps += accel * dt_s;
   body.omega_radps += torque / params.inertia_kgm2 * dt_s;
@@ -71,7 +76,11 @@ void step_robot(RobotBody& body, const RobotParams& params, const control::Wheel
   body.theta_rad = wrap_angle(body.theta_rad + body.omega_radps * dt_s);
 
   // Re-grip when the rim and floor speeds have met (the slip changed sign or vanished).
-  const Vec2 v_after = rotate(body.vel_mps, -body.theta_rad);
+  body.cos_theta = std::cos(body.theta_rad);
+  body.sin_theta = std::sin(body.theta_rad);
+  const double c1 = body.cos_theta;
+  const double s1 = body.sin_theta;
+  const Vec2 v_after(c1 * body.vel_mps.x() + s1 * body.vel_mps.y(), -s1 * body.vel_mps.x() + c1 * body.vel_mps.y());
   for (int i = 0; i < n; ++i) {
     const double floor_speed = dir[i].dot(v_after) + big_r * body.omega_radps;
     if (body.slipping[i]) {
@@ -98,15 +107,24 @@ SensorReading Sensors::read(const RobotBody& body, const RobotParams& params, in
   }
   primed_ = true;
   s.gyro_z_radps = static_cast<float>(rng.normal(body.omega_radps, params.gyro_noise_radps));
-  const Vec2 a_local = rotate(body.accel_mps2, -body.theta_rad);
+  const Vec2 a = body.accel_mps2;
+  const Vec2 a_local(body.cos_theta * a.x() + body.sin_theta * a.y(), -body.sin_theta * a.x() + body.cos_theta * a.y());
   s.accel_x_mps2 = static_cast<float>(rng.normal(a_local.x(), params.accel_noise_mps2));
   s.accel_y_mps2 = static_cast<float>(rng.normal(a_local.y(), params.accel_noise_mps2));
   return s;
 }
 
+Vec2 kick_velocity(const RobotBody& body, double commanded_mps, bool chip, double* vz_mps) {
+  const double speed = std::clamp(commanded_mps, 0.0, kMaxKickSpeedMps);
+  const double chip_angle = kPi / 4.0;
+  const double horizontal = chip ? speed * std::cos(chip_angle) : speed;
+  *vz_mps = chip ? speed * std::sin(chip_angle) : 0.0;
+  return body.vel_mps + horizontal * Vec2(body.cos_theta, body.sin_theta);
+}
+
 Vec2 dribbler_point(const RobotBody& body, const RobotParams& params, double ball_radius_m) {
   const double d = params.center_to_dribbler_m + ball_radius_m;
-  return body.pos_m + d * Vec2(std::cos(body.theta_rad), std::sin(body.theta_rad));
+  return body.pos_m + d * Vec2(body.cos_theta, body.sin_theta);
 }
 
 }  // namespace kickscope::sim

@@ -15,8 +15,9 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-double round_to(double v, double q) {
-  return std::round(v / q) * q;
+// Rounds to a multiple of 1/inv (inv an integer power of ten), so that the value prints as a short decimal.
+double round_to(double v, double inv) {
+  return std::round(v * inv) / inv;
 }
 double t_json(double t_s) {
   return round_to(t_s, 1e6);

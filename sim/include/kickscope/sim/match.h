@@ -27,7 +27,8 @@ struct SimConfig {
   std::string yellow_name = "KS Yellow";
   std::string blue_name = "KS Blue";
   double half_time_break_s = 10.0;
-  double physics_hz = 400.0;  ///< internal step; the robot controllers run at the same rate
+  double physics_hz = 400.0;  ///< internal step
+  int control_divider = 2;    ///< the robot controllers (and their sensors) run every this many steps (200 Hz)
   double ai_hz = 60.0;        ///< team AI per team, on the delayed noisy vision view
   double vision_hz = 60.0;    ///< per camera
   double referee_hz = 20.0;

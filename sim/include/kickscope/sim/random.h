@@ -19,7 +19,7 @@ class Rng {
   uint32_t below(uint32_t n);
   /// True with probability p.
   bool chance(double p) { return uniform() < p; }
-  /// Normal(mean, sigma) by the Box-Muller transform (the second value is kept for the next call).
+  /// Normal(mean, sigma) by Marsaglia's polar method (the second value is kept for the next call).
   double normal(double mean, double sigma);
   /// A new generator whose stream is independent of this one (for sub-systems that must not shift each other).
   Rng split();

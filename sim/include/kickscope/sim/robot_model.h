@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include "kickscope/core/control/omni.h"
 #include "kickscope/core/field.h"
@@ -40,12 +41,28 @@ struct RobotBody {
   std::array<double, control::kMaxWheels> wheel_omega_radps{};
   std::array<double, control::kMaxWheels> wheel_angle_rad{};  ///< integrated, for the encoders
   std::array<bool, control::kMaxWheels> slipping{};
+  /// cos/sin of theta_rad as of the end of the last step (step_robot keeps them current; set with set_pose).
+  double cos_theta = 1.0;
+  double sin_theta = 0.0;
+  void set_pose(const Vec2& pos, double theta) {
+    pos_m = pos;
+    theta_rad = theta;
+    cos_theta = std::cos(theta);
+    sin_theta = std::sin(theta);
+  }
 };
+
+/// The drive geometry with the wheels' rolling directions precomputed (local frame).
+struct DriveModel {
+  control::WheelGeometry geometry;
+  std::array<Vec2, control::kMaxWheels> dir{};  ///< (-sin a_i, cos a_i)
+};
+DriveModel make_drive(const control::WheelGeometry& geometry);
 
 /// Advances the body by dt_s with the motors tracking `wheel_setpoints_radps`. Each wheel grips (rim speed =
 /// floor speed) until the force the motor asks for exceeds mu_s * N (N = m g / wheels), then slips with
 /// kinetic friction until the rim and floor speeds meet again.
-void step_robot(RobotBody& body, const RobotParams& params, const control::WheelGeometry& geometry,
+void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& drive,
                 const std::array<float, control::kMaxWheels>& wheel_setpoints_radps, double dt_s);
 
 /// The robot's sensors as the firmware reads them at its control rate.
@@ -66,6 +83,13 @@ class Sensors {
   std::array<long long, control::kMaxWheels> last_counts_{};
   bool primed_ = false;
 };
+
+/// SSL rules: the ball may leave a kicker at no more than 6.5 m/s.
+inline constexpr double kMaxKickSpeedMps = 6.5;
+
+/// Ball velocity right after a kick from `body`: the robot's own velocity plus the commanded kick speed
+/// (clamped to kMaxKickSpeedMps) along its heading; a chip leaves at 45 degrees (`*vz_mps` > 0).
+Vec2 kick_velocity(const RobotBody& body, double commanded_mps, bool chip, double* vz_mps);
 
 /// Point of the dribbler in the field frame (centre of a ball held at the front).
 Vec2 dribbler_point(const RobotBody& body, const RobotParams& params, double ball_radius_m);
