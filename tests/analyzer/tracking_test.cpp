@@ -37,8 +37,8 @@ TEST(tracking_test, kalman_filter_reduces_noise) {
   }
   ASSERT_GT(n, 500);
   EXPECT_LT(std::sqrt(est_sq / n), 0.85 * std::sqrt(raw_sq / n));
-  // Differencing raw detections would give sqrt(2) * 5 mm * 60 Hz = 0.42 m/s of velocity noise per axis.
-  EXPECT_LT(std::sqrt(vel_sq / n), 0.15);
+  // Differencing raw detections gives sqrt(2) * 5 mm * 60 Hz = 0.42 m/s per axis, 0.6 m/s in the plane.
+  EXPECT_LT(std::sqrt(vel_sq / n), 0.2);
 }
 
 TEST(tracking_test, false_candidates_never_become_the_ball) {

@@ -1,0 +1,512 @@
+// SQLite storage of analysed matches: schema, one transaction per match, replace by SHA-256.
+#include "kickscope/analyzer/match_db.h"
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include <openssl/evp.h>
+#include <sqlite3.h>
+
+namespace kickscope::analysis {
+
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS matches (
+  id INTEGER PRIMARY KEY,
+  file_name TEXT NOT NULL,
+  sha256 TEXT NOT NULL UNIQUE,
+  division TEXT NOT NULL,
+  yellow_team TEXT NOT NULL,
+  blue_team TEXT NOT NULL,
+  yellow_score INTEGER NOT NULL,
+  blue_score INTEGER NOT NULL,
+  t_start_s REAL NOT NULL,
+  duration_s REAL NOT NULL,
+  kickscope_version TEXT NOT NULL,
+  imported_at TEXT NOT NULL DEFAULT (datetime('now'))
+);
+CREATE TABLE IF NOT EXISTS kicks (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  kick_idx INTEGER NOT NULL, t_s REAL NOT NULL, x_m REAL NOT NULL, y_m REAL NOT NULL,
+  team TEXT NOT NULL, robot_id INTEGER, speed_mps REAL NOT NULL, dir_x REAL NOT NULL, dir_y REAL NOT NULL,
+  chipped INTEGER NOT NULL, PRIMARY KEY (match_id, kick_idx));
+CREATE TABLE IF NOT EXISTS touches (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  t_start_s REAL NOT NULL, t_end_s REAL NOT NULL, team TEXT NOT NULL, robot_id INTEGER NOT NULL,
+  x_m REAL NOT NULL, y_m REAL NOT NULL, controlled INTEGER NOT NULL);
+CREATE TABLE IF NOT EXISTS possessions (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  possession_idx INTEGER NOT NULL, team TEXT NOT NULL, t_start_s REAL NOT NULL, t_end_s REAL NOT NULL,
+  start_x_m REAL NOT NULL, start_y_m REAL NOT NULL, start_cause TEXT NOT NULL, end_cause TEXT NOT NULL,
+  reached_attacking_third INTEGER NOT NULL, ended_in_shot INTEGER NOT NULL,
+  PRIMARY KEY (match_id, possession_idx));
+CREATE TABLE IF NOT EXISTS passes (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  pass_idx INTEGER NOT NULL, kick_idx INTEGER NOT NULL, team TEXT NOT NULL, kicker_id INTEGER NOT NULL,
+  outcome TEXT NOT NULL, receiver_team TEXT, receiver_id INTEGER, t_receive_s REAL,
+  receive_x_m REAL, receive_y_m REAL, PRIMARY KEY (match_id, pass_idx));
+CREATE TABLE IF NOT EXISTS offside (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  pass_idx INTEGER NOT NULL, team TEXT NOT NULL, line_x_m REAL NOT NULL, receiver_x_m REAL NOT NULL,
+  ball_x_m REAL NOT NULL, receiver_field_x_m REAL NOT NULL, receiver_field_y_m REAL NOT NULL,
+  offside INTEGER NOT NULL, PRIMARY KEY (match_id, pass_idx));
+CREATE TABLE IF NOT EXISTS shots (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  shot_idx INTEGER NOT NULL, kick_idx INTEGER NOT NULL, team TEXT NOT NULL, robot_id INTEGER,
+  t_s REAL NOT NULL, x_m REAL NOT NULL, y_m REAL NOT NULL, speed_mps REAL NOT NULL, outcome TEXT NOT NULL,
+  third TEXT NOT NULL, lane TEXT NOT NULL, near INTEGER NOT NULL, zone TEXT NOT NULL,
+  PRIMARY KEY (match_id, shot_idx));
+CREATE TABLE IF NOT EXISTS goals (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  goal_idx INTEGER NOT NULL, t_s REAL NOT NULL, team TEXT NOT NULL, kick_idx INTEGER,
+  kick_x_m REAL, kick_y_m REAL, revoked INTEGER NOT NULL, PRIMARY KEY (match_id, goal_idx));
+CREATE TABLE IF NOT EXISTS attack_starts (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  possession_idx INTEGER NOT NULL, team TEXT NOT NULL, t_s REAL NOT NULL, x_m REAL NOT NULL, y_m REAL NOT NULL,
+  cause TEXT NOT NULL, third TEXT NOT NULL, lane TEXT NOT NULL, near INTEGER NOT NULL, zone TEXT NOT NULL,
+  PRIMARY KEY (match_id, possession_idx));
+CREATE TABLE IF NOT EXISTS offside_samples (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  t_s REAL NOT NULL, defending_team TEXT NOT NULL, line_x_m REAL NOT NULL);
+CREATE TABLE IF NOT EXISTS referee_commands (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  t_s REAL NOT NULL, command TEXT NOT NULL, team TEXT NOT NULL, stage TEXT NOT NULL,
+  ball_x_m REAL, ball_y_m REAL, designated_x_m REAL, designated_y_m REAL);
+CREATE TABLE IF NOT EXISTS game_events (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  t_s REAL NOT NULL, type TEXT NOT NULL, by_team TEXT NOT NULL, by_bot INTEGER,
+  x_m REAL, y_m REAL, kick_x_m REAL, kick_y_m REAL, speed_mps REAL, message TEXT);
+CREATE TABLE IF NOT EXISTS tracked_samples (
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  t_s REAL NOT NULL, object TEXT NOT NULL, robot_id INTEGER, x_m REAL NOT NULL, y_m REAL NOT NULL,
+  vx_mps REAL NOT NULL, vy_mps REAL NOT NULL);
+CREATE INDEX IF NOT EXISTS touches_match ON touches(match_id, t_start_s);
+CREATE INDEX IF NOT EXISTS shots_team_zone ON shots(match_id, team, zone);
+CREATE INDEX IF NOT EXISTS goals_team ON goals(match_id, team);
+CREATE INDEX IF NOT EXISTS attack_starts_team_zone ON attack_starts(match_id, team, zone);
+CREATE INDEX IF NOT EXISTS offside_samples_team ON offside_samples(match_id, defending_team);
+CREATE INDEX IF NOT EXISTS referee_commands_match ON referee_commands(match_id, t_s);
+CREATE INDEX IF NOT EXISTS game_events_match ON game_events(match_id, type);
+CREATE INDEX IF NOT EXISTS tracked_samples_match ON tracked_samples(match_id, t_s);
+)sql";
+
+std::string team_text(TeamColor t) {
+  return std::string(to_string(t));
+}
+
+/// Binds values by position and steps a prepared insert; resets it for reuse.
+class Inserter {
+ public:
+  Inserter(sqlite3_stmt* stmt) : stmt_(stmt) {}  // NOLINT(google-explicit-constructor)
+  Inserter& i(int64_t v) {
+    sqlite3_bind_int64(stmt_, ++n_, v);
+    return *this;
+  }
+  Inserter& d(double v) {
+    sqlite3_bind_double(stmt_, ++n_, v);
+    return *this;
+  }
+  Inserter& s(const std::string& v) {
+    sqlite3_bind_text(stmt_, ++n_, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Inserter& s(std::string_view v) { return s(std::string(v)); }
+  template <class T>
+  Inserter& oi(const std::optional<T>& v) {
+    if (v) return i(static_cast<int64_t>(*v));
+    sqlite3_bind_null(stmt_, ++n_);
+    return *this;
+  }
+  Inserter& od(const std::optional<double>& v) {
+    if (v) return d(*v);
+    sqlite3_bind_null(stmt_, ++n_);
+    return *this;
+  }
+  Inserter& null() {
+    sqlite3_bind_null(stmt_, ++n_);
+    return *this;
+  }
+  /// Steps; returns false on failure (the caller reads sqlite3_errmsg).
+  bool run() {
+    const int rc = sqlite3_step(stmt_);
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+    n_ = 0;
+    return rc == SQLITE_DONE;
+  }
+
+ private:
+  sqlite3_stmt* stmt_;
+  int n_ = 0;
+};
+
+}  // namespace
+
+Statement& Statement::operator=(Statement&& o) noexcept {
+  if (this != &o) {
+    if (stmt_) sqlite3_finalize(stmt_);
+    stmt_ = std::exchange(o.stmt_, nullptr);
+  }
+  return *this;
+}
+
+Statement::~Statement() {
+  if (stmt_) sqlite3_finalize(stmt_);
+}
+
+void MatchDatabase::Closer::operator()(sqlite3* db) const {
+  sqlite3_close(db);
+}
+
+MatchDatabase::~MatchDatabase() = default;
+
+Error MatchDatabase::sqlite_error(const std::string& what) const {
+  return Error{path_ + ": " + what + ": " + (db_ ? sqlite3_errmsg(db_.get()) : "no database")};
+}
+
+Result<MatchDatabase> MatchDatabase::open(const std::string& path) {
+  MatchDatabase db;
+  db.path_ = path;
+  sqlite3* raw = nullptr;
+  const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  db.db_.reset(raw);
+  if (rc != SQLITE_OK) return db.sqlite_error("cannot open the database");
+  sqlite3_busy_timeout(raw, 5000);
+  for (const char* sql : {"PRAGMA journal_mode=WAL", "PRAGMA foreign_keys=ON", kSchema}) {
+    if (sqlite3_exec(raw, sql, nullptr, nullptr, nullptr) != SQLITE_OK) return db.sqlite_error("cannot set up");
+  }
+  return db;
+}
+
+Status MatchDatabase::exec(const std::string& sql) {
+  if (sqlite3_exec(db_.get(), sql.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) return sqlite_error("sqlite");
+  return Ok{};
+}
+
+Result<Statement> MatchDatabase::prepare(const std::string& sql) {
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db_.get(), sql.c_str(), -1, &stmt, nullptr) != SQLITE_OK) return sqlite_error("sqlite");
+  return Statement(stmt);
+}
+
+Result<int64_t> MatchDatabase::query_int(const std::string& sql) {
+  auto st = prepare(sql);
+  if (!st) return st.error();
+  const int rc = sqlite3_step(st->get());
+  if (rc == SQLITE_ROW) return static_cast<int64_t>(sqlite3_column_int64(st->get(), 0));
+  if (rc == SQLITE_DONE) return int64_t{0};
+  return sqlite_error("sqlite");
+}
+
+Result<int64_t> MatchDatabase::store(const MatchSource& source, const MatchResult& r) {
+  // Rolls back unless committed: a failed store leaves no partial match.
+  struct Transaction {
+    sqlite3* db;
+    bool done = false;
+    ~Transaction() {
+      if (!done) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    }
+  };
+  if (sqlite3_exec(db_.get(), "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) != SQLITE_OK) {
+    return sqlite_error("cannot begin a transaction");
+  }
+  Transaction tx{db_.get()};
+  std::vector<Statement> owned;
+  auto prep = [&](const char* sql) -> sqlite3_stmt* {
+    auto st = prepare(sql);
+    if (!st) return nullptr;
+    owned.push_back(std::move(*st));
+    return owned.back().get();
+  };
+  auto fail = [&](const char* what) { return sqlite_error(std::string("cannot store the match (") + what + ")"); };
+
+  sqlite3_stmt* del = prep("DELETE FROM matches WHERE sha256 = ?");
+  if (!del || !Inserter(del).s(source.sha256).run()) return fail("replace");
+  sqlite3_stmt* m = prep(
+      "INSERT INTO matches (file_name, sha256, division, yellow_team, blue_team, yellow_score, blue_score, "
+      "t_start_s, duration_s, kickscope_version) VALUES (?,?,?,?,?,?,?,?,?,?)");
+  if (!m || !Inserter(m)
+                 .s(source.file_name)
+                 .s(source.sha256)
+                 .s(to_string(r.info.field_kind))
+                 .s(r.info.yellow_name)
+                 .s(r.info.blue_name)
+                 .i(r.info.yellow_score)
+                 .i(r.info.blue_score)
+                 .d(r.info.t_first_s)
+                 .d(r.info.duration_s())
+                 .s(source.kickscope_version)
+                 .run()) {
+    return fail("matches");
+  }
+  const int64_t id = sqlite3_last_insert_rowid(db_.get());
+
+  sqlite3_stmt* st = prep("INSERT INTO kicks VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return fail("kicks");
+  for (size_t i = 0; i < r.kicks.size(); ++i) {
+    const Kick& k = r.kicks[i];
+    if (!Inserter(st)
+             .i(id)
+             .i(static_cast<int64_t>(i))
+             .d(k.t_s)
+             .d(k.pos_m.x())
+             .d(k.pos_m.y())
+             .s(team_text(k.team))
+             .oi(k.robot_id)
+             .d(k.speed_mps)
+             .d(k.dir.x())
+             .d(k.dir.y())
+             .i(k.chipped)
+             .run()) {
+      return fail("kicks");
+    }
+  }
+  st = prep("INSERT INTO touches VALUES (?,?,?,?,?,?,?,?)");
+  if (!st) return fail("touches");
+  for (const auto& t : r.touches) {
+    if (!Inserter(st)
+             .i(id)
+             .d(t.t_start_s)
+             .d(t.t_end_s)
+             .s(team_text(t.team))
+             .i(t.robot_id)
+             .d(t.pos_m.x())
+             .d(t.pos_m.y())
+             .i(t.controlled)
+             .run()) {
+      return fail("touches");
+    }
+  }
+  st = prep("INSERT INTO possessions VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return fail("possessions");
+  for (size_t i = 0; i < r.possessions.size(); ++i) {
+    const Possession& p = r.possessions[i];
+    if (!Inserter(st)
+             .i(id)
+             .i(static_cast<int64_t>(i))
+             .s(team_text(p.team))
+             .d(p.t_start_s)
+             .d(p.t_end_s)
+             .d(p.start_pos_m.x())
+             .d(p.start_pos_m.y())
+             .s(to_string(p.cause))
+             .s(to_string(p.end))
+             .i(p.reached_attacking_third)
+             .i(p.ended_in_shot)
+             .run()) {
+      return fail("possessions");
+    }
+  }
+  st = prep("INSERT INTO passes VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  sqlite3_stmt* off = prep("INSERT INTO offside VALUES (?,?,?,?,?,?,?,?,?)");
+  if (!st || !off) return fail("passes");
+  for (size_t i = 0; i < r.passes.size(); ++i) {
+    const Pass& p = r.passes[i];
+    const bool received = p.receiver_id.has_value();
+    Inserter ins(st);
+    ins.i(id).i(static_cast<int64_t>(i)).i(static_cast<int64_t>(p.kick)).s(team_text(p.team)).i(p.kicker_id);
+    ins.s(to_string(p.outcome));
+    if (received) {
+      ins.s(team_text(p.receiver_team))
+          .oi(p.receiver_id)
+          .d(p.t_receive_s)
+          .d(p.receive_pos_m.x())
+          .d(p.receive_pos_m.y());
+    } else {
+      ins.null().null().null().null().null();
+    }
+    if (!ins.run()) return fail("passes");
+    if (p.offside) {
+      const OffsideDecision& o = *p.offside;
+      if (!Inserter(off)
+               .i(id)
+               .i(static_cast<int64_t>(i))
+               .s(team_text(p.team))
+               .d(o.line_x_m)
+               .d(o.receiver_x_m)
+               .d(o.ball_x_m)
+               .d(o.receiver_pos_m.x())
+               .d(o.receiver_pos_m.y())
+               .i(o.offside)
+               .run()) {
+        return fail("offside");
+      }
+    }
+  }
+  st = prep("INSERT INTO shots VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return fail("shots");
+  for (size_t i = 0; i < r.shots.size(); ++i) {
+    const Shot& s = r.shots[i];
+    if (!Inserter(st)
+             .i(id)
+             .i(static_cast<int64_t>(i))
+             .i(static_cast<int64_t>(s.kick))
+             .s(team_text(s.team))
+             .oi(s.robot_id)
+             .d(s.t_s)
+             .d(s.pos_m.x())
+             .d(s.pos_m.y())
+             .d(s.speed_mps)
+             .s(to_string(s.outcome))
+             .s(to_string(s.zone.third))
+             .s(to_string(s.zone.lane))
+             .i(s.zone.near)
+             .s(zone_name(s.zone))
+             .run()) {
+      return fail("shots");
+    }
+  }
+  st = prep("INSERT INTO goals VALUES (?,?,?,?,?,?,?,?)");
+  if (!st) return fail("goals");
+  for (size_t i = 0; i < r.goals.size(); ++i) {
+    const Goal& g = r.goals[i];
+    Inserter ins(st);
+    ins.i(id).i(static_cast<int64_t>(i)).d(g.t_s).s(team_text(g.team)).oi(g.kick);
+    if (g.kick_pos_m) {
+      ins.d(g.kick_pos_m->x()).d(g.kick_pos_m->y());
+    } else {
+      ins.null().null();
+    }
+    if (!ins.i(g.revoked).run()) return fail("goals");
+  }
+  st = prep("INSERT INTO attack_starts VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return fail("attack_starts");
+  for (const auto& a : r.attack_starts) {
+    if (!Inserter(st)
+             .i(id)
+             .i(static_cast<int64_t>(a.possession))
+             .s(team_text(a.team))
+             .d(a.t_s)
+             .d(a.pos_m.x())
+             .d(a.pos_m.y())
+             .s(to_string(a.cause))
+             .s(to_string(a.zone.third))
+             .s(to_string(a.zone.lane))
+             .i(a.zone.near)
+             .s(zone_name(a.zone))
+             .run()) {
+      return fail("attack_starts");
+    }
+  }
+  st = prep("INSERT INTO offside_samples VALUES (?,?,?,?)");
+  if (!st) return fail("offside_samples");
+  for (const auto& o : r.offside_samples) {
+    if (!Inserter(st).i(id).d(o.t_s).s(team_text(o.defending)).d(o.line_x_m).run()) return fail("offside_samples");
+  }
+  st = prep("INSERT INTO referee_commands VALUES (?,?,?,?,?,?,?,?,?)");
+  if (!st) return fail("referee_commands");
+  for (const auto& c : r.commands) {
+    Inserter ins(st);
+    ins.i(id).d(c.t_s).s(to_string(c.command)).s(team_text(c.team)).s(to_string(c.stage));
+    if (c.ball_pos_m) {
+      ins.d(c.ball_pos_m->x()).d(c.ball_pos_m->y());
+    } else {
+      ins.null().null();
+    }
+    if (c.designated_pos_m) {
+      ins.d(c.designated_pos_m->x()).d(c.designated_pos_m->y());
+    } else {
+      ins.null().null();
+    }
+    if (!ins.run()) return fail("referee_commands");
+  }
+  st = prep("INSERT INTO game_events VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return fail("game_events");
+  for (const auto& g : r.game_events) {
+    const GameEvent& e = g.event;
+    Inserter ins(st);
+    ins.i(id).d(g.t_s).s(to_string(e.type)).s(team_text(e.by_team)).oi(e.by_bot);
+    if (e.location_m) {
+      ins.d(e.location_m->x()).d(e.location_m->y());
+    } else {
+      ins.null().null();
+    }
+    if (e.kick_location_m) {
+      ins.d(e.kick_location_m->x()).d(e.kick_location_m->y());
+    } else {
+      ins.null().null();
+    }
+    ins.od(e.speed_mps);
+    if (e.message) {
+      ins.s(*e.message);
+    } else {
+      ins.null();
+    }
+    if (!ins.run()) return fail("game_events");
+  }
+  st = prep("INSERT INTO tracked_samples VALUES (?,?,?,?,?,?,?,?)");
+  if (!st) return fail("tracked_samples");
+  for (const auto& t : r.tracked) {
+    Inserter ins(st);
+    ins.i(id).d(t.t_s).s(t.team == TeamColor::kUnknown ? std::string("ball") : team_text(t.team));
+    if (t.team == TeamColor::kUnknown) {
+      ins.null();
+    } else {
+      ins.i(t.id);
+    }
+    if (!ins.d(t.pos_m.x()).d(t.pos_m.y()).d(t.vel_mps.x()).d(t.vel_mps.y()).run()) return fail("tracked_samples");
+  }
+  owned.clear();
+  if (sqlite3_exec(db_.get(), "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) return fail("commit");
+  tx.done = true;
+  return id;
+}
+
+Result<std::vector<MatchRow>> MatchDatabase::matches() {
+  auto st = prepare(
+      "SELECT id, file_name, sha256, division, yellow_team, blue_team, yellow_score, blue_score, duration_s, "
+      "kickscope_version FROM matches ORDER BY id");
+  if (!st) return st.error();
+  std::vector<MatchRow> rows;
+  auto text = [&](int col) {
+    const unsigned char* t = sqlite3_column_text(st->get(), col);
+    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+  };
+  int rc = 0;
+  while ((rc = sqlite3_step(st->get())) == SQLITE_ROW) {
+    MatchRow r;
+    r.id = sqlite3_column_int64(st->get(), 0);
+    r.file_name = text(1);
+    r.sha256 = text(2);
+    r.division = text(3);
+    r.yellow_team = text(4);
+    r.blue_team = text(5);
+    r.yellow_score = sqlite3_column_int64(st->get(), 6);
+    r.blue_score = sqlite3_column_int64(st->get(), 7);
+    r.duration_s = sqlite3_column_double(st->get(), 8);
+    r.kickscope_version = text(9);
+    rows.push_back(std::move(r));
+  }
+  if (rc != SQLITE_DONE) return sqlite_error("sqlite");
+  return rows;
+}
+
+Result<std::string> sha256_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{path + ": cannot open the file"};
+  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), &EVP_MD_CTX_free);
+  if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("OpenSSL SHA-256 failed");
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const auto n = in.gcount();
+    if (n > 0) EVP_DigestUpdate(ctx.get(), buf.data(), static_cast<size_t>(n));
+  }
+  if (in.bad()) return Error{path + ": read error"};
+  std::array<unsigned char, EVP_MAX_MD_SIZE> md{};
+  unsigned int len = 0;
+  EVP_DigestFinal_ex(ctx.get(), md.data(), &len);
+  std::string hex;
+  char two[3];
+  for (unsigned int i = 0; i < len; ++i) {
+    std::snprintf(two, sizeof two, "%02x", md[i]);
+    hex += two;
+  }
+  return hex;
+}
+
+}  // namespace kickscope::analysis

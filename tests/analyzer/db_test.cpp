@@ -1,0 +1,163 @@
+// Match database: round trip, re-import without duplicates, a failed import leaves nothing, summaries.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "kickscope/analyzer/match_db.h"
+#include "kickscope/analyzer/summary.h"
+#include "scenario.h"
+
+namespace kickscope::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::Scenario;
+
+/// A short match: a yellow goal from the near band, a saved blue shot, a completed yellow pass.
+MatchResult short_match() {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s;
+  s.robots = {{TeamColor::kYellow, 1, Vec2(1.0, 0.5)},  {TeamColor::kYellow, 2, Vec2(3.7, -1.1)},
+              {TeamColor::kYellow, 0, Vec2(-4.4, 0.0)}, {TeamColor::kBlue, 0, Vec2(4.4, 1.5)},
+              {TeamColor::kBlue, 1, Vec2(3.0, 1.5)},    {TeamColor::kBlue, 2, Vec2(-2.5, 0.3)}};
+  s.blue_keeper = 0;
+  s.yellow_keeper = 0;
+  s.give_ball(0, s.robots[1].pos_m);
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(s.robots[1].pos_m, 4.0);
+  s.run(a, 1.5);
+  s.kick(Vec2(4.5, 0.2), 5.0);
+  s.run(a, 1.0);
+  s.referee(Command::kStop);
+  s.score(TeamColor::kYellow);
+  s.give_ball(5, Vec2(-4.5, 0.0));
+  s.run(a, 0.5);
+  s.referee(Command::kForceStart);
+  s.run(a, 0.3);
+  s.kick(Vec2(-4.5, 0.0), 5.0);  // at the yellow keeper
+  s.run(a, 1.5);
+  return a.finish();
+}
+
+class db_test : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(KICKSCOPE_BINARY_DIR) / "tests" / "analyzer_db" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  std::string db_path() const { return (dir_ / "matches.db").string(); }
+  fs::path dir_;
+};
+
+int64_t count(MatchDatabase& db, const std::string& table) {
+  auto n = db.query_int("SELECT COUNT(*) FROM " + table);
+  EXPECT_TRUE(n.ok()) << (n.ok() ? "" : n.error().message);
+  return n.ok() ? *n : -1;
+}
+
+TEST_F(db_test, round_trip_and_reimport_replaces) {
+  const MatchResult r = short_match();
+  ASSERT_EQ(r.goals.size(), 1u);
+  ASSERT_EQ(r.shots.size(), 2u);
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  auto id = db->store(MatchSource{"a.log.gz", "abc123", "0.1.0"}, r);
+  ASSERT_TRUE(id.ok()) << id.error().message;
+  EXPECT_EQ(count(*db, "matches"), 1);
+  EXPECT_EQ(count(*db, "kicks"), static_cast<int64_t>(r.kicks.size()));
+  EXPECT_EQ(count(*db, "shots"), 2);
+  EXPECT_EQ(count(*db, "goals"), 1);
+  EXPECT_EQ(count(*db, "passes"), static_cast<int64_t>(r.passes.size()));
+  EXPECT_EQ(count(*db, "attack_starts"), static_cast<int64_t>(r.attack_starts.size()));
+  EXPECT_EQ(count(*db, "referee_commands"), static_cast<int64_t>(r.commands.size()));
+  EXPECT_EQ(count(*db, "tracked_samples"), static_cast<int64_t>(r.tracked.size()));
+  EXPECT_EQ(*db->query_int("SELECT COUNT(*) FROM shots WHERE outcome = 'goal' AND zone = 'AT-Near-Right'"), 1);
+  EXPECT_EQ(*db->query_int("SELECT COUNT(*) FROM shots WHERE outcome = 'saved' AND team = 'blue'"), 1);
+
+  // The same content again (same SHA-256, another name): replaced, not duplicated.
+  auto id2 = db->store(MatchSource{"copy.log.gz", "abc123", "0.1.0"}, r);
+  ASSERT_TRUE(id2.ok());
+  EXPECT_EQ(count(*db, "matches"), 1);
+  EXPECT_EQ(count(*db, "shots"), 2);
+  EXPECT_EQ(count(*db, "kicks"), static_cast<int64_t>(r.kicks.size()));
+  auto rows = db->matches();
+  ASSERT_TRUE(rows.ok());
+  ASSERT_EQ(rows->size(), 1u);
+  EXPECT_EQ((*rows)[0].file_name, "copy.log.gz");
+  EXPECT_EQ((*rows)[0].yellow_team, "Yellows");
+  EXPECT_EQ((*rows)[0].yellow_score, 1);
+  EXPECT_EQ((*rows)[0].division, "ssl-div-b");
+
+  // Other content: a second match.
+  ASSERT_TRUE(db->store(MatchSource{"b.log.gz", "def456", "0.1.0"}, r).ok());
+  EXPECT_EQ(count(*db, "matches"), 2);
+  EXPECT_EQ(count(*db, "shots"), 4);
+}
+
+TEST_F(db_test, failed_import_leaves_nothing) {
+  const MatchResult r = short_match();
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok());
+  ASSERT_TRUE(db->store(MatchSource{"a.log.gz", "aaa", "0.1.0"}, r).ok());
+  // A failure in the middle of the store (after matches, kicks, passes were written).
+  ASSERT_TRUE(
+      db->exec("CREATE TRIGGER fail_shots BEFORE INSERT ON shots BEGIN SELECT RAISE(ABORT, 'disk on fire'); END").ok());
+  auto bad = db->store(MatchSource{"b.log.gz", "bbb", "0.1.0"}, r);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message, db_path() + ": cannot store the match (shots): disk on fire");
+  EXPECT_EQ(count(*db, "matches"), 1);
+  EXPECT_EQ(count(*db, "kicks"), static_cast<int64_t>(r.kicks.size()));
+  // Replacing existing content that then fails keeps the old copy.
+  ASSERT_FALSE(db->store(MatchSource{"a2.log.gz", "aaa", "0.1.0"}, r).ok());
+  auto rows = db->matches();
+  ASSERT_EQ(rows->size(), 1u);
+  EXPECT_EQ((*rows)[0].file_name, "a.log.gz");
+  EXPECT_EQ(count(*db, "shots"), 2);
+}
+
+TEST_F(db_test, summary_tables) {
+  const MatchResult r = short_match();
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok());
+  auto id = db->store(MatchSource{"a.log.gz", "aaa", "0.1.0"}, r);
+  ASSERT_TRUE(id.ok());
+  auto s = summarize(*db, *id);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  ASSERT_EQ(s->goals.size(), 2u);
+  EXPECT_EQ(s->goals[0].team, "Blues");
+  EXPECT_EQ(s->goals[0].count, 0);
+  EXPECT_EQ(s->goals[1].team, "Yellows");
+  EXPECT_EQ(s->goals[1].count, 1);
+  ASSERT_EQ(s->shots.size(), 2u);
+  EXPECT_EQ(s->shots[0].team, "Blues");
+  EXPECT_EQ(s->shots[1].team, "Yellows");
+  EXPECT_EQ(s->shots[1].zone, "AT-Near-Right");
+  EXPECT_DOUBLE_EQ(s->shots[1].success_rate, 1.0);
+  EXPECT_DOUBLE_EQ(s->shots[1].percent, 100.0);
+  EXPECT_DOUBLE_EQ(s->shots[0].success_rate, 0.0);
+  EXPECT_NE(to_text(*s).find("AT-Near-Right"), std::string::npos);
+  EXPECT_NE(to_json(*s).find("\"success_rate\": 1.0"), std::string::npos);
+
+  auto missing = summarize(*db, 99);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().message, db_path() + ": no match with id 99");
+}
+
+TEST_F(db_test, sha256_of_a_file) {
+  const std::string path = (dir_ / "abc.txt").string();
+  std::ofstream(path) << "abc";
+  auto h = sha256_file(path);
+  ASSERT_TRUE(h.ok());
+  EXPECT_EQ(*h, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");  // FIPS 180-2 example
+  auto missing = sha256_file((dir_ / "nope").string());
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().message, (dir_ / "nope").string() + ": cannot open the file");
+}
+
+}  // namespace
+}  // namespace kickscope::analysis
