@@ -76,11 +76,16 @@ Vec2f legal_target(const Ctx& ctx, Vec2f p, bool keeper) {
 }
 
 /// Fills the motion part of `it` for own robot `self` moving to `target_m` facing `heading_rad`.
+/// `keep_from_ball_m` > 0 routes around a circle of that radius about the ball (STOP, kick-off, set pieces).
 void drive(const Ctx& ctx, int self, RobotIntent& it, const Vec2f& target_m, float heading_rad, float max_speed_mps,
-           bool avoid, bool avoid_ball = false) {
+           bool avoid, bool avoid_ball = false, float keep_from_ball_m = 0.0f) {
   const RobotView& r = ctx.w.own[self];
   Vec2f waypoint = target_m;
-  if (avoid) {
+  if (keep_from_ball_m > 0.0f) {
+    const Vec2f ball[] = {ctx.w.ball_pos_m};
+    waypoint = avoid_obstacles(r.pos_m, target_m, ball, keep_from_ball_m);
+  }
+  if (avoid && waypoint == target_m) {
     std::array<Vec2f, kMaxAll + 1> obs{};
     const int n = obstacles_for(ctx, self, avoid_ball, obs);
     waypoint =
@@ -331,7 +336,7 @@ const TeamCommands& TeamAi::tick(const WorldView& world) {
           const float d = (p - ball).norm();
           if (d < 1.0f || d > 7.0f) continue;
           const float clear = lane_clearance(ball, p, ctx.opponents());
-          if (clear < 0.3f) continue;
+          if (clear < 0.2f) continue;
           const float score = (ctx.u(p) - ctx.u(ball)) * 0.6f + std::min(clear, 1.0f) +
                               std::min(nearest_opponent_distance(ctx, p), 1.5f) - 0.1f * d + rng_.uniform(0.0f, 1.0f);
           if (score > best_score) {
@@ -344,7 +349,7 @@ const TeamCommands& TeamAi::tick(const WorldView& world) {
       const bool can_shoot = goal_dist < c.shot_range_m && shot.open_width_m >= 0.12f;
       plan_chip_ = false;
       handler_plan_target_ = -1;
-      if (shoot_only || (can_shoot && (best < 0 || rng_.uniform() < 0.75f))) {
+      if (shoot_only || (can_shoot && (best < 0 || rng_.uniform() < 0.6f))) {
         handler_plan_ = Action::kShoot;
         handler_plan_point_ = shot.target_m + Vec2f(0.0f, rng_.uniform(-0.05f, 0.05f));
         plan_kick_speed_mps_ = rng_.uniform(c.min_shot_mps, c.max_shot_mps);
@@ -441,7 +446,7 @@ const TeamCommands& TeamAi::tick(const WorldView& world) {
     target = legal_target(ctx, target, false);
     it.action = Action::kMove;
     it.target_m = target;
-    drive(ctx, i, it, target, angle_of(ball - r.pos_m), max_speed, true);
+    drive(ctx, i, it, target, angle_of(ball - r.pos_m), max_speed, true, false, ball_radius);
   };
 
   const float vmax = c.limits.max_vel_mps;
@@ -470,7 +475,7 @@ const TeamCommands& TeamAi::tick(const WorldView& world) {
           target = keep_away(target, ball, radius, to_own_goal);
           it.action = Action::kMove;
           it.target_m = target;
-          drive(ctx, k, it, target, angle_of(ball - world.own[k].pos_m), speed, true);
+          drive(ctx, k, it, target, angle_of(ball - world.own[k].pos_m), speed, true, false, radius);
         } else {
           formation_move(k, speed, radius, kickoff);
         }

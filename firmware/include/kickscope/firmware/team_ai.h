@@ -94,7 +94,7 @@ struct TeamAiConfig {
   float ball_decel_mps2 = 0.4f;     ///< rolling ball deceleration used for interception
   float min_pass_mps = 2.0f, max_pass_mps = 4.0f;
   float min_shot_mps = 5.5f, max_shot_mps = 6.5f;
-  float shot_range_m = 4.5f;  ///< shoot when the goal is closer than this
+  float shot_range_m = 3.5f;  ///< shoot when the goal is closer than this
   float kick_angle_tol_rad = 0.12f;
 };
 
