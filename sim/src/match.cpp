@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <limits>
@@ -88,6 +89,12 @@ class RecordQueue {
 
 bool ends_with(const std::string& s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 control::Vec2f to_f(const Vec2& v) {
@@ -200,7 +207,7 @@ Status validate(const SimConfig& c) {
     return Error{"players: must be between 1 and 11, got " + std::to_string(c.players_per_team)};
   }
   if (!(c.duration_s > 0.0) || !std::isfinite(c.duration_s)) {
-    return Error{"duration: must be a positive number of seconds, got " + std::to_string(c.duration_s)};
+    return Error{"duration: must be a positive number of seconds, got " + num(c.duration_s)};
   }
   if (c.out_path.empty()) return Error{"out: an output file is required"};
   if (!ends_with(c.out_path, ".log") && !ends_with(c.out_path, ".log.gz")) {
@@ -210,7 +217,7 @@ Status validate(const SimConfig& c) {
     return Error{"noise-mm: must not be negative"};
   }
   if (!(c.noise.miss_rate >= 0.0 && c.noise.miss_rate < 1.0)) {
-    return Error{"miss-rate: must be in [0, 1), got " + std::to_string(c.noise.miss_rate)};
+    return Error{"miss-rate: must be in [0, 1), got " + num(c.noise.miss_rate)};
   }
   if (!(c.physics_hz >= 200.0)) return Error{"physics-hz: must be at least 200"};
   if (c.control_divider < 1 || c.control_divider > 4) return Error{"control-divider: must be between 1 and 4"};
