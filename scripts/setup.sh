@@ -12,7 +12,7 @@ packages=(
   zlib1g-dev libisal-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcsv-dev libssl-dev
-  clang
+  clang libclang-rt-14-dev
 )
 
 missing=()

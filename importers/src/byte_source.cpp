@@ -7,6 +7,7 @@
 #include <zlib.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -88,6 +89,33 @@ class FileSource final : public ByteSource {
   UniqueFd fd_;
   uint64_t offset_ = 0;
   bool seekable_ = false;
+};
+
+class MemorySource final : public ByteSource {
+ public:
+  explicit MemorySource(std::span<const uint8_t> data) : data_(data) {}
+  size_t read(uint8_t* dst, size_t n) override {
+    const size_t k = std::min(n, data_.size() - static_cast<size_t>(pos_));
+    if (k > 0) std::memcpy(dst, data_.data() + pos_, k);
+    pos_ += k;
+    return k;
+  }
+  uint64_t file_offset() const override { return pos_; }
+  bool seekable() const override { return true; }
+  Status seek(uint64_t offset) override {
+    if (offset > data_.size()) return Error{"seek past the end"};
+    pos_ = offset;
+    return Ok{};
+  }
+  Status pread_exact(uint64_t offset, void* dst, size_t n) override {
+    if (offset > data_.size() || n > data_.size() - offset) return Error{"read past the end"};
+    std::memcpy(dst, data_.data() + offset, n);
+    return Ok{};
+  }
+
+ private:
+  std::span<const uint8_t> data_;
+  uint64_t pos_ = 0;
 };
 
 // gzip via zlib's inflate (windowBits 15 + 16: gzip wrapper with CRC-32 and length check). Concatenated
@@ -179,6 +207,10 @@ class GzipSource final : public ByteSource {
 
 std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd fd) {
   return std::make_unique<FileSource>(path, std::move(fd));
+}
+
+std::unique_ptr<ByteSource> make_memory_source(std::span<const uint8_t> data) {
+  return std::make_unique<MemorySource>(data);
 }
 
 std::unique_ptr<ByteSource> make_gzip_source(const std::string& path, std::unique_ptr<ByteSource> file) {

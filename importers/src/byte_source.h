@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "kickscope/core/result.h"
@@ -63,6 +64,8 @@ class UniqueFd {
 Result<UniqueFd> open_for_reading(const std::string& path, uint64_t& size);
 
 std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd fd);
+/// A source over bytes in memory (not owned).
+std::unique_ptr<ByteSource> make_memory_source(std::span<const uint8_t> data);
 std::unique_ptr<ByteSource> make_gzip_source(const std::string& path, std::unique_ptr<ByteSource> file);
 
 }  // namespace kickscope::ssl_log

@@ -47,6 +47,12 @@ void add_problem(LogSummary& s, std::string message) {
 Result<LogSummary> summarize_log(const std::string& path, const ReaderOptions& options) {
   auto reader = LogReader::open(path, options);
   if (!reader) return reader.error();
+  return summarize_log(*reader);
+}
+
+LogSummary summarize_log(LogReader& r) {
+  LogReader* reader = &r;
+  const std::string& path = r.path();
   LogSummary s;
   s.path = path;
   s.version = reader->version();

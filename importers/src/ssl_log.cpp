@@ -117,6 +117,25 @@ Result<LogReader> LogReader::open(const std::string& path, const ReaderOptions& 
   r.source_ = make_file_source(path, std::move(fd).value());
   if (r.compressed_) r.source_ = make_gzip_source(path, std::move(r.source_));
 
+  return start(std::move(r));
+}
+
+Result<LogReader> LogReader::open_buffer(const std::string& name, std::span<const uint8_t> data,
+                                        const ReaderOptions& options) {
+  LogReader r;
+  r.path_ = name;
+  r.options_ = options;
+  r.file_size_ = data.size();
+  r.buf_.resize(kInitialBuffer);
+  r.compressed_ = data.size() >= 2 && data[0] == 0x1f && data[1] == 0x8b;
+  r.source_ = make_memory_source(data);
+  if (r.compressed_) r.source_ = make_gzip_source(name, std::move(r.source_));
+  return start(std::move(r));
+}
+
+// Reads and checks the 16-byte header.
+Result<LogReader> LogReader::start(LogReader r) {
+  const std::string& path = r.path_;
   const bool have = r.fill(kHeaderSize);
   const uint8_t* h = r.buf_.data();
   if (!have) {

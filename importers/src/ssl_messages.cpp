@@ -38,10 +38,17 @@ Vec2 mm_from(float x, float y) { return Vec2(mm_to_m(x), mm_to_m(y)); }
 float f_mm(double m) { return static_cast<float>(m_to_mm(m)); }
 int32_t i_mm(double m) { return static_cast<int32_t>(std::lround(m_to_mm(m))); }
 
+// ParsePartial + our own required-field check: protobuf's ParseFromArray would also log to stderr.
 Status parse(google::protobuf::MessageLite& msg, std::span<const uint8_t> payload, const char* name) {
   if (payload.size() > static_cast<size_t>(INT32_MAX) ||
-      !msg.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+      !msg.ParsePartialFromArray(payload.data(), static_cast<int>(payload.size()))) {
     return Error{std::string("payload (") + std::to_string(payload.size()) + " bytes) does not parse as " + name};
+  }
+  if (!msg.IsInitialized()) {
+    std::string missing = msg.InitializationErrorString();
+    if (missing.size() > 200) missing = missing.substr(0, 200) + "...";
+    return Error{std::string("payload (") + std::to_string(payload.size()) + " bytes) is not a complete " + name +
+                 " (missing required fields: " + missing + ")"};
   }
   return Ok{};
 }

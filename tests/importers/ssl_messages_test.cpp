@@ -356,7 +356,8 @@ TEST(ssl_messages_test, garbage_does_not_parse_and_names_the_message) {
             "payload (5 bytes) does not parse as SSL_WrapperPacket");
   // A Referee missing its required fields is not a Referee.
   EXPECT_EQ(dec.decode_referee(bytes(std::string("\x08\x01", 2)), r).error().message,
-            "payload (2 bytes) does not parse as Referee");
+            "payload (2 bytes) is not a complete Referee (missing required fields: stage, command, command_counter, "
+            "command_timestamp, yellow, blue)");
 }
 
 }  // namespace

@@ -57,6 +57,8 @@ struct LogSummary {
 /// Reads the whole log. Unreadable files (missing, not a log, unsupported version) are an Error; faults inside
 /// the log end up in `problems` and `end`, with everything read before them summarised.
 Result<LogSummary> summarize_log(const std::string& path, const ReaderOptions& options = {});
+/// The same over an opened reader (read to its end).
+LogSummary summarize_log(LogReader& reader);
 
 /// The deduplication key of a game event: its id when present, else type + creation time + team + bot + location.
 std::string game_event_key(const GameEvent& event);

@@ -70,6 +70,9 @@ class LogReader {
   /// Opens `path` and reads the 16-byte header. Errors: missing file, wrong magic, legacy version-0 file,
   /// unsupported version, truncated header; all as "path:offset: what".
   static Result<LogReader> open(const std::string& path, const ReaderOptions& options = {});
+  /// Reads a log held in memory (`name` stands for the path in messages); `data` must outlive the reader.
+  static Result<LogReader> open_buffer(const std::string& name, std::span<const uint8_t> data,
+                                       const ReaderOptions& options = {});
 
   LogReader(LogReader&&) noexcept;
   LogReader& operator=(LogReader&&) noexcept;
@@ -103,6 +106,7 @@ class LogReader {
 
  private:
   LogReader() = default;
+  static Result<LogReader> start(LogReader r);
   bool fail(ReadEnd end, std::string message);
   // Makes `n` bytes available at buf_pos_; false at end of data (with available bytes fewer than n).
   bool fill(size_t n);
