@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ostream>
 
 #include <gtest/gtest.h>
 
@@ -32,6 +33,9 @@ struct IdealRobot {
 struct Axis {
   float x, y;
 };
+void PrintTo(const Axis& a, std::ostream* os) {
+  *os << (a.x != 0.0f ? "x" : "y");
+}
 
 class controller_trapezoid : public ::testing::TestWithParam<Axis> {};
 
