@@ -22,7 +22,8 @@ namespace kickscope::sim {
 namespace {
 
 constexpr double kKickerRechargeS = 0.3;
-constexpr double kDribbleCaptureMps = 1.5;  // relative ball speed the dribbler can still catch
+constexpr double kDribbleCaptureMps = 3.5;  // relative ball speed a spinning dribbler bar still catches
+constexpr double kDribblerRestitution = 0.1;
 constexpr double kDribbleLoseOmegaRadps = 10.0;
 constexpr double kTouchMarginM = 0.002;
 constexpr double kViewVelocityNoiseMps = 0.02;
@@ -620,7 +621,10 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
         ball.pos_m += (ball_r - dist) * n;
         const double vn = (ball.vel_mps - contact_vel).dot(n);
         if (vn < 0.0) {
-          ball.vel_mps -= (1.0 + cfg.ball.robot_restitution) * vn * n;
+          // A spinning dribbler bar on the front face absorbs most of the impact.
+          const bool damped = n_local.x() > 0.99 && r.out.dribbler_rpm > 0.0f;
+          const double e = damped ? kDribblerRestitution : cfg.ball.robot_restitution;
+          ball.vel_mps -= (1.0 + e) * vn * n;
           restart_slide(ball);
         }
       }

@@ -1,0 +1,76 @@
+// `kickscope sim`: simulate a match and write the SSL log plus its ground-truth file.
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "commands.h"
+#include "kickscope/sim/match.h"
+
+namespace kickscope::cli {
+
+int cmd_sim(const Args& args) {
+  namespace po = boost::program_options;
+  sim::SimConfig c;
+  std::string division = "B";
+  double noise_mm = 1e3 * c.noise.position_sigma_m;
+  double noise_deg = 180.0 / 3.14159265358979323846 * c.noise.orientation_sigma_rad;
+  po::options_description opts("kickscope sim --out FILE.log[.gz] [options]");
+  opts.add_options()("help,h", "show this help")("division", po::value<std::string>(&division)->default_value("B"),
+                                                 "A (12 x 9 m, 4 cameras) or B (9 x 6 m, 2 cameras)")(
+      "players", po::value<int>(&c.players_per_team)->default_value(c.players_per_team), "robots per team, 1..11")(
+      "seed", po::value<uint64_t>(&c.seed)->default_value(c.seed), "random seed (same seed, same bytes)")(
+      "duration", po::value<double>(&c.duration_s)->default_value(c.duration_s),
+      "playing time of both halves in seconds")("out", po::value<std::string>(&c.out_path),
+                                                "output log; .gz compresses; truth goes to <name>.truth.jsonl")(
+      "tracker", po::bool_switch(&c.tracker), "also write tracker packets (type 5)")(
+      "noise-mm", po::value<double>(&noise_mm)->default_value(noise_mm), "vision position noise (sigma, mm)")(
+      "noise-deg", po::value<double>(&noise_deg)->default_value(noise_deg), "vision orientation noise (sigma, deg)")(
+      "miss-rate", po::value<double>(&c.noise.miss_rate)->default_value(c.noise.miss_rate),
+      "probability that a camera misses an object in a frame")(
+      "yellow-name", po::value<std::string>(&c.yellow_name)->default_value(c.yellow_name), "yellow team name")(
+      "blue-name", po::value<std::string>(&c.blue_name)->default_value(c.blue_name), "blue team name");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::fprintf(stderr, "kickscope sim: %s\n", e.what());
+    return kExitUsage;
+  }
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (division.size() != 1) {
+    std::fprintf(stderr, "kickscope sim: division: must be A or B, got '%s'\n", division.c_str());
+    return kExitUsage;
+  }
+  c.division = division[0];
+  // Only options given on the command line replace the library defaults (keeps runs identical to run_match).
+  if (!vm["noise-mm"].defaulted()) c.noise.position_sigma_m = 1e-3 * noise_mm;
+  if (!vm["noise-deg"].defaulted()) c.noise.orientation_sigma_rad = noise_deg * 3.14159265358979323846 / 180.0;
+  if (Status s = sim::validate(c); !s.ok()) {
+    std::fprintf(stderr, "kickscope sim: %s\n", s.error().message.c_str());
+    return kExitUsage;
+  }
+  auto r = sim::run_match(c);
+  if (!r.ok()) {
+    // The configuration was valid: what remains is the environment (output not writable, disk full).
+    std::fprintf(stderr, "kickscope sim: %s\n", r.error().message.c_str());
+    return kExitFailure;
+  }
+  const sim::TruthCounts& k = r->counts;
+  std::printf(
+      "Simulated %.0f s of play (Division %c, %d v %d, seed %llu): %s %u - %u %s. %u kicks, %u passes (%u "
+      "completed, %u to an offside receiver), %u interceptions, %u steals, %u shots (%u on target), %u goals, "
+      "ball out of play %u times. Wrote %s (%llu records, %.1f MB uncompressed, %.0f s of log) and %s.\n",
+      c.duration_s, c.division, c.players_per_team, c.players_per_team, static_cast<unsigned long long>(c.seed),
+      c.yellow_name.c_str(), r->yellow_score, r->blue_score, c.blue_name.c_str(), k.kicks, k.passes, k.passes_completed,
+      k.offside_passes, k.interceptions, k.steals, k.shots, k.shots_on_target, k.goals, k.ball_outs,
+      r->log_path.c_str(), static_cast<unsigned long long>(r->records), 1e-6 * static_cast<double>(r->log_bytes),
+      r->simulated_s, r->truth_path.c_str());
+  return kExitOk;
+}
+
+}  // namespace kickscope::cli
