@@ -77,13 +77,13 @@ void BM_container_plain(benchmark::State& state) {
   state.counters["records/s"] = benchmark::Counter(static_cast<double>(records), benchmark::Counter::kIsRate);
 }
 
-void decode_all(benchmark::State& state, const std::string& path) {
+void decode_all(benchmark::State& state, const std::string& path, Inflater inflater = Inflater::kIsal) {
   uint64_t bytes = 0, records = 0;
   MessageDecoder dec;
   VisionPacket v;
   RefereeMessage ref;
   for (auto _ : state) {
-    auto r = LogReader::open(path);
+    auto r = LogReader::open(path, ReaderOptions{kDefaultMaxRecordSize, inflater});
     Record rec;
     while (r->next(rec)) {
       ++records;
@@ -101,6 +101,7 @@ void decode_all(benchmark::State& state, const std::string& path) {
 
 void BM_decode_plain(benchmark::State& state) { decode_all(state, g_plain); }
 void BM_decode_gzip(benchmark::State& state) { decode_all(state, g_gzip); }
+void BM_decode_gzip_zlib(benchmark::State& state) { decode_all(state, g_gzip, Inflater::kZlib); }
 
 // zcat on the same file, for comparison; bytes are the uncompressed log bytes so MB/s compare directly.
 void BM_zcat(benchmark::State& state) {
@@ -115,6 +116,7 @@ void BM_zcat(benchmark::State& state) {
 BENCHMARK(BM_container_plain)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2);
 BENCHMARK(BM_decode_plain)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2);
 BENCHMARK(BM_decode_gzip)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2);
+BENCHMARK(BM_decode_gzip_zlib)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2);
 BENCHMARK(BM_zcat)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2);
 
 // Peak resident memory of `kickscope info FILE` (a full decode), from the child's rusage.

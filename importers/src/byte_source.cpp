@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <isa-l/igzip_lib.h>
 #include <zlib.h>
 
 #include <cerrno>
@@ -203,6 +204,108 @@ class GzipSource final : public ByteSource {
   bool done_ = false;
 };
 
+// gzip via ISA-L's igzip inflate (several times faster than zlib on x86-64), with the same contract as
+// GzipSource: CRC-32 and length checked, concatenated members read as one stream.
+class IsalGzipSource final : public ByteSource {
+ public:
+  IsalGzipSource(std::string path, std::unique_ptr<ByteSource> file)
+      : path_(std::move(path)), file_(std::move(file)), in_(kInputChunk), st_(std::make_unique<inflate_state>()) {
+    isal_inflate_init(st_.get());
+    st_->crc_flag = ISAL_GZIP;
+  }
+
+  size_t read(uint8_t* dst, size_t n) override {
+    if (fault_ || done_ || n == 0) return 0;
+    st_->next_out = dst;
+    st_->avail_out = static_cast<uint32_t>(std::min<size_t>(n, 1u << 30));
+    const uint32_t want = st_->avail_out;
+    while (st_->avail_out == want) {
+      if (st_->block_state == ISAL_BLOCK_FINISH) {
+        // A member ended; another may follow, anything else is corrupt trailing data.
+        if (st_->avail_in == 0 && !refill()) {
+          if (!fault_) done_ = true;
+          break;
+        }
+        if (st_->next_in[0] != 0x1f) {
+          fault_ = SourceFault{ReadEnd::kCorrupt, path_ + ":" + std::to_string(compressed_offset()) +
+                                                      ": data after the end of the gzip stream is not gzip"};
+          break;
+        }
+        uint8_t* next_in = st_->next_in;
+        const uint32_t avail_in = st_->avail_in;
+        isal_inflate_reset(st_.get());
+        st_->crc_flag = ISAL_GZIP;
+        st_->next_in = next_in;
+        st_->avail_in = avail_in;
+        st_->next_out = dst + (want - st_->avail_out);
+        continue;
+      }
+      const uint32_t in_before = st_->avail_in;
+      const int rc = isal_inflate(st_.get());
+      if (rc < 0 || rc == ISAL_NEED_DICT) {
+        fault_ = SourceFault{ReadEnd::kCorrupt, path_ + ":" + std::to_string(compressed_offset()) +
+                                                    ": gzip data is corrupt (" + describe(rc) + ")"};
+        break;
+      }
+      if (st_->avail_out != want || st_->block_state == ISAL_BLOCK_FINISH) continue;
+      if (st_->avail_in == 0) {
+        if (!refill()) {
+          if (fault_) break;
+          fault_ = SourceFault{ReadEnd::kTruncated,
+                               path_ + ":" + std::to_string(compressed_offset()) + ": gzip stream is truncated (" +
+                                   std::to_string(total_out_) + " bytes were decompressed before the end of the file)"};
+          break;
+        }
+      } else if (st_->avail_in == in_before) {
+        fault_ = SourceFault{ReadEnd::kCorrupt,
+                             path_ + ":" + std::to_string(compressed_offset()) + ": gzip data is corrupt (no progress)"};
+        break;
+      }
+    }
+    const size_t got = want - st_->avail_out;
+    total_out_ += got;
+    return got;
+  }
+
+  uint64_t file_offset() const override { return file_->file_offset(); }
+
+ private:
+  static constexpr size_t kInputChunk = size_t{1} << 18;
+
+  static std::string describe(int rc) {
+    switch (rc) {
+      case ISAL_INVALID_BLOCK: return "invalid block";
+      case ISAL_INVALID_SYMBOL: return "invalid code";
+      case ISAL_INVALID_LOOKBACK: return "invalid distance too far back";
+      case ISAL_INVALID_WRAPPER: return "incorrect header check";
+      case ISAL_UNSUPPORTED_METHOD: return "unknown compression method";
+      case ISAL_INCORRECT_CHECKSUM: return "incorrect data check";
+      case ISAL_NEED_DICT: return "needs a preset dictionary";
+      default: return "inflate error " + std::to_string(rc);
+    }
+  }
+
+  uint64_t compressed_offset() const { return file_->file_offset() - st_->avail_in; }
+
+  bool refill() {
+    const size_t got = file_->read(in_.data(), in_.size());
+    if (got == 0) {
+      if (file_->fault()) fault_ = file_->fault();
+      return false;
+    }
+    st_->next_in = in_.data();
+    st_->avail_in = static_cast<uint32_t>(got);
+    return true;
+  }
+
+  std::string path_;
+  std::unique_ptr<ByteSource> file_;
+  std::vector<uint8_t> in_;
+  std::unique_ptr<inflate_state> st_;  // large (tens of KiB): on the heap
+  uint64_t total_out_ = 0;
+  bool done_ = false;
+};
+
 }  // namespace
 
 std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd fd) {
@@ -213,8 +316,10 @@ std::unique_ptr<ByteSource> make_memory_source(std::span<const uint8_t> data) {
   return std::make_unique<MemorySource>(data);
 }
 
-std::unique_ptr<ByteSource> make_gzip_source(const std::string& path, std::unique_ptr<ByteSource> file) {
-  return std::make_unique<GzipSource>(path, std::move(file));
+std::unique_ptr<ByteSource> make_gzip_source(const std::string& path, std::unique_ptr<ByteSource> file,
+                                             Inflater inflater) {
+  if (inflater == Inflater::kZlib) return std::make_unique<GzipSource>(path, std::move(file));
+  return std::make_unique<IsalGzipSource>(path, std::move(file));
 }
 
 }  // namespace kickscope::ssl_log

@@ -66,6 +66,7 @@ Result<UniqueFd> open_for_reading(const std::string& path, uint64_t& size);
 std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd fd);
 /// A source over bytes in memory (not owned).
 std::unique_ptr<ByteSource> make_memory_source(std::span<const uint8_t> data);
-std::unique_ptr<ByteSource> make_gzip_source(const std::string& path, std::unique_ptr<ByteSource> file);
+std::unique_ptr<ByteSource> make_gzip_source(const std::string& path, std::unique_ptr<ByteSource> file,
+                                             Inflater inflater);
 
 }  // namespace kickscope::ssl_log

@@ -115,7 +115,7 @@ Result<LogReader> LogReader::open(const std::string& path, const ReaderOptions& 
   const ssize_t got = ::pread(fd->get(), magic, 2, 0);
   r.compressed_ = got == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
   r.source_ = make_file_source(path, std::move(fd).value());
-  if (r.compressed_) r.source_ = make_gzip_source(path, std::move(r.source_));
+  if (r.compressed_) r.source_ = make_gzip_source(path, std::move(r.source_), options.inflater);
 
   return start(std::move(r));
 }
@@ -129,7 +129,7 @@ Result<LogReader> LogReader::open_buffer(const std::string& name, std::span<cons
   r.buf_.resize(kInitialBuffer);
   r.compressed_ = data.size() >= 2 && data[0] == 0x1f && data[1] == 0x8b;
   r.source_ = make_memory_source(data);
-  if (r.compressed_) r.source_ = make_gzip_source(name, std::move(r.source_));
+  if (r.compressed_) r.source_ = make_gzip_source(name, std::move(r.source_), options.inflater);
   return start(std::move(r));
 }
 

@@ -43,8 +43,9 @@ void write_log(const std::string& path, const std::vector<Rec>& recs, WriterOpti
   ASSERT_TRUE(w->finish());
 }
 
-std::vector<Rec> read_log(const std::string& path, ReadEnd* end = nullptr, std::string* error = nullptr) {
-  auto reader = LogReader::open(path);
+std::vector<Rec> read_log(const std::string& path, ReadEnd* end = nullptr, std::string* error = nullptr,
+                          Inflater inflater = Inflater::kIsal) {
+  auto reader = LogReader::open(path, ReaderOptions{kDefaultMaxRecordSize, inflater});
   EXPECT_TRUE(reader) << (reader ? "" : reader.error().message);
   if (!reader) return {};
   std::vector<Rec> out;
@@ -314,7 +315,10 @@ std::vector<uint8_t> gzip_of(const std::vector<uint8_t>& raw) {
   return read_bytes(p);
 }
 
-TEST(ssl_log_corruption_test, truncated_gzip_keeps_the_records_before) {
+class GzipCorruption : public ::testing::TestWithParam<Inflater> {};
+
+TEST_P(GzipCorruption, truncated_gzip_keeps_the_records_before) {
+  const Inflater inflater = GetParam();
   TempDir dir;
   std::vector<Rec> recs;
   for (int i = 0; i < 2000; ++i) recs.push_back({i, 4, std::to_string(i * 7919)});
@@ -325,7 +329,7 @@ TEST(ssl_log_corruption_test, truncated_gzip_keeps_the_records_before) {
   write_bytes(dir.file("x.log.gz"), b);
   ReadEnd end{};
   std::string err;
-  const auto got = read_log(dir.file("x.log.gz"), &end, &err);
+  const auto got = read_log(dir.file("x.log.gz"), &end, &err, inflater);
   EXPECT_GT(got.size(), 100u);
   EXPECT_LT(got.size(), 2000u);
   for (size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], recs[i]);
@@ -334,7 +338,8 @@ TEST(ssl_log_corruption_test, truncated_gzip_keeps_the_records_before) {
   EXPECT_NE(err.find("gzip stream is truncated"), std::string::npos) << err;
 }
 
-TEST(ssl_log_corruption_test, gzip_crc_error) {
+TEST_P(GzipCorruption, gzip_crc_error) {
+  const Inflater inflater = GetParam();
   TempDir dir;
   auto raw = valid_plain(dir);
   auto gz = gzip_of(raw);
@@ -342,13 +347,15 @@ TEST(ssl_log_corruption_test, gzip_crc_error) {
   write_bytes(dir.file("x.log.gz"), gz);
   ReadEnd end{};
   std::string err;
-  read_log(dir.file("x.log.gz"), &end, &err);
+  read_log(dir.file("x.log.gz"), &end, &err, inflater);
   EXPECT_EQ(end, ReadEnd::kCorrupt);
-  // zlib detects the mismatch once it has read the 4-byte CRC, before the 4-byte length.
-  EXPECT_EQ(err, dir.file("x.log.gz") + ":" + std::to_string(gz.size() - 4) + ": gzip data is corrupt (incorrect data check)");
+  // zlib detects the mismatch once it has read the 4-byte CRC, before the 4-byte length; ISA-L after both.
+  const size_t at = inflater == Inflater::kZlib ? gz.size() - 4 : gz.size();
+  EXPECT_EQ(err, dir.file("x.log.gz") + ":" + std::to_string(at) + ": gzip data is corrupt (incorrect data check)");
 }
 
-TEST(ssl_log_corruption_test, concatenated_gzip_members_are_one_stream_and_garbage_after_is_reported) {
+TEST_P(GzipCorruption, concatenated_gzip_members_are_one_stream_and_garbage_after_is_reported) {
+  const Inflater inflater = GetParam();
   TempDir dir;
   auto raw = valid_plain(dir, 4);
   const std::vector<uint8_t> first(raw.begin(), raw.begin() + 42);
@@ -358,17 +365,19 @@ TEST(ssl_log_corruption_test, concatenated_gzip_members_are_one_stream_and_garba
   a.insert(a.end(), b.begin(), b.end());
   write_bytes(dir.file("multi.log.gz"), a);
   ReadEnd end{};
-  EXPECT_EQ(read_log(dir.file("multi.log.gz"), &end).size(), 4u);
+  EXPECT_EQ(read_log(dir.file("multi.log.gz"), &end, nullptr, inflater).size(), 4u);
   EXPECT_EQ(end, ReadEnd::kEndOfFile);
   const size_t good = a.size();
   a.push_back('J');
   a.push_back('U');
   write_bytes(dir.file("junk.log.gz"), a);
   std::string err;
-  EXPECT_EQ(read_log(dir.file("junk.log.gz"), &end, &err).size(), 4u);
+  EXPECT_EQ(read_log(dir.file("junk.log.gz"), &end, &err, inflater).size(), 4u);
   EXPECT_EQ(end, ReadEnd::kCorrupt);
   EXPECT_EQ(err, dir.file("junk.log.gz") + ":" + std::to_string(good) + ": data after the end of the gzip stream is not gzip");
 }
+
+INSTANTIATE_TEST_SUITE_P(isal_and_zlib, GzipCorruption, ::testing::Values(Inflater::kIsal, Inflater::kZlib));
 
 TEST(ssl_log_writer_test, unwritable_output_is_an_error_and_an_unfinished_writer_leaves_no_file) {
   TempDir dir;

@@ -37,9 +37,13 @@ inline constexpr size_t kRecordHeaderSize = 16;
 inline constexpr std::string_view kIndexMarker = "INDEXED";
 inline constexpr int64_t kDefaultMaxRecordSize = int64_t{64} << 20;
 
+/// The gzip decompressor: ISA-L's igzip (default, several times faster) or zlib (the reference).
+enum class Inflater : uint8_t { kIsal, kZlib };
+
 struct ReaderOptions {
   /// Records claiming more payload bytes than this are treated as corruption (not allocated).
   int64_t max_record_size = kDefaultMaxRecordSize;
+  Inflater inflater = Inflater::kIsal;
 };
 
 /// One record. `payload` points into the reader's buffer and is valid until the next call to next().
