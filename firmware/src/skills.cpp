@@ -76,6 +76,7 @@ float omega_to(float heading_rad, float target_rad, float gain_per_s, float max_
 }
 
 Vec2f ball_position_after(const Vec2f& ball_pos_m, const Vec2f& ball_vel_mps, float ball_decel_mps2, float t_s) {
+  ball_decel_mps2 = std::abs(ball_decel_mps2);  // either sign convention means slowing down
   const float v = ball_vel_mps.norm();
   if (v <= 1e-4f || t_s <= 0.0f) return ball_pos_m;
   const Vec2f dir = ball_vel_mps / v;
@@ -86,6 +87,7 @@ Vec2f ball_position_after(const Vec2f& ball_pos_m, const Vec2f& ball_vel_mps, fl
 
 Vec2f intercept_point(const Vec2f& robot_pos_m, float robot_speed_mps, const Vec2f& ball_pos_m,
                       const Vec2f& ball_vel_mps, float ball_decel_mps2) {
+  ball_decel_mps2 = std::abs(ball_decel_mps2);
   const float v = ball_vel_mps.norm();
   if (v < 0.1f || robot_speed_mps <= 0.0f) return ball_pos_m;
   const float t_stop = ball_decel_mps2 > 0.0f ? v / ball_decel_mps2 : 5.0f;

@@ -263,6 +263,9 @@ TEST(team_ai_test, intercept_point_is_on_the_ball_path) {
   const float t_ball = (2.0f - std::sqrt(4.0f - 2.0f * 0.4f * p.x())) / 0.4f;
   EXPECT_LE(t_robot, t_ball + 0.1f);
   EXPECT_EQ(intercept_point({1.0f, 1.0f}, 2.0f, {0.3f, 0.2f}, {0.0f, 0.0f}, 0.4f), Vec2f(0.3f, 0.2f));
+  // A negative value (a BallModel acceleration) means the same deceleration.
+  EXPECT_EQ(intercept_point({1.0f, 1.0f}, 2.0f, {0.0f, 0.0f}, {2.0f, 0.0f}, -0.4f), p);
+  EXPECT_EQ(ball_position_after({0.0f, 0.0f}, {1.0f, 0.0f}, -0.5f, 10.0f), Vec2f(1.0f, 0.0f));
   EXPECT_FLOAT_EQ(pass_speed_mps(0.5f), 2.2f);
   EXPECT_FLOAT_EQ(pass_speed_mps(10.0f), 4.0f);
 }

@@ -55,13 +55,14 @@ Vec2f velocity_to(const Vec2f& pos_m, const Vec2f& target_m, const control::Prof
 /// Angular velocity turning `heading_rad` towards `target_rad` (P control, wrapped, limited).
 float omega_to(float heading_rad, float target_rad, float gain_per_s, float max_omega_radps);
 
-/// The point on the ball's straight, decelerating path (deceleration `ball_decel_mps2` > 0) that a robot at
+/// The point on the ball's straight, decelerating path (deceleration |ball_decel_mps2|: either sign is read as
+/// slowing down, so a BallModel acceleration such as -0.26 m/s^2 can be passed as is) that a robot at
 /// `robot_pos_m` moving at `robot_speed_mps` reaches no later than the ball; the ball's resting point when
 /// no earlier point works; the ball position when the ball is (almost) still.
 Vec2f intercept_point(const Vec2f& robot_pos_m, float robot_speed_mps, const Vec2f& ball_pos_m,
                       const Vec2f& ball_vel_mps, float ball_decel_mps2);
 
-/// Where the ball is after rolling for `t_s` at constant deceleration (stops, never reverses).
+/// Where the ball is after rolling for `t_s` at constant deceleration |ball_decel_mps2| (stops, never reverses).
 Vec2f ball_position_after(const Vec2f& ball_pos_m, const Vec2f& ball_vel_mps, float ball_decel_mps2, float t_s);
 
 struct ShotChoice {

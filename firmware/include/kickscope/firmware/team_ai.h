@@ -91,7 +91,7 @@ struct TeamAiConfig {
   float dribbler_front_m = 0.093f;  ///< centre to dribbler (TIGERs v2020)
   float stop_distance_m = 0.5f;     ///< STOP and opponent set pieces: distance to the ball
   float stop_speed_mps = 1.2f;      ///< below the 1.5 m/s STOP limit
-  float ball_decel_mps2 = 0.4f;     ///< rolling ball deceleration used for interception
+  float ball_decel_mps2 = 0.4f;     ///< rolling ball deceleration for interception (sign ignored)
   float min_pass_mps = 2.0f, max_pass_mps = 4.0f;
   float min_shot_mps = 5.5f, max_shot_mps = 6.5f;
   float shot_range_m = 3.5f;  ///< shoot when the goal is closer than this
