@@ -89,6 +89,18 @@ TEST(robot_controller_test, rotation_and_translation_together) {
   EXPECT_NEAR(b.omega_radps, 2.0f, 1e-3f);
 }
 
+TEST(robot_controller_test, three_wheel_robot_follows_too) {
+  ControllerConfig c = ControllerConfig::match();
+  c.geometry = control::default_three_wheel_robot();
+  IdealRobot robot(c);
+  for (int k = 0; k < 3000; ++k) robot.step({-1.0f, 2.0f, -3.0f, 0.0f, false, 0.0f});
+  const control::BodyVelocity b = robot.velocity();
+  EXPECT_NEAR(b.vx_mps, -1.0f, 1e-3f);
+  EXPECT_NEAR(b.vy_mps, 2.0f, 1e-3f);
+  EXPECT_NEAR(b.omega_radps, -3.0f, 1e-3f);
+  EXPECT_EQ(robot.out.wheel_speed_radps[3], 0.0f);
+}
+
 TEST(robot_controller_test, stops_when_link_lost_for_more_than_100_ms) {
   IdealRobot robot(ControllerConfig::trapezoid_test());
   const MotionCommand cmd{1.5f, 0.0f, 0.0f, 5.0f, false, 3000.0f};

@@ -111,6 +111,48 @@ TEST(team_ai_test, kickoff_positions) {
   EXPECT_GT(m.stats().passes + m.stats().shots + m.stats().clears, before.passes + before.shots + before.clears);
 }
 
+TEST(team_ai_test, free_kick_is_taken_and_defended_at_distance) {
+  KinematicMatch m(6, 31u, 32u);
+  m.run(5.0f);
+  m.place_ball({1.0f, 1.0f});
+  m.freeze_ball = true;
+  m.set_situation(GameSituation::kTheirFreeKick, GameSituation::kOurFreeKick);
+  m.run(4.0f);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_GE((m.robot(0, i).pos_m - m.ball()).norm(), 0.5f + KinematicMatch::kRobotRadius) << i;
+    EXPECT_EQ(m.last(0).intents[i].command.kick_speed_mps, 0.0f);
+  }
+  m.freeze_ball = false;
+  const MatchStats before = m.stats();
+  m.run(4.0f);
+  EXPECT_GT(m.stats().passes + m.stats().shots + m.stats().clears, before.passes + before.shots + before.clears);
+}
+
+TEST(team_ai_test, penalty_positions) {
+  KinematicMatch m(6, 41u, 42u);
+  m.run(5.0f);
+  m.freeze_ball = true;
+  m.place_ball({-2.0f, 0.0f});  // blue's penalty against yellow's goal at -x
+  m.set_situation(GameSituation::kTheirPenalty, GameSituation::kOurPenalty);
+  m.run(6.0f);
+  int kickers = 0;
+  for (int i = 1; i < 6; ++i) {
+    EXPECT_GE(m.robot(0, i).pos_m.x(), -2.0f + 1.0f) << i;  // yellow: 1 m behind the ball (from the kicker's view)
+    if (m.robot(1, i).pos_m.x() < -1.5f) {
+      ++kickers;
+    } else {
+      EXPECT_GE(m.robot(1, i).pos_m.x(), -2.0f + 1.0f) << i;
+    }
+  }
+  EXPECT_EQ(kickers, 1);
+  EXPECT_NEAR(m.robot(0, 0).pos_m.x(), -4.5f, 0.05f);  // keeper on its goal line
+  m.freeze_ball = false;
+  m.set_situation(GameSituation::kTheirPenalty, GameSituation::kOurPenalty, true);
+  const int shots = m.stats().shots;
+  m.run(3.0f);
+  EXPECT_GT(m.stats().shots, shots);
+}
+
 TEST(team_ai_test, keeper_stays_between_ball_and_goal) {
   const Vec2f balls[] = {{-3.0f, 2.0f}, {-2.0f, -1.0f}, {0.0f, 0.0f}, {-3.3f, 0.6f}, {-4.0f, -2.5f}};
   for (const Vec2f& ball : balls) {
