@@ -402,6 +402,12 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
         }
       }
     }
+    {
+      const Command c = gc.command();
+      truth.set_live(c == Command::kNormalStart || c == Command::kForceStart || c == Command::kDirectFreeYellow ||
+                     c == Command::kDirectFreeBlue || c == Command::kIndirectFreeYellow ||
+                     c == Command::kIndirectFreeBlue);
+    }
     if (kickoff_pending && gc.command() == Command::kNormalStart && (ball.pos_m - kickoff_spot).norm() > 0.05) {
       kickoff_pending = false;
     }

@@ -55,12 +55,14 @@ std::string_view to_string(KickIntent intent) {
 TruthRecorder::TruthRecorder(double half_length_m) : half_length_m_(half_length_m) {}
 
 void TruthRecorder::touch(double t_s, TeamColor team, uint32_t robot, const Vec2& pos_m) {
-  counts_.touches += 1;
   Json j = header(t_s, "touch");
   j["team"] = team_name(team);
   j["robot"] = robot;
   j["pos"] = xy(pos_m);
+  if (!live_) j["live"] = false;
   push(t_s, j.dump());
+  if (!live_) return;
+  counts_.touches += 1;
   const bool after_kick = pending_.has_value();
   if (pending_) resolve_kick(t_s, "", RobotSnapshot{team, robot, pos_m}, pos_m);
   if (team != possession_) {
@@ -81,6 +83,16 @@ void TruthRecorder::touch(double t_s, TeamColor team, uint32_t robot, const Vec2
 }
 
 void TruthRecorder::kick(const KickInfo& k) {
+  if (!live_) {
+    Json j = header(k.t_s, "kick");
+    j["team"] = team_name(k.team);
+    j["robot"] = k.robot;
+    j["pos"] = xy(k.pos_m);
+    j["vel"] = xy(k.vel_mps);
+    j["live"] = false;
+    push(k.t_s, j.dump());
+    return;
+  }
   if (pending_) resolve_kick(k.t_s, "", RobotSnapshot{k.team, k.robot, k.pos_m}, k.pos_m);
   counts_.kicks += 1;
   Json j = header(k.t_s, "kick");

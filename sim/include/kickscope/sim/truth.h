@@ -64,6 +64,9 @@ class TruthRecorder {
   /// `half_length_m` locates the halves for the offside test.
   explicit TruthRecorder(double half_length_m);
 
+  /// Whether the game is live (NORMAL_START, FORCE_START, free kicks). Touches while it is not (ball placement,
+  /// STOP) are written with "live": false and change neither possession nor passes; kicks are not counted.
+  void set_live(bool live) { live_ = live; }
   void touch(double t_s, TeamColor team, uint32_t robot, const Vec2& pos_m);
   void kick(const KickInfo& kick);
   /// `scoring` is the team credited; `kicking` / `bot` the last kicker.
@@ -97,6 +100,7 @@ class TruthRecorder {
   TeamColor possession_ = TeamColor::kUnknown;
   std::optional<uint32_t> possession_robot_;
   bool last_touch_was_kick_ = false;
+  bool live_ = false;
   TruthCounts counts_;
 };
 
