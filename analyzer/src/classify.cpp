@@ -282,9 +282,8 @@ void classify(const AnalysisConfig& config, const FieldGeometry& field, RawEvent
     const Kick& k = raw.kicks[i];
     if (k.team == TeamColor::kUnknown || !clock.running_at(k.t_s)) continue;
     const Fate fate = fate_of(k, contacts, raw, clock, ec);
-    const bool teammate_received = fate.contact && fate.contact->team == k.team;
     const bool on_target = heads_into_goal(field, k, k.attack_dir, ec.shot_goal_margin_m, ball_model);
-    if (goal_of_kick[i] || (on_target && !teammate_received)) {
+    if (goal_of_kick[i] || on_target) {
       Shot s;
       s.kick = i;
       s.team = k.team;

@@ -123,6 +123,7 @@ Result<AnalysisConfig> parse_config(const std::string& json_text, const std::str
     r.positive("kick_min_dv_mps", e.kick_min_dv_mps);
     r.positive("kick_min_speed_mps", e.kick_min_speed_mps);
     r.positive("kick_robot_distance_m", e.kick_robot_distance_m);
+    r.positive("kick_max_heading_error_rad", e.kick_max_heading_error_rad);
     r.non_negative("kick_refractory_s", e.kick_refractory_s);
     r.positive("chip_min_height_m", e.chip_min_height_m);
     r.positive("touch_distance_m", e.touch_distance_m);

@@ -249,6 +249,7 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   if (!idx) return;
   const Sample& s = window[*idx];
   const LineFit after = fit_after(*idx);
+  const LineFit before = fit_before(*idx);
   Kick k;
   k.t_s = s.ball.t_s;
   k.pos_m = after.pos_m;
@@ -276,6 +277,16 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
       }
     }
     if (r == nullptr || d > ec.kick_robot_distance_m) return;  // a bounce off a wall or a post
+    // In the robot's frame a bounce (restitution below 1) leaves the ball slower than it came; a kicker adds
+    // speed. This separates receptions that rebound off a moving robot from kicks.
+    const double w_in = (before.vel_mps - r->vel_mps).norm();
+    const double w_out = (after.vel_mps - r->vel_mps).norm();
+    if (w_out < w_in + ec.kick_min_dv_mps) return;
+    if (r->oriented) {
+      // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
+      const Vec2 heading(std::cos(r->orientation_rad), std::sin(r->orientation_rad));
+      if (heading.dot(k.dir) < std::cos(ec.kick_max_heading_error_rad)) return;
+    }
     k.team = r->team;
     k.robot_id = r->id;
   }
@@ -337,7 +348,17 @@ void MatchAnalyzer::Impl::finalize_contacts(double t_now, bool flush) {
       return k.team == c.team && k.robot_id == c.id && k.t_s >= c.t_start_s - ec.fit_window_s &&
              k.t_s <= c.t_last_s + ec.fit_window_s;
     });
-    if (c.controlled || kicked || (v_after - c.v_before).norm() >= ec.touch_min_dv_mps) {
+    // The ball decelerates by itself (at most the sliding deceleration) between the two fits, which lie half a
+    // window before the contact and half a window after it.
+    const double speed_before = c.v_before.norm();
+    const double gap_s = c.t_last_s - c.t_start_s + ec.fit_window_s;
+    const Vec2 v_expected =
+        speed_before > 1e-9
+            ? Vec2(c.v_before *
+                   (std::max(0.0, speed_before - std::abs(ball_model.acc_slide_mps2) * gap_s) / speed_before))
+            : Vec2::Zero();
+    const double dv = std::min((v_after - c.v_before).norm(), (v_after - v_expected).norm());
+    if (c.controlled || kicked || dv >= ec.touch_min_dv_mps) {
       raw.touches.push_back(Touch{c.t_start_s, c.t_last_s, c.team, c.id, c.pos_m, c.controlled});
     }
     return true;
@@ -450,7 +471,8 @@ void MatchAnalyzer::add_tracked(const TrackedFrame& frame) {
   s.ball.vel_mps = b.vel_mps ? Vec2(b.vel_mps->head<2>()) : Vec2::Zero();
   s.ball.z_m = b.pos_m.z();
   for (const auto& r : frame.robots) {
-    s.robots.push_back(RobotEstimate{r.team, r.id, t, r.pos_m, r.vel_mps.value_or(Vec2::Zero()), r.orientation_rad});
+    s.robots.push_back(
+        RobotEstimate{r.team, r.id, t, r.pos_m, r.vel_mps.value_or(Vec2::Zero()), r.orientation_rad, true});
   }
   std::sort(s.robots.begin(), s.robots.end(), [](const RobotEstimate& a, const RobotEstimate& c) {
     return a.team != c.team ? a.team < c.team : a.id < c.id;

@@ -168,12 +168,20 @@ void RobotTracker::add_frame(double t_s, const std::vector<RobotDetection>& robo
       } else {
         it->kf.update(det.pos_m);
       }
-      if (det.orientation_rad) it->orientation_rad = unwrap_angle(it->orientation_rad, *det.orientation_rad);
+      if (det.orientation_rad) {
+        it->orientation_rad =
+            it->oriented ? unwrap_angle(it->orientation_rad, *det.orientation_rad) : *det.orientation_rad;
+        it->oriented = true;
+      }
       it->last_update_s = t_s;
       continue;
     }
-    Track tr{det.team, *det.id, KalmanCv(t_s, det.pos_m, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2),
-             det.orientation_rad.value_or(0.0), t_s};
+    Track tr{det.team,
+             *det.id,
+             KalmanCv(t_s, det.pos_m, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2),
+             det.orientation_rad.value_or(0.0),
+             t_s,
+             det.orientation_rad.has_value()};
     tracks_.push_back(tr);
   }
 }
@@ -185,7 +193,8 @@ std::vector<RobotEstimate> RobotTracker::robots_at(double t_s) const {
     if (t_s - tr.last_update_s > config_.robot_timeout_s) continue;
     KalmanCv kf = tr.kf;
     kf.predict(t_s);
-    out.push_back(RobotEstimate{tr.team, tr.id, tr.last_update_s, kf.pos_m(), kf.vel_mps(), tr.orientation_rad});
+    out.push_back(
+        RobotEstimate{tr.team, tr.id, tr.last_update_s, kf.pos_m(), kf.vel_mps(), tr.orientation_rad, tr.oriented});
   }
   std::sort(out.begin(), out.end(), [](const RobotEstimate& a, const RobotEstimate& b) {
     return a.team != b.team ? a.team < b.team : a.id < b.id;

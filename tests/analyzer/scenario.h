@@ -141,7 +141,6 @@ class Scenario {
         d.id = r.id;
         d.confidence = 0.95;
         d.pos_m = out_pos(r.pos_m + Vec2(noise(rng_), noise(rng_)));
-        d.orientation_rad = 0.0;
         f.robots.push_back(d);
       }
       analyzer.add_detection(f);

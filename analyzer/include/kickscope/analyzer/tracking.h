@@ -63,6 +63,7 @@ struct RobotEstimate {
   Vec2 pos_m = Vec2::Zero();
   Vec2 vel_mps = Vec2::Zero();
   double orientation_rad = 0.0;  ///< unwrapped (continuous, not limited to [-pi, pi))
+  bool oriented = false;         ///< the detections carried an orientation
 };
 
 /// Ball tracking with candidate tracks; feed it the ball detections of each camera frame in log order.
@@ -110,6 +111,7 @@ class RobotTracker {
     KalmanCv kf;
     double orientation_rad = 0.0;
     double last_update_s = 0.0;
+    bool oriented = false;
   };
   TrackingConfig config_;
   std::vector<Track> tracks_;

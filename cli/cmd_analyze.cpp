@@ -1,0 +1,55 @@
+// `kickscope analyze --db FILE [--match ID] [--json]`: summary tables over the match database.
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "kickscope/analyzer/summary.h"
+
+namespace kickscope::cli {
+
+int cmd_analyze(const Args& args) {
+  namespace po = boost::program_options;
+  std::string db_path;
+  int64_t match_id = 0;
+  bool json = false;
+  po::options_description opts("kickscope analyze --db FILE [options]");
+  opts.add_options()("help,h", "show this help")("db", po::value<std::string>(&db_path), "match database")(
+      "match", po::value<int64_t>(&match_id), "one match (id from the matches table); default: all")(
+      "json", po::bool_switch(&json), "JSON instead of text tables");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::fprintf(stderr, "kickscope analyze: %s\n", e.what());
+    return kExitUsage;
+  }
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (db_path.empty()) {
+    std::fprintf(stderr, "kickscope analyze: need --db FILE (see --help)\n");
+    return kExitUsage;
+  }
+  if (!std::filesystem::exists(db_path)) {
+    std::fprintf(stderr, "%s: no such database\n", db_path.c_str());
+    return kExitUnreadable;
+  }
+  auto db = analysis::MatchDatabase::open(db_path);
+  if (!db) {
+    std::fprintf(stderr, "%s\n", db.error().message.c_str());
+    return kExitUnreadable;
+  }
+  auto summary = analysis::summarize(*db, vm.count("match") ? std::optional<int64_t>(match_id) : std::nullopt);
+  if (!summary) {
+    std::fprintf(stderr, "%s\n", summary.error().message.c_str());
+    return kExitUsage;
+  }
+  std::fputs((json ? analysis::to_json(*summary) : analysis::to_text(*summary)).c_str(), stdout);
+  return kExitOk;
+}
+
+}  // namespace kickscope::cli

@@ -1,0 +1,122 @@
+// `kickscope import LOG... --db FILE [--config FILE]`: decode, analyse and store matches in the database.
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "kickscope/analyzer/match_analyzer.h"
+#include "kickscope/analyzer/match_db.h"
+#include "kickscope/importers/ssl_log.h"
+#include "kickscope/importers/ssl_messages.h"
+
+namespace kickscope::cli {
+
+/// Reads one log and feeds its vision, referee and tracker records to a MatchAnalyzer, in log order.
+/// Undecodable records are skipped and reported in `problems` ("path:offset: message"); a log that cannot
+/// be opened is an error.
+Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
+                                          std::vector<std::string>& problems) {
+  auto reader = ssl_log::LogReader::open(path);
+  if (!reader) return reader.error();
+  ssl_log::MessageDecoder decoder;
+  analysis::MatchAnalyzer analyzer(config);
+  ssl_log::Record rec;
+  VisionPacket vision;
+  RefereeMessage referee;
+  TrackedFrame tracked;
+  while (reader->next(rec)) {
+    Status st = Ok{};
+    switch (rec.type) {
+      case ssl_log::kVision2010:
+      case ssl_log::kVision2014:
+        st = decoder.decode_vision(rec.payload, rec.type == ssl_log::kVision2010, vision);
+        if (!st) break;
+        if (vision.geometry) analyzer.add_geometry(*vision.geometry);
+        if (vision.detection) analyzer.add_detection(*vision.detection);
+        break;
+      case ssl_log::kRefbox2013:
+        st = decoder.decode_referee(rec.payload, referee);
+        if (st) analyzer.add_referee(referee);
+        break;
+      case ssl_log::kTracker2020:
+        st = decoder.decode_tracker(rec.payload, tracked);
+        if (st) analyzer.add_tracked(tracked);
+        break;
+      default:
+        break;
+    }
+    if (!st) problems.push_back(path + ":" + std::to_string(rec.offset) + ": " + st.error().message);
+  }
+  if (reader->end() != ssl_log::ReadEnd::kEndOfFile && reader->error()) problems.push_back(reader->error()->message);
+  return analyzer.finish();
+}
+
+int cmd_import(const Args& args) {
+  namespace po = boost::program_options;
+  std::vector<std::string> files;
+  std::string db_path, config_path;
+  po::options_description opts("kickscope import LOG... --db FILE [options]");
+  opts.add_options()("help,h", "show this help")("db", po::value<std::string>(&db_path), "match database (created)")(
+      "config", po::value<std::string>(&config_path), "analysis thresholds (JSON, see data/analysis/)")(
+      "log", po::value<std::vector<std::string>>(&files), "log files (.log or .log.gz)");
+  po::positional_options_description pos;
+  pos.add("log", -1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::fprintf(stderr, "kickscope import: %s\n", e.what());
+    return kExitUsage;
+  }
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (files.empty() || db_path.empty()) {
+    std::fprintf(stderr, "kickscope import: need LOG... and --db FILE (see --help)\n");
+    return kExitUsage;
+  }
+  analysis::AnalysisConfig config;
+  if (!config_path.empty()) {
+    auto c = analysis::load_config(config_path);
+    if (!c) {
+      std::fprintf(stderr, "%s\n", c.error().message.c_str());
+      return kExitUsage;
+    }
+    config = *c;
+  }
+  auto db = analysis::MatchDatabase::open(db_path);
+  if (!db) {
+    std::fprintf(stderr, "%s\n", db.error().message.c_str());
+    return kExitFailure;
+  }
+  int rc = kExitOk;
+  for (const auto& f : files) {
+    std::vector<std::string> problems;
+    auto digest = analysis::sha256_file(f);
+    auto result = digest ? analyze_log(f, config, problems) : Result<analysis::MatchResult>(digest.error());
+    for (const auto& p : problems) std::fprintf(stderr, "%s\n", p.c_str());
+    if (!result) {
+      std::fprintf(stderr, "%s\n", result.error().message.c_str());
+      rc = std::max(rc, static_cast<int>(kExitUnreadable));
+      continue;
+    }
+    if (!problems.empty()) rc = std::max(rc, static_cast<int>(kExitInputProblems));
+    const analysis::MatchSource source{std::filesystem::path(f).filename().string(), *digest, KICKSCOPE_VERSION};
+    auto id = db->store(source, *result);
+    if (!id) {
+      std::fprintf(stderr, "%s\n", id.error().message.c_str());
+      return kExitFailure;
+    }
+    const auto& r = *result;
+    std::printf("%s: match %lld: %s %u:%u %s, %zu kicks, %zu passes, %zu shots, %zu goals, %zu attack starts\n",
+                f.c_str(), static_cast<long long>(*id), r.info.yellow_name.c_str(), r.info.yellow_score,
+                r.info.blue_score, r.info.blue_name.c_str(), r.kicks.size(), r.passes.size(), r.shots.size(),
+                r.goals.size(), r.attack_starts.size());
+  }
+  return rc;
+}
+
+}  // namespace kickscope::cli

@@ -1,0 +1,177 @@
+// Accuracy against the simulator's ground truth (default noise and missed detections, several seeds):
+// goals, shots, passes, attack-start positions and offside decisions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "kickscope/analyzer/match_analyzer.h"
+#include "kickscope/importers/ssl_log.h"
+#include "kickscope/importers/ssl_messages.h"
+#include "kickscope/sim/match.h"
+
+namespace kickscope::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+TeamColor team_of(const Json& j, const char* key) {
+  const std::string s = j.value(key, "");
+  return s == "yellow" ? TeamColor::kYellow : s == "blue" ? TeamColor::kBlue : TeamColor::kUnknown;
+}
+Vec2 xy(const Json& j) {
+  return Vec2(j.at(0).get<double>(), j.at(1).get<double>());
+}
+
+/// The log through the analyzer (the same glue as `kickscope import`).
+MatchResult analyze(const std::string& path) {
+  auto reader = ssl_log::LogReader::open(path);
+  EXPECT_TRUE(reader.ok());
+  ssl_log::MessageDecoder decoder;
+  MatchAnalyzer analyzer(AnalysisConfig{});
+  ssl_log::Record rec;
+  VisionPacket vision;
+  RefereeMessage referee;
+  TrackedFrame tracked;
+  while (reader->next(rec)) {
+    if (rec.type == ssl_log::kVision2014 && decoder.decode_vision(rec.payload, false, vision).ok()) {
+      if (vision.geometry) analyzer.add_geometry(*vision.geometry);
+      if (vision.detection) analyzer.add_detection(*vision.detection);
+    } else if (rec.type == ssl_log::kRefbox2013 && decoder.decode_referee(rec.payload, referee).ok()) {
+      analyzer.add_referee(referee);
+    } else if (rec.type == ssl_log::kTracker2020 && decoder.decode_tracker(rec.payload, tracked).ok()) {
+      analyzer.add_tracked(tracked);
+    }
+  }
+  return analyzer.finish();
+}
+
+struct Figures {
+  int goals_truth = 0, goals_found = 0, goals_matched = 0;
+  int shots_truth = 0, shots_found = 0, shots_matched = 0;
+  int passes_truth = 0, passes_found = 0, passes_matched = 0;
+  int offside_compared = 0, offside_agree = 0;
+  std::vector<double> attack_errors;
+};
+
+double f1(int matched, int truth, int found) {
+  return truth + found == 0 ? 1.0 : 2.0 * matched / static_cast<double>(truth + found);
+}
+
+void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
+  std::vector<const Json*> t_goals, t_shots, t_passes, t_possessions;
+  for (const auto& j : truth) {
+    const std::string type = j.at("type");
+    if (type == "goal") t_goals.push_back(&j);
+    if (type == "shot") t_shots.push_back(&j);
+    if (type == "pass") t_passes.push_back(&j);
+    if (type == "possession") t_possessions.push_back(&j);
+  }
+  // Goals: same team, within 2 s.
+  std::vector<bool> used(t_goals.size(), false);
+  for (const auto& g : r.goals) {
+    if (g.revoked) continue;
+    ++f.goals_found;
+    for (size_t i = 0; i < t_goals.size(); ++i) {
+      if (!used[i] && team_of(*t_goals[i], "by_team") == g.team &&
+          std::abs(t_goals[i]->at("t").get<double>() - g.t_s) < 2.0) {
+        used[i] = true;
+        ++f.goals_matched;
+        break;
+      }
+    }
+  }
+  f.goals_truth += static_cast<int>(t_goals.size());
+  // Shots and passes: the kick time within 0.1 s and the same team.
+  auto match_kicks = [&](const std::vector<const Json*>& t_events, const std::vector<size_t>& kicks, int& matched) {
+    std::vector<bool> taken(t_events.size(), false);
+    std::vector<int> pairs(kicks.size(), -1);
+    for (size_t k = 0; k < kicks.size(); ++k) {
+      const Kick& kick = r.kicks[kicks[k]];
+      for (size_t i = 0; i < t_events.size(); ++i) {
+        if (!taken[i] && team_of(*t_events[i], "team") == kick.team &&
+            std::abs(t_events[i]->at("t").get<double>() - kick.t_s) < 0.1) {
+          taken[i] = true;
+          pairs[k] = static_cast<int>(i);
+          ++matched;
+          break;
+        }
+      }
+    }
+    return pairs;
+  };
+  std::vector<size_t> shot_kicks, pass_kicks;
+  for (const auto& s : r.shots) shot_kicks.push_back(s.kick);
+  for (const auto& p : r.passes) pass_kicks.push_back(p.kick);
+  f.shots_truth += static_cast<int>(t_shots.size());
+  f.shots_found += static_cast<int>(shot_kicks.size());
+  match_kicks(t_shots, shot_kicks, f.shots_matched);
+  f.passes_truth += static_cast<int>(t_passes.size());
+  f.passes_found += static_cast<int>(pass_kicks.size());
+  const auto pass_pairs = match_kicks(t_passes, pass_kicks, f.passes_matched);
+  // Offside: completed passes both here and in the truth.
+  for (size_t k = 0; k < r.passes.size(); ++k) {
+    if (pass_pairs[k] < 0 || !r.passes[k].offside) continue;
+    const Json& t = *t_passes[static_cast<size_t>(pass_pairs[k])];
+    if (t.value("outcome", "") != "complete") continue;
+    ++f.offside_compared;
+    if (t.value("receiver_offside", false) == r.passes[k].offside->offside) ++f.offside_agree;
+  }
+  // Attack starts: the truth possession change of the same team nearest in time (within 1 s).
+  for (const auto& a : r.attack_starts) {
+    double best_dt = 1.0;
+    const Json* best = nullptr;
+    for (const Json* p : t_possessions) {
+      const double dt = std::abs(p->at("t").get<double>() - a.t_s);
+      if (team_of(*p, "team") == a.team && dt < best_dt) best_dt = dt, best = p;
+    }
+    if (best) f.attack_errors.push_back((xy(best->at("pos")) - a.pos_m).norm());
+  }
+}
+
+TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
+  const fs::path dir = fs::path(KICKSCOPE_BINARY_DIR) / "tests" / "analyzer_sim";
+  fs::create_directories(dir);
+  Figures f;
+  for (const uint64_t seed : {11u, 12u, 13u}) {
+    sim::SimConfig cfg;
+    cfg.seed = seed;
+    cfg.duration_s = 120.0;
+    cfg.out_path = (dir / ("seed" + std::to_string(seed) + ".log.gz")).string();
+    auto run = sim::run_match(cfg);
+    ASSERT_TRUE(run.ok()) << run.error().message;
+    std::vector<Json> truth;
+    std::ifstream in(run->truth_path);
+    for (std::string line; std::getline(in, line);) truth.push_back(Json::parse(line));
+    compare(analyze(run->log_path), truth, f);
+  }
+  std::sort(f.attack_errors.begin(), f.attack_errors.end());
+  const double median = f.attack_errors.empty() ? 0.0 : f.attack_errors[f.attack_errors.size() / 2];
+  const double goal_precision = f.goals_found ? f.goals_matched / static_cast<double>(f.goals_found) : 1.0;
+  const double goal_recall = f.goals_truth ? f.goals_matched / static_cast<double>(f.goals_truth) : 1.0;
+  const double offside_agreement = f.offside_compared ? f.offside_agree / static_cast<double>(f.offside_compared) : 1.0;
+  std::printf(
+      "goals truth %d found %d matched %d; shots truth %d found %d matched %d (F1 %.3f); passes truth %d "
+      "found %d matched %d (F1 %.3f); attack starts %zu, median error %.3f m; offside %d/%d agree (%.3f)\n",
+      f.goals_truth, f.goals_found, f.goals_matched, f.shots_truth, f.shots_found, f.shots_matched,
+      f1(f.shots_matched, f.shots_truth, f.shots_found), f.passes_truth, f.passes_found, f.passes_matched,
+      f1(f.passes_matched, f.passes_truth, f.passes_found), f.attack_errors.size(), median, f.offside_agree,
+      f.offside_compared, offside_agreement);
+  EXPECT_GT(f.goals_truth, 0);
+  EXPECT_EQ(goal_precision, 1.0);
+  EXPECT_EQ(goal_recall, 1.0);
+  EXPECT_GE(f1(f.shots_matched, f.shots_truth, f.shots_found), 0.95);
+  EXPECT_GE(f1(f.passes_matched, f.passes_truth, f.passes_found), 0.95);
+  EXPECT_LE(median, 0.15);
+  EXPECT_GE(offside_agreement, 0.97);
+}
+
+}  // namespace
+}  // namespace kickscope::analysis
