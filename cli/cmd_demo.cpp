@@ -1,5 +1,5 @@
-// `kickscope demo`: the main job on the embedded default: make a short match log, read it back, and write
-// the results into out/demo/.
+// `kickscope demo`: the main job on the embedded default: simulate a short match, read the log back, import
+// and analyse it into a match database, and leave everything in out/demo/.
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -8,7 +8,7 @@
 
 #include "commands.h"
 #include "kickscope/importers/log_summary.h"
-#include "kickscope/importers/synthetic_log.h"
+#include "kickscope/sim/match.h"
 
 namespace kickscope::cli {
 
@@ -36,17 +36,20 @@ int cmd_demo(const Args& args) {
     std::fprintf(stderr, "kickscope demo: %s: cannot create: %s\n", out_dir.c_str(), ec.message().c_str());
     return kExitFailure;
   }
+
+  // 1. Simulate.
   const std::string log_path = out_dir + "/demo.log.gz";
-  ssl_log::SyntheticLogOptions o;
-  o.duration_s = 60;
-  o.cameras = 2;
-  o.robots_per_team = 6;
-  o.writer.gzip = true;
-  auto written = ssl_log::write_synthetic_log(log_path, o);
-  if (!written) {
-    std::fprintf(stderr, "kickscope demo: %s\n", written.error().message.c_str());
+  std::printf("== simulate\n");
+  auto sim = sim::run_match(sim::demo_config(log_path));
+  if (!sim) {
+    std::fprintf(stderr, "kickscope demo: %s\n", sim.error().message.c_str());
     return kExitFailure;
   }
+  std::printf("%s %u - %u %s; ground truth in %s\n", "KS Yellow", sim->yellow_score, sim->blue_score, "KS Blue",
+              sim->truth_path.c_str());
+
+  // 2. Read it back.
+  std::printf("\n== info\n");
   auto summary = ssl_log::summarize_log(log_path);
   if (!summary) {
     std::fprintf(stderr, "kickscope demo: %s\n", summary.error().message.c_str());
@@ -56,8 +59,17 @@ int cmd_demo(const Args& args) {
   std::ofstream(out_dir + "/info.txt") << text;
   std::ofstream(out_dir + "/info.json") << ssl_log::to_json(*summary) << "\n";
   std::fputs(text.c_str(), stdout);
-  std::printf("\nwrote %s, %s/info.txt and %s/info.json\n", log_path.c_str(), out_dir.c_str(), out_dir.c_str());
-  return summary->clean() ? kExitOk : kExitInputProblems;
+
+  // 3. Import and analyse into the match database.
+  const std::string db = out_dir + "/demo.db";
+  std::printf("\n== import and analyse\n");
+  std::fflush(stdout);
+  if (const int rc = cmd_import({log_path, "--db", db}); rc != kExitOk) return rc;
+  std::fflush(stdout);
+  if (const int rc = cmd_analyze({"--db", db}); rc != kExitOk) return rc;
+  std::printf("\nwrote %s (log), %s (truth), %s (match database), %s/info.txt\n", log_path.c_str(),
+              sim->truth_path.c_str(), db.c_str(), out_dir.c_str());
+  return kExitOk;
 }
 
 }  // namespace kickscope::cli

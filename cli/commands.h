@@ -17,7 +17,10 @@ enum ExitCode : int {
 
 using Args = std::vector<std::string>;
 
-int cmd_info(const Args& args);
+int cmd_analyze(const Args& args);
 int cmd_demo(const Args& args);
+int cmd_import(const Args& args);
+int cmd_info(const Args& args);
+int cmd_sim(const Args& args);
 
 }  // namespace kickscope::cli

@@ -16,7 +16,10 @@ struct Subcommand {
 
 constexpr Subcommand kSubcommands[] = {
     {"demo", kickscope::cli::cmd_demo, "simulate a short match, analyse it and write the report into out/demo/"},
+    {"sim", kickscope::cli::cmd_sim, "simulate a match and write it as an SSL log with ground truth"},
     {"info", kickscope::cli::cmd_info, "summarise SSL log files (records, cameras, teams, score, events)"},
+    {"import", kickscope::cli::cmd_import, "decode and analyse logs into the match database"},
+    {"analyze", kickscope::cli::cmd_analyze, "print the summary tables of matches in the database"},
 };
 
 void print_usage(std::FILE* out) {
