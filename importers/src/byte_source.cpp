@@ -8,7 +8,12 @@
 #include <zlib.h>
 
 #include <cerrno>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <vector>
 
@@ -306,10 +311,115 @@ class IsalGzipSource final : public ByteSource {
   bool done_ = false;
 };
 
+// Producer/consumer over a bounded queue: the producer thread owns `inner_` until it stops.
+class ThreadedSource final : public ByteSource {
+ public:
+  ThreadedSource(std::unique_ptr<ByteSource> inner, size_t buffers, size_t buffer_size)
+      : inner_(std::move(inner)), max_buffers_(std::max<size_t>(buffers, 2)), buffer_size_(buffer_size) {
+    producer_ = std::thread([this] { produce(); });
+  }
+  ~ThreadedSource() override {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    producer_.join();
+  }
+  ThreadedSource(const ThreadedSource&) = delete;
+  ThreadedSource& operator=(const ThreadedSource&) = delete;
+
+  size_t read(uint8_t* dst, size_t n) override {
+    size_t done = 0;
+    while (done < n) {
+      if (current_pos_ == current_.size()) {
+        if (!next_buffer()) break;
+      }
+      const size_t k = std::min(n - done, current_.size() - current_pos_);
+      std::memcpy(dst + done, current_.data() + current_pos_, k);
+      current_pos_ += k;
+      done += k;
+    }
+    return done;
+  }
+
+  uint64_t file_offset() const override { return file_offset_.load(std::memory_order_relaxed); }
+
+ private:
+  bool next_buffer() {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [this] { return !queue_.empty() || finished_; });
+    if (queue_.empty()) {
+      if (inner_fault_) fault_ = inner_fault_;
+      return false;
+    }
+    if (!current_.empty() || current_.capacity() > 0) spare_.push_back(std::move(current_));
+    current_ = std::move(queue_.front());
+    queue_.pop_front();
+    current_pos_ = 0;
+    lock.unlock();
+    cv_.notify_all();
+    return true;
+  }
+
+  void produce() {
+    for (;;) {
+      std::vector<uint8_t> buf;
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_.wait(lock, [this] { return stop_ || queue_.size() < max_buffers_; });
+        if (stop_) return;
+        if (!spare_.empty()) {
+          buf = std::move(spare_.back());
+          spare_.pop_back();
+        }
+      }
+      buf.resize(buffer_size_);
+      size_t filled = 0;
+      while (filled < buf.size()) {
+        const size_t got = inner_->read(buf.data() + filled, buf.size() - filled);
+        if (got == 0) break;
+        filled += got;
+      }
+      buf.resize(filled);
+      file_offset_.store(inner_->file_offset(), std::memory_order_relaxed);
+      std::lock_guard<std::mutex> lock(mu_);
+      if (filled > 0) queue_.push_back(std::move(buf));
+      if (filled < buffer_size_) {
+        inner_fault_ = inner_->fault();
+        finished_ = true;
+        cv_.notify_all();
+        return;
+      }
+      cv_.notify_all();
+    }
+  }
+
+  std::unique_ptr<ByteSource> inner_;
+  const size_t max_buffers_;
+  const size_t buffer_size_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<std::vector<uint8_t>> queue_;
+  std::vector<std::vector<uint8_t>> spare_;
+  std::optional<SourceFault> inner_fault_;
+  bool finished_ = false;
+  bool stop_ = false;
+  std::atomic<uint64_t> file_offset_{0};
+  std::vector<uint8_t> current_;
+  size_t current_pos_ = 0;
+  std::thread producer_;
+};
+
 }  // namespace
 
 std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd fd) {
   return std::make_unique<FileSource>(path, std::move(fd));
+}
+
+std::unique_ptr<ByteSource> make_threaded_source(std::unique_ptr<ByteSource> inner, size_t buffers,
+                                                 size_t buffer_size) {
+  return std::make_unique<ThreadedSource>(std::move(inner), buffers, buffer_size);
 }
 
 std::unique_ptr<ByteSource> make_memory_source(std::span<const uint8_t> data) {

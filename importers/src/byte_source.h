@@ -66,6 +66,11 @@ Result<UniqueFd> open_for_reading(const std::string& path, uint64_t& size);
 std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd fd);
 /// A source over bytes in memory (not owned).
 std::unique_ptr<ByteSource> make_memory_source(std::span<const uint8_t> data);
+/// Runs `inner` (typically a decompressor) on a background thread that fills a bounded queue of buffers
+/// (`buffers` x `buffer_size` bytes of memory at most); read() consumes them. Faults arrive after the data
+/// read before them. Not seekable.
+std::unique_ptr<ByteSource> make_threaded_source(std::unique_ptr<ByteSource> inner, size_t buffers = 4,
+                                                 size_t buffer_size = size_t{4} << 20);
 std::unique_ptr<ByteSource> make_gzip_source(const std::string& path, std::unique_ptr<ByteSource> file,
                                              Inflater inflater);
 

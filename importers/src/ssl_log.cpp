@@ -115,7 +115,10 @@ Result<LogReader> LogReader::open(const std::string& path, const ReaderOptions& 
   const ssize_t got = ::pread(fd->get(), magic, 2, 0);
   r.compressed_ = got == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
   r.source_ = make_file_source(path, std::move(fd).value());
-  if (r.compressed_) r.source_ = make_gzip_source(path, std::move(r.source_), options.inflater);
+  if (r.compressed_) {
+    r.source_ = make_gzip_source(path, std::move(r.source_), options.inflater);
+    if (options.background_inflate) r.source_ = make_threaded_source(std::move(r.source_));
+  }
 
   return start(std::move(r));
 }

@@ -44,6 +44,9 @@ struct ReaderOptions {
   /// Records claiming more payload bytes than this are treated as corruption (not allocated).
   int64_t max_record_size = kDefaultMaxRecordSize;
   Inflater inflater = Inflater::kIsal;
+  /// Decompress on a background thread (a bounded queue of 4 x 4 MiB), so that decoding and analysis on the
+  /// calling thread overlap with it. Compressed files only.
+  bool background_inflate = true;
 };
 
 /// One record. `payload` points into the reader's buffer and is valid until the next call to next().
