@@ -2,6 +2,7 @@
 // real time for Division B 6 v 6 on one core).
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <filesystem>
 #include <string>
 
@@ -20,6 +21,7 @@ void run(benchmark::State& state, char division, int players, const char* ext) {
   c.out_path = (dir / (std::string("bench") + ext)).string();
   double simulated = 0.0;
   uint64_t bytes = 0;
+  const std::clock_t cpu0 = std::clock();
   for (auto _ : state) {
     c.seed += 1;
     auto r = kickscope::sim::run_match(c);
@@ -30,7 +32,11 @@ void run(benchmark::State& state, char division, int players, const char* ext) {
     simulated += r->simulated_s;
     bytes += r->log_bytes;
   }
+  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  // Wall-clock rate (kIsRate with UseRealTime) and the rate per CPU second of this process, which is the
+  // meaningful figure on a shared machine.
   state.counters["sim_s_per_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_cpu_s"] = benchmark::Counter(cpu_s > 0.0 ? simulated / cpu_s : 0.0);
   state.counters["log_MB_per_sim_min"] = benchmark::Counter(60.0 * 1e-6 * static_cast<double>(bytes) / simulated);
   std::filesystem::remove_all(dir);
 }

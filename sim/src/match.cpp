@@ -356,6 +356,9 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
     gin.last_touch_bot = r.id;
   };
 
+  std::vector<VisionRobot> seen;
+  std::vector<firmware::RobotView> views(robots.size());
+  std::vector<RobotTelemetry> samples;
   int64_t step = 0;
   double sim_t = 0.0;
   for (;; ++step) {
@@ -426,7 +429,6 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       const Snapshot& view = snapshots.front();
       const double ps = cfg.noise.position_sigma_m;
       // Both teams see the same vision (as in SSL): one noisy copy of the delayed state.
-      std::vector<firmware::RobotView> views(robots.size());
       for (size_t i = 0; i < robots.size(); ++i) {
         const RobotPose& p = view.robots[i];
         firmware::RobotView& rv = views[i];
@@ -643,8 +645,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
     // Outputs.
     if (sim_t >= next_telemetry_s) {
       next_telemetry_s += 1.0 / cfg.telemetry_hz;
-      std::vector<RobotTelemetry> samples;
-      samples.reserve(robots.size());
+      samples.clear();
       for (const SimRobot& r : robots) {
         RobotTelemetry s;
         s.t_s = t_unix;
@@ -666,7 +667,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       }
       queue.push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, ssl_log::encode_telemetry(samples));
     }
-    std::vector<VisionRobot> seen;
+    seen.clear();
     for (size_t c = 0; c < cameras.size(); ++c) {
       if (sim_t < next_frame_s[c]) continue;
       next_frame_s[c] += 1.0 / cfg.vision_hz;

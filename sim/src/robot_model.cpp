@@ -31,6 +31,7 @@ void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& dr
   const auto& dir = drive.dir;
   const int n = geometry.num_wheels;
   const double r = geometry.wheel_radius_m;
+  const double inv_r = 1.0 / r;
   const double big_r = geometry.robot_radius_m;
   const double normal_n = params.mass_kg * params.gravity_mps2 / n;
   const double grip_limit = params.friction_static * normal_n;
@@ -49,8 +50,8 @@ void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& dr
     double& w = body.wheel_omega_radps[i];
     double f = 0.0;
     if (!body.slipping[i]) {
-      w = floor_speed / r;
-      f = std::clamp(kv * (set - w), -params.motor_max_torque_nm, params.motor_max_torque_nm) / r;
+      w = floor_speed * inv_r;
+      f = std::clamp(kv * (set - w), -params.motor_max_torque_nm, params.motor_max_torque_nm) * inv_r;
       if (std::abs(f) > grip_limit) body.slipping[i] = true;
     }
     if (body.slipping[i]) {
@@ -73,11 +74,26 @@ void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& dr
   body.vel_mps += accel * dt_s;
   body.omega_radps += torque / params.inertia_kgm2 * dt_s;
   body.pos_m += body.vel_mps * dt_s;
-  body.theta_rad = wrap_angle(body.theta_rad + body.omega_radps * dt_s);
+  const double dtheta = body.omega_radps * dt_s;
+  body.theta_rad += dtheta;
+  if (body.theta_rad >= kPi || body.theta_rad < -kPi) body.theta_rad = wrap_angle(body.theta_rad);
+  if (std::abs(dtheta) < 0.05) {
+    // Rotate the cached cos/sin by dtheta (Taylor series, error below 1e-12 per step) and renormalise; this
+    // replaces a sincos call per robot and step.
+    const double d2 = dtheta * dtheta;
+    const double cd = 1.0 - d2 / 2.0 + d2 * d2 / 24.0 - d2 * d2 * d2 / 720.0;
+    const double sd = dtheta * (1.0 - d2 / 6.0 + d2 * d2 / 120.0);
+    const double c = c0 * cd - s0 * sd;
+    const double sn = s0 * cd + c0 * sd;
+    const double inv = 1.5 - 0.5 * (c * c + sn * sn);  // one Newton step of 1/sqrt near 1
+    body.cos_theta = c * inv;
+    body.sin_theta = sn * inv;
+  } else {
+    body.cos_theta = std::cos(body.theta_rad);
+    body.sin_theta = std::sin(body.theta_rad);
+  }
 
   // Re-grip when the rim and floor speeds have met (the slip changed sign or vanished).
-  body.cos_theta = std::cos(body.theta_rad);
-  body.sin_theta = std::sin(body.theta_rad);
   const double c1 = body.cos_theta;
   const double s1 = body.sin_theta;
   const Vec2 v_after(c1 * body.vel_mps.x() + s1 * body.vel_mps.y(), -s1 * body.vel_mps.x() + c1 * body.vel_mps.y());
@@ -88,7 +104,7 @@ void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& dr
       const double f_sign = sign(r * body.wheel_omega_radps[i] - floor_speed);
       if (std::abs(slip) < 0.01 || f_sign == 0.0) body.slipping[i] = false;
     }
-    if (!body.slipping[i]) body.wheel_omega_radps[i] = floor_speed / r;
+    if (!body.slipping[i]) body.wheel_omega_radps[i] = floor_speed * inv_r;
     body.wheel_angle_rad[i] += body.wheel_omega_radps[i] * dt_s;
   }
 }

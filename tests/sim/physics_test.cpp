@@ -26,7 +26,8 @@ TEST(sim_random, same_seed_same_stream_other_seed_differs) {
 TEST(sim_random, uniform_and_normal_moments) {
   Rng rng(7);
   constexpr int kN = 200000;
-  double su = 0, sn = 0, sn2 = 0;
+  double su = 0, sn = 0, sn2 = 0, sn4 = 0;
+  int beyond3 = 0;
   for (int i = 0; i < kN; ++i) {
     const double u = rng.uniform();
     ASSERT_GE(u, 0.0);
@@ -35,11 +36,17 @@ TEST(sim_random, uniform_and_normal_moments) {
     const double n = rng.normal(1.0, 2.0);
     sn += n;
     sn2 += n * n;
+    const double z = (n - 1.0) / 2.0;
+    sn4 += z * z * z * z;
+    if (std::abs(z) > 3.0) ++beyond3;
   }
   EXPECT_NEAR(su / kN, 0.5, 0.005);
   const double mean = sn / kN;
   EXPECT_NEAR(mean, 1.0, 0.02);
   EXPECT_NEAR(std::sqrt(sn2 / kN - mean * mean), 2.0, 0.02);
+  EXPECT_NEAR(sn4 / kN, 3.0, 0.1);  // kurtosis of a normal
+  // P(|z| > 3) = 0.0027: 540 of 200000, sd about 23.
+  EXPECT_NEAR(beyond3, 540, 100);
 }
 
 TEST(sim_ball, slides_then_rolls_from_the_switch_fraction) {

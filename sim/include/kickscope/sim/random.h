@@ -19,15 +19,13 @@ class Rng {
   uint32_t below(uint32_t n);
   /// True with probability p.
   bool chance(double p) { return uniform() < p; }
-  /// Normal(mean, sigma) by Marsaglia's polar method (the second value is kept for the next call).
+  /// Normal(mean, sigma) by the ziggurat method (Marsaglia and Tsang 2000), tables built at first use.
   double normal(double mean, double sigma);
   /// A new generator whose stream is independent of this one (for sub-systems that must not shift each other).
   Rng split();
 
  private:
   uint64_t s_[4];
-  double spare_ = 0.0;
-  bool has_spare_ = false;
 };
 
 }  // namespace kickscope::sim
