@@ -256,6 +256,8 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   k.dir = after.vel_mps.normalized();
   // The window-average speed lags the initial speed by the sliding deceleration over half the window.
   k.speed_mps = after.vel_mps.norm() + std::abs(ball_model.acc_slide_mps2) * 0.5 * ec.fit_window_s;
+  // Faster than any ball can be kicked (SSL limit 6.5 m/s): a jump between two candidates, not a kick.
+  if (k.speed_mps > config.tracking.ball_max_speed_mps) return;
   for (size_t i = *idx; i < window.size() && window[i].ball.t_s - k.t_s <= 3 * ec.fit_window_s; ++i) {
     if (window[i].ball.z_m && *window[i].ball.z_m >= ec.chip_min_height_m) k.chipped = true;
   }

@@ -201,9 +201,8 @@ Result<std::vector<DetectionFrame>> read_tracking_csv(const std::string& ball_pa
     s = read_rows(robots_path, options.robots, true, options, rows);
     if (!s) return s.error();
   }
-  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
-    return a.t_s != b.t_s ? a.t_s < b.t_s : a.camera < b.camera;
-  });
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const Row& a, const Row& b) { return a.t_s != b.t_s ? a.t_s < b.t_s : a.camera < b.camera; });
   std::vector<DetectionFrame> frames;
   for (const auto& r : rows) {
     if (frames.empty() || frames.back().t_capture_s != r.t_s || frames.back().camera_id != r.camera) {

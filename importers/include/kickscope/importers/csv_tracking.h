@@ -15,18 +15,18 @@ struct CsvColumns {
   std::string time = "timestamp";
   std::string x = "position_x";
   std::string y = "position_y";
-  std::string team = "team";              ///< robots
-  std::string id = "robot_id";            ///< robots
-  std::string orientation = "position_w"; ///< robots, radians; optional
-  std::string confidence;                 ///< optional, 0..1 (default 1)
-  std::string camera;                     ///< optional camera id (default 0)
+  std::string team = "team";               ///< robots
+  std::string id = "robot_id";             ///< robots
+  std::string orientation = "position_w";  ///< robots, radians; optional
+  std::string confidence;                  ///< optional, 0..1 (default 1)
+  std::string camera;                      ///< optional camera id (default 0)
 };
 
 struct CsvOptions {
   CsvColumns ball;
   CsvColumns robots;
-  double length_to_m = 0.001;  ///< the files' length unit in metres (RobôCIn: millimetres)
-  double time_to_s = 1.0;      ///< the files' time unit in seconds
+  double length_to_m = 0.001;                  ///< the files' length unit in metres (RobôCIn: millimetres)
+  double time_to_s = 1.0;                      ///< the files' time unit in seconds
   std::string yellow_label = "robots_yellow";  ///< value of the team column for yellow robots
   std::string blue_label = "robots_blue";
 };
