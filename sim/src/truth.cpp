@@ -135,6 +135,18 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
       outcome = same_robot ? "retouched" : same_team ? "complete" : "intercepted";
     }
   }
+  if (toucher && !same_robot) {
+    // The first touch after a kick by another robot: a reception (team-mate) or an interception (opponent).
+    Json j = header(t_s, same_team ? "reception" : "interception");
+    j["team"] = team_name(toucher->team);
+    j["robot"] = toucher->id;
+    j["pos"] = xy(pos_m);
+    j["kick_t"] = t_json(k.t_s);
+    j["kick_team"] = team_name(k.team);
+    j["kick_robot"] = k.robot;
+    j["kick_intent"] = std::string(to_string(k.intent));
+    push(t_s, j.dump());
+  }
   if (toucher && !same_team) counts_.interceptions += 1;
   if (k.intent == KickIntent::kShot) {
     if (outcome == "goal" || outcome == "saved") counts_.shots_on_target += 1;

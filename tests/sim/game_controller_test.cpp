@@ -1,6 +1,8 @@
 // The simulator's game controller: kick-off sequence, goals, ball out, placement, free kicks, halves.
 #include "kickscope/sim/game_controller.h"
 
+#include "kickscope/sim/ball.h"
+
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -188,6 +190,44 @@ TEST(sim_game_controller, no_progress_leads_to_force_start) {
   EXPECT_EQ(d.gc.command(), Command::kStop);
   d.run(2.1);
   EXPECT_EQ(d.gc.command(), Command::kForceStart);
+}
+
+}  // namespace
+}  // namespace kickscope::sim
+
+namespace kickscope::sim {
+namespace {
+
+TEST(sim_game_controller, ball_rolled_into_the_goal_by_physics_is_a_goal) {
+  GameControllerConfig cfg = config();
+  GameController gc(cfg);
+  const auto walls = field_walls(cfg.field);
+  BallParams p;
+  BallState ball;
+  GameInput in;
+  double t = kT0;
+  auto step = [&](double dt) {
+    t += dt;
+    in.ball_pos_m = ball.pos_m;
+    in.ball_vel_mps = ball.vel_mps;
+    GameAction a = gc.update(t, in);
+    if (a.teleport_ball_m) ball = BallState{*a.teleport_ball_m};
+    step_ball_motion(ball, p, dt);
+    collide_ball_with_walls(ball, p, walls, cfg.field.goal_height_m);
+  };
+  while (gc.command() != Command::kNormalStart) step(0.0025);
+  // Blue kicks from its own half towards the -x goal, which yellow defends in the first half.
+  ball.pos_m = Vec2(-3.0, 0.3);
+  kick_ball(ball, Vec2(-5.0, -0.1), 0.0);
+  in.last_touch_team = in.last_kick_team = TeamColor::kBlue;
+  in.last_touch_bot = in.last_kick_bot = 2;
+  in.last_kick_pos_m = ball.pos_m;
+  for (int i = 0; i < 800 && gc.command() == Command::kNormalStart; ++i) step(0.0025);
+  EXPECT_EQ(gc.command(), Command::kStop);
+  EXPECT_EQ(gc.team(TeamColor::kBlue).score, 1u);
+  EXPECT_EQ(gc.team(TeamColor::kYellow).score, 0u);
+  EXPECT_LT(ball.pos_m.x(), -cfg.field.half_length());
+  EXPECT_GE(ball.pos_m.x(), -cfg.field.half_length() - cfg.field.goal_depth_m);
 }
 
 }  // namespace

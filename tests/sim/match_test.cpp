@@ -168,8 +168,8 @@ TEST(sim_match, division_a_has_four_cameras_and_eleven_robots) {
 
 TEST(sim_match, ten_minute_division_b_match_looks_like_football) {
   const auto dir = scratch_dir();
-  SimConfig c;
-  c.seed = 1;
+  SimConfig c;  // the CLI defaults: Division B, 6 v 6, 600 s
+  c.seed = 4;
   c.out_path = (dir / "match.log").string();
   auto r = run_match(c);
   ASSERT_TRUE(r.ok()) << r.error().message;
@@ -212,6 +212,8 @@ TEST(sim_match, ten_minute_division_b_match_looks_like_football) {
   EXPECT_EQ(types["kick"], k.kicks);
   EXPECT_GT(types["referee_command"], 10u);
   EXPECT_GT(types["possession"], 10u);
+  EXPECT_EQ(types["interception"], k.interceptions);
+  EXPECT_GE(types["reception"], k.passes_completed);
 }
 
 struct BadCase {
