@@ -192,4 +192,33 @@ class Scenario {
   std::vector<Vec2> raw_;
 };
 
+/// A short match: a completed yellow pass, a yellow goal from the near band, a blue shot saved by the keeper,
+/// with a STOP and two force starts in between.
+inline MatchResult short_match(ScenarioOptions options = {}) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s(options);
+  s.robots = {{TeamColor::kYellow, 1, Vec2(1.0, 0.5)},  {TeamColor::kYellow, 2, Vec2(3.7, -1.1)},
+              {TeamColor::kYellow, 0, Vec2(-4.4, 0.0)}, {TeamColor::kBlue, 0, Vec2(4.4, 1.5)},
+              {TeamColor::kBlue, 1, Vec2(3.0, 1.5)},    {TeamColor::kBlue, 2, Vec2(-2.5, 0.3)}};
+  s.blue_keeper = 0;
+  s.yellow_keeper = 0;
+  s.give_ball(0, s.robots[1].pos_m);
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(s.robots[1].pos_m, 4.0);
+  s.run(a, 1.5);
+  s.kick(Vec2(4.5, 0.2), 5.0);
+  s.run(a, 1.0);
+  s.referee(Command::kStop);
+  s.score(TeamColor::kYellow);
+  s.give_ball(5, Vec2(-4.5, 0.0));
+  s.run(a, 0.5);
+  s.referee(Command::kForceStart);
+  s.run(a, 0.3);
+  s.kick(Vec2(-4.5, 0.0), 5.0);  // at the yellow keeper
+  s.run(a, 1.5);
+  return a.finish();
+}
+
 }  // namespace kickscope::analysis::testing
