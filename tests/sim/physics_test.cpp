@@ -244,3 +244,48 @@ TEST(sim_robot, traction_limits_the_acceleration) {
 
 }  // namespace
 }  // namespace kickscope::sim
+
+#include "kickscope/firmware/robot_controller.h"
+
+namespace kickscope::sim {
+namespace {
+
+TEST(sim_robot, firmware_controller_tracks_a_command_on_the_simulated_body) {
+  const firmware::ControllerConfig cfg = firmware::ControllerConfig::match();
+  firmware::RobotController controller(cfg);
+  const DriveModel drive = make_drive(cfg.geometry);
+  RobotParams params;
+  RobotBody body;
+  Sensors sensors;
+  Rng rng(3);
+  firmware::MotionCommand cmd;
+  cmd.vx_mps = 1.5f;
+  cmd.vy_mps = -0.5f;
+  cmd.omega_radps = 1.0f;
+  firmware::ActuatorOutputs out;
+  // 200 Hz control over a 400 Hz body, as in a match; local velocity compared after 1.5 s.
+  for (int i = 0; i < 600; ++i) {
+    if (i % 2 == 0) {
+      const SensorReading r = sensors.read(body, params, cfg.geometry.num_wheels, 2 * kDt, rng);
+      firmware::RobotSensors s;
+      s.t_s = static_cast<float>(i * kDt);
+      s.wheel_speed_radps = r.wheel_speed_radps;
+      s.gyro_z_radps = r.gyro_z_radps;
+      s.accel_x_mps2 = r.accel_x_mps2;
+      s.accel_y_mps2 = r.accel_y_mps2;
+      s.battery_v = 16.0f;
+      s.link_ok = true;
+      out = controller.tick(cmd, s, static_cast<float>(2 * kDt));
+    }
+    step_robot(body, params, drive, out.wheel_speed_radps, kDt);
+  }
+  const Vec2 v_local(body.cos_theta * body.vel_mps.x() + body.sin_theta * body.vel_mps.y(),
+                     -body.sin_theta * body.vel_mps.x() + body.cos_theta * body.vel_mps.y());
+  EXPECT_NEAR(v_local.x(), 1.5, 0.1);
+  EXPECT_NEAR(v_local.y(), -0.5, 0.1);
+  EXPECT_NEAR(body.omega_radps, 1.0, 0.1);
+  for (bool s : body.slipping) EXPECT_FALSE(s);
+}
+
+}  // namespace
+}  // namespace kickscope::sim
