@@ -27,6 +27,7 @@ struct TrackingConfig {
   double robot_timeout_s = 1.0;     ///< robots not seen for longer are dropped
   bool use_tracker_packets = true;  ///< prefer tracker packets (type 5) while they arrive
   double tracker_timeout_s = 0.5;   ///< no tracker packet for longer: fall back to raw detections
+  bool operator==(const TrackingConfig&) const = default;
 };
 
 /// Touches, kicks and their classification.
@@ -47,12 +48,14 @@ struct EventConfig {
   double shot_goal_margin_m = 0.1;          ///< beyond the posts, along the goal line
   double goal_match_window_s = 15.0;        ///< a goal is matched to a kick at most this long before it
   double pass_max_s = 6.0;                  ///< reception later than this after the kick: no pass
+  bool operator==(const EventConfig&) const = default;
 };
 
 /// Sampling of running play.
 struct SamplingConfig {
   double offside_sample_hz = 10.0;
   double tracked_sample_hz = 10.0;  ///< 0: no tracked samples stored
+  bool operator==(const SamplingConfig&) const = default;
 };
 
 struct AnalysisConfig {
