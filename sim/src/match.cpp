@@ -248,6 +248,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   const FieldGeometry field = cfg.division == 'A' ? ssl_2024::division_a() : ssl_2024::division_b();
   ssl_log::WriterOptions wopt;
   wopt.gzip = ends_with(cfg.out_path, ".gz");
+  wopt.gzip_level = cfg.gzip_level;
   auto writer_r = ssl_log::LogWriter::create(cfg.out_path, wopt);
   if (!writer_r.ok()) return writer_r.error();
   ssl_log::LogWriter writer = std::move(writer_r).value();

@@ -93,17 +93,13 @@ void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& dr
     body.sin_theta = std::sin(body.theta_rad);
   }
 
-  // Re-grip when the rim and floor speeds have met (the slip changed sign or vanished).
+  // Re-grip once rim and floor speed are within 0.01 m/s (an overshoot reverses the friction force instead).
   const double c1 = body.cos_theta;
   const double s1 = body.sin_theta;
   const Vec2 v_after(c1 * body.vel_mps.x() + s1 * body.vel_mps.y(), -s1 * body.vel_mps.x() + c1 * body.vel_mps.y());
   for (int i = 0; i < n; ++i) {
     const double floor_speed = dir[i].dot(v_after) + big_r * body.omega_radps;
-    if (body.slipping[i]) {
-      const double slip = r * body.wheel_omega_radps[i] - floor_speed;
-      const double f_sign = sign(r * body.wheel_omega_radps[i] - floor_speed);
-      if (std::abs(slip) < 0.01 || f_sign == 0.0) body.slipping[i] = false;
-    }
+    if (body.slipping[i] && std::abs(r * body.wheel_omega_radps[i] - floor_speed) < 0.01) body.slipping[i] = false;
     if (!body.slipping[i]) body.wheel_omega_radps[i] = floor_speed * inv_r;
     body.wheel_angle_rad[i] += body.wheel_omega_radps[i] * dt_s;
   }
