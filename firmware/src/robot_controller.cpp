@@ -6,22 +6,14 @@
 
 namespace kickscope::firmware {
 
-EncoderEstimator::EncoderEstimator(const control::WheelGeometry& geometry, float filter_tau_s, bool use_gyro)
-    : kinematics_(geometry), use_gyro_(use_gyro) {
-  for (control::LowPass& f : filters_) f.set_time_constant(filter_tau_s);
+namespace {
+
+KalmanEstimatorConfig with_geometry(KalmanEstimatorConfig config, const control::WheelGeometry& geometry) {
+  config.geometry = geometry;
+  return config;
 }
 
-void EncoderEstimator::update(const RobotSensors& sensors, const ActuatorOutputs& /*previous_outputs*/, float dt_s) {
-  const control::BodyVelocity raw = kinematics_.body_velocity(sensors.wheel_speed_radps);
-  estimate_.vx_mps = filters_[0].update(raw.vx_mps, dt_s);
-  estimate_.vy_mps = filters_[1].update(raw.vy_mps, dt_s);
-  estimate_.omega_radps = filters_[2].update(use_gyro_ ? sensors.gyro_z_radps : raw.omega_radps, dt_s);
-}
-
-void EncoderEstimator::reset() {
-  for (control::LowPass& f : filters_) f.reset(0.0f);
-  estimate_ = {};
-}
+}  // namespace
 
 ControllerConfig ControllerConfig::trapezoid_test() {
   ControllerConfig c;
@@ -49,6 +41,7 @@ RobotController::RobotController(const ControllerConfig& config)
     : config_(config),
       kinematics_(config.geometry),
       encoder_estimator_(config.geometry, config.estimator_tau_s, config.omega_from_gyro),
+      kalman_estimator_(with_geometry(config.kalman, config.geometry)),
       ramp_xy_(config.translation),
       ramp_omega_({config.max_alpha_radps2, config.max_omega_radps}),
       pid_vx_(config.pid_xy),
@@ -58,6 +51,7 @@ RobotController::RobotController(const ControllerConfig& config)
 
 void RobotController::reset() {
   encoder_estimator_.reset();
+  kalman_estimator_.reset();
   if (external_estimator_ != nullptr) external_estimator_->reset();
   ramp_xy_.reset(control::Vec2f::Zero());
   ramp_omega_.reset(0.0f);
@@ -89,7 +83,10 @@ ActuatorOutputs RobotController::tick(const MotionCommand& command, const RobotS
   const control::Vec2f ref = ramp_xy_.update(target, dt_s);
   const float ref_omega = ramp_omega_.update(target_omega, dt_s);
 
-  VelocityEstimator& estimator = external_estimator_ != nullptr ? *external_estimator_ : encoder_estimator_;
+  VelocityEstimator& builtin = config_.estimator == EstimatorKind::kKalman
+                                   ? static_cast<VelocityEstimator&>(kalman_estimator_)
+                                   : static_cast<VelocityEstimator&>(encoder_estimator_);
+  VelocityEstimator& estimator = external_estimator_ != nullptr ? *external_estimator_ : builtin;
   estimator.update(sensors, last_outputs_, dt_s);
   const control::BodyVelocity est = estimator.estimate();
 

@@ -10,30 +10,14 @@
 #include "kickscope/core/control/omni.h"
 #include "kickscope/core/control/pid.h"
 #include "kickscope/core/control/profile.h"
+#include "kickscope/firmware/velocity_estimator.h"
 
 namespace kickscope::firmware {
-
-/// What the robot measures each tick. Wheel speeds follow control::OmniKinematics' convention.
-struct RobotSensors {
-  float t_s = 0.0f;                                ///< robot clock
-  std::array<float, 4> wheel_speed_radps{};        ///< encoder speeds
-  float gyro_z_radps = 0.0f;                       ///< CCW
-  float accel_x_mps2 = 0.0f, accel_y_mps2 = 0.0f;  ///< local frame (x forward, y left)
-  float battery_v = 0.0f;
-  bool link_ok = true;  ///< a valid command arrived since the previous tick
-};
 
 /// What the AI commands: velocity in the robot's LOCAL frame (x forward, y left, CCW).
 struct MotionCommand {
   float vx_mps = 0.0f, vy_mps = 0.0f, omega_radps = 0.0f;
   float kick_speed_mps = 0.0f;  ///< 0 = do not kick; otherwise kick (or chip) at the next contact
-  bool chip = false;
-  float dribbler_rpm = 0.0f;
-};
-
-struct ActuatorOutputs {
-  std::array<float, 4> wheel_speed_radps{};  ///< setpoints for the motor speed loops (unused wheels 0)
-  float kick_speed_mps = 0.0f;
   bool chip = false;
   float dribbler_rpm = 0.0f;
 };
@@ -50,36 +34,10 @@ struct ControllerTelemetry {
   uint8_t status = kStatusOk;
 };
 
-/// Body velocity estimator behind a small interface (a later issue adds an encoder + IMU Kalman filter).
-class VelocityEstimator {
- public:
-  /// Called once per tick with this tick's sensors and the previous tick's outputs.
-  virtual void update(const RobotSensors& sensors, const ActuatorOutputs& previous_outputs, float dt_s) = 0;
-  virtual control::BodyVelocity estimate() const = 0;
-  virtual void reset() = 0;
-
- protected:
-  VelocityEstimator() = default;
-  VelocityEstimator(const VelocityEstimator&) = default;
-  VelocityEstimator& operator=(const VelocityEstimator&) = default;
-  ~VelocityEstimator() = default;
-};
-
-/// Encoder-only estimate: least-squares body velocity from the wheel speeds, low-pass filtered; omega from the
-/// gyro instead when `use_gyro`.
-class EncoderEstimator final : public VelocityEstimator {
- public:
-  EncoderEstimator() = default;
-  EncoderEstimator(const control::WheelGeometry& geometry, float filter_tau_s, bool use_gyro);
-  void update(const RobotSensors& sensors, const ActuatorOutputs& previous_outputs, float dt_s) override;
-  control::BodyVelocity estimate() const override { return estimate_; }
-  void reset() override;
-
- private:
-  control::OmniKinematics kinematics_;
-  std::array<control::LowPass, 3> filters_{};
-  bool use_gyro_ = false;
-  control::BodyVelocity estimate_;
+/// Which built-in estimator the controller uses (an external one set with set_estimator() overrides both).
+enum class EstimatorKind : uint8_t {
+  kEncoder,  ///< EncoderEstimator: encoders only (optionally omega from the gyro)
+  kKalman,   ///< KalmanVelocityEstimator: encoders + IMU with slip gating
 };
 
 struct ControllerConfig {
@@ -96,8 +54,10 @@ struct ControllerConfig {
   float feedforward_gain = 1.0f;
   float estimator_tau_s = 0.002f;
   bool omega_from_gyro = false;
-  float link_timeout_s = 0.1f;  ///< stop after this long without link_ok
-  float low_battery_v = 14.4f;  ///< 4S LiPo at 3.6 V per cell
+  EstimatorKind estimator = EstimatorKind::kEncoder;
+  KalmanEstimatorConfig kalman;  ///< used when estimator is kKalman (its geometry is replaced by `geometry`)
+  float link_timeout_s = 0.1f;   ///< stop after this long without link_ok
+  float low_battery_v = 14.4f;   ///< 4S LiPo at 3.6 V per cell
   float battery_filter_tau_s = 1.0f;
 
   /// Defaults for the trapezoid tests (2 m/s^2, 2 m/s, KIKS 2024 TDP section 3.1) at 1 kHz.
@@ -116,7 +76,7 @@ class RobotController {
   ActuatorOutputs tick(const MotionCommand& command, const RobotSensors& sensors, float dt_s);
   const ControllerTelemetry& telemetry() const { return telemetry_; }
 
-  /// Replaces the built-in encoder estimator (not owned; nullptr restores the built-in one).
+  /// Replaces the built-in estimator (not owned; nullptr restores the built-in one).
   void set_estimator(VelocityEstimator* estimator) { external_estimator_ = estimator; }
   /// Clears ramps, PIDs and the estimator (robot at rest).
   void reset();
@@ -127,6 +87,7 @@ class RobotController {
   ControllerConfig config_;
   control::OmniKinematics kinematics_;
   EncoderEstimator encoder_estimator_;
+  KalmanVelocityEstimator kalman_estimator_;
   VelocityEstimator* external_estimator_ = nullptr;
   control::VelocityRamp2D ramp_xy_;
   control::VelocityRamp ramp_omega_;
