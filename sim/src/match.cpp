@@ -318,7 +318,6 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   GameInput gin;
   bool kickoff_pending = false;
   TeamColor kickoff_team = TeamColor::kUnknown;
-  Vec2 kickoff_spot = Vec2::Zero();
   std::deque<Snapshot> snapshots;
   const size_t view_delay_ticks = static_cast<size_t>(std::max(0L, std::lround(cfg.ai_view_delay_s * cfg.ai_hz)));
   double next_ai_s = 0.0;
@@ -399,7 +398,6 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
         if (c == Command::kStop || c == Command::kHalt) truth.play_stopped(n.t_s, ball.pos_m);
         if (c == Command::kPrepareKickoffYellow || c == Command::kPrepareKickoffBlue) {
           kickoff_pending = true;
-          kickoff_spot = Vec2::Zero();
           kickoff_team = command_team(c);
         } else if (c != Command::kNormalStart) {
           kickoff_pending = false;
@@ -412,7 +410,8 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
                      c == Command::kDirectFreeBlue || c == Command::kIndirectFreeYellow ||
                      c == Command::kIndirectFreeBlue);
     }
-    if (kickoff_pending && gc.command() == Command::kNormalStart && (ball.pos_m - kickoff_spot).norm() > 0.05) {
+    // The kick-off has been taken once the ball left the centre spot.
+    if (kickoff_pending && gc.command() == Command::kNormalStart && ball.pos_m.norm() > 0.05) {
       kickoff_pending = false;
     }
 

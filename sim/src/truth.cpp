@@ -78,8 +78,6 @@ void TruthRecorder::touch(double t_s, TeamColor team, uint32_t robot, const Vec2
     push(t_s, p.dump());
     possession_ = team;
   }
-  possession_robot_ = robot;
-  last_touch_was_kick_ = false;
 }
 
 void TruthRecorder::kick(const KickInfo& k) {
@@ -113,8 +111,6 @@ void TruthRecorder::kick(const KickInfo& k) {
     // A kick is a touch too: the kicker's team has the ball.
     possession_ = k.team;
   }
-  possession_robot_ = k.robot;
-  last_touch_was_kick_ = true;
 }
 
 void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std::optional<RobotSnapshot> toucher,
@@ -251,7 +247,6 @@ void TruthRecorder::ball_stopped(double t_s, const Vec2& pos_m) {
 void TruthRecorder::play_stopped(double t_s, const Vec2& ball_pos_m) {
   ball_stopped(t_s, ball_pos_m);
   possession_ = TeamColor::kUnknown;
-  possession_robot_.reset();
 }
 
 void TruthRecorder::referee_command(double t_s, Command command, uint32_t counter, Stage stage) {

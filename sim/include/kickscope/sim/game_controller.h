@@ -39,7 +39,6 @@ struct GameInput {
   TeamColor last_kick_team = TeamColor::kUnknown;
   std::optional<uint32_t> last_kick_bot;
   std::optional<Vec2> last_kick_pos_m;
-  double nearest_robot_to_ball_m = 1e9;
 };
 
 /// Something the world must do now (the controller cannot move the ball itself).

@@ -98,8 +98,6 @@ class TruthRecorder {
   std::vector<Event> events_;
   std::optional<KickInfo> pending_;
   TeamColor possession_ = TeamColor::kUnknown;
-  std::optional<uint32_t> possession_robot_;
-  bool last_touch_was_kick_ = false;
   bool live_ = false;
   TruthCounts counts_;
 };
