@@ -20,13 +20,14 @@ int cmd_sim(const Args& args) {
                                                  "A (12 x 9 m, 4 cameras) or B (9 x 6 m, 2 cameras)")(
       "players", po::value<int>(&c.players_per_team)->default_value(c.players_per_team), "robots per team, 1..11")(
       "seed", po::value<uint64_t>(&c.seed)->default_value(c.seed), "random seed (same seed, same bytes)")(
-      "duration", po::value<double>(&c.duration_s)->default_value(c.duration_s),
+      "duration", po::value<double>(&c.duration_s)->default_value(c.duration_s, "600"),
       "playing time of both halves in seconds")("out", po::value<std::string>(&c.out_path),
                                                 "output log; .gz compresses; truth goes to <name>.truth.jsonl")(
       "tracker", po::bool_switch(&c.tracker), "also write tracker packets (type 5)")(
-      "noise-mm", po::value<double>(&noise_mm)->default_value(noise_mm), "vision position noise (sigma, mm)")(
-      "noise-deg", po::value<double>(&noise_deg)->default_value(noise_deg), "vision orientation noise (sigma, deg)")(
-      "miss-rate", po::value<double>(&c.noise.miss_rate)->default_value(c.noise.miss_rate),
+      "noise-mm", po::value<double>(&noise_mm)->default_value(noise_mm, "3"), "vision position noise (sigma, mm)")(
+      "noise-deg", po::value<double>(&noise_deg)->default_value(noise_deg, "2"),
+      "vision orientation noise (sigma, deg)")(
+      "miss-rate", po::value<double>(&c.noise.miss_rate)->default_value(c.noise.miss_rate, "0.03"),
       "probability that a camera misses an object in a frame")(
       "yellow-name", po::value<std::string>(&c.yellow_name)->default_value(c.yellow_name), "yellow team name")(
       "blue-name", po::value<std::string>(&c.blue_name)->default_value(c.blue_name), "blue team name");

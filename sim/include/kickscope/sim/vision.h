@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "kickscope/core/units.h"
 #include "kickscope/core/world.h"
 #include "kickscope/sim/ball.h"
 #include "kickscope/sim/random.h"
@@ -12,9 +13,9 @@ namespace kickscope::sim {
 
 struct VisionNoise {
   double position_sigma_m = 0.003;
-  double orientation_sigma_rad = 0.0349066;  ///< 2 degrees
-  double miss_rate = 0.03;                   ///< per object and frame
-  double false_ball_rate = 0.01;             ///< per camera frame: a low-confidence ball candidate
+  double orientation_sigma_rad = deg_to_rad(2.0);
+  double miss_rate = 0.03;        ///< per object and frame
+  double false_ball_rate = 0.01;  ///< per camera frame: a low-confidence ball candidate
 };
 
 /// One camera: the rectangle of the field it sees (its quadrant/half plus the overlap) and its calibration.
