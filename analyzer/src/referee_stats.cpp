@@ -7,12 +7,18 @@ namespace kickscope::analysis {
 
 std::string_view to_string(EventCategory c) {
   switch (c) {
-    case EventCategory::kBallOut: return "ball out of field";
-    case EventCategory::kStoppingFoul: return "stopping foul";
-    case EventCategory::kNonStoppingFoul: return "non-stopping foul";
-    case EventCategory::kFoulBallOutOfPlay: return "foul while ball out of play";
-    case EventCategory::kGoal: return "goal";
-    case EventCategory::kOther: return "other";
+    case EventCategory::kBallOut:
+      return "ball out of field";
+    case EventCategory::kStoppingFoul:
+      return "stopping foul";
+    case EventCategory::kNonStoppingFoul:
+      return "non-stopping foul";
+    case EventCategory::kFoulBallOutOfPlay:
+      return "foul while ball out of play";
+    case EventCategory::kGoal:
+      return "goal";
+    case EventCategory::kOther:
+      return "other";
   }
   return "?";
 }
@@ -63,16 +69,26 @@ EventCategory category_of(GameEventType t) {
 
 std::string_view to_string(CommandGroup g) {
   switch (g) {
-    case CommandGroup::kRunning: return "running";
-    case CommandGroup::kStop: return "stop";
-    case CommandGroup::kHalt: return "halt";
-    case CommandGroup::kHaltSubstitution: return "halt (robot substitution)";
-    case CommandGroup::kBallPlacement: return "ball placement";
-    case CommandGroup::kFreeKick: return "free kick";
-    case CommandGroup::kKickoff: return "kick-off";
-    case CommandGroup::kPenalty: return "penalty";
-    case CommandGroup::kTimeout: return "timeout";
-    case CommandGroup::kCount: break;
+    case CommandGroup::kRunning:
+      return "running";
+    case CommandGroup::kStop:
+      return "stop";
+    case CommandGroup::kHalt:
+      return "halt";
+    case CommandGroup::kHaltSubstitution:
+      return "halt (robot substitution)";
+    case CommandGroup::kBallPlacement:
+      return "ball placement";
+    case CommandGroup::kFreeKick:
+      return "free kick";
+    case CommandGroup::kKickoff:
+      return "kick-off";
+    case CommandGroup::kPenalty:
+      return "penalty";
+    case CommandGroup::kTimeout:
+      return "timeout";
+    case CommandGroup::kCount:
+      break;
   }
   return "?";
 }
@@ -85,30 +101,43 @@ bool is_playing_stage(Stage s) {
 CommandGroup command_group(Command c, bool robot_substitution) {
   switch (c) {
     case Command::kNormalStart:
-    case Command::kForceStart: return CommandGroup::kRunning;
-    case Command::kStop: return CommandGroup::kStop;
-    case Command::kHalt: return robot_substitution ? CommandGroup::kHaltSubstitution : CommandGroup::kHalt;
+    case Command::kForceStart:
+      return CommandGroup::kRunning;
+    case Command::kStop:
+      return CommandGroup::kStop;
+    case Command::kHalt:
+      return robot_substitution ? CommandGroup::kHaltSubstitution : CommandGroup::kHalt;
     case Command::kBallPlacementYellow:
-    case Command::kBallPlacementBlue: return CommandGroup::kBallPlacement;
+    case Command::kBallPlacementBlue:
+      return CommandGroup::kBallPlacement;
     case Command::kDirectFreeYellow:
     case Command::kDirectFreeBlue:
     case Command::kIndirectFreeYellow:
-    case Command::kIndirectFreeBlue: return CommandGroup::kFreeKick;
+    case Command::kIndirectFreeBlue:
+      return CommandGroup::kFreeKick;
     case Command::kPrepareKickoffYellow:
-    case Command::kPrepareKickoffBlue: return CommandGroup::kKickoff;
+    case Command::kPrepareKickoffBlue:
+      return CommandGroup::kKickoff;
     case Command::kPreparePenaltyYellow:
-    case Command::kPreparePenaltyBlue: return CommandGroup::kPenalty;
+    case Command::kPreparePenaltyBlue:
+      return CommandGroup::kPenalty;
     case Command::kTimeoutYellow:
-    case Command::kTimeoutBlue: return CommandGroup::kTimeout;
-    default: return CommandGroup::kStop;  // unknown values: a stoppage
+    case Command::kTimeoutBlue:
+      return CommandGroup::kTimeout;
+    default:
+      return CommandGroup::kStop;  // unknown values: a stoppage
   }
 }
 
 namespace {
 
-bool is_goal_command(Command c) { return c == Command::kGoalYellow || c == Command::kGoalBlue; }
+bool is_goal_command(Command c) {
+  return c == Command::kGoalYellow || c == Command::kGoalBlue;
+}
 
-TeamRefereeStats& team_of(RefereeStats& s, TeamColor c) { return c == TeamColor::kBlue ? s.blue : s.yellow; }
+TeamRefereeStats& team_of(RefereeStats& s, TeamColor c) {
+  return c == TeamColor::kBlue ? s.blue : s.yellow;
+}
 
 }  // namespace
 
@@ -187,8 +216,8 @@ void RefereeStatsBuilder::add(const RefereeMessage& m) {
   s_.end_t_s = std::max(s_.end_t_s.value_or(t), t);
   last_packet_t_s_ = std::max(last_packet_t_s_, t);
   if (std::find(s_.stages.begin(), s_.stages.end(), m.stage) == s_.stages.end()) s_.stages.push_back(m.stage);
-  if (m.stage == Stage::kExtraFirstHalf || m.stage == Stage::kExtraSecondHalf ||
-      m.stage == Stage::kExtraFirstHalfPre || m.stage == Stage::kExtraSecondHalfPre) {
+  if (m.stage == Stage::kExtraFirstHalf || m.stage == Stage::kExtraSecondHalf || m.stage == Stage::kExtraFirstHalfPre ||
+      m.stage == Stage::kExtraSecondHalfPre) {
     s_.extra_time = true;
   }
   if (m.stage == Stage::kPenaltyShootout) s_.shootout = true;

@@ -2,6 +2,7 @@
 #include "kickscope/core/referee.h"
 
 #include <array>
+#include <cstdio>
 
 namespace kickscope {
 
@@ -140,6 +141,15 @@ TeamColor command_team(Command command) {
     default:
       return TeamColor::kUnknown;
   }
+}
+
+std::string game_event_key(const GameEvent& e) {
+  if (e.id && !e.id->empty()) return "id:" + *e.id;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%d|%.6f|%d|%d|%.3f|%.3f", static_cast<int>(e.type), e.created_t_s.value_or(-1.0),
+                static_cast<int>(e.by_team), e.by_bot ? static_cast<int>(*e.by_bot) : -1,
+                e.location_m ? e.location_m->x() : 1e9, e.location_m ? e.location_m->y() : 1e9);
+  return buf;
 }
 
 std::string_view to_string(TeamColor team) {

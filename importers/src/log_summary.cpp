@@ -21,15 +21,6 @@ double LogSummary::duration_s() const {
   return static_cast<double>(*last_receiver_ns - *first_receiver_ns) * 1e-9;
 }
 
-std::string game_event_key(const GameEvent& e) {
-  if (e.id && !e.id->empty()) return "id:" + *e.id;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%d|%.6f|%d|%d|%.3f|%.3f", static_cast<int>(e.type), e.created_t_s.value_or(-1.0),
-                static_cast<int>(e.by_team), e.by_bot ? static_cast<int>(*e.by_bot) : -1,
-                e.location_m ? e.location_m->x() : 1e9, e.location_m ? e.location_m->y() : 1e9);
-  return buf;
-}
-
 namespace {
 
 struct CameraState {

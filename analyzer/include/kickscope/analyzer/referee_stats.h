@@ -18,12 +18,12 @@ namespace kickscope::analysis {
 
 /// The game controller's grouping of game events (the comment blocks of ssl_gc_game_event.proto).
 enum class EventCategory : uint8_t {
-  kBallOut,           ///< ball left the field (touch line, goal line, aimless kick)
-  kStoppingFoul,      ///< fouls that stop the game
-  kNonStoppingFoul,   ///< fouls during running play that do not stop it
-  kFoulBallOutOfPlay, ///< fouls while the ball is out of play
-  kGoal,              ///< possible goal, goal, invalid goal
-  kOther,             ///< placement results, substitutions, cards, challenges, ...
+  kBallOut,            ///< ball left the field (touch line, goal line, aimless kick)
+  kStoppingFoul,       ///< fouls that stop the game
+  kNonStoppingFoul,    ///< fouls during running play that do not stop it
+  kFoulBallOutOfPlay,  ///< fouls while the ball is out of play
+  kGoal,               ///< possible goal, goal, invalid goal
+  kOther,              ///< placement results, substitutions, cards, challenges, ...
 };
 std::string_view to_string(EventCategory c);
 EventCategory category_of(GameEventType type);
@@ -34,14 +34,14 @@ inline bool is_foul(EventCategory c) {
 
 /// Command groups that time is accounted to.
 enum class CommandGroup : uint8_t {
-  kRunning,        ///< NORMAL_START, FORCE_START
+  kRunning,  ///< NORMAL_START, FORCE_START
   kStop,
-  kHalt,           ///< HALT not caused by a robot substitution
+  kHalt,  ///< HALT not caused by a robot substitution
   kHaltSubstitution,
   kBallPlacement,
-  kFreeKick,       ///< DIRECT_FREE_*, INDIRECT_FREE_*
-  kKickoff,        ///< PREPARE_KICKOFF_*
-  kPenalty,        ///< PREPARE_PENALTY_*
+  kFreeKick,  ///< DIRECT_FREE_*, INDIRECT_FREE_*
+  kKickoff,   ///< PREPARE_KICKOFF_*
+  kPenalty,   ///< PREPARE_PENALTY_*
   kTimeout,
   kCount,
 };
@@ -61,23 +61,23 @@ struct GamePhase {
 
 struct TeamRefereeStats {
   std::string name;
-  uint32_t goals = 0;           ///< final TeamInfo.score (normal + extra time)
-  uint32_t goals_in_log = 0;    ///< score increments seen in this log, minus revoked goals
-  uint32_t goals_revoked = 0;   ///< score decrements
-  uint32_t conceded_goals = 0;  ///< the other team's goals
-  uint32_t fouls = 0;           ///< foul events by this team (the three foul categories), deduplicated
+  uint32_t goals = 0;                    ///< final TeamInfo.score (normal + extra time)
+  uint32_t goals_in_log = 0;             ///< score increments seen in this log, minus revoked goals
+  uint32_t goals_revoked = 0;            ///< score decrements
+  uint32_t conceded_goals = 0;           ///< the other team's goals
+  uint32_t fouls = 0;                    ///< foul events by this team (the three foul categories), deduplicated
   std::optional<uint32_t> foul_counter;  ///< TeamInfo.foul_counter at the end, when sent
   std::map<GameEventType, uint32_t> fouls_by_type;
   std::array<uint32_t, 6> events_by_category{};  ///< indexed by EventCategory
-  uint32_t yellow_cards = 0;    ///< TeamInfo.yellow_cards at the end (total ever)
+  uint32_t yellow_cards = 0;                     ///< TeamInfo.yellow_cards at the end (total ever)
   uint32_t red_cards = 0;
   uint32_t max_active_yellow_cards = 0;
-  uint32_t timeouts_taken = 0;  ///< TIMEOUT_* phases
-  uint32_t timeouts_left = 0;   ///< TeamInfo.timeouts at the end
-  double timeout_time_s = 0.0;  ///< time in TIMEOUT_* phases
-  uint32_t penalty_shots = 0;   ///< PREPARE_PENALTY_* phases
-  uint32_t penalty_goals = 0;   ///< penalties followed by a goal of the team before the next set piece
-  uint32_t ball_placements = 0; ///< BALL_PLACEMENT_* phases
+  uint32_t timeouts_taken = 0;          ///< TIMEOUT_* phases
+  uint32_t timeouts_left = 0;           ///< TeamInfo.timeouts at the end
+  double timeout_time_s = 0.0;          ///< time in TIMEOUT_* phases
+  uint32_t penalty_shots = 0;           ///< PREPARE_PENALTY_* phases
+  uint32_t penalty_goals = 0;           ///< penalties followed by a goal of the team before the next set piece
+  uint32_t ball_placements = 0;         ///< BALL_PLACEMENT_* phases
   uint32_t ball_placements_failed = 0;  ///< PLACEMENT_FAILED events
   double ball_placement_time_s = 0.0;
 };
@@ -87,8 +87,8 @@ struct RefereeStats {
   uint64_t repeated_packets = 0;  ///< packets that repeat the current command (no new phase)
   std::optional<double> start_t_s;
   std::optional<double> end_t_s;
-  double duration_s = 0.0;      ///< first to last referee packet
-  double playing_time_s = 0.0;  ///< time in playing stages (halves, extra halves, shoot-out)
+  double duration_s = 0.0;        ///< first to last referee packet
+  double playing_time_s = 0.0;    ///< time in playing stages (halves, extra halves, shoot-out)
   bool starts_mid_match = false;  ///< the first stage seen is not NORMAL_FIRST_HALF_PRE
   bool extra_time = false;
   bool shootout = false;

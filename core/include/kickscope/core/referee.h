@@ -135,6 +135,10 @@ struct GameEvent {
   bool operator==(const GameEvent&) const = default;
 };
 
+/// The deduplication key of a game event (the controller repeats every event in many consecutive packets): its id
+/// when present, else type + creation time + team + bot + location.
+std::string game_event_key(const GameEvent& event);
+
 /// TeamInfo; times converted from microseconds to seconds.
 struct TeamInfo {
   std::string name;

@@ -60,9 +60,6 @@ Result<LogSummary> summarize_log(const std::string& path, const ReaderOptions& o
 /// The same over an opened reader (read to its end).
 LogSummary summarize_log(LogReader& reader);
 
-/// The deduplication key of a game event: its id when present, else type + creation time + team + bot + location.
-std::string game_event_key(const GameEvent& event);
-
 /// Human-readable text (several lines) and JSON (one object) renderings.
 std::string to_text(const LogSummary& summary);
 std::string to_json(const LogSummary& summary);
