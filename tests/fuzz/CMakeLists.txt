@@ -3,6 +3,8 @@
 # -DKICKSCOPE_FUZZ=ON and clang, also as libFuzzer binaries kickscope_fuzz_<name> (see the README).
 set(fuzz_libs_ssl_log kickscope_importers)
 set(fuzz_libs_messages kickscope_importers)
+set(fuzz_libs_csv kickscope_importers)
+set(fuzz_libs_wire kickscope_core)
 file(GLOB fuzz_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 foreach(src ${fuzz_srcs})
   get_filename_component(stem ${src} NAME_WE)
