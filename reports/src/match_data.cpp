@@ -1,0 +1,299 @@
+// Loads the rows a report draws from the match database, reading only the columns it needs, by name.
+#include "match_data.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+namespace kickscope::reports::detail {
+namespace {
+
+std::string match_filter(int64_t id) {
+  return " WHERE match_id = " + std::to_string(id);
+}
+
+bool has_columns(const std::vector<std::string>& have, std::initializer_list<const char*> want) {
+  return std::all_of(want.begin(), want.end(),
+                     [&](const char* w) { return std::find(have.begin(), have.end(), w) != have.end(); });
+}
+
+std::string missing_columns_error(const Db& db, const std::string& table, std::initializer_list<const char*> want) {
+  const auto have = db.columns(table);
+  std::string missing;
+  for (const char* w : want) {
+    if (std::find(have.begin(), have.end(), w) == have.end()) missing += std::string(missing.empty() ? "" : ", ") + w;
+  }
+  if (have.empty()) return db.path() + ": table " + table + " is missing";
+  return db.path() + ": table " + table + " has no column " + missing;
+}
+
+/// Runs `sql` over `table` after checking that the table has the `want` columns; calls `row` for each row.
+template <class F>
+Status each_row(const Db& db, const std::string& table, std::initializer_list<const char*> want,
+                const std::string& tail, F&& row) {
+  if (!has_columns(db.columns(table), want)) return Error{missing_columns_error(db, table, want)};
+  std::string sql = "SELECT ";
+  bool first = true;
+  for (const char* w : want) {
+    sql += (first ? "" : ", ") + std::string(w);
+    first = false;
+  }
+  sql += " FROM " + table + tail;
+  auto q = db.query(sql);
+  if (!q) return q.error();
+  while (q->step()) row(*q);
+  return q->status();
+}
+
+std::string unit_of(const std::string& suffix) {
+  auto ends = [&](const std::string& s) {
+    return suffix.size() >= s.size() && suffix.rfind(s) == suffix.size() - s.size();
+  };
+  if (ends("_mps")) return "m/s";
+  if (ends("_radps")) return "rad/s";
+  if (ends("_mps2")) return "m/s^2";
+  return "";
+}
+
+/// Where a shot's ball ended: the first ball sample outside the playing area, at the next touch by any robot,
+/// once it has nearly stopped, or 4 s after the kick, whichever comes first.
+std::optional<Vec2> shot_end_from_track(const std::vector<BallSample>& ball, const std::vector<double>& touch_starts,
+                                        const FieldGeometry& field, double t_kick_s) {
+  constexpr double kMaxFlight_s = 4.0;
+  constexpr double kTouchAfter_s = 0.15;  // the kicker's own contact ends within this after the kick onset
+  double t_stop = t_kick_s + kMaxFlight_s;
+  auto next_touch = std::upper_bound(touch_starts.begin(), touch_starts.end(), t_kick_s + kTouchAfter_s);
+  if (next_touch != touch_starts.end()) t_stop = std::min(t_stop, *next_touch);
+  auto it =
+      std::lower_bound(ball.begin(), ball.end(), t_kick_s, [](const BallSample& b, double t) { return b.t_s < t; });
+  std::optional<Vec2> last;
+  for (; it != ball.end() && it->t_s <= t_stop; ++it) {
+    if (last && it->t_s - t_kick_s > 0.3 && (it->pos_m - *last).norm() < 0.005) break;
+    last = it->pos_m;
+    if (!field.inside_field(it->pos_m)) break;
+  }
+  return last;
+}
+
+}  // namespace
+
+TeamColor team_from_text(const std::string& s) {
+  if (s == "blue") return TeamColor::kBlue;
+  if (s == "yellow") return TeamColor::kYellow;
+  return TeamColor::kUnknown;
+}
+
+FieldGeometry field_for_division(const std::string& division) {
+  if (division == "ssl-div-a") return ssl_2024::division_a();
+  if (division == "rcj") return rcj_2024::soccer_field();
+  return ssl_2024::division_b();
+}
+
+Result<std::vector<MatchMeta>> load_matches(const Db& db, std::optional<int64_t> only_id) {
+  const auto cols = db.columns("matches");
+  const std::initializer_list<const char*> want = {"id",          "file_name", "division",
+                                                   "yellow_team", "blue_team", "yellow_score",
+                                                   "blue_score",  "t_start_s", "duration_s"};
+  if (!has_columns(cols, want)) return Error{missing_columns_error(db, "matches", want)};
+  // The log's own geometry, when the analyzer stores it (optional columns, metres).
+  const bool geometry = has_columns(cols, {"field_length_m", "field_width_m", "goal_width_m"});
+  std::vector<MatchMeta> out;
+  auto st = each_row(db, "matches", want, " ORDER BY id", [&](const Query& q) {
+    MatchMeta m;
+    m.id = q.integer(0);
+    m.file_name = q.text(1);
+    m.division = q.text(2);
+    m.yellow_team = q.text(3);
+    m.blue_team = q.text(4);
+    m.yellow_score = q.integer(5);
+    m.blue_score = q.integer(6);
+    m.t_start_s = q.real(7);
+    m.duration_s = q.real(8);
+    m.field = field_for_division(m.division);
+    if (!only_id || *only_id == m.id) out.push_back(std::move(m));
+  });
+  if (!st) return st.error();
+  if (geometry) {
+    for (auto& m : out) {
+      auto q = db.query("SELECT * FROM matches WHERE id = " + std::to_string(m.id));
+      if (!q) return q.error();
+      if (!q->step()) continue;
+      auto get = [&](const char* name, double& v) {
+        const int i = q->index(name);
+        if (i >= 0 && !q->is_null(i) && q->real(i) > 0.0) {
+          v = q->real(i);
+          m.field_from_log = true;
+        }
+      };
+      get("field_length_m", m.field.length_m);
+      get("field_width_m", m.field.width_m);
+      get("goal_width_m", m.field.goal_width_m);
+      get("goal_depth_m", m.field.goal_depth_m);
+      get("boundary_width_m", m.field.boundary_width_m);
+      get("defense_depth_m", m.field.defense_depth_m);
+      get("defense_width_m", m.field.defense_width_m);
+      get("center_circle_radius_m", m.field.center_circle_radius_m);
+      if (m.field_from_log) m.field.boundary_goal_line_m = m.field.boundary_width_m;
+    }
+  }
+  if (only_id && out.empty()) return Error{db.path() + ": no match " + std::to_string(*only_id)};
+  return out;
+}
+
+namespace {
+
+/// The first table named velocity* with match_id, robot_id, t_s and at least one cmd_<axis> column that has a
+/// partner <prefix>_<axis> column; the axes are read generically so the velocity analysis may name them freely.
+Status load_velocity(const Db& db, MatchData& m) {
+  const auto tables = db.tables_with_prefix("velocity");
+  for (const auto& table : tables) {
+    const auto cols = db.columns(table);
+    if (!has_columns(cols, {"match_id", "robot_id", "t_s"})) continue;
+    const bool has_team = has_columns(cols, {"team"});
+    std::map<std::string, std::vector<std::string>> axis_prefixes;  // suffix -> prefixes (cmd first)
+    for (const auto& c : cols) {
+      if (c.rfind("cmd_", 0) == 0) axis_prefixes[c.substr(4)];
+    }
+    for (const auto& c : cols) {
+      const auto us = c.find('_');
+      if (us == std::string::npos || c.rfind("cmd_", 0) == 0) continue;
+      const std::string suffix = c.substr(us + 1);
+      auto it = axis_prefixes.find(suffix);
+      if (it != axis_prefixes.end()) it->second.push_back(c.substr(0, us));
+    }
+    std::vector<std::pair<std::string, std::vector<std::string>>> axes;
+    for (auto& [suffix, prefixes] : axis_prefixes) {
+      if (!prefixes.empty()) axes.emplace_back(suffix, prefixes);
+    }
+    if (axes.empty()) continue;
+    std::string sql = "SELECT " + std::string(has_team ? "team" : "''") + ", robot_id, t_s";
+    for (const auto& [suffix, prefixes] : axes) {
+      sql += ", cmd_" + suffix;
+      for (const auto& p : prefixes) sql += ", " + p + "_" + suffix;
+    }
+    sql += " FROM " + table + match_filter(m.meta.id) + " ORDER BY " + (has_team ? "team, " : "") + "robot_id, t_s";
+    auto q = db.query(sql);
+    if (!q) return q.error();
+    while (q->step()) {
+      const TeamColor team = team_from_text(q->text(0));
+      const int64_t id = q->integer(1);
+      if (m.velocity.empty() || m.velocity.back().team != team || m.velocity.back().robot_id != id) {
+        VelocityRobot r;
+        r.team = team;
+        r.robot_id = id;
+        for (const auto& [suffix, prefixes] : axes) {
+          VelocityAxis a;
+          a.name = suffix;
+          a.unit = unit_of(suffix);
+          a.series_names.push_back("cmd");
+          for (const auto& p : prefixes) a.series_names.push_back(p);
+          a.values.resize(a.series_names.size());
+          r.axes.push_back(std::move(a));
+        }
+        m.velocity.push_back(std::move(r));
+      }
+      VelocityRobot& r = m.velocity.back();
+      r.t_s.push_back(q->real(2));
+      int col = 3;
+      for (auto& a : r.axes) {
+        for (auto& series : a.values) {
+          series.push_back(q->is_null(col) ? std::numeric_limits<double>::quiet_NaN() : q->real(col));
+          ++col;
+        }
+      }
+    }
+    if (!q->status()) return q->status();
+    m.velocity_table = table;
+    if (m.velocity.empty()) m.velocity_note = "the table " + table + " has no samples for this match";
+    return Ok{};
+  }
+  m.velocity_note = tables.empty() ? "the database has no velocity table (velocity-tracking analysis not run)"
+                                   : "no velocity table with match_id, robot_id, t_s and cmd_<axis> columns";
+  return Ok{};
+}
+
+}  // namespace
+
+Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
+  MatchData m;
+  m.meta = meta;
+  const std::string where = match_filter(meta.id);
+
+  auto st = each_row(db, "tracked_samples", {"t_s", "x_m", "y_m"}, where + " AND object = 'ball' ORDER BY t_s",
+                     [&](const Query& q) {
+                       m.ball.push_back({q.real(0), Vec2(q.real(1), q.real(2))});
+                     });
+  if (!st) return st.error();
+
+  std::vector<double> touch_starts;
+  if (db.has_table("touches")) {
+    st = each_row(db, "touches", {"t_start_s"}, where + " ORDER BY t_start_s",
+                  [&](const Query& q) { touch_starts.push_back(q.real(0)); });
+    if (!st) return st.error();
+  }
+
+  const auto shot_cols = db.columns("shots");
+  const bool stored_end = has_columns(shot_cols, {"end_x_m", "end_y_m"});
+  st = each_row(db, "shots", {"team", "robot_id", "t_s", "x_m", "y_m", "speed_mps", "outcome", "zone"},
+                where + " ORDER BY shot_idx", [&](const Query& q) {
+                  ShotRow s;
+                  s.team = team_from_text(q.text(0));
+                  if (!q.is_null(1)) s.robot_id = q.integer(1);
+                  s.t_s = q.real(2);
+                  s.pos_m = Vec2(q.real(3), q.real(4));
+                  s.speed_mps = q.real(5);
+                  s.outcome = q.text(6);
+                  s.zone = q.text(7);
+                  m.shots.push_back(std::move(s));
+                });
+  if (!st) return st.error();
+  if (stored_end) {
+    size_t i = 0;
+    st = each_row(db, "shots", {"end_x_m", "end_y_m"}, where + " ORDER BY shot_idx", [&](const Query& q) {
+      if (i < m.shots.size() && !q.is_null(0) && !q.is_null(1)) m.shots[i].end_m = Vec2(q.real(0), q.real(1));
+      ++i;
+    });
+    if (!st) return st.error();
+  }
+  for (auto& s : m.shots) {
+    if (!s.end_m) s.end_m = shot_end_from_track(m.ball, touch_starts, meta.field, s.t_s);
+  }
+
+  st = each_row(db, "possessions", {"team", "t_start_s", "t_end_s"}, where + " ORDER BY possession_idx",
+                [&](const Query& q) {
+                  m.possessions.push_back({team_from_text(q.text(0)), q.real(1), q.real(2)});
+                });
+  if (!st) return st.error();
+
+  st = each_row(db, "attack_starts", {"team", "t_s", "x_m", "y_m", "cause", "zone"}, where + " ORDER BY possession_idx",
+                [&](const Query& q) {
+                  m.attack_starts.push_back(
+                      {team_from_text(q.text(0)), q.real(1), Vec2(q.real(2), q.real(3)), q.text(4), q.text(5)});
+                });
+  if (!st) return st.error();
+
+  st = each_row(db, "offside_samples", {"defending_team", "line_x_m"}, where + " ORDER BY t_s, defending_team",
+                [&](const Query& q) {
+                  m.offside_samples.push_back({team_from_text(q.text(0)), q.real(1)});
+                });
+  if (!st) return st.error();
+
+  st = each_row(db, "offside", {"team", "line_x_m", "receiver_x_m", "offside"}, where + " ORDER BY pass_idx",
+                [&](const Query& q) {
+                  m.offside_decisions.push_back({team_from_text(q.text(0)), q.real(1), q.real(2), q.integer(3) != 0});
+                });
+  if (!st) return st.error();
+
+  st = each_row(db, "goals", {"team", "t_s", "revoked"}, where + " ORDER BY goal_idx", [&](const Query& q) {
+    m.goals.push_back({team_from_text(q.text(0)), q.real(1), q.integer(2) != 0});
+  });
+  if (!st) return st.error();
+
+  st = load_velocity(db, m);
+  if (!st) return st.error();
+  return m;
+}
+
+}  // namespace kickscope::reports::detail

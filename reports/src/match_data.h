@@ -1,0 +1,114 @@
+// The rows a report draws, loaded from the match database by column name (schema: docs/analysis.md).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kickscope/core/field.h"
+#include "kickscope/core/result.h"
+#include "kickscope/core/world.h"
+#include "sqlite_db.h"
+
+namespace kickscope::reports::detail {
+
+struct MatchMeta {
+  int64_t id = 0;
+  std::string file_name;
+  std::string division;
+  std::string yellow_team;
+  std::string blue_team;
+  int64_t yellow_score = 0;
+  int64_t blue_score = 0;
+  double t_start_s = 0.0;  ///< match clock origin; figure times are relative to it
+  double duration_s = 0.0;
+  FieldGeometry field;
+  bool field_from_log = false;  ///< geometry read from columns of the matches table
+};
+
+struct ShotRow {
+  TeamColor team = TeamColor::kUnknown;
+  std::optional<int64_t> robot_id;
+  double t_s = 0.0;
+  Vec2 pos_m = Vec2::Zero();
+  std::optional<Vec2> end_m;  ///< where the ball ended (stored column, else from the ball track)
+  double speed_mps = 0.0;
+  std::string outcome;  ///< goal, saved, blocked, missed
+  std::string zone;
+};
+
+struct PossessionRow {
+  TeamColor team = TeamColor::kUnknown;
+  double t_start_s = 0.0;
+  double t_end_s = 0.0;
+};
+
+struct AttackStartRow {
+  TeamColor team = TeamColor::kUnknown;
+  double t_s = 0.0;
+  Vec2 pos_m = Vec2::Zero();
+  std::string cause;
+  std::string zone;
+};
+
+struct OffsideSampleRow {
+  TeamColor defending = TeamColor::kUnknown;
+  double line_x_m = 0.0;  ///< attackers' attack frame: x grows towards the defended goal
+};
+
+struct OffsideDecisionRow {
+  TeamColor team = TeamColor::kUnknown;  ///< passing team
+  double line_x_m = 0.0;
+  double receiver_x_m = 0.0;
+  bool offside = false;
+};
+
+struct GoalRow {
+  TeamColor team = TeamColor::kUnknown;
+  double t_s = 0.0;
+  bool revoked = false;
+};
+
+struct BallSample {
+  double t_s = 0.0;
+  Vec2 pos_m = Vec2::Zero();
+};
+
+/// One robot's velocity over time: a commanded series and the series it is compared with, same times.
+struct VelocityAxis {
+  std::string name;                         ///< column suffix, e.g. "vx_mps"
+  std::string unit;                         ///< "m/s", "rad/s" or ""
+  std::vector<std::string> series_names;    ///< "cmd", "meas", ... (column prefixes), cmd first
+  std::vector<std::vector<double>> values;  ///< per series, per sample (NaN where NULL)
+};
+struct VelocityRobot {
+  TeamColor team = TeamColor::kUnknown;
+  int64_t robot_id = 0;
+  std::vector<double> t_s;
+  std::vector<VelocityAxis> axes;
+};
+
+struct MatchData {
+  MatchMeta meta;
+  std::vector<ShotRow> shots;
+  std::vector<PossessionRow> possessions;
+  std::vector<AttackStartRow> attack_starts;
+  std::vector<OffsideSampleRow> offside_samples;
+  std::vector<OffsideDecisionRow> offside_decisions;
+  std::vector<GoalRow> goals;
+  std::vector<BallSample> ball;
+  std::vector<VelocityRobot> velocity;
+  std::string velocity_table;  ///< the table the velocity series came from; empty when none
+  std::string velocity_note;   ///< why there is no velocity figure, when there is none
+};
+
+TeamColor team_from_text(const std::string& s);
+/// Geometry for a division text of the matches table ("ssl-div-a", "ssl-div-b", "rcj"); Division B otherwise.
+FieldGeometry field_for_division(const std::string& division);
+
+/// The matches, in id order; only `only_id` when given ("path: no match N" when it is absent).
+Result<std::vector<MatchMeta>> load_matches(const Db& db, std::optional<int64_t> only_id);
+Result<MatchData> load_match(const Db& db, const MatchMeta& meta);
+
+}  // namespace kickscope::reports::detail

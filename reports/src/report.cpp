@@ -1,0 +1,279 @@
+// Writes the figures of each match and index.html, the offline match report (see report.h).
+#include "kickscope/reports/report.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "figures.h"
+#include "match_data.h"
+#include "sqlite_db.h"
+
+namespace kickscope::reports {
+namespace {
+
+using detail::MatchData;
+
+struct Figure {
+  std::string file;  ///< name inside out_dir
+  std::string caption;
+  cv::Mat image;
+};
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string pct(size_t n, size_t total) {
+  return total == 0 ? "-" : fmt("%.1f%%", 100.0 * static_cast<double>(n) / static_cast<double>(total));
+}
+
+constexpr TeamColor kTeams[] = {TeamColor::kBlue, TeamColor::kYellow};
+
+std::string team_cell(const detail::MatchMeta& meta, TeamColor t) {
+  return "<td><span class=\"sw " + std::string(detail::team_label(t)) + "\"></span>" +
+         html_escape(detail::team_name(meta, t)) + "</td>";
+}
+
+/// The summary tables of one match, from the same rows as the figures.
+std::string summary_html(const MatchData& m) {
+  std::ostringstream h;
+  const auto& meta = m.meta;
+  h << "<table><caption>Goals and possession</caption><tr><th>team</th><th>colour</th><th>goals</th><th>shots</th>"
+       "<th>possession (time)</th></tr>\n";
+  std::map<TeamColor, double> held;
+  for (const auto& p : m.possessions) held[p.team] += p.t_end_s - p.t_start_s;
+  for (TeamColor t : kTeams) {
+    size_t shots = 0;
+    for (const auto& s : m.shots) shots += s.team == t;
+    const int64_t score = t == TeamColor::kBlue ? meta.blue_score : meta.yellow_score;
+    h << "<tr>" << team_cell(meta, t) << "<td>" << detail::team_label(t) << "</td><td class=\"n\">" << score
+      << "</td><td class=\"n\">" << shots << "</td><td class=\"n\">"
+      << (meta.duration_s > 0 ? fmt("%.1f%%", 100.0 * held[t] / meta.duration_s) : "-") << "</td></tr>\n";
+  }
+  h << "</table>\n";
+
+  h << "<table><caption>Shots per zone</caption><tr><th>team</th><th>zone</th><th>shots</th><th>share</th>"
+       "<th>goals</th><th>success</th></tr>\n";
+  for (TeamColor t : kTeams) {
+    std::map<std::string, std::pair<size_t, size_t>> zones;
+    size_t total = 0;
+    for (const auto& s : m.shots) {
+      if (s.team != t) continue;
+      auto& z = zones[s.zone];
+      ++z.first;
+      z.second += s.outcome == "goal";
+      ++total;
+    }
+    for (const auto& [zone, c] : zones) {
+      h << "<tr>" << team_cell(meta, t) << "<td>" << html_escape(zone) << "</td><td class=\"n\">" << c.first
+        << "</td><td class=\"n\">" << pct(c.first, total) << "</td><td class=\"n\">" << c.second
+        << "</td><td class=\"n\">" << pct(c.second, c.first) << "</td></tr>\n";
+    }
+  }
+  if (m.shots.empty()) h << "<tr><td colspan=\"6\">no shots</td></tr>\n";
+  h << "</table>\n";
+
+  h << "<table><caption>Attack starts per zone</caption><tr><th>team</th><th>zone</th><th>starts</th><th>share</th>"
+       "</tr>\n";
+  for (TeamColor t : kTeams) {
+    std::map<std::string, size_t> zones;
+    size_t total = 0;
+    for (const auto& a : m.attack_starts) {
+      if (a.team != t) continue;
+      ++zones[a.zone];
+      ++total;
+    }
+    for (const auto& [zone, n] : zones) {
+      h << "<tr>" << team_cell(meta, t) << "<td>" << html_escape(zone) << "</td><td class=\"n\">" << n
+        << "</td><td class=\"n\">" << pct(n, total) << "</td></tr>\n";
+    }
+  }
+  if (m.attack_starts.empty()) h << "<tr><td colspan=\"4\">no attack starts</td></tr>\n";
+  h << "</table>\n";
+
+  h << "<table><caption>Offside (line in the attackers' frame, m from the centre line towards the defended goal)"
+       "</caption><tr><th>passing team</th><th>completed passes judged</th><th>offside</th><th>average line at the "
+       "passes</th><th>defending team's average line (samples)</th></tr>\n";
+  for (TeamColor t : kTeams) {
+    size_t n = 0, off = 0;
+    double sum = 0.0;
+    for (const auto& d : m.offside_decisions) {
+      if (d.team != t) continue;
+      ++n;
+      off += d.offside;
+      sum += d.line_x_m;
+    }
+    size_t ns = 0;
+    double ssum = 0.0;
+    for (const auto& s : m.offside_samples) {
+      if (s.defending != other(t)) continue;
+      ++ns;
+      ssum += s.line_x_m;
+    }
+    h << "<tr>" << team_cell(meta, t) << "<td class=\"n\">" << n << "</td><td class=\"n\">" << off
+      << "</td><td class=\"n\">" << (n ? fmt("%.2f", sum / static_cast<double>(n)) : "-") << "</td><td class=\"n\">"
+      << (ns ? fmt("%.2f", ssum / static_cast<double>(ns)) + " (" + std::to_string(ns) + ")" : "-") << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  return h.str();
+}
+
+constexpr const char* kStyle = R"css(
+body { font-family: sans-serif; margin: 2em auto; max-width: 1700px; color: #282828; }
+table { border-collapse: collapse; margin: 1em 2em 1em 0; display: inline-table; vertical-align: top; }
+caption { font-weight: bold; text-align: left; padding-bottom: .3em; }
+th, td { border: 1px solid #ccc; padding: .25em .6em; }
+td.n { text-align: right; font-variant-numeric: tabular-nums; }
+.sw { display: inline-block; width: .9em; height: .9em; margin-right: .4em; border: 1px solid #282828; vertical-align: middle; }
+.sw.blue { background: #146edc; } .sw.yellow { background: #ffd700; }
+figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { color: #555; }
+.note { background: #fff6d5; border-left: 4px solid #e0b000; padding: .5em 1em; }
+.broken { background: #fde0e0; border-left: 4px solid #d03030; padding: .5em 1em; }
+)css";
+
+/// Marks images that failed to load and records the counts on <body> (data-images-loaded/-failed), which the
+/// headless-browser test reads.
+constexpr const char* kScript = R"js(
+window.addEventListener('load', function () {
+  var ok = 0, bad = 0;
+  document.querySelectorAll('img').forEach(function (img) {
+    if (img.complete && img.naturalWidth > 0) { ok++; return; }
+    bad++;
+    var p = document.createElement('p');
+    p.className = 'broken';
+    p.textContent = 'image missing: ' + img.getAttribute('src');
+    img.parentNode.insertBefore(p, img);
+  });
+  document.body.setAttribute('data-images-loaded', ok);
+  document.body.setAttribute('data-images-failed', bad);
+});
+)js";
+
+}  // namespace
+
+Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn& progress) {
+  auto db = detail::Db::open(options.db_path);
+  if (!db) return db.error();
+  auto matches = detail::load_matches(*db, options.match_id);
+  if (!matches) return matches.error();
+  std::error_code ec;
+  std::filesystem::create_directories(options.out_dir, ec);
+  if (ec) return Error{options.out_dir + ": cannot create: " + ec.message()};
+
+  std::vector<MatchData> data;
+  for (const auto& meta : *matches) {
+    auto d = detail::load_match(*db, meta);
+    if (!d) return d.error();
+    data.push_back(std::move(*d));
+  }
+  size_t total = 0;
+  for (const auto& d : data) total += 8 + d.velocity.size();
+  size_t done = 0;
+
+  ReportFiles files;
+  std::ostringstream body;
+  const std::vector<int> png_params = {cv::IMWRITE_PNG_COMPRESSION, 6};
+  for (const auto& d : data) {
+    const std::string prefix = "match" + std::to_string(d.meta.id) + "_";
+    std::vector<Figure> figs;
+    figs.push_back({prefix + "shot_map.png",
+                    "Shot map: kick positions by outcome, ball path, attacking-third boundaries", detail::shot_map(d)});
+    figs.push_back({prefix + "zones.png", "Share of shots and goals per zone", detail::zone_chart(d)});
+    figs.push_back({prefix + "attack_starts_blue.png", "Attack starting points, " + d.meta.blue_team + " (blue)",
+                    detail::attack_start_map(d, TeamColor::kBlue)});
+    figs.push_back({prefix + "attack_starts_yellow.png", "Attack starting points, " + d.meta.yellow_team + " (yellow)",
+                    detail::attack_start_map(d, TeamColor::kYellow)});
+    figs.push_back({prefix + "offside_lines.png", "Average offside line per defending team", detail::offside_map(d)});
+    figs.push_back(
+        {prefix + "offside_distribution.png", "Distribution of the offside line", detail::offside_histogram(d)});
+    figs.push_back({prefix + "possession.png", "Possession timeline", detail::possession_timeline(d)});
+    figs.push_back({prefix + "ball_heatmap.png", "Ball position heatmap", detail::ball_heatmap(d)});
+    for (const auto& r : d.velocity) {
+      figs.push_back({prefix + "velocity_" + detail::team_label(r.team) + "_" + std::to_string(r.robot_id) + ".png",
+                      "Velocity tracking, " + detail::team_name(d.meta, r.team) + " robot " +
+                          std::to_string(r.robot_id) + " (from table " + d.velocity_table + ")",
+                      detail::velocity_plot(d, r)});
+    }
+    body << "<section id=\"match" << d.meta.id << "\">\n<h2>Match " << d.meta.id << ": "
+         << html_escape(d.meta.yellow_team) << " (yellow) " << d.meta.yellow_score << ":" << d.meta.blue_score << " "
+         << html_escape(d.meta.blue_team) << " (blue)</h2>\n<p>" << html_escape(d.meta.file_name) << ", "
+         << fmt("%.0f", d.meta.duration_s) << " s, " << html_escape(d.meta.division) << " field "
+         << fmt("%.2f", d.meta.field.length_m) << " x " << fmt("%.2f", d.meta.field.width_m) << " m"
+         << (d.meta.field_from_log ? " (geometry from the log)" : "") << "</p>\n";
+    body << summary_html(d);
+    for (const auto& f : figs) {
+      const std::string path = (std::filesystem::path(options.out_dir) / f.file).string();
+      if (!cv::imwrite(path, f.image, png_params)) return Error{path + ": cannot write"};
+      files.images.push_back(path);
+      body << "<figure><img src=\"" << html_escape(f.file) << "\" alt=\"" << html_escape(f.caption) << "\" width=\""
+           << f.image.cols << "\" height=\"" << f.image.rows << "\"><figcaption>" << html_escape(f.caption)
+           << "</figcaption></figure>\n";
+      if (progress) progress(++done, total);
+    }
+    if (d.velocity.empty()) {
+      const std::string note = "Match " + std::to_string(d.meta.id) + ": no velocity figures: " + d.velocity_note;
+      body << "<p class=\"note\">" << html_escape(note) << ".</p>\n";
+      files.notes.push_back(note);
+    }
+    body << "</section>\n";
+  }
+
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>kickscope match "
+          "report</title>\n"
+       << "<style>" << kStyle << "</style>\n<script>" << kScript << "</script>\n</head>\n<body>\n"
+       << "<h1>kickscope match report</h1>\n<p>"
+       << html_escape(std::filesystem::path(options.db_path).filename().string()) << ", " << data.size()
+       << (data.size() == 1 ? " match" : " matches") << ". Field frame: SSL, metres, origin at the centre spot.</p>\n";
+  if (data.size() > 1) {
+    html << "<ul>\n";
+    for (const auto& d : data) {
+      html << "<li><a href=\"#match" << d.meta.id << "\">Match " << d.meta.id << ": " << html_escape(d.meta.yellow_team)
+           << " " << d.meta.yellow_score << ":" << d.meta.blue_score << " " << html_escape(d.meta.blue_team)
+           << "</a></li>\n";
+    }
+    html << "</ul>\n";
+  }
+  if (data.empty()) html << "<p class=\"note\">The database holds no matches.</p>\n";
+  html << body.str() << "</body>\n</html>\n";
+  files.index_html = (std::filesystem::path(options.out_dir) / "index.html").string();
+  std::ofstream out(files.index_html, std::ios::binary);
+  out << html.str();
+  out.close();
+  if (!out) return Error{files.index_html + ": cannot write"};
+  return files;
+}
+
+}  // namespace kickscope::reports

@@ -1,0 +1,136 @@
+// A small match written through the analyzer's own database writer, with shots and events at known positions.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "kickscope/analyzer/match_db.h"
+
+namespace kickscope::reports::testing {
+
+inline constexpr double kT0_s = 1000.0;
+
+/// Shots: 0 blue goal from (3.5, 0.5); 1 yellow saved from (-3.0, -1.0); 2 blue missed from (2.0, 2.2);
+/// 3 yellow blocked from (-1.0, 1.5). Attack starts: blue at (-1.0, -2.0) won, yellow at (1.0, 2.0) free kick.
+/// Offside samples: blue defends with its line at 2.0 m, yellow at 1.0 m (attackers' frame).
+/// The ball rests at (-2.0, -2.0) for 20 s; nothing ever visits (0.0, 2.5).
+inline analysis::MatchResult sample_match() {
+  using namespace analysis;
+  MatchResult r;
+  r.info.field_kind = FieldKind::kSslDivisionB;
+  r.info.yellow_name = "Alpha";
+  r.info.blue_name = "Beta";
+  r.info.yellow_score = 0;
+  r.info.blue_score = 1;
+  r.info.t_first_s = kT0_s;
+  r.info.t_last_s = kT0_s + 120.0;
+  struct S {
+    TeamColor team;
+    Vec2 pos;
+    ShotOutcome outcome;
+    double t;
+    Vec2 end;
+  };
+  const S shots[] = {{TeamColor::kBlue, {3.5, 0.5}, ShotOutcome::kGoal, 10.0, {4.6, 0.2}},
+                     {TeamColor::kYellow, {-3.0, -1.0}, ShotOutcome::kSaved, 30.0, {-4.3, -0.2}},
+                     {TeamColor::kBlue, {2.0, 2.2}, ShotOutcome::kMissed, 50.0, {4.6, 1.4}},
+                     {TeamColor::kYellow, {-1.0, 1.5}, ShotOutcome::kBlocked, 70.0, {-1.8, 1.2}}};
+  FieldGeometry field = ssl_2024::division_b();
+  for (const S& s : shots) {
+    Kick k;
+    k.t_s = kT0_s + s.t;
+    k.pos_m = s.pos;
+    k.team = s.team;
+    k.robot_id = 3;
+    k.speed_mps = 5.0;
+    k.dir = (s.end - s.pos).normalized();
+    k.attack_dir = s.team == TeamColor::kBlue ? 1 : -1;
+    r.kicks.push_back(k);
+    Shot sh;
+    sh.kick = r.kicks.size() - 1;
+    sh.team = s.team;
+    sh.robot_id = 3;
+    sh.t_s = k.t_s;
+    sh.pos_m = s.pos;
+    sh.speed_mps = 5.0;
+    sh.outcome = s.outcome;
+    sh.zone = zone_of(field, s.pos, k.attack_dir);
+    r.shots.push_back(sh);
+    // The ball's flight at 10 Hz, 0.5 s, then it stops at `end`.
+    for (int i = 0; i <= 5; ++i) {
+      TrackedSample b;
+      b.t_s = k.t_s + 0.1 * i;
+      b.pos_m = s.pos + (s.end - s.pos) * (i / 5.0);
+      r.tracked.push_back(b);
+    }
+    for (int i = 1; i <= 3; ++i) {
+      TrackedSample b;
+      b.t_s = k.t_s + 0.5 + 0.1 * i;
+      b.pos_m = s.end;
+      r.tracked.push_back(b);
+    }
+  }
+  Goal g;
+  g.t_s = kT0_s + 11.0;
+  g.team = TeamColor::kBlue;
+  g.kick = 0;
+  g.kick_pos_m = Vec2(3.5, 0.5);
+  r.goals.push_back(g);
+  // The ball rests at (-2, -2) from 80 s to 100 s.
+  for (int i = 0; i <= 200; ++i) {
+    TrackedSample b;
+    b.t_s = kT0_s + 80.0 + 0.1 * i;
+    b.pos_m = Vec2(-2.0, -2.0);
+    r.tracked.push_back(b);
+  }
+  Possession p;
+  p.team = TeamColor::kBlue;
+  p.t_start_s = kT0_s + 5.0;
+  p.t_end_s = kT0_s + 25.0;
+  p.start_pos_m = Vec2(-1.0, -2.0);
+  p.reached_attacking_third = true;
+  p.ended_in_shot = true;
+  r.possessions.push_back(p);
+  p.team = TeamColor::kYellow;
+  p.t_start_s = kT0_s + 25.0;
+  p.t_end_s = kT0_s + 75.0;
+  p.start_pos_m = Vec2(1.0, 2.0);
+  p.cause = StartCause::kFreeKick;
+  r.possessions.push_back(p);
+  AttackStart a;
+  a.possession = 0;
+  a.team = TeamColor::kBlue;
+  a.t_s = kT0_s + 5.0;
+  a.pos_m = Vec2(-1.0, -2.0);
+  a.cause = StartCause::kWon;
+  a.zone = zone_of(field, a.pos_m, 1);
+  r.attack_starts.push_back(a);
+  a.possession = 1;
+  a.team = TeamColor::kYellow;
+  a.t_s = kT0_s + 25.0;
+  a.pos_m = Vec2(1.0, 2.0);
+  a.cause = StartCause::kFreeKick;
+  a.zone = zone_of(field, a.pos_m, -1);
+  r.attack_starts.push_back(a);
+  for (int i = 0; i < 50; ++i) {
+    r.offside_samples.push_back({kT0_s + 0.1 * i, TeamColor::kBlue, 2.0});
+    r.offside_samples.push_back({kT0_s + 0.1 * i, TeamColor::kYellow, 1.0});
+  }
+  return r;
+}
+
+/// Writes sample_match() into a fresh database at `path` (match id 1).
+inline void write_sample_db(const std::string& path) {
+  std::filesystem::remove(path);
+  std::filesystem::remove(path + "-wal");
+  std::filesystem::remove(path + "-shm");
+  auto db = analysis::MatchDatabase::open(path);
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  auto id = db->store(analysis::MatchSource{"sample.log.gz", "0123abcd", "test"}, sample_match());
+  ASSERT_TRUE(id.ok()) << id.error().message;
+  ASSERT_EQ(*id, 1);
+}
+
+}  // namespace kickscope::reports::testing
