@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <stdexcept>
 
 #include "commands.h"
 #include "kickscope/analyzer/match_analyzer.h"
@@ -15,12 +17,20 @@ namespace kickscope::cli {
 /// Reads one log and feeds its vision, referee and tracker records to a MatchAnalyzer, in log order.
 /// Undecodable records are skipped and reported in `problems` ("path:offset: message"); a log that cannot
 /// be opened is an error.
+/// With a `writer`, tracked samples stream into it as they are taken (memory independent of the log length).
 Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
-                                          std::vector<std::string>& problems) {
+                                          std::vector<std::string>& problems, analysis::MatchWriter* writer) {
   auto reader = ssl_log::LogReader::open(path);
   if (!reader) return reader.error();
   ssl_log::MessageDecoder decoder;
   analysis::MatchAnalyzer analyzer(config);
+  std::optional<Error> sink_error;
+  if (writer != nullptr) {
+    analyzer.set_tracked_sink([&](const analysis::TrackedSample& s) {
+      if (sink_error) return;
+      if (Status st = writer->add_tracked(s); !st) sink_error = st.error();
+    });
+  }
   ssl_log::Record rec;
   VisionPacket vision;
   RefereeMessage referee;
@@ -49,6 +59,7 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
     if (!st) problems.push_back(path + ":" + std::to_string(rec.offset) + ": " + st.error().message);
   }
   if (reader->end() != ssl_log::ReadEnd::kEndOfFile && reader->error()) problems.push_back(reader->error()->message);
+  if (sink_error) throw std::runtime_error(sink_error->message);  // the database failed: an environment failure
   return analyzer.finish();
 }
 
@@ -96,16 +107,26 @@ int cmd_import(const Args& args) {
   for (const auto& f : files) {
     std::vector<std::string> problems;
     auto digest = analysis::sha256_file(f);
-    auto result = digest ? analyze_log(f, config, problems) : Result<analysis::MatchResult>(digest.error());
+    if (!digest) {
+      std::fprintf(stderr, "%s\n", digest.error().message.c_str());
+      rc = std::max(rc, static_cast<int>(kExitUnreadable));
+      continue;
+    }
+    const analysis::MatchSource source{std::filesystem::path(f).filename().string(), *digest, KICKSCOPE_VERSION};
+    auto writer = db->begin_match(source);
+    if (!writer) {
+      std::fprintf(stderr, "%s\n", writer.error().message.c_str());
+      return kExitFailure;
+    }
+    auto result = analyze_log(f, config, problems, &*writer);
     for (const auto& p : problems) std::fprintf(stderr, "%s\n", p.c_str());
     if (!result) {
       std::fprintf(stderr, "%s\n", result.error().message.c_str());
       rc = std::max(rc, static_cast<int>(kExitUnreadable));
-      continue;
+      continue;  // the writer rolls back: nothing of this log is stored
     }
     if (!problems.empty()) rc = std::max(rc, static_cast<int>(kExitInputProblems));
-    const analysis::MatchSource source{std::filesystem::path(f).filename().string(), *digest, KICKSCOPE_VERSION};
-    auto id = db->store(source, *result);
+    auto id = writer->finish(*result);
     if (!id) {
       std::fprintf(stderr, "%s\n", id.error().message.c_str());
       return kExitFailure;

@@ -142,6 +142,7 @@ struct MatchAnalyzer::Impl {
   // Inferred sides: running sum of (mean x of blue) - (mean x of yellow).
   double side_evidence = 0.0;
 
+  std::function<void(const TrackedSample&)> tracked_sink;
   double next_offside_s = -1e18;
   double next_tracked_s = -1e18;
 
@@ -405,8 +406,15 @@ void MatchAnalyzer::Impl::sample_running_play(const Sample& s) {
   if (config.sampling.tracked_sample_hz > 0 && t >= next_tracked_s) {
     const double period = 1.0 / config.sampling.tracked_sample_hz;
     next_tracked_s = next_tracked_s + period < t ? t + period : next_tracked_s + period;
-    result.tracked.push_back(TrackedSample{t, TeamColor::kUnknown, 0, s.ball.pos_m, s.ball.vel_mps});
-    for (const auto& r : s.robots) result.tracked.push_back(TrackedSample{t, r.team, r.id, r.pos_m, r.vel_mps});
+    auto put = [&](const TrackedSample& ts) {
+      if (tracked_sink) {
+        tracked_sink(ts);
+      } else {
+        result.tracked.push_back(ts);
+      }
+    };
+    put(TrackedSample{t, TeamColor::kUnknown, 0, s.ball.pos_m, s.ball.vel_mps});
+    for (const auto& r : s.robots) put(TrackedSample{t, r.team, r.id, r.pos_m, r.vel_mps});
   }
   if (!running || config.sampling.offside_sample_hz <= 0 || t < next_offside_s) return;
   const double period = 1.0 / config.sampling.offside_sample_hz;
@@ -431,6 +439,10 @@ MatchAnalyzer& MatchAnalyzer::operator=(MatchAnalyzer&&) noexcept = default;
 void MatchAnalyzer::add_geometry(const GeometryPacket& geometry) {
   if (geometry.field.length_m > 0 && geometry.field.width_m > 0) impl_->field = geometry.field;
   if (geometry.ball_model) impl_->ball_model = *geometry.ball_model;
+}
+
+void MatchAnalyzer::set_tracked_sink(std::function<void(const TrackedSample&)> sink) {
+  impl_->tracked_sink = std::move(sink);
 }
 
 void MatchAnalyzer::add_detection(const DetectionFrame& frame) {

@@ -202,35 +202,93 @@ Result<int64_t> MatchDatabase::query_int(const std::string& sql) {
 }
 
 Result<int64_t> MatchDatabase::store(const MatchSource& source, const MatchResult& r) {
-  // Rolls back unless committed: a failed store leaves no partial match.
-  struct Transaction {
-    sqlite3* db;
-    bool done = false;
-    ~Transaction() {
-      if (!done) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
-    }
-  };
+  auto writer = begin_match(source);
+  if (!writer) return writer.error();
+  return writer->finish(r);
+}
+
+Result<MatchWriter> MatchDatabase::begin_match(const MatchSource& source) {
   if (sqlite3_exec(db_.get(), "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) != SQLITE_OK) {
     return sqlite_error("cannot begin a transaction");
   }
-  Transaction tx{db_.get()};
+  auto fail = [&](const char* what) {
+    Error e = sqlite_error(std::string("cannot store the match (") + what + ")");
+    sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+    return e;
+  };
+  {
+    auto del = prepare("DELETE FROM matches WHERE sha256 = ?");
+    if (!del || !Inserter(del->get()).s(source.sha256).run()) return fail("replace");
+    // The row is completed by MatchWriter::finish once the match has been analysed.
+    auto m = prepare(
+        "INSERT INTO matches (file_name, sha256, division, yellow_team, blue_team, yellow_score, blue_score, "
+        "t_start_s, duration_s, kickscope_version) VALUES (?,?,'','','',0,0,0,0,?)");
+    if (!m || !Inserter(m->get()).s(source.file_name).s(source.sha256).s(source.kickscope_version).run()) {
+      return fail("matches");
+    }
+  }
+  const int64_t id = sqlite3_last_insert_rowid(db_.get());
+  auto tracked = prepare("INSERT INTO tracked_samples VALUES (?,?,?,?,?,?,?,?)");
+  if (!tracked) return fail("tracked_samples");
+  return MatchWriter(this, id, std::move(*tracked));
+}
+
+MatchWriter::MatchWriter(MatchWriter&& o) noexcept
+    : db_(o.db_), id_(o.id_), tracked_(std::move(o.tracked_)), open_(std::exchange(o.open_, false)) {}
+
+MatchWriter::~MatchWriter() {
+  rollback();
+}
+
+void MatchWriter::rollback() {
+  if (!open_) return;
+  open_ = false;
+  tracked_ = Statement();
+  sqlite3_exec(db_->handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
+Status MatchWriter::add_tracked(const TrackedSample& t) {
+  if (!open_) return Error{db_->path() + ": cannot store the match (closed)"};
+  Inserter ins(tracked_.get());
+  ins.i(id_).d(t.t_s).s(t.team == TeamColor::kUnknown ? std::string("ball") : team_text(t.team));
+  if (t.team == TeamColor::kUnknown) {
+    ins.null();
+  } else {
+    ins.i(t.id);
+  }
+  if (!ins.d(t.pos_m.x()).d(t.pos_m.y()).d(t.vel_mps.x()).d(t.vel_mps.y()).run()) {
+    Error e = db_->sqlite_error("cannot store the match (tracked_samples)");
+    rollback();
+    return e;
+  }
+  return Ok{};
+}
+
+Result<int64_t> MatchWriter::finish(const MatchResult& r) {
+  if (!open_) return Error{db_->path() + ": cannot store the match (closed)"};
+  auto res = finish_events(r);
+  if (!res) {
+    rollback();
+    return res;
+  }
+  open_ = false;
+  return res;
+}
+
+Result<int64_t> MatchWriter::finish_events(const MatchResult& r) {
+  const int64_t id = id_;
   std::vector<Statement> owned;
   auto prep = [&](const char* sql) -> sqlite3_stmt* {
-    auto st = prepare(sql);
+    auto st = db_->prepare(sql);
     if (!st) return nullptr;
     owned.push_back(std::move(*st));
     return owned.back().get();
   };
-  auto fail = [&](const char* what) { return sqlite_error(std::string("cannot store the match (") + what + ")"); };
-
-  sqlite3_stmt* del = prep("DELETE FROM matches WHERE sha256 = ?");
-  if (!del || !Inserter(del).s(source.sha256).run()) return fail("replace");
+  auto fail = [&](const char* what) { return db_->sqlite_error(std::string("cannot store the match (") + what + ")"); };
   sqlite3_stmt* m = prep(
-      "INSERT INTO matches (file_name, sha256, division, yellow_team, blue_team, yellow_score, blue_score, "
-      "t_start_s, duration_s, kickscope_version) VALUES (?,?,?,?,?,?,?,?,?,?)");
+      "UPDATE matches SET division = ?, yellow_team = ?, blue_team = ?, yellow_score = ?, blue_score = ?, "
+      "t_start_s = ?, duration_s = ? WHERE id = ?");
   if (!m || !Inserter(m)
-                 .s(source.file_name)
-                 .s(source.sha256)
                  .s(to_string(r.info.field_kind))
                  .s(r.info.yellow_name)
                  .s(r.info.blue_name)
@@ -238,12 +296,10 @@ Result<int64_t> MatchDatabase::store(const MatchSource& source, const MatchResul
                  .i(r.info.blue_score)
                  .d(r.info.t_first_s)
                  .d(r.info.duration_s())
-                 .s(source.kickscope_version)
+                 .i(id)
                  .run()) {
     return fail("matches");
   }
-  const int64_t id = sqlite3_last_insert_rowid(db_.get());
-
   sqlite3_stmt* st = prep("INSERT INTO kicks VALUES (?,?,?,?,?,?,?,?,?,?,?)");
   if (!st) return fail("kicks");
   for (size_t i = 0; i < r.kicks.size(); ++i) {
@@ -437,21 +493,13 @@ Result<int64_t> MatchDatabase::store(const MatchSource& source, const MatchResul
     }
     if (!ins.run()) return fail("game_events");
   }
-  st = prep("INSERT INTO tracked_samples VALUES (?,?,?,?,?,?,?,?)");
-  if (!st) return fail("tracked_samples");
   for (const auto& t : r.tracked) {
-    Inserter ins(st);
-    ins.i(id).d(t.t_s).s(t.team == TeamColor::kUnknown ? std::string("ball") : team_text(t.team));
-    if (t.team == TeamColor::kUnknown) {
-      ins.null();
-    } else {
-      ins.i(t.id);
-    }
-    if (!ins.d(t.pos_m.x()).d(t.pos_m.y()).d(t.vel_mps.x()).d(t.vel_mps.y()).run()) return fail("tracked_samples");
+    Status ts = add_tracked(t);
+    if (!ts) return ts.error();
   }
   owned.clear();
-  if (sqlite3_exec(db_.get(), "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) return fail("commit");
-  tx.done = true;
+  tracked_ = Statement();
+  if (sqlite3_exec(db_->handle(), "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) return fail("commit");
   return id;
 }
 

@@ -92,6 +92,34 @@ TEST_F(db_test, failed_import_leaves_nothing) {
   EXPECT_EQ(count(*db, "shots"), 2);
 }
 
+TEST_F(db_test, streamed_samples_and_abandoned_writer) {
+  MatchResult r = short_match();
+  const std::vector<TrackedSample> samples = std::move(r.tracked);
+  r.tracked.clear();
+  ASSERT_FALSE(samples.empty());
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok());
+  {
+    auto w = db->begin_match(MatchSource{"a.log", "aaa", "0.1.0"});
+    ASSERT_TRUE(w.ok());
+    for (const auto& s : samples) ASSERT_TRUE(w->add_tracked(s).ok());
+    // Destroyed unfinished (the log turned out unreadable): rolled back.
+  }
+  EXPECT_EQ(count(*db, "matches"), 0);
+  EXPECT_EQ(count(*db, "tracked_samples"), 0);
+  auto w = db->begin_match(MatchSource{"a.log", "aaa", "0.1.0"});
+  ASSERT_TRUE(w.ok());
+  for (const auto& s : samples) ASSERT_TRUE(w->add_tracked(s).ok());
+  auto id = w->finish(r);
+  ASSERT_TRUE(id.ok()) << id.error().message;
+  EXPECT_EQ(count(*db, "matches"), 1);
+  EXPECT_EQ(count(*db, "tracked_samples"), static_cast<int64_t>(samples.size()));
+  EXPECT_EQ(*db->query_int("SELECT COUNT(*) FROM matches WHERE yellow_team = 'Yellows' AND yellow_score = 1"), 1);
+  auto again = w->finish(r);
+  ASSERT_FALSE(again.ok());
+  EXPECT_EQ(again.error().message, db_path() + ": cannot store the match (closed)");
+}
+
 TEST_F(db_test, summary_tables) {
   const MatchResult r = short_match();
   auto db = MatchDatabase::open(db_path());

@@ -5,6 +5,7 @@
 // match_analyzer.cpp): tracking -> touches/kicks -> possessions -> passes/shots/goals -> attack starts -> offside.
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include "kickscope/analyzer/config.h"
@@ -25,6 +26,9 @@ class MatchAnalyzer {
   void add_referee(const RefereeMessage& message);
   void add_tracked(const TrackedFrame& frame);
   void add_geometry(const GeometryPacket& geometry);
+  /// Hands tracked samples to `sink` as they are taken instead of keeping them in MatchResult::tracked
+  /// (memory independent of the log length when the sink writes them out).
+  void set_tracked_sink(std::function<void(const TrackedSample&)> sink);
   /// Ends the match and classifies the events. Call once.
   MatchResult finish();
 

@@ -56,6 +56,36 @@ class Statement {
   sqlite3_stmt* stmt_ = nullptr;
 };
 
+class MatchDatabase;
+
+/// One match being stored: the transaction is open from MatchDatabase::begin_match() until finish();
+/// destroying an unfinished writer rolls everything back. The database must outlive it and stay in place.
+class MatchWriter {
+ public:
+  MatchWriter(MatchWriter&& o) noexcept;
+  MatchWriter& operator=(MatchWriter&&) = delete;
+  MatchWriter(const MatchWriter&) = delete;
+  MatchWriter& operator=(const MatchWriter&) = delete;
+  ~MatchWriter();
+
+  /// Streams one tracked sample into the match (so that samples need not be held in memory).
+  Status add_tracked(const TrackedSample& sample);
+  /// Stores the events of `result` (and its tracked samples, if any), fills in the match row and commits.
+  Result<int64_t> finish(const MatchResult& result);
+  int64_t id() const { return id_; }
+
+ private:
+  friend class MatchDatabase;
+  MatchWriter(MatchDatabase* db, int64_t id, Statement tracked) : db_(db), id_(id), tracked_(std::move(tracked)) {}
+  Result<int64_t> finish_events(const MatchResult& result);
+  void rollback();
+
+  MatchDatabase* db_ = nullptr;
+  int64_t id_ = 0;
+  Statement tracked_;
+  bool open_ = true;
+};
+
 class MatchDatabase {
  public:
   /// Opens (creating if needed) the database at `path`, in WAL mode, with the schema.
@@ -67,6 +97,8 @@ class MatchDatabase {
 
   /// Stores a match in one transaction, replacing any match with the same SHA-256; returns its id.
   Result<int64_t> store(const MatchSource& source, const MatchResult& result);
+  /// Opens the transaction of one match (replacing any match with the same SHA-256) for streaming.
+  Result<MatchWriter> begin_match(const MatchSource& source);
   Result<std::vector<MatchRow>> matches();
   /// Runs SQL that returns nothing (tests, maintenance).
   Status exec(const std::string& sql);
@@ -79,6 +111,7 @@ class MatchDatabase {
   sqlite3* handle() const { return db_.get(); }
 
  private:
+  friend class MatchWriter;
   struct Closer {
     void operator()(sqlite3* db) const;
   };

@@ -1,0 +1,84 @@
+// Velocity tracking: how well a robot follows its commanded local velocity (KIKS 2024 TDP section 3.1), per axis
+// (forward, left, angular): RMSE, maximum error, latency by cross-correlation, and per step or trapezoid
+// segment rise time, overshoot and settling time.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "kickscope/core/field.h"
+
+namespace kickscope::analysis {
+
+/// A vision pose of one robot (field frame, metres, radians).
+struct PoseSample {
+  double t_s = 0.0;
+  Vec2 pos_m = Vec2::Zero();
+  double theta_rad = 0.0;
+};
+
+/// A velocity in the robot's local frame: (vx forward m/s, vy left m/s, omega CCW rad/s).
+struct LocalVelocitySample {
+  double t_s = 0.0;
+  Vec3 vel = Vec3::Zero();
+};
+
+enum class Axis : uint8_t { kForward = 0, kLeft = 1, kAngular = 2 };
+inline constexpr std::array<Axis, 3> kAxes = {Axis::kForward, Axis::kLeft, Axis::kAngular};
+std::string_view to_string(Axis axis);
+
+/// Measured local velocity from a vision track: the field velocity is the slope of a least-squares line
+/// through the positions within +-window_s/2 (at least 3 samples, else no output for that time), rotated into
+/// the robot frame by the orientation at that time; omega is the slope of the unwrapped orientation.
+std::vector<LocalVelocitySample> local_velocity_from_poses(std::span<const PoseSample> poses, double window_s);
+
+struct VelocityOptions {
+  double grid_dt_s = 0.0025;  ///< common time grid both series are interpolated onto
+  double max_gap_s = 0.1;     ///< no interpolation across larger gaps between samples
+  double max_lag_s = 0.4;     ///< latency search range: [-max_lag_s, max_lag_s]
+  /// An axis whose command varies less than this (standard deviation; m/s, rad/s for angular) has no latency.
+  double min_variation = 0.05;
+  double plateau_hold_s = 0.15;   ///< a command level must hold this long to delimit a segment
+  double plateau_tol = 0.01;      ///< m/s (rad/s for angular: times 5) around a level
+  double min_step = 0.2;          ///< m/s (rad/s for angular: times 5) between levels for a segment
+  double settle_fraction = 0.05;  ///< settling band: this fraction of the step, at least settle_min
+  double settle_min = 0.03;       ///< m/s (rad/s for angular: times 5)
+};
+
+struct AxisMetrics {
+  int64_t samples = 0;            ///< grid points where both series exist
+  double rmse = 0.0;              ///< of measured - reference at zero lag
+  double max_abs_error = 0.0;     ///< at zero lag
+  double latency_s = 0.0;         ///< lag of measured behind reference maximising the cross-correlation; NaN if
+                                  ///< the reference does not vary enough
+  double peak_correlation = 0.0;  ///< normalised cross-correlation at that lag
+  double rmse_aligned = 0.0;      ///< RMSE with the reference delayed by latency_s (= rmse when NaN)
+};
+
+/// One command transition between two held levels (a step, or the ramp of a trapezoid). Times from
+/// t_start_s, the moment the command leaves the previous level; NaN where not reached within the segment.
+struct StepSegment {
+  Axis axis = Axis::kForward;
+  double t_start_s = 0.0;
+  double t_end_s = 0.0;  ///< end of the new level
+  double from = 0.0;
+  double to = 0.0;
+  double cmd_rise_time_s = 0.0;  ///< the command's own 10 %-90 % time (0 for a step)
+  double rise_time_s = 0.0;      ///< measured 10 %-90 % time
+  double overshoot = 0.0;        ///< beyond `to`, as a fraction of |to - from| (>= 0)
+  double settling_time_s = 0.0;  ///< from t_start_s until the measured value stays within the band
+};
+
+struct TrackingReport {
+  std::array<AxisMetrics, 3> axes{};
+  std::vector<StepSegment> segments;  ///< in time order, all axes
+};
+
+/// Compares `measured` with `reference` (both sorted by time). Segments come from the reference's levels.
+TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
+                              std::span<const LocalVelocitySample> measured, const VelocityOptions& options = {});
+
+}  // namespace kickscope::analysis
