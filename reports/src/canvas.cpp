@@ -233,7 +233,12 @@ std::vector<double> covering_ticks(double lo, double hi, int count) {
 
 std::string format_tick(double v, double step) {
   char buf[32];
-  const int decimals = step >= 1.0 ? 0 : step >= 0.1 ? 1 : step >= 0.01 ? 2 : 3;
+  // As many decimals as the step needs (0.25 -> 2), so neighbouring ticks never print alike.
+  int decimals = 0;
+  while (decimals < 4 &&
+         std::abs(step * std::pow(10.0, decimals) - std::round(step * std::pow(10.0, decimals))) > 1e-6) {
+    ++decimals;
+  }
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
 }

@@ -168,6 +168,15 @@ Status load_velocity(const Db& db, MatchData& m) {
       if (!prefixes.empty()) axes.emplace_back(suffix, prefixes);
     }
     if (axes.empty()) continue;
+    // Forward, left, then angular, whatever the column names' alphabetical order.
+    auto rank = [](const std::string& suffix) {
+      if (suffix.find("vx") != std::string::npos || suffix.find("forward") != std::string::npos) return 0;
+      if (suffix.find("vy") != std::string::npos || suffix.find("left") != std::string::npos) return 1;
+      if (suffix.find("omega") != std::string::npos || suffix.find("angular") != std::string::npos) return 2;
+      return 3;
+    };
+    std::stable_sort(axes.begin(), axes.end(),
+                     [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
     std::string sql = "SELECT " + std::string(has_team ? "team" : "''") + ", robot_id, t_s";
     for (const auto& [suffix, prefixes] : axes) {
       sql += ", cmd_" + suffix;
@@ -186,6 +195,13 @@ Status load_velocity(const Db& db, MatchData& m) {
         for (const auto& [suffix, prefixes] : axes) {
           VelocityAxis a;
           a.name = suffix;
+          for (const char* u : {"_mps2", "_mps", "_radps"}) {
+            const std::string us(u);
+            if (a.name.size() > us.size() && a.name.compare(a.name.size() - us.size(), us.size(), us) == 0) {
+              a.name.resize(a.name.size() - us.size());
+              break;
+            }
+          }
           a.unit = unit_of(suffix);
           a.series_names.push_back("cmd");
           for (const auto& p : prefixes) a.series_names.push_back(p);
