@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <Eigen/Cholesky>
+
 namespace kickscope::firmware {
 
 EncoderEstimator::EncoderEstimator(const control::WheelGeometry& geometry, float filter_tau_s, bool use_gyro)
@@ -37,6 +39,7 @@ void KalmanVelocityEstimator::reset() {
   p_ = Eigen::Vector3f(s2, s2, s2 / (config_.geometry.robot_radius_m * config_.geometry.robot_radius_m)).asDiagonal();
   slipping_ = 0;
   slip_updates_ = 0;
+  all_slip_s_ = 0.0f;
 }
 
 control::BodyVelocity KalmanVelocityEstimator::estimate() const {
@@ -54,8 +57,8 @@ void KalmanVelocityEstimator::update(const RobotSensors& sensors, const Actuator
   f(0, 2) = vy * dt_s;
   f(1, 0) = -w * dt_s;
   f(1, 2) = -vx * dt_s;
-  const float qv = config_.accel_sigma_mps2 * config_.accel_sigma_mps2 * dt_s;
-  const float qw = config_.alpha_sigma_radps2 * config_.alpha_sigma_radps2 * dt_s;
+  const float qv = config_.accel_sigma_mps2 * dt_s * config_.accel_sigma_mps2 * dt_s;
+  const float qw = config_.alpha_sigma_radps2 * dt_s * config_.alpha_sigma_radps2 * dt_s;
   p_ = f * p_ * f.transpose();
   p_(0, 0) += qv;
   p_(1, 1) += qv;
@@ -73,6 +76,23 @@ void KalmanVelocityEstimator::update(const RobotSensors& sensors, const Actuator
   }
   slipping_ = slipping;
   if (slipping != 0) ++slip_updates_;
+  const auto all_wheels = static_cast<uint8_t>((1u << n) - 1u);
+  all_slip_s_ = slipping == all_wheels ? all_slip_s_ + dt_s : 0.0f;
+  if (all_slip_s_ > config_.max_all_slip_s) {
+    const uint32_t updates = slip_updates_;
+    reset();
+    slip_updates_ = updates;
+    // Least-squares body velocity from the wheels: x = (H^T H)^-1 H^T z.
+    Eigen::Matrix3f hth = Eigen::Matrix3f::Zero();
+    Eigen::Vector3f htz = Eigen::Vector3f::Zero();
+    for (int i = 0; i < n; ++i) {
+      hth += h_[i].transpose() * h_[i];
+      htz += h_[i].transpose() * sensors.wheel_speed_radps[i];
+    }
+    x_ = hth.ldlt().solve(htz);
+    x_(2) = sensors.gyro_z_radps;
+    return;
+  }
 
   // Scalar updates: gyro, then the wheels (down-weighted when slipping).
   auto scalar_update = [this](const Eigen::Matrix<float, 1, 3>& h, float z, float r) {

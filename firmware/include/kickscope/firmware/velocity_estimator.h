@@ -66,17 +66,23 @@ class EncoderEstimator final : public VelocityEstimator {
 /// Noise figures and slip gate of the Kalman filter (standard deviations; SI units).
 struct KalmanEstimatorConfig {
   control::WheelGeometry geometry = control::default_ssl_robot();
-  /// Process noise on the velocity: accelerometer noise, bias and the error of the rigid-body model, as a
-  /// white acceleration density (m/s^2 per sqrt(Hz)): Q_v = accel_sigma^2 * dt.
-  float accel_sigma_mps2 = 0.3f;
-  float alpha_sigma_radps2 = 20.0f;  ///< angular acceleration (omega is a random walk): Q_w = sigma^2 dt
-  float encoder_sigma_radps = 0.4f;  ///< per wheel: quantisation (4096 counts at 200 Hz: 0.09) and model
+  /// Process noise: the velocity change over one tick is uncertain by accel_sigma * dt (white accelerometer
+  /// noise; the simulator's IMU has 0.05 m/s^2 per sample), omega by alpha_sigma * dt (a random walk). Small on
+  /// purpose: the filter leans on the IMU so that a slowly growing slip trips the gate before it is absorbed.
+  float accel_sigma_mps2 = 0.03f;
+  float alpha_sigma_radps2 = 20.0f;
+  /// Per wheel: quantisation (4096 counts at 200 Hz: 0.13 rad/s) plus micro-slip and model error. These
+  /// three figures were tuned on tests/velocity/trapezoid_sim_test.cpp (docs/velocity.md has the figures).
+  float encoder_sigma_radps = 1.0f;
   float gyro_sigma_radps = 0.02f;
   /// A wheel whose innovation exceeds this many standard deviations of its predicted innovation is taken to
   /// slip (or be lifted) this tick, and its variance is multiplied by slip_variance_factor.
-  float slip_gate_sigma = 4.0f;
+  float slip_gate_sigma = 3.0f;
   float slip_variance_factor = 1.0e4f;
   float initial_sigma_mps = 0.05f;  ///< start (robot at rest)
+  /// When every wheel has been gated out for this long, the accelerometer is taken to be wrong instead (e.g.
+  /// after a collision): the state restarts from the encoders with the initial uncertainty.
+  float max_all_slip_s = 2.0f;
 };
 
 /// Encoder + IMU Kalman filter on x = (vx, vy, omega) in the robot frame.
@@ -109,6 +115,7 @@ class KalmanVelocityEstimator final : public VelocityEstimator {
   Eigen::Matrix3f p_ = Eigen::Matrix3f::Identity();
   uint8_t slipping_ = 0;
   uint32_t slip_updates_ = 0;
+  float all_slip_s_ = 0.0f;
 };
 
 }  // namespace kickscope::firmware
