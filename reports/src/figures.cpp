@@ -401,7 +401,7 @@ cv::Mat offside_histogram(const MatchData& m) {
 }
 
 cv::Mat possession_timeline(const MatchData& m) {
-  constexpr int kWidth = 1600, kHeight = 480;
+  constexpr int kWidth = 1600, kHeight = 530;
   cv::Mat img(kHeight, kWidth, CV_8UC3, kWhite);
   const double t0 = m.meta.t_start_s;
   const double dur_min = std::max(m.meta.duration_s, 1.0) / 60.0;
