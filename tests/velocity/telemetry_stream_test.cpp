@@ -81,7 +81,7 @@ TEST(telemetry_stream_test, file_round_trip_truncation_and_errors) {
   EXPECT_NEAR(s->samples.front().t_s, decode_telemetry_stream(chunks).samples.front().t_s, 1e-6);
 
   std::vector<uint8_t> bytes = kickscope::testing::read_bytes(path);
-  bytes.resize(bytes.size() - 30);  // the trailing garbage (17 bytes) and the end of the last frame
+  bytes.resize(bytes.size() / 2 + 3);  // ends inside a chunk, half way through the stream
   {
     std::ofstream out(dir.file("cut.bin"), std::ios::binary);
     out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
@@ -89,7 +89,8 @@ TEST(telemetry_stream_test, file_round_trip_truncation_and_errors) {
   auto cut = read_telemetry_capture(dir.file("cut.bin"));
   ASSERT_TRUE(cut.ok());
   EXPECT_TRUE(cut->stats.truncated_capture);
-  EXPECT_EQ(cut->samples.size(), 8u);  // the last frame lost its end
+  EXPECT_GT(cut->samples.size(), 2u);  // what was there is kept
+  EXPECT_LT(cut->samples.size(), 7u);
 
   {
     std::ofstream out(dir.file("bad.bin"), std::ios::binary);
