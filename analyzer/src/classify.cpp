@@ -56,6 +56,8 @@ std::string_view to_string(PassOutcome outcome) {
       return "intercepted";
     case PassOutcome::kUnreceived:
       return "unreceived";
+    case PassOutcome::kRetouched:
+      return "retouched";
   }
   return "?";
 }
@@ -179,10 +181,26 @@ Fate fate_of(const Kick& kick, const std::vector<Contact>& contacts, const RawEv
   return f;
 }
 
-/// Would the ball, with the two-phase straight model, cross the goal line at `goal_x` within the posts
-/// plus `margin`? (Chips: the height hides the ground path, so only the direction is checked.)
+/// Distance the ball rolls from `v0_mps` until it stops, with the two-phase straight model; and the speed it
+/// has left after `s_m` (0 when it stops before).
+double reach_m(double v0_mps, const BallModel& model) {
+  const double v_switch = model.k_switch * v0_mps;
+  return (v0_mps * v0_mps - v_switch * v_switch) / (2.0 * std::abs(model.acc_slide_mps2)) +
+         v_switch * v_switch / (2.0 * std::abs(model.acc_roll_mps2));
+}
+
+double speed_after_m(double v0_mps, double s_m, const BallModel& model) {
+  const double v_switch = model.k_switch * v0_mps;
+  const double slide_m = (v0_mps * v0_mps - v_switch * v_switch) / (2.0 * std::abs(model.acc_slide_mps2));
+  if (s_m <= slide_m) return std::sqrt(std::max(0.0, v0_mps * v0_mps - 2.0 * std::abs(model.acc_slide_mps2) * s_m));
+  return std::sqrt(std::max(0.0, v_switch * v_switch - 2.0 * std::abs(model.acc_roll_mps2) * (s_m - slide_m)));
+}
+
+/// Would the ball cross the goal line at `attack_dir` within the posts plus `margin_m`, still faster than
+/// `min_arrival_mps` (a shot must beat the goalkeeper; a ball rolling slowly towards the goal is a pass)?
+/// Chips: the height hides the ground path, so only the direction is checked.
 bool heads_into_goal(const FieldGeometry& field, const Kick& kick, int attack_dir, double margin_m,
-                     const BallModel& model) {
+                     double min_arrival_mps, const BallModel& model) {
   const double goal_x = attack_dir * field.half_length();
   if (kick.dir.x() * attack_dir <= 1e-6) return false;
   const double s = (goal_x - kick.pos_m.x()) / kick.dir.x();
@@ -190,11 +208,25 @@ bool heads_into_goal(const FieldGeometry& field, const Kick& kick, int attack_di
   const double y = kick.pos_m.y() + s * kick.dir.y();
   if (std::abs(y) > 0.5 * field.goal_width_m + margin_m) return false;
   if (kick.chipped) return true;
-  const double v0 = kick.speed_mps;
-  const double v_switch = model.k_switch * v0;
-  const double reach = (v0 * v0 - v_switch * v_switch) / (2.0 * std::abs(model.acc_slide_mps2)) +
-                       v_switch * v_switch / (2.0 * std::abs(model.acc_roll_mps2));
-  return reach >= s;
+  return speed_after_m(kick.speed_mps, s, model) >= min_arrival_mps;
+}
+
+/// The teammate a kick was aimed at: ahead along the path within the ball's reach, at most `lane_m` beside
+/// it; the one nearest to the path's direction.
+std::optional<uint32_t> intended_receiver(const Kick& kick, double lane_m, const BallModel& model) {
+  std::optional<uint32_t> best;
+  double best_angle = std::numeric_limits<double>::infinity();
+  const double reach = reach_m(kick.speed_mps, model);
+  for (const auto& r : kick.robots) {
+    if (r.team != kick.team || (kick.robot_id && r.id == *kick.robot_id)) continue;
+    const Vec2 d = r.pos_m - kick.pos_m;
+    const double along = d.dot(kick.dir);
+    const double beside = std::abs(d.x() * kick.dir.y() - d.y() * kick.dir.x());
+    if (along < 0.2 || along > reach + lane_m || beside > lane_m) continue;
+    const double angle = std::atan2(beside, along);
+    if (angle < best_angle) best_angle = angle, best = r.id;
+  }
+  return best;
 }
 
 }  // namespace
@@ -282,7 +314,8 @@ void classify(const AnalysisConfig& config, const FieldGeometry& field, RawEvent
     const Kick& k = raw.kicks[i];
     if (k.team == TeamColor::kUnknown || !clock.running_at(k.t_s)) continue;
     const Fate fate = fate_of(k, contacts, raw, clock, ec);
-    const bool on_target = heads_into_goal(field, k, k.attack_dir, ec.shot_goal_margin_m, ball_model);
+    const bool on_target =
+        heads_into_goal(field, k, k.attack_dir, ec.shot_goal_margin_m, ec.shot_min_arrival_mps, ball_model);
     if (goal_of_kick[i] || on_target) {
       Shot s;
       s.kick = i;
@@ -304,13 +337,20 @@ void classify(const AnalysisConfig& config, const FieldGeometry& field, RawEvent
       out.shots.push_back(s);
       continue;
     }
-    if (fate.contact && fate.contact->team == k.team && k.robot_id && fate.contact->id == *k.robot_id) continue;
+    // A pass reaches a teammate or is aimed at one; other kicks (clearances, kicks to nobody) are no passes.
+    const bool completed =
+        fate.contact && fate.contact->team == k.team && k.robot_id && fate.contact->id != *k.robot_id;
+    const std::optional<uint32_t> target = intended_receiver(k, ec.pass_lane_m, ball_model);
+    if (!completed && !target) continue;
     Pass p;
+    p.intended_receiver_id = target;
     p.kick = i;
     p.team = k.team;
     p.kicker_id = k.robot_id.value_or(0);
     if (fate.contact) {
-      p.outcome = fate.contact->team == k.team ? PassOutcome::kCompleted : PassOutcome::kIntercepted;
+      p.outcome = fate.contact->team != k.team ? PassOutcome::kIntercepted
+                  : completed                  ? PassOutcome::kCompleted
+                                               : PassOutcome::kRetouched;
       p.receiver_team = fate.contact->team;
       p.receiver_id = fate.contact->id;
       p.t_receive_s = fate.contact->t_s;

@@ -124,6 +124,7 @@ Result<AnalysisConfig> parse_config(const std::string& json_text, const std::str
     r.positive("kick_min_speed_mps", e.kick_min_speed_mps);
     r.positive("kick_robot_distance_m", e.kick_robot_distance_m);
     r.positive("kick_max_heading_error_rad", e.kick_max_heading_error_rad);
+    r.positive("kick_max_restitution", e.kick_max_restitution);
     r.non_negative("kick_refractory_s", e.kick_refractory_s);
     r.positive("chip_min_height_m", e.chip_min_height_m);
     r.positive("touch_distance_m", e.touch_distance_m);
@@ -133,6 +134,8 @@ Result<AnalysisConfig> parse_config(const std::string& json_text, const std::str
     r.non_negative("control_min_s", e.control_min_s);
     r.non_negative("possession_gain_s", e.possession_gain_s);
     r.non_negative("shot_goal_margin_m", e.shot_goal_margin_m);
+    r.non_negative("shot_min_arrival_mps", e.shot_min_arrival_mps);
+    r.positive("pass_lane_m", e.pass_lane_m);
     r.positive("goal_match_window_s", e.goal_match_window_s);
     r.positive("pass_max_s", e.pass_max_s);
     r.finish();

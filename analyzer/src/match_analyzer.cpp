@@ -248,9 +248,20 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   const EventConfig& ec = config.events;
   const auto idx = index_of(cand.seq);
   if (!idx) return;
-  const Sample& s = window[*idx];
-  const LineFit after = fit_after(*idx);
   const LineFit before = fit_before(*idx);
+  // A ball received and kicked again within one fit window: the after-fit mixes the stop and the kick. The
+  // kick starts where the after-fit is clearly fastest within half a window after the candidate onset.
+  size_t onset = *idx;
+  LineFit after = fit_after(*idx);
+  for (size_t j = *idx + 1; j < window.size() && window[j].ball.t_s - window[*idx].ball.t_s <= 0.5 * ec.fit_window_s;
+       ++j) {
+    const LineFit f = fit_after(j);
+    if (f.n >= 3 && f.vel_mps.norm() > 1.1 * after.vel_mps.norm()) {
+      after = f;
+      onset = j;
+    }
+  }
+  const Sample& s = window[onset];
   Kick k;
   k.t_s = s.ball.t_s;
   k.pos_m = after.pos_m;
@@ -259,14 +270,14 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   k.speed_mps = after.vel_mps.norm() + std::abs(ball_model.acc_slide_mps2) * 0.5 * ec.fit_window_s;
   // Faster than any ball can be kicked (SSL limit 6.5 m/s): a jump between two candidates, not a kick.
   if (k.speed_mps > config.tracking.ball_max_speed_mps) return;
-  for (size_t i = *idx; i < window.size() && window[i].ball.t_s - k.t_s <= 3 * ec.fit_window_s; ++i) {
+  for (size_t i = onset; i < window.size() && window[i].ball.t_s - k.t_s <= 3 * ec.fit_window_s; ++i) {
     if (window[i].ball.z_m && *window[i].ball.z_m >= ec.chip_min_height_m) k.chipped = true;
   }
   if (!s.robots.empty()) {
     double d = 0;
     const RobotEstimate* r = nearest_robot(s.robots, k.pos_m, &d);
     // The ball may have been hidden by the kicker: move the onset back along the path to the kicker.
-    const bool hidden_before = *idx == 0 || k.t_s - window[*idx - 1].ball.t_s > 0.05;
+    const bool hidden_before = onset == 0 || k.t_s - window[onset - 1].ball.t_s > 0.05;
     if (hidden_before && r != nullptr) {
       // Back to where the ball touched the kicker's front: robot radius plus ball radius from its centre.
       const double along = (k.pos_m - r->pos_m).dot(k.dir) - field.max_robot_radius_m - field.ball_radius_m;
@@ -280,11 +291,12 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
       }
     }
     if (r == nullptr || d > ec.kick_robot_distance_m) return;  // a bounce off a wall or a post
-    // In the robot's frame a bounce (restitution below 1) leaves the ball slower than it came; a kicker adds
-    // speed. This separates receptions that rebound off a moving robot from kicks.
+    // In the robot's frame a bounce leaves the ball slower than it came (restitution below
+    // kick_max_restitution); a kicker adds speed. This separates receptions that rebound off a moving robot
+    // from kicks, one-touch kicks of a fast incoming ball included.
     const double w_in = (before.vel_mps - r->vel_mps).norm();
     const double w_out = (after.vel_mps - r->vel_mps).norm();
-    if (w_out < w_in + ec.kick_min_dv_mps) return;
+    if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) return;
     if (r->oriented) {
       // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
       const Vec2 heading(std::cos(r->orientation_rad), std::sin(r->orientation_rad));

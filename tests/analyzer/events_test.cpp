@@ -54,7 +54,9 @@ TEST(events_test, completed_pass_and_interception) {
   s.run(a, 0.5);
   s.kick(Vec2(2.0, 1.2), 3.5);  // Y1 -> Y2
   s.run(a, 1.5);
-  s.kick(Vec2(1.0, -2.5), 3.0);  // Y2 -> straight at B2: intercepted
+  s.robots[4].pos_m = Vec2(1.25, 0.6);  // B2 steps into the lane back to Y1
+  s.run(a, 0.2);
+  s.kick(Vec2(0.5, 0.0), 3.0);  // Y2 -> Y1: intercepted by B2
   s.run(a, 2.0);
   const MatchResult r = a.finish();
   ASSERT_EQ(r.kicks.size(), 2u);
@@ -64,6 +66,7 @@ TEST(events_test, completed_pass_and_interception) {
   EXPECT_EQ(r.passes[1].outcome, PassOutcome::kIntercepted);
   EXPECT_EQ(r.passes[1].receiver_team, TeamColor::kBlue);
   EXPECT_EQ(r.passes[1].receiver_id, 2u);
+  EXPECT_EQ(r.passes[1].intended_receiver_id, 1u);
   EXPECT_TRUE(r.shots.empty());
   // Possession: yellow from the force start, then blue won the ball at B2.
   ASSERT_GE(r.possessions.size(), 2u);
@@ -71,7 +74,7 @@ TEST(events_test, completed_pass_and_interception) {
   EXPECT_EQ(r.possessions[0].cause, StartCause::kForceStart);
   EXPECT_EQ(r.possessions[1].team, TeamColor::kBlue);
   EXPECT_EQ(r.possessions[1].cause, StartCause::kWon);
-  EXPECT_LT((r.possessions[1].start_pos_m - Vec2(1.0, -2.5)).norm(), 0.2);
+  EXPECT_LT((r.possessions[1].start_pos_m - Vec2(1.25, 0.6)).norm(), 0.2);
 }
 
 TEST(events_test, ball_rolling_past_an_opponent_does_not_change_possession) {

@@ -90,7 +90,8 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
   }
   f.goals_truth += static_cast<int>(t_goals.size());
   // Shots and passes: the kick time within 0.1 s and the same team.
-  auto match_kicks = [&](const std::vector<const Json*>& t_events, const std::vector<size_t>& kicks, int& matched) {
+  auto match_kicks = [&](const std::vector<const Json*>& t_events, const std::vector<size_t>& kicks, int& matched,
+                         const char* what) {
     std::vector<bool> taken(t_events.size(), false);
     std::vector<int> pairs(kicks.size(), -1);
     for (size_t k = 0; k < kicks.size(); ++k) {
@@ -105,6 +106,21 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
         }
       }
     }
+    // The differences, for diagnosis when a figure drops.
+    for (size_t i = 0; i < t_events.size(); ++i) {
+      if (!taken[i]) {
+        std::printf("  missed %s: t %.3f %s %s\n", what, t_events[i]->at("t").get<double>(),
+                    t_events[i]->value("team", "").c_str(), t_events[i]->dump().substr(0, 160).c_str());
+      }
+    }
+    for (size_t k = 0; k < kicks.size(); ++k) {
+      if (pairs[k] < 0) {
+        const Kick& kick = r.kicks[kicks[k]];
+        std::printf("  extra %s: t %.3f %s/%u at (%.2f, %.2f) %.2f m/s\n", what, kick.t_s,
+                    std::string(to_string(kick.team)).c_str(), kick.robot_id.value_or(99), kick.pos_m.x(),
+                    kick.pos_m.y(), kick.speed_mps);
+      }
+    }
     return pairs;
   };
   std::vector<size_t> shot_kicks, pass_kicks;
@@ -112,10 +128,10 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
   for (const auto& p : r.passes) pass_kicks.push_back(p.kick);
   f.shots_truth += static_cast<int>(t_shots.size());
   f.shots_found += static_cast<int>(shot_kicks.size());
-  match_kicks(t_shots, shot_kicks, f.shots_matched);
+  match_kicks(t_shots, shot_kicks, f.shots_matched, "shot");
   f.passes_truth += static_cast<int>(t_passes.size());
   f.passes_found += static_cast<int>(pass_kicks.size());
-  const auto pass_pairs = match_kicks(t_passes, pass_kicks, f.passes_matched);
+  const auto pass_pairs = match_kicks(t_passes, pass_kicks, f.passes_matched, "pass");
   // Offside: completed passes both here and in the truth.
   for (size_t k = 0; k < r.passes.size(); ++k) {
     if (pass_pairs[k] < 0 || !r.passes[k].offside) continue;
@@ -140,7 +156,7 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   const fs::path dir = fs::path(KICKSCOPE_BINARY_DIR) / "tests" / "analyzer_sim";
   fs::create_directories(dir);
   Figures f;
-  for (const uint64_t seed : {11u, 12u, 13u}) {
+  for (const uint64_t seed : {11u, 12u, 13u, 14u}) {
     sim::SimConfig cfg;
     cfg.seed = seed;
     cfg.duration_s = 120.0;

@@ -37,6 +37,7 @@ struct EventConfig {
   double kick_min_speed_mps = 1.0;          ///< ball speed right after a kick
   double kick_robot_distance_m = 0.25;      ///< kicker centre to ball at the onset
   double kick_max_heading_error_rad = 0.6;  ///< kick direction to the kicker's heading (robots with orientation)
+  double kick_max_restitution = 0.8;        ///< rebounds off robots keep at most this share of the relative speed
   double kick_refractory_s = 0.25;          ///< no second kick onset sooner than this (> 2 fit windows)
   double chip_min_height_m = 0.05;          ///< visible (z) height that makes a kick a chip
   double touch_distance_m = 0.13;           ///< robot centre to ball: contact starts
@@ -45,7 +46,9 @@ struct EventConfig {
   double control_max_speed_mps = 1.0;       ///< a slow ball next to a robot is controlled by it
   double control_min_s = 0.05;              ///< ... for at least this long
   double possession_gain_s = 0.15;          ///< opponent control needed to take possession without a kick
-  double shot_goal_margin_m = 0.1;          ///< beyond the posts, along the goal line
+  double shot_goal_margin_m = 0.3;          ///< beyond the posts, along the goal line (mis-hit shots at a post)
+  double shot_min_arrival_mps = 3.0;        ///< the ball must still be this fast at the goal line to be a shot
+  double pass_lane_m = 0.5;                 ///< a teammate this close beside a kick's path is its target
   double goal_match_window_s = 15.0;        ///< a goal is matched to a kick at most this long before it
   double pass_max_s = 6.0;                  ///< reception later than this after the kick: no pass
   bool operator==(const EventConfig&) const = default;

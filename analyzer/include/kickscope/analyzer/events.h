@@ -100,10 +100,11 @@ struct OffsideDecision {
   bool operator==(const OffsideDecision&) const = default;
 };
 
-enum class PassOutcome : uint8_t { kCompleted, kIntercepted, kUnreceived };
+/// kRetouched: the kicker touched the ball again first.
+enum class PassOutcome : uint8_t { kCompleted, kIntercepted, kUnreceived, kRetouched };
 std::string_view to_string(PassOutcome outcome);
 
-/// A kick that is not a shot, with its first receiver.
+/// A kick that is not a shot and reached a teammate or was aimed at one, with its first receiver.
 struct Pass {
   size_t kick = 0;  ///< index into MatchResult::kicks
   TeamColor team = TeamColor::kUnknown;
@@ -111,6 +112,7 @@ struct Pass {
   PassOutcome outcome = PassOutcome::kUnreceived;
   TeamColor receiver_team = TeamColor::kUnknown;
   std::optional<uint32_t> receiver_id;
+  std::optional<uint32_t> intended_receiver_id;  ///< the teammate the kick was aimed at, if any
   double t_receive_s = 0.0;
   Vec2 receive_pos_m = Vec2::Zero();
   std::optional<OffsideDecision> offside;  ///< completed passes only
