@@ -31,7 +31,9 @@ std::string order_of(const std::vector<std::string>& cols) {
 }
 
 Result<std::string> velocity_table(const detail::Db& db) {
-  if (db.has_table("velocity")) return std::string("velocity");
+  for (const char* preferred : {"velocity", "velocity_tracking"}) {
+    if (db.has_table(preferred)) return std::string(preferred);
+  }
   const auto all = db.tables_with_prefix("velocity_");
   std::vector<std::string> summaries;
   for (const auto& t : all) {

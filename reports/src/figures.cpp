@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
@@ -586,6 +587,75 @@ cv::Mat velocity_plot(const MatchData& m, const VelocityRobot& r) {
                      label});
   }
   draw_legend(img, items, height - kLegendBandPx + 20);
+  return img;
+}
+
+cv::Mat velocity_metrics_chart(const MatchData& m) {
+  // Rows: (team, robot, reference, signal); columns: the axes.
+  struct Key {
+    TeamColor team;
+    int64_t robot;
+    std::string reference, signal;
+    bool operator<(const Key& o) const {
+      return std::tie(team, robot, reference, signal) < std::tie(o.team, o.robot, o.reference, o.signal);
+    }
+  };
+  const std::vector<std::string> axes = {"forward", "left", "angular"};
+  std::map<Key, std::map<std::string, const VelocityMetricRow*>> rows;
+  std::map<std::string, double> max_rmse;
+  for (const auto& r : m.velocity_metrics) {
+    rows[{r.team, r.robot_id, r.reference, r.signal}][r.axis] = &r;
+    if (std::isfinite(r.rmse)) max_rmse[r.axis] = std::max(max_rmse[r.axis], r.rmse);
+  }
+  constexpr int kRowPx = 40, kLabelPx = 420, kWidth = 1600;
+  const int col_px = (kWidth - kLabelPx - kFieldMarginPx) / static_cast<int>(axes.size());
+  const int top = kTitleBandPx + 50;
+  const int height = top + static_cast<int>(rows.size()) * kRowPx + 30 + kLegendBandPx;
+  cv::Mat img(height, kWidth, CV_8UC3, kWhite);
+  draw_title(img, "Velocity tracking: RMSE and latency per robot and axis",
+             match_subtitle(m.meta) + "; from the velocity analysis (velocity_tracking)");
+  for (size_t a = 0; a < axes.size(); ++a) {
+    const int x = kLabelPx + static_cast<int>(a) * col_px;
+    const std::string unit = axes[a] == "angular" ? "rad/s" : "m/s";
+    put_text(img, axes[a] + " RMSE (" + unit + ")", {x + 10, top - 16}, 0.72, kInk, 1);
+    cv::line(img, {x, top - 6}, {x, top + static_cast<int>(rows.size()) * kRowPx}, kInk, 1);
+  }
+  int i = 0;
+  for (const auto& [key, by_axis] : rows) {
+    const int y = top + i * kRowPx;
+    if (i % 2 == 1)
+      cv::rectangle(img, {kFieldMarginPx, y}, {kWidth - kFieldMarginPx, y + kRowPx}, cv::Scalar(246, 246, 246),
+                    cv::FILLED);
+    team_marker(img, {kFieldMarginPx + 14, y + kRowPx / 2}, Marker::kCircle, 9, key.team);
+    put_text(img, "robot " + std::to_string(key.robot) + ": " + key.signal + " vs " + key.reference,
+             {kFieldMarginPx + 34, y + kRowPx / 2 + 8}, 0.65, kInk);
+    for (size_t a = 0; a < axes.size(); ++a) {
+      const auto it = by_axis.find(axes[a]);
+      const int x = kLabelPx + static_cast<int>(a) * col_px;
+      if (it == by_axis.end() || !std::isfinite(it->second->rmse)) {
+        put_text(img, "-", {x + 10, y + kRowPx / 2 + 8}, 0.65, kMuted);
+        continue;
+      }
+      const VelocityMetricRow& r = *it->second;
+      const double full = max_rmse[axes[a]] > 0.0 ? max_rmse[axes[a]] : 1.0;
+      const int w = static_cast<int>(std::lround((col_px - 230) * r.rmse / full));
+      cv::rectangle(img, {x + 1, y + 8}, {x + 1 + std::max(w, 1), y + kRowPx - 8}, team_color(key.team), cv::FILLED);
+      if (key.team == TeamColor::kYellow)
+        cv::rectangle(img, {x + 1, y + 8}, {x + 1 + std::max(w, 1), y + kRowPx - 8}, kInk, 1);
+      const std::string label =
+          fmt("%.3f", r.rmse) +
+          (std::isfinite(r.latency_s) ? ", lag " + fmt("%.0f", 1000.0 * r.latency_s) + " ms" : "");
+      put_text(img, label, {x + 8 + std::max(w, 1), y + kRowPx / 2 + 7}, 0.55, kInk);
+    }
+    ++i;
+  }
+  std::vector<LegendItem> items = {team_item(m.meta, TeamColor::kBlue),
+                                   team_item(m.meta, TeamColor::kYellow),
+                                   {[](cv::Mat& im, cv::Point c) {
+                                      cv::rectangle(im, c - cv::Point(14, 8), c + cv::Point(14, 8), kGrey, cv::FILLED);
+                                    },
+                                    "bar: RMSE (scaled per axis); lag: latency maximising the cross-correlation"}};
+  draw_legend(img, items, height - kLegendBandPx);
   return img;
 }
 

@@ -24,6 +24,8 @@ cv::Mat possession_timeline(const MatchData& m);
 cv::Mat ball_heatmap(const MatchData& m);
 /// Commanded against measured velocity of one robot, one plot per axis.
 cv::Mat velocity_plot(const MatchData& m, const VelocityRobot& robot);
+/// The velocity analysis' metrics (velocity_tracking): RMSE bars per robot, comparison and axis, with the latency.
+cv::Mat velocity_metrics_chart(const MatchData& m);
 
 const char* team_label(TeamColor team);
 const std::string& team_name(const MatchMeta& meta, TeamColor team);

@@ -226,7 +226,8 @@ Status load_velocity(const Db& db, MatchData& m) {
     return Ok{};
   }
   m.velocity_note = tables.empty() ? "the database has no velocity table (velocity-tracking analysis not run)"
-                                   : "no velocity table with match_id, robot_id, t_s and cmd_<axis> columns";
+                                   : "the database has no velocity time series (a velocity_* table with match_id, "
+                                     "robot_id, t_s and cmd_<axis> columns)";
   return Ok{};
 }
 
@@ -309,6 +310,26 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
 
   st = load_velocity(db, m);
   if (!st) return st.error();
+  const std::initializer_list<const char*> metric_cols = {"team",    "robot_id", "reference",     "signal",   "axis",
+                                                          "samples", "rmse",     "max_abs_error", "latency_s"};
+  if (db.has_table("velocity_tracking") && has_columns(db.columns("velocity_tracking"), metric_cols)) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    st = each_row(db, "velocity_tracking", metric_cols, where + " ORDER BY team, robot_id, reference, signal, axis",
+                  [&](const Query& q) {
+                    VelocityMetricRow r;
+                    r.team = team_from_text(q.text(0));
+                    r.robot_id = q.integer(1);
+                    r.reference = q.text(2);
+                    r.signal = q.text(3);
+                    r.axis = q.text(4);
+                    r.samples = q.integer(5);
+                    r.rmse = q.is_null(6) ? nan : q.real(6);
+                    r.max_abs_error = q.is_null(7) ? nan : q.real(7);
+                    r.latency_s = q.is_null(8) ? nan : q.real(8);
+                    m.velocity_metrics.push_back(std::move(r));
+                  });
+    if (!st) return st.error();
+  }
   return m;
 }
 

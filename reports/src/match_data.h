@@ -89,6 +89,19 @@ struct VelocityRobot {
   std::vector<VelocityAxis> axes;
 };
 
+/// One row of the velocity analysis' summary table (velocity_tracking): `signal` against `reference` on one axis.
+struct VelocityMetricRow {
+  TeamColor team = TeamColor::kUnknown;
+  int64_t robot_id = 0;
+  std::string reference;  ///< "command", "vision", ...
+  std::string signal;     ///< "vision", "encoder", "fused", ...
+  std::string axis;       ///< "forward", "left", "angular"
+  int64_t samples = 0;
+  double rmse = 0.0;           ///< m/s (rad/s for angular); NaN when NULL
+  double max_abs_error = 0.0;  ///< same unit; NaN when NULL
+  double latency_s = 0.0;      ///< NaN when NULL (reference too steady)
+};
+
 struct MatchData {
   MatchMeta meta;
   std::vector<ShotRow> shots;
@@ -99,8 +112,9 @@ struct MatchData {
   std::vector<GoalRow> goals;
   std::vector<BallSample> ball;
   std::vector<VelocityRobot> velocity;
-  std::string velocity_table;  ///< the table the velocity series came from; empty when none
-  std::string velocity_note;   ///< why there is no velocity figure, when there is none
+  std::vector<VelocityMetricRow> velocity_metrics;  ///< from velocity_tracking, when present
+  std::string velocity_table;                       ///< the table the velocity series came from; empty when none
+  std::string velocity_note;                        ///< why there is no velocity figure, when there is none
 };
 
 TeamColor team_from_text(const std::string& s);

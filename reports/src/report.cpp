@@ -1,6 +1,7 @@
 // Writes the figures of each match and index.html, the offline match report (see report.h).
 #include "kickscope/reports/report.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -146,6 +147,20 @@ std::string summary_html(const MatchData& m) {
       << (ns ? fmt("%.2f", ssum / static_cast<double>(ns)) + " (" + std::to_string(ns) + ")" : "-") << "</td></tr>\n";
   }
   h << "</table>\n";
+  if (!m.velocity_metrics.empty()) {
+    h << "<table><caption>Velocity tracking (m/s; rad/s for angular)</caption><tr><th>team</th><th>robot</th>"
+         "<th>signal</th><th>reference</th><th>axis</th><th>samples</th><th>RMSE</th><th>max |error|</th>"
+         "<th>latency (ms)</th></tr>\n";
+    auto num = [](double v, const char* f) { return std::isfinite(v) ? fmt(f, v) : std::string("-"); };
+    for (const auto& r : m.velocity_metrics) {
+      h << "<tr>" << team_cell(meta, r.team) << "<td class=\"n\">" << r.robot_id << "</td><td>" << html_escape(r.signal)
+        << "</td><td>" << html_escape(r.reference) << "</td><td>" << html_escape(r.axis) << "</td><td class=\"n\">"
+        << r.samples << "</td><td class=\"n\">" << num(r.rmse, "%.3f") << "</td><td class=\"n\">"
+        << num(r.max_abs_error, "%.3f") << "</td><td class=\"n\">" << num(1000.0 * r.latency_s, "%.0f")
+        << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
   return h.str();
 }
 
@@ -199,7 +214,7 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
     data.push_back(std::move(*d));
   }
   size_t total = 0;
-  for (const auto& d : data) total += 8 + d.velocity.size();
+  for (const auto& d : data) total += 8 + d.velocity.size() + (d.velocity_metrics.empty() ? 0 : 1);
   size_t done = 0;
 
   ReportFiles files;
@@ -226,6 +241,11 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
                           std::to_string(r.robot_id) + " (from table " + d.velocity_table + ")",
                       detail::velocity_plot(d, r)});
     }
+    if (!d.velocity_metrics.empty()) {
+      figs.push_back({prefix + "velocity_tracking.png",
+                      "Velocity tracking metrics per robot and axis (velocity_tracking)",
+                      detail::velocity_metrics_chart(d)});
+    }
     body << "<section id=\"match" << d.meta.id << "\">\n<h2>Match " << d.meta.id << ": "
          << html_escape(d.meta.yellow_team) << " (yellow) " << d.meta.yellow_score << ":" << d.meta.blue_score << " "
          << html_escape(d.meta.blue_team) << " (blue)</h2>\n<p>" << html_escape(d.meta.file_name) << ", "
@@ -243,7 +263,8 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
       if (progress) progress(++done, total);
     }
     if (d.velocity.empty()) {
-      const std::string note = "Match " + std::to_string(d.meta.id) + ": no velocity figures: " + d.velocity_note;
+      const std::string note =
+          "Match " + std::to_string(d.meta.id) + ": no velocity time-series figures: " + d.velocity_note;
       body << "<p class=\"note\">" << html_escape(note) << ".</p>\n";
       files.notes.push_back(note);
     }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fixture.h"
+#include "kickscope/analyzer/velocity_db.h"
 #include "kickscope/reports/export.h"
 
 namespace kickscope::reports {
@@ -76,6 +77,19 @@ TEST_F(export_test, match_filter_and_csv_quoting) {
   EXPECT_EQ(run("velocity", ExportFormat::kCsv, 2),
             "match_id,robot_id,axis,note,rmse\n2,1,forward,\"a \"\"b\"\", c\",0.125\n");
   EXPECT_EQ(lines(run("shots", ExportFormat::kCsv, 2)).size(), 1u);
+}
+
+TEST_F(export_test, velocity_means_the_velocity_analysis_metrics) {
+  auto db = analysis::MatchDatabase::open(db_);
+  ASSERT_TRUE(db.ok());
+  ASSERT_TRUE(analysis::ensure_velocity_tables(*db).ok());
+  ASSERT_TRUE(db->exec("INSERT INTO velocity_tracking (match_id, team, robot_id, reference, signal, axis, samples) "
+                       "VALUES (1, 'blue', 2, 'command', 'vision', 'forward', 10)")
+                  .ok());
+  const auto rows = nlohmann::json::parse(run("velocity", ExportFormat::kJson));
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0]["signal"], "vision");
+  EXPECT_EQ(rows[0]["rmse"], nullptr);
 }
 
 TEST_F(export_test, errors) {

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "fixture.h"
+#include "kickscope/analyzer/velocity_db.h"
 #include "kickscope/reports/field_view.h"
 #include "kickscope/reports/report.h"
 
@@ -170,7 +171,8 @@ TEST_F(report_test, index_lists_every_image_and_the_missing_velocity_figures) {
   }
   ASSERT_EQ(f.notes.size(), 1u);
   EXPECT_EQ(f.notes[0],
-            "Match 1: no velocity figures: the database has no velocity table (velocity-tracking analysis not run)");
+            "Match 1: no velocity time-series figures: the database has no velocity table (velocity-tracking analysis "
+            "not run)");
   EXPECT_NE(html.find(f.notes[0]), std::string::npos);
   EXPECT_NE(html.find("<td class=\"n\">1</td>"), std::string::npos);  // Beta's goal in the summary table
   EXPECT_EQ(html.find("http"), std::string::npos) << "no external assets";
@@ -197,6 +199,29 @@ TEST_F(report_test, velocity_figures_from_a_velocity_table) {
   EXPECT_EQ(fs::path(f.images.back()).filename(), "match1_velocity_blue_4.png");
   const cv::Mat img = image("out", "match1_velocity_blue_4.png");
   EXPECT_EQ(img.cols, 1600);
+}
+
+TEST_F(report_test, velocity_metrics_from_the_velocity_analysis) {
+  {
+    auto db = analysis::MatchDatabase::open(db_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(analysis::ensure_velocity_tables(*db).ok());
+    ASSERT_TRUE(db->exec("INSERT INTO velocity_tracking (match_id, team, robot_id, reference, signal, axis, samples, "
+                         "rmse, max_abs_error, latency_s, peak_correlation, rmse_aligned) VALUES "
+                         "(1, 'blue', 2, 'command', 'vision', 'forward', 500, 0.12, 0.4, 0.04, 0.9, 0.05), "
+                         "(1, 'blue', 2, 'command', 'vision', 'angular', 500, 0.3, 0.9, NULL, NULL, 0.3)")
+                    .ok());
+  }
+  const ReportFiles f = write("out");
+  ASSERT_EQ(f.images.size(), 9u);
+  EXPECT_EQ(fs::path(f.images.back()).filename(), "match1_velocity_tracking.png");
+  const std::string html = read_bytes(f.index_html);
+  EXPECT_NE(html.find("<td class=\"n\">0.120</td><td class=\"n\">0.400</td><td class=\"n\">40</td>"),
+            std::string::npos);
+  ASSERT_EQ(f.notes.size(), 1u);  // metrics, but still no time series
+  EXPECT_EQ(f.notes[0],
+            "Match 1: no velocity time-series figures: the database has no velocity time series (a velocity_* table "
+            "with match_id, robot_id, t_s and cmd_<axis> columns)");
 }
 
 TEST_F(report_test, errors) {

@@ -21,8 +21,9 @@ inline constexpr std::string_view kExportTables[] = {"shots",         "passes", 
 
 /// Rows of `table` (one of kExportTables), of one match or all, in match and event order. CSV: a header row,
 /// RFC 4180 quoting, NULL as an empty field. JSON: an array of objects, NULL as null, numbers as stored.
-/// "velocity" exports the velocity-tracking table: `velocity`, else the single `velocity_*` table without
-/// "sample" in its name, else the only `velocity_*` table. Errors: "table: unknown 'x' (shots, ...)",
+/// "velocity" exports the velocity-tracking table: `velocity` or `velocity_tracking` (the velocity analysis'
+/// per-robot, per-axis metrics), else the single `velocity_*` table without "sample" in its name, else the only
+/// `velocity_*` table. Errors: "table: unknown 'x' (shots, ...)",
 /// "path: no such database", "path: no velocity table (run the velocity analysis first)", "path: sqlite: ...".
 Result<std::string> export_table(const std::string& db_path, std::string_view table, ExportFormat format,
                                  std::optional<int64_t> match_id = std::nullopt);
