@@ -165,14 +165,14 @@ std::string summary_html(const MatchData& m) {
 }
 
 constexpr const char* kStyle = R"css(
-body { font-family: sans-serif; margin: 2em auto; max-width: 1700px; color: #282828; }
+body { font-family: sans-serif; margin: 2em auto; padding: 0 1em; max-width: 1700px; color: #282828; }
 table { border-collapse: collapse; margin: 1em 2em 1em 0; display: inline-table; vertical-align: top; }
 caption { font-weight: bold; text-align: left; padding-bottom: .3em; }
 th, td { border: 1px solid #ccc; padding: .25em .6em; }
 td.n { text-align: right; font-variant-numeric: tabular-nums; }
 .sw { display: inline-block; width: .9em; height: .9em; margin-right: .4em; border: 1px solid #282828; vertical-align: middle; }
 .sw.blue { background: #146edc; } .sw.yellow { background: #ffd700; }
-figure { margin: 1.5em 0; } figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
+figure { margin: 1.5em 0; } figure img { max-width: 100%; height: auto; box-sizing: border-box; border: 1px solid #ddd; }
 figcaption { color: #555; }
 .note { background: #fff6d5; border-left: 4px solid #e0b000; padding: .5em 1em; }
 .broken { background: #fde0e0; border-left: 4px solid #d03030; padding: .5em 1em; }
