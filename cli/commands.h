@@ -22,5 +22,6 @@ int cmd_demo(const Args& args);
 int cmd_import(const Args& args);
 int cmd_info(const Args& args);
 int cmd_sim(const Args& args);
+int cmd_velocity(const Args& args);
 
 }  // namespace kickscope::cli

@@ -20,6 +20,7 @@ constexpr Subcommand kSubcommands[] = {
     {"info", kickscope::cli::cmd_info, "summarise SSL log files (records, cameras, teams, score, events)"},
     {"import", kickscope::cli::cmd_import, "decode and analyse logs into the match database"},
     {"analyze", kickscope::cli::cmd_analyze, "print the summary tables of matches in the database"},
+    {"velocity", kickscope::cli::cmd_velocity, "velocity tracking per robot and axis (commanded vs measured)"},
 };
 
 void print_usage(std::FILE* out) {
