@@ -237,11 +237,21 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
   MatchData m;
   m.meta = meta;
   const std::string where = match_filter(meta.id);
+  // An event table absent from an older database leaves its figures empty, with a note; a table that is present
+  // but lacks a column the report reads is an error.
+  auto rows_of = [&](const std::string& table, std::initializer_list<const char*> want, const std::string& tail,
+                     auto&& row) -> Status {
+    if (!db.has_table(table)) {
+      m.notes.push_back("the database has no table " + table);
+      return Ok{};
+    }
+    return each_row(db, table, want, tail, row);
+  };
 
-  auto st = each_row(db, "tracked_samples", {"t_s", "x_m", "y_m"}, where + " AND object = 'ball' ORDER BY t_s",
-                     [&](const Query& q) {
-                       m.ball.push_back({q.real(0), Vec2(q.real(1), q.real(2))});
-                     });
+  auto st = rows_of("tracked_samples", {"t_s", "x_m", "y_m"}, where + " AND object = 'ball' ORDER BY t_s",
+                    [&](const Query& q) {
+                      m.ball.push_back({q.real(0), Vec2(q.real(1), q.real(2))});
+                    });
   if (!st) return st.error();
 
   std::vector<double> touch_starts;
@@ -253,18 +263,18 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
 
   const auto shot_cols = db.columns("shots");
   const bool stored_end = has_columns(shot_cols, {"end_x_m", "end_y_m"});
-  st = each_row(db, "shots", {"team", "robot_id", "t_s", "x_m", "y_m", "speed_mps", "outcome", "zone"},
-                where + " ORDER BY shot_idx", [&](const Query& q) {
-                  ShotRow s;
-                  s.team = team_from_text(q.text(0));
-                  if (!q.is_null(1)) s.robot_id = q.integer(1);
-                  s.t_s = q.real(2);
-                  s.pos_m = Vec2(q.real(3), q.real(4));
-                  s.speed_mps = q.real(5);
-                  s.outcome = q.text(6);
-                  s.zone = q.text(7);
-                  m.shots.push_back(std::move(s));
-                });
+  st = rows_of("shots", {"team", "robot_id", "t_s", "x_m", "y_m", "speed_mps", "outcome", "zone"},
+               where + " ORDER BY shot_idx", [&](const Query& q) {
+                 ShotRow s;
+                 s.team = team_from_text(q.text(0));
+                 if (!q.is_null(1)) s.robot_id = q.integer(1);
+                 s.t_s = q.real(2);
+                 s.pos_m = Vec2(q.real(3), q.real(4));
+                 s.speed_mps = q.real(5);
+                 s.outcome = q.text(6);
+                 s.zone = q.text(7);
+                 m.shots.push_back(std::move(s));
+               });
   if (!st) return st.error();
   if (stored_end) {
     size_t i = 0;
@@ -278,32 +288,32 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
     if (!s.end_m) s.end_m = shot_end_from_track(m.ball, touch_starts, meta.field, s.t_s);
   }
 
-  st = each_row(db, "possessions", {"team", "t_start_s", "t_end_s"}, where + " ORDER BY possession_idx",
-                [&](const Query& q) {
-                  m.possessions.push_back({team_from_text(q.text(0)), q.real(1), q.real(2)});
-                });
+  st =
+      rows_of("possessions", {"team", "t_start_s", "t_end_s"}, where + " ORDER BY possession_idx", [&](const Query& q) {
+        m.possessions.push_back({team_from_text(q.text(0)), q.real(1), q.real(2)});
+      });
   if (!st) return st.error();
 
-  st = each_row(db, "attack_starts", {"team", "t_s", "x_m", "y_m", "cause", "zone"}, where + " ORDER BY possession_idx",
-                [&](const Query& q) {
-                  m.attack_starts.push_back(
-                      {team_from_text(q.text(0)), q.real(1), Vec2(q.real(2), q.real(3)), q.text(4), q.text(5)});
-                });
+  st = rows_of("attack_starts", {"team", "t_s", "x_m", "y_m", "cause", "zone"}, where + " ORDER BY possession_idx",
+               [&](const Query& q) {
+                 m.attack_starts.push_back(
+                     {team_from_text(q.text(0)), q.real(1), Vec2(q.real(2), q.real(3)), q.text(4), q.text(5)});
+               });
   if (!st) return st.error();
 
-  st = each_row(db, "offside_samples", {"defending_team", "line_x_m"}, where + " ORDER BY t_s, defending_team",
-                [&](const Query& q) {
-                  m.offside_samples.push_back({team_from_text(q.text(0)), q.real(1)});
-                });
+  st = rows_of("offside_samples", {"defending_team", "line_x_m"}, where + " ORDER BY t_s, defending_team",
+               [&](const Query& q) {
+                 m.offside_samples.push_back({team_from_text(q.text(0)), q.real(1)});
+               });
   if (!st) return st.error();
 
-  st = each_row(db, "offside", {"team", "line_x_m", "receiver_x_m", "offside"}, where + " ORDER BY pass_idx",
-                [&](const Query& q) {
-                  m.offside_decisions.push_back({team_from_text(q.text(0)), q.real(1), q.real(2), q.integer(3) != 0});
-                });
+  st = rows_of("offside", {"team", "line_x_m", "receiver_x_m", "offside"}, where + " ORDER BY pass_idx",
+               [&](const Query& q) {
+                 m.offside_decisions.push_back({team_from_text(q.text(0)), q.real(1), q.real(2), q.integer(3) != 0});
+               });
   if (!st) return st.error();
 
-  st = each_row(db, "goals", {"team", "t_s", "revoked"}, where + " ORDER BY goal_idx", [&](const Query& q) {
+  st = rows_of("goals", {"team", "t_s", "revoked"}, where + " ORDER BY goal_idx", [&](const Query& q) {
     m.goals.push_back({team_from_text(q.text(0)), q.real(1), q.integer(2) != 0});
   });
   if (!st) return st.error();

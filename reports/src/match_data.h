@@ -115,6 +115,7 @@ struct MatchData {
   std::vector<VelocityMetricRow> velocity_metrics;  ///< from velocity_tracking, when present
   std::string velocity_table;                       ///< the table the velocity series came from; empty when none
   std::string velocity_note;                        ///< why there is no velocity figure, when there is none
+  std::vector<std::string> notes;  ///< event tables absent from the database (their figures are drawn empty)
 };
 
 TeamColor team_from_text(const std::string& s);

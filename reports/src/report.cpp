@@ -262,6 +262,11 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
            << "</figcaption></figure>\n";
       if (progress) progress(++done, total);
     }
+    for (const auto& n : d.notes) {
+      const std::string note = "Match " + std::to_string(d.meta.id) + ": " + n;
+      body << "<p class=\"note\">" << html_escape(note) << ".</p>\n";
+      files.notes.push_back(note);
+    }
     if (d.velocity.empty()) {
       const std::string note =
           "Match " + std::to_string(d.meta.id) + ": no velocity time-series figures: " + d.velocity_note;

@@ -224,6 +224,91 @@ TEST_F(report_test, velocity_metrics_from_the_velocity_analysis) {
             "with match_id, robot_id, t_s and cmd_<axis> columns)");
 }
 
+TEST_F(report_test, every_match_or_one) {
+  {
+    auto db = analysis::MatchDatabase::open(db_);
+    ASSERT_TRUE(db.ok());
+    analysis::MatchResult second = testing::sample_match();
+    second.info.yellow_name = "Gamma";
+    auto id = db->store(analysis::MatchSource{"second.log.gz", "ffff", "test"}, second);
+    ASSERT_TRUE(id.ok()) << id.error().message;
+    ASSERT_EQ(*id, 2);
+  }
+  const ReportFiles all = write("all");
+  ASSERT_EQ(all.images.size(), 16u);
+  EXPECT_EQ(fs::path(all.images[8]).filename(), "match2_shot_map.png");
+  const std::string html = read_bytes(all.index_html);
+  EXPECT_NE(html.find("<a href=\"#match2\">Match 2: Gamma 0:1 Beta</a>"), std::string::npos);
+  auto one = write_report({db_, 2, (dir_ / "one").string()});
+  ASSERT_TRUE(one.ok()) << one.error().message;
+  ASSERT_EQ(one->images.size(), 8u);
+  EXPECT_EQ(fs::path(one->images[0]).filename(), "match2_shot_map.png");
+  EXPECT_FALSE(fs::exists(dir_ / "one" / "match1_shot_map.png"));
+}
+
+TEST_F(report_test, the_logs_own_geometry_when_stored) {
+  {
+    auto db = analysis::MatchDatabase::open(db_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(db->exec("ALTER TABLE matches ADD COLUMN field_length_m REAL; ALTER TABLE matches ADD COLUMN "
+                         "field_width_m REAL; ALTER TABLE matches ADD COLUMN goal_width_m REAL; UPDATE matches SET "
+                         "field_length_m = 10.0, field_width_m = 7.0, goal_width_m = 1.2")
+                    .ok());
+  }
+  write("out");
+  const cv::Mat img = image("out", "match1_shot_map.png");
+  FieldGeometry field = ssl_2024::division_b();
+  field.length_m = 10.0;
+  field.width_m = 7.0;
+  field.goal_width_m = 1.2;
+  field.boundary_goal_line_m = field.boundary_width_m;
+  const FieldView v = make_field_view(field);
+  ASSERT_EQ(img.rows, v.height_px);
+  EXPECT_TRUE(near_color(img, v.to_px({-5.0, -2.0}), kWhiteBgr));               // goal line at 5.0 m
+  EXPECT_TRUE(near_color(img, v.to_px({1.0, 3.5}), kWhiteBgr));                 // touch line at 3.5 m
+  EXPECT_TRUE(near_color(img, v.to_px({-5.09, 0.55}), cv::Vec3b(30, 30, 30)));  // 1.2 m goal
+}
+
+TEST_F(report_test, rcj_field) {
+  {
+    auto db = analysis::MatchDatabase::open(db_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(db->exec("UPDATE matches SET division = 'rcj'").ok());
+  }
+  write("out");
+  const cv::Mat img = image("out", "match1_attack_starts_blue.png");
+  const FieldView v = make_field_view(rcj_2024::soccer_field());
+  ASSERT_EQ(img.rows, v.height_px);
+  const Rect play = v.field.playing_area();
+  EXPECT_TRUE(near_color(img, v.to_px({play.min_m.x(), 0.8 * play.min_m.y()}), kWhiteBgr));
+  EXPECT_TRUE(near_color(img, v.to_px({0.0, 0.7 * play.max_m.y()}), kWhiteBgr));
+}
+
+TEST_F(report_test, absent_event_tables_leave_empty_figures_and_a_note) {
+  {
+    auto db = analysis::MatchDatabase::open(db_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(db->exec("DROP TABLE offside_samples").ok());
+  }
+  const ReportFiles f = write("out");
+  ASSERT_EQ(f.images.size(), 8u);
+  ASSERT_EQ(f.notes.size(), 2u);
+  EXPECT_EQ(f.notes[0], "Match 1: the database has no table offside_samples");
+  const std::string html = read_bytes(f.index_html);
+  EXPECT_NE(html.find(f.notes[0]), std::string::npos);
+}
+
+TEST_F(report_test, a_missing_column_is_an_error) {
+  {
+    auto db = analysis::MatchDatabase::open(db_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(db->exec("DROP INDEX shots_team_zone; ALTER TABLE shots DROP COLUMN zone").ok());
+  }
+  auto f = write_report({db_, std::nullopt, (dir_ / "out").string()});
+  ASSERT_FALSE(f.ok());
+  EXPECT_EQ(f.error().message, db_ + ": table shots has no column zone");
+}
+
 TEST_F(report_test, errors) {
   auto missing = write_report({(dir_ / "nope.db").string(), std::nullopt, (dir_ / "out").string()});
   ASSERT_FALSE(missing.ok());
