@@ -103,6 +103,7 @@ struct MatchAnalyzer::Impl {
     uint64_t seq;
     double score;
     double t_s;
+    Vec2 dir;  ///< of the ball after the onset
   };
   std::optional<KickCandidate> kick_candidate;
   double last_kick_s = -1e18;
@@ -155,7 +156,8 @@ struct MatchAnalyzer::Impl {
   void sample_running_play(const Sample& s);
   int current_attack_dir(TeamColor team) const;
   LineFit fit_before(size_t idx) const;
-  LineFit fit_after(size_t idx) const;
+  LineFit fit_after(size_t idx) const { return fit_after(idx, config.events.fit_window_s); }
+  LineFit fit_after(size_t idx, double span_s) const;
   std::optional<size_t> index_of(uint64_t seq) const {
     if (window.empty() || seq < window.front().seq || seq > window.back().seq) return std::nullopt;
     return static_cast<size_t>(seq - window.front().seq);
@@ -180,10 +182,10 @@ LineFit MatchAnalyzer::Impl::fit_before(size_t idx) const {
   return f;
 }
 
-LineFit MatchAnalyzer::Impl::fit_after(size_t idx) const {
+LineFit MatchAnalyzer::Impl::fit_after(size_t idx, double span_s) const {
   const double t0 = window[idx].ball.t_s;
   size_t last = idx;
-  while (last + 1 < window.size() && window[last + 1].ball.t_s - t0 <= config.events.fit_window_s) ++last;
+  while (last + 1 < window.size() && window[last + 1].ball.t_s - t0 <= span_s) ++last;
   return fit_line(window, idx, last, t0);
 }
 
@@ -228,12 +230,16 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
     const bool is_candidate = after.n >= 3 && score >= ec.kick_min_dv_mps &&
                               after.vel_mps.norm() >= ec.kick_min_speed_mps &&
                               (kick_candidate || t0 - last_candidate_s >= ec.kick_refractory_s);
-    if (kick_candidate && !is_candidate) {
+    const Vec2 dir = after_speed > 1e-9 ? Vec2(after.vel_mps / after_speed) : Vec2::UnitX();
+    // A second change of direction while a candidate grows (a shot blocked right after the kick) is a second
+    // event: the first is emitted, not swallowed by the larger one.
+    const bool new_event = kick_candidate && is_candidate && dir.dot(kick_candidate->dir) < std::cos(0.5);
+    if (kick_candidate && (!is_candidate || new_event)) {
       emit_kick(*kick_candidate);
       kick_candidate.reset();
     }
     if (is_candidate && (!kick_candidate || score > kick_candidate->score)) {
-      kick_candidate = KickCandidate{window[*idx].seq, score, t0};
+      kick_candidate = KickCandidate{window[*idx].seq, score, t0, dir};
     }
     if (is_candidate) last_candidate_s = t0;
     ++next_eval_seq;
@@ -249,16 +255,23 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   const auto idx = index_of(cand.seq);
   if (!idx) return;
   const LineFit before = fit_before(*idx);
-  // A ball received and kicked again within one fit window: the after-fit mixes the stop and the kick. The
-  // kick starts where the after-fit is clearly fastest within half a window after the candidate onset.
+  // A ball received and kicked again within one fit window, or a kick blocked within one: the after-fit mixes
+  // two motions. The kick starts where the after-fit is clearly fastest within half a window after the
+  // candidate onset, over a full or a half window (at least three detections), speeds corrected for the
+  // sliding deceleration over half the span.
+  const double slide = std::abs(ball_model.acc_slide_mps2);
   size_t onset = *idx;
   LineFit after = fit_after(*idx);
-  for (size_t j = *idx + 1; j < window.size() && window[j].ball.t_s - window[*idx].ball.t_s <= 0.5 * ec.fit_window_s;
-       ++j) {
-    const LineFit f = fit_after(j);
-    if (f.n >= 3 && f.vel_mps.norm() > 1.1 * after.vel_mps.norm()) {
-      after = f;
-      onset = j;
+  double span = ec.fit_window_s;
+  auto speed_of = [&](const LineFit& f, double span_s) { return f.vel_mps.norm() + slide * 0.5 * span_s; };
+  for (size_t j = *idx; j < window.size() && window[j].ball.t_s - window[*idx].ball.t_s <= 0.5 * ec.fit_window_s; ++j) {
+    for (const double span_s : {ec.fit_window_s, 0.5 * ec.fit_window_s}) {
+      const LineFit f = fit_after(j, span_s);
+      if (f.n >= 3 && speed_of(f, span_s) > 1.1 * speed_of(after, span)) {
+        after = f;
+        onset = j;
+        span = span_s;
+      }
     }
   }
   const Sample& s = window[onset];
@@ -267,7 +280,7 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   k.pos_m = after.pos_m;
   k.dir = after.vel_mps.normalized();
   // The window-average speed lags the initial speed by the sliding deceleration over half the window.
-  k.speed_mps = after.vel_mps.norm() + std::abs(ball_model.acc_slide_mps2) * 0.5 * ec.fit_window_s;
+  k.speed_mps = speed_of(after, span);
   // Faster than any ball can be kicked (SSL limit 6.5 m/s): a jump between two candidates, not a kick.
   if (k.speed_mps > config.tracking.ball_max_speed_mps) return;
   for (size_t i = onset; i < window.size() && window[i].ball.t_s - k.t_s <= 3 * ec.fit_window_s; ++i) {
