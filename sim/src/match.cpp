@@ -293,18 +293,17 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       robots.push_back(std::move(r));
     }
   }
-  auto make_ai = [&](TeamColor team) {
+  auto make_ai = [&]() {
     firmware::TeamAiConfig ac;
     ac.seed = static_cast<uint32_t>(master.next_u64() >> 32) | 1u;
     ac.robot_radius_m = static_cast<float>(robot_r);
     ac.ball_radius_m = static_cast<float>(ball_r);
     ac.dribbler_front_m = static_cast<float>(front);
     ac.ball_decel_mps2 = static_cast<float>(cfg.ball.acc_roll_mps2);
-    (void)team;
     return firmware::TeamAi(ac);
   };
-  firmware::TeamAi yellow_ai = make_ai(TeamColor::kYellow);
-  firmware::TeamAi blue_ai = make_ai(TeamColor::kBlue);
+  firmware::TeamAi yellow_ai = make_ai();
+  firmware::TeamAi blue_ai = make_ai();
 
   std::vector<Camera> cameras = make_cameras(field, cfg.camera_overlap_m);
   std::vector<double> next_frame_s(cameras.size());
@@ -590,7 +589,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       if (at_dribbler && r.out.kick_speed_mps > 0.0f && sim_t >= r.kicker_ready_s) {
         double vz = 0.0;
         const Vec2 vel = kick_velocity(r.body, r.out.kick_speed_mps, r.out.chip, &vz);
-        if (holder) held_by = -1;
+        held_by = -1;  // also when an opponent held it: the kick wins
         ball.pos_m = dribbler_point(r.body, cfg.robot, ball_r);
         kick_ball(ball, vel, vz);
         r.kicker_ready_s = sim_t + kKickerRechargeS;
