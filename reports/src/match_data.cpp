@@ -57,24 +57,40 @@ std::string unit_of(const std::string& suffix) {
   return "";
 }
 
-/// Where a shot's ball ended: the first ball sample outside the playing area, at the next touch by any robot,
-/// once it has nearly stopped, or 4 s after the kick, whichever comes first.
-std::optional<Vec2> shot_end_from_track(const std::vector<BallSample>& ball, const std::vector<double>& touch_starts,
-                                        const FieldGeometry& field, double t_kick_s) {
+struct TouchRow {
+  double t_s = 0.0;
+  TeamColor team = TeamColor::kUnknown;
+  int64_t robot_id = 0;
+  Vec2 pos_m = Vec2::Zero();
+};
+
+/// Where a shot's ball ended, whichever comes first: the first ball sample outside the playing area; the next
+/// touch (ball at the contact's start) by another robot, or by the kicker itself more than 0.15 s after the kick
+/// (its own contact ends within that); where the ball stopped (< 5 mm between samples after 0.3 s); 4 s after.
+std::optional<Vec2> shot_end_from_track(const std::vector<BallSample>& ball, const std::vector<TouchRow>& touches,
+                                        const FieldGeometry& field, const ShotRow& shot) {
   constexpr double kMaxFlight_s = 4.0;
-  constexpr double kTouchAfter_s = 0.15;  // the kicker's own contact ends within this after the kick onset
-  double t_stop = t_kick_s + kMaxFlight_s;
-  auto next_touch = std::upper_bound(touch_starts.begin(), touch_starts.end(), t_kick_s + kTouchAfter_s);
-  if (next_touch != touch_starts.end()) t_stop = std::min(t_stop, *next_touch);
+  constexpr double kOwnContact_s = 0.15;
+  double t_stop = shot.t_s + kMaxFlight_s;
+  std::optional<Vec2> touch_pos;
+  auto it_touch =
+      std::upper_bound(touches.begin(), touches.end(), shot.t_s, [](double t, const TouchRow& r) { return t < r.t_s; });
+  for (; it_touch != touches.end() && it_touch->t_s <= t_stop; ++it_touch) {
+    const bool kicker = it_touch->team == shot.team && shot.robot_id && it_touch->robot_id == *shot.robot_id;
+    if (kicker && it_touch->t_s <= shot.t_s + kOwnContact_s) continue;
+    t_stop = it_touch->t_s;
+    touch_pos = it_touch->pos_m;
+    break;
+  }
   auto it =
-      std::lower_bound(ball.begin(), ball.end(), t_kick_s, [](const BallSample& b, double t) { return b.t_s < t; });
+      std::lower_bound(ball.begin(), ball.end(), shot.t_s, [](const BallSample& b, double t) { return b.t_s < t; });
   std::optional<Vec2> last;
   for (; it != ball.end() && it->t_s <= t_stop; ++it) {
-    if (last && it->t_s - t_kick_s > 0.3 && (it->pos_m - *last).norm() < 0.005) break;
+    if (last && it->t_s - shot.t_s > 0.3 && (it->pos_m - *last).norm() < 0.005) return last;
     last = it->pos_m;
-    if (!field.inside_field(it->pos_m)) break;
+    if (!field.inside_field(it->pos_m)) return last;
   }
-  return last;
+  return touch_pos ? touch_pos : last;
 }
 
 }  // namespace
@@ -254,10 +270,12 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
                     });
   if (!st) return st.error();
 
-  std::vector<double> touch_starts;
+  std::vector<TouchRow> touches;
   if (db.has_table("touches")) {
-    st = each_row(db, "touches", {"t_start_s"}, where + " ORDER BY t_start_s",
-                  [&](const Query& q) { touch_starts.push_back(q.real(0)); });
+    st = each_row(db, "touches", {"t_start_s", "team", "robot_id", "x_m", "y_m"}, where + " ORDER BY t_start_s",
+                  [&](const Query& q) {
+                    touches.push_back({q.real(0), team_from_text(q.text(1)), q.integer(2), Vec2(q.real(3), q.real(4))});
+                  });
     if (!st) return st.error();
   }
 
@@ -285,7 +303,7 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
     if (!st) return st.error();
   }
   for (auto& s : m.shots) {
-    if (!s.end_m) s.end_m = shot_end_from_track(m.ball, touch_starts, meta.field, s.t_s);
+    if (!s.end_m) s.end_m = shot_end_from_track(m.ball, touches, meta.field, s);
   }
 
   st =

@@ -13,9 +13,9 @@ namespace kickscope::reports::testing {
 inline constexpr double kT0_s = 1000.0;
 
 /// Shots: 0 blue goal from (3.5, 0.5); 1 yellow saved from (-3.0, -1.0); 2 blue missed from (2.0, 2.2);
-/// 3 yellow blocked from (-1.0, 1.5). Attack starts: blue at (-1.0, -2.0) won, yellow at (1.0, 2.0) free kick.
-/// Offside samples: blue defends with its line at 2.0 m, yellow at 1.0 m (attackers' frame).
-/// The ball rests at (-2.0, -2.0) for 20 s; nothing ever visits (0.0, 2.5).
+/// 3 yellow blocked from (-1.0, 1.5) by a blue robot at (-1.2, 1.425) (the ball flies on to (-1.8, 1.2)). Attack
+/// starts: blue at (-1.0, -2.0) won, yellow at (1.0, 2.0) free kick. Offside samples: blue defends with its line at 2.0
+/// m, yellow at 1.0 m (attackers' frame). The ball rests at (-2.0, -2.0) for 20 s; nothing ever visits (0.0, 2.5).
 inline analysis::MatchResult sample_match() {
   using namespace analysis;
   MatchResult r;
@@ -72,6 +72,14 @@ inline analysis::MatchResult sample_match() {
       r.tracked.push_back(b);
     }
   }
+  // The blocked shot (yellow, from (-1.0, 1.5)) hits a blue robot at (-1.2, 1.425), 0.05 s after the kick.
+  Touch block;
+  block.t_start_s = kT0_s + 70.05;
+  block.t_end_s = kT0_s + 70.1;
+  block.team = TeamColor::kBlue;
+  block.robot_id = 1;
+  block.pos_m = Vec2(-1.2, 1.425);
+  r.touches.push_back(block);
   Goal g;
   g.t_s = kT0_s + 11.0;
   g.team = TeamColor::kBlue;

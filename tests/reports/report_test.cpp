@@ -97,6 +97,10 @@ TEST_F(report_test, shot_markers_paint_their_kick_positions) {
   EXPECT_TRUE(near_color(img, v.to_px({-1.0, 1.5}), cv::Vec3b(170, 170, 170)));
   // The saved shot's path: on the segment towards where the ball stopped, (-4.3, -0.2).
   EXPECT_TRUE(near_color(img, v.to_px({-3.65, -0.6}), kOrangeBgr, 40));
+  // The blocked shot's path ends at the blocking robot's touch, (-1.2, 1.425), not where the ball went on to.
+  const cv::Vec3b grey(170, 170, 170);
+  EXPECT_TRUE(near_color(img, v.to_px({-1.15, 1.44375}), grey, 40));
+  EXPECT_TRUE(near_color(img, v.to_px({-1.5, 1.3125}), kGrassBgr));
 }
 
 TEST_F(report_test, field_lines_sit_where_the_geometry_says) {
