@@ -47,7 +47,7 @@ CREATE TABLE IF NOT EXISTS passes (
   match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
   pass_idx INTEGER NOT NULL, kick_idx INTEGER NOT NULL, team TEXT NOT NULL, kicker_id INTEGER NOT NULL,
   outcome TEXT NOT NULL, receiver_team TEXT, receiver_id INTEGER, t_receive_s REAL,
-  receive_x_m REAL, receive_y_m REAL, PRIMARY KEY (match_id, pass_idx));
+  receive_x_m REAL, receive_y_m REAL, intended_receiver_id INTEGER, PRIMARY KEY (match_id, pass_idx));
 CREATE TABLE IF NOT EXISTS offside (
   match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
   pass_idx INTEGER NOT NULL, team TEXT NOT NULL, line_x_m REAL NOT NULL, receiver_x_m REAL NOT NULL,
@@ -356,7 +356,7 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r) {
       return fail("possessions");
     }
   }
-  st = prep("INSERT INTO passes VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  st = prep("INSERT INTO passes VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
   sqlite3_stmt* off = prep("INSERT INTO offside VALUES (?,?,?,?,?,?,?,?,?)");
   if (!st || !off) return fail("passes");
   for (size_t i = 0; i < r.passes.size(); ++i) {
@@ -374,6 +374,7 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r) {
     } else {
       ins.null().null().null().null().null();
     }
+    ins.oi(p.intended_receiver_id);
     if (!ins.run()) return fail("passes");
     if (p.offside) {
       const OffsideDecision& o = *p.offside;

@@ -50,6 +50,9 @@ TEST_F(db_test, round_trip_and_reimport_replaces) {
   EXPECT_EQ(count(*db, "tracked_samples"), static_cast<int64_t>(r.tracked.size()));
   EXPECT_EQ(*db->query_int("SELECT COUNT(*) FROM shots WHERE outcome = 'goal' AND zone = 'AT-Near-Right'"), 1);
   EXPECT_EQ(*db->query_int("SELECT COUNT(*) FROM shots WHERE outcome = 'saved' AND team = 'blue'"), 1);
+  EXPECT_EQ(*db->query_int("SELECT COUNT(*) FROM passes WHERE outcome = 'completed' AND receiver_id = 2 AND "
+                           "intended_receiver_id = 2"),
+            1);
 
   // The same content again (same SHA-256, another name): replaced, not duplicated.
   auto id2 = db->store(MatchSource{"copy.log.gz", "abc123", "0.1.0"}, r);
