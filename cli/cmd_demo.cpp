@@ -67,8 +67,13 @@ int cmd_demo(const Args& args) {
   if (const int rc = cmd_import({log_path, "--db", db}); rc != kExitOk) return rc;
   std::fflush(stdout);
   if (const int rc = cmd_analyze({"--db", db}); rc != kExitOk) return rc;
-  std::printf("\nwrote %s (log), %s (truth), %s (match database), %s/info.txt\n", log_path.c_str(),
-              sim->truth_path.c_str(), db.c_str(), out_dir.c_str());
+
+  // 4. The report.
+  std::printf("\n== report\n");
+  std::fflush(stdout);
+  if (const int rc = cmd_report({"--db", db, "--out", out_dir}); rc != kExitOk) return rc;
+  std::printf("\nwrote %s (log), %s (truth), %s (match database), %s/info.txt\nreport: %s/index.html\n",
+              log_path.c_str(), sim->truth_path.c_str(), db.c_str(), out_dir.c_str(), out_dir.c_str());
   return kExitOk;
 }
 

@@ -19,8 +19,10 @@ using Args = std::vector<std::string>;
 
 int cmd_analyze(const Args& args);
 int cmd_demo(const Args& args);
+int cmd_export(const Args& args);
 int cmd_import(const Args& args);
 int cmd_info(const Args& args);
+int cmd_report(const Args& args);
 int cmd_sim(const Args& args);
 int cmd_velocity(const Args& args);
 

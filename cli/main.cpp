@@ -20,6 +20,8 @@ constexpr Subcommand kSubcommands[] = {
     {"info", kickscope::cli::cmd_info, "summarise SSL log files (records, cameras, teams, score, events)"},
     {"import", kickscope::cli::cmd_import, "decode and analyse logs into the match database"},
     {"analyze", kickscope::cli::cmd_analyze, "print the summary tables of matches in the database"},
+    {"report", kickscope::cli::cmd_report, "PNG images and index.html for the matches in the database"},
+    {"export", kickscope::cli::cmd_export, "export a database table as CSV or JSON"},
     {"velocity", kickscope::cli::cmd_velocity, "velocity tracking per robot and axis (commanded vs measured)"},
 };
 
