@@ -494,7 +494,7 @@ cv::Mat ball_heatmap(const MatchData& m) {
   }
   draw_field_lines(img, v);
   draw_title(img, "Ball position heatmap (" + std::to_string(m.ball.size()) + " tracked ball samples)",
-             match_subtitle(m.meta) + "; " + fmt("%.2f", kCell_m) + " m cells");
+             match_subtitle(m.meta) + "; " + fmt("%.2f", kCell_m) + " m cells, every tracked sample (stoppages too)");
   if (m.ball.empty())
     put_text(img, "no ball track in this match", to_cv(v.to_px({0.0, 0.6})), 1.0, kWhite, 2, Align::kCenter);
   // Colour bar legend.
