@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "commands.h"
+#include "velocity_import.h"
 #include "kickscope/analyzer/match_analyzer.h"
 #include "kickscope/analyzer/match_db.h"
 #include "kickscope/importers/ssl_log.h"
@@ -130,6 +131,11 @@ int cmd_import(const Args& args) {
     if (!id) {
       std::fprintf(stderr, "%s\n", id.error().message.c_str());
       return kExitFailure;
+    }
+    auto velocity = import_velocity(f, *db, *id);
+    if (!velocity) {
+      std::fprintf(stderr, "%s: velocity tracking: %s\n", f.c_str(), velocity.error().message.c_str());
+      rc = std::max(rc, static_cast<int>(kExitInputProblems));
     }
     const auto& r = *result;
     std::printf("%s: match %lld: %s %u:%u %s, %zu kicks, %zu passes, %zu shots, %zu goals, %zu attack starts\n",
