@@ -6,6 +6,13 @@ cd "$(dirname "$0")/.."
 jobs="$(nproc)"
 
 bash scripts/build.sh
+# Headless Chromium for the report test that opens index.html (tests only; the tools do not need it).
+if ! command -v chromium >/dev/null 2>&1; then
+  sudo=""
+  [ "$(id -u)" = 0 ] || sudo=sudo
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends chromium >/dev/null ||
+    echo "test.sh: chromium could not be installed; the browser test will skip" >&2
+fi
 ctest --test-dir "${KICKSCOPE_BUILD_DIR:-build}" --output-on-failure -j"$jobs"
 
 if [ "${KICKSCOPE_SANITIZERS:-1}" != 0 ]; then

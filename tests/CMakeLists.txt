@@ -47,7 +47,7 @@ foreach(dir ${test_dirs})
     add_dependencies(${exe} kickscope)
     target_compile_definitions(${exe} PRIVATE KICKSCOPE_EXE="$<TARGET_FILE:kickscope>")
   endif()
-  gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${area})
 endforeach()
 
 add_subdirectory(fuzz)
