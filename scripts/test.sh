@@ -19,6 +19,8 @@ if [ "${KICKSCOPE_SANITIZERS:-1}" != 0 ]; then
   echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer" >&2
   KICKSCOPE_BUILD_DIR=build-asan bash scripts/build.sh -DKICKSCOPE_SANITIZE=address,undefined \
     -DKICKSCOPE_BUILD_BENCH=OFF
+  # The whole-match simulations (minutes under the sanitizers) run in the normal build only.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs"
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" -E '^(sim_accuracy_test|sim_match)\.'
+
 fi
