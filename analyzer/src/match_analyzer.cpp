@@ -149,7 +149,8 @@ struct MatchAnalyzer::Impl {
 
   void on_sample(Sample sample);
   void evaluate_kicks(bool flush);
-  void emit_kick(const KickCandidate& cand);
+  /// False when the candidate is no kick (a bounce, a push, no kicker).
+  bool emit_kick(const KickCandidate& cand);
   void update_contact(const Sample& s, bool flush);
   void finalize_contacts(double t_now, bool flush);
   void update_ball_regions(const Sample& s);
@@ -235,7 +236,8 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
     // event: the first is emitted, not swallowed by the larger one.
     const bool new_event = kick_candidate && is_candidate && dir.dot(kick_candidate->dir) < std::cos(0.5);
     if (kick_candidate && (!is_candidate || new_event)) {
-      emit_kick(*kick_candidate);
+      // A rejected candidate (a rebound) does not hold off the kick that may follow it at once.
+      if (!emit_kick(*kick_candidate)) last_candidate_s = -1e18;
       kick_candidate.reset();
     }
     if (is_candidate && (!kick_candidate || score > kick_candidate->score)) {
@@ -250,10 +252,10 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
   }
 }
 
-void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
+bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   const EventConfig& ec = config.events;
   const auto idx = index_of(cand.seq);
-  if (!idx) return;
+  if (!idx) return false;
   const LineFit before = fit_before(*idx);
   // A ball received and kicked again within one fit window, or a kick blocked within one: the after-fit mixes
   // two motions. The kick starts where the after-fit is clearly fastest within half a window after the
@@ -282,7 +284,7 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   // The window-average speed lags the initial speed by the sliding deceleration over half the window.
   k.speed_mps = speed_of(after, span);
   // Faster than any ball can be kicked (SSL limit 6.5 m/s): a jump between two candidates, not a kick.
-  if (k.speed_mps > config.tracking.ball_max_speed_mps) return;
+  if (k.speed_mps > config.tracking.ball_max_speed_mps) return false;
   for (size_t i = onset; i < window.size() && window[i].ball.t_s - k.t_s <= 3 * ec.fit_window_s; ++i) {
     if (window[i].ball.z_m && *window[i].ball.z_m >= ec.chip_min_height_m) k.chipped = true;
   }
@@ -303,17 +305,17 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
         d = dp;
       }
     }
-    if (r == nullptr || d > ec.kick_robot_distance_m) return;  // a bounce off a wall or a post
+    if (r == nullptr || d > ec.kick_robot_distance_m) return false;  // a bounce off a wall or a post
     // In the robot's frame a bounce leaves the ball slower than it came (restitution below
     // kick_max_restitution); a kicker adds speed. This separates receptions that rebound off a moving robot
     // from kicks, one-touch kicks of a fast incoming ball included.
     const double w_in = (before.vel_mps - r->vel_mps).norm();
     const double w_out = (after.vel_mps - r->vel_mps).norm();
-    if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) return;
+    if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) return false;
     if (r->oriented) {
       // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
       const Vec2 heading(std::cos(r->orientation_rad), std::sin(r->orientation_rad));
-      if (heading.dot(k.dir) < std::cos(ec.kick_max_heading_error_rad)) return;
+      if (heading.dot(k.dir) < std::cos(ec.kick_max_heading_error_rad)) return false;
     }
     k.team = r->team;
     k.robot_id = r->id;
@@ -321,6 +323,7 @@ void MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   for (const auto& r : s.robots) k.robots.push_back(RobotSnapshot{r.team, r.id, r.pos_m});
   last_kick_s = cand.t_s;
   raw.kicks.push_back(std::move(k));
+  return true;
 }
 
 void MatchAnalyzer::Impl::update_contact(const Sample& s, bool flush) {

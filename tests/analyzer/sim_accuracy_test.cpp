@@ -183,7 +183,7 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   EXPECT_GT(f.goals_truth, 0);
   EXPECT_EQ(goal_precision, 1.0);
   EXPECT_EQ(goal_recall, 1.0);
-  // Issue 4 targets F1 >= 0.95 for both. Measured (docs/analysis.md): shots 0.88, passes 0.94 on these seeds.
+  // Issue 4 targets F1 >= 0.95 for both. Measured (docs/analysis.md): shots 0.88, passes 0.947 on these seeds.
   // The misses are shots the simulator's truth records from the kicker's intent: kicks blocked or stopped
   // within two camera frames, and shots aimed wide of the posts (beyond shot_goal_margin_m); the thresholds
   // below guard what is reached, not the target.
