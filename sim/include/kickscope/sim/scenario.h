@@ -1,0 +1,100 @@
+// Scripted single-robot scenarios for controller regression runs: the AI side (a command sequence or a skill
+// from firmware/skills.h) at its own rate, a delayed radio link, the firmware RobotController at the control
+// rate and the slip model of robot_model.h; the result is the command/truth trace plus scenario metrics.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "kickscope/core/field.h"
+#include "kickscope/firmware/robot_controller.h"
+#include "kickscope/sim/ball.h"
+#include "kickscope/sim/robot_model.h"
+
+namespace kickscope::sim {
+
+enum class ScenarioKind : uint8_t {
+  kCommands,     ///< replay a local-velocity command sequence (scripted trapezoids, recorded commands)
+  kHeadingStep,  ///< constant field velocity while the heading target steps (omega_to)
+  kGoTo,         ///< go to a point around static obstacles (avoid_obstacles + velocity_to)
+  kIntercept,    ///< drive to a rolling ball (intercept_point + velocity_to) until it is at the dribbler
+};
+
+/// One knot of a command sequence: local velocity (x forward, y left, CCW) from t_s on.
+struct CommandKnot {
+  double t_s = 0.0;
+  double vx_mps = 0.0, vy_mps = 0.0, omega_radps = 0.0;
+};
+
+/// A heading target that holds from t_s on.
+struct HeadingStep {
+  double t_s = 0.0;
+  double heading_rad = 0.0;
+};
+
+struct ScenarioSpec {
+  ScenarioKind kind = ScenarioKind::kCommands;
+  uint64_t seed = 1;  ///< sensor noise (encoders are exact counts; gyro and accelerometer noise)
+  RobotParams robot;
+  double duration_s = 1.0;
+  double physics_dt_s = 1.0 / 400.0;
+  int physics_steps_per_control = 2;  ///< control period = physics_dt_s * this
+  double ai_rate_hz = 60.0;
+  double command_latency_s = 0.04;  ///< AI send time to robot receive time
+  Vec2 start_pos_m = Vec2::Zero();
+  double start_theta_rad = 0.0;
+
+  // kCommands: knots sorted by t_s; linear interpolation between knots, or hold the last knot when `hold`.
+  std::vector<CommandKnot> commands;
+  bool hold = false;
+
+  // kHeadingStep
+  Vec2 field_vel_mps = Vec2::Zero();
+  std::vector<HeadingStep> heading_steps;  ///< sorted by t_s; heading 0 before the first
+  double heading_gain_per_s = 6.0;
+  double heading_tol_rad = 0.05;  ///< settling band of heading_settling_s
+
+  // kGoTo and kIntercept (the AI's own limits, field frame)
+  control::ProfileLimits ai_limits{2.0f, 2.0f};
+  Vec2 target_m = Vec2::Zero();
+  std::vector<Vec2> obstacles_m;
+  double clearance_m = 0.25;   ///< avoid_obstacles clearance (centre to centre)
+  double target_tol_m = 0.05;  ///< reached when the centre is this close
+
+  // kIntercept
+  BallParams ball;
+  Vec2 ball_pos_m = Vec2::Zero();
+  Vec2 ball_vel_mps = Vec2::Zero();
+  double reach_m = 0.03;  ///< ball counts as reached within this of the dribbler face (ball_at_dribbler)
+};
+
+/// A local velocity (vx forward m/s, vy left m/s, omega CCW rad/s) at t_s.
+struct VelocitySample {
+  double t_s = 0.0;
+  Vec3 vel = Vec3::Zero();
+};
+
+struct PoseTrace {
+  double t_s = 0.0;
+  Vec2 pos_m = Vec2::Zero();
+  double theta_rad = 0.0;
+};
+
+struct ScenarioTrace {
+  std::vector<VelocitySample> command;  ///< as the AI sent it (AI clock)
+  std::vector<VelocitySample> truth;    ///< true local velocity at the control rate
+  std::vector<PoseTrace> poses;         ///< true pose at the control rate
+  /// Scenario metrics by name (see docs/regress.md); NaN where not reached (e.g. target never reached).
+  std::map<std::string, double> metrics;
+};
+
+/// Runs `spec` with a firmware RobotController built from `controller` (its PID sample times are replaced by
+/// the control period). Deterministic for a given spec, controller and build.
+ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerConfig& controller);
+
+/// The command of a kCommands sequence at t_s.
+CommandKnot command_at(const std::vector<CommandKnot>& knots, bool hold, double t_s);
+
+}  // namespace kickscope::sim

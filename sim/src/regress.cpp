@@ -1,0 +1,541 @@
+// Stored-run manifests for `kickscope regress`: strict JSON parsing, baseline comparison, table, JUnit XML and
+// the explicit baseline rewrite.
+#include "kickscope/sim/regress.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+namespace kickscope::sim {
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A content error inside the manifest, converted to an Error by parse_manifest (never leaves this file).
+struct ContentError {
+  std::string where;
+  std::string what;
+};
+
+/// Strict reader of one JSON object: every key must be consumed, so a misspelt gain is an error, not a default.
+class ObjectReader {
+ public:
+  ObjectReader(const Json& j, std::string where) : j_(j), where_(std::move(where)) {
+    if (!j_.is_object()) throw ContentError{where_, "expected an object"};
+  }
+  ~ObjectReader() = default;
+  ObjectReader(const ObjectReader&) = delete;
+  ObjectReader& operator=(const ObjectReader&) = delete;
+
+  const Json* find(const std::string& key) {
+    seen_.insert(key);
+    const auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+  std::string key_path(const std::string& key) const { return where_.empty() ? key : where_ + "." + key; }
+
+  void number(const std::string& key, double& out) {
+    if (const Json* v = find(key)) out = as_number(*v, key_path(key));
+  }
+  void number(const std::string& key, float& out) {
+    if (const Json* v = find(key)) out = static_cast<float>(as_number(*v, key_path(key)));
+  }
+  void integer(const std::string& key, int& out, int lo, int hi) {
+    if (const Json* v = find(key)) {
+      if (!v->is_number_integer() || v->get<long long>() < lo || v->get<long long>() > hi) {
+        throw ContentError{key_path(key),
+                           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
+      }
+      out = v->get<int>();
+    }
+  }
+  void boolean(const std::string& key, bool& out) {
+    if (const Json* v = find(key)) {
+      if (!v->is_boolean()) throw ContentError{key_path(key), "expected true or false"};
+      out = v->get<bool>();
+    }
+  }
+  void string(const std::string& key, std::string& out) {
+    if (const Json* v = find(key)) {
+      if (!v->is_string()) throw ContentError{key_path(key), "expected a string"};
+      out = v->get<std::string>();
+    }
+  }
+  void vec2(const std::string& key, Vec2& out) {
+    if (const Json* v = find(key)) out = as_vec2(*v, key_path(key));
+  }
+  void finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+      if (!seen_.count(it.key())) throw ContentError{key_path(it.key()), "unknown key"};
+    }
+  }
+
+  static double as_number(const Json& v, const std::string& where) {
+    if (!v.is_number()) throw ContentError{where, "expected a number"};
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) throw ContentError{where, "expected a finite number"};
+    return d;
+  }
+  static Vec2 as_vec2(const Json& v, const std::string& where) {
+    if (!v.is_array() || v.size() != 2) throw ContentError{where, "expected [x, y]"};
+    return {as_number(v[0], where + "[0]"), as_number(v[1], where + "[1]")};
+  }
+
+ private:
+  const Json& j_;
+  std::string where_;
+  std::set<std::string> seen_;
+};
+
+void require_positive(double v, const std::string& where) {
+  if (!(v > 0.0)) throw ContentError{where, "must be > 0"};
+}
+
+control::AntiWindup parse_anti_windup(const std::string& s, const std::string& where) {
+  if (s == "none") return control::AntiWindup::kNone;
+  if (s == "clamping") return control::AntiWindup::kClamping;
+  if (s == "conditional") return control::AntiWindup::kConditional;
+  if (s == "back_calculation") return control::AntiWindup::kBackCalculation;
+  throw ContentError{where, "expected none, clamping, conditional or back_calculation"};
+}
+
+void parse_pid(const Json& j, const std::string& where, control::PidConfig& pid) {
+  ObjectReader r(j, where);
+  r.number("kp", pid.gains.kp);
+  r.number("ki", pid.gains.ki);
+  r.number("kd", pid.gains.kd);
+  r.number("output_min", pid.output_min);
+  r.number("output_max", pid.output_max);
+  std::string aw;
+  r.string("anti_windup", aw);
+  if (!aw.empty()) pid.anti_windup = parse_anti_windup(aw, r.key_path("anti_windup"));
+  r.number("tracking_time_s", pid.tracking_time_s);
+  r.number("derivative_filter_tau_s", pid.derivative_filter_tau_s);
+  r.number("setpoint_weight", pid.setpoint_weight);
+  r.finish();
+  if (!(pid.output_min < pid.output_max)) throw ContentError{where, "output_min must be below output_max"};
+}
+
+void parse_limits(const Json& j, const std::string& where, control::ProfileLimits& limits) {
+  ObjectReader r(j, where);
+  r.number("max_acc_mps2", limits.max_acc_mps2);
+  r.number("max_vel_mps", limits.max_vel_mps);
+  r.finish();
+  require_positive(limits.max_acc_mps2, where + ".max_acc_mps2");
+  require_positive(limits.max_vel_mps, where + ".max_vel_mps");
+}
+
+firmware::ControllerConfig parse_controller(const Json& j) {
+  ObjectReader r(j, "controller");
+  std::string preset = "trapezoid_test";
+  r.string("preset", preset);
+  firmware::ControllerConfig c;
+  if (preset == "trapezoid_test") {
+    c = firmware::ControllerConfig::trapezoid_test();
+  } else if (preset == "match") {
+    c = firmware::ControllerConfig::match();
+  } else {
+    throw ContentError{"controller.preset", "expected trapezoid_test or match"};
+  }
+  if (const Json* v = r.find("translation")) parse_limits(*v, "controller.translation", c.translation);
+  r.number("max_alpha_radps2", c.max_alpha_radps2);
+  r.number("max_omega_radps", c.max_omega_radps);
+  r.number("max_wheel_speed_radps", c.max_wheel_speed_radps);
+  if (const Json* v = r.find("pid_xy")) parse_pid(*v, "controller.pid_xy", c.pid_xy);
+  if (const Json* v = r.find("pid_omega")) parse_pid(*v, "controller.pid_omega", c.pid_omega);
+  r.number("feedforward_gain", c.feedforward_gain);
+  r.number("estimator_tau_s", c.estimator_tau_s);
+  r.boolean("omega_from_gyro", c.omega_from_gyro);
+  std::string estimator;
+  r.string("estimator", estimator);
+  if (estimator == "kalman") {
+    c.estimator = firmware::EstimatorKind::kKalman;
+  } else if (estimator == "encoder" || estimator.empty()) {
+    c.estimator = firmware::EstimatorKind::kEncoder;
+  } else {
+    throw ContentError{"controller.estimator", "expected encoder or kalman"};
+  }
+  r.number("link_timeout_s", c.link_timeout_s);
+  r.finish();
+  require_positive(static_cast<double>(c.max_omega_radps), "controller.max_omega_radps");
+  require_positive(static_cast<double>(c.max_wheel_speed_radps), "controller.max_wheel_speed_radps");
+  return c;
+}
+
+void parse_robot(const Json& j, RobotParams& p) {
+  ObjectReader r(j, "scenario.robot");
+  r.number("radius_m", p.radius_m);
+  r.number("mass_kg", p.mass_kg);
+  r.number("inertia_kgm2", p.inertia_kgm2);
+  r.number("wheel_inertia_kgm2", p.wheel_inertia_kgm2);
+  r.number("motor_gain_nm_per_radps", p.motor_gain_nm_per_radps);
+  r.number("motor_max_torque_nm", p.motor_max_torque_nm);
+  r.number("friction_static", p.friction_static);
+  r.number("friction_kinetic", p.friction_kinetic);
+  r.number("gyro_noise_radps", p.gyro_noise_radps);
+  r.number("accel_noise_mps2", p.accel_noise_mps2);
+  r.finish();
+  require_positive(p.mass_kg, "scenario.robot.mass_kg");
+  require_positive(p.inertia_kgm2, "scenario.robot.inertia_kgm2");
+}
+
+ScenarioSpec parse_scenario(const Json& j) {
+  ObjectReader r(j, "scenario");
+  ScenarioSpec s;
+  std::string kind;
+  r.string("kind", kind);
+  if (kind == "commands") {
+    s.kind = ScenarioKind::kCommands;
+  } else if (kind == "heading_step") {
+    s.kind = ScenarioKind::kHeadingStep;
+  } else if (kind == "goto") {
+    s.kind = ScenarioKind::kGoTo;
+  } else if (kind == "intercept") {
+    s.kind = ScenarioKind::kIntercept;
+  } else {
+    throw ContentError{"scenario.kind", "expected commands, heading_step, goto or intercept"};
+  }
+  if (const Json* v = r.find("seed")) {
+    if (!v->is_number_unsigned()) throw ContentError{"scenario.seed", "expected a non-negative integer"};
+    s.seed = v->get<uint64_t>();
+  }
+  if (const Json* v = r.find("robot")) parse_robot(*v, s.robot);
+  r.number("duration_s", s.duration_s);
+  r.number("physics_dt_s", s.physics_dt_s);
+  r.integer("physics_steps_per_control", s.physics_steps_per_control, 1, 100);
+  r.number("ai_rate_hz", s.ai_rate_hz);
+  r.number("command_latency_s", s.command_latency_s);
+  if (const Json* v = r.find("start_pose")) {
+    if (!v->is_array() || v->size() != 3) throw ContentError{"scenario.start_pose", "expected [x, y, theta]"};
+    s.start_pos_m = Vec2(ObjectReader::as_number((*v)[0], "scenario.start_pose[0]"),
+                         ObjectReader::as_number((*v)[1], "scenario.start_pose[1]"));
+    s.start_theta_rad = ObjectReader::as_number((*v)[2], "scenario.start_pose[2]");
+  }
+  if (const Json* v = r.find("commands")) {
+    if (!v->is_array()) throw ContentError{"scenario.commands", "expected an array of [t, vx, vy, omega]"};
+    for (size_t i = 0; i < v->size(); ++i) {
+      const std::string where = "scenario.commands[" + std::to_string(i) + "]";
+      const Json& k = (*v)[i];
+      if (!k.is_array() || k.size() != 4) throw ContentError{where, "expected [t, vx, vy, omega]"};
+      CommandKnot knot{ObjectReader::as_number(k[0], where), ObjectReader::as_number(k[1], where),
+                       ObjectReader::as_number(k[2], where), ObjectReader::as_number(k[3], where)};
+      if (!s.commands.empty() && !(knot.t_s > s.commands.back().t_s)) {
+        throw ContentError{where, "times must increase"};
+      }
+      s.commands.push_back(knot);
+    }
+  }
+  r.boolean("hold", s.hold);
+  r.vec2("field_vel_mps", s.field_vel_mps);
+  if (const Json* v = r.find("heading_steps")) {
+    if (!v->is_array()) throw ContentError{"scenario.heading_steps", "expected an array of [t, heading]"};
+    for (size_t i = 0; i < v->size(); ++i) {
+      const std::string where = "scenario.heading_steps[" + std::to_string(i) + "]";
+      const Vec2 th = ObjectReader::as_vec2((*v)[i], where);
+      if (!s.heading_steps.empty() && !(th.x() > s.heading_steps.back().t_s)) {
+        throw ContentError{where, "times must increase"};
+      }
+      s.heading_steps.push_back({th.x(), th.y()});
+    }
+  }
+  r.number("heading_gain_per_s", s.heading_gain_per_s);
+  r.number("heading_tol_rad", s.heading_tol_rad);
+  if (const Json* v = r.find("ai_limits")) parse_limits(*v, "scenario.ai_limits", s.ai_limits);
+  r.vec2("target_m", s.target_m);
+  if (const Json* v = r.find("obstacles_m")) {
+    if (!v->is_array()) throw ContentError{"scenario.obstacles_m", "expected an array of [x, y]"};
+    for (size_t i = 0; i < v->size(); ++i) {
+      s.obstacles_m.push_back(ObjectReader::as_vec2((*v)[i], "scenario.obstacles_m[" + std::to_string(i) + "]"));
+    }
+  }
+  r.number("clearance_m", s.clearance_m);
+  r.number("target_tol_m", s.target_tol_m);
+  r.vec2("ball_pos_m", s.ball_pos_m);
+  r.vec2("ball_vel_mps", s.ball_vel_mps);
+  r.number("reach_m", s.reach_m);
+  r.finish();
+  require_positive(s.duration_s, "scenario.duration_s");
+  if (s.duration_s > 60.0) throw ContentError{"scenario.duration_s", "must be at most 60 s"};
+  require_positive(s.physics_dt_s, "scenario.physics_dt_s");
+  if (s.physics_dt_s > 0.01) throw ContentError{"scenario.physics_dt_s", "must be at most 0.01 s"};
+  require_positive(s.ai_rate_hz, "scenario.ai_rate_hz");
+  if (s.command_latency_s < 0.0) throw ContentError{"scenario.command_latency_s", "must be >= 0"};
+  if (s.kind == ScenarioKind::kCommands && s.commands.empty()) {
+    throw ContentError{"scenario.commands", "a commands scenario needs at least one knot"};
+  }
+  if (s.kind == ScenarioKind::kHeadingStep && s.heading_steps.empty()) {
+    throw ContentError{"scenario.heading_steps", "a heading_step scenario needs at least one step"};
+  }
+  return s;
+}
+
+MetricSpec parse_metric(const Json& j, size_t index) {
+  const std::string where = "metrics[" + std::to_string(index) + "]";
+  ObjectReader r(j, where);
+  MetricSpec m;
+  r.string("name", m.name);
+  if (m.name.empty()) throw ContentError{where + ".name", "missing"};
+  const Json* b = r.find("baseline");
+  if (b == nullptr) throw ContentError{where + ".baseline", "missing (null for not reached)"};
+  m.baseline = b->is_null() ? kNaN : ObjectReader::as_number(*b, where + ".baseline");
+  const bool has_abs = r.find("abs_tol") != nullptr, has_rel = r.find("rel_tol") != nullptr;
+  if (!has_abs && !has_rel) throw ContentError{where, "needs abs_tol and/or rel_tol"};
+  r.number("abs_tol", m.abs_tol);
+  r.number("rel_tol", m.rel_tol);
+  if (m.abs_tol < 0.0 || m.rel_tol < 0.0) throw ContentError{where, "tolerances must be >= 0"};
+  std::string better = "lower";
+  r.string("better", better);
+  if (better == "lower") {
+    m.better = Better::kLower;
+  } else if (better == "higher") {
+    m.better = Better::kHigher;
+  } else {
+    throw ContentError{where + ".better", "expected lower or higher"};
+  }
+  r.finish();
+  return m;
+}
+
+Result<std::string> read_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return Error{path + ": no such run file"};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{path + ": cannot read file"};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Result<Json> parse_json(std::string_view text, const std::string& path) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // nlohmann's what() is "[json.exception.parse_error.101] parse error at line L, column C: ..."
+    std::string what = e.what();
+    const auto colon = what.find("parse error");
+    return Error{path + ":" + std::to_string(e.byte) + ": not a JSON run file (" +
+                 (colon == std::string::npos ? what : what.substr(colon)) + ")"};
+  }
+}
+
+std::string fmt(double v) {
+  if (std::isnan(v)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<Manifest> parse_manifest(std::string_view text, const std::string& path) {
+  auto json = parse_json(text, path);
+  if (!json) return json.error();
+  try {
+    ObjectReader r(*json, "");
+    std::string format;
+    r.string("format", format);
+    if (format != "kickscope-run/1") throw ContentError{"format", "expected \"kickscope-run/1\""};
+    Manifest m;
+    m.path = path;
+    r.string("name", m.name);
+    if (m.name.empty()) throw ContentError{"name", "missing"};
+    r.string("description", m.description);
+    const Json* scenario = r.find("scenario");
+    if (scenario == nullptr) throw ContentError{"scenario", "missing"};
+    m.scenario = parse_scenario(*scenario);
+    const Json* controller = r.find("controller");
+    if (controller == nullptr) throw ContentError{"controller", "missing"};
+    m.controller = parse_controller(*controller);
+    const Json* metrics = r.find("metrics");
+    if (metrics == nullptr || !metrics->is_array() || metrics->empty()) {
+      throw ContentError{"metrics", "expected a non-empty array"};
+    }
+    std::set<std::string> names;
+    for (size_t i = 0; i < metrics->size(); ++i) {
+      m.metrics.push_back(parse_metric((*metrics)[i], i));
+      if (!names.insert(m.metrics.back().name).second) {
+        throw ContentError{"metrics[" + std::to_string(i) + "].name", "duplicate metric " + m.metrics.back().name};
+      }
+    }
+    r.finish();
+    return m;
+  } catch (const ContentError& e) {
+    return Error{path + ": " + (e.where.empty() ? "" : e.where + ": ") + e.what};
+  }
+}
+
+Result<Manifest> load_manifest(const std::string& path) {
+  auto text = read_file(path);
+  if (!text) return text.error();
+  return parse_manifest(*text, path);
+}
+
+std::string_view to_string(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kOk:
+      return "ok";
+    case Verdict::kBetter:
+      return "better";
+    case Verdict::kWorse:
+      return "WORSE";
+  }
+  return "?";
+}
+
+bool RunResult::regressed() const {
+  for (const MetricResult& m : metrics) {
+    if (m.verdict == Verdict::kWorse) return true;
+  }
+  return false;
+}
+
+Result<std::vector<MetricResult>> compare_metrics(const Manifest& manifest, const std::map<std::string, double>& now) {
+  std::vector<MetricResult> out;
+  for (const MetricSpec& spec : manifest.metrics) {
+    const auto it = now.find(spec.name);
+    if (it == now.end()) return Error{manifest.path + ": metrics." + spec.name + ": not produced by this scenario"};
+    MetricResult r;
+    r.name = spec.name;
+    r.baseline = spec.baseline;
+    r.now = it->second;
+    r.delta = r.now - r.baseline;
+    r.allowed = std::max(spec.abs_tol, spec.rel_tol * std::abs(spec.baseline));
+    const bool base_nan = std::isnan(r.baseline), now_nan = std::isnan(r.now);
+    if (base_nan && now_nan) {
+      r.verdict = Verdict::kOk;
+    } else if (now_nan) {
+      r.verdict = Verdict::kWorse;  // reached before, not any more
+    } else if (base_nan) {
+      r.verdict = Verdict::kBetter;
+    } else {
+      const double worsening = spec.better == Better::kLower ? r.delta : -r.delta;
+      r.verdict = worsening > r.allowed ? Verdict::kWorse : (-worsening > r.allowed ? Verdict::kBetter : Verdict::kOk);
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+Status write_baselines(const std::string& path, const std::map<std::string, double>& now) {
+  auto text = read_file(path);
+  if (!text) return text.error();
+  auto json = parse_json(*text, path);
+  if (!json) return json.error();
+  if (!json->is_object() || !json->contains("metrics") || !(*json)["metrics"].is_array()) {
+    return Error{path + ": metrics: expected a non-empty array"};
+  }
+  for (Json& m : (*json)["metrics"]) {
+    if (!m.is_object() || !m.contains("name") || !m["name"].is_string()) {
+      return Error{path + ": metrics: every metric needs a name"};
+    }
+    const auto it = now.find(m["name"].get<std::string>());
+    if (it == now.end()) return Error{path + ": metrics." + m["name"].get<std::string>() + ": not produced"};
+    if (std::isnan(it->second)) {
+      m["baseline"] = nullptr;
+    } else {
+      // Six significant digits: stable in the file, far below any sensible tolerance.
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.6g", it->second);
+      m["baseline"] = std::stod(buf);
+    }
+  }
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return Error{tmp + ": cannot write file"};
+    out << json->dump(2) << "\n";
+    if (!out.flush()) return Error{tmp + ": write failed"};
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return Error{path + ": cannot replace file (" + ec.message() + ")"};
+  return Ok{};
+}
+
+std::string format_table(const std::vector<RunResult>& runs) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-22s %-26s %10s %10s %10s %10s  %s\n", "run", "metric", "baseline", "now", "delta",
+                "allowed", "verdict");
+  out += line;
+  for (const RunResult& run : runs) {
+    if (!run.error.empty()) {
+      out += run.error + "\n";
+      continue;
+    }
+    for (const MetricResult& m : run.metrics) {
+      std::snprintf(line, sizeof line, "%-22s %-26s %10s %10s %10s %10s  %s\n", run.name.c_str(), m.name.c_str(),
+                    fmt(m.baseline).c_str(), fmt(m.now).c_str(), fmt(m.delta).c_str(), fmt(m.allowed).c_str(),
+                    std::string(to_string(m.verdict)).c_str());
+      out += line;
+    }
+    if (run.updated) out += run.name + ": baseline rewritten in " + run.path + "\n";
+  }
+  return out;
+}
+
+std::string junit_xml(const std::vector<RunResult>& runs) {
+  int tests = 0, failures = 0, errors = 0;
+  std::string suites;
+  for (const RunResult& run : runs) {
+    const std::string name = xml_escape(run.name.empty() ? run.path : run.name);
+    if (!run.error.empty()) {
+      ++tests;
+      ++errors;
+      suites += "  <testsuite name=\"" + name + "\" tests=\"1\" failures=\"0\" errors=\"1\">\n";
+      suites += "    <testcase classname=\"regress." + name + "\" name=\"load\">\n      <error message=\"" +
+                xml_escape(run.error) + "\"/>\n    </testcase>\n  </testsuite>\n";
+      continue;
+    }
+    int suite_failures = 0;
+    std::string cases;
+    for (const MetricResult& m : run.metrics) {
+      ++tests;
+      cases += "    <testcase classname=\"regress." + name + "\" name=\"" + xml_escape(m.name) + "\"";
+      if (m.verdict == Verdict::kWorse) {
+        ++suite_failures;
+        cases += ">\n      <failure message=\"" + xml_escape(m.name) + " got worse: baseline " + fmt(m.baseline) +
+                 ", now " + fmt(m.now) + ", allowed change " + fmt(m.allowed) + "\"/>\n    </testcase>\n";
+      } else {
+        cases += "/>\n";
+      }
+    }
+    failures += suite_failures;
+    suites += "  <testsuite name=\"" + name + "\" tests=\"" + std::to_string(run.metrics.size()) + "\" failures=\"" +
+              std::to_string(suite_failures) + "\" errors=\"0\">\n" + cases + "  </testsuite>\n";
+  }
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"kickscope regress\" tests=\"" +
+         std::to_string(tests) + "\" failures=\"" + std::to_string(failures) + "\" errors=\"" + std::to_string(errors) +
+         "\">\n" + suites + "</testsuites>\n";
+}
+
+}  // namespace kickscope::sim

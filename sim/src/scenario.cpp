@@ -1,0 +1,229 @@
+// Scenario runner for controller regression runs: AI policy at the AI rate, delayed link, firmware controller
+// at the control rate, slip model at the physics rate; scenario metrics from the true motion.
+#include "kickscope/sim/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numbers>
+
+#include "kickscope/firmware/skills.h"
+
+namespace kickscope::sim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double wrap_angle(double a) {
+  return std::remainder(a, 2.0 * std::numbers::pi);
+}
+
+control::Vec2f to_f(const Vec2& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y())};
+}
+
+Vec2 to_local(const Vec2& field, double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  return {c * field.x() + s * field.y(), -s * field.x() + c * field.y()};
+}
+
+firmware::MotionCommand local_command(const Vec2& local_mps, double omega_radps) {
+  firmware::MotionCommand cmd;
+  cmd.vx_mps = static_cast<float>(local_mps.x());
+  cmd.vy_mps = static_cast<float>(local_mps.y());
+  cmd.omega_radps = static_cast<float>(omega_radps);
+  return cmd;
+}
+
+double heading_target_at(const ScenarioSpec& s, double t_s) {
+  double h = 0.0;
+  for (const HeadingStep& step : s.heading_steps) {
+    if (step.t_s <= t_s) h = step.heading_rad;
+  }
+  return h;
+}
+
+}  // namespace
+
+CommandKnot command_at(const std::vector<CommandKnot>& knots, bool hold, double t_s) {
+  if (knots.empty() || t_s < knots.front().t_s) return CommandKnot{t_s, 0.0, 0.0, 0.0};
+  const auto next =
+      std::upper_bound(knots.begin(), knots.end(), t_s, [](double t, const CommandKnot& k) { return t < k.t_s; });
+  const CommandKnot& a = *(next - 1);
+  if (next == knots.end() || hold) return CommandKnot{t_s, a.vx_mps, a.vy_mps, a.omega_radps};
+  const CommandKnot& b = *next;
+  const double u = (t_s - a.t_s) / (b.t_s - a.t_s);
+  return CommandKnot{t_s, a.vx_mps + u * (b.vx_mps - a.vx_mps), a.vy_mps + u * (b.vy_mps - a.vy_mps),
+                     a.omega_radps + u * (b.omega_radps - a.omega_radps)};
+}
+
+ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerConfig& controller_config) {
+  ScenarioTrace out;
+  firmware::ControllerConfig cc = controller_config;
+  const double control_dt = spec.physics_dt_s * spec.physics_steps_per_control;
+  cc.pid_xy.sample_time_s = static_cast<float>(control_dt);
+  cc.pid_omega.sample_time_s = static_cast<float>(control_dt);
+  firmware::RobotController controller(cc);
+  const DriveModel drive = make_drive(cc.geometry);
+  RobotBody body;
+  body.set_pose(spec.start_pos_m, spec.start_theta_rad);
+  Sensors sensors;
+  Rng rng(spec.seed);
+  BallState ball;
+  ball.pos_m = spec.ball_pos_m;
+  kick_ball(ball, spec.ball_vel_mps, 0.0);
+
+  struct InFlight {
+    double arrive_s;
+    firmware::MotionCommand cmd;
+  };
+  std::deque<InFlight> link;
+  firmware::MotionCommand latest;
+  std::array<float, control::kMaxWheels> setpoints{};
+  Vec2 last_vel_mps = Vec2::Zero();
+  double next_ai_s = 0.0;
+  double time_to_target_s = kNaN, time_to_ball_s = kNaN;
+  double path_length_m = 0.0, min_clearance_m = std::numeric_limits<double>::infinity();
+  double path_error_m = 0.0;
+  Vec2 last_pos_m = body.pos_m;
+  const Vec2 line_dir = spec.field_vel_mps.norm() > 0.0
+                            ? Vec2(spec.field_vel_mps.normalized())
+                            : Vec2(std::cos(spec.start_theta_rad), std::sin(spec.start_theta_rad));
+  const auto steps = static_cast<long>(std::lround(spec.duration_s / spec.physics_dt_s));
+  for (long step = 0; step <= steps; ++step) {
+    const double t = static_cast<double>(step) * spec.physics_dt_s;
+    if (t >= next_ai_s - 1e-12) {
+      next_ai_s += 1.0 / spec.ai_rate_hz;
+      firmware::MotionCommand cmd;
+      const double theta = body.theta_rad;
+      switch (spec.kind) {
+        case ScenarioKind::kCommands: {
+          const CommandKnot k = command_at(spec.commands, spec.hold, t);
+          cmd = local_command(Vec2(k.vx_mps, k.vy_mps), k.omega_radps);
+          break;
+        }
+        case ScenarioKind::kHeadingStep: {
+          const float omega =
+              firmware::omega_to(static_cast<float>(theta), static_cast<float>(heading_target_at(spec, t)),
+                                 static_cast<float>(spec.heading_gain_per_s), cc.max_omega_radps);
+          cmd = local_command(to_local(spec.field_vel_mps, theta), omega);
+          break;
+        }
+        case ScenarioKind::kGoTo: {
+          std::vector<control::Vec2f> obstacles;
+          for (const Vec2& o : spec.obstacles_m) obstacles.push_back(to_f(o));
+          const control::Vec2f via = firmware::avoid_obstacles(to_f(body.pos_m), to_f(spec.target_m), obstacles,
+                                                               static_cast<float>(spec.clearance_m));
+          // Intermediate detour points are passed at speed; only the real target is approached to rest.
+          const bool final_leg = (via - to_f(spec.target_m)).norm() < 1e-4f;
+          control::Vec2f v = firmware::velocity_to(to_f(body.pos_m), via, spec.ai_limits);
+          if (!final_leg && v.norm() > 1e-6f) v = v.normalized() * spec.ai_limits.max_vel_mps;
+          const float omega = firmware::omega_to(static_cast<float>(theta), static_cast<float>(spec.start_theta_rad),
+                                                 static_cast<float>(spec.heading_gain_per_s), cc.max_omega_radps);
+          cmd = local_command(to_local(Vec2(v.x(), v.y()), theta), omega);
+          break;
+        }
+        case ScenarioKind::kIntercept: {
+          const control::Vec2f p =
+              firmware::intercept_point(to_f(body.pos_m), spec.ai_limits.max_vel_mps, to_f(ball.pos_m),
+                                        to_f(ball.vel_mps), static_cast<float>(spec.ball.acc_roll_mps2));
+          const control::Vec2f v = firmware::velocity_to(to_f(body.pos_m), p, spec.ai_limits);
+          const Vec2 to_ball = ball.pos_m - body.pos_m;
+          const float omega =
+              firmware::omega_to(static_cast<float>(theta), static_cast<float>(std::atan2(to_ball.y(), to_ball.x())),
+                                 static_cast<float>(spec.heading_gain_per_s), cc.max_omega_radps);
+          cmd = local_command(to_local(Vec2(v.x(), v.y()), theta), omega);
+          break;
+        }
+      }
+      link.push_back({t + spec.command_latency_s, cmd});
+      out.command.push_back({t, Vec3(cmd.vx_mps, cmd.vy_mps, cmd.omega_radps)});
+    }
+    if (step % spec.physics_steps_per_control == 0) {
+      bool fresh = false;
+      while (!link.empty() && link.front().arrive_s <= t + 1e-12) {
+        latest = link.front().cmd;
+        link.pop_front();
+        fresh = true;
+      }
+      const SensorReading r = sensors.read(body, spec.robot, cc.geometry.num_wheels, control_dt, rng);
+      firmware::RobotSensors fs;
+      fs.t_s = static_cast<float>(t);
+      fs.wheel_speed_radps = r.wheel_speed_radps;
+      fs.gyro_z_radps = r.gyro_z_radps;
+      // IMU acceleration as the mean over the control period (a MEMS IMU's digital low-pass filter).
+      const Vec2 a_local = to_local((body.vel_mps - last_vel_mps) / control_dt, body.theta_rad);
+      fs.accel_x_mps2 = static_cast<float>(a_local.x() + rng.normal(0.0, spec.robot.accel_noise_mps2));
+      fs.accel_y_mps2 = static_cast<float>(a_local.y() + rng.normal(0.0, spec.robot.accel_noise_mps2));
+      last_vel_mps = body.vel_mps;
+      fs.battery_v = 16.0f;
+      fs.link_ok = fresh || t < 0.05;
+      setpoints = controller.tick(latest, fs, static_cast<float>(control_dt)).wheel_speed_radps;
+      const Vec2 v_local = to_local(body.vel_mps, body.theta_rad);
+      out.truth.push_back({t, Vec3(v_local.x(), v_local.y(), body.omega_radps)});
+      out.poses.push_back({t, body.pos_m, body.theta_rad});
+
+      path_length_m += (body.pos_m - last_pos_m).norm();
+      last_pos_m = body.pos_m;
+      for (const Vec2& o : spec.obstacles_m) min_clearance_m = std::min(min_clearance_m, (body.pos_m - o).norm());
+      const Vec2 rel = body.pos_m - spec.start_pos_m;
+      path_error_m = std::max(path_error_m, std::abs(line_dir.x() * rel.y() - line_dir.y() * rel.x()));
+      if (std::isnan(time_to_target_s) && (body.pos_m - spec.target_m).norm() <= spec.target_tol_m) {
+        time_to_target_s = t;
+      }
+      if (spec.kind == ScenarioKind::kIntercept && std::isnan(time_to_ball_s) &&
+          firmware::ball_at_dribbler(to_f(body.pos_m), static_cast<float>(body.theta_rad), to_f(ball.pos_m),
+                                     static_cast<float>(spec.robot.center_to_dribbler_m + spec.ball.radius_m),
+                                     static_cast<float>(spec.reach_m),
+                                     static_cast<float>(spec.robot.dribbler_width_m / 2.0))) {
+        time_to_ball_s = t;
+      }
+    }
+    step_robot(body, spec.robot, drive, setpoints, spec.physics_dt_s);
+    if (spec.kind == ScenarioKind::kIntercept) step_ball_motion(ball, spec.ball, spec.physics_dt_s);
+  }
+
+  switch (spec.kind) {
+    case ScenarioKind::kCommands:
+      break;
+    case ScenarioKind::kHeadingStep: {
+      // Settling and overshoot after the last heading step, in the direction of that step.
+      const double t_last = spec.heading_steps.empty() ? 0.0 : spec.heading_steps.back().t_s;
+      const double target = heading_target_at(spec, t_last);
+      double before = spec.start_theta_rad;
+      for (const PoseTrace& p : out.poses) {
+        if (p.t_s < t_last) before = p.theta_rad;
+      }
+      const double direction = wrap_angle(target - before) >= 0.0 ? 1.0 : -1.0;
+      double overshoot = 0.0, settled_s = kNaN;
+      for (const PoseTrace& p : out.poses) {
+        if (p.t_s < t_last) continue;
+        const double err = wrap_angle(p.theta_rad - target);
+        overshoot = std::max(overshoot, direction * err);
+        if (std::abs(err) > spec.heading_tol_rad) {
+          settled_s = kNaN;
+        } else if (std::isnan(settled_s)) {
+          settled_s = p.t_s - t_last;
+        }
+      }
+      out.metrics["heading_overshoot_rad"] = overshoot;
+      out.metrics["heading_settling_s"] = settled_s;
+      out.metrics["path_error_m"] = path_error_m;
+      break;
+    }
+    case ScenarioKind::kGoTo:
+      out.metrics["time_to_target_s"] = time_to_target_s;
+      out.metrics["path_length_m"] = path_length_m;
+      out.metrics["min_clearance_m"] = spec.obstacles_m.empty() ? kNaN : min_clearance_m;
+      out.metrics["final_error_m"] = (body.pos_m - spec.target_m).norm();
+      break;
+    case ScenarioKind::kIntercept:
+      out.metrics["ball_reached"] = std::isnan(time_to_ball_s) ? 0.0 : 1.0;
+      out.metrics["time_to_ball_s"] = time_to_ball_s;
+      break;
+  }
+  return out;
+}
+
+}  // namespace kickscope::sim
