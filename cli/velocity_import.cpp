@@ -64,8 +64,7 @@ Result<int> import_velocity(const std::string& log_path, analysis::MatchDatabase
   if (auto s = analysis::ensure_velocity_tables(db); !s) return s.error();
   // Results of matches that were replaced or removed have no match any more.
   for (const char* table : {"velocity_tracking", "velocity_segments"}) {
-    if (auto s = db.exec(std::string("DELETE FROM ") + table + " WHERE match_id NOT IN (SELECT id FROM matches)");
-        !s) {
+    if (auto s = db.exec(std::string("DELETE FROM ") + table + " WHERE match_id NOT IN (SELECT id FROM matches)"); !s) {
       return s.error();
     }
   }
