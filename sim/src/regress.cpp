@@ -319,7 +319,8 @@ Result<Json> parse_json(std::string_view text, const std::string& path) {
     // nlohmann's what() is "[json.exception.parse_error.101] parse error at line L, column C: ..."
     std::string what = e.what();
     const auto colon = what.find("parse error");
-    return Error{path + ":" + std::to_string(e.byte) + ": not a JSON run file (" +
+    // e.byte counts the bytes read including the offending one: byte - 1 is its offset (file size at the end).
+    return Error{path + ":" + std::to_string(e.byte > 0 ? e.byte - 1 : 0) + ": not a JSON run file (" +
                  (colon == std::string::npos ? what : what.substr(colon)) + ")"};
   }
 }
