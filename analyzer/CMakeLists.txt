@@ -2,8 +2,3 @@
 # SQLite match database. Never includes importers headers.
 kickscope_library(kickscope_analyzer analyzer DEPS kickscope_core SQLite::SQLite3)
 target_link_libraries(kickscope_analyzer PRIVATE OpenSSL::Crypto nlohmann_json::nlohmann_json)
-# The CSV importer (importers/src/csv_tracking.cpp, owned by the analyzer work) needs libcsv. Declared here so
-# as not to edit importers/CMakeLists.txt; the lead may move this line there.
-if(TARGET kickscope_importers)
-  target_link_libraries(kickscope_importers PRIVATE csv)
-endif()

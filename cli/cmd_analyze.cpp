@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
 #include "commands.h"
+#include "kickscope/analyzer/referee_stats_db.h"
 #include "kickscope/analyzer/summary.h"
 
 namespace kickscope::cli {
@@ -48,7 +50,30 @@ int cmd_analyze(const Args& args) {
     std::fprintf(stderr, "%s\n", summary.error().message.c_str());
     return kExitUsage;
   }
-  std::fputs((json ? analysis::to_json(*summary) : analysis::to_text(*summary)).c_str(), stdout);
+  // Referee-level statistics per match (issue 12), after the event tables.
+  if (json) {
+    auto j = nlohmann::ordered_json::parse(analysis::to_json(*summary));
+    auto& referee = j["referee"] = nlohmann::ordered_json::object();
+    for (const auto& m : summary->matches) {
+      auto r = analysis::referee_stats_json(*db, m.id);
+      if (!r) {
+        std::fprintf(stderr, "%s\n", r.error().message.c_str());
+        return kExitFailure;
+      }
+      referee[std::to_string(m.id)] = nlohmann::ordered_json::parse(*r);
+    }
+    std::fputs((j.dump() + "\n").c_str(), stdout);
+    return kExitOk;
+  }
+  std::fputs(analysis::to_text(*summary).c_str(), stdout);
+  for (const auto& m : summary->matches) {
+    auto r = analysis::format_referee_stats(*db, m.id);
+    if (!r) {
+      std::fprintf(stderr, "%s\n", r.error().message.c_str());
+      return kExitFailure;
+    }
+    std::printf("\nMatch %lld: %s", static_cast<long long>(m.id), r->c_str());
+  }
   return kExitOk;
 }
 

@@ -7,11 +7,12 @@
 #include <stdexcept>
 
 #include "commands.h"
-#include "velocity_import.h"
 #include "kickscope/analyzer/match_analyzer.h"
 #include "kickscope/analyzer/match_db.h"
+#include "kickscope/analyzer/referee_stats_db.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
+#include "velocity_import.h"
 
 namespace kickscope::cli {
 
@@ -19,8 +20,10 @@ namespace kickscope::cli {
 /// Undecodable records are skipped and reported in `problems` ("path:offset: message"); a log that cannot
 /// be opened is an error.
 /// With a `writer`, tracked samples stream into it as they are taken (memory independent of the log length).
+/// With `extras`, the same pass also feeds the referee statistics and the velocity tracking.
 Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
-                                          std::vector<std::string>& problems, analysis::MatchWriter* writer) {
+                                          std::vector<std::string>& problems, analysis::MatchWriter* writer,
+                                          LogExtras* extras) {
   auto reader = ssl_log::LogReader::open(path);
   if (!reader) return reader.error();
   ssl_log::MessageDecoder decoder;
@@ -36,6 +39,7 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
   VisionPacket vision;
   RefereeMessage referee;
   TrackedFrame tracked;
+  std::vector<RobotTelemetry> telemetry;
   while (reader->next(rec)) {
     Status st = Ok{};
     switch (rec.type) {
@@ -45,10 +49,17 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
         if (!st) break;
         if (vision.geometry) analyzer.add_geometry(*vision.geometry);
         if (vision.detection) analyzer.add_detection(*vision.detection);
+        if (vision.detection && extras != nullptr) extras->velocity.add_detection(*vision.detection);
         break;
       case ssl_log::kRefbox2013:
         st = decoder.decode_referee(rec.payload, referee);
         if (st) analyzer.add_referee(referee);
+        if (st && extras != nullptr) extras->referee.add(referee);
+        break;
+      case ssl_log::kKickscopeTelemetry:
+        if (extras == nullptr) break;
+        st = decoder.decode_telemetry(rec.payload, telemetry);
+        if (st) extras->velocity.add_telemetry(telemetry);
         break;
       case ssl_log::kTracker2020:
         st = decoder.decode_tracker(rec.payload, tracked);
@@ -119,7 +130,8 @@ int cmd_import(const Args& args) {
       std::fprintf(stderr, "%s\n", writer.error().message.c_str());
       return kExitFailure;
     }
-    auto result = analyze_log(f, config, problems, &*writer);
+    LogExtras extras;
+    auto result = analyze_log(f, config, problems, &*writer, &extras);
     for (const auto& p : problems) std::fprintf(stderr, "%s\n", p.c_str());
     if (!result) {
       std::fprintf(stderr, "%s\n", result.error().message.c_str());
@@ -132,10 +144,18 @@ int cmd_import(const Args& args) {
       std::fprintf(stderr, "%s\n", id.error().message.c_str());
       return kExitFailure;
     }
-    auto velocity = import_velocity(f, *db, *id);
-    if (!velocity) {
-      std::fprintf(stderr, "%s: velocity tracking: %s\n", f.c_str(), velocity.error().message.c_str());
-      rc = std::max(rc, static_cast<int>(kExitInputProblems));
+    // Referee statistics and velocity tracking are stored next to the match (their own transactions).
+    if (auto s = analysis::store_referee_stats(*db, *id, extras.referee.finish()); !s) {
+      std::fprintf(stderr, "%s: referee statistics: %s\n", f.c_str(), s.error().message.c_str());
+      return kExitFailure;
+    }
+    if (auto s = analysis::prune_referee_stats(*db); !s) {
+      std::fprintf(stderr, "%s: referee statistics: %s\n", f.c_str(), s.error().message.c_str());
+      return kExitFailure;
+    }
+    if (auto v = extras.velocity.store(*db, *id); !v) {
+      std::fprintf(stderr, "%s: velocity tracking: %s\n", f.c_str(), v.error().message.c_str());
+      return kExitFailure;
     }
     const auto& r = *result;
     std::printf("%s: match %lld: %s %u:%u %s, %zu kicks, %zu passes, %zu shots, %zu goals, %zu attack starts\n",

@@ -4,18 +4,35 @@
 #include <string>
 #include <vector>
 
+#include "kickscope/analyzer/config.h"
+#include "kickscope/analyzer/events.h"
+#include "kickscope/analyzer/match_db.h"
+#include "kickscope/analyzer/referee_stats.h"
+#include "velocity_import.h"
+
 namespace kickscope::cli {
 
 /// Exit codes, documented in the README.
 enum ExitCode : int {
-  kExitOk = 0,           ///< everything read and done
-  kExitInputProblems = 1,///< some input was bad (records skipped, file truncated); results cover the rest
-  kExitUsage = 2,        ///< bad command line
-  kExitUnreadable = 3,   ///< an input could not be read at all (missing, not a log, unsupported version)
-  kExitFailure = 4,      ///< environment failure (disk full, out of memory, ...)
+  kExitOk = 0,             ///< everything read and done
+  kExitInputProblems = 1,  ///< some input was bad (records skipped, file truncated); results cover the rest
+  kExitUsage = 2,          ///< bad command line
+  kExitUnreadable = 3,     ///< an input could not be read at all (missing, not a log, unsupported version)
+  kExitFailure = 4,        ///< environment failure (disk full, out of memory, ...)
 };
 
 using Args = std::vector<std::string>;
+
+/// What one pass over a log gathers besides the match events.
+struct LogExtras {
+  analysis::RefereeStatsBuilder referee;
+  VelocityCollector velocity;
+};
+
+/// Reads one log and feeds every record to the analysis (see cmd_import.cpp).
+Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
+                                          std::vector<std::string>& problems, analysis::MatchWriter* writer,
+                                          LogExtras* extras);
 
 int cmd_analyze(const Args& args);
 int cmd_demo(const Args& args);

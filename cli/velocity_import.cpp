@@ -2,65 +2,41 @@
 #include "velocity_import.h"
 
 #include <algorithm>
-#include <map>
-#include <vector>
+#include <cmath>
+#include <string>
 
-#include "kickscope/analyzer/velocity.h"
 #include "kickscope/analyzer/velocity_db.h"
-#include "kickscope/importers/ssl_log.h"
-#include "kickscope/importers/ssl_messages.h"
 
 namespace kickscope::cli {
 
-namespace {
-
-struct RobotSeries {
-  std::vector<analysis::PoseSample> poses;
-  std::vector<analysis::LocalVelocitySample> command;
-  std::vector<analysis::LocalVelocitySample> firmware;
-};
-
-// Detections of one robot by two overlapping cameras at nearly the same time become one pose (their mean).
-void add_pose(std::vector<analysis::PoseSample>& poses, const analysis::PoseSample& p) {
-  constexpr double kSameFrame_s = 0.004;
-  if (!poses.empty() && std::abs(poses.back().t_s - p.t_s) < kSameFrame_s) {
-    auto& q = poses.back();
-    q.pos_m = 0.5 * (q.pos_m + p.pos_m);
-    return;
+void VelocityCollector::add_telemetry(std::span<const RobotTelemetry> samples) {
+  has_telemetry_ = has_telemetry_ || !samples.empty();
+  for (const auto& s : samples) {
+    auto& r = robots_[{static_cast<int>(s.team), s.id}];
+    r.command.push_back({s.t_s, s.cmd_local_vel});
+    r.firmware.push_back({s.t_s, s.est_local_vel});
   }
-  poses.push_back(p);
 }
 
-}  // namespace
-
-Result<int> import_velocity(const std::string& log_path, analysis::MatchDatabase& db, int64_t match_id) {
-  auto reader = ssl_log::LogReader::open(log_path);
-  if (!reader) return reader.error();
-  ssl_log::MessageDecoder decoder;
-  VisionPacket vision;
-  std::vector<RobotTelemetry> telemetry;
-  std::map<std::pair<int, uint32_t>, RobotSeries> robots;  // (team, id)
-  bool any_telemetry = false;
-  ssl_log::Record rec;
-  while (reader->next(rec)) {
-    if (rec.type == ssl_log::kKickscopeTelemetry) {
-      if (!decoder.decode_telemetry(rec.payload, telemetry)) continue;  // counted by the main import pass
-      any_telemetry = true;
-      for (const auto& s : telemetry) {
-        auto& r = robots[{static_cast<int>(s.team), s.id}];
-        r.command.push_back({s.t_s, s.cmd_local_vel});
-        r.firmware.push_back({s.t_s, s.est_local_vel});
-      }
-    } else if (rec.type == ssl_log::kVision2014 || rec.type == ssl_log::kVision2010) {
-      if (!decoder.decode_vision(rec.payload, rec.type == ssl_log::kVision2010, vision) || !vision.detection) continue;
-      for (const auto& d : vision.detection->robots) {
-        if (!d.id || !d.orientation_rad) continue;
-        add_pose(robots[{static_cast<int>(d.team), *d.id}].poses,
-                 analysis::PoseSample{vision.detection->t_capture_s, d.pos_m, *d.orientation_rad});
-      }
+void VelocityCollector::add_detection(const DetectionFrame& frame) {
+  // Only robots that have telemetry are analysed; logs without telemetry keep no poses at all.
+  if (!has_telemetry_) return;
+  constexpr double kSameFrame_s = 0.004;  // two overlapping cameras seeing one robot: one pose (their mean)
+  for (const auto& d : frame.robots) {
+    if (!d.id || !d.orientation_rad) continue;
+    auto it = robots_.find({static_cast<int>(d.team), *d.id});
+    if (it == robots_.end()) continue;
+    auto& poses = it->second.poses;
+    if (!poses.empty() && std::abs(poses.back().t_s - frame.t_capture_s) < kSameFrame_s) {
+      poses.back().pos_m = 0.5 * (poses.back().pos_m + d.pos_m);
+      continue;
     }
+    poses.push_back(analysis::PoseSample{frame.t_capture_s, d.pos_m, *d.orientation_rad});
   }
-  if (!any_telemetry) return 0;
+}
+
+Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_id) {
+  if (!has_telemetry_) return 0;
   if (auto s = analysis::ensure_velocity_tables(db); !s) return s.error();
   // Results of matches that were replaced or removed have no match any more.
   for (const char* table : {"velocity_tracking", "velocity_segments"}) {
@@ -70,7 +46,7 @@ Result<int> import_velocity(const std::string& log_path, analysis::MatchDatabase
   }
   int analysed = 0;
   constexpr double kVelocityWindow_s = 0.1;  // least-squares slope over +-50 ms of 60 Hz vision (about 6 frames)
-  for (auto& [key, r] : robots) {
+  for (auto& [key, r] : robots_) {
     if (r.command.empty() || r.poses.size() < 10) continue;
     std::sort(r.poses.begin(), r.poses.end(), [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
     const auto measured = analysis::local_velocity_from_poses(r.poses, kVelocityWindow_s);

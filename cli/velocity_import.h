@@ -3,16 +3,38 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
+#include <map>
+#include <span>
+#include <utility>
+#include <vector>
 
 #include "kickscope/analyzer/match_db.h"
+#include "kickscope/analyzer/velocity.h"
 #include "kickscope/core/result.h"
+#include "kickscope/core/telemetry.h"
+#include "kickscope/core/world.h"
 
 namespace kickscope::cli {
 
-/// Reads `log_path` again, and for every robot with telemetry stores "command vs vision" (how the robot
-/// followed its commands) and "vision vs firmware" (how good the firmware's own estimate was). Logs without
-/// telemetry store nothing. Returns the number of robots analysed.
-Result<int> import_velocity(const std::string& log_path, analysis::MatchDatabase& db, int64_t match_id);
+/// Collects, in log order, the telemetry samples and vision poses of every robot. Memory grows with the
+/// telemetry in the log (simulated logs carry it at 100 Hz): about 100 bytes per robot and telemetry sample.
+class VelocityCollector {
+ public:
+  void add_telemetry(std::span<const RobotTelemetry> samples);
+  void add_detection(const DetectionFrame& frame);
+  bool has_telemetry() const { return has_telemetry_; }
+  /// For every robot with telemetry stores "command vs vision" (how the robot followed its commands) and
+  /// "vision vs firmware" (how good the firmware's own estimate was). Returns the number of robots analysed.
+  Result<int> store(analysis::MatchDatabase& db, int64_t match_id);
+
+ private:
+  struct RobotSeries {
+    std::vector<analysis::PoseSample> poses;
+    std::vector<analysis::LocalVelocitySample> command;
+    std::vector<analysis::LocalVelocitySample> firmware;
+  };
+  std::map<std::pair<int, uint32_t>, RobotSeries> robots_;  // (team, id)
+  bool has_telemetry_ = false;
+};
 
 }  // namespace kickscope::cli

@@ -19,4 +19,4 @@ target_link_libraries(kickscope_proto PUBLIC protobuf::libprotobuf)
 target_include_directories(kickscope_proto PUBLIC ${proto_out})
 
 kickscope_library(kickscope_importers importers DEPS kickscope_core)
-target_link_libraries(kickscope_importers PRIVATE kickscope_proto ZLIB::ZLIB isal nlohmann_json::nlohmann_json)
+target_link_libraries(kickscope_importers PRIVATE kickscope_proto ZLIB::ZLIB isal csv nlohmann_json::nlohmann_json)

@@ -17,6 +17,15 @@ namespace kickscope::csv {
 
 namespace {
 
+/// Fields longer than this are refused (a CSV line of 100 MB must not be buffered whole, nor echoed in errors).
+constexpr size_t kMaxFieldBytes = size_t{1} << 20;
+
+/// A value as shown in an error message: at most 40 characters, with the full length when cut.
+std::string shown(const std::string& v) {
+  if (v.size() <= 40) return v;
+  return v.substr(0, 40) + "... (" + std::to_string(v.size()) + " bytes)";
+}
+
 /// All rows of a CSV file as strings; the first row is the header. Row r is line r + 1 (no embedded newlines).
 struct Table {
   std::vector<std::vector<std::string>> rows;
@@ -51,6 +60,10 @@ Result<Table> read_table(const std::string& path) {
   while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) {
     if (csv_parse(&parser, buf, n, on_field, on_row, &state) != n) {
       return Error{path + ":" + std::to_string(table.rows.size() + 1) + ": " + csv_strerror(csv_error(&parser))};
+    }
+    if (csv_get_buffer_size(&parser) > kMaxFieldBytes) {
+      return Error{path + ":" + std::to_string(table.rows.size() + 1) + ": a field is longer than " +
+                   std::to_string(kMaxFieldBytes) + " bytes"};
     }
   }
   if (std::ferror(f.get())) return Error{path + ":" + std::to_string(table.rows.size() + 1) + ": read error"};
@@ -130,7 +143,8 @@ Status read_rows(const std::string& path, const CsvColumns& cols, bool robots, c
     }
     auto number = [&](int col, const std::string& name) -> Result<double> {
       auto v = to_double(row[static_cast<size_t>(col)]);
-      if (!v) return Error{where + "column '" + name + "': not a number: '" + row[static_cast<size_t>(col)] + "'"};
+      if (!v)
+        return Error{where + "column '" + name + "': not a number: '" + shown(row[static_cast<size_t>(col)]) + "'"};
       return *v;
     };
     auto t = number(ix->time, cols.time);
@@ -167,13 +181,14 @@ Status read_rows(const std::string& path, const CsvColumns& cols, bool robots, c
       } else if (team == o.blue_label) {
         d.team = TeamColor::kBlue;
       } else {
-        return Error{where + "column '" + cols.team + "': unknown team '" + team + "' (expected '" + o.yellow_label +
-                     "' or '" + o.blue_label + "')"};
+        return Error{where + "column '" + cols.team + "': unknown team '" + shown(team) + "' (expected '" +
+                     o.yellow_label + "' or '" + o.blue_label + "')"};
       }
       auto id = number(ix->id, cols.id);
       if (!id) return id.error();
       if (*id < 0 || *id != std::floor(*id) || *id > 1e6) {
-        return Error{where + "column '" + cols.id + "': not a robot id: '" + row[static_cast<size_t>(ix->id)] + "'"};
+        return Error{where + "column '" + cols.id + "': not a robot id: '" + shown(row[static_cast<size_t>(ix->id)]) +
+                     "'"};
       }
       d.id = static_cast<uint32_t>(*id);
       d.confidence = confidence;

@@ -6,14 +6,12 @@
 #include <fstream>
 #include <string>
 
+#include "kickscope/importers/csv_tracking.h"
 #include "kickscope/importers/log_summary.h"
 #include "kickscope/importers/ssl_log.h"
 #include "support/temp_dir.h"
 
 namespace kickscope::ssl_log {
-namespace {
-
-using kickscope::testing::TempDir;
 
 // Peak resident memory of this process so far, in MiB (VmHWM).
 double peak_rss_mib() {
@@ -29,6 +27,10 @@ double peak_rss_mib() {
   }
   return 0.0;
 }
+
+namespace {
+
+using kickscope::testing::TempDir;
 
 TEST(hostile_input_test, gzip_bomb_reads_in_bounded_memory) {
   TempDir dir;
@@ -87,3 +89,36 @@ TEST(hostile_input_test, a_record_claiming_2_gb_is_refused_without_allocating) {
 
 }  // namespace
 }  // namespace kickscope::ssl_log
+
+namespace kickscope::csv {
+namespace {
+
+TEST(hostile_input_test, a_100_mb_csv_line_is_refused_in_bounded_memory) {
+  kickscope::testing::TempDir dir;
+  const std::string path = dir.file("ball.csv");
+  {
+    std::ofstream out(path);
+    out << "timestamp,position_x,position_y\n1.0,2.0,3.0\n1.1,";
+    const std::string chunk(1 << 20, 'x');
+    for (int i = 0; i < 100; ++i) out << chunk;
+    out << ",3.0\n";
+  }
+  const double before = kickscope::ssl_log::peak_rss_mib();
+  auto r = read_tracking_csv(path, "");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message, path + ":3: a field is longer than 1048576 bytes");
+  EXPECT_LT(kickscope::ssl_log::peak_rss_mib(), before + 16.0);
+}
+
+TEST(hostile_input_test, a_long_bad_value_is_cut_in_the_message) {
+  kickscope::testing::TempDir dir;
+  const std::string path = dir.file("ball.csv");
+  std::ofstream(path) << "timestamp,position_x,position_y\n1.0," << std::string(5000, 'y') << ",3.0\n";
+  auto r = read_tracking_csv(path, "");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message,
+            path + ":2: column 'position_x': not a number: '" + std::string(40, 'y') + "... (5000 bytes)'");
+}
+
+}  // namespace
+}  // namespace kickscope::csv
