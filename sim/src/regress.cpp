@@ -355,6 +355,50 @@ std::string xml_escape(std::string_view s) {
   return out;
 }
 
+bool all_scalars(const Json& j) {
+  for (const Json& e : j) {
+    if (e.is_structured()) return false;
+  }
+  return true;
+}
+
+/// Pretty JSON that keeps number arrays ([x, y], command knots) on one line, so a run file stays readable.
+void dump_readable(const Json& j, int indent, std::string& out) {
+  const std::string pad(static_cast<size_t>(indent + 2), ' ');
+  if (j.is_object() && !j.empty()) {
+    out += "{\n";
+    bool first = true;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (!first) out += ",\n";
+      first = false;
+      out += pad + Json(it.key()).dump() + ": ";
+      dump_readable(it.value(), indent + 2, out);
+    }
+    out += "\n" + std::string(static_cast<size_t>(indent), ' ') + "}";
+  } else if (j.is_array() && !j.empty() && !all_scalars(j)) {
+    out += "[\n";
+    bool first = true;
+    for (const Json& e : j) {
+      if (!first) out += ",\n";
+      first = false;
+      out += pad;
+      dump_readable(e, indent + 2, out);
+    }
+    out += "\n" + std::string(static_cast<size_t>(indent), ' ') + "]";
+  } else if (j.is_array()) {
+    out += "[";
+    bool first = true;
+    for (const Json& e : j) {
+      if (!first) out += ", ";
+      first = false;
+      out += e.dump();
+    }
+    out += "]";
+  } else {
+    out += j.dump();
+  }
+}
+
 }  // namespace
 
 Result<Manifest> parse_manifest(std::string_view text, const std::string& path) {
@@ -473,7 +517,9 @@ Status write_baselines(const std::string& path, const std::map<std::string, doub
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return Error{tmp + ": cannot write file"};
-    out << json->dump(2) << "\n";
+    std::string pretty;
+    dump_readable(*json, 0, pretty);
+    out << pretty << "\n";
     if (!out.flush()) return Error{tmp + ": write failed"};
   }
   std::error_code ec;
