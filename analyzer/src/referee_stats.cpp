@@ -80,7 +80,7 @@ std::string_view to_string(CommandGroup g) {
     case CommandGroup::kBallPlacement:
       return "ball placement";
     case CommandGroup::kFreeKick:
-      return "free kick";
+      return "free kick (and play after)";
     case CommandGroup::kKickoff:
       return "kick-off";
     case CommandGroup::kPenalty:
