@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -185,7 +186,8 @@ void parse_robot(const Json& j, RobotParams& p) {
   require_positive(p.inertia_kgm2, "scenario.robot.inertia_kgm2");
 }
 
-ScenarioSpec parse_scenario(const Json& j) {
+/// `recorded` receives the real-log source when the scenario has one (loaded by parse_manifest afterwards).
+ScenarioSpec parse_scenario(const Json& j, std::optional<RecordedSource>& recorded) {
   ObjectReader r(j, "scenario");
   ScenarioSpec s;
   std::string kind;
@@ -259,6 +261,24 @@ ScenarioSpec parse_scenario(const Json& j) {
   r.vec2("ball_pos_m", s.ball_pos_m);
   r.vec2("ball_vel_mps", s.ball_vel_mps);
   r.number("reach_m", s.reach_m);
+  if (const Json* v = r.find("recorded")) {
+    ObjectReader rec(*v, "scenario.recorded");
+    RecordedSource src;
+    rec.string("commands_csv", src.commands_csv);
+    rec.string("poses_csv", src.poses_csv);
+    rec.integer("robot_id", src.robot_id, 0, 255);
+    rec.string("team", src.team);
+    rec.number("t_start_s", src.t_start_s);
+    rec.number("t_end_s", src.t_end_s);
+    rec.finish();
+    if (src.commands_csv.empty() || src.poses_csv.empty()) {
+      throw ContentError{"scenario.recorded", "needs commands_csv and poses_csv"};
+    }
+    if (s.kind != ScenarioKind::kCommands) throw ContentError{"scenario.recorded", "needs kind commands"};
+    if (!s.commands.empty()) throw ContentError{"scenario.recorded", "give either commands or recorded"};
+    if (src.t_end_s - src.t_start_s > 60.0) throw ContentError{"scenario.recorded", "window longer than 60 s"};
+    recorded = src;
+  }
   r.finish();
   require_positive(s.duration_s, "scenario.duration_s");
   if (s.duration_s > 60.0) throw ContentError{"scenario.duration_s", "must be at most 60 s"};
@@ -266,7 +286,7 @@ ScenarioSpec parse_scenario(const Json& j) {
   if (s.physics_dt_s > 0.01) throw ContentError{"scenario.physics_dt_s", "must be at most 0.01 s"};
   require_positive(s.ai_rate_hz, "scenario.ai_rate_hz");
   if (s.command_latency_s < 0.0) throw ContentError{"scenario.command_latency_s", "must be >= 0"};
-  if (s.kind == ScenarioKind::kCommands && s.commands.empty()) {
+  if (s.kind == ScenarioKind::kCommands && s.commands.empty() && !recorded) {
     throw ContentError{"scenario.commands", "a commands scenario needs at least one knot"};
   }
   if (s.kind == ScenarioKind::kHeadingStep && s.heading_steps.empty()) {
@@ -416,7 +436,16 @@ Result<Manifest> parse_manifest(std::string_view text, const std::string& path) 
     r.string("description", m.description);
     const Json* scenario = r.find("scenario");
     if (scenario == nullptr) throw ContentError{"scenario", "missing"};
-    m.scenario = parse_scenario(*scenario);
+    std::optional<RecordedSource> recorded;
+    m.scenario = parse_scenario(*scenario, recorded);
+    if (recorded) {
+      // Recorded-data paths are relative to the run file's folder.
+      const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+      recorded->commands_csv = (dir / recorded->commands_csv).lexically_normal().string();
+      recorded->poses_csv = (dir / recorded->poses_csv).lexically_normal().string();
+      const Status st = load_recorded(*recorded, m.scenario);
+      if (!st) return Error{path + ": scenario.recorded: " + st.error().message};
+    }
     const Json* controller = r.find("controller");
     if (controller == nullptr) throw ContentError{"controller", "missing"};
     m.controller = parse_controller(*controller);

@@ -184,6 +184,24 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
     if (spec.kind == ScenarioKind::kIntercept) step_ball_motion(ball, spec.ball, spec.physics_dt_s);
   }
 
+  if (!spec.recorded_poses.empty() && !out.poses.empty()) {
+    // Simulated against recorded motion, both from the same start pose: position and heading differences at the
+    // recorded times (simulated pose at the nearest control tick).
+    double sum_sq = 0.0, max_m = 0.0, sum_sq_rad = 0.0;
+    for (const PoseTrace& rec : spec.recorded_poses) {
+      const auto i =
+          std::min(out.poses.size() - 1, static_cast<size_t>(std::max(0L, std::lround(rec.t_s / control_dt))));
+      const double d = (out.poses[i].pos_m - rec.pos_m).norm();
+      sum_sq += d * d;
+      max_m = std::max(max_m, d);
+      const double dh = wrap_angle(out.poses[i].theta_rad - rec.theta_rad);
+      sum_sq_rad += dh * dh;
+    }
+    const auto n = static_cast<double>(spec.recorded_poses.size());
+    out.metrics["vs_recorded_pos_rmse_m"] = std::sqrt(sum_sq / n);
+    out.metrics["vs_recorded_pos_max_m"] = max_m;
+    out.metrics["vs_recorded_heading_rmse_rad"] = std::sqrt(sum_sq_rad / n);
+  }
   switch (spec.kind) {
     case ScenarioKind::kCommands:
       break;

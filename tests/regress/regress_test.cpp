@@ -230,3 +230,42 @@ TEST(Regress, GoToKeepsClearOfTheObstacles) {
 
 }  // namespace
 }  // namespace kickscope::sim
+
+namespace kickscope::sim {
+namespace {
+
+const std::string kRealDir = std::string(KICKSCOPE_SHARED_DIR) + "/data/real/robocin-div-a/robocin-vs-tigers";
+const std::string kRealRun = std::string(KICKSCOPE_DATA_DIR) + "/runs/real/robocin_w0_r3.json";
+
+TEST(RegressReal, RecordedCommandsReplayAgainstTheRecordedMotion) {
+  if (!std::filesystem::exists(kRealDir)) GTEST_SKIP() << "real data not found: " << kRealDir;
+  auto manifest = load_manifest(kRealRun);
+  ASSERT_TRUE(manifest) << manifest.error().message;
+  const ScenarioSpec& s = manifest->scenario;
+  EXPECT_TRUE(s.hold);
+  EXPECT_GT(s.commands.size(), 200u);  // about 100 Hz over 2.76 s
+  EXPECT_GT(s.recorded_poses.size(), 200u);
+  EXPECT_NEAR(s.duration_s, 2.76, 1e-9);
+  // Start pose: RobôCIn robot 3's first tracked pose in the window (mm in the file).
+  EXPECT_NEAR(s.start_pos_m.x(), 0.916236, 1e-6);
+  EXPECT_NEAR(s.start_pos_m.y(), 0.197611, 1e-6);
+  const RunResult run = evaluate_run(*manifest);
+  EXPECT_EQ(run.error, "");
+  EXPECT_FALSE(run.regressed()) << format_table({run});
+}
+
+TEST(RegressReal, MissingRecordedDataIsAnError) {
+  if (!std::filesystem::exists(kRealDir)) GTEST_SKIP() << "real data not found: " << kRealDir;
+  // The recorded-data paths are relative to the run file: a copy elsewhere no longer finds them.
+  const std::string path = temp_path("moved_real.json");
+  spit(path, slurp(kRealRun));
+  const RunResult run = regress_run(path, false);
+  const std::string csv = (fs::path(path).parent_path() /
+                           "../../../../shared/data/real/robocin-div-a/robocin-vs-tigers/kickEvent0_commands.csv")
+                              .lexically_normal()
+                              .string();
+  EXPECT_EQ(run.error, path + ": scenario.recorded: " + csv + ": cannot read recorded data");
+}
+
+}  // namespace
+}  // namespace kickscope::sim

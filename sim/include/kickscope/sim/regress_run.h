@@ -60,11 +60,34 @@ inline void add_velocity_metrics(const ScenarioTrace& trace, std::map<std::strin
   }
 }
 
+/// For a real-log run: the recorded local velocity (analysis::local_velocity_from_poses over 0.05 s) as the
+/// reference, the simulated true local velocity as the measurement: vs_recorded_rmse_A and vs_recorded_latency_A_s
+/// (the simulated robot behind the real one when positive).
+inline void add_recorded_metrics(const ScenarioSpec& spec, const ScenarioTrace& trace,
+                                 std::map<std::string, double>& metrics) {
+  if (spec.recorded_poses.empty()) return;
+  std::vector<analysis::PoseSample> poses;
+  for (const PoseTrace& p : spec.recorded_poses) poses.push_back({p.t_s, p.pos_m, p.theta_rad});
+  const auto recorded = analysis::local_velocity_from_poses(poses, 0.05);
+  std::vector<analysis::LocalVelocitySample> simulated;
+  for (const VelocitySample& s : trace.truth) simulated.push_back({s.t_s, s.vel});
+  analysis::VelocityOptions options;
+  options.max_gap_s = 0.2;  // vision frames of the real log come irregularly
+  const analysis::TrackingReport report = analysis::track_velocity(recorded, simulated, options);
+  for (analysis::Axis axis : analysis::kAxes) {
+    const std::string a(analysis::to_string(axis));
+    const std::string unit = axis == analysis::Axis::kAngular ? "_radps" : "_mps";
+    metrics["vs_recorded_rmse_" + a + unit] = report.axes[static_cast<size_t>(axis)].rmse;
+    metrics["vs_recorded_latency_" + a + "_s"] = report.axes[static_cast<size_t>(axis)].latency_s;
+  }
+}
+
 /// Runs the manifest's scenario with its controller and returns every metric the run produces.
 inline std::map<std::string, double> measure_run(const Manifest& manifest) {
   ScenarioTrace trace = run_scenario(manifest.scenario, manifest.controller);
   std::map<std::string, double> metrics = std::move(trace.metrics);
   add_velocity_metrics(trace, metrics);
+  add_recorded_metrics(manifest.scenario, trace, metrics);
   return metrics;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kickscope/core/field.h"
+#include "kickscope/core/result.h"
 #include "kickscope/firmware/robot_controller.h"
 #include "kickscope/sim/ball.h"
 #include "kickscope/sim/robot_model.h"
@@ -34,6 +35,23 @@ struct HeadingStep {
   double heading_rad = 0.0;
 };
 
+/// A pose in the field frame (metres, radians) at t_s.
+struct PoseTrace {
+  double t_s = 0.0;
+  Vec2 pos_m = Vec2::Zero();
+  double theta_rad = 0.0;
+};
+
+/// Where a real-log run takes its recorded inputs: one robot's commands and its tracked poses, cut to
+/// [t_start_s, t_end_s] of the log (RobôCIn CSV exports, see docs/regress.md).
+struct RecordedSource {
+  std::string commands_csv;  ///< columns timestamp, robot_id, move_x, move_y, move_w (robot-local m/s, rad/s)
+  std::string poses_csv;     ///< columns timestamp, team, robot_id, position_x, position_y (mm), position_w (rad)
+  int robot_id = 0;
+  std::string team = "allies";
+  double t_start_s = 0.0, t_end_s = 0.0;
+};
+
 struct ScenarioSpec {
   ScenarioKind kind = ScenarioKind::kCommands;
   uint64_t seed = 1;  ///< sensor noise (encoders are exact counts; gyro and accelerometer noise)
@@ -49,6 +67,10 @@ struct ScenarioSpec {
   // kCommands: knots sorted by t_s; linear interpolation between knots, or hold the last knot when `hold`.
   std::vector<CommandKnot> commands;
   bool hold = false;
+
+  // A real-log run (kCommands): the recorded motion the simulated one is compared with, times from the start of
+  // the cut; empty for scripted runs.
+  std::vector<PoseTrace> recorded_poses;
 
   // kHeadingStep
   Vec2 field_vel_mps = Vec2::Zero();
@@ -76,12 +98,6 @@ struct VelocitySample {
   Vec3 vel = Vec3::Zero();
 };
 
-struct PoseTrace {
-  double t_s = 0.0;
-  Vec2 pos_m = Vec2::Zero();
-  double theta_rad = 0.0;
-};
-
 struct ScenarioTrace {
   std::vector<VelocitySample> command;  ///< as the AI sent it (AI clock)
   std::vector<VelocitySample> truth;    ///< true local velocity at the control rate
@@ -93,6 +109,10 @@ struct ScenarioTrace {
 /// Runs `spec` with a firmware RobotController built from `controller` (its PID sample times are replaced by
 /// the control period). Deterministic for a given spec, controller and build.
 ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerConfig& controller);
+
+/// Reads a real-log run's inputs into `spec`: the commands (held between samples), the recorded poses, the start
+/// pose (first recorded pose) and the duration. Errors read "path:offset: message" or "path: message".
+Status load_recorded(const RecordedSource& source, ScenarioSpec& spec);
 
 /// The command of a kCommands sequence at t_s.
 CommandKnot command_at(const std::vector<CommandKnot>& knots, bool hold, double t_s);
