@@ -117,9 +117,10 @@ SensorReading Sensors::read(const RobotBody& body, const RobotParams& params, in
     }
     last_counts_[i] = counts;
   }
-  primed_ = true;
   s.gyro_z_radps = static_cast<float>(rng.normal(body.omega_radps, params.gyro_noise_radps));
-  const Vec2 a = body.accel_mps2;
+  const Vec2 a = primed_ ? Vec2((body.vel_mps - last_vel_mps_) / dt_s) : body.accel_mps2;
+  last_vel_mps_ = body.vel_mps;
+  primed_ = true;
   const Vec2 a_local(body.cos_theta * a.x() + body.sin_theta * a.y(), -body.sin_theta * a.x() + body.cos_theta * a.y());
   s.accel_x_mps2 = static_cast<float>(rng.normal(a_local.x(), params.accel_noise_mps2));
   s.accel_y_mps2 = static_cast<float>(rng.normal(a_local.y(), params.accel_noise_mps2));

@@ -227,6 +227,26 @@ TEST(sim_robot, gentle_acceleration_grips_hard_acceleration_slips) {
   EXPECT_GT(hard, 0.3);
 }
 
+TEST(sim_robot, accelerometer_averages_over_the_reading_interval) {
+  const control::WheelGeometry g = control::default_ssl_robot();
+  const control::OmniKinematics kin(g);
+  const DriveModel drive = make_drive(g);
+  RobotParams params;
+  params.accel_noise_mps2 = 0.0;
+  RobotBody body;
+  Sensors sensors;
+  Rng rng(1);
+  sensors.read(body, params, g.num_wheels, 2 * kDt, rng);
+  for (int i = 0; i < 200; ++i) {
+    const control::WheelSpeeds set = kin.wheel_speeds({static_cast<float>(1.0 * (i + 1) * kDt), 0.0f, 0.0f});
+    const double v0 = body.vel_mps.x();
+    step_robot(body, params, drive, set, kDt);
+    step_robot(body, params, drive, set, kDt);
+    const SensorReading r = sensors.read(body, params, g.num_wheels, 2 * kDt, rng);
+    ASSERT_NEAR(r.accel_x_mps2, (body.vel_mps.x() - v0) / (2 * kDt), 1e-4) << i;
+  }
+}
+
 TEST(sim_robot, traction_limits_the_acceleration) {
   const control::WheelGeometry g = control::default_ssl_robot();
   const control::OmniKinematics kin(g);

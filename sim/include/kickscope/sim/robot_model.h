@@ -76,11 +76,13 @@ struct SensorReading {
 /// Encoder state: counts latched at the previous reading.
 class Sensors {
  public:
-  /// Reads encoders (speed from the whole-count difference over dt_s: quantisation noise) and the IMU.
+  /// Reads encoders (speed from the whole-count difference over dt_s: quantisation noise) and the IMU (the
+  /// acceleration averaged over the dt_s since the previous reading, as a MEMS IMU's digital low-pass does).
   SensorReading read(const RobotBody& body, const RobotParams& params, int num_wheels, double dt_s, Rng& rng);
 
  private:
   std::array<long long, control::kMaxWheels> last_counts_{};
+  Vec2 last_vel_mps_ = Vec2::Zero();
   bool primed_ = false;
 };
 
