@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -33,6 +34,9 @@ class VelocityCollector {
     std::vector<analysis::LocalVelocitySample> command;
     std::vector<analysis::LocalVelocitySample> firmware;
   };
+  Status store_samples(analysis::MatchDatabase& db, int64_t match_id, const std::string& team, int64_t robot_id,
+                       const RobotSeries& r, const std::vector<analysis::LocalVelocitySample>& measured);
+
   std::map<std::pair<int, uint32_t>, RobotSeries> robots_;  // (team, id)
   bool has_telemetry_ = false;
 };

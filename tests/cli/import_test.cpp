@@ -1,0 +1,54 @@
+// The import pipeline end to end through the command line: a simulated log is imported once, and the match,
+// its referee statistics and its velocity tracking are all in the database; importing it again replaces them.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/run.h"
+#include "support/temp_dir.h"
+
+namespace kickscope {
+namespace {
+
+using testing::run_kickscope;
+using testing::TempDir;
+
+TEST(import_cli_test, referee_statistics_and_velocity_tracking_are_stored_with_the_match) {
+  TempDir dir;
+  const std::string log = dir.file("m.log.gz");
+  const std::string db = dir.file("m.db");
+  auto r = run_kickscope("sim --division B --players 3 --seed 5 --duration 30 --out '" + log + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (int round = 0; round < 2; ++round) {
+    r = run_kickscope("import '" + log + "' --db '" + db + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  r = run_kickscope("analyze --db '" + db + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["matches"].size(), 1u) << "a re-import must replace, not duplicate";
+  const std::string id = std::to_string(j["matches"][0]["id"].get<int64_t>());
+  const auto& referee = j["referee"][id];
+  EXPECT_GT(referee["duration_s"].get<double>(), 30.0);
+  EXPECT_GT(referee["time_per_command"]["running"]["total_s"].get<double>(), 0.0);
+  EXPECT_EQ(referee["teams"]["yellow"]["name"], "KS Yellow");
+  EXPECT_FALSE(referee["phases"].empty());
+
+  r = run_kickscope("velocity --db '" + db + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Every robot of both teams: command vs vision and vision vs firmware, three axes each.
+  for (const char* team : {"yellow", "blue"}) {
+    for (int robot = 0; robot < 3; ++robot) {
+      const std::string row = std::string(team) + " ";
+      EXPECT_NE(r.out.find(row), std::string::npos) << r.out;
+    }
+  }
+  size_t rows = 0;
+  for (size_t p = r.out.find("command   vision"); p != std::string::npos; p = r.out.find("command   vision", p + 1)) {
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2u * 3u * 3u) << r.out;
+}
+
+}  // namespace
+}  // namespace kickscope
