@@ -200,8 +200,10 @@ ScenarioSpec parse_scenario(const Json& j, std::optional<RecordedSource>& record
     s.kind = ScenarioKind::kGoTo;
   } else if (kind == "intercept") {
     s.kind = ScenarioKind::kIntercept;
+  } else if (kind == "pass") {
+    s.kind = ScenarioKind::kPass;
   } else {
-    throw ContentError{"scenario.kind", "expected commands, heading_step, goto or intercept"};
+    throw ContentError{"scenario.kind", "expected commands, heading_step, goto, intercept or pass"};
   }
   if (const Json* v = r.find("seed")) {
     if (!v->is_number_unsigned()) throw ContentError{"scenario.seed", "expected a non-negative integer"};
@@ -261,6 +263,14 @@ ScenarioSpec parse_scenario(const Json& j, std::optional<RecordedSource>& record
   r.vec2("ball_pos_m", s.ball_pos_m);
   r.vec2("ball_vel_mps", s.ball_vel_mps);
   r.number("reach_m", s.reach_m);
+  if (const Json* v = r.find("pass_targets_m")) {
+    if (!v->is_array()) throw ContentError{"scenario.pass_targets_m", "expected an array of [x, y]"};
+    for (size_t i = 0; i < v->size(); ++i) {
+      s.pass_targets_m.push_back(ObjectReader::as_vec2((*v)[i], "scenario.pass_targets_m[" + std::to_string(i) + "]"));
+    }
+  }
+  r.number("pass_tol_m", s.pass_tol_m);
+  r.number("aim_tol_rad", s.aim_tol_rad);
   if (const Json* v = r.find("recorded")) {
     ObjectReader rec(*v, "scenario.recorded");
     RecordedSource src;
@@ -288,6 +298,9 @@ ScenarioSpec parse_scenario(const Json& j, std::optional<RecordedSource>& record
   if (s.command_latency_s < 0.0) throw ContentError{"scenario.command_latency_s", "must be >= 0"};
   if (s.kind == ScenarioKind::kCommands && s.commands.empty() && !recorded) {
     throw ContentError{"scenario.commands", "a commands scenario needs at least one knot"};
+  }
+  if (s.kind == ScenarioKind::kPass && s.pass_targets_m.empty()) {
+    throw ContentError{"scenario.pass_targets_m", "a pass scenario needs at least one teammate"};
   }
   if (s.kind == ScenarioKind::kHeadingStep && s.heading_steps.empty()) {
     throw ContentError{"scenario.heading_steps", "a heading_step scenario needs at least one step"};

@@ -90,6 +90,22 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
   const Vec2 line_dir = spec.field_vel_mps.norm() > 0.0
                             ? Vec2(spec.field_vel_mps.normalized())
                             : Vec2(std::cos(spec.start_theta_rad), std::sin(spec.start_theta_rad));
+  // Receiving skill (kIntercept, kPass): to the intercept point on the rolling ball, facing the ball.
+  const auto intercept_command = [&](const RobotBody& b, const BallState& bs, double theta) {
+    const control::Vec2f p = firmware::intercept_point(to_f(b.pos_m), spec.ai_limits.max_vel_mps, to_f(bs.pos_m),
+                                                       to_f(bs.vel_mps), static_cast<float>(spec.ball.acc_roll_mps2));
+    const control::Vec2f v = firmware::velocity_to(to_f(b.pos_m), p, spec.ai_limits);
+    const Vec2 to_ball = bs.pos_m - b.pos_m;
+    const float omega =
+        firmware::omega_to(static_cast<float>(theta), static_cast<float>(std::atan2(to_ball.y(), to_ball.x())),
+                           static_cast<float>(spec.heading_gain_per_s), cc.max_omega_radps);
+    return local_command(to_local(Vec2(v.x(), v.y()), theta), omega);
+  };
+  // kPass state: receiving (ball on its way to the robot), held (at the dribbler), or in flight to a teammate.
+  bool receiving = true, held = false, in_flight = false, sequence_over = false;
+  size_t pass_index = 0;
+  int passes_completed = 0;
+  double miss_sum_m = 0.0, closest_m = std::numeric_limits<double>::infinity(), sequence_time_s = kNaN;
   const auto steps = static_cast<long>(std::lround(spec.duration_s / spec.physics_dt_s));
   for (long step = 0; step <= steps; ++step) {
     const double t = static_cast<double>(step) * spec.physics_dt_s;
@@ -124,16 +140,24 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
           cmd = local_command(to_local(Vec2(v.x(), v.y()), theta), omega);
           break;
         }
-        case ScenarioKind::kIntercept: {
-          const control::Vec2f p =
-              firmware::intercept_point(to_f(body.pos_m), spec.ai_limits.max_vel_mps, to_f(ball.pos_m),
-                                        to_f(ball.vel_mps), static_cast<float>(spec.ball.acc_roll_mps2));
-          const control::Vec2f v = firmware::velocity_to(to_f(body.pos_m), p, spec.ai_limits);
-          const Vec2 to_ball = ball.pos_m - body.pos_m;
-          const float omega =
-              firmware::omega_to(static_cast<float>(theta), static_cast<float>(std::atan2(to_ball.y(), to_ball.x())),
-                                 static_cast<float>(spec.heading_gain_per_s), cc.max_omega_radps);
-          cmd = local_command(to_local(Vec2(v.x(), v.y()), theta), omega);
+        case ScenarioKind::kIntercept:
+          cmd = intercept_command(body, ball, theta);
+          break;
+        case ScenarioKind::kPass: {
+          if (held && pass_index < spec.pass_targets_m.size()) {
+            const Vec2 target = spec.pass_targets_m[pass_index];
+            const Vec2 to_target = target - body.pos_m;
+            const float omega = firmware::omega_to(static_cast<float>(theta),
+                                                   static_cast<float>(std::atan2(to_target.y(), to_target.x())),
+                                                   static_cast<float>(spec.heading_gain_per_s), cc.max_omega_radps);
+            cmd = local_command(Vec2::Zero(), omega);
+            if (firmware::facing(to_f(body.pos_m), static_cast<float>(theta), to_f(target),
+                                 static_cast<float>(spec.aim_tol_rad))) {
+              cmd.kick_speed_mps = firmware::pass_speed_mps(static_cast<float>(to_target.norm()));
+            }
+          } else if (receiving) {
+            cmd = intercept_command(body, ball, theta);
+          }
           break;
         }
       }
@@ -159,7 +183,15 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
       last_vel_mps = body.vel_mps;
       fs.battery_v = 16.0f;
       fs.link_ok = fresh || t < 0.05;
-      setpoints = controller.tick(latest, fs, static_cast<float>(control_dt)).wheel_speed_radps;
+      const firmware::ActuatorOutputs outputs = controller.tick(latest, fs, static_cast<float>(control_dt));
+      setpoints = outputs.wheel_speed_radps;
+      if (spec.kind == ScenarioKind::kPass && held && outputs.kick_speed_mps > 0.0f) {
+        double vz = 0.0;
+        kick_ball(ball, kick_velocity(body, outputs.kick_speed_mps, false, &vz), 0.0);
+        held = false;
+        in_flight = true;
+        closest_m = std::numeric_limits<double>::infinity();
+      }
       const Vec2 v_local = to_local(body.vel_mps, body.theta_rad);
       out.truth.push_back({t, Vec3(v_local.x(), v_local.y(), body.omega_radps)});
       out.poses.push_back({t, body.pos_m, body.theta_rad});
@@ -182,6 +214,48 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
     }
     step_robot(body, spec.robot, drive, setpoints, spec.physics_dt_s);
     if (spec.kind == ScenarioKind::kIntercept) step_ball_motion(ball, spec.ball, spec.physics_dt_s);
+    if (spec.kind == ScenarioKind::kPass && !sequence_over) {
+      if (held) {
+        ball.pos_m = dribbler_point(body, spec.robot, spec.ball.radius_m);
+        ball.vel_mps = body.vel_mps;
+      } else {
+        step_ball_motion(ball, spec.ball, spec.physics_dt_s);
+      }
+      if (receiving && firmware::ball_at_dribbler(
+                           to_f(body.pos_m), static_cast<float>(body.theta_rad), to_f(ball.pos_m),
+                           static_cast<float>(spec.robot.center_to_dribbler_m + spec.ball.radius_m),
+                           static_cast<float>(spec.reach_m), static_cast<float>(spec.robot.dribbler_width_m / 2.0))) {
+        receiving = false;
+        held = true;
+      }
+      if (in_flight) {
+        const Vec2 target = spec.pass_targets_m[pass_index];
+        const double d = (ball.pos_m - target).norm();
+        closest_m = std::min(closest_m, d);
+        // Judged at the ball's closest approach to the teammate (or where it stops).
+        if (d > closest_m + 0.02 || ball.vel_mps.norm() < spec.ball.stop_speed_mps) {
+          miss_sum_m += closest_m;
+          in_flight = false;
+          if (closest_m > spec.pass_tol_m) {
+            sequence_over = true;  // missed: the sequence ends here
+          } else {
+            ++passes_completed;
+            ++pass_index;
+          }
+          if (!sequence_over && pass_index == spec.pass_targets_m.size()) {
+            sequence_over = true;
+            sequence_time_s = t + spec.physics_dt_s;
+          } else if (!sequence_over) {
+            // The teammate collects it and passes back to where the robot is now.
+            const Vec2 back = body.pos_m - target;
+            ball = BallState{};
+            ball.pos_m = target;
+            kick_ball(ball, back.normalized() * firmware::pass_speed_mps(static_cast<float>(back.norm())), 0.0);
+            receiving = true;
+          }
+        }
+      }
+    }
   }
 
   if (!spec.recorded_poses.empty() && !out.poses.empty()) {
@@ -236,6 +310,13 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
       out.metrics["min_clearance_m"] = spec.obstacles_m.empty() ? kNaN : min_clearance_m;
       out.metrics["final_error_m"] = (body.pos_m - spec.target_m).norm();
       break;
+    case ScenarioKind::kPass: {
+      const size_t attempted = pass_index + (sequence_over && pass_index < spec.pass_targets_m.size() ? 1 : 0);
+      out.metrics["passes_completed"] = passes_completed;
+      out.metrics["pass_miss_mean_m"] = attempted == 0 ? kNaN : miss_sum_m / static_cast<double>(attempted);
+      out.metrics["sequence_time_s"] = sequence_time_s;
+      break;
+    }
     case ScenarioKind::kIntercept:
       out.metrics["ball_reached"] = std::isnan(time_to_ball_s) ? 0.0 : 1.0;
       out.metrics["time_to_ball_s"] = time_to_ball_s;

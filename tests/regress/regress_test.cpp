@@ -50,7 +50,7 @@ TEST(Regress, StoredRunsPassOnUnchangedCode) {
   for (const auto& e : fs::directory_iterator(kRuns)) {
     if (e.path().extension() == ".json") files.push_back(e.path().string());
   }
-  ASSERT_GE(files.size(), 5u);
+  ASSERT_GE(files.size(), 6u);
   for (const std::string& f : files) {
     const RunResult run = regress_run(f, false);
     EXPECT_EQ(run.error, "") << f;
@@ -98,6 +98,16 @@ TEST(Regress, SlowRobotMissesTheBall) {
   EXPECT_NE(std::find(names.begin(), names.end(), "time_to_ball_s"), names.end()) << format_table({run});
 }
 
+TEST(Regress, SlowTurningMakesThePassingSequenceSlower) {
+  auto manifest = load_manifest(kRuns + "/passing.json");
+  ASSERT_TRUE(manifest) << manifest.error().message;
+  EXPECT_EQ(measure_run(*manifest).at("passes_completed"), 3.0);
+  manifest->controller.max_omega_radps = 2.0f;  // from 10 rad/s
+  const RunResult run = evaluate_run(*manifest);
+  ASSERT_EQ(run.error, "");
+  EXPECT_EQ(worse(run), std::vector<std::string>{"sequence_time_s"}) << format_table({run});
+}
+
 TEST(Regress, MissingRunFileIsAnError) {
   const RunResult run = regress_run("/nonexistent/run.json", false);
   EXPECT_EQ(run.error, "/nonexistent/run.json: no such run file");
@@ -129,7 +139,7 @@ TEST(Regress, ContentErrorsNameTheKey) {
   EXPECT_EQ(with("\"kp\": 0.5", "\"kpp\": 0.5"), "run.json: controller.pid_xy.kpp: unknown key");
   EXPECT_EQ(with("\"kp\": 0.5", "\"kp\": \"high\""), "run.json: controller.pid_xy.kp: expected a number");
   EXPECT_EQ(with("\"kind\": \"commands\"", "\"kind\": \"dance\""),
-            "run.json: scenario.kind: expected commands, heading_step, goto or intercept");
+            "run.json: scenario.kind: expected commands, heading_step, goto, intercept or pass");
   EXPECT_EQ(with("\"format\": \"kickscope-run/1\"", "\"format\": \"kickscope-run/2\""),
             "run.json: format: expected \"kickscope-run/1\"");
   EXPECT_EQ(with("\"better\": \"lower\"", "\"better\": \"smaller\""),

@@ -21,6 +21,7 @@ enum class ScenarioKind : uint8_t {
   kHeadingStep,  ///< constant field velocity while the heading target steps (omega_to)
   kGoTo,         ///< go to a point around static obstacles (avoid_obstacles + velocity_to)
   kIntercept,    ///< drive to a rolling ball (intercept_point + velocity_to) until it is at the dribbler
+  kPass,         ///< receive a pass, turn to a teammate, pass (pass_speed_mps); the teammate passes back; repeat
 };
 
 /// One knot of a command sequence: local velocity (x forward, y left, CCW) from t_s on.
@@ -90,6 +91,12 @@ struct ScenarioSpec {
   Vec2 ball_pos_m = Vec2::Zero();
   Vec2 ball_vel_mps = Vec2::Zero();
   double reach_m = 0.03;  ///< ball counts as reached within this of the dribbler face (ball_at_dribbler)
+
+  // kPass: the first pass comes from ball_pos_m at ball_vel_mps; the robot passes to each teammate in turn. A
+  // teammate collects the ball within pass_tol_m of its spot and at once passes back to the robot.
+  std::vector<Vec2> pass_targets_m;
+  double pass_tol_m = 0.15;
+  double aim_tol_rad = 0.03;  ///< kick only when facing the teammate this well
 };
 
 /// A local velocity (vx forward m/s, vy left m/s, omega CCW rad/s) at t_s.
