@@ -573,7 +573,7 @@ Status write_baselines(const std::string& path, const std::map<std::string, doub
 std::string format_table(const std::vector<RunResult>& runs) {
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-22s %-26s %10s %10s %10s %10s  %s\n", "run", "metric", "baseline", "now", "delta",
+  std::snprintf(line, sizeof line, "%-22s %-32s %10s %10s %10s %10s  %s\n", "run", "metric", "baseline", "now", "delta",
                 "allowed", "verdict");
   out += line;
   for (const RunResult& run : runs) {
@@ -582,7 +582,7 @@ std::string format_table(const std::vector<RunResult>& runs) {
       continue;
     }
     for (const MetricResult& m : run.metrics) {
-      std::snprintf(line, sizeof line, "%-22s %-26s %10s %10s %10s %10s  %s\n", run.name.c_str(), m.name.c_str(),
+      std::snprintf(line, sizeof line, "%-22s %-32s %10s %10s %10s %10s  %s\n", run.name.c_str(), m.name.c_str(),
                     fmt(m.baseline).c_str(), fmt(m.now).c_str(), fmt(m.delta).c_str(), fmt(m.allowed).c_str(),
                     std::string(to_string(m.verdict)).c_str());
       out += line;
