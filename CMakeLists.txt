@@ -20,8 +20,11 @@ if(KICKSCOPE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(KICKSCOPE_SANITIZE)
-  add_compile_options(-fsanitize=${KICKSCOPE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=${KICKSCOPE_SANITIZE})
+  # -fno-sanitize=vptr: the firmware and core/control are built without RTTI (as on a microcontroller), so
+  # UBSan's dynamic-type check cannot work across them.
+  add_compile_options(-fsanitize=${KICKSCOPE_SANITIZE} -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${KICKSCOPE_SANITIZE} -fno-sanitize=vptr)
 endif()
 
 # Warnings for our own targets only; generated protobuf code gets none of them.
