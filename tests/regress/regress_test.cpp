@@ -10,6 +10,7 @@
 
 #include "kickscope/sim/regress.h"
 #include "kickscope/sim/regress_run.h"
+#include "support/temp_dir.h"
 
 namespace kickscope::sim {
 namespace {
@@ -28,12 +29,6 @@ std::string slurp(const std::string& path) {
 void spit(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text;
-}
-
-std::string temp_path(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("kickscope_regress_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
 }
 
 std::vector<std::string> worse(const RunResult& run) {
@@ -118,7 +113,8 @@ TEST(Regress, MissingRunFileIsAnError) {
 }
 
 TEST(Regress, TruncatedRunFileIsAnErrorWithTheOffset) {
-  const std::string path = temp_path("truncated.json");
+  kickscope::testing::TempDir dir;
+  const std::string path = dir.file("truncated.json");
   const std::string text = slurp(kRuns + "/trapezoid_x.json");
   spit(path, text.substr(0, 40));
   const RunResult run = regress_run(path, false);
@@ -153,7 +149,8 @@ TEST(Regress, UnknownMetricIsAnErrorNotAPass) {
   std::string text = slurp(kRuns + "/trapezoid_x.json");
   const std::string from = "\"name\": \"vel_rmse_forward_mps\"";
   text.replace(text.find(from), from.size(), "\"name\": \"vel_rmse_fwd\"");
-  const std::string path = temp_path("unknown_metric.json");
+  kickscope::testing::TempDir dir;
+  const std::string path = dir.file("unknown_metric.json");
   spit(path, text);
   const RunResult run = regress_run(path, false);
   EXPECT_EQ(run.error, path + ": metrics.vel_rmse_fwd: not produced by this scenario");
@@ -166,7 +163,8 @@ TEST(Regress, BaselineChangesOnlyWithUpdate) {
   ASSERT_NE(at, std::string::npos);
   const auto end = text.find(',', at + from.size());
   text.replace(at + from.size(), end - at - from.size(), "0.01");  // pretend it used to be 10 ms
-  const std::string path = temp_path("update.json");
+  kickscope::testing::TempDir dir;
+  const std::string path = dir.file("update.json");
   spit(path, text);
 
   const RunResult before = regress_run(path, false);
@@ -267,7 +265,8 @@ TEST(RegressReal, RecordedCommandsReplayAgainstTheRecordedMotion) {
 TEST(RegressReal, MissingRecordedDataIsAnError) {
   if (!std::filesystem::exists(kRealDir)) GTEST_SKIP() << "real data not found: " << kRealDir;
   // The recorded-data paths are relative to the run file: a copy elsewhere no longer finds them.
-  const std::string path = temp_path("moved_real.json");
+  kickscope::testing::TempDir dir;
+  const std::string path = dir.file("moved_real.json");
   spit(path, slurp(kRealRun));
   const RunResult run = regress_run(path, false);
   const std::string csv = (fs::path(path).parent_path() /
