@@ -81,7 +81,6 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
   std::deque<InFlight> link;
   firmware::MotionCommand latest;
   std::array<float, control::kMaxWheels> setpoints{};
-  Vec2 last_vel_mps = Vec2::Zero();
   double next_ai_s = 0.0;
   double time_to_target_s = kNaN, time_to_ball_s = kNaN;
   double path_length_m = 0.0, min_clearance_m = std::numeric_limits<double>::infinity();
@@ -176,11 +175,8 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
       fs.t_s = static_cast<float>(t);
       fs.wheel_speed_radps = r.wheel_speed_radps;
       fs.gyro_z_radps = r.gyro_z_radps;
-      // IMU acceleration as the mean over the control period (a MEMS IMU's digital low-pass filter).
-      const Vec2 a_local = to_local((body.vel_mps - last_vel_mps) / control_dt, body.theta_rad);
-      fs.accel_x_mps2 = static_cast<float>(a_local.x() + rng.normal(0.0, spec.robot.accel_noise_mps2));
-      fs.accel_y_mps2 = static_cast<float>(a_local.y() + rng.normal(0.0, spec.robot.accel_noise_mps2));
-      last_vel_mps = body.vel_mps;
+      fs.accel_x_mps2 = r.accel_x_mps2;  // averaged over the control period by sim::Sensors
+      fs.accel_y_mps2 = r.accel_y_mps2;
       fs.battery_v = 16.0f;
       fs.link_ok = fresh || t < 0.05;
       const firmware::ActuatorOutputs outputs = controller.tick(latest, fs, static_cast<float>(control_dt));
