@@ -450,6 +450,97 @@ cv::Mat possession_timeline(const MatchData& m) {
   return img;
 }
 
+namespace {
+
+// Phase colours by command group (BGR); the groups of kickscope::analysis::CommandGroup.
+struct PhaseStyle {
+  const char* label;
+  cv::Scalar color;
+};
+const PhaseStyle kPhaseStyles[] = {
+    {"running", cv::Scalar(80, 175, 76)},        {"stop", cv::Scalar(0, 165, 255)},
+    {"halt", cv::Scalar(60, 60, 200)},           {"halt (robot substitution)", cv::Scalar(160, 60, 140)},
+    {"ball placement", cv::Scalar(200, 190, 0)}, {"free kick (and play after)", cv::Scalar(150, 220, 150)},
+    {"kick-off", cv::Scalar(230, 160, 80)},      {"penalty", cv::Scalar(200, 80, 230)},
+    {"timeout", cv::Scalar(150, 150, 150)},
+};
+
+size_t phase_style(const PhaseRow& p) {
+  const std::string& c = p.command;
+  auto starts = [&](const char* prefix) { return c.rfind(prefix, 0) == 0; };
+  if (c == "NORMAL_START" || c == "FORCE_START") return 0;
+  if (c == "STOP") return 1;
+  if (c == "HALT") return p.robot_substitution ? 3 : 2;
+  if (starts("BALL_PLACEMENT")) return 4;
+  if (starts("DIRECT_FREE") || starts("INDIRECT_FREE")) return 5;
+  if (starts("PREPARE_KICKOFF")) return 6;
+  if (starts("PREPARE_PENALTY")) return 7;
+  if (starts("TIMEOUT")) return 8;
+  return 1;
+}
+
+}  // namespace
+
+cv::Mat phase_timeline(const MatchData& m) {
+  constexpr int kWidth = 1600, kHeight = 540;
+  cv::Mat img(kHeight, kWidth, CV_8UC3, kWhite);
+  draw_title(img, "Game phases (referee commands)", match_subtitle(m.meta));
+  if (m.phases.empty()) return img;
+  const double t0 = m.phases.front().start_t_s;
+  const double t1 = m.phases.back().start_t_s + m.phases.back().duration_s;
+  const double dur_min = std::max(t1 - t0, 1.0) / 60.0;
+  Axes a;
+  a.area = cv::Rect(170, kTitleBandPx + 60, kWidth - 220, 190);
+  a.x0 = 0.0;
+  a.x1 = dur_min;
+  a.y0 = 0.0;
+  a.y1 = 2.0;
+  cv::rectangle(img, a.area, cv::Scalar(245, 245, 245), cv::FILLED);
+  std::array<double, std::size(kPhaseStyles)> time_s{};
+  // Stage bands (consecutive phases of one stage), alternately shaded, named where there is room.
+  struct Band {
+    std::string stage;
+    double x0, x1;
+  };
+  std::vector<Band> bands;
+  for (const auto& p : m.phases) {
+    const size_t k = phase_style(p);
+    time_s[k] += p.duration_s;
+    const double x0 = (p.start_t_s - t0) / 60.0, x1 = (p.start_t_s + p.duration_s - t0) / 60.0;
+    cv::rectangle(img, cv::Rect(a.pt(x0, 1.9), a.pt(x1, 1.1)), kPhaseStyles[k].color, cv::FILLED);
+    if (bands.empty() || bands.back().stage != p.stage) bands.push_back({p.stage, x0, x1});
+    bands.back().x1 = x1;
+  }
+  for (size_t i = 0; i < bands.size(); ++i) {
+    const Band& b = bands[i];
+    const cv::Rect r(a.pt(b.x0, 0.95), a.pt(b.x1, 0.15));
+    cv::rectangle(img, r, i % 2 ? cv::Scalar(215, 215, 215) : cv::Scalar(235, 235, 235), cv::FILLED);
+    std::string name = b.stage;
+    for (const char* prefix : {"NORMAL_", "EXTRA_"}) {
+      if (name.rfind(prefix, 0) == 0 && std::string(prefix) == "NORMAL_") name = name.substr(7);
+    }
+    if (r.width >= 14 * static_cast<int>(name.size())) {
+      put_text(img, name, {r.x + r.width / 2, a.py(0.55) + 7}, 0.5, kInk, 1, Align::kCenter);
+    }
+  }
+  draw_axes(img, a, nice_ticks(0.0, dur_min, 12), {}, "log time (min)", "");
+  put_text(img, "command", {a.area.x - 14, a.py(1.5) + 8}, 0.65, kInk, 1, Align::kRight);
+  put_text(img, "stage", {a.area.x - 14, a.py(0.55) + 8}, 0.65, kInk, 1, Align::kRight);
+  const double total = std::max(t1 - t0, 1e-9);
+  std::vector<LegendItem> items;
+  for (size_t k = 0; k < std::size(kPhaseStyles); ++k) {
+    if (time_s[k] <= 0.0) continue;
+    const cv::Scalar color = kPhaseStyles[k].color;
+    items.push_back({[color](cv::Mat& im, cv::Point c) {
+                       cv::rectangle(im, c - cv::Point(14, 10), c + cv::Point(14, 10), color, cv::FILLED);
+                       cv::rectangle(im, c - cv::Point(14, 10), c + cv::Point(14, 10), kInk, 1);
+                     },
+                     std::string(kPhaseStyles[k].label) + " " + fmt("%.0f", 100.0 * time_s[k] / total) + "%"});
+  }
+  draw_legend(img, items, kHeight - kLegendBandPx);
+  return img;
+}
+
 cv::Mat ball_heatmap(const MatchData& m) {
   const FieldView v = make_field_view(m.meta.field);
   cv::Mat img = field_canvas(v, false);

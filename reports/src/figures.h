@@ -20,6 +20,8 @@ cv::Mat offside_map(const MatchData& m);
 cv::Mat offside_histogram(const MatchData& m);
 /// Which team had the ball over the match, with the goals.
 cv::Mat possession_timeline(const MatchData& m);
+/// The referee game phases over the log, coloured by command group, with the stages below.
+cv::Mat phase_timeline(const MatchData& m);
 /// Time the ball spent in each 0.25 m cell.
 cv::Mat ball_heatmap(const MatchData& m);
 /// Commanded against measured velocity of one robot, one plot per axis.

@@ -264,6 +264,37 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
     return each_row(db, table, want, tail, row);
   };
 
+  // Referee statistics are optional (older databases): no table, no phase figure, no note.
+  if (db.has_table("referee_phases")) {
+    auto ph = each_row(db, "referee_phases", {"stage", "command", "start_t_s", "duration_s", "robot_substitution"},
+                       where + " ORDER BY idx", [&](const Query& q) {
+                         m.phases.push_back({q.text(0), q.text(1), q.real(2), q.real(3), q.integer(4) != 0});
+                       });
+    if (!ph) return ph.error();
+  }
+  if (db.has_table("referee_team_stats")) {
+    auto tr = each_row(db, "referee_team_stats",
+                       {"team", "goals", "conceded_goals", "fouls", "yellow_cards", "red_cards", "timeouts_taken",
+                        "timeout_time_s", "penalty_shots", "penalty_goals", "ball_placements", "ball_placement_time_s"},
+                       where + " ORDER BY team DESC", [&](const Query& q) {
+                         RefereeTeamRow r;
+                         r.team = team_from_text(q.text(0));
+                         r.goals = q.integer(1);
+                         r.conceded = q.integer(2);
+                         r.fouls = q.integer(3);
+                         r.yellow_cards = q.integer(4);
+                         r.red_cards = q.integer(5);
+                         r.timeouts_taken = q.integer(6);
+                         r.timeout_time_s = q.real(7);
+                         r.penalty_shots = q.integer(8);
+                         r.penalty_goals = q.integer(9);
+                         r.ball_placements = q.integer(10);
+                         r.ball_placement_time_s = q.real(11);
+                         m.referee_teams.push_back(r);
+                       });
+    if (!tr) return tr.error();
+  }
+
   auto st = rows_of("tracked_samples", {"t_s", "x_m", "y_m"}, where + " AND object = 'ball' ORDER BY t_s",
                     [&](const Query& q) {
                       m.ball.push_back({q.real(0), Vec2(q.real(1), q.real(2))});

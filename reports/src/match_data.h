@@ -102,8 +102,28 @@ struct VelocityMetricRow {
   double latency_s = 0.0;      ///< NaN when NULL (reference too steady)
 };
 
+/// One referee game phase (table referee_phases, written by the import's referee statistics).
+struct PhaseRow {
+  std::string stage;
+  std::string command;
+  double start_t_s = 0.0;
+  double duration_s = 0.0;
+  bool robot_substitution = false;
+};
+
+/// Per-team referee figures (table referee_team_stats).
+struct RefereeTeamRow {
+  TeamColor team = TeamColor::kUnknown;
+  int64_t goals = 0, conceded = 0, fouls = 0, yellow_cards = 0, red_cards = 0, timeouts_taken = 0;
+  double timeout_time_s = 0.0;
+  int64_t penalty_shots = 0, penalty_goals = 0, ball_placements = 0;
+  double ball_placement_time_s = 0.0;
+};
+
 struct MatchData {
   MatchMeta meta;
+  std::vector<PhaseRow> phases;  ///< empty when the database has no referee statistics
+  std::vector<RefereeTeamRow> referee_teams;
   std::vector<ShotRow> shots;
   std::vector<PossessionRow> possessions;
   std::vector<AttackStartRow> attack_starts;

@@ -70,6 +70,20 @@ std::string team_cell(const detail::MatchMeta& meta, TeamColor t) {
 std::string summary_html(const MatchData& m) {
   std::ostringstream h;
   const auto& meta = m.meta;
+  if (!m.referee_teams.empty()) {
+    h << "<table><caption>Referee statistics</caption><tr><th>team</th><th>goals</th><th>conceded</th>"
+         "<th>fouls</th><th>yellow</th><th>red</th><th>timeouts</th><th>timeout time</th><th>penalties</th>"
+         "<th>placements</th><th>placement time</th></tr>\n";
+    for (const auto& r : m.referee_teams) {
+      h << "<tr>" << team_cell(meta, r.team) << "<td class=\"n\">" << r.goals << "</td><td class=\"n\">" << r.conceded
+        << "</td><td class=\"n\">" << r.fouls << "</td><td class=\"n\">" << r.yellow_cards << "</td><td class=\"n\">"
+        << r.red_cards << "</td><td class=\"n\">" << r.timeouts_taken << "</td><td class=\"n\">"
+        << fmt("%.0f s", r.timeout_time_s) << "</td><td class=\"n\">" << r.penalty_goals << "/" << r.penalty_shots
+        << "</td><td class=\"n\">" << r.ball_placements << "</td><td class=\"n\">"
+        << fmt("%.0f s", r.ball_placement_time_s) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
   h << "<table><caption>Goals and possession</caption><tr><th>team</th><th>colour</th><th>goals</th><th>shots</th>"
        "<th>possession (time)</th></tr>\n";
   std::map<TeamColor, double> held;
@@ -214,7 +228,8 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
     data.push_back(std::move(*d));
   }
   size_t total = 0;
-  for (const auto& d : data) total += 8 + d.velocity.size() + (d.velocity_metrics.empty() ? 0 : 1);
+  for (const auto& d : data)
+    total += 8 + (d.phases.empty() ? 0 : 1) + d.velocity.size() + (d.velocity_metrics.empty() ? 0 : 1);
   size_t done = 0;
 
   ReportFiles files;
@@ -235,6 +250,10 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
         {prefix + "offside_distribution.png", "Distribution of the offside line", detail::offside_histogram(d)});
     figs.push_back({prefix + "possession.png", "Possession timeline", detail::possession_timeline(d)});
     figs.push_back({prefix + "ball_heatmap.png", "Ball position heatmap", detail::ball_heatmap(d)});
+    if (!d.phases.empty()) {
+      figs.push_back(
+          {prefix + "phases.png", "Game phases: referee commands and stages over the log", detail::phase_timeline(d)});
+    }
     for (const auto& r : d.velocity) {
       figs.push_back({prefix + "velocity_" + detail::team_label(r.team) + "_" + std::to_string(r.robot_id) + ".png",
                       "Velocity tracking, " + detail::team_name(d.meta, r.team) + " robot " +
