@@ -39,6 +39,7 @@ int cmd_demo(const Args& args);
 int cmd_export(const Args& args);
 int cmd_import(const Args& args);
 int cmd_info(const Args& args);
+int cmd_regress(const Args& args);
 int cmd_report(const Args& args);
 int cmd_sim(const Args& args);
 int cmd_velocity(const Args& args);

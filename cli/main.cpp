@@ -22,6 +22,8 @@ constexpr Subcommand kSubcommands[] = {
     {"analyze", kickscope::cli::cmd_analyze, "print the summary tables of matches in the database"},
     {"report", kickscope::cli::cmd_report, "PNG images and index.html for the matches in the database"},
     {"export", kickscope::cli::cmd_export, "export a database table as CSV or JSON"},
+    {"regress", kickscope::cli::cmd_regress,
+     "replay stored controller runs in the simulator and compare them with their baselines"},
     {"velocity", kickscope::cli::cmd_velocity, "velocity tracking per robot and axis (commanded vs measured)"},
 };
 

@@ -51,3 +51,11 @@ foreach(dir ${test_dirs})
 endforeach()
 
 add_subdirectory(fuzz)
+
+# The project's own controller regression gate (issue 7): every stored run in data/runs/ against its baseline.
+if(TARGET kickscope)
+  file(GLOB stored_runs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/runs/*.json)
+  add_test(NAME regress_stored_runs
+           COMMAND kickscope regress ${stored_runs} --junit ${CMAKE_BINARY_DIR}/regress-junit.xml)
+  set_tests_properties(regress_stored_runs PROPERTIES LABELS regress TIMEOUT 300)
+endif()
