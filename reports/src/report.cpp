@@ -1,5 +1,6 @@
 // Writes the figures of each match and index.html, the offline match report (see report.h).
 #include "kickscope/reports/report.h"
+#include "kickscope/core/text.h"
 
 #include <cmath>
 #include <cstdio>
@@ -26,27 +27,8 @@ struct Figure {
   cv::Mat image;
 };
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+std::string html_escape(std::string_view s) {
+  return escape_markup(s);
 }
 
 std::string fmt(const char* f, double v) {

@@ -1,6 +1,7 @@
 // Stored-run manifests for `kickscope regress`: strict JSON parsing, baseline comparison, table, JUnit XML and
 // the explicit baseline rewrite.
 #include "kickscope/sim/regress.h"
+#include "kickscope/core/text.h"
 
 #include <cmath>
 #include <cstdio>
@@ -366,26 +367,7 @@ std::string fmt(double v) {
 }
 
 std::string xml_escape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  return escape_markup(s);
 }
 
 bool all_scalars(const Json& j) {
