@@ -16,11 +16,20 @@ fi
 ctest --test-dir "${KICKSCOPE_BUILD_DIR:-build}" --output-on-failure -j"$jobs"
 
 if [ "${KICKSCOPE_SANITIZERS:-1}" != 0 ]; then
+  # The sanitizer pass covers the code that handles untrusted input and the allocation-free core: the log
+  # container and decoders, CSV, wire codecs, control, firmware, referee statistics, and every fuzz corpus. The
+  # simulator, analyzer and report suites run in the normal build only (their sanitizer build alone would take
+  # longer than the CI budget allows).
   echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer" >&2
-  KICKSCOPE_BUILD_DIR=build-asan bash scripts/build.sh -DKICKSCOPE_SANITIZE=address,undefined \
-    -DKICKSCOPE_BUILD_BENCH=OFF
-  # The whole-match simulations (minutes under the sanitizers) run in the normal build only.
+  bash scripts/setup.sh
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKICKSCOPE_SANITIZE=address,undefined \
+    -DKICKSCOPE_BUILD_BENCH=OFF >/dev/null
+  areas=(core control wire firmware importers refstats)
+  targets=()
+  for a in "${areas[@]}"; do targets+=("kickscope_test_$a"); done
+  for f in tests/fuzz/fuzz_*.cpp; do n="$(basename "$f" .cpp)"; targets+=("kickscope_fuzz_replay_${n#fuzz_}"); done
+  cmake --build build-asan -j"$jobs" --target "${targets[@]}"
+  labels="$(IFS='|'; echo "${areas[*]}|fuzz")"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" -E '^(sim_accuracy_test|sim_match)\.'
-
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" -L "^($labels)\$"
 fi

@@ -24,7 +24,7 @@ foreach(dir ${test_dirs})
   target_link_libraries(${exe} PRIVATE GTest::gtest GTest::gtest_main GTest::gmock)
   # Low-level areas link only their own library (a half-written folder elsewhere cannot break them); the
   # others link every library, for tests that cross folders (accuracy against the simulator, ...).
-  if(area STREQUAL "core" OR area STREQUAL "control")
+  if(area STREQUAL "core" OR area STREQUAL "control" OR area STREQUAL "wire")
     set(libs core)
   elseif(area STREQUAL "firmware")
     set(libs firmware)
@@ -45,7 +45,7 @@ foreach(dir ${test_dirs})
   target_compile_definitions(${exe} PRIVATE KICKSCOPE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
                                             KICKSCOPE_SHARED_DIR="${KICKSCOPE_SHARED_DIR}"
                                             KICKSCOPE_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  if(TARGET kickscope AND NOT area MATCHES "^(core|control|firmware|importers)$")
+  if(TARGET kickscope AND NOT area MATCHES "^(core|control|wire|firmware|importers|refstats)$")
     add_dependencies(${exe} kickscope)
     target_compile_definitions(${exe} PRIVATE KICKSCOPE_EXE="$<TARGET_FILE:kickscope>")
   endif()
