@@ -99,9 +99,15 @@ void decode_all(benchmark::State& state, const std::string& path, Inflater infla
   state.counters["records/s"] = benchmark::Counter(static_cast<double>(records), benchmark::Counter::kIsRate);
 }
 
-void BM_decode_plain(benchmark::State& state) { decode_all(state, g_plain); }
-void BM_decode_gzip(benchmark::State& state) { decode_all(state, g_gzip); }
-void BM_decode_gzip_zlib(benchmark::State& state) { decode_all(state, g_gzip, Inflater::kZlib); }
+void BM_decode_plain(benchmark::State& state) {
+  decode_all(state, g_plain);
+}
+void BM_decode_gzip(benchmark::State& state) {
+  decode_all(state, g_gzip);
+}
+void BM_decode_gzip_zlib(benchmark::State& state) {
+  decode_all(state, g_gzip, Inflater::kZlib);
+}
 
 // zcat on the same file, for comparison; bytes are the uncompressed log bytes so MB/s compare directly.
 void BM_zcat(benchmark::State& state) {

@@ -17,7 +17,7 @@ int cmd_demo(const Args& args) {
   std::string out_dir = "out/demo";
   po::options_description opts("kickscope demo [options]");
   opts.add_options()("help,h", "show this help")("out", po::value<std::string>(&out_dir)->default_value(out_dir),
-                                                  "output folder");
+                                                 "output folder");
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(args).options(opts).run(), vm);

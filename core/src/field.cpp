@@ -8,28 +8,38 @@ namespace kickscope {
 
 std::string_view to_string(FieldKind kind) {
   switch (kind) {
-    case FieldKind::kSslDivisionA: return "ssl-div-a";
-    case FieldKind::kSslDivisionB: return "ssl-div-b";
-    case FieldKind::kRoboCupJunior: return "rcj";
-    case FieldKind::kFromLog: return "from-log";
+    case FieldKind::kSslDivisionA:
+      return "ssl-div-a";
+    case FieldKind::kSslDivisionB:
+      return "ssl-div-b";
+    case FieldKind::kRoboCupJunior:
+      return "rcj";
+    case FieldKind::kFromLog:
+      return "from-log";
   }
   return "?";
 }
 
 std::string_view to_string(Third third) {
   switch (third) {
-    case Third::kDefensive: return "DT";
-    case Third::kMiddle: return "MT";
-    case Third::kAttacking: return "AT";
+    case Third::kDefensive:
+      return "DT";
+    case Third::kMiddle:
+      return "MT";
+    case Third::kAttacking:
+      return "AT";
   }
   return "?";
 }
 
 std::string_view to_string(Lane lane) {
   switch (lane) {
-    case Lane::kLeft: return "Left";
-    case Lane::kCenter: return "Center";
-    case Lane::kRight: return "Right";
+    case Lane::kLeft:
+      return "Left";
+    case Lane::kCenter:
+      return "Center";
+    case Lane::kRight:
+      return "Right";
   }
   return "?";
 }

@@ -8,20 +8,11 @@ namespace kickscope {
 
 namespace {
 constexpr std::array<std::string_view, 14> kStageNames = {
-    "NORMAL_FIRST_HALF_PRE",
-    "NORMAL_FIRST_HALF",
-    "NORMAL_HALF_TIME",
-    "NORMAL_SECOND_HALF_PRE",
-    "NORMAL_SECOND_HALF",
-    "EXTRA_TIME_BREAK",
-    "EXTRA_FIRST_HALF_PRE",
-    "EXTRA_FIRST_HALF",
-    "EXTRA_HALF_TIME",
-    "EXTRA_SECOND_HALF_PRE",
-    "EXTRA_SECOND_HALF",
-    "PENALTY_SHOOTOUT_BREAK",
-    "PENALTY_SHOOTOUT",
-    "POST_GAME",
+    "NORMAL_FIRST_HALF_PRE",  "NORMAL_FIRST_HALF",  "NORMAL_HALF_TIME",
+    "NORMAL_SECOND_HALF_PRE", "NORMAL_SECOND_HALF", "EXTRA_TIME_BREAK",
+    "EXTRA_FIRST_HALF_PRE",   "EXTRA_FIRST_HALF",   "EXTRA_HALF_TIME",
+    "EXTRA_SECOND_HALF_PRE",  "EXTRA_SECOND_HALF",  "PENALTY_SHOOTOUT_BREAK",
+    "PENALTY_SHOOTOUT",       "POST_GAME",
 };
 constexpr std::array<std::string_view, 18> kCommandNames = {
     "HALT",
@@ -154,9 +145,12 @@ std::string game_event_key(const GameEvent& e) {
 
 std::string_view to_string(TeamColor team) {
   switch (team) {
-    case TeamColor::kYellow: return "yellow";
-    case TeamColor::kBlue: return "blue";
-    default: return "unknown";
+    case TeamColor::kYellow:
+      return "yellow";
+    case TeamColor::kBlue:
+      return "blue";
+    default:
+      return "unknown";
   }
 }
 

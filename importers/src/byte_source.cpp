@@ -2,19 +2,19 @@
 #include "byte_source.h"
 
 #include <fcntl.h>
+#include <isa-l/igzip_lib.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <isa-l/igzip_lib.h>
 #include <zlib.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <mutex>
 #include <thread>
-#include <algorithm>
-#include <atomic>
-#include <cstring>
 #include <vector>
 
 namespace kickscope::ssl_log {
@@ -149,10 +149,10 @@ class GzipSource final : public ByteSource {
         if (!refill()) {
           if (fault_) break;
           // End of file inside a member (or before any member: the file was empty after the magic check).
-          fault_ = SourceFault{ReadEnd::kTruncated,
-                               path_ + ":" + std::to_string(compressed_offset()) +
-                                   ": gzip stream is truncated (" + std::to_string(total_out_ + (want - zs_.avail_out)) +
-                                   " bytes were decompressed before the end of the file)"};
+          fault_ = SourceFault{ReadEnd::kTruncated, path_ + ":" + std::to_string(compressed_offset()) +
+                                                        ": gzip stream is truncated (" +
+                                                        std::to_string(total_out_ + (want - zs_.avail_out)) +
+                                                        " bytes were decompressed before the end of the file)"};
           break;
         }
       }
@@ -174,8 +174,7 @@ class GzipSource final : public ByteSource {
       if (rc == Z_OK || rc == Z_BUF_ERROR) continue;
       const char* what = zs_.msg != nullptr ? zs_.msg : "inflate failed";
       fault_ = SourceFault{rc == Z_MEM_ERROR ? ReadEnd::kIoError : ReadEnd::kCorrupt,
-                           path_ + ":" + std::to_string(compressed_offset()) + ": gzip data is corrupt (" + what +
-                               ")"};
+                           path_ + ":" + std::to_string(compressed_offset()) + ": gzip data is corrupt (" + what + ")"};
       break;
     }
     const size_t got = want - zs_.avail_out;
@@ -256,14 +255,14 @@ class IsalGzipSource final : public ByteSource {
       if (st_->avail_in == 0) {
         if (!refill()) {
           if (fault_) break;
-          fault_ = SourceFault{ReadEnd::kTruncated,
-                               path_ + ":" + std::to_string(compressed_offset()) + ": gzip stream is truncated (" +
-                                   std::to_string(total_out_) + " bytes were decompressed before the end of the file)"};
+          fault_ = SourceFault{ReadEnd::kTruncated, path_ + ":" + std::to_string(compressed_offset()) +
+                                                        ": gzip stream is truncated (" + std::to_string(total_out_) +
+                                                        " bytes were decompressed before the end of the file)"};
           break;
         }
       } else if (st_->avail_in == in_before) {
-        fault_ = SourceFault{ReadEnd::kCorrupt,
-                             path_ + ":" + std::to_string(compressed_offset()) + ": gzip data is corrupt (no progress)"};
+        fault_ = SourceFault{ReadEnd::kCorrupt, path_ + ":" + std::to_string(compressed_offset()) +
+                                                    ": gzip data is corrupt (no progress)"};
         break;
       }
     }
@@ -279,14 +278,22 @@ class IsalGzipSource final : public ByteSource {
 
   static std::string describe(int rc) {
     switch (rc) {
-      case ISAL_INVALID_BLOCK: return "invalid block";
-      case ISAL_INVALID_SYMBOL: return "invalid code";
-      case ISAL_INVALID_LOOKBACK: return "invalid distance too far back";
-      case ISAL_INVALID_WRAPPER: return "incorrect header check";
-      case ISAL_UNSUPPORTED_METHOD: return "unknown compression method";
-      case ISAL_INCORRECT_CHECKSUM: return "incorrect data check";
-      case ISAL_NEED_DICT: return "needs a preset dictionary";
-      default: return "inflate error " + std::to_string(rc);
+      case ISAL_INVALID_BLOCK:
+        return "invalid block";
+      case ISAL_INVALID_SYMBOL:
+        return "invalid code";
+      case ISAL_INVALID_LOOKBACK:
+        return "invalid distance too far back";
+      case ISAL_INVALID_WRAPPER:
+        return "incorrect header check";
+      case ISAL_UNSUPPORTED_METHOD:
+        return "unknown compression method";
+      case ISAL_INCORRECT_CHECKSUM:
+        return "incorrect data check";
+      case ISAL_NEED_DICT:
+        return "needs a preset dictionary";
+      default:
+        return "inflate error " + std::to_string(rc);
     }
   }
 

@@ -68,8 +68,8 @@ LogSummary summarize_log(LogReader& r) {
     }
     auto bad = [&](const Status& st) {
       ++s.bad_records;
-      add_problem(s, path + ":" + std::to_string(rec.offset) + ": " + type_name(rec.type) + " record: " +
-                         st.error().message + "; skipped");
+      add_problem(s, path + ":" + std::to_string(rec.offset) + ": " + type_name(rec.type) +
+                         " record: " + st.error().message + "; skipped");
     };
     switch (rec.type) {
       case kVision2010:
@@ -183,8 +183,8 @@ std::string to_text(const LogSummary& s) {
   }
   if (s.yellow_score || s.blue_score) {
     o += "  teams       yellow '" + s.yellow_name + "' vs blue '" + s.blue_name + "'\n";
-    o += "  score       " + std::to_string(s.yellow_score.value_or(0)) + " : " + std::to_string(s.blue_score.value_or(0)) +
-         " (yellow : blue)\n";
+    o += "  score       " + std::to_string(s.yellow_score.value_or(0)) + " : " +
+         std::to_string(s.blue_score.value_or(0)) + " (yellow : blue)\n";
   } else {
     o += "  teams       no referee messages\n";
   }

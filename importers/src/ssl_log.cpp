@@ -39,7 +39,9 @@ void put_be32(uint8_t* p, int32_t value) {
   for (int i = 0; i < 4; ++i) p[i] = static_cast<uint8_t>(v >> (24 - 8 * i));
 }
 
-std::string where(const std::string& path, uint64_t offset) { return path + ":" + std::to_string(offset) + ": "; }
+std::string where(const std::string& path, uint64_t offset) {
+  return path + ":" + std::to_string(offset) + ": ";
+}
 
 // Printable rendering of bytes for error messages ("SSL_LOG_FIL\x00").
 std::string printable(const uint8_t* p, size_t n) {
@@ -67,27 +69,43 @@ bool looks_like_legacy_v0(const uint8_t* p, size_t n) {
 
 std::string type_name(int32_t type) {
   switch (type) {
-    case kBlank: return "blank";
-    case kUnknown: return "unknown";
-    case kVision2010: return "vision-2010";
-    case kRefbox2013: return "referee";
-    case kVision2014: return "vision";
-    case kTracker2020: return "tracker";
-    case kIndex2021: return "index";
-    case kKickscopeTelemetry: return "kickscope-telemetry";
-    default: return "type-" + std::to_string(type);
+    case kBlank:
+      return "blank";
+    case kUnknown:
+      return "unknown";
+    case kVision2010:
+      return "vision-2010";
+    case kRefbox2013:
+      return "referee";
+    case kVision2014:
+      return "vision";
+    case kTracker2020:
+      return "tracker";
+    case kIndex2021:
+      return "index";
+    case kKickscopeTelemetry:
+      return "kickscope-telemetry";
+    default:
+      return "type-" + std::to_string(type);
   }
 }
 
-bool is_standard_type(int32_t type) { return type >= kBlank && type <= kIndex2021; }
+bool is_standard_type(int32_t type) {
+  return type >= kBlank && type <= kIndex2021;
+}
 
 std::string_view to_string(ReadEnd end) {
   switch (end) {
-    case ReadEnd::kNotYet: return "reading";
-    case ReadEnd::kEndOfFile: return "end of file";
-    case ReadEnd::kTruncated: return "truncated";
-    case ReadEnd::kCorrupt: return "corrupt";
-    case ReadEnd::kIoError: return "I/O error";
+    case ReadEnd::kNotYet:
+      return "reading";
+    case ReadEnd::kEndOfFile:
+      return "end of file";
+    case ReadEnd::kTruncated:
+      return "truncated";
+    case ReadEnd::kCorrupt:
+      return "corrupt";
+    case ReadEnd::kIoError:
+      return "I/O error";
   }
   return "?";
 }
@@ -124,7 +142,7 @@ Result<LogReader> LogReader::open(const std::string& path, const ReaderOptions& 
 }
 
 Result<LogReader> LogReader::open_buffer(const std::string& name, std::span<const uint8_t> data,
-                                        const ReaderOptions& options) {
+                                         const ReaderOptions& options) {
   LogReader r;
   r.path_ = name;
   r.options_ = options;
@@ -142,9 +160,11 @@ Result<LogReader> LogReader::start(LogReader r) {
   const bool have = r.fill(kHeaderSize);
   const uint8_t* h = r.buf_.data();
   if (!have) {
-    if (r.source_->fault() && r.source_->fault()->kind != ReadEnd::kTruncated) return Error{r.source_->fault()->message};
+    if (r.source_->fault() && r.source_->fault()->kind != ReadEnd::kTruncated)
+      return Error{r.source_->fault()->message};
     if (r.buf_len_ == 0) return Error{where(path, 0) + "empty file, not an SSL log"};
-    if (looks_like_legacy_v0(h, r.buf_len_) || std::memcmp(h, kMagic.data(), std::min(r.buf_len_, kMagic.size())) != 0) {
+    if (looks_like_legacy_v0(h, r.buf_len_) ||
+        std::memcmp(h, kMagic.data(), std::min(r.buf_len_, kMagic.size())) != 0) {
       // Fall through to the magic checks below with what we have.
     } else {
       return Error{where(path, r.buf_len_) + "truncated header (" + std::to_string(r.buf_len_) + " of 16 bytes)"};
@@ -178,7 +198,8 @@ bool LogReader::fill(size_t n) {
   }
   while (buf_len_ < n) {
     // Grow only as data actually arrives, so a lying size field cannot make us allocate it up front.
-    if (buf_len_ == buf_.size()) buf_.resize(std::min(std::max(buf_.size() * 2, kInitialBuffer), std::max(n, kInitialBuffer)));
+    if (buf_len_ == buf_.size())
+      buf_.resize(std::min(std::max(buf_.size() * 2, kInitialBuffer), std::max(n, kInitialBuffer)));
     const size_t got = source_->read(buf_.data() + buf_len_, buf_.size() - buf_len_);
     if (got == 0) return false;
     buf_len_ += got;
@@ -204,8 +225,8 @@ bool LogReader::next(Record& record) {
       end_ = ReadEnd::kEndOfFile;
       return false;
     }
-    return fail(ReadEnd::kTruncated, where(path_, offset_) + "truncated record header (" + std::to_string(have) +
-                                         " of 16 bytes)");
+    return fail(ReadEnd::kTruncated,
+                where(path_, offset_) + "truncated record header (" + std::to_string(have) + " of 16 bytes)");
   }
   const uint8_t* h = buf_.data() + buf_pos_;
   const int64_t t_ns = get_be64(h);
@@ -239,7 +260,9 @@ bool LogReader::next(Record& record) {
   return true;
 }
 
-uint64_t LogReader::file_offset() const { return source_->file_offset(); }
+uint64_t LogReader::file_offset() const {
+  return source_->file_offset();
+}
 
 bool LogReader::has_index_trailer() const {
   if (compressed_ || file_size_ < kHeaderSize + kRecordHeaderSize + 15) return false;
@@ -265,8 +288,8 @@ Result<std::vector<int64_t>> LogReader::read_index() const {
   const int32_t type = get_be32(rh + 8);
   const int32_t size = get_be32(rh + 12);
   if (type != kIndex2021 || size != back - static_cast<int64_t>(kRecordHeaderSize)) {
-    return Error{where(path_, start) + "index record header does not match the trailer (type " +
-                 std::to_string(type) + ", size " + std::to_string(size) + ")"};
+    return Error{where(path_, start) + "index record header does not match the trailer (type " + std::to_string(type) +
+                 ", size " + std::to_string(size) + ")"};
   }
   const size_t k = static_cast<size_t>(back - static_cast<int64_t>(kRecordHeaderSize + 15)) / 8;
   std::vector<uint8_t> raw(8 * k);

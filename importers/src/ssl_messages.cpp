@@ -23,20 +23,30 @@ TeamColor team_from_pb(int t) {
 ::Team team_to_pb(TeamColor t) {
   return t == TeamColor::kYellow ? ::YELLOW : t == TeamColor::kBlue ? ::BLUE : ::UNKNOWN;
 }
-Vec2 m_from(const ::Vector2& v) { return Vec2(v.x(), v.y()); }
+Vec2 m_from(const ::Vector2& v) {
+  return Vec2(v.x(), v.y());
+}
 void m_to(const Vec2& v, ::Vector2* out) {
   out->set_x(static_cast<float>(v.x()));
   out->set_y(static_cast<float>(v.y()));
 }
-Vec3 m_from(const ::Vector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+Vec3 m_from(const ::Vector3& v) {
+  return Vec3(v.x(), v.y(), v.z());
+}
 void m_to(const Vec3& v, ::Vector3* out) {
   out->set_x(static_cast<float>(v.x()));
   out->set_y(static_cast<float>(v.y()));
   out->set_z(static_cast<float>(v.z()));
 }
-Vec2 mm_from(float x, float y) { return Vec2(mm_to_m(x), mm_to_m(y)); }
-float f_mm(double m) { return static_cast<float>(m_to_mm(m)); }
-int32_t i_mm(double m) { return static_cast<int32_t>(std::lround(m_to_mm(m))); }
+Vec2 mm_from(float x, float y) {
+  return Vec2(mm_to_m(x), mm_to_m(y));
+}
+float f_mm(double m) {
+  return static_cast<float>(m_to_mm(m));
+}
+int32_t i_mm(double m) {
+  return static_cast<int32_t>(std::lround(m_to_mm(m)));
+}
 
 // ParsePartial + our own required-field check: protobuf's ParseFromArray would also log to stderr.
 Status parse(google::protobuf::MessageLite& msg, std::span<const uint8_t> payload, const char* name) {
@@ -530,9 +540,8 @@ void team_from_pb(const ::Referee::TeamInfo& t, TeamInfo& o) {
   o.max_allowed_bots = t.has_max_allowed_bots() ? std::optional<uint32_t>(t.max_allowed_bots()) : std::nullopt;
   o.bot_substitution_intent =
       t.has_bot_substitution_intent() ? std::optional<bool>(t.bot_substitution_intent()) : std::nullopt;
-  o.ball_placement_failures_reached = t.has_ball_placement_failures_reached()
-                                          ? std::optional<bool>(t.ball_placement_failures_reached())
-                                          : std::nullopt;
+  o.ball_placement_failures_reached =
+      t.has_ball_placement_failures_reached() ? std::optional<bool>(t.ball_placement_failures_reached()) : std::nullopt;
   o.bot_substitution_allowed =
       t.has_bot_substitution_allowed() ? std::optional<bool>(t.bot_substitution_allowed()) : std::nullopt;
   o.bot_substitutions_left =
@@ -579,7 +588,8 @@ void referee_from_pb(const ::Referee& r, RefereeMessage& o) {
           ? std::optional<double>(us_to_s(static_cast<double>(r.current_action_time_remaining())))
           : std::nullopt;
   o.game_events.resize(static_cast<size_t>(r.game_events_size()));
-  for (int i = 0; i < r.game_events_size(); ++i) game_event_from_pb(r.game_events(i), o.game_events[static_cast<size_t>(i)]);
+  for (int i = 0; i < r.game_events_size(); ++i)
+    game_event_from_pb(r.game_events(i), o.game_events[static_cast<size_t>(i)]);
   o.source_identifier = r.has_source_identifier() ? std::optional<std::string>(r.source_identifier()) : std::nullopt;
   o.match_type = r.has_match_type() ? std::optional<int32_t>(r.match_type()) : std::nullopt;
   o.status_message = r.has_status_message() ? std::optional<std::string>(r.status_message()) : std::nullopt;
@@ -765,7 +775,8 @@ std::string encode_referee(const RefereeMessage& m) {
   }
   if (m.blue_team_on_positive_half) r.set_blue_team_on_positive_half(*m.blue_team_on_positive_half);
   if (m.next_command) r.set_next_command(static_cast<::Referee::Command>(*m.next_command));
-  if (m.current_action_time_remaining_s) r.set_current_action_time_remaining(s_to_us(*m.current_action_time_remaining_s));
+  if (m.current_action_time_remaining_s)
+    r.set_current_action_time_remaining(s_to_us(*m.current_action_time_remaining_s));
   for (const auto& e : m.game_events) game_event_to_pb(e, r.add_game_events());
   if (m.source_identifier) r.set_source_identifier(*m.source_identifier);
   if (m.match_type && ::MatchType_IsValid(*m.match_type)) r.set_match_type(static_cast<::MatchType>(*m.match_type));

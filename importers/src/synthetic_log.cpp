@@ -209,13 +209,16 @@ Result<SyntheticLogStats> write_synthetic_log(const std::string& path, const Syn
       continue;
     }
     // Referee: HALT, STOP, kick-off, running; a goal for alternating teams every 20 s, with a GOAL event.
-    Command want = t < 1.0 ? Command::kHalt : t < 2.0 ? Command::kStop : t < 3.0 ? Command::kPrepareKickoffYellow
-                                                                                 : Command::kNormalStart;
+    Command want = t < 1.0   ? Command::kHalt
+                   : t < 2.0 ? Command::kStop
+                   : t < 3.0 ? Command::kPrepareKickoffYellow
+                             : Command::kNormalStart;
     const int goal_slot = static_cast<int>(t / 20.0);
     const double in_slot = t - 20.0 * goal_slot;
     ref.game_events.clear();
     if (goal_slot >= 1 && in_slot < 3.0) {
-      want = in_slot < 2.0 ? Command::kStop : (goal_slot % 2 ? Command::kPrepareKickoffBlue : Command::kPrepareKickoffYellow);
+      want = in_slot < 2.0 ? Command::kStop
+                           : (goal_slot % 2 ? Command::kPrepareKickoffBlue : Command::kPrepareKickoffYellow);
       GameEvent ev;
       ev.id = "synthetic-goal-" + std::to_string(goal_slot);
       ev.type = GameEventType::kGoal;

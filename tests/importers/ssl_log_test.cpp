@@ -80,8 +80,7 @@ TEST_P(RoundTrip, every_record_type_reads_back_identically) {
   EXPECT_EQ(bytes.size() >= 2 && bytes[0] == 0x1f && bytes[1] == 0x8b, gzip);
 }
 
-INSTANTIATE_TEST_SUITE_P(plain_gzip_indexed, RoundTrip,
-                         ::testing::Combine(::testing::Bool(), ::testing::Bool()));
+INSTANTIATE_TEST_SUITE_P(plain_gzip_indexed, RoundTrip, ::testing::Combine(::testing::Bool(), ::testing::Bool()));
 
 TEST(ssl_log_test, gzip_is_detected_by_magic_not_by_name) {
   TempDir dir;
@@ -99,9 +98,8 @@ TEST(ssl_log_test, header_and_record_layout_are_big_endian_as_the_spec_says) {
   TempDir dir;
   const std::string path = dir.file("one.log");
   write_log(path, {{0x0102030405060708, 4, "ab"}}, WriterOptions{});
-  const std::vector<uint8_t> expected = {'S', 'S', 'L', '_', 'L', 'O', 'G', '_', 'F', 'I', 'L', 'E', 0, 0, 0, 1,
-                                         1,   2,   3,   4,   5,   6,   7,   8,   0,   0,   0,   4,   0, 0, 0, 2,
-                                         'a', 'b'};
+  const std::vector<uint8_t> expected = {'S', 'S', 'L', '_', 'L', 'O', 'G', '_', 'F', 'I', 'L', 'E', 0, 0, 0, 1,   1,
+                                         2,   3,   4,   5,   6,   7,   8,   0,   0,   0,   4,   0,   0, 0, 2, 'a', 'b'};
   EXPECT_EQ(read_bytes(path), expected);
 }
 
@@ -205,7 +203,8 @@ TEST(ssl_log_corruption_test, unsupported_version) {
   auto b = valid_plain(dir);
   b[15] = 2;
   write_bytes(dir.file("x.log"), b);
-  EXPECT_EQ(open_error(dir.file("x.log")), dir.file("x.log") + ":12: unsupported log version 2 (kickscope reads version 1)");
+  EXPECT_EQ(open_error(dir.file("x.log")),
+            dir.file("x.log") + ":12: unsupported log version 2 (kickscope reads version 1)");
 }
 
 TEST(ssl_log_corruption_test, legacy_version_0_is_recognised) {
@@ -280,7 +279,8 @@ TEST(ssl_log_corruption_test, absurd_size_is_refused_without_allocating_it) {
   std::string err;
   EXPECT_EQ(read_log(dir.file("x.log"), &end, &err).size(), 1u);
   EXPECT_EQ(end, ReadEnd::kCorrupt);
-  EXPECT_EQ(err, dir.file("x.log") + ":42: record size 2130706442 exceeds the limit of 67108864 bytes (corrupt size field?)");
+  EXPECT_EQ(
+      err, dir.file("x.log") + ":42: record size 2130706442 exceeds the limit of 67108864 bytes (corrupt size field?)");
 }
 
 TEST(ssl_log_corruption_test, size_under_the_cap_but_past_the_end_is_truncation) {
@@ -374,7 +374,8 @@ TEST_P(GzipCorruption, concatenated_gzip_members_are_one_stream_and_garbage_afte
   std::string err;
   EXPECT_EQ(read_log(dir.file("junk.log.gz"), &end, &err, inflater).size(), 4u);
   EXPECT_EQ(end, ReadEnd::kCorrupt);
-  EXPECT_EQ(err, dir.file("junk.log.gz") + ":" + std::to_string(good) + ": data after the end of the gzip stream is not gzip");
+  EXPECT_EQ(err, dir.file("junk.log.gz") + ":" + std::to_string(good) +
+                     ": data after the end of the gzip stream is not gzip");
 }
 
 INSTANTIATE_TEST_SUITE_P(isal_and_zlib, GzipCorruption, ::testing::Values(Inflater::kIsal, Inflater::kZlib));

@@ -42,8 +42,8 @@ enum class CommandGroup : uint8_t {
   /// DIRECT_FREE_*, INDIRECT_FREE_*: the game controller sends no new command when the kick is taken, so this
   /// includes the running play after it until the next stoppage (as NORMAL_START does after a kick-off).
   kFreeKick,
-  kKickoff,   ///< PREPARE_KICKOFF_*
-  kPenalty,   ///< PREPARE_PENALTY_*
+  kKickoff,  ///< PREPARE_KICKOFF_*
+  kPenalty,  ///< PREPARE_PENALTY_*
   kTimeout,
   kCount,
 };

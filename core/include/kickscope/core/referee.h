@@ -121,17 +121,17 @@ struct GameEvent {
   std::vector<std::string> origin;
   std::optional<double> created_t_s;  ///< Unix seconds
   TeamColor by_team = TeamColor::kUnknown;
-  std::optional<uint32_t> by_bot;             ///< by_bot, kicking_bot, violator, bot_yellow
-  std::optional<uint32_t> other_bot;          ///< victim, bot_blue
-  std::optional<TeamColor> kicking_team;      ///< Goal events (differs from by_team for own goals)
+  std::optional<uint32_t> by_bot;         ///< by_bot, kicking_bot, violator, bot_yellow
+  std::optional<uint32_t> other_bot;      ///< victim, bot_blue
+  std::optional<TeamColor> kicking_team;  ///< Goal events (differs from by_team for own goals)
   std::optional<Vec2> location_m;
-  std::optional<Vec2> kick_location_m;        ///< Goal / AimlessKick kick location, or ball location
-  std::optional<Vec2> end_location_m;         ///< BotDribbledBallTooFar end
-  std::optional<double> speed_mps;            ///< crash speed, initial ball speed, bot speed
+  std::optional<Vec2> kick_location_m;  ///< Goal / AimlessKick kick location, or ball location
+  std::optional<Vec2> end_location_m;   ///< BotDribbledBallTooFar end
+  std::optional<double> speed_mps;      ///< crash speed, initial ball speed, bot speed
   std::optional<double> distance_m;
-  std::optional<double> duration_s;           ///< time taken / held / no progress
+  std::optional<double> duration_s;  ///< time taken / held / no progress
   std::optional<double> max_ball_height_m;
-  std::optional<std::string> message;         ///< reason / message strings
+  std::optional<std::string> message;  ///< reason / message strings
   bool operator==(const GameEvent&) const = default;
 };
 

@@ -18,15 +18,15 @@ struct RobotTelemetry {
   double t_s = 0.0;  ///< Unix seconds (simulated clock in simulated logs)
   TeamColor team = TeamColor::kUnknown;
   uint32_t id = 0;
-  Vec3 cmd_local_vel = Vec3::Zero();   ///< commanded (vx m/s, vy m/s, omega rad/s)
-  double cmd_kick_speed_mps = 0.0;     ///< 0: no kick
+  Vec3 cmd_local_vel = Vec3::Zero();  ///< commanded (vx m/s, vy m/s, omega rad/s)
+  double cmd_kick_speed_mps = 0.0;    ///< 0: no kick
   bool cmd_chip = false;
   double cmd_dribbler_rpm = 0.0;
   int num_wheels = 4;
   std::array<double, kMaxWheels> wheel_speed_radps{};  ///< encoder readings
   double gyro_z_radps = 0.0;
   Vec2 accel_local_mps2 = Vec2::Zero();
-  Vec3 est_local_vel = Vec3::Zero();   ///< the firmware's own velocity estimate
+  Vec3 est_local_vel = Vec3::Zero();  ///< the firmware's own velocity estimate
   double battery_v = 0.0;
   RobotStatus status = RobotStatus::kOk;
   bool operator==(const RobotTelemetry&) const = default;

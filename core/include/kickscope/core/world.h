@@ -22,7 +22,7 @@ inline TeamColor other(TeamColor t) {
 struct BallDetection {
   double confidence = 0.0;  ///< 0..1
   Vec2 pos_m = Vec2::Zero();
-  std::optional<double> z_m;         ///< height, simulators only
+  std::optional<double> z_m;  ///< height, simulators only
   std::optional<uint32_t> area_px;
   Vec2 pixel = Vec2::Zero();
   bool operator==(const BallDetection&) const = default;

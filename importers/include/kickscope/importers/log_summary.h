@@ -36,15 +36,15 @@ struct LogSummary {
   std::optional<int64_t> last_receiver_ns;
   std::map<int32_t, uint64_t> records_per_type;
   uint64_t unknown_type_records = 0;
-  uint64_t bad_records = 0;  ///< records whose payload did not parse (counted and skipped)
+  uint64_t bad_records = 0;            ///< records whose payload did not parse (counted and skipped)
   std::vector<CameraSummary> cameras;  ///< by camera id
   std::optional<FieldGeometry> field;  ///< from the last geometry packet
   std::string yellow_name;
   std::string blue_name;
   std::optional<uint32_t> yellow_score;  ///< TeamInfo.score of the last referee packet
   std::optional<uint32_t> blue_score;
-  std::vector<Stage> stages;                       ///< in the order first seen
-  std::map<GameEventType, uint64_t> game_events;   ///< distinct events (deduplicated) per type
+  std::vector<Stage> stages;                      ///< in the order first seen
+  std::map<GameEventType, uint64_t> game_events;  ///< distinct events (deduplicated) per type
   ReadEnd end = ReadEnd::kNotYet;
   std::vector<std::string> problems;  ///< "path:offset: what", the first kMaxProblems
   uint64_t problem_count = 0;

@@ -53,7 +53,7 @@ struct ReaderOptions {
 struct Record {
   int64_t receiver_ns = 0;  ///< receiver wall clock, ns since the Unix epoch
   int32_t type = 0;
-  uint64_t offset = 0;      ///< byte offset of the record header in the (uncompressed) log
+  uint64_t offset = 0;  ///< byte offset of the record header in the (uncompressed) log
   std::span<const uint8_t> payload;
 };
 

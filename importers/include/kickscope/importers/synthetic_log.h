@@ -13,13 +13,13 @@ namespace kickscope::ssl_log {
 
 struct SyntheticLogOptions {
   double duration_s = 60.0;
-  int cameras = 4;            ///< 4: Division A quadrants, 2: Division B halves
+  int cameras = 4;  ///< 4: Division A quadrants, 2: Division B halves
   double camera_hz = 60.0;
   int robots_per_team = 11;
   double tracker_hz = 150.0;  ///< 0: no tracker packets
   double referee_hz = 60.0;
   double geometry_period_s = 1.0;
-  bool legacy_vision = false;  ///< also write type-2 packets (one per second)
+  bool legacy_vision = false;    ///< also write type-2 packets (one per second)
   bool unknown_records = false;  ///< also write TIGERs-style private records (types 1002/1003)
   uint64_t seed = 1;
   double start_unix_s = 1782900000.0;  ///< 2026-07-01 10:00:00 UTC
