@@ -52,6 +52,8 @@ Result<Table> read_table(const std::string& path) {
   if (!f) return Error{path + ":0: cannot open the file"};
   csv_parser parser;
   if (csv_init(&parser, CSV_APPEND_NULL) != 0) throw std::runtime_error("libcsv: csv_init failed");
+  // libcsv grows its field buffer by this many bytes per realloc (default 128: quadratic copying on long fields).
+  csv_set_blk_size(&parser, size_t{1} << 16);
   std::unique_ptr<csv_parser, void (*)(csv_parser*)> guard(&parser, &csv_free);
   Table table;
   ParseState state{&table, {}};
