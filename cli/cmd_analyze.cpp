@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "kickscope/analyzer/referee_stats_db.h"
 #include "kickscope/analyzer/summary.h"
+#include "options.h"
 
 namespace kickscope::cli {
 
@@ -21,17 +22,7 @@ int cmd_analyze(const Args& args) {
       "match", po::value<int64_t>(&match_id), "one match (id from the matches table); default: all")(
       "json", po::bool_switch(&json), "JSON instead of text tables");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "kickscope analyze: %s\n", e.what());
-    return kExitUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (auto rc = parse_options("analyze", args, opts, vm)) return *rc;
   if (db_path.empty()) {
     std::fprintf(stderr, "kickscope analyze: need --db FILE (see --help)\n");
     return kExitUsage;

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "kickscope/importers/log_summary.h"
 #include "kickscope/sim/match.h"
+#include "options.h"
 
 namespace kickscope::cli {
 
@@ -19,17 +20,7 @@ int cmd_demo(const Args& args) {
   opts.add_options()("help,h", "show this help")("out", po::value<std::string>(&out_dir)->default_value(out_dir),
                                                  "output folder");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "kickscope demo: %s\n", e.what());
-    return kExitUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (auto rc = parse_options("demo", args, opts, vm)) return *rc;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) {

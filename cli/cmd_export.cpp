@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "kickscope/reports/export.h"
+#include "options.h"
 
 namespace kickscope::cli {
 
@@ -21,17 +22,7 @@ int cmd_export(const Args& args) {
       "match", po::value<int64_t>(&match_id), "one match (id from the matches table); default: all")(
       "out", po::value<std::string>(&out_path), "write to FILE instead of standard output");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "kickscope export: %s\n", e.what());
-    return kExitUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (auto rc = parse_options("export", args, opts, vm)) return *rc;
   if (db_path.empty() || table.empty()) {
     std::fprintf(stderr, "kickscope export: need --db FILE and --table TABLE (see --help)\n");
     return kExitUsage;

@@ -12,6 +12,7 @@
 #include "kickscope/analyzer/referee_stats_db.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
+#include "options.h"
 #include "velocity_import.h"
 
 namespace kickscope::cli {
@@ -86,17 +87,7 @@ int cmd_import(const Args& args) {
   po::positional_options_description pos;
   pos.add("log", -1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "kickscope import: %s\n", e.what());
-    return kExitUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (auto rc = parse_options("import", args, opts, vm, &pos)) return *rc;
   if (files.empty() || db_path.empty()) {
     std::fprintf(stderr, "kickscope import: need LOG... and --db FILE (see --help)\n");
     return kExitUsage;

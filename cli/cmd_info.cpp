@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "kickscope/importers/log_summary.h"
+#include "options.h"
 
 namespace kickscope::cli {
 
@@ -21,17 +22,7 @@ int cmd_info(const Args& args) {
   po::positional_options_description pos;
   pos.add("file", -1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "kickscope info: %s\n", e.what());
-    return kExitUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (auto rc = parse_options("info", args, opts, vm, &pos)) return *rc;
   if (files.empty()) {
     std::fprintf(stderr, "kickscope info: no input files (see --help)\n");
     return kExitUsage;

@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "kickscope/sim/regress_run.h"
+#include "options.h"
 
 namespace kickscope::cli {
 
@@ -27,17 +28,7 @@ int cmd_regress(const Args& args) {
   po::positional_options_description positional;
   positional.add("run", -1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "kickscope regress: %s\n", e.what());
-    return kExitUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (auto rc = parse_options("regress", args, all, vm, &positional, &opts)) return *rc;
   if (runs.empty()) {
     std::fprintf(stderr, "kickscope regress: need at least one RUN (see --help)\n");
     return kExitUsage;

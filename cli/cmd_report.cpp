@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "kickscope/reports/progress.h"
 #include "kickscope/reports/report.h"
+#include "options.h"
 
 namespace kickscope::cli {
 
@@ -19,17 +20,7 @@ int cmd_report(const Args& args) {
       "match", po::value<int64_t>(&match_id), "one match (id from the matches table); default: all")(
       "out", po::value<std::string>(&options.out_dir), "output folder for index.html and the PNG figures");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "kickscope report: %s\n", e.what());
-    return kExitUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (auto rc = parse_options("report", args, opts, vm)) return *rc;
   if (options.db_path.empty() || options.out_dir.empty()) {
     std::fprintf(stderr, "kickscope report: need --db FILE and --out DIR (see --help)\n");
     return kExitUsage;

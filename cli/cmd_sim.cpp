@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "kickscope/sim/match.h"
+#include "options.h"
 
 namespace kickscope::cli {
 
@@ -32,17 +33,7 @@ int cmd_sim(const Args& args) {
       "yellow-name", po::value<std::string>(&c.yellow_name)->default_value(c.yellow_name), "yellow team name")(
       "blue-name", po::value<std::string>(&c.blue_name)->default_value(c.blue_name), "blue team name");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "kickscope sim: %s\n", e.what());
-    return kExitUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (auto rc = parse_options("sim", args, opts, vm)) return *rc;
   if (division.size() != 1) {
     std::fprintf(stderr, "kickscope sim: division: must be A or B, got '%s'\n", division.c_str());
     return kExitUsage;

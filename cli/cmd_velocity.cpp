@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "kickscope/analyzer/velocity_db.h"
+#include "options.h"
 
 namespace kickscope::cli {
 
@@ -19,17 +20,7 @@ int cmd_velocity(const Args& args) {
       "match", po::value<int64_t>(&match_id), "one match (id from the matches table); default: all")(
       "robot", po::value<int64_t>(&robot_id), "one robot id; default: all");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "kickscope velocity: %s\n", e.what());
-    return kExitUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (auto rc = parse_options("velocity", args, opts, vm)) return *rc;
   if (db_path.empty()) {
     std::fprintf(stderr, "kickscope velocity: need --db FILE (see --help)\n");
     return kExitUsage;

@@ -1,0 +1,33 @@
+// Command-line parsing shared by the subcommands (see options.h).
+#include "options.h"
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+namespace kickscope::cli {
+
+std::optional<int> parse_options(std::string_view command, const Args& args,
+                                 const boost::program_options::options_description& options,
+                                 boost::program_options::variables_map& vm,
+                                 const boost::program_options::positional_options_description* positional,
+                                 const boost::program_options::options_description* visible) {
+  namespace po = boost::program_options;
+  try {
+    po::command_line_parser parser(args);
+    parser.options(options);
+    if (positional != nullptr) parser.positional(*positional);
+    po::store(parser.run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::fprintf(stderr, "kickscope %s: %s\n", std::string(command).c_str(), e.what());
+    return kExitUsage;
+  }
+  if (vm.count("help")) {
+    std::cout << (visible != nullptr ? *visible : options) << "\n";
+    return kExitOk;
+  }
+  return std::nullopt;
+}
+
+}  // namespace kickscope::cli
