@@ -1,4 +1,4 @@
-// `import` throughput on the full-match benchmark log (issue 4): read + decode + analyse + store in SQLite,
+// `kickscope import` throughput on the full-match benchmark log (issue 4): read + decode + analyse + store,
 // next to `zcat` of the same .gz, and the peak memory of an import in a child process for two log lengths
 // (bounded memory: the peak must not grow with the log).
 //
@@ -6,20 +6,19 @@
 // (default /tmp/kickscope-bench): 4 cameras at 60 Hz, 11 v 11, referee 60 Hz, tracker 150 Hz;
 // KICKSCOPE_BENCH_MINUTES (default 30) sets the long one, the short one is a sixth of it.
 #include <benchmark/benchmark.h>
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
-#include "kickscope/analyzer/match_analyzer.h"
-#include "kickscope/analyzer/match_db.h"
-#include "kickscope/importers/ssl_log.h"
-#include "kickscope/importers/ssl_messages.h"
 #include "kickscope/importers/synthetic_log.h"
 
 namespace {
@@ -59,38 +58,7 @@ std::string gzip_log(double duration_s) {
 
 /// What `kickscope import` does for one log: hash, read, decode, analyse, store (tracked samples streamed
 /// into the open transaction, as cli/cmd_import.cpp does).
-size_t import_log(const std::string& path, const std::string& db_path, const analysis::AnalysisConfig& config) {
-  auto digest = analysis::sha256_file(path);
-  auto reader = ssl_log::LogReader::open(path);
-  auto db = analysis::MatchDatabase::open(db_path);
-  if (!digest || !reader || !db) std::exit(2);
-  auto writer = db->begin_match(analysis::MatchSource{path, *digest, "bench"});
-  if (!writer) std::exit(3);
-  ssl_log::MessageDecoder decoder;
-  analysis::MatchAnalyzer analyzer(config);
-  analyzer.set_tracked_sink([&](const analysis::TrackedSample& s) {
-    if (!writer->add_tracked(s)) std::exit(3);
-  });
-  ssl_log::Record rec;
-  VisionPacket vision;
-  RefereeMessage referee;
-  TrackedFrame tracked;
-  while (reader->next(rec)) {
-    if (rec.type == ssl_log::kVision2014 && decoder.decode_vision(rec.payload, false, vision).ok()) {
-      if (vision.geometry) analyzer.add_geometry(*vision.geometry);
-      if (vision.detection) analyzer.add_detection(*vision.detection);
-    } else if (rec.type == ssl_log::kRefbox2013 && decoder.decode_referee(rec.payload, referee).ok()) {
-      analyzer.add_referee(referee);
-    } else if (rec.type == ssl_log::kTracker2020 && decoder.decode_tracker(rec.payload, tracked).ok()) {
-      analyzer.add_tracked(tracked);
-    }
-  }
-  const analysis::MatchResult result = analyzer.finish();
-  if (!writer->finish(result)) std::exit(3);
-  return result.kicks.size();
-}
-
-std::string g_long;
+std::string g_long;  // the full-length log
 
 void BM_zcat(benchmark::State& state) {
   const std::string cmd = "zcat '" + g_long + "' >/dev/null";
@@ -99,58 +67,73 @@ void BM_zcat(benchmark::State& state) {
   }
 }
 
-void run_import(benchmark::State& state, bool use_tracker) {
-  analysis::AnalysisConfig config;
-  config.field = ssl_2024::division_a();
-  config.tracking.use_tracker_packets = use_tracker;
-  const std::string db_path = bench_dir() + "/bench-import.db";
-  size_t kicks = 0;
-  for (auto _ : state) {
-    kicks = import_log(g_long, db_path, config);
-  }
-  state.counters["kicks"] = static_cast<double>(kicks);
-}
-
-void BM_import_gzip(benchmark::State& state) {
-  run_import(state, true);
-}
-void BM_import_gzip_raw_tracking(benchmark::State& state) {
-  run_import(state, false);
-}
-
-BENCHMARK(BM_zcat)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_import_gzip)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
-BENCHMARK(BM_import_gzip_raw_tracking)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
-
-/// Peak resident memory of one import in a fresh child process (this executable, re-run with
-/// --child-import), from the child's rusage.
-void report_peak_memory(const std::string& path) {
-  const std::string db_path = bench_dir() + "/bench-peak.db";
+// Runs the real `kickscope import` (so the benchmark measures the product, not a copy of its pipeline);
+// `config` is an analysis config file or empty. Returns the child's exit status, wall time and peak RSS.
+struct ImportRun {
+  int exit_code = -1;
+  double seconds = 0.0;
+  double peak_mb = 0.0;
+};
+ImportRun import_with_kickscope(const std::string& path, const std::string& db_path, const std::string& config) {
   std::filesystem::remove(db_path);
   const pid_t pid = fork();
   if (pid == 0) {
-    execl("/proc/self/exe", "kickscope_bench_analyzer_import", "--child-import", path.c_str(), db_path.c_str(),
-          static_cast<char*>(nullptr));
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    if (config.empty()) {
+      execl(KICKSCOPE_EXE, "kickscope", "import", path.c_str(), "--db", db_path.c_str(), static_cast<char*>(nullptr));
+    } else {
+      execl(KICKSCOPE_EXE, "kickscope", "import", path.c_str(), "--db", db_path.c_str(), "--config", config.c_str(),
+            static_cast<char*>(nullptr));
+    }
     _exit(127);
   }
   int status = 0;
   struct rusage ru {};
   const auto t0 = std::chrono::steady_clock::now();
   wait4(pid, &status, 0, &ru);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("import %s: exit %d, %.2f s, peak RSS %.1f MB\n", path.c_str(), WEXITSTATUS(status), s,
-              static_cast<double>(ru.ru_maxrss) / 1024.0);
+  ImportRun r;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  r.peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
+  return r;
+}
+
+void run_import(benchmark::State& state, const std::string& config) {
+  const std::string db_path = bench_dir() + "/bench-import.db";
+  double peak = 0.0;
+  for (auto _ : state) {
+    const ImportRun r = import_with_kickscope(g_long, db_path, config);
+    if (r.exit_code != 0) state.SkipWithError("kickscope import failed");
+    peak = std::max(peak, r.peak_mb);
+  }
+  state.counters["peak_MB"] = peak;
+}
+
+void BM_import_gzip(benchmark::State& state) {
+  run_import(state, "");
+}
+// The same with tracker packets ignored: tracking from the raw detections of the four cameras.
+void BM_import_gzip_raw_tracking(benchmark::State& state) {
+  const std::string config = bench_dir() + "/raw-tracking.json";
+  std::ofstream(config) << R"({"tracking": {"use_tracker_packets": false}})"
+                        << "\n";
+  run_import(state, config);
+}
+
+BENCHMARK(BM_zcat)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_import_gzip)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_import_gzip_raw_tracking)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+/// Peak resident memory of one import (of the real command) for a log length.
+void report_peak_memory(const std::string& path) {
+  const ImportRun r = import_with_kickscope(path, bench_dir() + "/bench-peak.db", "");
+  std::printf("import %s: exit %d, %.2f s, peak RSS %.1f MB\n", path.c_str(), r.exit_code, r.seconds, r.peak_mb);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 4 && std::string(argv[1]) == "--child-import") {
-    analysis::AnalysisConfig config;
-    config.field = ssl_2024::division_a();
-    import_log(argv[2], argv[3], config);
-    return 0;
-  }
   const double long_s = minutes() * 60.0;
   const std::string short_log = gzip_log(long_s / 6.0);
   g_long = gzip_log(long_s);
