@@ -27,15 +27,8 @@ int cmd_analyze(const Args& args) {
     std::fprintf(stderr, "kickscope analyze: need --db FILE (see --help)\n");
     return kExitUsage;
   }
-  if (!std::filesystem::exists(db_path)) {
-    std::fprintf(stderr, "%s: no such database\n", db_path.c_str());
-    return kExitUnreadable;
-  }
-  auto db = analysis::MatchDatabase::open(db_path);
-  if (!db) {
-    std::fprintf(stderr, "%s\n", db.error().message.c_str());
-    return kExitUnreadable;
-  }
+  auto db = open_database(db_path);
+  if (!db) return kExitUnreadable;
   auto summary = analysis::summarize(*db, vm.count("match") ? std::optional<int64_t>(match_id) : std::nullopt);
   if (!summary) {
     std::fprintf(stderr, "%s\n", summary.error().message.c_str());

@@ -32,10 +32,7 @@ int cmd_export(const Args& args) {
     std::fprintf(stderr, "kickscope export: %s\n", format.error().message.c_str());
     return kExitUsage;
   }
-  if (!std::filesystem::is_regular_file(db_path)) {
-    std::fprintf(stderr, "%s: no such database\n", db_path.c_str());
-    return kExitUnreadable;
-  }
+  if (auto rc = require_database(db_path)) return *rc;
   auto text = reports::export_table(db_path, table, *format,
                                     vm.count("match") ? std::optional<int64_t>(match_id) : std::nullopt);
   if (!text) {

@@ -26,10 +26,7 @@ int cmd_report(const Args& args) {
     return kExitUsage;
   }
   if (vm.count("match")) options.match_id = match_id;
-  if (!std::filesystem::is_regular_file(options.db_path)) {
-    std::fprintf(stderr, "%s: no such database\n", options.db_path.c_str());
-    return kExitUnreadable;
-  }
+  if (auto rc = require_database(options.db_path)) return *rc;
   std::error_code ec;
   std::filesystem::create_directories(options.out_dir, ec);
   if (ec) {

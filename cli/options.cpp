@@ -2,6 +2,7 @@
 #include "options.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -28,6 +29,22 @@ std::optional<int> parse_options(std::string_view command, const Args& args,
     return kExitOk;
   }
   return std::nullopt;
+}
+
+std::optional<int> require_database(const std::string& path) {
+  if (std::filesystem::is_regular_file(path)) return std::nullopt;
+  std::fprintf(stderr, "%s: no such database\n", path.c_str());
+  return kExitUnreadable;
+}
+
+std::optional<analysis::MatchDatabase> open_database(const std::string& path) {
+  if (require_database(path)) return std::nullopt;
+  auto db = analysis::MatchDatabase::open(path);
+  if (!db) {
+    std::fprintf(stderr, "%s\n", db.error().message.c_str());
+    return std::nullopt;
+  }
+  return std::move(db).value();
 }
 
 }  // namespace kickscope::cli

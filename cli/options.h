@@ -3,6 +3,7 @@
 
 #include <boost/program_options.hpp>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "commands.h"
@@ -17,5 +18,11 @@ std::optional<int> parse_options(std::string_view command, const Args& args,
                                  boost::program_options::variables_map& vm,
                                  const boost::program_options::positional_options_description* positional = nullptr,
                                  const boost::program_options::options_description* visible = nullptr);
+
+/// For commands that read a match database: prints "path: no such database" and gives kExitUnreadable unless
+/// `path` is a regular file.
+std::optional<int> require_database(const std::string& path);
+/// require_database, then opens it; on failure the error is printed and the result is empty (exit kExitUnreadable).
+std::optional<analysis::MatchDatabase> open_database(const std::string& path);
 
 }  // namespace kickscope::cli
