@@ -6,10 +6,6 @@
 // (default /tmp/kickscope-bench): 4 cameras at 60 Hz, 11 v 11, referee 60 Hz, tracker 150 Hz;
 // KICKSCOPE_BENCH_MINUTES (default 30) sets the long one, the short one is a sixth of it.
 #include <benchmark/benchmark.h>
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +16,7 @@
 #include <string>
 
 #include "kickscope/importers/synthetic_log.h"
+#include "run_kickscope.h"
 
 namespace {
 
@@ -68,42 +65,20 @@ void BM_zcat(benchmark::State& state) {
 }
 
 // Runs the real `kickscope import` (so the benchmark measures the product, not a copy of its pipeline);
-// `config` is an analysis config file or empty. Returns the child's exit status, wall time and peak RSS.
-struct ImportRun {
-  int exit_code = -1;
-  double seconds = 0.0;
-  double peak_mb = 0.0;
-};
-ImportRun import_with_kickscope(const std::string& path, const std::string& db_path, const std::string& config) {
+// `config` is an analysis config file or empty.
+kickscope::bench::ChildRun import_with_kickscope(const std::string& path, const std::string& db_path,
+                                                 const std::string& config) {
   std::filesystem::remove(db_path);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    dup2(devnull, 1);
-    if (config.empty()) {
-      execl(KICKSCOPE_EXE, "kickscope", "import", path.c_str(), "--db", db_path.c_str(), static_cast<char*>(nullptr));
-    } else {
-      execl(KICKSCOPE_EXE, "kickscope", "import", path.c_str(), "--db", db_path.c_str(), "--config", config.c_str(),
-            static_cast<char*>(nullptr));
-    }
-    _exit(127);
-  }
-  int status = 0;
-  struct rusage ru {};
-  const auto t0 = std::chrono::steady_clock::now();
-  wait4(pid, &status, 0, &ru);
-  ImportRun r;
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-  r.peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
-  return r;
+  std::vector<std::string> args = {"import", path, "--db", db_path};
+  if (!config.empty()) args.insert(args.end(), {"--config", config});
+  return kickscope::bench::run_kickscope(args);
 }
 
 void run_import(benchmark::State& state, const std::string& config) {
   const std::string db_path = bench_dir() + "/bench-import.db";
   double peak = 0.0;
   for (auto _ : state) {
-    const ImportRun r = import_with_kickscope(g_long, db_path, config);
+    const auto r = import_with_kickscope(g_long, db_path, config);
     if (r.exit_code != 0) state.SkipWithError("kickscope import failed");
     peak = std::max(peak, r.peak_mb);
   }
@@ -127,7 +102,7 @@ BENCHMARK(BM_import_gzip_raw_tracking)->Unit(benchmark::kMillisecond)->UseRealTi
 
 /// Peak resident memory of one import (of the real command) for a log length.
 void report_peak_memory(const std::string& path) {
-  const ImportRun r = import_with_kickscope(path, bench_dir() + "/bench-peak.db", "");
+  const auto r = import_with_kickscope(path, bench_dir() + "/bench-peak.db", "");
   std::printf("import %s: exit %d, %.2f s, peak RSS %.1f MB\n", path.c_str(), r.exit_code, r.seconds, r.peak_mb);
 }
 

@@ -5,10 +5,6 @@
 // The log is generated once into $KICKSCOPE_BENCH_DIR (default /tmp/kickscope-bench): 30 minutes, 4 cameras at
 // 60 Hz, 11 v 11 robots, referee at 60 Hz, tracker at 150 Hz. Set KICKSCOPE_BENCH_MINUTES to change the length.
 #include <benchmark/benchmark.h>
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -19,6 +15,7 @@
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
 #include "kickscope/importers/synthetic_log.h"
+#include "run_kickscope.h"
 
 namespace {
 
@@ -127,24 +124,9 @@ BENCHMARK(BM_zcat)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2);
 
 // Peak resident memory of `kickscope info FILE` (a full decode), from the child's rusage.
 void report_peak_memory(const std::string& path) {
-#ifdef KICKSCOPE_EXE
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    dup2(devnull, 1);
-    execl(KICKSCOPE_EXE, "kickscope", "info", path.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  int status = 0;
-  struct rusage ru {};
-  const auto t0 = std::chrono::steady_clock::now();
-  wait4(pid, &status, 0, &ru);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("kickscope info %s: exit %d, %.2f s, peak RSS %.1f MB\n", path.c_str(), WEXITSTATUS(status), s,
-              static_cast<double>(ru.ru_maxrss) / 1024.0);
-#else
-  (void)path;
-#endif
+  const auto r = kickscope::bench::run_kickscope({"info", path});
+  std::printf("kickscope info %s: exit %d, %.2f s, peak RSS %.1f MB\n", path.c_str(), r.exit_code, r.seconds,
+              r.peak_mb);
 }
 
 }  // namespace
