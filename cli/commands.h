@@ -44,4 +44,19 @@ int cmd_report(const Args& args);
 int cmd_sim(const Args& args);
 int cmd_velocity(const Args& args);
 
+/// A subcommand defined in its own cmd_*.cpp that adds itself to `kickscope --help` and the dispatch table at
+/// static initialisation: `const CommandRegistration kRegistration{"name", cmd_name, "one-line summary"};`.
+struct CommandRegistration {
+  CommandRegistration(const char* name, int (*run)(const Args&), const char* summary);
+};
+
+struct RegisteredCommand {
+  const char* name;
+  int (*run)(const Args&);
+  const char* summary;
+};
+
+/// The self-registered subcommands, in registration order.
+const std::vector<RegisteredCommand>& registered_commands();
+
 }  // namespace kickscope::cli

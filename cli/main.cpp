@@ -6,6 +6,25 @@
 
 #include "commands.h"
 
+namespace kickscope::cli {
+
+namespace {
+std::vector<RegisteredCommand>& registry() {
+  static std::vector<RegisteredCommand> commands;
+  return commands;
+}
+}  // namespace
+
+CommandRegistration::CommandRegistration(const char* name, int (*run)(const Args&), const char* summary) {
+  registry().push_back({name, run, summary});
+}
+
+const std::vector<RegisteredCommand>& registered_commands() {
+  return registry();
+}
+
+}  // namespace kickscope::cli
+
 namespace {
 
 struct Subcommand {
@@ -33,7 +52,18 @@ void print_usage(std::FILE* out) {
     std::fprintf(out, "  %-10.*s %.*s\n", static_cast<int>(c.name.size()), c.name.data(),
                  static_cast<int>(c.summary.size()), c.summary.data());
   }
+  for (const auto& c : kickscope::cli::registered_commands()) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
   std::fprintf(out, "\nRun 'kickscope <command> --help' for the options of a command.\n");
+}
+
+/// Runs a subcommand; an exception is an environment failure (disk full, out of memory), reported once here.
+int run_guarded(int (*run)(const kickscope::cli::Args&), const char* program, const kickscope::cli::Args& args) {
+  try {
+    return run(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kickscope %s: %s\n", program, e.what());
+    return kickscope::cli::kExitFailure;
+  }
 }
 
 }  // namespace
@@ -52,14 +82,13 @@ int main(int argc, char** argv) {
     std::printf("kickscope %s\n", KICKSCOPE_VERSION);
     return kickscope::cli::kExitOk;
   }
+  const char* const program = argv[1];
+  const kickscope::cli::Args args(argv + 2, argv + argc);
   for (const auto& c : kSubcommands) {
-    if (c.name != name) continue;
-    try {
-      return c.run(kickscope::cli::Args(argv + 2, argv + argc));
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "kickscope %s: %s\n", argv[1], e.what());
-      return kickscope::cli::kExitFailure;
-    }
+    if (c.name == name) return run_guarded(c.run, program, args);
+  }
+  for (const auto& c : kickscope::cli::registered_commands()) {
+    if (c.name == name) return run_guarded(c.run, program, args);
   }
   std::fprintf(stderr, "kickscope: unknown command '%s'\n\n", argv[1]);
   print_usage(stderr);
