@@ -1,0 +1,52 @@
+// Obstacle avoidance by propagating circles (shared/seeds/000): from the robot towards the target, each new
+// circle's centre sits on the previous circle and is turned away from the target direction (clockwise for the
+// right-hand trajectory, counter-clockwise for the left) until no obstacle point lies inside it; both
+// trajectories are built and the one whose last centre ends nearer the target is taken.
+#pragma once
+
+#include <array>
+#include <span>
+
+#include "kickscope/firmware/rcj/field_model.h"
+
+namespace kickscope::firmware::rcj {
+
+inline constexpr int kMaxCircles = 24;
+
+struct AvoidConfig {
+  float step_m = 0.10f;               ///< radius of the "green" circle: distance between successive centres
+  float clearance_m = 0.15f;          ///< radius of the "blue" circle: obstacle points must stay outside it
+  float angle_step_rad = 0.1745329f;  ///< 10 degrees per turn of the new centre
+  float max_turn_rad = 2.6179939f;    ///< 150 degrees: beyond, the trajectory is blocked and ends
+  float wall_margin_m = 0.10f;        ///< centres must stay this far inside the outer walls
+  int max_circles = kMaxCircles;
+};
+
+enum class AvoidSide : int { kStraight = 0, kLeft = 1, kRight = -1 };
+
+/// One propagated trajectory: circle centres from the robot onwards.
+struct CircleTrajectory {
+  std::array<Vec2f, kMaxCircles> centre{};
+  int count = 0;
+  bool reached = false;  ///< ended at the target (else: blocked or out of circles)
+  bool blocked = false;  ///< no free direction within max_turn_rad
+};
+
+/// Propagates circles from `start_m` to `target_m` around `obstacles`, turning to `side` (kLeft or kRight).
+/// `field` (may be null) keeps the centres inside the walls.
+CircleTrajectory propagate_circles(const Vec2f& start_m, const Vec2f& target_m, std::span<const Vec2f> obstacles,
+                                   AvoidSide side, const AvoidConfig& config, const FieldModel* field);
+
+struct AvoidResult {
+  AvoidSide side = AvoidSide::kStraight;
+  Vec2f next_m{0.0f, 0.0f};  ///< the point to head for now
+  CircleTrajectory trajectory;
+};
+
+/// Both trajectories and the choice: the side whose last centre is nearer the target (ties: fewer circles, then
+/// left). kStraight with next = target when the first circle straight towards the target is free of obstacles
+/// all the way (the segment keeps the clearance).
+AvoidResult avoid_obstacles_circles(const Vec2f& start_m, const Vec2f& target_m, std::span<const Vec2f> obstacles,
+                                    const AvoidConfig& config, const FieldModel* field);
+
+}  // namespace kickscope::firmware::rcj

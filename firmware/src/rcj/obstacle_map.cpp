@@ -1,0 +1,136 @@
+// Bit-packed obstacle map filled and cleared from sonar cones (see obstacle_map.h).
+#include "kickscope/firmware/rcj/obstacle_map.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace kickscope::firmware::rcj {
+
+bool BitMatrix::read(int col, int row) const {
+  if (col < 0 || col >= kCols || row < 0 || row >= kRows) return false;
+  const size_t byte = static_cast<size_t>(row) * kBytesPerRow + static_cast<size_t>(col / 8);
+  const auto mask = static_cast<uint8_t>(0x80u >> (col % 8));
+  return (bytes_[byte] & mask) != 0;
+}
+
+void BitMatrix::write(int col, int row, bool value) {
+  if (col < 0 || col >= kCols || row < 0 || row >= kRows) return;
+  const size_t byte = static_cast<size_t>(row) * kBytesPerRow + static_cast<size_t>(col / 8);
+  const auto mask = static_cast<uint8_t>(0x80u >> (col % 8));
+  if (value) {
+    bytes_[byte] = static_cast<uint8_t>(bytes_[byte] | mask);
+  } else {
+    bytes_[byte] = static_cast<uint8_t>(bytes_[byte] & ~mask);
+  }
+}
+
+int BitMatrix::count() const {
+  int n = 0;
+  for (uint8_t b : bytes_) n += std::popcount(b);
+  return n;
+}
+
+namespace {
+
+constexpr float kCellsPerM = 100.0f;
+constexpr float kColOffset = 0.5f * static_cast<float>(BitMatrix::kCols);  // 91 cells: y = 0 at col 91
+constexpr float kRowOffset = 0.5f * static_cast<float>(BitMatrix::kRows);  // 121.5 cells: x = 0 mid row 121
+
+Vec2f cell_centre(int col, int row) {
+  return {(static_cast<float>(row) + 0.5f - kRowOffset) / kCellsPerM,
+          (static_cast<float>(col) + 0.5f - kColOffset) / kCellsPerM};
+}
+
+}  // namespace
+
+bool ObstacleMap::cell_of(const Vec2f& p_m, int* col, int* row) {
+  const float c = std::floor(p_m.y() * kCellsPerM + kColOffset);
+  const float r = std::floor(p_m.x() * kCellsPerM + kRowOffset);
+  if (!(c >= 0.0f && c < static_cast<float>(BitMatrix::kCols) && r >= 0.0f &&
+        r < static_cast<float>(BitMatrix::kRows))) {
+    return false;
+  }
+  *col = static_cast<int>(c);
+  *row = static_cast<int>(r);
+  return true;
+}
+
+bool ObstacleMap::occupied(const Vec2f& p_m) const {
+  int col = 0;
+  int row = 0;
+  return cell_of(p_m, &col, &row) && bits_.read(col, row);
+}
+
+void ObstacleMap::set(const Vec2f& p_m, bool value) {
+  int col = 0;
+  int row = 0;
+  if (cell_of(p_m, &col, &row)) bits_.write(col, row, value);
+}
+
+void ObstacleMap::update_from_sonar(const Vec2f& sensor_m, float axis_rad, float cone_rad, float range_m) {
+  const bool echo = range_m > 0.0f && range_m <= kSonarMaxRangeM;
+  const float half = 0.5f * cone_rad;
+  // Clear the cone up to just before the echo: rays close enough that neighbours are <= 2 cm apart at the end.
+  const float clear_to = std::min(config_.max_clear_m, echo ? range_m - config_.clear_margin_m : config_.max_clear_m);
+  if (clear_to > 0.0f) {
+    const int rays = std::max(3, static_cast<int>(std::ceil(clear_to * cone_rad / 0.02f)) + 1);
+    const int steps = static_cast<int>(clear_to * kCellsPerM);
+    for (int k = 0; k < rays; ++k) {
+      const float a = axis_rad - half + cone_rad * static_cast<float>(k) / static_cast<float>(rays - 1);
+      const Vec2f dir(std::cos(a), std::sin(a));
+      for (int s = 0; s <= steps; ++s) set(sensor_m + (static_cast<float>(s) / kCellsPerM) * dir, false);
+    }
+  }
+  if (!echo || range_m > config_.max_mark_m) return;
+  // Mark the echo arc (the obstacle is somewhere on it) where the known walls do not explain it.
+  const int points = std::max(2, static_cast<int>(std::ceil(range_m * cone_rad * kCellsPerM)) + 1);
+  for (int k = 0; k < points; ++k) {
+    const float a = axis_rad - half + cone_rad * static_cast<float>(k) / static_cast<float>(points - 1);
+    const Vec2f p = sensor_m + range_m * Vec2f(std::cos(a), std::sin(a));
+    if (inside_field(field_, p, 0.0f) && distance_to_walls(field_, p) > config_.wall_margin_m) set(p, true);
+  }
+}
+
+bool ObstacleMap::any_within(const Vec2f& centre_m, float radius_m) const {
+  const int r_cells = static_cast<int>(std::ceil(radius_m * kCellsPerM));
+  const int c0 = static_cast<int>(std::floor(centre_m.y() * kCellsPerM + kColOffset));
+  const int r0 = static_cast<int>(std::floor(centre_m.x() * kCellsPerM + kRowOffset));
+  const float r2 = radius_m * radius_m;
+  for (int row = std::max(0, r0 - r_cells); row <= std::min(BitMatrix::kRows - 1, r0 + r_cells); ++row) {
+    for (int col = std::max(0, c0 - r_cells); col <= std::min(BitMatrix::kCols - 1, c0 + r_cells); ++col) {
+      if (bits_.read(col, row) && (cell_centre(col, row) - centre_m).squaredNorm() <= r2) return true;
+    }
+  }
+  return false;
+}
+
+size_t ObstacleMap::collect(const Vec2f& centre_m, float radius_m, int stride_cm, std::span<Vec2f> out) const {
+  const int s = std::max(1, stride_cm);
+  const int r_cells = static_cast<int>(std::ceil(radius_m * kCellsPerM));
+  const int c0 = static_cast<int>(std::floor(centre_m.y() * kCellsPerM + kColOffset));
+  const int r0 = static_cast<int>(std::floor(centre_m.x() * kCellsPerM + kRowOffset));
+  const float r2 = radius_m * radius_m;
+  size_t n = 0;
+  auto visit = [&](int col, int row) {
+    if (n < out.size() && bits_.read(col, row)) {
+      const Vec2f p = cell_centre(col, row);
+      if ((p - centre_m).squaredNorm() <= r2) out[n++] = p;
+    }
+  };
+  // Square rings of growing Chebyshev distance k (a multiple of the stride): nearest points come first.
+  visit(c0, r0);
+  for (int k = s; k <= r_cells && n < out.size(); k += s) {
+    for (int d = -k; d <= k; d += s) {
+      visit(c0 + d, r0 - k);
+      visit(c0 + d, r0 + k);
+    }
+    for (int d = -k + s; d <= k - s; d += s) {
+      visit(c0 - k, r0 + d);
+      visit(c0 + k, r0 + d);
+    }
+  }
+  return n;
+}
+
+}  // namespace kickscope::firmware::rcj
