@@ -13,8 +13,11 @@ namespace kickscope::vision {
 
 struct WallScanOptions {
   HsvRange floor{{35, 60, 40}, {85, 255, 255}};  ///< green carpet
-  HsvRange wall{{0, 0, 0}, {179, 255, 70}};      ///< black wall (dark: any hue, low value)
-  int column_step_px = 8;                        ///< image columns per ray
+  /// Field lines lie on the floor: a wall edge right above a line is still the floor/wall edge (far walls are
+  /// only a pixel or less behind the touch line).
+  HsvRange line{{0, 0, 215}, {179, 40, 255}};
+  HsvRange wall{{0, 0, 0}, {179, 255, 70}};  ///< black wall (dark: any hue, low value)
+  int column_step_px = 8;                    ///< image columns per ray
   /// The edge needs this many wall pixels at and above it and this many floor pixels below it in the column.
   int confirm_px = 2;
   double max_range_m = 6.0;
