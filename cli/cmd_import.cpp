@@ -130,22 +130,21 @@ int cmd_import(const Args& args) {
       continue;  // the writer rolls back: nothing of this log is stored
     }
     if (!problems.empty()) rc = std::max(rc, static_cast<int>(kExitInputProblems));
-    auto id = writer->finish(*result);
+    // Referee statistics and velocity tracking are stored in the match's own transaction: all or nothing.
+    auto store_extras = [&](int64_t match_id) -> Status {
+      if (auto s = analysis::store_referee_stats(*db, match_id, extras.referee.finish()); !s) {
+        return Error{f + ": referee statistics: " + s.error().message};
+      }
+      if (auto s = analysis::prune_referee_stats(*db); !s)
+        return Error{f + ": referee statistics: " + s.error().message};
+      if (auto v = extras.velocity.store(*db, match_id); !v) {
+        return Error{f + ": velocity tracking: " + v.error().message};
+      }
+      return Ok{};
+    };
+    auto id = writer->finish(*result, store_extras);
     if (!id) {
       std::fprintf(stderr, "%s\n", id.error().message.c_str());
-      return kExitFailure;
-    }
-    // Referee statistics and velocity tracking are stored next to the match (their own transactions).
-    if (auto s = analysis::store_referee_stats(*db, *id, extras.referee.finish()); !s) {
-      std::fprintf(stderr, "%s: referee statistics: %s\n", f.c_str(), s.error().message.c_str());
-      return kExitFailure;
-    }
-    if (auto s = analysis::prune_referee_stats(*db); !s) {
-      std::fprintf(stderr, "%s: referee statistics: %s\n", f.c_str(), s.error().message.c_str());
-      return kExitFailure;
-    }
-    if (auto v = extras.velocity.store(*db, *id); !v) {
-      std::fprintf(stderr, "%s: velocity tracking: %s\n", f.c_str(), v.error().message.c_str());
       return kExitFailure;
     }
     const auto& r = *result;

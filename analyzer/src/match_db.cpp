@@ -264,9 +264,9 @@ Status MatchWriter::add_tracked(const TrackedSample& t) {
   return Ok{};
 }
 
-Result<int64_t> MatchWriter::finish(const MatchResult& r) {
+Result<int64_t> MatchWriter::finish(const MatchResult& r, const BeforeCommit& before_commit) {
   if (!open_) return Error{db_->path() + ": cannot store the match (closed)"};
-  auto res = finish_events(r);
+  auto res = finish_events(r, before_commit);
   if (!res) {
     rollback();
     return res;
@@ -275,7 +275,7 @@ Result<int64_t> MatchWriter::finish(const MatchResult& r) {
   return res;
 }
 
-Result<int64_t> MatchWriter::finish_events(const MatchResult& r) {
+Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCommit& before_commit) {
   const int64_t id = id_;
   std::vector<Statement> owned;
   auto prep = [&](const char* sql) -> sqlite3_stmt* {
@@ -500,6 +500,9 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r) {
   }
   owned.clear();
   tracked_ = Statement();
+  if (before_commit) {
+    if (Status hook = before_commit(id); !hook) return hook.error();
+  }
   if (sqlite3_exec(db_->handle(), "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) return fail("commit");
   return id;
 }

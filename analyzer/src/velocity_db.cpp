@@ -81,9 +81,11 @@ Status ensure_velocity_tables(MatchDatabase& db) {
 Status store_velocity(MatchDatabase& db, int64_t match_id, std::string_view team, int64_t robot_id,
                       std::string_view reference, std::string_view signal, const TrackingReport& report) {
   if (Status s = ensure_velocity_tables(db); !s) return s;
-  if (Status s = db.exec("BEGIN IMMEDIATE"); !s) return s;
+  // A savepoint: on its own a transaction, inside an import part of the match's transaction.
+  if (Status s = db.exec("SAVEPOINT store_velocity"); !s) return s;
   auto fail = [&db](Error e) {
-    (void)db.exec("ROLLBACK");
+    (void)db.exec("ROLLBACK TO store_velocity");
+    (void)db.exec("RELEASE store_velocity");
     return Status(std::move(e));
   };
   {
@@ -149,7 +151,7 @@ Status store_velocity(MatchDatabase& db, int64_t match_id, std::string_view team
       if (sqlite3_step(st) != SQLITE_DONE) return fail(step_error(db));
     }
   }
-  return db.exec("COMMIT");
+  return db.exec("RELEASE store_velocity");
 }
 
 Result<VelocityTables> load_velocity(MatchDatabase& db, std::optional<int64_t> match_id,

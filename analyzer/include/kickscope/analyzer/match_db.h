@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -70,14 +71,18 @@ class MatchWriter {
 
   /// Streams one tracked sample into the match (so that samples need not be held in memory).
   Status add_tracked(const TrackedSample& sample);
-  /// Stores the events of `result` (and its tracked samples, if any), fills in the match row and commits.
-  Result<int64_t> finish(const MatchResult& result);
+  /// Runs inside the match's transaction just before the commit, with the match id; an error rolls the whole
+  /// match back (so results stored next to the match, like referee statistics, are atomic with it).
+  using BeforeCommit = std::function<Status(int64_t match_id)>;
+  /// Stores the events of `result` (and its tracked samples, if any), fills in the match row, runs
+  /// `before_commit` and commits.
+  Result<int64_t> finish(const MatchResult& result, const BeforeCommit& before_commit = {});
   int64_t id() const { return id_; }
 
  private:
   friend class MatchDatabase;
   MatchWriter(MatchDatabase* db, int64_t id, Statement tracked) : db_(db), id_(id), tracked_(std::move(tracked)) {}
-  Result<int64_t> finish_events(const MatchResult& result);
+  Result<int64_t> finish_events(const MatchResult& result, const BeforeCommit& before_commit);
   void rollback();
 
   MatchDatabase* db_ = nullptr;
