@@ -50,5 +50,35 @@ TEST(import_cli_test, referee_statistics_and_velocity_tracking_are_stored_with_t
   EXPECT_EQ(rows, 2u * 3u * 3u) << r.out;
 }
 
+TEST(import_cli_test, parallel_import_stores_the_same_matches_in_the_order_given) {
+  TempDir dir;
+  std::string logs;
+  for (int i = 0; i < 3; ++i) {
+    const std::string log = dir.file("m" + std::to_string(i) + ".log");
+    auto r = run_kickscope("sim --division B --players 2 --seed " + std::to_string(40 + i) + " --duration 20 --out '" +
+                           log + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    logs += " '" + log + "'";
+    if (i == 1) logs += " '" + dir.file("missing.log") + "'";
+  }
+  auto sequential = run_kickscope("import" + logs + " --db '" + dir.file("seq.db") + "'");
+  auto parallel = run_kickscope("import -j 3" + logs + " --db '" + dir.file("par.db") + "'");
+  EXPECT_EQ(sequential.exit_code, 3) << "a missing log is unreadable; the others are stored";
+  EXPECT_EQ(parallel.exit_code, 3);
+  EXPECT_EQ(parallel.out, sequential.out);
+  EXPECT_EQ(parallel.err, sequential.err);
+  EXPECT_NE(parallel.err.find("missing.log"), std::string::npos) << parallel.err;
+  for (const std::string table : {"shots", "passes", "possessions", "attack_starts", "offside", "velocity"}) {
+    auto a = run_kickscope("export --db '" + dir.file("seq.db") + "' --table " + table);
+    auto b = run_kickscope("export --db '" + dir.file("par.db") + "' --table " + table);
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    EXPECT_EQ(a.out, b.out) << table;
+    if (table == "possessions" || table == "velocity") {
+      EXPECT_GT(a.out.size(), 200u) << table;
+    }
+  }
+  EXPECT_EQ(run_kickscope("import -j -1" + logs + " --db '" + dir.file("x.db") + "'").exit_code, 2);
+}
+
 }  // namespace
 }  // namespace kickscope
