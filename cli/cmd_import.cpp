@@ -94,8 +94,8 @@ struct ImportJob {
 std::unique_ptr<ImportJob> analyse_job(const std::string& path, const analysis::AnalysisConfig& config) {
   auto job = std::make_unique<ImportJob>();
   job->path = path;
-  job->digest = analysis::sha256_file(path);
-  if (job->digest) job->result = analyze_log(path, config, job->problems, nullptr, &job->extras);
+  job->result = analyze_log(path, config, job->problems, nullptr, &job->extras);
+  if (job->result) job->digest = analysis::sha256_file(path);
   return job;
 }
 
@@ -104,23 +104,31 @@ std::unique_ptr<ImportJob> analyse_job(const std::string& path, const analysis::
 /// the finished analysis. Returns the worst exit code, or nullopt after an environment failure (printed).
 std::optional<int> store_job(analysis::MatchDatabase& db, ImportJob& job, const analysis::AnalysisConfig* config) {
   const std::string& f = job.path;
-  if (config != nullptr) job.digest = analysis::sha256_file(f);
-  if (!job.digest) {
-    std::fprintf(stderr, "%s\n", job.digest.error().message.c_str());
-    return kExitUnreadable;
-  }
-  const analysis::MatchSource source{std::filesystem::path(f).filename().string(), *job.digest, KICKSCOPE_VERSION};
+  // Streaming, the file's digest is computed on another thread while the log is analysed.
+  std::future<Result<std::string>> digest;
+  if (config != nullptr) digest = std::async(std::launch::async, analysis::sha256_file, f);
+  const bool analysed = config == nullptr;
+  const analysis::MatchSource source{std::filesystem::path(f).filename().string(),
+                                     analysed && job.digest ? *job.digest : std::string(), KICKSCOPE_VERSION};
   auto writer = db.begin_match(source);
   if (!writer) {
     std::fprintf(stderr, "%s\n", writer.error().message.c_str());
     return std::nullopt;
   }
-  if (config != nullptr) job.result = analyze_log(f, *config, job.problems, &*writer, &job.extras);
+  if (!analysed) {
+    job.result = analyze_log(f, *config, job.problems, &*writer, &job.extras);
+    job.digest = digest.get();
+  }
   for (const auto& p : job.problems) std::fprintf(stderr, "%s\n", p.c_str());
   if (!job.result) {
     std::fprintf(stderr, "%s\n", job.result.error().message.c_str());
     return kExitUnreadable;  // the writer rolls back: nothing of this log is stored
   }
+  if (!job.digest) {
+    std::fprintf(stderr, "%s\n", job.digest.error().message.c_str());
+    return kExitUnreadable;
+  }
+  if (!analysed) writer->set_sha256(*job.digest);
   auto store_extras = [&](int64_t match_id) -> Status {
     if (auto s = analysis::store_referee_stats(db, match_id, job.extras.referee.finish()); !s) {
       return Error{f + ": referee statistics: " + s.error().message};

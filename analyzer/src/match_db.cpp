@@ -2,9 +2,14 @@
 #include "kickscope/analyzer/match_db.h"
 
 #include <array>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <fstream>
+#include <mutex>
+#include <span>
 #include <stdexcept>
+#include <thread>
 
 #include <openssl/evp.h>
 #include <sqlite3.h>
@@ -97,6 +102,61 @@ std::string team_text(TeamColor t) {
   return std::string(to_string(t));
 }
 
+/// The matches.sha256 of a row whose digest is still being computed (never committed).
+constexpr std::string_view kPendingSha256 = "pending";
+
+constexpr const char* kInsertTracked = "INSERT INTO tracked_samples VALUES (?,?,?,?,?,?,?,?)";
+
+/// Rows per multi-row INSERT of tracked samples: one statement step per 64 rows costs about half the time of
+/// 64 single-row steps (the per-statement VDBE overhead dominates such narrow rows).
+constexpr int kTrackedRowsPerInsert = 64;
+
+/// "INSERT INTO tracked_samples VALUES (?,?,?,?,?,?,?,?),... " with `rows` rows.
+std::string insert_tracked_sql(int rows) {
+  std::string sql = "INSERT INTO tracked_samples VALUES ";
+  for (int r = 0; r < rows; ++r) sql += r == 0 ? "(?,?,?,?,?,?,?,?)" : ",(?,?,?,?,?,?,?,?)";
+  return sql;
+}
+
+/// Binds one sample to the 8 parameters starting at `first` (1-based).
+void bind_tracked(sqlite3_stmt* stmt, int first, int64_t match_id, const TrackedSample& t) {
+  sqlite3_bind_int64(stmt, first, match_id);
+  sqlite3_bind_double(stmt, first + 1, t.t_s);
+  if (t.team == TeamColor::kUnknown) {
+    sqlite3_bind_text(stmt, first + 2, "ball", 4, SQLITE_STATIC);
+    sqlite3_bind_null(stmt, first + 3);
+  } else {
+    sqlite3_bind_text(stmt, first + 2, t.team == TeamColor::kYellow ? "yellow" : "blue", -1, SQLITE_STATIC);
+    sqlite3_bind_int64(stmt, first + 3, t.id);
+  }
+  sqlite3_bind_double(stmt, first + 4, t.pos_m.x());
+  sqlite3_bind_double(stmt, first + 5, t.pos_m.y());
+  sqlite3_bind_double(stmt, first + 6, t.vel_mps.x());
+  sqlite3_bind_double(stmt, first + 7, t.vel_mps.y());
+}
+
+/// Inserts samples, `kTrackedRowsPerInsert` at a time with `multi` (insert_tracked_sql of that many rows; may
+/// be null) and the rest with `single` (kInsertTracked); false on the first failing step (see sqlite3_errmsg).
+bool insert_tracked(sqlite3_stmt* single, sqlite3_stmt* multi, int64_t match_id,
+                    std::span<const TrackedSample> samples) {
+  size_t i = 0;
+  if (multi != nullptr) {
+    for (; i + kTrackedRowsPerInsert <= samples.size(); i += kTrackedRowsPerInsert) {
+      sqlite3_reset(multi);
+      for (int r = 0; r < kTrackedRowsPerInsert; ++r) bind_tracked(multi, 1 + 8 * r, match_id, samples[i + r]);
+      if (sqlite3_step(multi) != SQLITE_DONE) return false;
+    }
+    sqlite3_reset(multi);
+  }
+  for (; i < samples.size(); ++i) {
+    sqlite3_reset(single);
+    bind_tracked(single, 1, match_id, samples[i]);
+    if (sqlite3_step(single) != SQLITE_DONE) return false;
+  }
+  sqlite3_reset(single);
+  return true;
+}
+
 /// Binds values by position and steps a prepared insert; resets it for reuse.
 class Inserter {
  public:
@@ -163,6 +223,102 @@ void MatchDatabase::Closer::operator()(sqlite3* db) const {
 
 MatchDatabase::~MatchDatabase() = default;
 
+/// The background inserter of a MatchWriter's streamed tracked samples. While it lives, only its thread uses
+/// the connection; batches of kBatch samples queue up to kMaxQueued deep (then add() waits), so memory stays
+/// bounded however long the match.
+class TrackedSampleWriter {
+ public:
+  TrackedSampleWriter(std::string path, sqlite3* db, Statement single, Statement multi, int64_t match_id)
+      : path_(std::move(path)), db_(db), single_(std::move(single)), multi_(std::move(multi)), match_id_(match_id) {
+    batch_.reserve(kBatch);
+  }
+  TrackedSampleWriter(const TrackedSampleWriter&) = delete;
+  TrackedSampleWriter& operator=(const TrackedSampleWriter&) = delete;
+  /// Abandons whatever is queued (the transaction is being rolled back) and stops the thread.
+  ~TrackedSampleWriter() {
+    {
+      std::lock_guard lock(mutex_);
+      abandon_ = true;
+      stop_ = true;
+    }
+    changed_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  Status add(const TrackedSample& t) {
+    batch_.push_back(t);
+    if (batch_.size() < kBatch) return Ok{};
+    return hand_over();
+  }
+
+  /// Inserts everything added and stops the thread; the first insert error, if any.
+  Status finish() {
+    if (!batch_.empty()) {
+      if (Status st = hand_over(); !st) return st;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    if (thread_.joinable()) thread_.join();
+    if (error_) return *error_;
+    return Ok{};
+  }
+
+ private:
+  static constexpr size_t kBatch = 4096;
+  static constexpr size_t kMaxQueued = 4;
+
+  Status hand_over() {
+    std::unique_lock lock(mutex_);
+    if (error_) return *error_;
+    if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+    changed_.wait(lock, [&] { return queue_.size() < kMaxQueued || error_.has_value(); });
+    if (error_) return *error_;
+    queue_.push_back(std::move(batch_));
+    batch_ = {};
+    batch_.reserve(kBatch);
+    lock.unlock();
+    changed_.notify_all();
+    return Ok{};
+  }
+
+  void run() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      changed_.wait(lock, [&] { return !queue_.empty() || stop_; });
+      if (abandon_ || queue_.empty()) return;
+      std::vector<TrackedSample> samples = std::move(queue_.front());
+      queue_.pop_front();
+      lock.unlock();
+      changed_.notify_all();
+      const bool ok = insert_tracked(single_.get(), multi_.get(), match_id_, samples);
+      const std::string message = ok ? std::string() : sqlite3_errmsg(db_);
+      lock.lock();
+      if (!ok) {
+        error_ = Error{path_ + ": cannot store the match (tracked_samples): " + message};
+        changed_.notify_all();
+        return;
+      }
+    }
+  }
+
+  std::string path_;
+  sqlite3* db_;
+  Statement single_;
+  Statement multi_;
+  int64_t match_id_;
+  std::vector<TrackedSample> batch_;  ///< filled by the caller's thread only
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::vector<TrackedSample>> queue_;
+  std::optional<Error> error_;
+  bool stop_ = false;
+  bool abandon_ = false;
+  std::thread thread_;
+};
+
 Error MatchDatabase::sqlite_error(const std::string& what) const {
   return Error{path_ + ": " + what + ": " + (db_ ? sqlite3_errmsg(db_.get()) : "no database")};
 }
@@ -217,24 +373,37 @@ Result<MatchWriter> MatchDatabase::begin_match(const MatchSource& source) {
     return e;
   };
   {
-    auto del = prepare("DELETE FROM matches WHERE sha256 = ?");
-    if (!del || !Inserter(del->get()).s(source.sha256).run()) return fail("replace");
+    // Without a digest yet, the row gets a placeholder that MatchWriter::set_sha256 replaces before the commit.
+    if (!source.sha256.empty()) {
+      auto del = prepare("DELETE FROM matches WHERE sha256 = ?");
+      if (!del || !Inserter(del->get()).s(source.sha256).run()) return fail("replace");
+    }
     // The row is completed by MatchWriter::finish once the match has been analysed.
     auto m = prepare(
         "INSERT INTO matches (file_name, sha256, division, yellow_team, blue_team, yellow_score, blue_score, "
         "t_start_s, duration_s, kickscope_version) VALUES (?,?,'','','',0,0,0,0,?)");
-    if (!m || !Inserter(m->get()).s(source.file_name).s(source.sha256).s(source.kickscope_version).run()) {
+    const std::string sha256 = source.sha256.empty() ? std::string(kPendingSha256) : source.sha256;
+    if (!m || !Inserter(m->get()).s(source.file_name).s(sha256).s(source.kickscope_version).run()) {
       return fail("matches");
     }
   }
   const int64_t id = sqlite3_last_insert_rowid(db_.get());
-  auto tracked = prepare("INSERT INTO tracked_samples VALUES (?,?,?,?,?,?,?,?)");
-  if (!tracked) return fail("tracked_samples");
-  return MatchWriter(this, id, std::move(*tracked));
+  auto single = prepare(kInsertTracked);
+  auto multi = prepare(insert_tracked_sql(kTrackedRowsPerInsert));
+  if (!single || !multi) return fail("tracked_samples");
+  return MatchWriter(this, id,
+                     std::make_unique<TrackedSampleWriter>(path_, handle(), std::move(*single), std::move(*multi), id));
 }
 
+MatchWriter::MatchWriter(MatchDatabase* db, int64_t id, std::unique_ptr<TrackedSampleWriter> tracked)
+    : db_(db), id_(id), tracked_(std::move(tracked)) {}
+
 MatchWriter::MatchWriter(MatchWriter&& o) noexcept
-    : db_(o.db_), id_(o.id_), tracked_(std::move(o.tracked_)), open_(std::exchange(o.open_, false)) {}
+    : db_(o.db_),
+      id_(o.id_),
+      tracked_(std::move(o.tracked_)),
+      pending_sha256_(std::move(o.pending_sha256_)),
+      open_(std::exchange(o.open_, false)) {}
 
 MatchWriter::~MatchWriter() {
   rollback();
@@ -243,23 +412,15 @@ MatchWriter::~MatchWriter() {
 void MatchWriter::rollback() {
   if (!open_) return;
   open_ = false;
-  tracked_ = Statement();
+  tracked_.reset();  // stops its thread before the connection is used here again
   sqlite3_exec(db_->handle(), "ROLLBACK", nullptr, nullptr, nullptr);
 }
 
 Status MatchWriter::add_tracked(const TrackedSample& t) {
-  if (!open_) return Error{db_->path() + ": cannot store the match (closed)"};
-  Inserter ins(tracked_.get());
-  ins.i(id_).d(t.t_s).s(t.team == TeamColor::kUnknown ? std::string("ball") : team_text(t.team));
-  if (t.team == TeamColor::kUnknown) {
-    ins.null();
-  } else {
-    ins.i(t.id);
-  }
-  if (!ins.d(t.pos_m.x()).d(t.pos_m.y()).d(t.vel_mps.x()).d(t.vel_mps.y()).run()) {
-    Error e = db_->sqlite_error("cannot store the match (tracked_samples)");
+  if (!open_ || !tracked_) return Error{db_->path() + ": cannot store the match (closed)"};
+  if (Status st = tracked_->add(t); !st) {
     rollback();
-    return e;
+    return st;
   }
   return Ok{};
 }
@@ -494,12 +655,25 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCom
     }
     if (!ins.run()) return fail("game_events");
   }
-  for (const auto& t : r.tracked) {
-    Status ts = add_tracked(t);
-    if (!ts) return ts.error();
+  // The streamed samples first (their thread ends here), then those the result holds.
+  if (tracked_) {
+    Status streamed = tracked_->finish();
+    tracked_.reset();
+    if (!streamed) return streamed.error();
+  }
+  if (pending_sha256_) {
+    sqlite3_stmt* del = prep("DELETE FROM matches WHERE sha256 = ? AND id != ?");
+    if (!del || !Inserter(del).s(*pending_sha256_).i(id).run()) return fail("replace");
+    sqlite3_stmt* upd = prep("UPDATE matches SET sha256 = ? WHERE id = ?");
+    if (!upd || !Inserter(upd).s(*pending_sha256_).i(id).run()) return fail("matches");
+  }
+  if (!r.tracked.empty()) {
+    sqlite3_stmt* single = prep(kInsertTracked);
+    const std::string multi_sql = insert_tracked_sql(kTrackedRowsPerInsert);
+    sqlite3_stmt* multi = prep(multi_sql.c_str());
+    if (!single || !multi || !insert_tracked(single, multi, id, r.tracked)) return fail("tracked_samples");
   }
   owned.clear();
-  tracked_ = Statement();
   if (before_commit) {
     if (Status hook = before_commit(id); !hook) return hook.error();
   }

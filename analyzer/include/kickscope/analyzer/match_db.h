@@ -58,6 +58,7 @@ class Statement {
 };
 
 class MatchDatabase;
+class TrackedSampleWriter;
 
 /// One match being stored: the transaction is open from MatchDatabase::begin_match() until finish();
 /// destroying an unfinished writer rolls everything back. The database must outlive it and stay in place.
@@ -69,7 +70,9 @@ class MatchWriter {
   MatchWriter& operator=(const MatchWriter&) = delete;
   ~MatchWriter();
 
-  /// Streams one tracked sample into the match (so that samples need not be held in memory).
+  /// Streams one tracked sample into the match (so that samples need not be held in memory). Samples are
+  /// inserted in batches by a background thread, so the caller's analysis and SQLite run at the same time; an
+  /// insert error is returned by a later add_tracked() or by finish().
   Status add_tracked(const TrackedSample& sample);
   /// Runs inside the match's transaction just before the commit, with the match id; an error rolls the whole
   /// match back (so results stored next to the match, like referee statistics, are atomic with it).
@@ -78,16 +81,20 @@ class MatchWriter {
   /// `before_commit` and commits.
   Result<int64_t> finish(const MatchResult& result, const BeforeCommit& before_commit = {});
   int64_t id() const { return id_; }
+  /// The file's digest when begin_match() was given none (it was computed while the match was analysed):
+  /// finish() stores it and replaces any older match with the same digest, in the same transaction.
+  void set_sha256(std::string sha256) { pending_sha256_ = std::move(sha256); }
 
  private:
   friend class MatchDatabase;
-  MatchWriter(MatchDatabase* db, int64_t id, Statement tracked) : db_(db), id_(id), tracked_(std::move(tracked)) {}
+  MatchWriter(MatchDatabase* db, int64_t id, std::unique_ptr<TrackedSampleWriter> tracked);
   Result<int64_t> finish_events(const MatchResult& result, const BeforeCommit& before_commit);
   void rollback();
 
   MatchDatabase* db_ = nullptr;
   int64_t id_ = 0;
-  Statement tracked_;
+  std::unique_ptr<TrackedSampleWriter> tracked_;
+  std::optional<std::string> pending_sha256_;
   bool open_ = true;
 };
 
@@ -102,7 +109,8 @@ class MatchDatabase {
 
   /// Stores a match in one transaction, replacing any match with the same SHA-256; returns its id.
   Result<int64_t> store(const MatchSource& source, const MatchResult& result);
-  /// Opens the transaction of one match (replacing any match with the same SHA-256) for streaming.
+  /// Opens the transaction of one match (replacing any match with the same SHA-256) for streaming. An empty
+  /// source.sha256 defers the replacement to MatchWriter::set_sha256.
   Result<MatchWriter> begin_match(const MatchSource& source);
   Result<std::vector<MatchRow>> matches();
   /// Runs SQL that returns nothing (tests, maintenance).
