@@ -32,6 +32,24 @@ bool same_surface(const WallHit& a, const WallHit& b) {
   return a.kind == b.kind && a.wall_coord_m == b.wall_coord_m;
 }
 
+/// Posts this close to the cone (sideways, metres) count as inside: the prior position may be a few cm off.
+constexpr float kPostMarginM = 0.04f;
+
+/// True when a goal post (the mouth's corners stick out into the field) lies in the cone nearer than
+/// `range_m`: its echo, not the wall's, may be the reading.
+bool post_in_cone(const FieldModel& f, const Vec2f& sensor, float axis_rad, float half_cone_rad, float range_m) {
+  const std::array<Vec2f, 4> posts{
+      Vec2f(f.goal_line_x_m, f.goal_half_width_m), Vec2f(f.goal_line_x_m, -f.goal_half_width_m),
+      Vec2f(-f.goal_line_x_m, f.goal_half_width_m), Vec2f(-f.goal_line_x_m, -f.goal_half_width_m)};
+  for (const Vec2f& p : posts) {
+    const Vec2f v = p - sensor;
+    const float off = std::abs(control::wrap_angle_f(std::atan2(v.y(), v.x()) - axis_rad));
+    const float outside = v.norm() * std::sin(std::max(0.0f, off - half_cone_rad));
+    if (off < 1.5f && outside < kPostMarginM && v.norm() < range_m + 0.05f) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void sonar_candidates(const FieldModel& field, const RobotGeometry& geometry, const LocalizerConfig& config,
@@ -54,6 +72,7 @@ void sonar_candidates(const FieldModel& field, const RobotGeometry& geometry, co
         !same_surface(centre, cast_ray(field, sensor, alpha + half_cone))) {
       continue;  // the cone straddles two surfaces: which one echoed is unknown
     }
+    if (post_in_cone(field, sensor, alpha, half_cone, centre.distance_m)) continue;
     const bool x_axis = centre.kind == WallKind::kEndWall || centre.kind == WallKind::kGoalBack;
     const float along = x_axis ? ca : sa;  // cosine of the angle between the ray and the axis
     const float beta = std::acos(std::min(1.0f, std::abs(along)));
