@@ -741,6 +741,9 @@ Status MessageDecoder::decode_telemetry(std::span<const uint8_t> payload, std::v
     o.est_local_vel = Vec3(s.est_vx(), s.est_vy(), s.est_omega());
     o.battery_v = s.battery_v();
     o.status = static_cast<RobotStatus>(std::min<uint32_t>(s.status(), 3));
+    if (s.has_est_x() && s.has_est_y() && s.has_est_heading()) {
+      o.est_pose = Vec3(s.est_x(), s.est_y(), s.est_heading());
+    }
   }
   return Ok{};
 }
@@ -848,6 +851,11 @@ std::string encode_telemetry(std::span<const RobotTelemetry> samples) {
     o->set_est_omega(static_cast<float>(s.est_local_vel.z()));
     o->set_battery_v(static_cast<float>(s.battery_v));
     o->set_status(static_cast<uint32_t>(s.status));
+    if (s.est_pose) {
+      o->set_est_x(static_cast<float>(s.est_pose->x()));
+      o->set_est_y(static_cast<float>(s.est_pose->y()));
+      o->set_est_heading(static_cast<float>(s.est_pose->z()));
+    }
   }
   return p.SerializeAsString();
 }

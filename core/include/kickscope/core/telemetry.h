@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include "kickscope/core/world.h"
 
@@ -27,6 +28,9 @@ struct RobotTelemetry {
   double gyro_z_radps = 0.0;
   Vec2 accel_local_mps2 = Vec2::Zero();
   Vec3 est_local_vel = Vec3::Zero();  ///< the firmware's own velocity estimate
+  /// The firmware's own pose estimate (field frame: x m, y m, heading rad), when it localises itself (the
+  /// RoboCupJunior robots do; SSL robots get their pose from vision).
+  std::optional<Vec3> est_pose;
   double battery_v = 0.0;
   RobotStatus status = RobotStatus::kOk;
   bool operator==(const RobotTelemetry&) const = default;

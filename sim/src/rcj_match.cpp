@@ -1,0 +1,460 @@
+// The RoboCupJunior match loop: physics at 400 Hz, the firmware at 100 Hz, referee, overhead vision, telemetry
+// and the ground truth (see rcj_match.h).
+#include "kickscope/sim/rcj_match.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <queue>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "kickscope/core/units.h"
+#include "kickscope/firmware/rcj/brain.h"
+#include "kickscope/importers/ssl_log.h"
+#include "kickscope/importers/ssl_messages.h"
+
+namespace kickscope::sim {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr double kBatteryV = 11.1;            // 3-cell LiPo (seed 000)
+constexpr double kDribblerMaxRpm = 1500.0;    // seed 000: 1500 rpm dribbler motor
+constexpr double kVisionProcessingS = 0.005;  // capture -> sent
+constexpr double kNetworkDelayS = 0.001;      // sent -> received
+
+bool ends_with(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+double round_to(double v, double inv) {
+  return std::round(v * inv) / inv;
+}
+Json xy(const Vec2& p) {
+  return Json::array({round_to(p.x(), 1e4), round_to(p.y(), 1e4)});
+}
+std::string team_name(TeamColor t) {
+  return std::string(to_string(t));
+}
+
+struct QueuedRecord {
+  int64_t receiver_ns;
+  uint64_t seq;
+  int32_t type;
+  std::string payload;
+  bool operator>(const QueuedRecord& o) const {
+    return receiver_ns != o.receiver_ns ? receiver_ns > o.receiver_ns : seq > o.seq;
+  }
+};
+
+/// Records ordered by receiver time (vision arrives later than it was captured).
+class RecordQueue {
+ public:
+  void push(int64_t ns, int32_t type, std::string payload) {
+    q_.push(QueuedRecord{ns, seq_++, type, std::move(payload)});
+  }
+  Status flush_until(int64_t ns, ssl_log::LogWriter& w) {
+    while (!q_.empty() && q_.top().receiver_ns <= ns) {
+      const QueuedRecord& r = q_.top();
+      if (Status s = w.write(r.receiver_ns, r.type, std::string_view(r.payload)); !s.ok()) return s;
+      q_.pop();
+    }
+    return Ok{};
+  }
+
+ private:
+  std::priority_queue<QueuedRecord, std::vector<QueuedRecord>, std::greater<>> q_;
+  uint64_t seq_ = 0;
+};
+
+/// A truth line of ours, merged with the TruthRecorder's lines by time.
+struct ExtraLine {
+  double t_s;
+  std::string json;
+};
+
+std::string merge_truth(const std::string& recorder_jsonl, const std::vector<ExtraLine>& extra) {
+  std::vector<ExtraLine> lines;
+  size_t pos = 0;
+  while (pos < recorder_jsonl.size()) {
+    const size_t end = recorder_jsonl.find('\n', pos);
+    std::string line = recorder_jsonl.substr(pos, end - pos);
+    pos = end == std::string::npos ? recorder_jsonl.size() : end + 1;
+    if (line.empty()) continue;
+    const double t = nlohmann::json::parse(line).at("t").get<double>();
+    lines.push_back({t, std::move(line)});
+  }
+  std::vector<ExtraLine> out;
+  out.reserve(lines.size() + extra.size());
+  std::merge(lines.begin(), lines.end(), extra.begin(), extra.end(), std::back_inserter(out),
+             [](const ExtraLine& a, const ExtraLine& b) { return a.t_s < b.t_s; });
+  std::string text;
+  for (const ExtraLine& l : out) {
+    text += l.json;
+    text += '\n';
+  }
+  return text;
+}
+
+}  // namespace
+
+Status validate(const RcjSimConfig& c) {
+  if (c.robots_per_team < 1 || c.robots_per_team > 2) {
+    return Error{"robots: must be 1 or 2, got " + std::to_string(c.robots_per_team)};
+  }
+  if (!(c.duration_s > 0.0) || !std::isfinite(c.duration_s)) {
+    return Error{"duration: must be a positive number of seconds, got " + num(c.duration_s)};
+  }
+  if (c.out_path.empty()) return Error{"out: an output file is required"};
+  if (!ends_with(c.out_path, ".log") && !ends_with(c.out_path, ".log.gz")) {
+    return Error{"out: must end in .log or .log.gz, got '" + c.out_path + "'"};
+  }
+  if (!(c.vision.position_sigma_m >= 0.0) || !(c.vision.orientation_sigma_rad >= 0.0)) {
+    return Error{"noise-mm: must not be negative"};
+  }
+  if (!(c.vision.miss_rate >= 0.0 && c.vision.miss_rate < 1.0)) {
+    return Error{"miss-rate: must be in [0, 1), got " + num(c.vision.miss_rate)};
+  }
+  if (!(c.radio_byte_loss >= 0.0 && c.radio_byte_loss <= 1.0)) {
+    return Error{"radio-loss: must be in [0, 1], got " + num(c.radio_byte_loss)};
+  }
+  if (!(c.physics_hz >= 200.0)) return Error{"physics-hz: must be at least 200"};
+  if (c.control_divider < 1 || c.control_divider > 8) return Error{"control-divider: must be between 1 and 8"};
+  if (!(c.telemetry_hz > 0.0 && c.telemetry_hz <= c.physics_hz)) {
+    return Error{"telemetry-hz: must be in (0, physics-hz]"};
+  }
+  return Ok{};
+}
+
+GeometryPacket rcj_geometry_packet(const FieldGeometry& field, const std::vector<Camera>& cameras,
+                                   const BallParams& ball) {
+  GeometryPacket g;
+  g.field = field;
+  const double hl = field.half_length();
+  const double hw = field.half_width();
+  const double dd = field.defense_depth_m;
+  const double dw = 0.5 * field.defense_width_m;
+  const double t = field.line_width_m;
+  auto line = [&](std::string name, Vec2 a, Vec2 b, int shape) {
+    g.lines.push_back(FieldLine{std::move(name), a, b, t, shape});
+  };
+  // The outer white line and the penalty areas, with ssl-vision's names and shape types; RoboCupJunior fields
+  // have no halfway line.
+  line("TopTouchLine", Vec2(-hl, hw), Vec2(hl, hw), 1);
+  line("BottomTouchLine", Vec2(-hl, -hw), Vec2(hl, -hw), 2);
+  line("LeftGoalLine", Vec2(-hl, -hw), Vec2(-hl, hw), 3);
+  line("RightGoalLine", Vec2(hl, -hw), Vec2(hl, hw), 4);
+  line("LeftPenaltyStretch", Vec2(-hl + dd, -dw), Vec2(-hl + dd, dw), 7);
+  line("RightPenaltyStretch", Vec2(hl - dd, -dw), Vec2(hl - dd, dw), 8);
+  line("LeftFieldLeftPenaltyStretch", Vec2(-hl, -dw), Vec2(-hl + dd, -dw), 9);
+  line("LeftFieldRightPenaltyStretch", Vec2(-hl, dw), Vec2(-hl + dd, dw), 10);
+  line("RightFieldLeftPenaltyStretch", Vec2(hl, -dw), Vec2(hl - dd, -dw), 11);
+  line("RightFieldRightPenaltyStretch", Vec2(hl, dw), Vec2(hl - dd, dw), 12);
+  g.arcs.push_back(FieldArc{"CenterCircle", Vec2::Zero(), field.center_circle_radius_m, 0.0, 2.0 * kPi, t, 13});
+  for (const Camera& c : cameras) g.calibrations.push_back(c.calibration);
+  g.ball_model = BallModel{-ball.acc_slide_mps2, -ball.acc_roll_mps2, ball.k_switch};
+  return g;
+}
+
+Result<RcjSimSummary> run_rcj_match(const RcjSimConfig& cfg) {
+  if (Status s = validate(cfg); !s.ok()) return s.error();
+  const FieldGeometry field = rcj_2024::soccer_field();
+  ssl_log::WriterOptions wopt;
+  wopt.gzip = ends_with(cfg.out_path, ".gz");
+  wopt.gzip_level = cfg.gzip_level;
+  auto writer_r = ssl_log::LogWriter::create(cfg.out_path, wopt);
+  if (!writer_r.ok()) return writer_r.error();
+  ssl_log::LogWriter writer = std::move(writer_r).value();
+
+  Rng master(cfg.seed);
+  Rng vision_rng = master.split();
+  Rng radio_rng = master.split();
+
+  const double dt = 1.0 / cfg.physics_hz;
+  const double control_dt = dt * cfg.control_divider;
+  RcjWorld world(field, cfg.robot, cfg.ball);
+  const std::vector<SonarSegment> faces = rcj_sonar_faces(world.walls());
+
+  RcjRefereeConfig rc = cfg.referee;
+  rc.field = field;
+  rc.start_t_s = kSimEpochUnixS;
+  rc.half_duration_s = 0.5 * cfg.duration_s;
+  rc.half_time_break_s = cfg.half_time_break_s;
+  rc.robot_radius_m = cfg.robot.geometry.radius_m;
+  rc.ball_radius_m = cfg.ball.radius_m;
+  rc.yellow_name = cfg.yellow_name;
+  rc.blue_name = cfg.blue_name;
+  RcjReferee referee(rc);
+
+  firmware::rcj::BrainConfig bc;
+  bc.geometry = cfg.robot.geometry;
+  bc.field_length_m = static_cast<float>(field.wall_area().max_m.x() - field.wall_area().min_m.x());
+  bc.field_width_m = static_cast<float>(field.wall_area().max_m.y() - field.wall_area().min_m.y());
+  bc.goal_width_m = static_cast<float>(field.goal_width_m);
+  std::vector<firmware::rcj::Brain> brains;
+  std::vector<RcjSensorModel> sensor_models;
+  std::vector<int> teammate;
+  for (TeamColor team : {TeamColor::kYellow, TeamColor::kBlue}) {
+    for (int k = 0; k < cfg.robots_per_team; ++k) {
+      RcjRobot r;
+      r.team = team;
+      r.id = static_cast<uint32_t>(k);
+      world.robots().push_back(r);
+      bc.initial_role = k == 0 ? firmware::rcj::Role::kAttacker : firmware::rcj::Role::kDefender;
+      brains.emplace_back(bc);
+      sensor_models.emplace_back(cfg.sensors, master.next_u64());
+      const int base = team == TeamColor::kYellow ? 0 : cfg.robots_per_team;
+      teammate.push_back(cfg.robots_per_team == 2 ? base + (1 - k) : -1);
+    }
+  }
+  const size_t n = world.robots().size();
+  std::vector<std::vector<uint8_t>> inbox(n);
+
+  std::vector<Camera> cameras = make_cameras(field, cfg.camera_overlap_m);
+  std::vector<double> next_frame_s(cameras.size());
+  for (size_t i = 0; i < cameras.size(); ++i) next_frame_s[i] = cameras[i].offset_s;
+  const GeometryPacket geometry_msg = rcj_geometry_packet(field, cameras, cfg.ball);
+
+  TruthRecorder truth(field.half_length());
+  std::vector<ExtraLine> extra;
+  RecordQueue queue;
+  RcjSimSummary summary;
+  TeamColor last_touch_team = TeamColor::kUnknown;
+  std::optional<uint32_t> last_touch_bot;
+  std::optional<Vec2> last_kick_pos;
+  const int64_t epoch_ns = static_cast<int64_t>(kSimEpochUnixS) * 1000000000LL;
+  const int64_t network_ns = s_to_ns(kNetworkDelayS);
+  const double max_sim_s = cfg.duration_s + cfg.half_time_break_s + 600.0;
+  const int64_t telemetry_every = std::max<int64_t>(1, std::llround(cfg.physics_hz / cfg.telemetry_hz));
+  const int64_t referee_every = std::max<int64_t>(1, std::llround(cfg.physics_hz / cfg.referee_hz));
+  std::vector<RobotTelemetry> samples;
+  std::vector<VisionRobot> seen;
+
+  auto kick_info = [&](size_t i, const Vec2& vel, double t_unix) {
+    const RcjRobot& r = world.robots()[i];
+    KickInfo k;
+    k.t_s = t_unix;
+    k.team = r.team;
+    k.robot = r.id;
+    k.pos_m = world.ball().pos_m;
+    k.vel_mps = vel;
+    k.attack_sign = referee.attack_sign(r.team);
+    k.opponent_keeper = 1;  // the defender
+    for (const RcjRobot& o : world.robots()) k.robots.push_back(RobotSnapshot{o.team, o.id, o.pos_m});
+    return k;
+  };
+
+  int64_t step = 0;
+  double sim_t = 0.0;
+  for (;; ++step) {
+    sim_t = static_cast<double>(step) * dt;
+    const double t_unix = kSimEpochUnixS + sim_t;
+    const int64_t now_ns = epoch_ns + s_to_ns(sim_t);
+    if (referee.finished() || sim_t > max_sim_s) break;
+
+    // Referee.
+    const RcjRefereeAction action = referee.update(t_unix, world.ball(), world.robots(), last_touch_team);
+    if (action.kickoff_for) {
+      for (size_t i = 0; i < n; ++i) {
+        const RcjRobot& r = world.robots()[i];
+        const int sign = referee.attack_sign(r.team);
+        const Vec2 p = rcj_kickoff_position(sign, r.team == *action.kickoff_for, r.id);
+        const double heading = sign > 0 ? 0.0 : kPi;
+        world.place_robot(i, p, heading);
+        brains[i].reset(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(wrap_angle(heading)));
+      }
+      world.place_ball(Vec2::Zero());
+      last_touch_team = TeamColor::kUnknown;
+      last_touch_bot.reset();
+    }
+    if (action.ball_to_m) {
+      world.place_ball(*action.ball_to_m);
+      Json j;
+      j["t"] = round_to(t_unix, 1e6);
+      j["type"] = "lack_of_progress";
+      j["from"] = xy(*action.ball_from_m);
+      j["to"] = xy(*action.ball_to_m);
+      extra.push_back({t_unix, j.dump()});
+      summary.lack_of_progress += 1;
+    }
+    for (const RcjRefereeAction::Move& m : action.out_of_bounds) {
+      RcjRobot& r = world.robots()[m.robot];
+      world.place_robot(m.robot, m.to_m, r.theta_rad);
+      Json j;
+      j["t"] = round_to(t_unix, 1e6);
+      j["type"] = "out_of_bounds";
+      j["team"] = team_name(r.team);
+      j["robot"] = r.id;
+      j["from"] = xy(m.from_m);
+      j["to"] = xy(m.to_m);
+      extra.push_back({t_unix, j.dump()});
+      summary.out_of_bounds += 1;
+    }
+    for (const GameNote& note : referee.take_notes()) {
+      if (note.stage) truth.stage(note.t_s, *note.stage);
+      if (note.event) {
+        truth.game_event(note.t_s, *note.event);
+        if (note.event->type == GameEventType::kGoal) {
+          truth.goal(note.t_s, note.event->by_team, note.event->kicking_team.value_or(TeamColor::kUnknown),
+                     last_touch_bot, note.event->location_m.value_or(world.ball().pos_m), last_kick_pos);
+        }
+      }
+      if (note.command) {
+        truth.referee_command(note.t_s, *note.command, referee.packet(note.t_s).command_counter, referee.stage());
+        if (*note.command == Command::kStop || *note.command == Command::kHalt) {
+          truth.play_stopped(note.t_s, world.ball().pos_m);
+        }
+      }
+    }
+    truth.set_live(referee.live());
+
+    // Firmware ticks: sensors of the current world, radio bytes of the previous tick.
+    if (step % cfg.control_divider == 0) {
+      std::vector<firmware::rcj::Actuators> outs(n);
+      for (size_t i = 0; i < n; ++i) {
+        firmware::rcj::Sensors s = sensor_models[i].read(world, i, faces, sim_t, control_dt);
+        const size_t len = std::min(inbox[i].size(), firmware::rcj::kRadioMaxBytes);
+        std::copy_n(inbox[i].begin(), len, s.radio_rx.begin());
+        s.radio_rx_len = len;
+        firmware::rcj::GameState game;
+        game.playing = referee.playing(i);
+        game.attack_sign = referee.attack_sign(world.robots()[i].team);
+        game.robot_address = static_cast<uint8_t>(world.robots()[i].id + 1);
+        game.teammate_address =
+            static_cast<uint8_t>(teammate[i] >= 0 ? world.robots()[static_cast<size_t>(teammate[i])].id + 1 : 0);
+        outs[i] = brains[i].step(s, game, static_cast<float>(control_dt));
+        if (!game.playing) {
+          // Robots not in play are held by hand (or their start button is off): nothing moves but the servo.
+          const float tilt = outs[i].camera_tilt_cmd_rad;
+          const auto tx = outs[i].radio_tx;
+          const size_t tx_len = outs[i].radio_tx_len;
+          outs[i] = firmware::rcj::Actuators{};
+          outs[i].camera_tilt_cmd_rad = tilt;
+          outs[i].radio_tx = tx;
+          outs[i].radio_tx_len = tx_len;
+        }
+      }
+      for (size_t i = 0; i < n; ++i) {
+        world.robots()[i].command = outs[i];
+        inbox[i].clear();
+      }
+      for (size_t i = 0; i < n; ++i) {
+        if (teammate[i] < 0) continue;
+        std::vector<uint8_t>& to = inbox[static_cast<size_t>(teammate[i])];
+        const size_t len = std::min(outs[i].radio_tx_len, firmware::rcj::kRadioMaxBytes);
+        for (size_t b = 0; b < len; ++b) {
+          if (cfg.radio_byte_loss > 0.0 && radio_rng.chance(cfg.radio_byte_loss)) continue;
+          to.push_back(outs[i].radio_tx[b]);
+        }
+      }
+    }
+
+    // Physics.
+    const RcjStepEvents events = world.step(sim_t, dt);
+    for (const RcjStepEvents::Touch& touch : events.touches) {
+      const RcjRobot& r = world.robots()[touch.robot];
+      if (touch.kick) {
+        truth.kick(kick_info(touch.robot, touch.ball_vel_mps, t_unix));
+        last_kick_pos = world.ball().pos_m;
+      } else {
+        truth.touch(t_unix, r.team, r.id, world.ball().pos_m);
+      }
+      last_touch_team = r.team;
+      last_touch_bot = r.id;
+    }
+    if (!world.holder() && world.ball().vel_mps.norm() < 0.05) truth.ball_stopped(t_unix, world.ball().pos_m);
+
+    // Outputs.
+    if (step % telemetry_every == 0) {
+      samples.clear();
+      Json poses = Json::array();
+      for (size_t i = 0; i < n; ++i) {
+        const RcjRobot& r = world.robots()[i];
+        RobotTelemetry s;
+        s.t_s = t_unix;
+        s.team = r.team;
+        s.id = r.id;
+        std::array<double, firmware::rcj::kMotorCount> cmd_wheels{};
+        for (size_t w = 0; w < cmd_wheels.size(); ++w) {
+          cmd_wheels[w] = std::clamp(static_cast<double>(r.command.motor_duty[w]), -1.0, 1.0) *
+                          cfg.robot.geometry.max_wheel_speed_mps;
+        }
+        s.cmd_local_vel = rcj_body_velocity(cmd_wheels, cfg.robot.geometry.wheel_base_radius_m);
+        s.cmd_kick_speed_mps = r.command.kick ? cfg.robot.kick_speed_mps : 0.0;
+        s.cmd_dribbler_rpm = kDribblerMaxRpm * static_cast<double>(r.command.dribbler_duty);
+        s.num_wheels = firmware::rcj::kMotorCount;
+        for (size_t w = 0; w < r.wheel_speed_mps.size(); ++w) {
+          s.wheel_speed_radps[w] = r.wheel_speed_mps[w] / cfg.robot.geometry.wheel_radius_m;
+        }
+        s.battery_v = kBatteryV;
+        s.status = RobotStatus::kOk;
+        const firmware::rcj::Estimate& e = brains[i].estimate();
+        if (e.pos_valid) s.est_pose = Vec3(e.x_m, e.y_m, e.heading_rad);
+        samples.push_back(s);
+        Json p;
+        p["team"] = team_name(r.team);
+        p["robot"] = r.id;
+        p["pos"] = xy(r.pos_m);
+        p["theta"] = round_to(r.theta_rad, 1e5);
+        poses.push_back(p);
+      }
+      queue.push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, ssl_log::encode_telemetry(samples));
+      Json j;
+      j["t"] = round_to(t_unix, 1e6);
+      j["type"] = "robot_poses";
+      j["robots"] = poses;
+      extra.push_back({t_unix, j.dump()});
+    }
+    seen.clear();
+    for (size_t c = 0; c < cameras.size(); ++c) {
+      if (sim_t < next_frame_s[c]) continue;
+      next_frame_s[c] += 1.0 / cfg.vision_hz;
+      if (seen.empty()) {
+        for (const RcjRobot& r : world.robots()) seen.push_back(VisionRobot{r.team, r.id, r.pos_m, r.theta_rad});
+      }
+      VisionPacket p;
+      p.detection = detect(cameras[c], t_unix, kVisionProcessingS, world.ball(), seen, cfg.vision, vision_rng);
+      queue.push(now_ns + s_to_ns(kVisionProcessingS) + network_ns, ssl_log::kVision2014, ssl_log::encode_vision(p));
+    }
+    if (step % std::llround(cfg.physics_hz) == 0) {
+      VisionPacket p;
+      p.geometry = geometry_msg;
+      queue.push(now_ns + network_ns, ssl_log::kVision2014, ssl_log::encode_vision(p));
+    }
+    if (step % referee_every == 0) {
+      queue.push(now_ns + network_ns, ssl_log::kRefbox2013, ssl_log::encode_referee(referee.packet(t_unix)));
+    }
+    if (Status s = queue.flush_until(now_ns, writer); !s.ok()) return s.error();
+  }
+  if (Status s = queue.flush_until(std::numeric_limits<int64_t>::max(), writer); !s.ok()) return s.error();
+
+  summary.records = writer.records_written();
+  summary.log_bytes = writer.bytes_written();
+  const std::string truth_path = truth_path_for(cfg.out_path);
+  if (Status s = write_file_atomically(truth_path, merge_truth(truth.to_jsonl(), extra)); !s.ok()) return s.error();
+  if (Status s = writer.finish(); !s.ok()) {
+    std::error_code ec;
+    std::filesystem::remove(truth_path, ec);
+    return s.error();
+  }
+  summary.yellow_score = referee.team(TeamColor::kYellow).score;
+  summary.blue_score = referee.team(TeamColor::kBlue).score;
+  summary.counts = truth.counts();
+  summary.simulated_s = sim_t;
+  summary.log_path = cfg.out_path;
+  summary.truth_path = truth_path;
+  return summary;
+}
+
+}  // namespace kickscope::sim
