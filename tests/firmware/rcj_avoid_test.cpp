@@ -1,4 +1,5 @@
 // Tests of the circle-propagation obstacle avoidance: free way, the shorter side, a wall of points, blocked.
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -70,6 +71,34 @@ TEST(rcj_avoid_test, a_long_wall_of_points_on_the_right_sends_it_left) {
   for (int i = 0; i < r.trajectory.count; ++i) {
     EXPECT_TRUE(inside_field(field, r.trajectory.centre[static_cast<size_t>(i)], config.wall_margin_m));
   }
+}
+
+TEST(rcj_avoid_test, the_side_taken_last_time_is_kept_unless_clearly_worse) {
+  const std::vector<Vec2f> obstacles = robot_outline(Vec2f(0.5f, 0.02f));
+  const AvoidConfig config;  // switch margin 0.15 m
+  const Vec2f start(0.0f, 0.0f);
+  const Vec2f target(1.0f, 0.0f);
+  EXPECT_EQ(avoid_obstacles_circles(start, target, obstacles, config, nullptr).side, AvoidSide::kRight);
+  // Both sides reach the target: having gone left last tick, it stays left.
+  const AvoidResult r = avoid_obstacles_circles(start, target, obstacles, config, nullptr, AvoidSide::kLeft);
+  EXPECT_EQ(r.side, AvoidSide::kLeft);
+  float highest = 0.0f;
+  for (int i = 0; i < r.trajectory.count; ++i)
+    highest = std::max(highest, r.trajectory.centre[static_cast<size_t>(i)].y());
+  EXPECT_GT(highest, 0.15f);  // passes above the robot
+  // But not into a dead end: with the side wall of points the left is the only way and wins.
+  std::vector<Vec2f> wall;
+  for (int k = 0; k <= 50; ++k) wall.emplace_back(0.5f, -0.9f + 0.02f * static_cast<float>(k));
+  const FieldModel field;
+  EXPECT_EQ(avoid_obstacles_circles(start, Vec2f(0.9f, -0.2f), wall, config, &field, AvoidSide::kRight).side,
+            AvoidSide::kLeft);
+}
+
+TEST(rcj_avoid_test, point_clear_checks_the_clearance) {
+  const std::vector<Vec2f> obstacles = robot_outline(Vec2f(0.5f, 0.0f));
+  EXPECT_FALSE(point_clear(Vec2f(0.5f, 0.0f), obstacles, 0.15f));
+  EXPECT_FALSE(point_clear(Vec2f(0.5f, 0.2f), obstacles, 0.15f));  // 0.11 m from the outline's top
+  EXPECT_TRUE(point_clear(Vec2f(0.5f, 0.25f), obstacles, 0.15f));
 }
 
 TEST(rcj_avoid_test, surrounded_robot_is_blocked) {

@@ -78,6 +78,15 @@ TEST(rcj_obstacle_map_test, wall_echoes_are_not_obstacles_and_no_echo_clears) {
   // In front of the goal the back wall is 1.169 - 0.8 = 0.369 m away.
   map.update_from_sonar(Vec2f(0.8f, 0.0f), 0.0f, 0.2617994f, 0.369f);
   EXPECT_EQ(map.count(), 0);
+  // A wall seen at an angle: sensor at (0, -0.3) looking at 60 degrees, the side wall 1.21 m away, its normal 30
+  // degrees off the axis; the echo comes along the cone's edge nearest the normal (22.5 degrees off it), range
+  // 1.21 / cos(22.5 deg) = 1.3097 m. The rest of that arc lies in front of the wall but is no obstacle.
+  map.update_from_sonar(Vec2f(0.0f, -0.3f), 1.0471976f, 0.2617994f, 1.3097f);
+  // A goal post echo: sensor at (0.8, 0.35) looking at -15 degrees, the post (1.095, 0.30) 5.4 degrees off the
+  // axis at 0.299 m.
+  map.update_from_sonar(Vec2f(0.8f, 0.35f), -0.2617994f, 0.2617994f, 0.299f);
+  EXPECT_EQ(map.count(), 0);
+  EXPECT_NEAR(expected_cone_range(FieldModel{}, Vec2f(0.0f, -0.3f), 1.0471976f, 0.2617994f), 1.3097f, 1e-3f);
   map.set(Vec2f(-0.5f, 0.0f), true);
   map.update_from_sonar(Vec2f(0.0f, 0.0f), 3.1415927f, 0.2617994f, 0.0f);  // no echo: cleared to 1.5 m
   EXPECT_EQ(map.count(), 0);

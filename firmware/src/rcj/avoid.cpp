@@ -57,7 +57,7 @@ CircleTrajectory propagate_circles(const Vec2f& start_m, const Vec2f& target_m, 
 }
 
 AvoidResult avoid_obstacles_circles(const Vec2f& start_m, const Vec2f& target_m, std::span<const Vec2f> obstacles,
-                                    const AvoidConfig& config, const FieldModel* field) {
+                                    const AvoidConfig& config, const FieldModel* field, AvoidSide previous) {
   AvoidResult result;
   if (lane_clearance(start_m, target_m, obstacles) >= config.clearance_m) {
     result.side = AvoidSide::kStraight;
@@ -74,10 +74,20 @@ AvoidResult avoid_obstacles_circles(const Vec2f& start_m, const Vec2f& target_m,
   const float dr = end_distance(right);
   bool take_left = dl < dr;
   if (std::abs(dl - dr) < 1e-3f) take_left = left.count <= right.count;
+  if (previous == AvoidSide::kLeft && dr > dl - config.switch_margin_m) take_left = true;
+  if (previous == AvoidSide::kRight && dl > dr - config.switch_margin_m) take_left = false;
   result.side = take_left ? AvoidSide::kLeft : AvoidSide::kRight;
   result.trajectory = take_left ? left : right;
   result.next_m = result.trajectory.count > 0 ? result.trajectory.centre[0] : start_m;
   return result;
+}
+
+bool point_clear(const Vec2f& p_m, std::span<const Vec2f> obstacles, float clearance_m) {
+  const float c2 = clearance_m * clearance_m;
+  for (const Vec2f& o : obstacles) {
+    if ((o - p_m).squaredNorm() < c2) return false;
+  }
+  return true;
 }
 
 }  // namespace kickscope::firmware::rcj

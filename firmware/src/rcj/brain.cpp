@@ -231,9 +231,16 @@ Actuators Brain::step(const Sensors& sensors, const GameState& game, float dt_s)
             obstacles_[n++] = mate + config_.geometry.radius_m * Vec2f(std::cos(a), std::sin(a));
           }
         }
-        next = avoid_obstacles_circles(pos, m.target_m, std::span<const Vec2f>(obstacles_.data(), n), config_.avoid,
-                                       &field_)
-                   .next_m;
+        const auto pts = std::span<const Vec2f>(obstacles_.data(), n);
+        Vec2f target = m.target_m;
+        // Waypoints on an obstacle cannot be reached: head for the next one (the final point is kept).
+        while (!m.stop_at && path_.size() > 1 && !point_clear(path_.top(), pts, config_.avoid.clearance_m)) {
+          path_.pop();
+          target = path_.top();
+        }
+        const AvoidResult r = avoid_obstacles_circles(pos, target, pts, config_.avoid, &field_, avoid_side_);
+        avoid_side_ = r.side;
+        next = r.next_m;
       }
       const Vec2f to_next = next - pos;
       const float dist = (m.target_m - pos).norm();
@@ -245,6 +252,7 @@ Actuators Brain::step(const Sensors& sensors, const GameState& game, float dt_s)
       } else {
         power = config_.max_power;
       }
+      if (!m.avoid || m.spin) avoid_side_ = AvoidSide::kStraight;
       if (to_next.norm() < 1e-4f) power = 0.0f;
     }
     duties_ = drive_.update(drive_rad, power, m.heading_rad, heading, dt);

@@ -57,6 +57,24 @@ WallHit cast_ray(const FieldModel& field, const Vec2f& origin_m, float angle_rad
   return best;
 }
 
+float expected_cone_range(const FieldModel& field, const Vec2f& sensor_m, float axis_rad, float cone_rad) {
+  const int rays = std::max(2, static_cast<int>(std::ceil(cone_rad / 0.0174533f)) + 1);
+  float best = std::numeric_limits<float>::infinity();
+  for (int k = 0; k < rays; ++k) {
+    const float a = axis_rad - 0.5f * cone_rad + cone_rad * static_cast<float>(k) / static_cast<float>(rays - 1);
+    const WallHit h = cast_ray(field, sensor_m, a);
+    if (h.kind != WallKind::kNone) best = std::min(best, h.distance_m);
+  }
+  for (float sx : {field.goal_line_x_m, -field.goal_line_x_m}) {
+    for (float sy : {field.goal_half_width_m, -field.goal_half_width_m}) {
+      const Vec2f v = Vec2f(sx, sy) - sensor_m;
+      const float off = std::atan2(v.y(), v.x()) - axis_rad;
+      if (std::abs(std::remainder(off, 2.0f * control::kPiF)) <= 0.5f * cone_rad) best = std::min(best, v.norm());
+    }
+  }
+  return best;
+}
+
 float distance_to_walls(const FieldModel& field, const Vec2f& p_m) {
   float best = std::numeric_limits<float>::infinity();
   for (const Segment& s : segments(field)) {

@@ -83,7 +83,9 @@ void ObstacleMap::update_from_sonar(const Vec2f& sensor_m, float axis_rad, float
     }
   }
   if (!echo || range_m > config_.max_mark_m) return;
-  // Mark the echo arc (the obstacle is somewhere on it) where the known walls do not explain it.
+  // An echo about as far as the nearest known surface in the cone is that surface.
+  if (range_m >= expected_cone_range(field_, sensor_m, axis_rad, cone_rad) - config_.wall_margin_m) return;
+  // Else something nearer is somewhere on the echo arc: mark the arc where it is not at a known wall.
   const int points = std::max(2, static_cast<int>(std::ceil(range_m * cone_rad * kCellsPerM)) + 1);
   for (int k = 0; k < points; ++k) {
     const float a = axis_rad - half + cone_rad * static_cast<float>(k) / static_cast<float>(points - 1);

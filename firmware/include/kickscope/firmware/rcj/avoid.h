@@ -20,6 +20,9 @@ struct AvoidConfig {
   float max_turn_rad = 2.6179939f;    ///< 150 degrees: beyond, the trajectory is blocked and ends
   float wall_margin_m = 0.10f;        ///< centres must stay this far inside the outer walls
   int max_circles = kMaxCircles;
+  /// Keep the side taken last time unless the other ends this much nearer the target (no left/right flapping
+  /// when the plan is redone every tick).
+  float switch_margin_m = 0.15f;
 };
 
 enum class AvoidSide : int { kStraight = 0, kLeft = 1, kRight = -1 };
@@ -44,9 +47,13 @@ struct AvoidResult {
 };
 
 /// Both trajectories and the choice: the side whose last centre is nearer the target (ties: fewer circles, then
-/// left). kStraight with next = target when the first circle straight towards the target is free of obstacles
-/// all the way (the segment keeps the clearance).
+/// left); when `previous` is kLeft or kRight that side is kept unless the other ends switch_margin_m nearer.
+/// kStraight with next = target when the straight segment to the target keeps the clearance from every point.
 AvoidResult avoid_obstacles_circles(const Vec2f& start_m, const Vec2f& target_m, std::span<const Vec2f> obstacles,
-                                    const AvoidConfig& config, const FieldModel* field);
+                                    const AvoidConfig& config, const FieldModel* field,
+                                    AvoidSide previous = AvoidSide::kStraight);
+
+/// True when no obstacle point lies within `clearance_m` of `p_m` (a target there cannot be reached).
+bool point_clear(const Vec2f& p_m, std::span<const Vec2f> obstacles, float clearance_m);
 
 }  // namespace kickscope::firmware::rcj

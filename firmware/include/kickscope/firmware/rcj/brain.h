@@ -104,6 +104,7 @@ class Brain {
   uint8_t decoder_address_ = 0;
   std::array<Vec2f, kMaxObstaclePoints> obstacles_{};
   MotorDuties duties_{};
+  AvoidSide avoid_side_ = AvoidSide::kStraight;  ///< the side taken last tick (kept with hysteresis)
   float t_s_ = 0.0f;
   bool fixed_x_ = false;  ///< each axis has accepted a fix since the last reset
   bool fixed_y_ = false;

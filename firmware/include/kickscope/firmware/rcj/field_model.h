@@ -38,6 +38,11 @@ struct WallHit {
 /// First known surface hit by the ray from `origin_m` in field direction `angle_rad`.
 WallHit cast_ray(const FieldModel& field, const Vec2f& origin_m, float angle_rad);
 
+/// The range a sonar at `sensor_m` with axis `axis_rad` and full cone `cone_rad` should read from the known
+/// surfaces alone: the nearest wall point in the cone (rays at most 1 degree apart) or goal post (the mouth's
+/// corners) inside it.
+float expected_cone_range(const FieldModel& field, const Vec2f& sensor_m, float axis_rad, float cone_rad);
+
 /// Distance from `p_m` to the nearest known surface (outer walls and the goals' three walls).
 float distance_to_walls(const FieldModel& field, const Vec2f& p_m);
 
