@@ -315,13 +315,23 @@ Vec3 beacon_center(const Scene& scene, const Beacon& b) {
 
 RenderedFrame render_view(const Scene& scene, const Camera& camera, const Pose2& pose, const LightingNoise& noise,
                           uint64_t frame_index) {
-  const CameraIntrinsics& k = camera.intrinsics;
   const SceneStyle& st = scene.style;
   const FieldGeometry& f = scene.field;
+  // Everything is drawn with a camera of `ss` times the resolution; pixel (i, j) of the image covers the samples
+  // [ss i, ss (i + 1)) x [ss j, ss (j + 1)) (the continuous coordinates of camera.h scale exactly).
+  const int ss = std::max(1, st.supersample);
+  Camera big = camera;
+  big.intrinsics.width_px *= ss;
+  big.intrinsics.height_px *= ss;
+  big.intrinsics.fx_px *= ss;
+  big.intrinsics.fy_px *= ss;
+  big.intrinsics.cx_px *= ss;
+  big.intrinsics.cy_px *= ss;
+  const CameraIntrinsics& k = big.intrinsics;
   RenderedFrame out;
-  out.bgr = cv::Mat(k.height_px, k.width_px, CV_8UC3, scalar(st.background));
+  cv::Mat image(k.height_px, k.width_px, CV_8UC3, scalar(st.background));
   cv::Mat labels(k.height_px, k.width_px, CV_8UC1, cv::Scalar(0));
-  const Painter painter(camera, pose, &out.bgr, &labels);
+  const Painter painter(big, pose, &image, &labels);
 
   const Rect w = f.wall_area();
   painter.fill(floor_rect(w.min_m.x(), w.min_m.y(), w.max_m.x(), w.max_m.y()), st.floor, 0);
@@ -377,7 +387,8 @@ RenderedFrame render_view(const Scene& scene, const Camera& camera, const Pose2&
 
   // Truth: projected centres, visibility from the label image against each target drawn alone.
   cv::Mat alone(k.height_px, k.width_px, CV_8UC1);
-  const Painter solo(camera, pose, nullptr, &alone);
+  const Painter solo(big, pose, nullptr, &alone);
+  const int samples = ss * ss;
   auto view_of = [&](const Poly& outline, const Vec3& centre, uint8_t label) {
     TargetView v;
     const auto c = project_field_point(camera, pose, centre);
@@ -390,8 +401,8 @@ RenderedFrame render_view(const Scene& scene, const Camera& camera, const Pose2&
     }
     alone.setTo(0);
     solo.fill(outline, Bgr{}, 1);
-    v.unoccluded_px = cv::countNonZero(alone);
-    v.visible_px = cv::countNonZero(labels == label);
+    v.unoccluded_px = (cv::countNonZero(alone) + samples / 2) / samples;
+    v.visible_px = (cv::countNonZero(labels == label) + samples / 2) / samples;
     return v;
   };
   for (size_t i = 0; i < scene.beacons.size(); ++i) {
@@ -401,6 +412,12 @@ RenderedFrame render_view(const Scene& scene, const Camera& camera, const Pose2&
   if (scene.ball) {
     const Vec3 c(scene.ball->pos_m.x(), scene.ball->pos_m.y(), scene.ball->z_m + scene.ball->radius_m);
     out.ball = ball ? view_of(ball->rings.front(), c, kBallLabel) : TargetView{};
+  }
+  if (ss > 1) {
+    cv::resize(image, out.bgr, cv::Size(camera.intrinsics.width_px, camera.intrinsics.height_px), 0.0, 0.0,
+               cv::INTER_AREA);
+  } else {
+    out.bgr = image;
   }
   apply_noise(out.bgr, noise, frame_index);
   return out;

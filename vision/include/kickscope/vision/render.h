@@ -53,6 +53,9 @@ struct SceneStyle {
   Bgr goal_neg{175, 175, 175};  ///< goal at -x
   Bgr background{150, 140, 130};
   double goal_wall_thickness_m = 0.02;
+  /// Each image pixel is the mean of supersample x supersample rendered samples (a camera integrates light over
+  /// the pixel's area; cv::fillPoly alone fills every pixel a polygon touches, growing each edge by half a pixel).
+  int supersample = 3;
 };
 
 SceneStyle default_style(const FieldGeometry& field);
@@ -98,7 +101,8 @@ struct RenderedFrame {
   std::optional<TargetView> ball;
 };
 
-/// Renders the view of `camera` on a robot at `pose`. Floor, lines and walls first, then the solids (goal walls,
+/// Renders the view of `camera` on a robot at `pose` (at `style.supersample` times the resolution, then
+/// averaged down with cv::INTER_AREA, then the noise). Floor, lines and walls first, then the solids (goal walls,
 /// robots, ball) far to near (painter's algorithm); polygons are clipped against the near plane and the image
 /// border (with a margin) in camera space before projection. Deterministic for equal inputs.
 RenderedFrame render_view(const Scene& scene, const Camera& camera, const Pose2& pose, const LightingNoise& noise = {},
