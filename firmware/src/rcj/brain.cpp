@@ -93,12 +93,16 @@ void Brain::update_ball(const Sensors& sensors, const Vec2f& pos, float heading)
       ball_m_ = recent ? Vec2f(ball_m_ + 0.5f * (b - ball_m_)) : b;
       ball_seen_t_s_ = t_s_;
       own_ball_ = true;
+      ever_seen_ball_ = true;
     }
   }
   const bool own_fresh = t_s_ - ball_seen_t_s_ <= config_.ball_memory_s;
   const bool mate_fresh = have_mate_ && t_s_ - mate_t_s_ <= config_.roles.teammate_timeout_s && mate_.ball_valid;
   if (!own_fresh) own_ball_ = false;
-  if (!own_fresh && mate_fresh) ball_m_ = {mate_.ball_x_m, mate_.ball_y_m};
+  if (!own_fresh && mate_fresh) {
+    ball_m_ = {mate_.ball_x_m, mate_.ball_y_m};
+    ever_seen_ball_ = true;
+  }
   estimate_.ball_valid = own_fresh || mate_fresh;
   estimate_.ball_x_m = ball_m_.x();
   estimate_.ball_y_m = ball_m_.y();
@@ -136,11 +140,21 @@ Brain::Motion Brain::attack(const Sensors& sensors, const GameState& game, const
     m.avoid = false;
     return m;
   }
-  if (estimate_.ball_valid) return approach_ball(game, pos);
-  // Ball unknown: turn on the spot to find it, drifting back towards the middle of the field.
+  if (estimate_.ball_valid) {
+    search_dir_ = 0.0f;
+    return approach_ball(game, pos);
+  }
+  // Ball unknown: turn on the spot towards where it was last seen, drifting back towards the middle.
   path_.clear();
   m.target_m = {0.0f, 0.0f};
-  m.heading_rad = heading + 1.0f;
+  if (search_dir_ == 0.0f) {
+    // Chosen once per search (a bearing recomputed every tick would dither): towards the last sighting.
+    const Vec2f last = ball_m_ - pos;
+    const float bearing =
+        ever_seen_ball_ && last.norm() > 0.05f ? control::wrap_angle_f(angle_of(last) - heading) : 1.0f;
+    search_dir_ = bearing >= 0.0f ? 1.0f : -1.0f;
+  }
+  m.heading_rad = heading + search_dir_;
   m.spin = true;
   return m;
 }

@@ -22,6 +22,9 @@ constexpr size_t kRealRl = 1;
 constexpr size_t kRealRr = 2;
 constexpr size_t kRealFr = 3;
 
+/// Drive power from which the multiplicative mixing alone turns the robot fast enough.
+constexpr float kFullMixPower = 0.4f;
+
 MotorDuties seed_to_real(const control::WheelSpeeds& w) {
   MotorDuties m{};
   m[kRealFl] = -w[kSeedFl];
@@ -40,9 +43,10 @@ MotorDuties diagonal_to_motors(const control::DiagonalPowers& d) {
 MotorDuties mix_drive(float drive_rad, float power, float compass_rad, float turn_ccw) {
   const control::DiagonalPowers d = control::rcj_diagonal_drive(drive_rad, compass_rad, power);
   control::WheelSpeeds w{d.diag_right, d.diag_left, d.diag_right, d.diag_left};
-  // cos(phi) of the body-frame drive direction decides how much of the turn the seed's mixing can do.
+  // The seed's mixing turns through the forward component of the drive, power * cos(phi): it takes the share
+  // |cos(phi)| * min(1, power / kFullMixPower) of the turn, the additive term the rest.
   const float forward = power > 1e-4f ? std::cos(drive_rad - compass_rad) : 0.0f;
-  const float share = std::abs(forward);
+  const float share = std::abs(forward) * std::min(1.0f, power / kFullMixPower);
   if (share > 0.0f) {
     const float turn_cw = -turn_ccw * share * (forward >= 0.0f ? 1.0f : -1.0f);
     w = control::rcj_rotation_mix(w, kSeedSides, control::kMaxWheels, turn_cw);

@@ -71,15 +71,35 @@ void ObstacleMap::set(const Vec2f& p_m, bool value) {
 void ObstacleMap::update_from_sonar(const Vec2f& sensor_m, float axis_rad, float cone_rad, float range_m) {
   const bool echo = range_m > 0.0f && range_m <= kSonarMaxRangeM;
   const float half = 0.5f * cone_rad;
-  // Clear the cone up to just before the echo: rays close enough that neighbours are <= 2 cm apart at the end.
+  // Clear the cone up to just before the echo. The map is sparse: scan the bytes of the cone's bounding box,
+  // skip empty ones, and test each set cell's centre against the cone exactly.
   const float clear_to = std::min(config_.max_clear_m, echo ? range_m - config_.clear_margin_m : config_.max_clear_m);
   if (clear_to > 0.0f) {
-    const int rays = std::max(3, static_cast<int>(std::ceil(clear_to * cone_rad / 0.02f)) + 1);
-    const int steps = static_cast<int>(clear_to * kCellsPerM);
-    for (int k = 0; k < rays; ++k) {
-      const float a = axis_rad - half + cone_rad * static_cast<float>(k) / static_cast<float>(rays - 1);
-      const Vec2f dir(std::cos(a), std::sin(a));
-      for (int s = 0; s <= steps; ++s) set(sensor_m + (static_cast<float>(s) / kCellsPerM) * dir, false);
+    const Vec2f axis(std::cos(axis_rad), std::sin(axis_rad));
+    const float cos_half = std::cos(half);
+    Vec2f lo = sensor_m;
+    Vec2f hi = sensor_m;
+    for (float a : {axis_rad - half, axis_rad, axis_rad + half}) {
+      const Vec2f end = sensor_m + clear_to * Vec2f(std::cos(a), std::sin(a));
+      lo = lo.cwiseMin(end);
+      hi = hi.cwiseMax(end);
+    }
+    const int row0 = std::max(0, static_cast<int>(std::floor(lo.x() * kCellsPerM + kRowOffset)) - 1);
+    const int row1 = std::min(BitMatrix::kRows - 1, static_cast<int>(std::floor(hi.x() * kCellsPerM + kRowOffset)) + 1);
+    const int col0 = std::max(0, static_cast<int>(std::floor(lo.y() * kCellsPerM + kColOffset)) - 1);
+    const int col1 = std::min(BitMatrix::kCols - 1, static_cast<int>(std::floor(hi.y() * kCellsPerM + kColOffset)) + 1);
+    for (int row = row0; row <= row1; ++row) {
+      for (int bc = col0 / 8; bc <= col1 / 8; ++bc) {
+        const uint8_t b = bits_.byte(bc, row);
+        if (b == 0) continue;
+        for (int bit = 0; bit < 8; ++bit) {
+          if ((b & (0x80u >> bit)) == 0) continue;
+          const int col = 8 * bc + bit;
+          const Vec2f rel = cell_centre(col, row) - sensor_m;
+          const float dist = rel.norm();
+          if (dist <= clear_to && rel.dot(axis) >= dist * cos_half) bits_.write(col, row, false);
+        }
+      }
     }
   }
   if (!echo || range_m > config_.max_mark_m) return;

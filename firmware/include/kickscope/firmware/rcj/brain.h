@@ -109,6 +109,8 @@ class Brain {
   bool fixed_x_ = false;  ///< each axis has accepted a fix since the last reset
   bool fixed_y_ = false;
   bool own_ball_ = false;  ///< the ball estimate comes from this robot's camera
+  bool ever_seen_ball_ = false;
+  float search_dir_ = 0.0f;  ///< +1 / -1 while turning on the spot to find the ball, 0 otherwise
   float ball_seen_t_s_ = -1e9f;
   Vec2f ball_m_{0.0f, 0.0f};
   Vec2f path_ball_m_{0.0f, 0.0f};  ///< the ball position the current path was planned for

@@ -10,9 +10,10 @@
 //
 // The seed's multiplicative mixing turns the robot only through the forward component of the motion: the
 // torque of left x k, right / k is proportional to -(k - 1/k) * cos(phi) (phi the drive direction in the body
-// frame), so it turns the wrong way when driving backwards and not at all sideways or standing still. We flip
-// the mixing's sense when driving backwards and give the share 1 - |cos(phi)| of the turn to an additive
-// rotation (all four real duties + turn, which spins the robot counter-clockwise).
+// frame, k - 1 the turn effort), so it turns the wrong way when driving backwards, and hardly at all sideways,
+// slowly or standing still. We flip the mixing's sense when driving backwards and give it the share
+// s = |cos(phi)| min(1, power / 0.4) of the turn; the rest, 1 - s, goes to an additive rotation (all four real
+// duties + turn, which spins the robot counter-clockwise).
 #pragma once
 
 #include <array>

@@ -27,6 +27,12 @@ class BitMatrix {
   void clear() { bytes_.fill(0); }
   /// Number of set bits.
   int count() const;
+  /// The byte holding columns 8 * byte_col .. 8 * byte_col + 7 of `row` (most significant bit first); 0 when
+  /// out of range.
+  uint8_t byte(int byte_col, int row) const {
+    if (byte_col < 0 || byte_col >= kBytesPerRow || row < 0 || row >= kRows) return 0;
+    return bytes_[static_cast<size_t>(row) * kBytesPerRow + static_cast<size_t>(byte_col)];
+  }
 
  private:
   std::array<uint8_t, kBytes> bytes_{};
@@ -52,8 +58,10 @@ class ObstacleMap {
   const BitMatrix& bits() const { return bits_; }
 
   /// One sonar reading: `sensor_m` the sonar's position on the mount circle, `axis_rad` its field direction,
-  /// `cone_rad` the full cone, `range_m` <= 0 for no echo. Marks the echo arc where it is not explained by the
-  /// known walls (within max_mark_m) and clears the cone before it (or to max_clear_m without an echo).
+  /// `cone_rad` the full cone, `range_m` <= 0 for no echo. Clears every set cell whose centre lies in the cone
+  /// before the echo (or up to max_clear_m without one); then, when the echo (within max_mark_m) is nearer than
+  /// the known walls and posts in the cone (expected_cone_range), marks the echo arc except where it touches
+  /// a known wall.
   void update_from_sonar(const Vec2f& sensor_m, float axis_rad, float cone_rad, float range_m);
 
   /// True when any set cell lies within `radius_m` of `centre_m`.
