@@ -102,5 +102,16 @@ TEST(rcj_waypoints_test, robot_inside_the_circle_moves_out_along_it) {
   for (int i = 1; i < n; ++i) EXPECT_NEAR((s.at(i) - Vec2f(0.0f, 0.0f)).norm(), c.circle_radius_m, 1e-4f) << i;
 }
 
+TEST(rcj_waypoints_test, points_stay_inside_the_walls_for_a_ball_in_a_corner) {
+  WaypointStack s;
+  BallPathConfig c;  // 0.10 m inside the walls: |x| <= 1.115, |y| <= 0.81
+  const int n = plan_ball_path(Vec2f(0.5f, -0.3f), Vec2f(0.97f, -0.83f), Vec2f(1.095f, 0.0f), c, &s);
+  ASSERT_GT(n, 2);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_LE(std::abs(s.at(i).x()), 1.115f + 1e-5f) << i;
+    EXPECT_LE(std::abs(s.at(i).y()), 0.81f + 1e-5f) << i;
+  }
+}
+
 }  // namespace
 }  // namespace kickscope::firmware::rcj

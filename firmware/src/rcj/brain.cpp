@@ -19,6 +19,13 @@ control::WheelGeometry rcj_wheels(const RobotGeometry& g) {
   return w;
 }
 
+BallPathConfig ball_path_config(const BrainConfig& config) {
+  BallPathConfig c = config.ball_path;
+  c.half_length_m = 0.5f * config.field_length_m;
+  c.half_width_m = 0.5f * config.field_width_m;
+  return c;
+}
+
 float angle_of(const Vec2f& v) {
   return std::atan2(v.y(), v.x());
 }
@@ -38,6 +45,7 @@ FieldModel field_model(const BrainConfig& config) {
 Brain::Brain(const BrainConfig& config)
     : config_(config),
       field_(field_model(config)),
+      ball_path_(ball_path_config(config)),
       localizer_(field_, config.geometry, config.localizer),
       map_(field_, config.map),
       drive_(config.drive),
@@ -113,12 +121,12 @@ Brain::Motion Brain::approach_ball(const GameState& game, const Vec2f& pos) {
   const Vec2f goal(static_cast<float>(game.attack_sign) * field_.goal_line_x_m, 0.0f);
   const Vec2f ball = ball_m_;
   if (path_.empty() || (ball - path_ball_m_).norm() > 0.05f) {
-    plan_ball_path(pos, ball, goal, config_.ball_path, &path_);
+    plan_ball_path(pos, ball, goal, ball_path_, &path_);
     path_ball_m_ = ball;
   }
   if (!path_.advance(pos)) {
     // Path done: push on through the ball towards the goal.
-    plan_ball_path(pos, ball, goal, config_.ball_path, &path_);
+    plan_ball_path(pos, ball, goal, ball_path_, &path_);
     path_ball_m_ = ball;
     path_.advance(pos);
   }
@@ -126,7 +134,7 @@ Brain::Motion Brain::approach_ball(const GameState& game, const Vec2f& pos) {
   // Face the ball so the camera keeps it; behind the ball that is also facing the goal.
   m.heading_rad = angle_of(ball - pos);
   // Near the ball contact is allowed (and the ball itself is not in the map): no avoidance there.
-  m.avoid = (ball - pos).norm() > config_.ball_path.circle_radius_m + 0.1f;
+  m.avoid = (ball - pos).norm() > ball_path_.circle_radius_m + 0.1f;
   return m;
 }
 

@@ -1,6 +1,7 @@
 // Waypoint stack and the path to the ball around a circle (see waypoints.h).
 #include "kickscope/firmware/rcj/waypoints.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace kickscope::firmware::rcj {
@@ -72,8 +73,13 @@ int plan_ball_path(const Vec2f& robot_m, const Vec2f& ball_m, const Vec2f& goal_
     arc_len = ccw <= control::kPiF ? ccw : 2.0f * control::kPiF - ccw;
   }
 
-  bool ok = path->push(ball_m + config.push_through_m * u);
-  ok = ok && path->push(behind);
+  const float max_x = config.half_length_m - config.wall_margin_m;
+  const float max_y = config.half_width_m - config.wall_margin_m;
+  auto push = [&](const Vec2f& p) {
+    return path->push(Vec2f(std::clamp(p.x(), -max_x, max_x), std::clamp(p.y(), -max_y, max_y)));
+  };
+  bool ok = push(ball_m + config.push_through_m * u);
+  ok = ok && push(behind);
   Vec2f line_end = behind;
   if (!straight_to_behind) {
     // Arc points between the start and the point behind the ball, pushed from the far end back.
@@ -81,10 +87,10 @@ int plan_ball_path(const Vec2f& robot_m, const Vec2f& ball_m, const Vec2f& goal_
     for (int k = arc_points; k >= 1 && ok; --k) {
       const float a = arc_start + arc_dir * config.arc_step_rad * static_cast<float>(k);
       if (std::abs(a - (arc_start + arc_dir * arc_len)) < 0.5f * config.arc_step_rad) continue;
-      ok = path->push(on_circle(ball_m, r, a));
+      ok = push(on_circle(ball_m, r, a));
     }
     line_end = on_circle(ball_m, r, arc_start);
-    ok = ok && path->push(line_end);
+    ok = ok && push(line_end);
   }
   // Straight part from the robot to the tangent point (or to the point behind the ball).
   const Vec2f leg = line_end - robot_m;
@@ -95,7 +101,7 @@ int plan_ball_path(const Vec2f& robot_m, const Vec2f& ball_m, const Vec2f& goal_
     for (int k = n; k >= 1 && ok; --k) {
       const float s = config.line_spacing_m * static_cast<float>(k);
       if (leg_len - s < 0.5f * config.line_spacing_m) continue;
-      ok = path->push(robot_m + s * dir);
+      ok = push(robot_m + s * dir);
     }
   }
   if (!ok) {

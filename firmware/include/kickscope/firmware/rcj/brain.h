@@ -93,6 +93,7 @@ class Brain {
   BrainConfig config_;
   Estimate estimate_;
   FieldModel field_;
+  BallPathConfig ball_path_;  ///< config_.ball_path with the field's size
   SonarLocalizer localizer_;
   ObstacleMap map_;
   DriveController drive_;

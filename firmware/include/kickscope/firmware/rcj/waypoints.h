@@ -47,12 +47,17 @@ struct BallPathConfig {
   float line_spacing_m = 0.15f;     ///< points along the straight part
   float arc_step_rad = 0.3490659f;  ///< 20 degrees between arc points
   float push_through_m = 0.15f;     ///< the last point, beyond the ball towards the goal
+  /// Points are kept this far inside the walls (|x| <= half_length - margin, |y| <= half_width - margin):
+  /// for a ball near a wall the way round it would leave the field.
+  float wall_margin_m = 0.10f;
+  float half_length_m = 1.215f;
+  float half_width_m = 0.91f;
 };
 
 /// Replaces the contents of `path` with the way from `robot_m` to the ball at `ball_m`, to be pushed towards
 /// `goal_m`: line points to the tangent point on the circle around the ball, arc points the shorter way round
-/// to the point behind the ball (opposite the goal), then the push-through point. Returns the number of
-/// points pushed (0 when the path did not fit).
+/// to the point behind the ball (opposite the goal), then the push-through point, each clamped inside the walls.
+/// Returns the number of points pushed (0 when the path did not fit).
 int plan_ball_path(const Vec2f& robot_m, const Vec2f& ball_m, const Vec2f& goal_m, const BallPathConfig& config,
                    WaypointStack* path);
 
