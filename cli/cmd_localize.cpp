@@ -1,0 +1,112 @@
+// `kickscope localize --field rcj|divb|diva [--seed S] [--duration T] [--json]`: runs the particle-filter
+// localisation experiment in the simulator (sim/localization_run.h) and prints its accuracy figures.
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "kickscope/sim/localization_run.h"
+#include "options.h"
+
+namespace kickscope::cli {
+namespace {
+
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+int cmd_localize(const Args& args) {
+  namespace po = boost::program_options;
+  std::string field = "rcj";
+  uint64_t seed = 1;
+  double duration_s = 20.0;
+  int particles = 0;
+  bool json = false;
+  po::options_description opts("kickscope localize [options]");
+  opts.add_options()("help,h", "show this help")("field", po::value<std::string>(&field)->default_value(field),
+                                                 "rcj, divb or diva")(
+      "seed", po::value<uint64_t>(&seed)->default_value(seed), "seed of the simulation and of the filter")(
+      "duration", po::value<double>(&duration_s)->default_value(duration_s), "simulated seconds (0 < T <= 600)")(
+      "particles", po::value<int>(&particles), "particle count (default 400)")(
+      "json", po::bool_switch(&json), "one JSON object instead of the text lines");
+  po::variables_map vm;
+  if (auto rc = parse_options("localize", args, opts, vm)) return *rc;
+  sim::LocalizationRunSpec spec;
+  if (field == "rcj") {
+    spec.field = rcj_2024::soccer_field();
+    spec.max_range_m = 3.0;
+  } else if (field == "divb") {
+    spec.field = ssl_2024::division_b();
+    spec.max_range_m = 6.0;
+    spec.path_period_s = 20.0;
+  } else if (field == "diva") {
+    spec.field = ssl_2024::division_a();
+    spec.max_range_m = 8.0;
+    spec.path_period_s = 24.0;
+  } else {
+    std::fprintf(stderr, "kickscope localize: --field: expected rcj, divb or diva\n");
+    return kExitUsage;
+  }
+  if (!(duration_s > 0.0 && duration_s <= 600.0)) {
+    std::fprintf(stderr, "kickscope localize: --duration: expected 0 < T <= 600\n");
+    return kExitUsage;
+  }
+  if (vm.count("particles")) {
+    if (particles < 10 || particles > 100000) {
+      std::fprintf(stderr, "kickscope localize: --particles: expected 10 to 100000\n");
+      return kExitUsage;
+    }
+    spec.filter.num_particles = particles;
+  }
+  spec.seed = seed;
+  spec.filter.seed = seed;
+  spec.duration_s = duration_s;
+  const sim::LocalizationRunResult r = sim::run_localization(spec);
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  if (json) {
+    nlohmann::ordered_json j;
+    j["field"] = field;
+    j["seed"] = seed;
+    j["duration_s"] = duration_s;
+    j["particles"] = spec.filter.num_particles;
+    j["scans"] = r.samples.size();
+    j["convergence_time_s"] = number_or_null(r.convergence_time_s);
+    j["mad_x_m"] = number_or_null(r.mad_x_m);
+    j["mad_y_m"] = number_or_null(r.mad_y_m);
+    j["mad_theta_deg"] = number_or_null(r.mad_theta_rad * kDeg);
+    j["mad_x_all_m"] = r.mad_x_all_m;
+    j["mad_y_all_m"] = r.mad_y_all_m;
+    j["final_pos_error_m"] = r.final_pos_error_m;
+    j["final_heading_error_deg"] = r.final_heading_error_rad * kDeg;
+    j["odometry_final_pos_error_m"] = r.odometry_final_pos_error_m;
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("field %s, seed %llu, %.1f s, %d particles, %zu scans; start %.2f m and %.0f deg off\n", field.c_str(),
+                static_cast<unsigned long long>(seed), duration_s, spec.filter.num_particles, r.samples.size(),
+                spec.start_offset_m, spec.start_heading_offset_rad * kDeg);
+    if (std::isnan(r.convergence_time_s)) {
+      std::printf("converged (error < %.0f cm and %.0f deg to the end): never\n", spec.converged_pos_m * 100.0,
+                  spec.converged_heading_rad * kDeg);
+    } else {
+      std::printf("converged (error < %.0f cm and %.0f deg to the end): after %.2f s\n", spec.converged_pos_m * 100.0,
+                  spec.converged_heading_rad * kDeg, r.convergence_time_s);
+      std::printf("mean absolute deviation after convergence: x %.2f cm, y %.2f cm, heading %.2f deg\n",
+                  r.mad_x_m * 100.0, r.mad_y_m * 100.0, r.mad_theta_rad * kDeg);
+    }
+    std::printf("mean absolute deviation over the whole run: x %.2f cm, y %.2f cm\n", r.mad_x_all_m * 100.0,
+                r.mad_y_all_m * 100.0);
+    std::printf("final error: %.2f cm, %.2f deg (odometry alone: %.2f cm)\n", r.final_pos_error_m * 100.0,
+                r.final_heading_error_rad * kDeg, r.odometry_final_pos_error_m * 100.0);
+  }
+  return kExitOk;
+}
+
+namespace {
+const CommandRegistration kRegistration{"localize", cmd_localize,
+                                        "particle-filter localisation against the wall map in the simulator"};
+}  // namespace
+
+}  // namespace kickscope::cli
