@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -71,6 +72,16 @@ Result<std::map<std::string, FramePose>> read_poses(const std::string& path) {
     }
   }
   return out;
+}
+
+/// The image in a PNG/JPEG/... file as BGR, or empty. Read here and decoded from memory, so that OpenCV does not
+/// log its own warning about a missing file next to ours.
+cv::Mat read_image(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.empty()) return {};
+  return cv::imdecode(bytes, cv::IMREAD_COLOR);
 }
 
 std::string fmt(const char* format, double v) {
@@ -174,7 +185,7 @@ int cmd_vision(const Args& args) {
   scan_options.max_range_m = max_range;
   for (size_t i = 0; i < files.size(); ++i) {
     const std::string& f = files[i];
-    const cv::Mat img = cv::imread(f, cv::IMREAD_COLOR);
+    const cv::Mat img = read_image(f);
     if (img.empty()) {
       std::fprintf(stderr, "%s: cannot read image\n", f.c_str());
       rc = kExitInputProblems;
