@@ -203,8 +203,10 @@ ScenarioSpec parse_scenario(const Json& j, std::optional<RecordedSource>& record
     s.kind = ScenarioKind::kIntercept;
   } else if (kind == "pass") {
     s.kind = ScenarioKind::kPass;
+  } else if (kind == "ball_follow") {
+    s.kind = ScenarioKind::kBallFollow;
   } else {
-    throw ContentError{"scenario.kind", "expected commands, heading_step, goto, intercept or pass"};
+    throw ContentError{"scenario.kind", "expected commands, heading_step, goto, intercept, pass or ball_follow"};
   }
   if (const Json* v = r.find("seed")) {
     if (!v->is_number_unsigned()) throw ContentError{"scenario.seed", "expected a non-negative integer"};
@@ -272,6 +274,16 @@ ScenarioSpec parse_scenario(const Json& j, std::optional<RecordedSource>& record
   }
   r.number("pass_tol_m", s.pass_tol_m);
   r.number("aim_tol_rad", s.aim_tol_rad);
+  if (const Json* v = r.find("ball_follow")) {
+    ObjectReader bf(*v, "scenario.ball_follow");
+    bf.number("horizon_s", s.ball_follow.horizon_s);
+    bf.number("ball_turn_radps", s.ball_follow.ball_turn_radps);
+    bf.number("a21", s.ball_follow.a21);
+    bf.finish();
+    require_positive(s.ball_follow.horizon_s, "scenario.ball_follow.horizon_s");
+    if (s.ball_follow.horizon_s > 10.0) throw ContentError{"scenario.ball_follow.horizon_s", "must be at most 10 s"};
+    if (s.ball_follow.a21 < 0.0) throw ContentError{"scenario.ball_follow.a21", "must be >= 0"};
+  }
   if (const Json* v = r.find("recorded")) {
     ObjectReader rec(*v, "scenario.recorded");
     RecordedSource src;

@@ -59,6 +59,7 @@ CommandKnot command_at(const std::vector<CommandKnot>& knots, bool hold, double 
 }
 
 ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerConfig& controller_config) {
+  if (spec.kind == ScenarioKind::kBallFollow) return run_ball_follow(spec, controller_config);
   ScenarioTrace out;
   firmware::ControllerConfig cc = controller_config;
   const double control_dt = spec.physics_dt_s * spec.physics_steps_per_control;
@@ -141,6 +142,8 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
         }
         case ScenarioKind::kIntercept:
           cmd = intercept_command(body, ball, theta);
+          break;
+        case ScenarioKind::kBallFollow:  // run_ball_follow
           break;
         case ScenarioKind::kPass: {
           if (held && pass_index < spec.pass_targets_m.size()) {
@@ -313,6 +316,8 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
       out.metrics["sequence_time_s"] = sequence_time_s;
       break;
     }
+    case ScenarioKind::kBallFollow:
+      break;
     case ScenarioKind::kIntercept:
       out.metrics["ball_reached"] = std::isnan(time_to_ball_s) ? 0.0 : 1.0;
       out.metrics["time_to_ball_s"] = time_to_ball_s;

@@ -135,7 +135,7 @@ TEST(Regress, ContentErrorsNameTheKey) {
   EXPECT_EQ(with("\"kp\": 0.5", "\"kpp\": 0.5"), "run.json: controller.pid_xy.kpp: unknown key");
   EXPECT_EQ(with("\"kp\": 0.5", "\"kp\": \"high\""), "run.json: controller.pid_xy.kp: expected a number");
   EXPECT_EQ(with("\"kind\": \"commands\"", "\"kind\": \"dance\""),
-            "run.json: scenario.kind: expected commands, heading_step, goto, intercept or pass");
+            "run.json: scenario.kind: expected commands, heading_step, goto, intercept, pass or ball_follow");
   EXPECT_EQ(with("\"format\": \"kickscope-run/1\"", "\"format\": \"kickscope-run/2\""),
             "run.json: format: expected \"kickscope-run/1\"");
   EXPECT_EQ(with("\"better\": \"lower\"", "\"better\": \"smaller\""),

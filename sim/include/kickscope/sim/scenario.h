@@ -12,6 +12,7 @@
 #include "kickscope/core/result.h"
 #include "kickscope/firmware/robot_controller.h"
 #include "kickscope/sim/ball.h"
+#include "kickscope/sim/ball_follow_scenario.h"
 #include "kickscope/sim/robot_model.h"
 
 namespace kickscope::sim {
@@ -22,6 +23,7 @@ enum class ScenarioKind : uint8_t {
   kGoTo,         ///< go to a point around static obstacles (avoid_obstacles + velocity_to)
   kIntercept,    ///< drive to a rolling ball (intercept_point + velocity_to) until it is at the dribbler
   kPass,         ///< receive a pass, turn to a teammate, pass (pass_speed_mps); the teammate passes back; repeat
+  kBallFollow,   ///< follow a ball on a prescribed path with g_c and g_o (ball_follow_scenario.h)
 };
 
 /// One knot of a command sequence: local velocity (x forward, y left, CCW) from t_s on.
@@ -97,6 +99,9 @@ struct ScenarioSpec {
   std::vector<Vec2> pass_targets_m;
   double pass_tol_m = 0.15;
   double aim_tol_rad = 0.03;  ///< kick only when facing the teammate this well
+
+  // kBallFollow (also uses ball_pos_m, ball_vel_mps and the start pose)
+  BallFollowSpec ball_follow;
 };
 
 /// A local velocity (vx forward m/s, vy left m/s, omega CCW rad/s) at t_s.
