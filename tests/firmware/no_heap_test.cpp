@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "kickscope/firmware/ball_follow.h"
 #include "kickscope/firmware/robot_controller.h"
 #include "kickscope/firmware/team_ai.h"
 
@@ -133,6 +134,24 @@ TEST(no_heap_test, team_ai_tick_allocates_nothing) {
     }
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+TEST(no_heap_test, ball_follow_allocates_nothing) {
+  BallPrediction ball;
+  ball.vel_mps = {1.0f, 0.0f};
+  ball.turn_radps = 1.0f;
+  const long before = g_allocations.load();
+  BallFollowState state;
+  start_ball_follow(state, BallFollowConfig{}, 0.0f, {0.0f, 1.0f}, ball);
+  control::Vec2f robot(0.0f, 1.0f);
+  for (int k = 0; k <= 200; ++k) {
+    const float t = 0.005f * static_cast<float>(k);
+    const FollowInput which = k % 2 == 0 ? FollowInput::kOptimal : FollowInput::kConsensus;
+    robot +=
+        0.005f * ball_follow_command(state, which, t, robot, predicted_ball_pos(ball, t), predicted_ball_vel(ball, t));
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_LT((robot - predicted_ball_pos(ball, 1.0f)).norm(), 0.05f);
 }
 
 }  // namespace
