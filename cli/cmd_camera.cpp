@@ -134,14 +134,19 @@ int cmd_camera(const Args& args) {
       "field", po::value<std::string>(&field_name), "A, B or rcj instead of the log's geometry packet")(
       "hfov", po::value<double>(&hfov_deg)->default_value(hfov_deg), "horizontal field of view, degrees")(
       "tilt", po::value<double>(&tilt_deg)->default_value(tilt_deg), "camera tilt down, degrees")(
-      "cam-height", po::value<double>(&cam_height)->default_value(cam_height), "camera height above the floor, m")(
-      "pixel-noise", po::value<double>(&noise.pixel_sigma)->default_value(noise.pixel_sigma),
+      "cam-height", po::value<double>(&cam_height)->default_value(cam_height, num("%g", cam_height)),
+      "camera height above the floor, m")(
+      "pixel-noise",
+      po::value<double>(&noise.pixel_sigma)->default_value(noise.pixel_sigma, num("%g", noise.pixel_sigma)),
       "gaussian pixel noise, grey levels (sigma)")(
-      "brightness", po::value<double>(&noise.brightness_sigma)->default_value(noise.brightness_sigma),
+      "brightness",
+      po::value<double>(&noise.brightness_sigma)
+          ->default_value(noise.brightness_sigma, num("%g", noise.brightness_sigma)),
       "per-frame brightness drift, grey levels (sigma)")(
-      "contrast", po::value<double>(&noise.contrast_sigma)->default_value(noise.contrast_sigma),
+      "contrast",
+      po::value<double>(&noise.contrast_sigma)->default_value(noise.contrast_sigma, num("%g", noise.contrast_sigma)),
       "per-frame contrast drift (sigma of the gain)")(
-      "vignetting", po::value<double>(&noise.vignetting)->default_value(noise.vignetting),
+      "vignetting", po::value<double>(&noise.vignetting)->default_value(noise.vignetting, num("%g", noise.vignetting)),
       "brightness loss in the corners, 0..1")("max-frames", po::value<int>(&max_frames)->default_value(0),
                                               "stop after this many frames (0: no limit)")(
       "log", po::value<std::string>(&log_path), "SSL log (.log or .log.gz)");

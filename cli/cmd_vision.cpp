@@ -116,19 +116,21 @@ int cmd_vision(const Args& args) {
       "morph", po::value<int>(&morphology)->default_value(morphology), "opening+closing kernel side, pixels (0: none)")(
       "hfov", po::value<double>(&hfov_deg)->default_value(hfov_deg), "horizontal field of view, degrees")(
       "tilt", po::value<double>(&tilt_deg)->default_value(tilt_deg), "camera tilt down, degrees")(
-      "cam-height", po::value<double>(&cam_height)->default_value(cam_height), "camera height above the floor, m")(
-      "json", po::bool_switch(&json), "one JSON object per frame")("csv", po::bool_switch(&csv), "CSV with header")(
+      "cam-height", po::value<double>(&cam_height)->default_value(cam_height, fmt("%g", cam_height)),
+      "camera height above the floor, m")("json", po::bool_switch(&json), "one JSON object per frame")(
+      "csv", po::bool_switch(&csv), "CSV with header")(
       "out-csv", po::value<std::string>(&out_csv),
       "write the found targets as a ball tracking CSV (timestamp,position_x,position_y in mm)")(
       "poses", po::value<std::string>(&poses_path),
       "frames.csv from `kickscope camera`: frame times and robot poses, so --out-csv is in the field frame")(
       "fps", po::value<double>(&fps)->default_value(fps), "without --poses: frame rate for the timestamps")(
-      "target-height", po::value<double>(&target_height)->default_value(target_height),
+      "target-height", po::value<double>(&target_height)->default_value(target_height, fmt("%g", target_height)),
       "height of the target's centre above the floor, m (placing it for --out-csv; default: a golf ball)")(
       "scan", po::bool_switch(&scan_mode), "wall detection into a pseudo laser scan instead of --hsv")(
       "step", po::value<int>(&step)->default_value(step), "--scan: image columns per ray")(
-      "max-range", po::value<double>(&max_range)->default_value(max_range), "--scan: longest range reported, m")(
-      "frame", po::value<std::vector<std::string>>(&files), "image files (PNG, JPEG)");
+      "max-range", po::value<double>(&max_range)->default_value(max_range, fmt("%g", max_range)),
+      "--scan: longest range reported, m")("frame", po::value<std::vector<std::string>>(&files),
+                                           "image files (PNG, JPEG)");
   po::positional_options_description pos;
   pos.add("frame", -1);
   po::variables_map vm;
