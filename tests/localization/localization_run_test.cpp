@@ -34,7 +34,7 @@ TEST_P(localization_run_test, converges_from_half_a_metre_and_30_degrees_off) {
   ASSERT_EQ(r.samples.size(), 300u);  // 20 Hz for 15 s
   // The belief starts where the spec says.
   const LocalizationSample& first = r.samples.front();
-  EXPECT_NEAR(std::hypot(first.odometry.x_m - first.truth.x_m, first.odometry.y_m - first.truth.y_m), 0.5, 0.05);
+  EXPECT_NEAR((first.odometry.pos_m - first.truth.pos_m).norm(), 0.5, 0.05);
   ASSERT_FALSE(std::isnan(r.convergence_time_s));
   EXPECT_LT(r.convergence_time_s, 8.0);
   EXPECT_LT(r.mad_x_m, 0.015);
@@ -55,7 +55,7 @@ TEST(localization_run_without_filter_updates_test, simulated_scan_has_noise_drop
   spec.range_sigma_fraction = 0.0;
   const vision::WallMap map = vision::make_wall_map(spec.field);
   Rng rng(3);
-  const vision::Pose2 pose{0.0, 0.0, 0.0};
+  const vision::Pose2 pose{Vec2(0.0, 0.0), 0.0};
   // A robot 0.5 m ahead blocks the forward ray.
   const vision::PseudoScan blocked = simulate_scan(map, pose, {Vec2(0.5, 0.0)}, 0.09, spec, 0.0, rng);
   ASSERT_EQ(blocked.rays.size(), 72u);

@@ -18,15 +18,15 @@ PseudoScan true_scan(const WallMap& map, const Pose2& pose, int n, double max_ra
   scan.max_range_m = max_range_m;
   for (int k = 0; k < n; ++k) {
     const double b = -kPi + 2.0 * kPi * k / n;
-    scan.rays.push_back({b, cast_ray(map, Vec2(pose.x_m, pose.y_m), pose.theta_rad + b, max_range_m)});
+    scan.rays.push_back({b, cast_ray(map, pose.pos_m, pose.theta_rad + b, max_range_m)});
   }
   return scan;
 }
 
 TEST(particle_filter_test, compose_moves_in_the_robot_frame) {
-  const Pose2 p = compose({1.0, 2.0, 0.5 * kPi}, {0.3, 0.1, 0.2});
-  EXPECT_NEAR(p.x_m, 1.0 - 0.1, 1e-12);
-  EXPECT_NEAR(p.y_m, 2.0 + 0.3, 1e-12);
+  const Pose2 p = compose({Vec2(1.0, 2.0), 0.5 * kPi}, {0.3, 0.1, 0.2});
+  EXPECT_NEAR(p.pos_m.x(), 1.0 - 0.1, 1e-12);
+  EXPECT_NEAR(p.pos_m.y(), 2.0 + 0.3, 1e-12);
   EXPECT_NEAR(p.theta_rad, 0.5 * kPi + 0.2, 1e-12);
 }
 
@@ -35,14 +35,14 @@ TEST(particle_filter_test, motion_model_mean_is_the_odometry_and_spread_grows_wi
   ParticleFilterConfig config;
   config.num_particles = 20000;
   ParticleFilter pf(map, config);
-  const Pose2 start{0.5, -0.5, 0.3};
+  const Pose2 start{Vec2(0.5, -0.5), 0.3};
   pf.init_around(start, 0.0, 0.0);
   const OdometryDelta delta{0.2, -0.1, 0.15};
   pf.predict(delta);
   const Pose2 expected = compose(start, delta);
   const Pose2 mean = pf.estimate();
-  EXPECT_NEAR(mean.x_m, expected.x_m, 2e-3);
-  EXPECT_NEAR(mean.y_m, expected.y_m, 2e-3);
+  EXPECT_NEAR(mean.pos_m.x(), expected.pos_m.x(), 2e-3);
+  EXPECT_NEAR(mean.pos_m.y(), expected.pos_m.y(), 2e-3);
   EXPECT_NEAR(mean.theta_rad, expected.theta_rad, 2e-3);
   // Per-axis translation sigma: 0.1 * |d| + 0.02 * |dtheta|; heading: 0.1 * |dtheta| + 0.2 * |d|.
   const double d = std::hypot(0.2, 0.1);
@@ -97,14 +97,14 @@ TEST(particle_filter_test, measurement_model_prefers_the_true_pose) {
   for (const FieldGeometry& f : {ssl_2024::division_b(), rcj_2024::soccer_field()}) {
     const WallMap map = make_wall_map(f);
     ParticleFilter pf(map, ParticleFilterConfig{});
-    const Pose2 truth{0.3 * f.half_length(), -0.2 * f.half_width(), 0.7};
+    const Pose2 truth{Vec2(0.3 * f.half_length(), -0.2 * f.half_width()), 0.7};
     const PseudoScan scan = true_scan(map, truth, 72, 8.0);
     const double at_truth = pf.scan_log_likelihood(truth, scan);
-    for (const Pose2& off :
-         {Pose2{truth.x_m + 0.1, truth.y_m, truth.theta_rad}, Pose2{truth.x_m, truth.y_m - 0.05, truth.theta_rad},
-          Pose2{truth.x_m, truth.y_m, truth.theta_rad + 0.1}, Pose2{-truth.x_m, truth.y_m, truth.theta_rad}}) {
+    const Vec2 t = truth.pos_m;
+    for (const Pose2& off : {Pose2{t + Vec2(0.1, 0.0), truth.theta_rad}, Pose2{t + Vec2(0.0, -0.05), truth.theta_rad},
+                             Pose2{t, truth.theta_rad + 0.1}, Pose2{Vec2(-t.x(), t.y()), truth.theta_rad}}) {
       EXPECT_GT(at_truth, pf.scan_log_likelihood(off, scan) + 1.0)
-          << to_string(f.kind) << " " << off.x_m << " " << off.y_m << " " << off.theta_rad;
+          << to_string(f.kind) << " " << off.pos_m.transpose() << " " << off.theta_rad;
     }
   }
 }
@@ -114,7 +114,7 @@ TEST(particle_filter_test, update_concentrates_weight_and_resamples) {
   ParticleFilterConfig config;
   config.num_particles = 500;
   ParticleFilter pf(map, config);
-  const Pose2 truth{0.2, 0.1, 0.3};
+  const Pose2 truth{Vec2(0.2, 0.1), 0.3};
   pf.init_around(truth, 0.2, 0.3);
   const double spread_before = pf.covariance().trace();
   EXPECT_NEAR(pf.effective_sample_size(), 500.0, 1e-6);
@@ -131,7 +131,7 @@ TEST(particle_filter_test, update_concentrates_weight_and_resamples) {
   for (ScanRay& r : empty.rays) r.range_m = 0.0;
   EXPECT_FALSE(pf.update(empty));
   EXPECT_EQ(pf.particles().size(), before.size());
-  EXPECT_EQ(pf.particles()[7].pose.x_m, before[7].pose.x_m);
+  EXPECT_EQ(pf.particles()[7].pose.pos_m, before[7].pose.pos_m);
 }
 
 TEST(particle_filter_test, same_seed_same_particles) {
@@ -142,7 +142,7 @@ TEST(particle_filter_test, same_seed_same_particles) {
   a.predict({0.1, 0.0, 0.1});
   b.predict({0.1, 0.0, 0.1});
   for (size_t i = 0; i < a.particles().size(); ++i) {
-    EXPECT_EQ(a.particles()[i].pose.x_m, b.particles()[i].pose.x_m);
+    EXPECT_EQ(a.particles()[i].pose.pos_m, b.particles()[i].pose.pos_m);
     EXPECT_EQ(a.particles()[i].pose.theta_rad, b.particles()[i].pose.theta_rad);
   }
 }
@@ -153,7 +153,7 @@ TEST(particle_filter_test, global_init_covers_the_field) {
   ParticleFilter pf(map, ParticleFilterConfig{});
   pf.init_global();
   for (const Particle& p : pf.particles()) {
-    EXPECT_TRUE(f.wall_area().contains(Vec2(p.pose.x_m, p.pose.y_m)));
+    EXPECT_TRUE(f.wall_area().contains(p.pose.pos_m));
   }
   const Eigen::Matrix3d cov = pf.covariance();
   // Uniform over 10.4 m: variance 10.4^2 / 12 = 9.0.

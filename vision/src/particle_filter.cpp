@@ -20,7 +20,7 @@ double wrap(double a) {
 
 Pose2 compose(const Pose2& pose, const OdometryDelta& delta) {
   const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
-  return {pose.x_m + c * delta.dx_m - s * delta.dy_m, pose.y_m + s * delta.dx_m + c * delta.dy_m,
+  return {pose.pos_m + Vec2(c * delta.dx_m - s * delta.dy_m, s * delta.dx_m + c * delta.dy_m),
           wrap(pose.theta_rad + delta.dtheta_rad)};
 }
 
@@ -72,7 +72,7 @@ Pose2 ParticleFilter::random_pose() {
   const Rect& b = map_.bounds;
   const double x = b.min_m.x() + uniform() * (b.max_m.x() - b.min_m.x());
   const double y = b.min_m.y() + uniform() * (b.max_m.y() - b.min_m.y());
-  return {x, y, wrap(kTwoPi * uniform())};
+  return {Vec2(x, y), wrap(kTwoPi * uniform())};
 }
 
 void ParticleFilter::init_global() {
@@ -89,8 +89,8 @@ void ParticleFilter::init_around(const Pose2& mean, double sigma_xy_m, double si
   const auto n = static_cast<size_t>(config_.num_particles);
   particles_.assign(n, Particle{});
   for (Particle& p : particles_) {
-    p.pose.x_m = mean.x_m + sigma_xy_m * normal();
-    p.pose.y_m = mean.y_m + sigma_xy_m * normal();
+    const double dx = sigma_xy_m * normal();
+    p.pose.pos_m = mean.pos_m + Vec2(dx, sigma_xy_m * normal());
     p.pose.theta_rad = wrap(mean.theta_rad + sigma_theta_rad * normal());
     p.weight = 1.0 / static_cast<double>(n);
   }
@@ -125,7 +125,7 @@ double ParticleFilter::scan_log_likelihood(const Pose2& pose, const PseudoScan& 
     if (!(r.range_m > 0.0)) continue;
     if (k++ % stride != 0) continue;
     const double bx = r.range_m * std::cos(r.bearing_rad), by = r.range_m * std::sin(r.bearing_rad);
-    const Vec2 end(pose.x_m + c * bx - s * by, pose.y_m + s * bx + c * by);
+    const Vec2 end = pose.pos_m + Vec2(c * bx - s * by, s * bx + c * by);
     const double dist = grid_.at(end);
     sum += std::log(norm_hit * std::exp(-dist * dist * inv_two_var) + rand_term);
   }
@@ -178,8 +178,9 @@ void ParticleFilter::resample() {
   last_random_ = 0;
   for (size_t m = 0; m < n; ++m) {
     if (config_.recovery_fraction > 0.0 && uniform() < config_.recovery_fraction) {
-      next[m].pose = {centre.x_m + config_.recovery_sigma_xy_m * normal(),
-                      centre.y_m + config_.recovery_sigma_xy_m * normal(),
+      const double dx = config_.recovery_sigma_xy_m * normal();
+      const double dy = config_.recovery_sigma_xy_m * normal();
+      next[m].pose = {centre.pos_m + Vec2(dx, dy),
                       wrap(centre.theta_rad + config_.recovery_sigma_theta_rad * normal())};
       next[m].injected = true;
     } else if (p_random > 0.0 && uniform() < p_random) {
@@ -198,14 +199,14 @@ Pose2 ParticleFilter::estimate() const {
   double x = 0.0, y = 0.0, c = 0.0, s = 0.0, total = 0.0;
   for (const Particle& p : particles_) {
     if (p.injected) continue;
-    x += p.weight * p.pose.x_m;
-    y += p.weight * p.pose.y_m;
+    x += p.weight * p.pose.pos_m.x();
+    y += p.weight * p.pose.pos_m.y();
     c += p.weight * std::cos(p.pose.theta_rad);
     s += p.weight * std::sin(p.pose.theta_rad);
     total += p.weight;
   }
   if (!(total > 0.0)) return {};
-  return {x / total, y / total, std::atan2(s, c)};
+  return {Vec2(x / total, y / total), std::atan2(s, c)};
 }
 
 Eigen::Matrix3d ParticleFilter::covariance() const {
@@ -214,7 +215,8 @@ Eigen::Matrix3d ParticleFilter::covariance() const {
   double total = 0.0;
   for (const Particle& p : particles_) {
     if (p.injected) continue;
-    const Eigen::Vector3d d(p.pose.x_m - m.x_m, p.pose.y_m - m.y_m, wrap(p.pose.theta_rad - m.theta_rad));
+    const Vec2 dp = p.pose.pos_m - m.pos_m;
+    const Eigen::Vector3d d(dp.x(), dp.y(), wrap(p.pose.theta_rad - m.theta_rad));
     cov += p.weight * d * d.transpose();
     total += p.weight;
   }

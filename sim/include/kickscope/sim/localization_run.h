@@ -109,7 +109,7 @@ inline vision::PseudoScan simulate_scan(const vision::WallMap& map, const vision
   scan.max_range_m = spec.max_range_m;
   const bool full_circle = spec.fov_rad >= 2.0 * std::numbers::pi - 1e-9;
   const int n = std::max(1, spec.scan_rays);
-  const Vec2 origin(pose.x_m, pose.y_m);
+  const Vec2 origin = pose.pos_m;
   for (int k = 0; k < n; ++k) {
     const double bearing = full_circle ? -std::numbers::pi + 2.0 * std::numbers::pi * k / n
                                        : (n == 1 ? 0.0 : -0.5 * spec.fov_rad + spec.fov_rad * k / (n - 1));
@@ -175,8 +175,7 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
   // The filter's belief at the start: the truth moved by start_offset_m (along +x then rotated by a seeded angle)
   // and start_heading_offset_rad.
   const double offset_dir = rng.uniform(0.0, 2.0 * std::numbers::pi);
-  const vision::Pose2 believed{body.pos_m.x() + spec.start_offset_m * std::cos(offset_dir),
-                               body.pos_m.y() + spec.start_offset_m * std::sin(offset_dir),
+  const vision::Pose2 believed{body.pos_m + spec.start_offset_m * Vec2(std::cos(offset_dir), std::sin(offset_dir)),
                                detail::wrap_pi(body.theta_rad + spec.start_heading_offset_rad)};
   vision::ParticleFilterConfig fc = spec.filter;
   vision::ParticleFilter filter(map, fc);
@@ -208,7 +207,7 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
         dead_reckoning = vision::compose(dead_reckoning, pending);
         pending = {};
         odo_theta = 0.0;
-        const vision::Pose2 truth{body.pos_m.x(), body.pos_m.y(), body.theta_rad};
+        const vision::Pose2 truth{body.pos_m, body.theta_rad};
         filter.update(simulate_scan(map, truth, occluders, occluder_r, spec, t, scan_rng));
         out.samples.push_back({t, truth, filter.estimate(), dead_reckoning});
       }
@@ -233,9 +232,7 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
     step_robot(body, params, drive, setpoints, spec.physics_dt_s);
   }
 
-  const auto pos_err = [](const LocalizationSample& s) {
-    return std::hypot(s.estimate.x_m - s.truth.x_m, s.estimate.y_m - s.truth.y_m);
-  };
+  const auto pos_err = [](const LocalizationSample& s) { return (s.estimate.pos_m - s.truth.pos_m).norm(); };
   const auto head_err = [](const LocalizationSample& s) {
     return std::abs(detail::wrap_pi(s.estimate.theta_rad - s.truth.theta_rad));
   };
@@ -249,7 +246,8 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
   double sx = 0.0, sy = 0.0, sx_all = 0.0, sy_all = 0.0, sth = 0.0;
   for (size_t i = 0; i < out.samples.size(); ++i) {
     const LocalizationSample& s = out.samples[i];
-    const double ex = std::abs(s.estimate.x_m - s.truth.x_m), ey = std::abs(s.estimate.y_m - s.truth.y_m);
+    const Vec2 err = (s.estimate.pos_m - s.truth.pos_m).cwiseAbs();
+    const double ex = err.x(), ey = err.y();
     sx_all += ex;
     sy_all += ey;
     if (i >= first_good) {
@@ -265,7 +263,7 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
     const LocalizationSample& last = out.samples.back();
     out.final_pos_error_m = pos_err(last);
     out.final_heading_error_rad = head_err(last);
-    out.odometry_final_pos_error_m = std::hypot(last.odometry.x_m - last.truth.x_m, last.odometry.y_m - last.truth.y_m);
+    out.odometry_final_pos_error_m = (last.odometry.pos_m - last.truth.pos_m).norm();
   }
   if (first_good < out.samples.size()) {
     const auto n = static_cast<double>(out.samples.size() - first_good);

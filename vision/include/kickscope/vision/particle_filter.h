@@ -11,17 +11,11 @@
 
 #include <Eigen/Core>
 
+#include "kickscope/vision/camera.h"  // Pose2: field-frame pose (metres, heading CCW from +x)
 #include "kickscope/vision/pseudo_scan.h"
 #include "kickscope/vision/wall_map.h"
 
 namespace kickscope::vision {
-
-/// A pose in the field frame: metres, heading CCW from +x in radians.
-struct Pose2 {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double theta_rad = 0.0;
-};
 
 /// An odometry increment in the robot frame at the start of the step (x forward, y left, CCW).
 struct OdometryDelta {
