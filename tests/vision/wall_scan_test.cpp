@@ -31,7 +31,12 @@ struct ScanCase {
   FieldGeometry field;
 };
 
-TEST(WallScan, RangesMatchTheRayCastWall) {
+struct ScanStats {
+  double mean_rel = 0.0;
+  double max_rel = 0.0;
+};
+
+ScanStats check_scans(bool subpixel) {
   const FieldGeometry b = ssl_2024::division_b();
   const FieldGeometry rcj = rcj_2024::soccer_field();
   const std::vector<ScanCase> cases{
@@ -42,6 +47,7 @@ TEST(WallScan, RangesMatchTheRayCastWall) {
   const LightingNoise noise{4.0, 0.04, 3.0, 0.15, 3};
   WallScanOptions options;
   options.max_range_m = 4.5;
+  options.subpixel = subpixel;
   int rays_checked = 0, rays_expected = 0, misses = 0;
   double max_rel = 0.0, sum_rel = 0.0, max_abs_m = 0.0;
   uint64_t frame = 0;
@@ -54,7 +60,7 @@ TEST(WallScan, RangesMatchTheRayCastWall) {
     if (c.field.kind == FieldKind::kRoboCupJunior) camera.mount.height_m = 0.2;  // taller robots, 0.22 m walls
     const RenderedFrame f = render_view(scene, camera, c.pose, noise, frame++);
     const PseudoScan scan = wall_scan(f.bgr, camera, options, 1.5);
-    ASSERT_EQ(scan.rays.size(), 80u);
+    EXPECT_EQ(scan.rays.size(), 80u);
     EXPECT_EQ(scan.t_s, 1.5);
     EXPECT_EQ(scan.max_range_m, 4.5);
     const Rect w = c.field.wall_area();
@@ -70,7 +76,8 @@ TEST(WallScan, RangesMatchTheRayCastWall) {
       }
       const double err = std::abs(r.range_m - truth_m);
       EXPECT_LT(err, std::max(0.03, 0.05 * truth_m))
-          << "pose " << c.pose.pos_m.transpose() << " theta " << c.pose.theta_rad << " bearing " << r.bearing_rad << " scan " << r.range_m << " truth " << truth_m;
+          << "pose " << c.pose.pos_m.transpose() << " theta " << c.pose.theta_rad << " bearing " << r.bearing_rad
+          << " scan " << r.range_m << " truth " << truth_m;
       max_rel = std::max(max_rel, err / truth_m);
       max_abs_m = std::max(max_abs_m, err);
       sum_rel += err / truth_m;
@@ -79,9 +86,19 @@ TEST(WallScan, RangesMatchTheRayCastWall) {
   }
   EXPECT_GE(rays_checked, rays_expected * 9 / 10);
   std::printf(
-      "wall scan over %zu rendered frames (640x480, noise): %d rays with a return, %d expected within "
+      "wall scan%s over %zu rendered frames (640x480, noise): %d rays with a return, %d expected within "
       "0.9 max range, %d without return; range error mean %.2f %%, max %.2f %% (max %.3f m)\n",
-      cases.size(), rays_checked, rays_expected, misses, 100.0 * sum_rel / rays_checked, 100.0 * max_rel, max_abs_m);
+      subpixel ? " (sub-pixel edge)" : " (whole-pixel edge)", cases.size(), rays_checked, rays_expected, misses,
+      100.0 * sum_rel / rays_checked, 100.0 * max_rel, max_abs_m);
+  return ScanStats{sum_rel / rays_checked, max_rel};
+}
+
+TEST(WallScan, RangesMatchTheRayCastWall) {
+  const ScanStats whole = check_scans(false);
+  const ScanStats sub = check_scans(true);
+  // The sub-pixel edge helps most where one row is many centimetres of floor.
+  EXPECT_LT(sub.mean_rel, whole.mean_rel);
+  EXPECT_LT(sub.max_rel, whole.max_rel);
 }
 
 TEST(WallScan, ARobotInFrontReturnsItsDistanceAndBlankImagesNothing) {

@@ -21,6 +21,9 @@ struct WallScanOptions {
   /// The edge needs this many wall pixels at and above it and this many floor pixels below it in the column.
   int confirm_px = 2;
   double max_range_m = 6.0;
+  /// Refine the edge to a fraction of a row from the pixel values across it (camera pixels average the light
+  /// over their area, so the pixel the edge runs through is a mix of wall and floor).
+  bool subpixel = true;
 };
 
 /// One ray per group of `column_step_px` columns, left to right (bearings decreasing). In each column the
