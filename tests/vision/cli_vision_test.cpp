@@ -158,6 +158,35 @@ TEST(CliVision, ScanOfTheWallFixtureMatchesTheRayCast) {
   EXPECT_GE(returns, 30);
 }
 
+TEST(CliVision, OutCsvInTheRobotFrameAndPoseErrors) {
+  TempDir dir;
+  const std::string det = dir.file("det.csv");
+  const std::string orange = " --hsv 5,120,80 22,255,255";
+  // The fixture's ball at (3.2, 1.3) seen from (2.5, 1.0) facing 0.1 rad: (0.727, 0.229) m in the robot frame.
+  const auto r = run_kickscope("vision " + fixture("no_beacon.png") + " " + fixture("beacon_violet.png") + orange +
+                               " --fps 30 --out-csv '" + det + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto frames = csv::read_tracking_csv(det, "");
+  ASSERT_TRUE(frames.ok()) << frames.error().message;
+  ASSERT_EQ(frames->size(), 1u);  // no_beacon.png faces away from the ball
+  EXPECT_NEAR((*frames)[0].t_capture_s, 1.0 / 30.0, 1e-6);
+  ASSERT_EQ((*frames)[0].balls.size(), 1u);
+  const Vec2 p = (*frames)[0].balls[0].pos_m;
+  const Vec2 truth(0.7 * std::cos(0.1) + 0.3 * std::sin(0.1), -0.7 * std::sin(0.1) + 0.3 * std::cos(0.1));
+  EXPECT_LT((p - truth).norm(), 0.05) << p.transpose();
+  // truth.csv has poses but no times: not a frames.csv.
+  const auto bad = run_kickscope("vision " + fixture("beacon_violet.png") + orange + " --out-csv '" + det +
+                                 "' --poses " + fixture("truth.csv"));
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_EQ(bad.err, kData + "truth.csv:1: need the columns file, t_s, robot_x_m, robot_y_m, robot_theta_rad\n");
+  std::ofstream(dir.file("frames.csv")) << "frame,t_s,file,robot_x_m,robot_y_m,robot_theta_rad\n"
+                                        << "0,12.5,other.png,0,0,0\n";
+  const auto missing = run_kickscope("vision " + fixture("beacon_violet.png") + orange + " --out-csv '" + det +
+                                     "' --poses '" + dir.file("frames.csv") + "'");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(missing.err, kData + "beacon_violet.png: no pose for this frame in " + dir.file("frames.csv") + "\n");
+}
+
 TEST(CliCamera, RendersASimulatedLogAndTheDetectionsImportBack) {
   TempDir dir;
   const std::string log = dir.file("m.log");
