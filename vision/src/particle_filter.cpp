@@ -111,9 +111,7 @@ void ParticleFilter::predict(const OdometryDelta& delta) {
 
 double ParticleFilter::scan_log_likelihood(const Pose2& pose, const PseudoScan& scan) const {
   const double max_range = scan.max_range_m > 0.0 ? scan.max_range_m : 10.0;
-  const double norm_hit = config_.z_hit / (std::sqrt(kTwoPi) * config_.sigma_hit_m);
   const double rand_term = config_.z_rand / max_range;
-  const double inv_two_var = 1.0 / (2.0 * config_.sigma_hit_m * config_.sigma_hit_m);
   size_t returns = 0;
   for (const ScanRay& r : scan.rays) returns += r.range_m > 0.0 ? 1 : 0;
   if (returns == 0) return 0.0;
@@ -127,7 +125,9 @@ double ParticleFilter::scan_log_likelihood(const Pose2& pose, const PseudoScan& 
     const double bx = r.range_m * std::cos(r.bearing_rad), by = r.range_m * std::sin(r.bearing_rad);
     const Vec2 end = pose.pos_m + Vec2(c * bx - s * by, s * bx + c * by);
     const double dist = grid_.at(end);
-    sum += std::log(norm_hit * std::exp(-dist * dist * inv_two_var) + rand_term);
+    const double sigma = config_.sigma_hit_m + config_.sigma_hit_fraction * r.range_m;
+    const double norm_hit = config_.z_hit / (std::sqrt(kTwoPi) * sigma);
+    sum += std::log(norm_hit * std::exp(-dist * dist / (2.0 * sigma * sigma)) + rand_term);
   }
   return sum;
 }

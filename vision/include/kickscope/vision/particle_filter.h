@@ -43,9 +43,11 @@ struct ParticleFilterConfig {
   double trans_per_rot = 0.02;  ///< m per rad
   double rot_per_rot = 0.1;
   double rot_per_trans = 0.2;  ///< rad per m
-  /// Likelihood field (Probabilistic Robotics 6.4): p = z_hit * N(d; 0, sigma_hit) + z_rand / max_range per ray
-  /// with a return; rays without one (range <= 0) are not used.
+  /// Likelihood field (Probabilistic Robotics 6.4): p = z_hit * N(d; 0, sigma) + z_rand / max_range per ray with
+  /// a return, sigma = sigma_hit_m + sigma_hit_fraction * range (a camera's range error grows with distance); rays
+  /// without a return (range <= 0) are not used.
   double sigma_hit_m = 0.03;
+  double sigma_hit_fraction = 0.0;
   double z_hit = 0.9;
   double z_rand = 0.1;
   int max_rays = 36;  ///< rays used per update, evenly picked from the scan
