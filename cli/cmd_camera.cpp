@@ -293,6 +293,11 @@ int cmd_camera(const Args& args) {
     std::fprintf(stderr, "%s: no geometry packet in the log (use --field A|B|rcj)\n", log_path.c_str());
     return kExitInputProblems;
   }
+  if (seen == 0) {
+    std::fprintf(stderr, "%s: %s %u is in no detection frame\n", log_path.c_str(),
+                 std::string(to_string(robot->team)).c_str(), robot->id);
+    return kExitInputProblems;
+  }
   std::printf("%s: %lld frames to %s (%s %u seen in %lld of %lld frames of camera %u)\n", log_path.c_str(),
               static_cast<long long>(written), out_dir.c_str(), std::string(to_string(robot->team)).c_str(), robot->id,
               static_cast<long long>(seen), static_cast<long long>(ticks), reference_camera.value_or(0));

@@ -271,6 +271,11 @@ TEST(CliCamera, BadArguments) {
     EXPECT_EQ(r.exit_code, c.code) << c.args;
     EXPECT_EQ(r.err, c.err) << c.args;
   }
+  const std::string log = dir.file("m.log");
+  ASSERT_EQ(run_kickscope("sim --duration 1 --players 2 --out '" + log + "'").exit_code, 0);
+  const auto absent = run_kickscope("camera '" + log + "' --robot blue:7 --out '" + dir.file("absent") + "'");
+  EXPECT_EQ(absent.exit_code, 1);
+  EXPECT_EQ(absent.err, log + ": blue 7 is in no detection frame\n");
   const auto missing = run_kickscope("camera '" + dir.file("none.log") + "' --robot blue:3" + out);
   EXPECT_EQ(missing.exit_code, 3);
   EXPECT_FALSE(missing.err.empty());
