@@ -74,6 +74,38 @@ TEST(Beacon, FoundInRenderedFramesNearTheTrueCentre) {
       frames, sum_err_px / frames, max_err_px, max_bearing_err_deg);
 }
 
+TEST(Beacon, HeavyLightingDrift) {
+  const Scene scene = beacon_scene();
+  const Camera camera = default_camera(320, 240);
+  const Vec3 target = beacon_center(scene, scene.beacons[0]);
+  // Brightness drift sigma 40 grey levels, contrast 0.1, pixel noise 8, vignetting 0.3; a grid of poses over
+  // the field, each looking at the beacon and 0.4 rad either side of it.
+  const LightingNoise noise{40.0, 0.1, 8.0, 0.3, 9};
+  int visible = 0, found = 0;
+  double max_err = 0.0;
+  uint64_t frame_index = 0;
+  for (double x = -3.5; x <= 3.5; x += 1.75) {
+    for (double y = -2.5; y <= 2.5; y += 1.25) {
+      for (double offset : {-0.4, 0.0, 0.4}) {
+        Pose2 pose{Vec2(x, y), 0.0};
+        pose.theta_rad = bearing_to(pose, target.head<2>()) + offset;
+        const RenderedFrame f = render_view(scene, camera, pose, noise, frame_index++);
+        if (!f.beacons[0].visible()) continue;
+        ++visible;
+        const BlobDetection d = find_beacon(f.bgr, kViolet, {}, camera);
+        if (!d.found) continue;
+        ++found;
+        max_err = std::max(max_err, (Vec2(d.cx_px, d.cy_px) - f.beacons[0].center_px).norm());
+      }
+    }
+  }
+  EXPECT_GE(visible, 40);
+  EXPECT_GE(found * 100, visible * 95);
+  EXPECT_LT(max_err, 1.5);
+  std::printf("heavy lighting drift: beacon found in %d of %d frames where it is visible, max error %.2f px\n", found,
+              visible, max_err);
+}
+
 TEST(Beacon, RejectsFramesWithoutIt) {
   Scene scene = beacon_scene();
   const Camera camera = default_camera(320, 240);
