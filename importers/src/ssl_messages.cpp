@@ -182,7 +182,9 @@ void geometry_from_pb(const ::SSL_GeometryData& g, GeometryPacket& out) {
       f.has_boundary_width_goal_line() ? mm_to_m(f.boundary_width_goal_line()) : fg.boundary_width_m;
   fg.kind = classify_field(fg);
   // Optional sizes: when absent, take the rule-book value of the recognised division.
-  const FieldGeometry rules = fg.kind == FieldKind::kSslDivisionA ? ssl_2024::division_a() : ssl_2024::division_b();
+  const FieldGeometry rules = fg.kind == FieldKind::kSslDivisionA    ? ssl_2024::division_a()
+                              : fg.kind == FieldKind::kRoboCupJunior ? rcj_2024::soccer_field()
+                                                                     : ssl_2024::division_b();
   fg.defense_depth_m = f.has_penalty_area_depth() ? mm_to_m(f.penalty_area_depth()) : rules.defense_depth_m;
   fg.defense_width_m = f.has_penalty_area_width() ? mm_to_m(f.penalty_area_width()) : rules.defense_width_m;
   fg.center_circle_radius_m =
@@ -654,6 +656,8 @@ FieldKind classify_field(const FieldGeometry& field) {
   const FieldGeometry b = ssl_2024::division_b();
   if (near(field.length_m, a.length_m) && near(field.width_m, a.width_m)) return FieldKind::kSslDivisionA;
   if (near(field.length_m, b.length_m) && near(field.width_m, b.width_m)) return FieldKind::kSslDivisionB;
+  const FieldGeometry j = rcj_2024::soccer_field();
+  if (near(field.length_m, j.length_m) && near(field.width_m, j.width_m)) return FieldKind::kRoboCupJunior;
   return FieldKind::kFromLog;
 }
 

@@ -241,6 +241,7 @@ void RcjWorld::step_ball(double t_s, double dt_s, RcjStepEvents& events) {
     }
     if (holder) continue;
     if (!holder_ && mouth && r.command.dribbler_duty >= robot_.dribbler_min_duty &&
+        std::abs(r.omega_radps) <= robot_.dribbler_lose_omega_radps &&
         (ball_.vel_mps - contact_vel).norm() < robot_.dribbler_capture_mps) {
       holder_ = i;
       if (!r.ball_contact) events.touches.push_back({i, false, ball_.vel_mps});

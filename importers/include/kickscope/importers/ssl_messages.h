@@ -46,7 +46,7 @@ std::string encode_tracker(const TrackedFrame& frame);
 std::string encode_telemetry(std::span<const RobotTelemetry> samples);
 
 /// Geometry from a current-layout geometry packet; FieldGeometry::kind is kFromLog unless it matches a
-/// known division within 10 % (the rules' tolerance).
+/// known field (SSL Division A or B, RoboCupJunior) within 10 % (the rules' tolerance).
 FieldKind classify_field(const FieldGeometry& field);
 
 }  // namespace kickscope::ssl_log
