@@ -182,7 +182,9 @@ void geometry_from_pb(const ::SSL_GeometryData& g, GeometryPacket& out) {
       f.has_boundary_width_goal_line() ? mm_to_m(f.boundary_width_goal_line()) : fg.boundary_width_m;
   fg.kind = classify_field(fg);
   // Optional sizes: when absent, take the rule-book value of the recognised division.
-  const FieldGeometry rules = fg.kind == FieldKind::kSslDivisionA ? ssl_2024::division_a() : ssl_2024::division_b();
+  const FieldGeometry rules = fg.kind == FieldKind::kSslDivisionA    ? ssl_2024::division_a()
+                              : fg.kind == FieldKind::kRoboCupJunior ? rcj_2024::soccer_field()
+                                                                     : ssl_2024::division_b();
   fg.defense_depth_m = f.has_penalty_area_depth() ? mm_to_m(f.penalty_area_depth()) : rules.defense_depth_m;
   fg.defense_width_m = f.has_penalty_area_width() ? mm_to_m(f.penalty_area_width()) : rules.defense_width_m;
   fg.center_circle_radius_m =
@@ -654,6 +656,8 @@ FieldKind classify_field(const FieldGeometry& field) {
   const FieldGeometry b = ssl_2024::division_b();
   if (near(field.length_m, a.length_m) && near(field.width_m, a.width_m)) return FieldKind::kSslDivisionA;
   if (near(field.length_m, b.length_m) && near(field.width_m, b.width_m)) return FieldKind::kSslDivisionB;
+  const FieldGeometry j = rcj_2024::soccer_field();
+  if (near(field.length_m, j.length_m) && near(field.width_m, j.width_m)) return FieldKind::kRoboCupJunior;
   return FieldKind::kFromLog;
 }
 
@@ -741,6 +745,9 @@ Status MessageDecoder::decode_telemetry(std::span<const uint8_t> payload, std::v
     o.est_local_vel = Vec3(s.est_vx(), s.est_vy(), s.est_omega());
     o.battery_v = s.battery_v();
     o.status = static_cast<RobotStatus>(std::min<uint32_t>(s.status(), 3));
+    if (s.has_est_x() && s.has_est_y() && s.has_est_heading()) {
+      o.est_pose = Vec3(s.est_x(), s.est_y(), s.est_heading());
+    }
   }
   return Ok{};
 }
@@ -848,6 +855,11 @@ std::string encode_telemetry(std::span<const RobotTelemetry> samples) {
     o->set_est_omega(static_cast<float>(s.est_local_vel.z()));
     o->set_battery_v(static_cast<float>(s.battery_v));
     o->set_status(static_cast<uint32_t>(s.status));
+    if (s.est_pose) {
+      o->set_est_x(static_cast<float>(s.est_pose->x()));
+      o->set_est_y(static_cast<float>(s.est_pose->y()));
+      o->set_est_heading(static_cast<float>(s.est_pose->z()));
+    }
   }
   return p.SerializeAsString();
 }

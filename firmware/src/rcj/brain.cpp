@@ -19,6 +19,13 @@ control::WheelGeometry rcj_wheels(const RobotGeometry& g) {
   return w;
 }
 
+BallPathConfig ball_path_config(const BrainConfig& config) {
+  BallPathConfig c = config.ball_path;
+  c.half_length_m = 0.5f * config.field_length_m;
+  c.half_width_m = 0.5f * config.field_width_m;
+  return c;
+}
+
 float angle_of(const Vec2f& v) {
   return std::atan2(v.y(), v.x());
 }
@@ -38,6 +45,7 @@ FieldModel field_model(const BrainConfig& config) {
 Brain::Brain(const BrainConfig& config)
     : config_(config),
       field_(field_model(config)),
+      ball_path_(ball_path_config(config)),
       localizer_(field_, config.geometry, config.localizer),
       map_(field_, config.map),
       drive_(config.drive),
@@ -93,12 +101,16 @@ void Brain::update_ball(const Sensors& sensors, const Vec2f& pos, float heading)
       ball_m_ = recent ? Vec2f(ball_m_ + 0.5f * (b - ball_m_)) : b;
       ball_seen_t_s_ = t_s_;
       own_ball_ = true;
+      ever_seen_ball_ = true;
     }
   }
   const bool own_fresh = t_s_ - ball_seen_t_s_ <= config_.ball_memory_s;
   const bool mate_fresh = have_mate_ && t_s_ - mate_t_s_ <= config_.roles.teammate_timeout_s && mate_.ball_valid;
   if (!own_fresh) own_ball_ = false;
-  if (!own_fresh && mate_fresh) ball_m_ = {mate_.ball_x_m, mate_.ball_y_m};
+  if (!own_fresh && mate_fresh) {
+    ball_m_ = {mate_.ball_x_m, mate_.ball_y_m};
+    ever_seen_ball_ = true;
+  }
   estimate_.ball_valid = own_fresh || mate_fresh;
   estimate_.ball_x_m = ball_m_.x();
   estimate_.ball_y_m = ball_m_.y();
@@ -109,12 +121,12 @@ Brain::Motion Brain::approach_ball(const GameState& game, const Vec2f& pos) {
   const Vec2f goal(static_cast<float>(game.attack_sign) * field_.goal_line_x_m, 0.0f);
   const Vec2f ball = ball_m_;
   if (path_.empty() || (ball - path_ball_m_).norm() > 0.05f) {
-    plan_ball_path(pos, ball, goal, config_.ball_path, &path_);
+    plan_ball_path(pos, ball, goal, ball_path_, &path_);
     path_ball_m_ = ball;
   }
   if (!path_.advance(pos)) {
     // Path done: push on through the ball towards the goal.
-    plan_ball_path(pos, ball, goal, config_.ball_path, &path_);
+    plan_ball_path(pos, ball, goal, ball_path_, &path_);
     path_ball_m_ = ball;
     path_.advance(pos);
   }
@@ -122,7 +134,7 @@ Brain::Motion Brain::approach_ball(const GameState& game, const Vec2f& pos) {
   // Face the ball so the camera keeps it; behind the ball that is also facing the goal.
   m.heading_rad = angle_of(ball - pos);
   // Near the ball contact is allowed (and the ball itself is not in the map): no avoidance there.
-  m.avoid = (ball - pos).norm() > config_.ball_path.circle_radius_m + 0.1f;
+  m.avoid = (ball - pos).norm() > ball_path_.circle_radius_m + 0.1f;
   return m;
 }
 
@@ -136,11 +148,21 @@ Brain::Motion Brain::attack(const Sensors& sensors, const GameState& game, const
     m.avoid = false;
     return m;
   }
-  if (estimate_.ball_valid) return approach_ball(game, pos);
-  // Ball unknown: turn on the spot to find it, drifting back towards the middle of the field.
+  if (estimate_.ball_valid) {
+    search_dir_ = 0.0f;
+    return approach_ball(game, pos);
+  }
+  // Ball unknown: turn on the spot towards where it was last seen, drifting back towards the middle.
   path_.clear();
   m.target_m = {0.0f, 0.0f};
-  m.heading_rad = heading + 1.0f;
+  if (search_dir_ == 0.0f) {
+    // Chosen once per search (a bearing recomputed every tick would dither): towards the last sighting.
+    const Vec2f last = ball_m_ - pos;
+    const float bearing =
+        ever_seen_ball_ && last.norm() > 0.05f ? control::wrap_angle_f(angle_of(last) - heading) : 1.0f;
+    search_dir_ = bearing >= 0.0f ? 1.0f : -1.0f;
+  }
+  m.heading_rad = heading + search_dir_;
   m.spin = true;
   return m;
 }
@@ -231,9 +253,16 @@ Actuators Brain::step(const Sensors& sensors, const GameState& game, float dt_s)
             obstacles_[n++] = mate + config_.geometry.radius_m * Vec2f(std::cos(a), std::sin(a));
           }
         }
-        next = avoid_obstacles_circles(pos, m.target_m, std::span<const Vec2f>(obstacles_.data(), n), config_.avoid,
-                                       &field_)
-                   .next_m;
+        const auto pts = std::span<const Vec2f>(obstacles_.data(), n);
+        Vec2f target = m.target_m;
+        // Waypoints on an obstacle cannot be reached: head for the next one (the final point is kept).
+        while (!m.stop_at && path_.size() > 1 && !point_clear(path_.top(), pts, config_.avoid.clearance_m)) {
+          path_.pop();
+          target = path_.top();
+        }
+        const AvoidResult r = avoid_obstacles_circles(pos, target, pts, config_.avoid, &field_, avoid_side_);
+        avoid_side_ = r.side;
+        next = r.next_m;
       }
       const Vec2f to_next = next - pos;
       const float dist = (m.target_m - pos).norm();
@@ -245,6 +274,7 @@ Actuators Brain::step(const Sensors& sensors, const GameState& game, float dt_s)
       } else {
         power = config_.max_power;
       }
+      if (!m.avoid || m.spin) avoid_side_ = AvoidSide::kStraight;
       if (to_next.norm() < 1e-4f) power = 0.0f;
     }
     duties_ = drive_.update(drive_rad, power, m.heading_rad, heading, dt);
