@@ -1,10 +1,15 @@
 // `kickscope import LOG... --db FILE [--config FILE] [-j N]`: decode, analyse and store matches in the database.
+#include <atomic>
 #include <boost/program_options.hpp>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <exception>
 #include <filesystem>
 #include <future>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -20,9 +25,186 @@
 
 namespace kickscope::cli {
 
-/// Reads one log and feeds its vision, referee and tracker records to a MatchAnalyzer, in log order.
-/// Undecodable records are skipped and reported in `problems` ("path:offset: message"); a log that cannot
-/// be opened is an error.
+namespace {
+
+/// One decoded record of the kinds the analysis reads.
+struct DecodedRecord {
+  enum class Kind : uint8_t { kVision, kReferee, kTelemetry, kTracked };
+  Kind kind = Kind::kVision;
+  VisionPacket vision;
+  RefereeMessage referee;
+  std::vector<RobotTelemetry> telemetry;
+  TrackedFrame tracked;
+};
+
+/// Records travel from the decoding thread to the analysis in batches; batches are recycled so their slots keep
+/// their allocations. At most kQueuedBatches are in flight, so memory stays bounded.
+struct DecodedBatch {
+  std::vector<DecodedRecord> records;
+  size_t used = 0;
+};
+
+constexpr size_t kBatchRecords = 128;
+constexpr size_t kQueuedBatches = 8;
+
+/// A hand-over of batches between two threads, holding at most `capacity` (nullptr ends the stream).
+class BatchQueue {
+ public:
+  explicit BatchQueue(size_t capacity) : capacity_(capacity) {}
+  void push(std::unique_ptr<DecodedBatch> batch) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return items_.size() < capacity_; });
+    items_.push_back(std::move(batch));
+    lock.unlock();
+    changed_.notify_all();
+  }
+  std::unique_ptr<DecodedBatch> pop() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return !items_.empty(); });
+    auto batch = std::move(items_.front());
+    items_.pop_front();
+    lock.unlock();
+    changed_.notify_all();
+    return batch;
+  }
+  /// A batch for reuse, or a fresh one when none is free (never waits).
+  std::unique_ptr<DecodedBatch> try_pop() {
+    std::lock_guard lock(mutex_);
+    if (items_.empty()) return std::make_unique<DecodedBatch>();
+    auto batch = std::move(items_.front());
+    items_.pop_front();
+    return batch;
+  }
+
+ private:
+  size_t capacity_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::unique_ptr<DecodedBatch>> items_;
+};
+
+/// Reads and decodes the log (container, protobuf, conversion to SI) in batches: on its own thread for a plain
+/// log, so the analysis thread only analyses; on the caller's thread for a gzip log, whose inflating already
+/// has a thread of its own (a third busy thread costs more in hand-over than it gains on two cores). Problems
+/// ("path:offset: message") are kept in log order.
+class DecodingReader {
+ public:
+  DecodingReader(std::string path, ssl_log::LogReader reader, bool telemetry, bool threaded)
+      : path_(std::move(path)), reader_(std::move(reader)), telemetry_(telemetry) {
+    if (threaded) thread_ = std::thread([this] { run(); });
+  }
+  DecodingReader(const DecodingReader&) = delete;
+  DecodingReader& operator=(const DecodingReader&) = delete;
+  ~DecodingReader() {
+    if (!thread_.joinable()) return;
+    stop_ = true;
+    // Drain until the producer has ended, so it never waits on a full queue that nobody empties.
+    while (!ended_) {
+      if (auto batch = full_.pop(); batch == nullptr) ended_ = true;
+    }
+    thread_.join();
+  }
+
+  /// The next batch, or nullptr at the end of the log. Give it back with recycle().
+  std::unique_ptr<DecodedBatch> next() {
+    if (ended_) return nullptr;
+    if (!thread_.joinable()) {
+      auto batch = free_.try_pop();
+      if (!fill(*batch)) ended_ = true;
+      if (batch->used > 0) return batch;
+      return nullptr;
+    }
+    auto batch = full_.pop();
+    if (batch == nullptr) {
+      ended_ = true;
+      thread_.join();
+      if (failure_) std::rethrow_exception(failure_);
+    }
+    return batch;
+  }
+  void recycle(std::unique_ptr<DecodedBatch> batch) {
+    batch->used = 0;
+    free_.push(std::move(batch));
+  }
+  /// After next() returned nullptr: every problem met, in log order.
+  std::vector<std::string>& problems() { return problems_; }
+
+ private:
+  void run() {
+    try {
+      for (;;) {
+        auto batch = free_.try_pop();
+        const bool more = !stop_ && fill(*batch);
+        if (batch->used > 0) full_.push(std::move(batch));
+        if (!more) break;
+      }
+    } catch (...) {
+      failure_ = std::current_exception();
+    }
+    full_.push(nullptr);
+  }
+
+  /// Decodes records into `batch` until it is full (true) or the log has ended (false).
+  bool fill(DecodedBatch& batch) {
+    while (batch.used < kBatchRecords) {
+      if (!reader_.next(rec_)) {
+        if (reader_.end() != ssl_log::ReadEnd::kEndOfFile && reader_.error()) {
+          problems_.push_back(reader_.error()->message);
+        }
+        return false;
+      }
+      if (batch.used == batch.records.size()) batch.records.emplace_back();
+      DecodedRecord& d = batch.records[batch.used];
+      Status st = Ok{};
+      bool keep = true;
+      switch (rec_.type) {
+        case ssl_log::kVision2010:
+        case ssl_log::kVision2014:
+          d.kind = DecodedRecord::Kind::kVision;
+          st = decoder_.decode_vision(rec_.payload, rec_.type == ssl_log::kVision2010, d.vision);
+          break;
+        case ssl_log::kRefbox2013:
+          d.kind = DecodedRecord::Kind::kReferee;
+          st = decoder_.decode_referee(rec_.payload, d.referee);
+          break;
+        case ssl_log::kKickscopeTelemetry:
+          keep = telemetry_;
+          d.kind = DecodedRecord::Kind::kTelemetry;
+          if (keep) st = decoder_.decode_telemetry(rec_.payload, d.telemetry);
+          break;
+        case ssl_log::kTracker2020:
+          d.kind = DecodedRecord::Kind::kTracked;
+          st = decoder_.decode_tracker(rec_.payload, d.tracked);
+          break;
+        default:
+          keep = false;
+          break;
+      }
+      if (!st) problems_.push_back(path_ + ":" + std::to_string(rec_.offset) + ": " + st.error().message);
+      if (st && keep) ++batch.used;
+    }
+    return true;
+  }
+
+  std::string path_;
+  ssl_log::LogReader reader_;
+  bool telemetry_;
+  ssl_log::MessageDecoder decoder_;
+  ssl_log::Record rec_;
+  BatchQueue full_{kQueuedBatches};
+  BatchQueue free_{kQueuedBatches + 2};  ///< never full: at most kQueuedBatches + 2 batches exist
+  std::vector<std::string> problems_;    ///< written by the decoding thread; read after it has ended
+  std::exception_ptr failure_;
+  std::atomic<bool> stop_{false};
+  bool ended_ = false;
+  std::thread thread_;
+};
+
+}  // namespace
+
+/// Reads one log and feeds its vision, referee and tracker records to a MatchAnalyzer, in log order (see
+/// DecodingReader for the threads). Undecodable records are skipped and reported in `problems`
+/// ("path:offset: message"); a log that cannot be opened is an error.
 /// With a `writer`, tracked samples stream into it as they are taken (memory independent of the log length).
 /// With `extras`, the same pass also feeds the referee statistics and the velocity tracking.
 Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
@@ -30,7 +212,6 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
                                           LogExtras* extras) {
   auto reader = ssl_log::LogReader::open(path);
   if (!reader) return reader.error();
-  ssl_log::MessageDecoder decoder;
   analysis::MatchAnalyzer analyzer(config);
   std::optional<Error> sink_error;
   if (writer != nullptr) {
@@ -39,42 +220,32 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
       if (Status st = writer->add_tracked(s); !st) sink_error = st.error();
     });
   }
-  ssl_log::Record rec;
-  VisionPacket vision;
-  RefereeMessage referee;
-  TrackedFrame tracked;
-  std::vector<RobotTelemetry> telemetry;
-  while (reader->next(rec)) {
-    Status st = Ok{};
-    switch (rec.type) {
-      case ssl_log::kVision2010:
-      case ssl_log::kVision2014:
-        st = decoder.decode_vision(rec.payload, rec.type == ssl_log::kVision2010, vision);
-        if (!st) break;
-        if (vision.geometry) analyzer.add_geometry(*vision.geometry);
-        if (vision.detection) analyzer.add_detection(*vision.detection);
-        if (vision.detection && extras != nullptr) extras->velocity.add_detection(*vision.detection);
-        break;
-      case ssl_log::kRefbox2013:
-        st = decoder.decode_referee(rec.payload, referee);
-        if (st) analyzer.add_referee(referee);
-        if (st && extras != nullptr) extras->referee.add(referee);
-        break;
-      case ssl_log::kKickscopeTelemetry:
-        if (extras == nullptr) break;
-        st = decoder.decode_telemetry(rec.payload, telemetry);
-        if (st) extras->velocity.add_telemetry(telemetry);
-        break;
-      case ssl_log::kTracker2020:
-        st = decoder.decode_tracker(rec.payload, tracked);
-        if (st) analyzer.add_tracked(tracked);
-        break;
-      default:
-        break;
+  const bool threaded = !reader->compressed();
+  DecodingReader decoded(path, std::move(*reader), extras != nullptr, threaded);
+  while (auto batch = decoded.next()) {
+    for (size_t i = 0; i < batch->used; ++i) {
+      const DecodedRecord& d = batch->records[i];
+      switch (d.kind) {
+        case DecodedRecord::Kind::kVision:
+          if (d.vision.geometry) analyzer.add_geometry(*d.vision.geometry);
+          if (d.vision.detection) analyzer.add_detection(*d.vision.detection);
+          if (d.vision.detection && extras != nullptr) extras->velocity.add_detection(*d.vision.detection);
+          break;
+        case DecodedRecord::Kind::kReferee:
+          analyzer.add_referee(d.referee);
+          if (extras != nullptr) extras->referee.add(d.referee);
+          break;
+        case DecodedRecord::Kind::kTelemetry:
+          if (extras != nullptr) extras->velocity.add_telemetry(d.telemetry);
+          break;
+        case DecodedRecord::Kind::kTracked:
+          analyzer.add_tracked(d.tracked);
+          break;
+      }
     }
-    if (!st) problems.push_back(path + ":" + std::to_string(rec.offset) + ": " + st.error().message);
+    decoded.recycle(std::move(batch));
   }
-  if (reader->end() != ssl_log::ReadEnd::kEndOfFile && reader->error()) problems.push_back(reader->error()->message);
+  for (auto& p : decoded.problems()) problems.push_back(std::move(p));
   if (sink_error) throw std::runtime_error(sink_error->message);  // the database failed: an environment failure
   return analyzer.finish();
 }
