@@ -3,6 +3,8 @@
 #include "kickscope/firmware/ball_follow.h"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -177,6 +179,57 @@ TEST(ball_follow_test, optimal_input_is_a_minimum_along_admissible_blends) {
         EXPECT_GT(b.cost.sum(), j_opt) << "case " << paper_case << " T " << horizon << " s " << s;
         EXPECT_LT(b.terminal_error_m, 5e-3f);
       }
+    }
+  }
+}
+
+/// The paper's Eq. (11) and its C1, C2 exactly as printed (a21 = 1, k = sqrt 2, x2(T) := x1(T)), on one axis of
+/// case `paper_case`, driven through the ideal model: returns |x1(T) - x2(T)| and J for that axis.
+std::pair<double, double> printed_eq11(int paper_case, int axis, double horizon) {
+  const double k = std::sqrt(2.0);
+  const auto x1 = [&](double t) {
+    return paper_case == 1 ? (axis == 0 ? t : 0.0) : (axis == 0 ? std::sin(t) : 1.0 - std::cos(t));
+  };
+  const auto f = [&](double t) {
+    return paper_case == 1 ? (axis == 0 ? 1.0 : 0.0) : (axis == 0 ? std::cos(t) : std::sin(t));
+  };
+  const auto h = [&](double t) { return f(t) - 2.0 * x1(t); };
+  const int n = 20000;
+  const double dt = horizon / n;
+  std::vector<double> f1(n + 1, 0.0), f2(n + 1, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const double a = i * dt, b = a + dt;
+    f1[i + 1] = f1[i] + 0.5 * dt * (std::exp(-k * a) * h(a) + std::exp(-k * b) * h(b)) / (2.0 * k);
+    f2[i + 1] = f2[i] + 0.5 * dt * (std::exp(k * a) * h(a) + std::exp(k * b) * h(b)) / (2.0 * k);
+  }
+  const double x20 = axis == 0 ? 0.0 : 1.0;
+  const double ep = std::exp(k * horizon), em = std::exp(-k * horizon), d = ep - em;
+  const double rest = x1(horizon) - ep * f1[n] + em * f2[n];
+  const double c1 = (em * x20 + rest) / d, c2 = (ep * x20 + rest) / d;  // as printed (F1(0) = F2(0) = 0)
+  double x2 = x20, cost = 0.0, last = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = i * dt, e1 = std::exp(k * t), e2 = std::exp(-k * t);
+    const double g = (k + 1.0) * (e1 * (f1[i] + c1) - e2 * (f2[i] - c2)) + e1 * (e2 * h(t) / (2.0 * k)) +
+                     e2 * (e1 * h(t) / (2.0 * k)) - x1(t);
+    const double e = x1(t) - x2;
+    const double rate = 0.5 * (e * e + g * g);
+    if (i > 0) cost += 0.5 * dt * (rate + last);
+    last = rate;
+    if (i < n) x2 += dt * (e + g);
+  }
+  return {std::abs(x1(horizon) - x2), cost};
+}
+
+TEST(ball_follow_test, eq11_as_printed_does_not_reach_the_ball) {
+  // Why ball_follow.h solves Eqs. (9a)-(9c) instead of transcribing Eq. (11): taken literally, the printed formula
+  // misses the ball at T by 0.4 to 2.0 m and costs 1.8 to 7.3 times what g_c costs on the paper's six cases.
+  for (int paper_case : {1, 2}) {
+    for (float horizon : {0.5f, 1.0f, 3.0f}) {
+      const auto px = printed_eq11(paper_case, 0, horizon), py = printed_eq11(paper_case, 1, horizon);
+      const IdealRun c = run_ideal(paper_case, horizon, FollowInput::kConsensus);
+      SCOPED_TRACE(::testing::Message() << "case " << paper_case << " T " << horizon);
+      EXPECT_GT(std::hypot(px.first, py.first), 0.25);
+      EXPECT_GT(px.second + py.second, 1.5 * c.cost.sum());
     }
   }
 }
