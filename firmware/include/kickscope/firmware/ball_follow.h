@@ -17,11 +17,14 @@
 //   C1 = (x1(T) - e^{kT} F1(T) + e^{-kT} F2(T) - e^{-kT} x2(0)) / (e^{kT} - e^{-kT}),  C2 = x2(0) - C1,
 //   g_o(t) = x2*'(t) - a21 (x1(t) - x2*(t)),  x2*'(t) = k e^{kt} (F1(t) + C1) - k e^{-kt} (C2 - F2(t)).
 // With a21 = 1 this is the paper's Eq. (11) setting (k = sqrt 2, h = f - 2 x1, g_o = x2*' + x2* - x1), but the
-// printed Eq. (11) differs from this solution in signs: it has -(sqrt2 + 1) e^{-kt} (F2 - C2) where the solution has
-// +(sqrt2 - 1) e^{-kt} (F2 - C2), adds e^{kt} F1' + e^{-kt} F2' (which cancel to 0 in x2*' here) and has
-// +e^{-kT} x2(0) in C1 and +(...) in C2 where solving the two boundary conditions gives the signs above. We follow
+// printed Eq. (11) differs from this solution: it has -(sqrt2 + 1) e^{-kt} (F2 - C2) where the solution has
+// +(sqrt2 - 1) e^{-kt} (F2 - C2); it adds e^{kt} F1' + e^{-kt} F2' = h / sqrt2, where the solution's terms
+// e^{kt} F1' - e^{-kt} F2' cancel; and with R = x1(T) - e^{kT} F1(T) + e^{-kT} F2(T) it prints
+// C1 = (e^{-kT} x2(0) + R) / (e^{kT} - e^{-kT}) and C2 = (e^{kT} x2(0) + R) / (...) where the two boundary
+// conditions give C1 = (R - e^{-kT} x2(0)) / (...) and C2 = (e^{kT} x2(0) - R) / (...). Taken literally it misses
+// the ball at T (tests/firmware/ball_follow_test.cpp, eq11_as_printed_does_not_reach_the_ball). We follow
 // Eqs. (9a)-(9c) and the boundary conditions, which the paper names as the definition of g_o; tests check that x2*
-// solves them (tests/firmware/ball_follow_test.cpp).
+// solves them.
 //
 // F1(T), F2(T) and x1(T) need the ball's future: they come from a BallPrediction at the start of the episode.
 // F1(t), F2(t) are accumulated from the measured ball each tick (trapezoid rule).
