@@ -120,6 +120,8 @@ int cmd_camera(const Args& args) {
   double cam_height = vision::kDefaultCameraHeightM;
   vision::LightingNoise noise{4.0, 0.04, 3.0, 0.15, 1};
   int max_frames = 0;
+  double from_s = 0.0;
+  double to_s = -1.0;
   po::options_description opts("kickscope camera LOG --robot yellow:ID|blue:ID --out DIR [options]");
   opts.add_options()("help,h", "show this help")("robot", po::value<std::string>(&robot_text),
                                                  "whose camera: yellow:ID or blue:ID")(
@@ -149,6 +151,9 @@ int cmd_camera(const Args& args) {
       "vignetting", po::value<double>(&noise.vignetting)->default_value(noise.vignetting, num("%g", noise.vignetting)),
       "brightness loss in the corners, 0..1")("max-frames", po::value<int>(&max_frames)->default_value(0),
                                               "stop after this many frames (0: no limit)")(
+      "from", po::value<double>(&from_s)->default_value(0.0),
+      "start this many seconds after the log's first detection frame")(
+      "to", po::value<double>(&to_s), "stop this many seconds after the log's first detection frame")(
       "log", po::value<std::string>(&log_path), "SSL log (.log or .log.gz)");
   po::positional_options_description pos;
   pos.add("log", 1);
@@ -163,6 +168,7 @@ int cmd_camera(const Args& args) {
   const auto robot = parse_robot(robot_text);
   if (!robot) return usage("--robot: expected yellow:ID or blue:ID, got '" + robot_text + "'");
   if (every < 1) return usage("--every: must be at least 1");
+  if (from_s < 0.0 || (vm.count("to") && !(to_s > from_s))) return usage("--from/--to: need 0 <= from < to");
   if (width < 16 || height < 16 || width > 8192 || height > 8192) return usage("--width/--height: must be in 16..8192");
   if (!(hfov_deg > 0.0 && hfov_deg < 180.0)) return usage("--hfov: must be in (0, 180) degrees");
   if (!(noise.vignetting >= 0.0 && noise.vignetting <= 1.0)) return usage("--vignetting: must be in [0, 1]");
@@ -211,6 +217,7 @@ int cmd_camera(const Args& args) {
   std::map<RobotKey, SeenRobot> robots;
   std::optional<std::pair<BallDetection, double>> ball;  // detection, capture time
   std::optional<uint32_t> reference_camera;
+  double t_first = 0.0;
   std::vector<std::string> problems;
   int64_t ticks = 0, seen = 0, written = 0;
   bool stop = false;
@@ -234,8 +241,13 @@ int cmd_camera(const Args& args) {
     }
     if (best != nullptr) ball = std::make_pair(*best, t);
     // Frames are the reference camera's (the first one in the log); the scene merges every camera.
-    if (!reference_camera) reference_camera = d.camera_id;
+    if (!reference_camera) {
+      reference_camera = d.camera_id;
+      t_first = t;
+    }
     if (d.camera_id != *reference_camera) continue;
+    if (vm.count("to") && t - t_first > to_s) break;
+    if (t - t_first < from_s) continue;
     ++ticks;
     const auto self = robots.find(*robot);
     if (self == robots.end() || t - self->second.t_s > kStaleS || !field) continue;

@@ -276,6 +276,17 @@ TEST(CliCamera, BadArguments) {
   const auto absent = run_kickscope("camera '" + log + "' --robot blue:7 --out '" + dir.file("absent") + "'");
   EXPECT_EQ(absent.exit_code, 1);
   EXPECT_EQ(absent.err, log + ": blue 7 is in no detection frame\n");
+  // A window of the log: the 16 frames (60 Hz) from 0.5 s to 0.75 s after the first, every 5th: 4, 1/12 s apart.
+  const std::string win = dir.file("win");
+  const auto w = run_kickscope("camera '" + log + "' --robot yellow:0 --out '" + win +
+                               "' --from 0.49 --to 0.76 --every 5 --width 64 --height 48");
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  const auto rows = read_csv(win + "/frames.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  // (Capture times are on the simulator's 2.5 ms physics steps.)
+  EXPECT_NEAR(std::stod(rows[1].at("t_s")) - std::stod(rows[0].at("t_s")), 5.0 / 60.0, 3e-3);
+  EXPECT_EQ(run_kickscope("camera '" + log + "' --robot yellow:0 --out '" + win + "' --from 2 --to 1").err,
+            "kickscope camera: --from/--to: need 0 <= from < to\n");
   const auto missing = run_kickscope("camera '" + dir.file("none.log") + "' --robot blue:3" + out);
   EXPECT_EQ(missing.exit_code, 3);
   EXPECT_FALSE(missing.err.empty());
