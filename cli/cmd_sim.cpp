@@ -10,15 +10,30 @@
 
 namespace kickscope::cli {
 
+int cmd_rcj_sim(const Args& args);  // cmd_rcj_sim.cpp
+
 int cmd_sim(const Args& args) {
   namespace po = boost::program_options;
+  // `--field rcj` runs the RoboCupJunior simulator (its own options: `kickscope rcj-sim --help`).
+  for (size_t i = 0; i < args.size(); ++i) {
+    const bool split = args[i] == "--field" && i + 1 < args.size();
+    if (args[i] == "--field=rcj" || (split && args[i + 1] == "rcj")) {
+      Args rest(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(i));
+      rest.insert(rest.end(), args.begin() + static_cast<std::ptrdiff_t>(i + (split ? 2 : 1)), args.end());
+      return cmd_rcj_sim(rest);
+    }
+  }
+  std::string field = "ssl";
   sim::SimConfig c;
   std::string division = "B";
   double noise_mm = 1e3 * c.noise.position_sigma_m;
   double noise_deg = 180.0 / 3.14159265358979323846 * c.noise.orientation_sigma_rad;
   po::options_description opts("kickscope sim --out FILE.log[.gz] [options]");
-  opts.add_options()("help,h", "show this help")("division", po::value<std::string>(&division)->default_value("B"),
-                                                 "A (12 x 9 m, 4 cameras) or B (9 x 6 m, 2 cameras)")(
+  opts.add_options()("help,h", "show this help")(
+      "field", po::value<std::string>(&field)->default_value("ssl"),
+      "ssl, or rcj for a RoboCupJunior 2 v 2 match (options: kickscope rcj-sim --help)")(
+      "division", po::value<std::string>(&division)->default_value("B"),
+      "A (12 x 9 m, 4 cameras) or B (9 x 6 m, 2 cameras)")(
       "players", po::value<int>(&c.players_per_team)->default_value(c.players_per_team), "robots per team, 1..11")(
       "seed", po::value<uint64_t>(&c.seed)->default_value(c.seed), "random seed (same seed, same bytes)")(
       "duration", po::value<double>(&c.duration_s)->default_value(c.duration_s, "600"),
@@ -34,6 +49,10 @@ int cmd_sim(const Args& args) {
       "blue-name", po::value<std::string>(&c.blue_name)->default_value(c.blue_name), "blue team name");
   po::variables_map vm;
   if (auto rc = parse_options("sim", args, opts, vm)) return *rc;
+  if (field != "ssl") {
+    std::fprintf(stderr, "kickscope sim: field: must be ssl or rcj, got '%s'\n", field.c_str());
+    return kExitUsage;
+  }
   if (division.size() != 1) {
     std::fprintf(stderr, "kickscope sim: division: must be A or B, got '%s'\n", division.c_str());
     return kExitUsage;

@@ -174,6 +174,22 @@ TEST(RcjMatch, EndToEndIntoTheDatabaseAndTheReport) {
   EXPECT_NE(vis.out.find("overall"), std::string::npos);
 }
 
+TEST(RcjMatch, SimFieldRcjRunsTheRoboCupJuniorMatch) {
+  TempDir dir;
+  auto a = run_kickscope("sim --field rcj --out '" + dir.file("a.log") + "' --duration 4 --seed 5");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_EQ(a.out.rfind("Simulated 4 s of RoboCupJunior play (2 v 2, seed 5)", 0), 0u) << a.out;
+  auto b = run_kickscope("rcj-sim --out '" + dir.file("b.log") + "' --duration 4 --seed 5");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(read_bytes(dir.file("a.log")), read_bytes(dir.file("b.log")));
+  auto bad = run_kickscope("sim --field hockey --out '" + dir.file("c.log") + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err, "kickscope sim: field: must be ssl or rcj, got 'hockey'\n");
+  auto robots = run_kickscope("rcj-sim --out '" + dir.file("d.log") + "' --robots 3");
+  EXPECT_EQ(robots.exit_code, 2);
+  EXPECT_EQ(robots.err, "kickscope rcj-sim: robots: must be 1 or 2, got 3\n");
+}
+
 TEST(RcjLocalization, Errors) {
   TempDir dir;
   auto none = run_kickscope("localization");
