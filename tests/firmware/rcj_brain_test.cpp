@@ -14,7 +14,7 @@ namespace {
 
 // The ranges of rcj_localize_test for the robot at (-0.40, 0.60), heading 0 (derivation there).
 constexpr std::array<float, kSonarCount> kRanges{1.535f, 0.4435f, 0.26053f, 0.23f, 0.26053f, 0.4435f,
-                                                 0.735f, 0.678f,  1.27f,    1.43f, 1.55940f, 1.60f};
+                                                 0.735f, 0.678f,  1.27f,    1.43f, 1.55940f, 1.62307f};
 
 /// Sensors of a robot at (-0.40, 0.60) facing +x with the ball `ahead_m` in front of it, camera tilted -0.2 rad.
 Sensors fixed_sensors(float ahead_m) {
@@ -129,6 +129,31 @@ TEST(rcj_brain_test, backs_off_a_line_under_its_front) {
   const control::BodyVelocity v = body_of(out.motor_duty);
   EXPECT_LT(v.vx_mps, -0.2f);
   EXPECT_NEAR(v.vy_mps, 0.0f, 0.05f);
+}
+
+TEST(rcj_brain_test, with_a_position_only_the_outer_line_is_backed_off) {
+  // A defender on its kick-off spot (0.85, 0) facing -x has the penalty-area line (x = 0.845) under its left and
+  // right modules: no reason to back off (it backed into its own goal in a simulated match).
+  Brain defender{BrainConfig{}};
+  defender.reset(0.85f, 0.0f, 3.1415927f);
+  Sensors s;
+  s.compass_rad = 3.1415927f;
+  s.line = {false, true, true};
+  GameState g = playing();
+  g.attack_sign = -1;
+  Actuators out;
+  for (int i = 0; i < 3; ++i) out = defender.step(s, g, 0.01f);
+  const control::BodyVelocity v = body_of(out.motor_duty);
+  EXPECT_GE(v.vx_mps, 0.0f);  // towards its guard point at x = 0.695, ahead of it (facing -x)
+  // Near the side line (y = -0.79) the robot escapes into the field, whatever module saw it.
+  Brain attacker{BrainConfig{}};
+  attacker.reset(0.0f, -0.70f, 0.0f);
+  Sensors t;
+  t.line = {true, false, false};
+  out = attacker.step(t, playing(), 0.01f);
+  const control::BodyVelocity w = body_of(out.motor_duty);
+  EXPECT_GT(w.vy_mps, 0.2f);  // +y, to the robot's left at heading 0
+  EXPECT_NEAR(w.vx_mps, 0.0f, 0.05f);
 }
 
 TEST(rcj_brain_test, two_brains_share_the_ball_and_split_the_roles) {

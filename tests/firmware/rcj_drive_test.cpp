@@ -109,6 +109,10 @@ TEST(rcj_drive_test, controller_turns_towards_the_target_heading) {
   DriveController other;
   for (int i = 0; i < 5; ++i) d = other.update(0.0f, 0.0f, deg_to_rad_f(-170.0f), deg_to_rad_f(170.0f), 0.01f);
   EXPECT_GT(body_of(d).omega_radps, 0.0f);  // the short way from 170 to -170 deg is counter-clockwise
+  DriveController gentle;
+  d = gentle.update(0.0f, 0.0f, 1.5f, 0.0f, 0.01f, 0.1f);
+  EXPECT_FLOAT_EQ(gentle.last_turn(), 0.1f);  // the PID asks for 0.45, the caller allows 0.1
+  for (float duty : d) EXPECT_NEAR(duty, 0.1f, 1e-6f);
 }
 
 }  // namespace

@@ -26,6 +26,29 @@ TEST(rcj_line_kick_test, escape_holds_for_its_time_after_the_line) {
   EXPECT_FALSE(g.update({false, false, false}, 0.02f));
 }
 
+TEST(rcj_line_kick_test, outer_line_escape_points_back_into_the_field) {
+  float dir = 0.0f;
+  EXPECT_FALSE(outer_line_escape(Vec2f(0.0f, 0.0f), 1.095f, 0.79f, 0.14f, &dir));
+  EXPECT_FALSE(outer_line_escape(Vec2f(0.85f, 0.0f), 1.095f, 0.79f, 0.14f, &dir));  // penalty line only
+  ASSERT_TRUE(outer_line_escape(Vec2f(1.0f, 0.1f), 1.095f, 0.79f, 0.14f, &dir));
+  EXPECT_NEAR(std::abs(dir), 3.1415927f, 1e-6f);
+  ASSERT_TRUE(outer_line_escape(Vec2f(0.2f, -0.7f), 1.095f, 0.79f, 0.14f, &dir));
+  EXPECT_NEAR(dir, 1.5707963f, 1e-6f);
+  ASSERT_TRUE(outer_line_escape(Vec2f(-1.0f, 0.75f), 1.095f, 0.79f, 0.14f, &dir));  // corner
+  EXPECT_NEAR(dir, -0.7853982f, 1e-6f);
+}
+
+TEST(rcj_line_kick_test, escape_towards_a_given_direction_holds_too) {
+  LineGuard g;
+  EXPECT_FALSE(g.update_towards(false, 1.0f, 0.01f));
+  EXPECT_TRUE(g.update_towards(true, 1.0f, 0.01f));
+  EXPECT_FLOAT_EQ(g.escape_body_rad(), 1.0f);
+  EXPECT_TRUE(g.update_towards(false, 2.0f, 0.1f));
+  EXPECT_FLOAT_EQ(g.escape_body_rad(), 1.0f);  // kept while holding
+  EXPECT_TRUE(g.update_towards(false, 2.0f, 0.1f));
+  EXPECT_FALSE(g.update_towards(false, 2.0f, 0.11f));
+}
+
 TEST(rcj_line_kick_test, kicks_only_with_the_ball_and_the_goal_ahead) {
   // Goal at +x, mouth at x = 1.095, |y| < 0.30.
   EXPECT_TRUE(should_kick(true, Vec2f(0.3f, 0.0f), 0.0f, 1, 1.095f, 0.30f));

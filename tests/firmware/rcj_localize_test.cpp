@@ -40,21 +40,25 @@ TEST(rcj_localize_test, voting_counts_strictly_within_the_tolerance) {
 //   sonar 6 (180 deg): sensor (-0.48, 0.60), end wall -1.215: r = 0.735
 //   sonar 9 (270 deg): sensor (-0.40, 0.52), side wall -0.91: r = 1.43
 //   sonar 10 (300 deg): sensor (-0.36, 0.5307): d = 1.4407, r = 1.4407 / cos(22.5) = 1.55940
+//   sonar 11 (330 deg): sensor (-0.33072, 0.56); the cone's upper edge (337.5 deg) enters the right goal's mouth
+//     and meets its back wall x = 1.169 at t = (1.169 + 0.33072) / cos(22.5) = 1.62307 (y = -0.061), nearer
+//     than anything else in the cone (the post (1.095, -0.30) is in it at 1.665 m): r = 1.62307, an x candidate
 // Sonars 1, 5 (60 deg off the y axis) and 8 (60 deg off x) give no candidate; sonar 7 (210 deg, sensor
 // (-0.4693, 0.56)) has the left goal's post (-1.095, 0.30) in its cone at 202.6 deg: its echo comes from the
-// post at 0.678 m, not from the goal back (which would give x = -0.473), so it must be left out; sonar 11's cone
-// ends on the other goal's side wall. Readings of 1, 5, 8 and 11 below are what their nearest echo roughly is.
+// post at 0.678 m, not from the goal back (which would give x = -0.473), so it must be left out. Readings of
+// 1, 5 and 8 below are what their nearest echo roughly is.
 constexpr std::array<float, kSonarCount> kRanges{1.535f, 0.4435f, 0.26053f, 0.23f, 0.26053f, 0.4435f,
-                                                 0.735f, 0.678f,  1.27f,    1.43f, 1.55940f, 1.60f};
+                                                 0.735f, 0.678f,  1.27f,    1.43f, 1.55940f, 1.62307f};
 
 TEST(rcj_localize_test, candidates_from_hand_computed_ranges) {
   AxisCandidates xs;
   AxisCandidates ys;
   sonar_candidates(FieldModel{}, RobotGeometry{}, LocalizerConfig{}, kRanges, 0.0f, Vec2f(-0.38f, 0.58f), &xs, &ys);
-  ASSERT_EQ(xs.count, 2);
+  ASSERT_EQ(xs.count, 3);
   EXPECT_EQ(xs.sonar[0], 0);
   EXPECT_EQ(xs.sonar[1], 6);
-  for (int i = 0; i < xs.count; ++i) EXPECT_NEAR(xs.value_m[static_cast<size_t>(i)], -0.40f, 1e-4f);
+  EXPECT_EQ(xs.sonar[2], 11);
+  for (int i = 0; i < xs.count; ++i) EXPECT_NEAR(xs.value_m[static_cast<size_t>(i)], -0.40f, 5e-4f);
   ASSERT_EQ(ys.count, 5);
   const std::array<int, 5> y_sonars{2, 3, 4, 9, 10};
   for (int i = 0; i < ys.count; ++i) {
@@ -110,6 +114,21 @@ TEST(rcj_localize_test, goal_back_wall_is_used_in_front_of_a_goal) {
   EXPECT_NEAR(xs.value_m[1], 0.50f, 1e-4f);
 }
 
+TEST(rcj_localize_test, estimate_is_kept_where_the_robot_can_be) {
+  SonarLocalizer loc(FieldModel{}, RobotGeometry{});  // robot radius 0.09
+  loc.reset(1.5f, -1.2f);                             // dead reckoning pushed it through a wall
+  loc.clamp_to_field(0.09f);
+  EXPECT_FLOAT_EQ(loc.position().x(), 1.125f);  // 1.215 - 0.09: beside the goal, up to the end wall
+  EXPECT_FLOAT_EQ(loc.position().y(), -0.82f);
+  loc.reset(1.5f, 0.05f);
+  loc.clamp_to_field(0.09f);
+  EXPECT_FLOAT_EQ(loc.position().x(), 1.079f);  // in the goal mouth: up to the goal's back wall, 1.169 - 0.09
+  loc.reset(-0.3f, 0.2f);
+  loc.clamp_to_field(0.09f);
+  EXPECT_FLOAT_EQ(loc.position().x(), -0.3f);
+  EXPECT_FLOAT_EQ(loc.position().y(), 0.2f);
+}
+
 TEST(rcj_localize_test, jumps_are_rejected_until_the_gate_has_grown) {
   LocalizerConfig config;  // gate 0.15 m, growing 0.5 m/s
   AxisTracker t(config);
@@ -132,19 +151,42 @@ TEST(rcj_localize_test, jumps_are_rejected_until_the_gate_has_grown) {
   EXPECT_NEAR(t.value(), 0.455f, 1e-5f);
 }
 
-TEST(rcj_localize_test, a_single_or_disagreeing_pair_gives_no_fix) {
-  AxisTracker t;
+TEST(rcj_localize_test, a_lone_candidate_needs_the_estimate_as_its_second_voter) {
+  AxisTracker t;  // vote tolerance 0.07, gate 0.15 growing 0.5 m/s
   t.reset(0.0f);
   AxisCandidates one;
   one.count = 1;
-  one.value_m[0] = 0.01f;
-  EXPECT_FALSE(t.update(one, 0.01f));
+  one.value_m[0] = 0.10f;
+  EXPECT_FALSE(t.update(one, 0.01f));  // 10 cm from the estimate: no agreement
+  one.value_m[0] = 0.05f;
+  EXPECT_TRUE(t.update(one, 0.01f));
+  EXPECT_FLOAT_EQ(t.value(), 0.05f);
+  // A disagreeing pair gives nothing either.
   AxisCandidates two;
   two.count = 2;
-  two.value_m[0] = 0.01f;
-  two.value_m[1] = 0.10f;
+  two.value_m[0] = 0.06f;
+  two.value_m[1] = 0.15f;
   EXPECT_FALSE(t.update(two, 0.01f));
-  EXPECT_FLOAT_EQ(t.value(), 0.0f);
+  EXPECT_FLOAT_EQ(t.value(), 0.05f);
+  // While nothing is accepted the lone candidate's tolerance grows with the gate, up to twice the vote
+  // tolerance: 0.12 m away is accepted after the gate has grown by 0.05 m (0.1 s), 0.30 m never.
+  AxisTracker u;
+  u.reset(0.0f);
+  one.value_m[0] = 0.12f;
+  int ticks = 0;
+  while (!u.update(one, 0.01f) && ticks < 200) ++ticks;
+  EXPECT_GE(ticks, 9);
+  EXPECT_LE(ticks, 11);
+  EXPECT_FLOAT_EQ(u.value(), 0.12f);
+  AxisTracker w;
+  w.reset(0.0f);
+  one.value_m[0] = 0.30f;
+  for (int i = 0; i < 300; ++i) EXPECT_FALSE(w.update(one, 0.01f)) << i;
+  // A robot held still (can_move false) keeps its gate.
+  AxisTracker h;
+  h.reset(0.0f);
+  for (int i = 0; i < 100; ++i) h.update(one, 0.01f, false);
+  EXPECT_FLOAT_EQ(h.gate(), 0.15f);
 }
 
 }  // namespace

@@ -200,7 +200,9 @@ Actuators Brain::step(const Sensors& sensors, const GameState& game, float dt_s)
     const control::BodyVelocity v = kinematics_.body_velocity(w);
     localizer_.predict(control::local_to_global(Vec2f(v.vx_mps, v.vy_mps), heading) * dt);
   }
-  localizer_.update(sensors.sonar_range_m, heading, dt);
+  // Before the first fix the robot may be anywhere; after it, held robots (not playing) do not move.
+  localizer_.update(sensors.sonar_range_m, heading, dt, game.playing || !estimate_.pos_valid);
+  localizer_.clamp_to_field(config_.geometry.radius_m);
   fixed_x_ = fixed_x_ || localizer_.x().accepted() > 0;
   fixed_y_ = fixed_y_ || localizer_.y().accepted() > 0;
   const Vec2f pos = localizer_.position();
@@ -238,7 +240,18 @@ Actuators Brain::step(const Sensors& sensors, const GameState& game, float dt_s)
         estimate_.role == Role::kAttacker ? attack(sensors, game, pos, heading) : defend(sensors, game, pos, heading);
     float drive_rad = 0.0f;
     float power = 0.0f;
-    if (line_.update(sensors.line, dt)) {
+    bool escaping = false;
+    if (estimate_.pos_valid) {
+      // Only the outer line matters (penalty-area and centre lines are crossed freely): back into the field.
+      float escape_field = 0.0f;
+      const bool near = outer_line_escape(pos, field_.goal_line_x_m, field_.half_width_m - config_.outer_area_m,
+                                          config_.geometry.radius_m + 0.05f, &escape_field);
+      const bool seen = sensors.line[0] || sensors.line[1] || sensors.line[2];
+      escaping = line_.update_towards(seen && near, escape_field - heading, dt);
+    } else {
+      escaping = line_.update(sensors.line, dt);
+    }
+    if (escaping) {
       drive_rad = heading + line_.escape_body_rad();
       power = line_.power();
     } else {
@@ -277,7 +290,8 @@ Actuators Brain::step(const Sensors& sensors, const GameState& game, float dt_s)
       if (!m.avoid || m.spin) avoid_side_ = AvoidSide::kStraight;
       if (to_next.norm() < 1e-4f) power = 0.0f;
     }
-    duties_ = drive_.update(drive_rad, power, m.heading_rad, heading, dt);
+    duties_ = drive_.update(drive_rad, power, m.heading_rad, heading, dt,
+                            sensors.ball_in_mouth ? config_.dribble_max_turn : 1.0f);
     out.kick = should_kick(sensors.ball_in_mouth, pos, heading, game.attack_sign, field_.goal_line_x_m,
                            field_.goal_half_width_m, config_.kick);
     out.dribbler_duty = dribbler_duty(sensors.ball_in_mouth);

@@ -65,8 +65,8 @@ MotorDuties mix_drive(float drive_rad, float power, float compass_rad, float tur
 }
 
 MotorDuties DriveController::update(float drive_rad, float power, float target_heading_rad, float compass_rad,
-                                    float dt_s) {
-  last_turn_ = heading_.update(target_heading_rad, compass_rad, dt_s);
+                                    float dt_s, float max_turn) {
+  last_turn_ = std::clamp(heading_.update(target_heading_rad, compass_rad, dt_s), -max_turn, max_turn);
   return mix_drive(drive_rad, power, compass_rad, last_turn_);
 }
 

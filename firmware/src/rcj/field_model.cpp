@@ -19,7 +19,7 @@ struct Segment {
   WallKind kind;
 };
 
-constexpr size_t kSegments = 10;
+constexpr size_t kSegments = 14;
 
 std::array<Segment, kSegments> segments(const FieldModel& f) {
   return {{
@@ -33,10 +33,23 @@ std::array<Segment, kSegments> segments(const FieldModel& f) {
       {false, -f.goal_half_width_m, f.goal_line_x_m, f.goal_back_x_m, WallKind::kGoalSide},
       {false, f.goal_half_width_m, -f.goal_back_x_m, -f.goal_line_x_m, WallKind::kGoalSide},
       {false, -f.goal_half_width_m, -f.goal_back_x_m, -f.goal_line_x_m, WallKind::kGoalSide},
+      // Outer faces of the goal side walls (seen from the outer area beside a goal).
+      {false, f.goal_half_width_m + f.goal_wall_thickness_m, f.goal_line_x_m, f.half_length_m, WallKind::kGoalSide},
+      {false, -f.goal_half_width_m - f.goal_wall_thickness_m, f.goal_line_x_m, f.half_length_m, WallKind::kGoalSide},
+      {false, f.goal_half_width_m + f.goal_wall_thickness_m, -f.half_length_m, -f.goal_line_x_m, WallKind::kGoalSide},
+      {false, -f.goal_half_width_m - f.goal_wall_thickness_m, -f.half_length_m, -f.goal_line_x_m, WallKind::kGoalSide},
   }};
 }
 
 }  // namespace
+
+std::array<Vec2f, 8> goal_posts(const FieldModel& f) {
+  const float x = f.goal_line_x_m;
+  const float y0 = f.goal_half_width_m;
+  const float y1 = f.goal_half_width_m + f.goal_wall_thickness_m;
+  return {Vec2f(x, y0),  Vec2f(x, y1),  Vec2f(x, -y0),  Vec2f(x, -y1),
+          Vec2f(-x, y0), Vec2f(-x, y1), Vec2f(-x, -y0), Vec2f(-x, -y1)};
+}
 
 WallHit cast_ray(const FieldModel& field, const Vec2f& origin_m, float angle_rad) {
   const float dx = std::cos(angle_rad);
@@ -65,12 +78,10 @@ float expected_cone_range(const FieldModel& field, const Vec2f& sensor_m, float 
     const WallHit h = cast_ray(field, sensor_m, a);
     if (h.kind != WallKind::kNone) best = std::min(best, h.distance_m);
   }
-  for (float sx : {field.goal_line_x_m, -field.goal_line_x_m}) {
-    for (float sy : {field.goal_half_width_m, -field.goal_half_width_m}) {
-      const Vec2f v = Vec2f(sx, sy) - sensor_m;
-      const float off = std::atan2(v.y(), v.x()) - axis_rad;
-      if (std::abs(std::remainder(off, 2.0f * control::kPiF)) <= 0.5f * cone_rad) best = std::min(best, v.norm());
-    }
+  for (const Vec2f& p : goal_posts(field)) {
+    const Vec2f v = p - sensor_m;
+    const float off = std::atan2(v.y(), v.x()) - axis_rad;
+    if (std::abs(std::remainder(off, 2.0f * control::kPiF)) <= 0.5f * cone_rad) best = std::min(best, v.norm());
   }
   return best;
 }

@@ -23,6 +23,26 @@ bool LineGuard::update(const std::array<bool, kLineSensorCount>& line, float dt_
   return active();
 }
 
+bool LineGuard::update_towards(bool seen, float escape_body_rad, float dt_s) {
+  if (seen) {
+    escape_rad_ = escape_body_rad;
+    remaining_s_ = config_.hold_s;
+  } else if (remaining_s_ > 0.0f) {
+    remaining_s_ -= dt_s;
+  }
+  return active();
+}
+
+bool outer_line_escape(const Vec2f& pos_m, float half_length_line_m, float half_width_line_m, float near_m,
+                       float* escape_field_rad) {
+  Vec2f away(0.0f, 0.0f);
+  if (std::abs(pos_m.x()) > half_length_line_m - near_m) away.x() = pos_m.x() > 0.0f ? -1.0f : 1.0f;
+  if (std::abs(pos_m.y()) > half_width_line_m - near_m) away.y() = pos_m.y() > 0.0f ? -1.0f : 1.0f;
+  if (away.x() == 0.0f && away.y() == 0.0f) return false;
+  *escape_field_rad = std::atan2(away.y(), away.x());
+  return true;
+}
+
 bool should_kick(bool ball_in_mouth, const Vec2f& pos_m, float heading_rad, int attack_sign, float goal_line_x_m,
                  float goal_half_width_m, const KickConfig& config) {
   if (!ball_in_mouth) return false;

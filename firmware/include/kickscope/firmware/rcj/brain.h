@@ -37,11 +37,15 @@ struct BrainConfig {
   /// white line, RoboCupJunior field_specification) and the goal's back wall `goal_depth_m` behind the mouth.
   float goal_depth_m = 0.074f;
   float goal_line_from_wall_m = 0.12f;
+  float outer_area_m = 0.12f;  ///< the outer white line lies this far inside every wall
   float ball_radius_m = 0.021f;
   float max_power = 0.8f;          ///< drive power limit (fraction of full duty)
   float ball_memory_s = 1.0f;      ///< a ball not seen for longer is unknown (unless the teammate sees it)
   float guard_distance_m = 0.40f;  ///< defender: in front of its goal mouth by this much (outside the 0.25 m area)
   float clear_radius_m = 0.35f;    ///< defender: attacks a ball this near its guard point
+  /// Turn effort limit while the ball is in the mouth (effort 0.2 turns at about 2 rad/s: the dribbler loses
+  /// the ball on hard turns).
+  float dribble_max_turn = 0.2f;
   LocalizerConfig localizer;
   ObstacleMapConfig map;
   DriveConfig drive;

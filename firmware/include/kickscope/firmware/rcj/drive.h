@@ -45,8 +45,10 @@ class DriveController {
  public:
   DriveController() : DriveController(DriveConfig{}) {}
   explicit DriveController(const DriveConfig& config) : heading_(config.heading_pid) {}
-  /// Duties that drive at `power` towards field direction `drive_rad` while turning to `target_heading_rad`.
-  MotorDuties update(float drive_rad, float power, float target_heading_rad, float compass_rad, float dt_s);
+  /// Duties that drive at `power` towards field direction `drive_rad` while turning to `target_heading_rad`;
+  /// the turn effort is further limited to +-`max_turn` (e.g. gentler turns while dribbling).
+  MotorDuties update(float drive_rad, float power, float target_heading_rad, float compass_rad, float dt_s,
+                     float max_turn = 1.0f);
   void reset() { heading_.reset(); }
   /// The last turn effort (CCW positive).
   float last_turn() const { return last_turn_; }

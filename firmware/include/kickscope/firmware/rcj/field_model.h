@@ -6,6 +6,9 @@
 // deep), so a ray towards a goal ends on the goal's back wall, 0.046 m before the outer wall behind it.
 #pragma once
 
+#include <array>
+#include <cstdint>
+
 #include "kickscope/core/control/vec.h"
 
 namespace kickscope::firmware::rcj {
@@ -13,12 +16,17 @@ namespace kickscope::firmware::rcj {
 using control::Vec2f;
 
 struct FieldModel {
-  float half_length_m = 1.215f;     ///< centre to the end wall (|x|)
-  float half_width_m = 0.91f;       ///< centre to the side wall (|y|)
-  float goal_half_width_m = 0.30f;  ///< centre line to a goal's side wall (|y|)
-  float goal_line_x_m = 1.095f;     ///< |x| of the goal mouth (inner edge of the goal's side walls)
-  float goal_back_x_m = 1.169f;     ///< |x| of the goal's back wall
+  float half_length_m = 1.215f;         ///< centre to the end wall (|x|)
+  float half_width_m = 0.91f;           ///< centre to the side wall (|y|)
+  float goal_half_width_m = 0.30f;      ///< centre line to a goal's side wall (|y|)
+  float goal_line_x_m = 1.095f;         ///< |x| of the goal mouth (inner edge of the goal's side walls)
+  float goal_back_x_m = 1.169f;         ///< |x| of the goal's back wall
+  float goal_wall_thickness_m = 0.02f;  ///< the side walls' front faces span |y| in [half width, + thickness]
 };
+
+/// The eight corners of the goals' side-wall front faces (x = +-goal_line_x, |y| = goal_half_width and
+/// goal_half_width + thickness): point-like reflectors for a sonar.
+std::array<Vec2f, 8> goal_posts(const FieldModel& field);
 
 /// Which known surface a ray ends on.
 enum class WallKind : uint8_t {

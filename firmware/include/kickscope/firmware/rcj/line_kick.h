@@ -21,12 +21,14 @@ struct LineGuardConfig {
 };
 
 /// Backs the robot off a line: while a module sees the line (and hold_s after), the escape direction is opposite
-/// the mean direction of the modules that saw it (body frame).
+/// the mean direction of the modules that saw it (body frame), or one the caller knows better (update_towards).
 class LineGuard {
  public:
   explicit LineGuard(const LineGuardConfig& config = {}) : config_(config) {}
-  /// Returns true while escaping.
+  /// Returns true while escaping (direction from the modules: without a position estimate).
   bool update(const std::array<bool, kLineSensorCount>& line, float dt_s);
+  /// Same with a known escape direction (robot frame) while `seen`.
+  bool update_towards(bool seen, float escape_body_rad, float dt_s);
   bool active() const { return remaining_s_ > 0.0f; }
   /// Escape direction in the robot frame (valid while active).
   float escape_body_rad() const { return escape_rad_; }
@@ -38,6 +40,13 @@ class LineGuard {
   float remaining_s_ = 0.0f;
   float escape_rad_ = 0.0f;
 };
+
+/// The outer white line (|x| = half_length_line_m, |y| = half_width_line_m, the field's playing area) near
+/// `pos_m`: true when the robot centre is within `near_m` of it (or beyond it), with the field direction back
+/// into the field in `*escape_field_rad` (away from each nearby line; both near a corner). Lines that are
+/// not near (penalty area, centre) are no reason to back off.
+bool outer_line_escape(const Vec2f& pos_m, float half_length_line_m, float half_width_line_m, float near_m,
+                       float* escape_field_rad);
 
 struct KickConfig {
   float max_distance_m = 1.3f;  ///< the goal mouth must be nearer than this along the heading

@@ -4,13 +4,14 @@
 // nothing is accepted.
 //
 // Candidate of sonar i (field direction alpha = heading + i * 30 degrees, range r from the mount circle of
-// radius m): the ray from the last estimate decides which known surface the sonar sees (field_model.h; the
-// cone's centre and both edges must end on the same surface, otherwise the reading is ambiguous and unused).
-// For a wall x = X (end wall or goal back) at off-axis angle beta = acos|cos alpha| the nearest echo in a cone
-// of half-angle h comes from the direction nearest the wall normal, so the sensor-to-wall distance is
-// d = r * cos(max(0, beta - h)) (the cone correction), and x = X - sign(cos alpha) * d - m * cos alpha (the
-// mount correction). The seed's "182 - reading" for sonars on the right is the same formula for the far wall.
-// Likewise for y with the side walls.
+// radius m): at the last estimate, rays about 1 degree apart across the cone find the nearest known surface
+// and the direction a_n it lies in (field_model.h); the sonar's echo is taken to come from there. A goal post
+// (the goal side walls' front faces) in or within 3 cm of the cone, a goal side wall, or an axis more than 50
+// degrees off the wall's normal gives no candidate. For a wall x = X (end wall or goal back) the
+// sensor-to-wall distance is d = r |cos a_n| (for a plane wall a_n is the cone direction nearest the normal:
+// d = r cos(max(0, beta - h)) with beta the axis' angle to the normal and h the half cone; the cone
+// correction), and x = X - sign(cos a_n) d - m cos alpha (the mount correction). The seed's "182 - reading"
+// for sonars on the right is the same formula for the far wall. Likewise for y with the side walls.
 #pragma once
 
 #include <array>
@@ -28,8 +29,12 @@ namespace kickscope::firmware::rcj {
 int consensus_filter(std::span<const float> values, float tolerance, int min_support, std::span<bool> keep);
 
 struct LocalizerConfig {
-  float vote_tolerance_m = 0.07f;       ///< the seed's "7" (cm)
-  int min_support = 2;                  ///< others that must agree (lowered to n - 1 when fewer candidates exist)
+  float vote_tolerance_m = 0.07f;  ///< the seed's "7" (cm)
+  /// Others that must agree (lowered to n - 1 when fewer candidates exist); a lone candidate is accepted only
+  /// within vote_tolerance_m of the last estimate (which then acts as its second voter), plus what the gate has
+  /// grown since the last fix, at most twice the vote tolerance (one blocked sonar must not move the estimate
+  /// far).
+  int min_support = 2;
   float max_off_axis_rad = 0.8726646f;  ///< 50 degrees: steeper rays are too sensitive to the heading
   float gate_m = 0.15f;                 ///< jump rejection around the last estimate
   float gate_growth_mps = 0.5f;         ///< gate growth while nothing is accepted (seed: a 100 ms thread)
@@ -65,8 +70,11 @@ class AxisTracker {
   }
   /// Shifts the estimate by a predicted motion (dead reckoning between fixes).
   void predict(float delta_m) { value_m_ += delta_m; }
-  /// Returns true when a new value was accepted from `candidates`.
-  bool update(const AxisCandidates& candidates, float dt_s);
+  /// Keeps the estimate within [lo_m, hi_m] (where the robot can be).
+  void clamp(float lo_m, float hi_m) { value_m_ = value_m_ < lo_m ? lo_m : (value_m_ > hi_m ? hi_m : value_m_); }
+  /// Returns true when a new value was accepted from `candidates`. `can_move`: the gate grows only while the
+  /// robot could have moved (not while it is held by hand before a kick-off).
+  bool update(const AxisCandidates& candidates, float dt_s, bool can_move = true);
   float value() const { return value_m_; }
   float gate() const { return gate_m_; }
   int accepted() const { return accepted_; }  ///< candidates averaged in the last update
@@ -95,8 +103,11 @@ class SonarLocalizer {
     x_.predict(delta_m.x());
     y_.predict(delta_m.y());
   }
+  /// Keeps the estimate where a robot of radius `radius_m` can be: inside the walls, and deeper than the goal
+  /// line only within a goal mouth.
+  void clamp_to_field(float radius_m);
   /// One set of ranges at compass heading `heading_rad`; returns how many axes accepted a fix (0..2).
-  int update(std::span<const float, kSonarCount> range_m, float heading_rad, float dt_s);
+  int update(std::span<const float, kSonarCount> range_m, float heading_rad, float dt_s, bool can_move = true);
   Vec2f position() const { return {x_.value(), y_.value()}; }
   const AxisTracker& x() const { return x_; }
   const AxisTracker& y() const { return y_; }
