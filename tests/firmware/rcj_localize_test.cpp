@@ -130,7 +130,8 @@ TEST(rcj_localize_test, estimate_is_kept_where_the_robot_can_be) {
 }
 
 TEST(rcj_localize_test, jumps_are_rejected_until_the_gate_has_grown) {
-  LocalizerConfig config;  // gate 0.15 m, growing 0.5 m/s
+  LocalizerConfig config;  // gate 0.15 m
+  config.gate_growth_mps = 0.5f;
   AxisTracker t(config);
   t.reset(0.0f);
   AxisCandidates far;
@@ -152,7 +153,9 @@ TEST(rcj_localize_test, jumps_are_rejected_until_the_gate_has_grown) {
 }
 
 TEST(rcj_localize_test, a_lone_candidate_needs_the_estimate_as_its_second_voter) {
-  AxisTracker t;  // vote tolerance 0.07, gate 0.15 growing 0.5 m/s
+  LocalizerConfig config;  // vote tolerance 0.07, gate 0.15
+  config.gate_growth_mps = 0.5f;
+  AxisTracker t(config);
   t.reset(0.0f);
   AxisCandidates one;
   one.count = 1;
@@ -170,7 +173,7 @@ TEST(rcj_localize_test, a_lone_candidate_needs_the_estimate_as_its_second_voter)
   EXPECT_FLOAT_EQ(t.value(), 0.05f);
   // While nothing is accepted the lone candidate's tolerance grows with the gate, up to twice the vote
   // tolerance: 0.12 m away is accepted after the gate has grown by 0.05 m (0.1 s), 0.30 m never.
-  AxisTracker u;
+  AxisTracker u(config);
   u.reset(0.0f);
   one.value_m[0] = 0.12f;
   int ticks = 0;
@@ -178,12 +181,12 @@ TEST(rcj_localize_test, a_lone_candidate_needs_the_estimate_as_its_second_voter)
   EXPECT_GE(ticks, 9);
   EXPECT_LE(ticks, 11);
   EXPECT_FLOAT_EQ(u.value(), 0.12f);
-  AxisTracker w;
+  AxisTracker w(config);
   w.reset(0.0f);
   one.value_m[0] = 0.30f;
   for (int i = 0; i < 300; ++i) EXPECT_FALSE(w.update(one, 0.01f)) << i;
   // A robot held still (can_move false) keeps its gate.
-  AxisTracker h;
+  AxisTracker h(config);
   h.reset(0.0f);
   for (int i = 0; i < 100; ++i) h.update(one, 0.01f, false);
   EXPECT_FLOAT_EQ(h.gate(), 0.15f);

@@ -37,7 +37,7 @@ struct LocalizerConfig {
   int min_support = 2;
   float max_off_axis_rad = 0.8726646f;  ///< 50 degrees: steeper rays are too sensitive to the heading
   float gate_m = 0.15f;                 ///< jump rejection around the last estimate
-  float gate_growth_mps = 0.5f;         ///< gate growth while nothing is accepted (seed: a 100 ms thread)
+  float gate_growth_mps = 0.2f;         ///< gate growth while nothing is accepted (seed: a 100 ms thread)
   float gate_max_m = 2.5f;
   float min_range_m = 0.02f;  ///< shorter echoes are treated as lost
 };
