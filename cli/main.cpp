@@ -49,10 +49,10 @@ constexpr Subcommand kSubcommands[] = {
 void print_usage(std::FILE* out) {
   std::fprintf(out, "usage: kickscope <command> [options]\n\ncommands:\n");
   for (const auto& c : kSubcommands) {
-    std::fprintf(out, "  %-10.*s %.*s\n", static_cast<int>(c.name.size()), c.name.data(),
+    std::fprintf(out, "  %-12.*s %.*s\n", static_cast<int>(c.name.size()), c.name.data(),
                  static_cast<int>(c.summary.size()), c.summary.data());
   }
-  for (const auto& c : kickscope::cli::registered_commands()) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+  for (const auto& c : kickscope::cli::registered_commands()) std::fprintf(out, "  %-12s %s\n", c.name, c.summary);
   std::fprintf(out, "\nRun 'kickscope <command> --help' for the options of a command.\n");
 }
 

@@ -1,4 +1,4 @@
-// `kickscope localize`: the figures it prints and its usage errors (runs the real executable).
+// `kickscope mcl`: the figures it prints and its usage errors (runs the real executable).
 #include <string>
 
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 namespace kickscope {
 namespace {
 
-TEST(cli_localize_test, json_figures_for_robocup_junior) {
-  const auto r = testing::run_kickscope("localize --field rcj --seed 2 --duration 6 --json");
+TEST(cli_mcl_test, json_figures_for_robocup_junior) {
+  const auto r = testing::run_kickscope("mcl --field rcj --seed 2 --duration 6 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("field"), "rcj");
@@ -21,8 +21,8 @@ TEST(cli_localize_test, json_figures_for_robocup_junior) {
   EXPECT_LT(j.at("mad_y_m").get<double>(), 0.02);
 }
 
-TEST(cli_localize_test, text_output_names_the_figures) {
-  const auto r = testing::run_kickscope("localize --field divb --duration 3");
+TEST(cli_mcl_test, text_output_names_the_figures) {
+  const auto r = testing::run_kickscope("mcl --field divb --duration 3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("field divb, seed 1, 3.0 s, 400 particles, 60 scans; start 0.50 m and 30 deg off"),
             std::string::npos)
@@ -30,16 +30,16 @@ TEST(cli_localize_test, text_output_names_the_figures) {
   EXPECT_NE(r.out.find("mean absolute deviation over the whole run: x "), std::string::npos) << r.out;
 }
 
-TEST(cli_localize_test, usage_errors) {
-  auto r = testing::run_kickscope("localize --field moon");
+TEST(cli_mcl_test, usage_errors) {
+  auto r = testing::run_kickscope("mcl --field moon");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "kickscope localize: --field: expected rcj, divb or diva\n");
-  r = testing::run_kickscope("localize --duration 0");
+  EXPECT_EQ(r.err, "kickscope mcl: --field: expected rcj, divb or diva\n");
+  r = testing::run_kickscope("mcl --duration 0");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "kickscope localize: --duration: expected 0 < T <= 600\n");
-  r = testing::run_kickscope("localize --particles 3");
+  EXPECT_EQ(r.err, "kickscope mcl: --duration: expected 0 < T <= 600\n");
+  r = testing::run_kickscope("mcl --particles 3");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "kickscope localize: --particles: expected 10 to 100000\n");
+  EXPECT_EQ(r.err, "kickscope mcl: --particles: expected 10 to 100000\n");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// `kickscope localize --field rcj|divb|diva [--seed S] [--duration T] [--json]`: runs the particle-filter
+// `kickscope mcl --field rcj|divb|diva [--seed S] [--duration T] [--json]`: runs the particle-filter
 // localisation experiment in the simulator (sim/localization_run.h) and prints its accuracy figures.
 #include <boost/program_options.hpp>
 #include <cmath>
@@ -18,14 +18,14 @@ nlohmann::json number_or_null(double v) {
 
 }  // namespace
 
-int cmd_localize(const Args& args) {
+int cmd_mcl(const Args& args) {
   namespace po = boost::program_options;
   std::string field = "rcj";
   uint64_t seed = 1;
   double duration_s = 20.0;
   int particles = 0;
   bool json = false;
-  po::options_description opts("kickscope localize [options]");
+  po::options_description opts("kickscope mcl [options]");
   opts.add_options()("help,h", "show this help")("field", po::value<std::string>(&field)->default_value(field),
                                                  "rcj, divb or diva")(
       "seed", po::value<uint64_t>(&seed)->default_value(seed), "seed of the simulation and of the filter")(
@@ -33,7 +33,7 @@ int cmd_localize(const Args& args) {
       "particles", po::value<int>(&particles), "particle count (default 400)")(
       "json", po::bool_switch(&json), "one JSON object instead of the text lines");
   po::variables_map vm;
-  if (auto rc = parse_options("localize", args, opts, vm)) return *rc;
+  if (auto rc = parse_options("mcl", args, opts, vm)) return *rc;
   sim::LocalizationRunSpec spec;
   if (field == "rcj") {
     spec.field = rcj_2024::soccer_field();
@@ -47,16 +47,16 @@ int cmd_localize(const Args& args) {
     spec.max_range_m = 8.0;
     spec.path_period_s = 24.0;
   } else {
-    std::fprintf(stderr, "kickscope localize: --field: expected rcj, divb or diva\n");
+    std::fprintf(stderr, "kickscope mcl: --field: expected rcj, divb or diva\n");
     return kExitUsage;
   }
   if (!(duration_s > 0.0 && duration_s <= 600.0)) {
-    std::fprintf(stderr, "kickscope localize: --duration: expected 0 < T <= 600\n");
+    std::fprintf(stderr, "kickscope mcl: --duration: expected 0 < T <= 600\n");
     return kExitUsage;
   }
   if (vm.count("particles")) {
     if (particles < 10 || particles > 100000) {
-      std::fprintf(stderr, "kickscope localize: --particles: expected 10 to 100000\n");
+      std::fprintf(stderr, "kickscope mcl: --particles: expected 10 to 100000\n");
       return kExitUsage;
     }
     spec.filter.num_particles = particles;
@@ -105,8 +105,8 @@ int cmd_localize(const Args& args) {
 }
 
 namespace {
-const CommandRegistration kRegistration{"localize", cmd_localize,
-                                        "particle-filter localisation against the wall map in the simulator"};
+const CommandRegistration kRegistration{
+    "mcl", cmd_mcl, "Monte Carlo localisation (particle filter, wall map, camera pseudo scan) run in the simulator"};
 }  // namespace
 
 }  // namespace kickscope::cli
