@@ -198,7 +198,8 @@ double speed_after_m(double v0_mps, double s_m, const BallModel& model) {
 
 /// Would the ball cross the goal line at `attack_dir` within the posts plus `margin_m`, still faster than
 /// `min_arrival_mps` (a shot must beat the goalkeeper; a ball rolling slowly towards the goal is a pass)?
-/// Chips: the height hides the ground path, so only the direction is checked.
+/// Chips: the height hides the ground path, so only the direction is checked; kicks blocked at once: the
+/// direction, and a lower bound of the speed of at least `min_arrival_mps`.
 bool heads_into_goal(const FieldGeometry& field, const Kick& kick, int attack_dir, double margin_m,
                      double min_arrival_mps, const BallModel& model) {
   const double goal_x = attack_dir * field.half_length();
@@ -208,22 +209,38 @@ bool heads_into_goal(const FieldGeometry& field, const Kick& kick, int attack_di
   const double y = kick.pos_m.y() + s * kick.dir.y();
   if (std::abs(y) > 0.5 * field.goal_width_m + margin_m) return false;
   if (kick.chipped) return true;
+  // Blocked at once: the measured speed is a lower bound; fast enough to arrive is enough.
+  if (kick.blocked) return kick.speed_mps >= min_arrival_mps;
   return speed_after_m(kick.speed_mps, s, model) >= min_arrival_mps;
 }
 
 /// The teammate a kick was aimed at: ahead along the path within the ball's reach, at most `lane_m` beside
-/// it; the one nearest to the path's direction.
-std::optional<uint32_t> intended_receiver(const Kick& kick, double lane_m, const BallModel& model) {
+/// it, where it stands at the kick or where it will be when the ball gets there (its velocity at the kick
+/// over the ball's travel time, at most `lead_max_s`: receivers move to meet a pass, and passers aim ahead of
+/// a running receiver); the one nearest to the path's direction.
+std::optional<uint32_t> intended_receiver(const Kick& kick, double lane_m, double lead_max_s, const BallModel& model) {
   std::optional<uint32_t> best;
   double best_angle = std::numeric_limits<double>::infinity();
   const double reach = reach_m(kick.speed_mps, model);
   for (const auto& r : kick.robots) {
     if (r.team != kick.team || (kick.robot_id && r.id == *kick.robot_id)) continue;
-    const Vec2 d = r.pos_m - kick.pos_m;
-    const double along = d.dot(kick.dir);
-    const double beside = std::abs(d.x() * kick.dir.y() - d.y() * kick.dir.x());
-    if (along < 0.2 || along > reach + lane_m || beside > lane_m) continue;
-    const double angle = std::atan2(beside, along);
+    auto angle_at = [&](const Vec2& p) {
+      const Vec2 d = p - kick.pos_m;
+      const double along = d.dot(kick.dir);
+      const double beside = std::abs(d.x() * kick.dir.y() - d.y() * kick.dir.x());
+      if (along < 0.2 || along > reach + lane_m || beside > lane_m) return std::numeric_limits<double>::infinity();
+      return std::atan2(beside, along);
+    };
+    // Along its track over the ball's travel time to it, at most lead_max_s.
+    const double along0 = std::clamp((r.pos_m - kick.pos_m).dot(kick.dir), 0.0, reach);
+    const double v_mean = 0.5 * (kick.speed_mps + speed_after_m(kick.speed_mps, along0, model));
+    const double tau_max = std::min(lead_max_s, along0 / std::max(v_mean, 0.1));
+    double angle = angle_at(r.pos_m);
+    Vec2 p = r.pos_m;
+    for (double tau = 0.05; tau <= tau_max + 1e-9; tau += 0.05) {
+      const double a_tau = angle_at(r.pos_m + tau * r.vel_mps);
+      if (a_tau < angle) angle = a_tau, p = r.pos_m + tau * r.vel_mps;
+    }
     if (angle < best_angle) best_angle = angle, best = r.id;
   }
   return best;
@@ -340,7 +357,7 @@ void classify(const AnalysisConfig& config, const FieldGeometry& field, RawEvent
     // A pass reaches a teammate or is aimed at one; other kicks (clearances, kicks to nobody) are no passes.
     const bool completed =
         fate.contact && fate.contact->team == k.team && k.robot_id && fate.contact->id != *k.robot_id;
-    const std::optional<uint32_t> target = intended_receiver(k, ec.pass_lane_m, ball_model);
+    const std::optional<uint32_t> target = intended_receiver(k, ec.pass_lane_m, ec.pass_lead_max_s, ball_model);
     if (!completed && !target) continue;
     Pass p;
     p.intended_receiver_id = target;

@@ -136,6 +136,7 @@ Result<AnalysisConfig> parse_config(const std::string& json_text, const std::str
     r.non_negative("shot_goal_margin_m", e.shot_goal_margin_m);
     r.non_negative("shot_min_arrival_mps", e.shot_min_arrival_mps);
     r.positive("pass_lane_m", e.pass_lane_m);
+    r.non_negative("pass_lead_max_s", e.pass_lead_max_s);
     r.positive("goal_match_window_s", e.goal_match_window_s);
     r.positive("pass_max_s", e.pass_max_s);
     r.finish();

@@ -276,6 +276,38 @@ bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
       }
     }
   }
+  // A kick blocked within two camera frames (the ball meets a robot just in front of the kicker): the after-fit
+  // mixes the kick and the rebound. The raw detections still show the kick: one step between two detections
+  // at least shot_min_arrival_mps fast, then a turn of over 0.5 rad (or a stop). The kick is that step; its
+  // speed is a lower bound (the ball may have met the robot before the second detection).
+  std::optional<Vec2> blocked_vel;
+  size_t blocked_j = *idx;
+  {
+    // From the detection before the candidate onset to half a window after it (the refined onset may lie
+    // after the fast step).
+    const size_t first = *idx > 0 ? *idx - 1 : 0;
+    size_t best_j = first;
+    double best_v = 0.0;
+    for (size_t j = first; j + 1 < window.size() && window[j].ball.t_s - window[*idx].ball.t_s <= 0.5 * ec.fit_window_s;
+         ++j) {
+      const double dt = window[j + 1].ball.t_s - window[j].ball.t_s;
+      if (dt <= 1e-4 || dt > 0.045) continue;
+      const double v = (window[j + 1].ball.measured_m - window[j].ball.measured_m).norm() / dt;
+      if (v > best_v) best_v = v, best_j = j;
+    }
+    if (best_v >= ec.shot_min_arrival_mps && best_j + 2 < window.size()) {
+      const double dt1 = window[best_j + 1].ball.t_s - window[best_j].ball.t_s;
+      const double dt2 = window[best_j + 2].ball.t_s - window[best_j + 1].ball.t_s;
+      const Vec2 v1 = (window[best_j + 1].ball.measured_m - window[best_j].ball.measured_m) / dt1;
+      const Vec2 v2 =
+          dt2 > 1e-4 ? Vec2((window[best_j + 2].ball.measured_m - window[best_j + 1].ball.measured_m) / dt2) : v1;
+      const bool turned = v2.norm() < 0.5 * v1.norm() || v2.dot(v1) < std::cos(0.5) * v2.norm() * v1.norm();
+      if (turned && dt2 <= 0.045 && v1.norm() >= 1.2 * speed_of(after, span)) {
+        blocked_vel = v1;
+        blocked_j = best_j;
+      }
+    }
+  }
   const Sample& s = window[onset];
   Kick k;
   k.t_s = s.ball.t_s;
@@ -289,38 +321,79 @@ bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
     if (window[i].ball.z_m && *window[i].ball.z_m >= ec.chip_min_height_m) k.chipped = true;
   }
   if (!s.robots.empty()) {
-    double d = 0;
-    const RobotEstimate* r = nearest_robot(s.robots, k.pos_m, &d);
-    // The ball may have been hidden by the kicker: move the onset back along the path to the kicker.
-    const bool hidden_before = onset == 0 || k.t_s - window[onset - 1].ball.t_s > 0.05;
-    if (hidden_before && r != nullptr) {
-      // Back to where the ball touched the kicker's front: robot radius plus ball radius from its centre.
-      const double along = (k.pos_m - r->pos_m).dot(k.dir) - field.max_robot_radius_m - field.ball_radius_m;
-      const double s_back = std::clamp(along, 0.0, 1.0);
-      const Vec2 p = k.pos_m - k.dir * s_back;
-      const double dp = (p - r->pos_m).norm();
-      if (dp < d) {
-        k.pos_m = p;
-        k.t_s -= s_back / std::max(k.speed_mps, 0.1);
-        d = dp;
+    // The ball just before the kick, from the last detections up to the onset (at most one third of a fit
+    // window, three detections): a ball received and kicked again within one fit window moved with the
+    // receiver there, which the full before-fit (still the incoming ball) does not show.
+    std::optional<LineFit> before_short;
+    if (onset >= 2 && k.t_s - window[onset - 2].ball.t_s <= ec.fit_window_s / 3.0 + 1e-6) {
+      before_short = fit_line(window, onset - 2, onset, k.t_s);
+    }
+    // The kicker is the robot at the ball whose kick explains the motion; a second robot next to the ball (an
+    // opponent contesting it, a teammate) may be nearer. Candidates in order of distance.
+    std::vector<std::pair<double, const RobotEstimate*>> near;
+    for (const auto& r : s.robots) near.emplace_back((r.pos_m - k.pos_m).norm(), &r);
+    std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    const RobotEstimate* kicker = nullptr;
+    for (size_t ri = 0; ri < near.size() && (ri == 0 || near[ri].first <= ec.kick_robot_distance_m); ++ri) {
+      const RobotEstimate* r = near[ri].second;
+      double d = near[ri].first;
+      Vec2 pos = k.pos_m;
+      double t_s = k.t_s;
+      // The ball may have been hidden by the kicker: move the onset back along the path to the kicker.
+      const bool hidden_before = onset == 0 || k.t_s - window[onset - 1].ball.t_s > 0.05;
+      if (hidden_before && ri == 0) {
+        // Back to where the ball touched the kicker's front: robot radius plus ball radius from its centre.
+        const double along = (k.pos_m - r->pos_m).dot(k.dir) - field.max_robot_radius_m - field.ball_radius_m;
+        const double s_back = std::clamp(along, 0.0, 1.0);
+        const Vec2 p = k.pos_m - k.dir * s_back;
+        const double dp = (p - r->pos_m).norm();
+        if (dp < d) {
+          pos = p;
+          t_s -= s_back / std::max(k.speed_mps, 0.1);
+          d = dp;
+        }
       }
-    }
-    if (r == nullptr || d > ec.kick_robot_distance_m) return false;  // a bounce off a wall or a post
-    // In the robot's frame a bounce leaves the ball slower than it came (restitution below
-    // kick_max_restitution); a kicker adds speed. This separates receptions that rebound off a moving robot
-    // from kicks, one-touch kicks of a fast incoming ball included.
-    const double w_in = (before.vel_mps - r->vel_mps).norm();
-    const double w_out = (after.vel_mps - r->vel_mps).norm();
-    if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) return false;
-    if (r->oriented) {
-      // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
+      if (d > ec.kick_robot_distance_m) continue;  // a bounce off a wall or a post
+      // In the robot's frame a bounce leaves the ball slower than it came (restitution below
+      // kick_max_restitution); a kicker adds speed. This separates receptions that rebound off a moving robot
+      // from kicks, one-touch kicks of a fast incoming ball included.
+      double w_in = (before.vel_mps - r->vel_mps).norm();
+      if (before_short) w_in = std::min(w_in, (before_short->vel_mps - r->vel_mps).norm());
+      // Blocked at once: only when the fast step leaves along the heading of an oriented kicker.
       const Vec2 heading(std::cos(r->orientation_rad), std::sin(r->orientation_rad));
-      if (heading.dot(k.dir) < std::cos(ec.kick_max_heading_error_rad)) return false;
+      const bool use_blocked = blocked_vel && r->oriented &&
+                               blocked_vel->norm() <= config.tracking.ball_max_speed_mps &&
+                               heading.dot(blocked_vel->normalized()) >= std::cos(0.5 * ec.kick_max_heading_error_rad);
+      const Vec2 vel_out = use_blocked ? *blocked_vel : after.vel_mps;
+      const Vec2 dir = use_blocked ? heading : k.dir;
+      const double w_out = (vel_out - r->vel_mps).norm();
+      if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) continue;
+      if (r->oriented) {
+        // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
+        if (heading.dot(dir) < std::cos(ec.kick_max_heading_error_rad)) continue;
+        // A robot other than the nearest kicked only with the ball at its front (not squeezed at its side).
+        if (ri > 0 && heading.dot((pos - r->pos_m).normalized()) < std::cos(ec.kick_max_heading_error_rad)) continue;
+      } else if (ri > 0) {
+        continue;  // without orientations, nothing says that the second robot kicked
+      }
+      kicker = r;
+      k.pos_m = pos;
+      k.t_s = t_s;
+      if (use_blocked) {
+        // The one step is short and noisy: the kicker kicks along its heading; the speed is a lower bound.
+        k.blocked = true;
+        k.dir = dir;
+        k.speed_mps = blocked_vel->norm();
+        k.t_s = window[blocked_j].ball.t_s;
+        k.pos_m = window[blocked_j].ball.measured_m;
+      }
+      break;
     }
-    k.team = r->team;
-    k.robot_id = r->id;
+    if (kicker == nullptr) return false;
+    k.team = kicker->team;
+    k.robot_id = kicker->id;
   }
-  for (const auto& r : s.robots) k.robots.push_back(RobotSnapshot{r.team, r.id, r.pos_m});
+  for (const auto& r : s.robots) k.robots.push_back(RobotSnapshot{r.team, r.id, r.pos_m, r.vel_mps});
   last_kick_s = cand.t_s;
   raw.kicks.push_back(std::move(k));
   return true;

@@ -42,6 +42,9 @@ struct SimRobot {
   bool new_command = false;
   double kicker_ready_s = 0.0;
   bool ball_contact = false;
+  /// In contact when another robot kicked: the kicked ball meets it anew (a truth touch; the referee's last
+  /// touch is left as it was).
+  bool truth_recontact = false;
 };
 
 struct RobotPose {
@@ -310,7 +313,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   for (size_t i = 0; i < cameras.size(); ++i) next_frame_s[i] = cameras[i].offset_s;
   const GeometryPacket geometry_msg = geometry_packet(field, cameras, cfg.ball);
 
-  TruthRecorder truth(field.half_length());
+  TruthRecorder truth(field.half_length(), field.goal_width_m);
   RecordQueue queue;
   BallState ball;
   int held_by = -1;
@@ -575,6 +578,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       const bool holder = held_by == static_cast<int>(i);
       if (!holder && (ball.pos_m - r.body.pos_m).squaredNorm() > kNearSquaredM2) {
         r.ball_contact = false;
+        r.truth_recontact = false;
         continue;
       }
       const Vec2 rel = ball.pos_m - r.body.pos_m;
@@ -594,6 +598,11 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
         kick_ball(ball, vel, vz);
         r.kicker_ready_s = sim_t + kKickerRechargeS;
         r.ball_contact = true;
+        // A robot already touching the ball meets the kicked ball anew: its contact is a touch (truth).
+        for (SimRobot& o : robots) {
+          if (&o != &r && o.ball_contact) o.truth_recontact = true;
+        }
+        r.truth_recontact = false;
         truth.kick(kick_info(r, vel, vz, t_unix));
         gin.last_touch_team = r.team;
         gin.last_touch_bot = r.id;
@@ -607,11 +616,14 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
           (ball.vel_mps - contact_vel).norm() < kDribbleCaptureMps) {
         held_by = static_cast<int>(i);
         if (!r.ball_contact) note_touch(r, t_unix);
+        if (r.ball_contact && r.truth_recontact) truth.touch(t_unix, r.team, r.id, ball.pos_m);
+        r.truth_recontact = false;
         r.ball_contact = true;
         continue;
       }
       if (ball.z_m > 0.15) {  // flies over the robot
         r.ball_contact = false;
+        r.truth_recontact = false;
         continue;
       }
       Vec2 n_local;
@@ -636,6 +648,8 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
         }
       }
       if (contact && !r.ball_contact) note_touch(r, t_unix);
+      if (contact && r.ball_contact && r.truth_recontact) truth.touch(t_unix, r.team, r.id, ball.pos_m);
+      r.truth_recontact = false;
       r.ball_contact = contact;
     }
     collide_ball_with_walls(ball, cfg.ball, walls, field.goal_height_m);

@@ -52,7 +52,16 @@ std::string_view to_string(KickIntent intent) {
   return "other";
 }
 
-TruthRecorder::TruthRecorder(double half_length_m) : half_length_m_(half_length_m) {}
+// Issue 4 defines a shot as a kick whose path would cross the opponent's goal line between the posts "plus a
+// margin"; the margin is the analyzer's documented default (analysis config events.shot_goal_margin_m).
+constexpr double kShotGoalMarginM = 0.3;
+// A kick whose ball touches another robot before it has travelled this far never left the kicker's front
+// (kicked into a robot standing at the ball): no change of ball velocity anyone can see (issue 4: a kick is a
+// change of ball velocity next to a robot). Two ball diameters; the ball moves 1-2 cm in one 2.5 ms step.
+constexpr double kSmotheredKickM = 0.05;
+
+TruthRecorder::TruthRecorder(double half_length_m, double goal_width_m)
+    : half_length_m_(half_length_m), goal_width_m_(goal_width_m) {}
 
 void TruthRecorder::touch(double t_s, TeamColor team, uint32_t robot, const Vec2& pos_m) {
   Json j = header(t_s, "touch");
@@ -144,6 +153,7 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
     push(t_s, j.dump());
   }
   if (toucher && !same_team) counts_.interceptions += 1;
+  const bool smothered = toucher && !same_robot && (pos_m - k.pos_m).norm() < kSmotheredKickM;
   if (k.intent == KickIntent::kShot) {
     if (outcome == "goal" || outcome == "saved") counts_.shots_on_target += 1;
     Json j = header(k.t_s, "shot");
@@ -159,6 +169,17 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
       j["by_team"] = team_name(toucher->team);
       j["by_robot"] = toucher->id;
     }
+    // Issue 4's geometric definition on the true kick velocity: the straight path crosses the attacked goal
+    // line between the posts plus kShotGoalMarginM (shots are fast enough to reach it).
+    const double goal_x = k.attack_sign * half_length_m_;
+    bool aimed = false;
+    if (k.vel_mps.x() * k.attack_sign > 1e-9) {
+      const double y = k.pos_m.y() + (goal_x - k.pos_m.x()) / k.vel_mps.x() * k.vel_mps.y();
+      aimed = std::abs(y) <= 0.5 * goal_width_m_ + kShotGoalMarginM;
+      j["goal_line_y"] = round_to(y, 1e4);
+    }
+    j["aimed"] = aimed;
+    if (smothered) j["smothered"] = true;
     push(k.t_s, j.dump());
     return;
   }
@@ -211,6 +232,7 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
     j["receiver_offside_position"] = position;
   }
   j["receiver_offside"] = offside;
+  if (smothered) j["smothered"] = true;
   if (offside) counts_.offside_passes += 1;
   push(k.t_s, j.dump());
 }

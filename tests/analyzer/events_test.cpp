@@ -45,6 +45,50 @@ TEST(events_test, kick_is_found_with_kicker_and_speed) {
   EXPECT_FALSE(k.chipped);
 }
 
+TEST(events_test, the_kicker_is_the_robot_with_the_ball_at_its_front_not_the_nearest) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.headings_rad.assign(s.robots.size(), std::nullopt);
+  s.headings_rad[0] = 0.0;  // Y1 faces +x
+  s.give_ball(0, Vec2(2.0, 0.0));
+  // B2 contests the ball side-on, a little nearer to it than the kicker.
+  s.robots[4].pos_m = Vec2(0.64, -0.10);
+  s.headings_rad[4] = 1.57;
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(Vec2(2.0, 0.0), 4.0);
+  s.run(a, 1.0);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.kicks.size(), 1u);
+  EXPECT_EQ(r.kicks[0].team, TeamColor::kYellow);
+  EXPECT_EQ(r.kicks[0].robot_id, 1u);
+}
+
+TEST(events_test, shot_blocked_within_two_frames_is_a_shot) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.robots[1].pos_m = Vec2(3.0, 0.4);
+  s.headings_rad.assign(s.robots.size(), std::nullopt);
+  s.headings_rad[1] = std::atan2(-0.4, 1.5);  // Y2 faces the goal centre
+  s.give_ball(1, Vec2(4.5, 0.0));
+  // Y1 stands 0.33 m in front of Y2 and stops the shot after 0.115 m, within the second camera frame.
+  s.robots[0].pos_m = s.robots[1].pos_m + 0.33 * Vec2(1.5, -0.4).normalized();
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(Vec2(4.5, 0.0), 5.5, 0.0);
+  s.run(a, 1.0);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.shots.size(), 1u);
+  const Kick& k = r.kicks[r.shots[0].kick];
+  EXPECT_EQ(k.robot_id, 2u);
+  EXPECT_TRUE(k.blocked);
+  EXPECT_GE(k.speed_mps, 3.0);
+  EXPECT_EQ(r.shots[0].outcome, ShotOutcome::kMissed);  // a teammate stopped it
+  EXPECT_TRUE(r.passes.empty());
+}
+
 TEST(events_test, completed_pass_and_interception) {
   AnalysisConfig cfg;
   MatchAnalyzer a(cfg);

@@ -37,6 +37,8 @@ class Scenario {
   explicit Scenario(ScenarioOptions options = {}) : o_(options), rng_(options.seed) {}
 
   std::vector<ScriptRobot> robots;
+  /// Orientation of robots[i], sent with its detections when set (none: detections without orientation).
+  std::vector<std::optional<double>> headings_rad;
   Vec2 ball_m = Vec2::Zero();
   double t_s = 1000.0;
   bool blue_on_positive_half = true;
@@ -46,11 +48,11 @@ class Scenario {
   std::vector<Vec2> raw_ball;    ///< the detection sent per step (camera 0), mirrored as sent
   std::vector<double> times;
 
-  /// Kicks the ball from where it is towards `target` at `speed_mps`.
-  void kick(const Vec2& target, double speed_mps) {
+  /// Kicks the ball from where it is towards `target` at `speed_mps`; robots do not stop it for `free_s`.
+  void kick(const Vec2& target, double speed_mps, double free_s = 0.15) {
     vel_ = (target - ball_m).normalized() * speed_mps;
     v0_ = speed_mps;
-    ignore_robot_until_s_ = t_s + 0.15;
+    ignore_robot_until_s_ = t_s + free_s;
   }
   /// Places the ball in front of robot `index` (towards `facing`).
   void give_ball(size_t index, const Vec2& facing) {
@@ -134,13 +136,17 @@ class Scenario {
         b.pos_m = Vec2(u(rng_) * 9.0 - 4.5, u(rng_) * 6.0 - 3.0);
         f.balls.push_back(b);
       }
-      for (const auto& r : robots) {
+      for (size_t i = 0; i < robots.size(); ++i) {
+        const ScriptRobot& r = robots[i];
         if (!sees(r.pos_m)) continue;
         RobotDetection d;
         d.team = out_team(r.team);
         d.id = r.id;
         d.confidence = 0.95;
         d.pos_m = out_pos(r.pos_m + Vec2(noise(rng_), noise(rng_)));
+        if (i < headings_rad.size() && headings_rad[i]) {
+          d.orientation_rad = *headings_rad[i] + (o_.mirror ? std::acos(-1.0) : 0.0);
+        }
         f.robots.push_back(d);
       }
       analyzer.add_detection(f);

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -58,6 +60,8 @@ struct Figures {
   int shots_truth = 0, shots_found = 0, shots_matched = 0;
   int passes_truth = 0, passes_found = 0, passes_matched = 0;
   int offside_compared = 0, offside_agree = 0;
+  int shot_attempts = 0;  ///< every kick with shot intent, wide ones included
+  int smothered = 0;      ///< shots and passes kicked into a robot at the kicker's front
   std::vector<double> attack_errors;
 };
 
@@ -66,12 +70,20 @@ double f1(int matched, int truth, int found) {
 }
 
 void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
+  // Shots and passes as issue 4 defines them (docs/analysis.md, "Ground truth"): a shot is a kick with shot
+  // intent whose true path crosses the goal line between the posts plus the margin ("aimed"), or that scored;
+  // kicks smothered by a robot at the kicker's front (no visible velocity change) are no kicks.
   std::vector<const Json*> t_goals, t_shots, t_passes, t_possessions;
   for (const auto& j : truth) {
     const std::string type = j.at("type");
+    const bool smothered = j.value("smothered", false);
     if (type == "goal") t_goals.push_back(&j);
-    if (type == "shot") t_shots.push_back(&j);
-    if (type == "pass") t_passes.push_back(&j);
+    if (type == "shot") ++f.shot_attempts;
+    if (type == "shot" && !smothered && (j.value("aimed", false) || j.value("outcome", "") == "goal")) {
+      t_shots.push_back(&j);
+    }
+    if ((type == "shot" || type == "pass") && smothered) ++f.smothered;
+    if (type == "pass" && !smothered) t_passes.push_back(&j);
     if (type == "possession") t_possessions.push_back(&j);
   }
   // Goals: same team, within 2 s.
@@ -156,7 +168,14 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   const fs::path dir = fs::path(KICKSCOPE_BINARY_DIR) / "tests" / "analyzer_sim";
   fs::create_directories(dir);
   Figures f;
-  for (const uint64_t seed : {11u, 12u, 13u, 14u}) {
+  // CI runs seeds 11-14; KICKSCOPE_SIM_SEEDS="31 32 33 34" checks others (held out from the tuning).
+  std::vector<uint64_t> seeds{11, 12, 13, 14};
+  if (const char* env = std::getenv("KICKSCOPE_SIM_SEEDS")) {
+    seeds.clear();
+    std::istringstream in(env);
+    for (uint64_t s = 0; in >> s;) seeds.push_back(s);
+  }
+  for (const uint64_t seed : seeds) {
     sim::SimConfig cfg;
     cfg.seed = seed;
     cfg.duration_s = 300.0;
@@ -174,21 +193,20 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   const double goal_recall = f.goals_truth ? f.goals_matched / static_cast<double>(f.goals_truth) : 1.0;
   const double offside_agreement = f.offside_compared ? f.offside_agree / static_cast<double>(f.offside_compared) : 1.0;
   std::printf(
-      "goals truth %d found %d matched %d; shots truth %d found %d matched %d (F1 %.3f); passes truth %d "
-      "found %d matched %d (F1 %.3f); attack starts %zu, median error %.3f m; offside %d/%d agree (%.3f)\n",
-      f.goals_truth, f.goals_found, f.goals_matched, f.shots_truth, f.shots_found, f.shots_matched,
-      f1(f.shots_matched, f.shots_truth, f.shots_found), f.passes_truth, f.passes_found, f.passes_matched,
-      f1(f.passes_matched, f.passes_truth, f.passes_found), f.attack_errors.size(), median, f.offside_agree,
-      f.offside_compared, offside_agreement);
+      "goals truth %d found %d matched %d; shots truth %d (of %d attempts; %d shots/passes smothered) found %d "
+      "matched %d (F1 %.3f); passes truth %d found %d matched %d (F1 %.3f); attack starts %zu, median error "
+      "%.3f m; offside %d/%d agree (%.3f)\n",
+      f.goals_truth, f.goals_found, f.goals_matched, f.shots_truth, f.shot_attempts, f.smothered, f.shots_found,
+      f.shots_matched, f1(f.shots_matched, f.shots_truth, f.shots_found), f.passes_truth, f.passes_found,
+      f.passes_matched, f1(f.passes_matched, f.passes_truth, f.passes_found), f.attack_errors.size(), median,
+      f.offside_agree, f.offside_compared, offside_agreement);
   EXPECT_GT(f.goals_truth, 0);
   EXPECT_EQ(goal_precision, 1.0);
   EXPECT_EQ(goal_recall, 1.0);
-  // Issue 4 targets F1 >= 0.95 for both. Measured (docs/analysis.md): shots 0.88, passes 0.947 on these seeds.
-  // The misses are shots the simulator's truth records from the kicker's intent: kicks blocked or stopped
-  // within two camera frames, and shots aimed wide of the posts (beyond shot_goal_margin_m); the thresholds
-  // below guard what is reached, not the target.
-  EXPECT_GE(f1(f.shots_matched, f.shots_truth, f.shots_found), 0.8);
-  EXPECT_GE(f1(f.passes_matched, f.passes_truth, f.passes_found), 0.9);
+  // Issue 4: shots and passes F1 >= 0.95. Measured (docs/analysis.md): shots 1.000 (16 of 19 attempts by
+  // the issue's definition), passes 0.960 on these seeds; seeds 31-34 (not run here): shots 1.000, passes 0.967.
+  EXPECT_GE(f1(f.shots_matched, f.shots_truth, f.shots_found), 0.95);
+  EXPECT_GE(f1(f.passes_matched, f.passes_truth, f.passes_found), 0.95);
   EXPECT_LE(median, 0.15);
   EXPECT_GE(offside_agreement, 0.97);
 }

@@ -19,6 +19,7 @@ struct RobotSnapshot {
   TeamColor team = TeamColor::kUnknown;
   uint32_t id = 0;
   Vec2 pos_m = Vec2::Zero();
+  Vec2 vel_mps = Vec2::Zero();
   bool operator==(const RobotSnapshot&) const = default;
 };
 
@@ -43,6 +44,9 @@ struct Kick {
   double speed_mps = 0.0;    ///< initial ball speed
   Vec2 dir = Vec2::UnitX();  ///< unit direction of the ball after the kick
   bool chipped = false;
+  /// Stopped or turned by a robot within two camera frames: the speed is a lower bound (one step between
+  /// detections), the direction the kicker's heading when known.
+  bool blocked = false;
   int attack_dir = 1;                 ///< of the kicking team at the kick (+1: attacks +x)
   std::vector<RobotSnapshot> robots;  ///< all tracked robots at the onset
   bool operator==(const Kick&) const = default;

@@ -61,8 +61,9 @@ struct TruthCounts {
 /// Collects ground-truth events in time order of occurrence and writes them sorted by their time "t".
 class TruthRecorder {
  public:
-  /// `half_length_m` locates the halves for the offside test.
-  explicit TruthRecorder(double half_length_m);
+  /// `half_length_m` locates the halves for the offside test and the goal lines; `goal_width_m` the posts (the
+  /// "aimed" flag of shots).
+  explicit TruthRecorder(double half_length_m, double goal_width_m = 1.0);
 
   /// Whether the game is live (NORMAL_START, FORCE_START, free kicks). Touches while it is not (ball placement,
   /// STOP) are written with "live": false and change neither possession nor passes; kicks are not counted.
@@ -95,6 +96,7 @@ class TruthRecorder {
   void push(double t_s, std::string json) { events_.push_back(Event{t_s, std::move(json)}); }
 
   double half_length_m_;
+  double goal_width_m_;
   std::vector<Event> events_;
   std::optional<KickInfo> pending_;
   TeamColor possession_ = TeamColor::kUnknown;
