@@ -40,7 +40,7 @@ void VelocityCollector::add_telemetry(std::span<const RobotTelemetry> samples) {
   for (const auto& s : samples) {
     auto& r = robots_[{static_cast<int>(s.team), s.id}];
     r.command.push_back({s.t_s, s.cmd_local_vel});
-    r.firmware.push_back({s.t_s, s.est_local_vel});
+    if (s.est_local_vel) r.firmware.push_back({s.t_s, *s.est_local_vel});
   }
 }
 
@@ -71,6 +71,8 @@ Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t mat
   if (!st) return st.error();
   if (auto s = db.exec("SAVEPOINT velocity_samples"); !s) return s;
   double next_t = r.command.front().t_s;
+  // Firmware estimates are either in every telemetry sample (then index-aligned with the commands) or in none.
+  const bool has_firmware = r.firmware.size() == r.command.size();
   for (size_t i = 0; i < r.command.size(); ++i) {
     const double t = r.command[i].t_s;
     if (t < next_t) continue;
@@ -88,7 +90,11 @@ Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t mat
       } else {
         sqlite3_bind_null(q, 6 + 3 * axis);
       }
-      sqlite3_bind_double(q, 7 + 3 * axis, r.firmware[i].vel[axis]);
+      if (has_firmware) {
+        sqlite3_bind_double(q, 7 + 3 * axis, r.firmware[i].vel[axis]);
+      } else {
+        sqlite3_bind_null(q, 7 + 3 * axis);
+      }
     }
     const int rc = sqlite3_step(q);
     sqlite3_reset(q);
@@ -128,9 +134,12 @@ Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_
     const auto id = static_cast<int64_t>(key.second);
     const auto followed = analysis::track_velocity(r.command, measured);
     if (auto s = analysis::store_velocity(db, match_id, team, id, "command", "vision", followed); !s) return s.error();
-    const auto estimate = analysis::track_velocity(measured, r.firmware);
-    if (auto s = analysis::store_velocity(db, match_id, team, id, "vision", "firmware", estimate); !s) {
-      return s.error();
+    // A firmware without a velocity estimate (no sample carries one) has nothing to compare.
+    if (!r.firmware.empty()) {
+      const auto estimate = analysis::track_velocity(measured, r.firmware);
+      if (auto s = analysis::store_velocity(db, match_id, team, id, "vision", "firmware", estimate); !s) {
+        return s.error();
+      }
     }
     if (auto s = store_samples(db, match_id, team, id, r, measured); !s) return s.error();
     ++analysed;

@@ -742,7 +742,9 @@ Status MessageDecoder::decode_telemetry(std::span<const uint8_t> payload, std::v
     for (int w = 0; w < o.num_wheels; ++w) o.wheel_speed_radps[static_cast<size_t>(w)] = s.wheel_speed(w);
     o.gyro_z_radps = s.gyro_z();
     o.accel_local_mps2 = Vec2(s.accel_x(), s.accel_y());
-    o.est_local_vel = Vec3(s.est_vx(), s.est_vy(), s.est_omega());
+    if (s.has_est_vx() && s.has_est_vy() && s.has_est_omega()) {
+      o.est_local_vel = Vec3(s.est_vx(), s.est_vy(), s.est_omega());
+    }
     o.battery_v = s.battery_v();
     o.status = static_cast<RobotStatus>(std::min<uint32_t>(s.status(), 3));
     if (s.has_est_x() && s.has_est_y() && s.has_est_heading()) {
@@ -850,9 +852,11 @@ std::string encode_telemetry(std::span<const RobotTelemetry> samples) {
     o->set_gyro_z(static_cast<float>(s.gyro_z_radps));
     o->set_accel_x(static_cast<float>(s.accel_local_mps2.x()));
     o->set_accel_y(static_cast<float>(s.accel_local_mps2.y()));
-    o->set_est_vx(static_cast<float>(s.est_local_vel.x()));
-    o->set_est_vy(static_cast<float>(s.est_local_vel.y()));
-    o->set_est_omega(static_cast<float>(s.est_local_vel.z()));
+    if (s.est_local_vel) {
+      o->set_est_vx(static_cast<float>(s.est_local_vel->x()));
+      o->set_est_vy(static_cast<float>(s.est_local_vel->y()));
+      o->set_est_omega(static_cast<float>(s.est_local_vel->z()));
+    }
     o->set_battery_v(static_cast<float>(s.battery_v));
     o->set_status(static_cast<uint32_t>(s.status));
     if (s.est_pose) {

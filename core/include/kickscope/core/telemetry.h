@@ -27,7 +27,9 @@ struct RobotTelemetry {
   std::array<double, kMaxWheels> wheel_speed_radps{};  ///< encoder readings
   double gyro_z_radps = 0.0;
   Vec2 accel_local_mps2 = Vec2::Zero();
-  Vec3 est_local_vel = Vec3::Zero();  ///< the firmware's own velocity estimate
+  /// The firmware's own velocity estimate (local vx m/s, vy m/s, omega rad/s); none when the firmware makes no
+  /// such estimate (the RoboCupJunior robot has no wheel encoders).
+  std::optional<Vec3> est_local_vel;
   /// The firmware's own pose estimate (field frame: x m, y m, heading rad), when it localises itself (the
   /// RoboCupJunior robots do; SSL robots get their pose from vision).
   std::optional<Vec3> est_pose;
