@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "kickscope/firmware/ball_follow.h"
+#include "kickscope/firmware/rcj/brain.h"
 #include "kickscope/firmware/robot_controller.h"
 #include "kickscope/firmware/team_ai.h"
 
@@ -152,6 +153,37 @@ TEST(no_heap_test, ball_follow_allocates_nothing) {
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_LT((robot - predicted_ball_pos(ball, 1.0f)).norm(), 0.05f);
+}
+
+TEST(no_heap_test, rcj_brain_step_allocates_nothing) {
+  // A robot at about (-0.40, 0.60) facing +x (the sonar ranges of rcj_localize_test), the ball seen ahead, a
+  // teammate's message arriving every tick: localisation, map, path, avoidance, radio and drive all run.
+  rcj::Brain brain{rcj::BrainConfig{}};
+  rcj::Sensors s;
+  s.sonar_range_m = {1.535f, 0.4435f, 0.26053f, 0.23f, 0.26053f, 0.4435f,
+                     0.735f, 0.678f,  1.27f,    1.43f, 1.5594f,  1.62307f};
+  s.ball_seen = true;
+  s.ball_x_px = 150.0f;
+  s.ball_y_px = 140.0f;
+  s.ball_width_px = 12.0f;
+  s.ball_height_px = 12.0f;
+  s.camera_tilt_rad = -0.2f;
+  rcj::GameState game;
+  game.playing = true;
+  const long before = g_allocations.load();
+  rcj::Actuators out;
+  for (int k = 0; k < 500; ++k) {
+    s.t_s = 0.01f * static_cast<float>(k);
+    s.compass_rad = 0.002f * static_cast<float>(k % 7);
+    s.sonar_range_m[3] = k % 50 < 25 ? 0.23f : 0.12f;  // something comes close on the left now and then
+    s.radio_rx = out.radio_tx;                         // the teammate's frame has the same layout
+    s.radio_rx[1] = 2;
+    s.radio_rx_len = out.radio_tx_len;
+    s.ball_in_mouth = k > 400;
+    out = brain.step(s, game, 0.01f);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(brain.estimate().pos_valid);
 }
 
 }  // namespace
