@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kickscope/sim/firmware_io.h"
 #include "kickscope/sim/scenario.h"
 
 namespace kickscope::sim {
@@ -59,10 +60,8 @@ struct RobotRun {
 
 RobotRun run_robot(const ScenarioSpec& spec, const firmware::ControllerConfig& controller_config,
                    firmware::FollowInput input, ScenarioTrace* trace) {
-  firmware::ControllerConfig cc = controller_config;
   const double control_dt = spec.physics_dt_s * spec.physics_steps_per_control;
-  cc.pid_xy.sample_time_s = static_cast<float>(control_dt);
-  cc.pid_omega.sample_time_s = static_cast<float>(control_dt);
+  const firmware::ControllerConfig cc = at_control_period(controller_config, control_dt);
   firmware::RobotController controller(cc);
   const DriveModel drive = make_drive(cc.geometry);
   RobotBody body;
@@ -104,14 +103,7 @@ RobotRun run_robot(const ScenarioSpec& spec, const firmware::ControllerConfig& c
       cmd.vy_mps = static_cast<float>(local.y());
       cmd.omega_radps = 0.0f;
       const SensorReading r = sensors.read(body, spec.robot, cc.geometry.num_wheels, control_dt, rng);
-      firmware::RobotSensors fs;
-      fs.t_s = static_cast<float>(t);
-      fs.wheel_speed_radps = r.wheel_speed_radps;
-      fs.gyro_z_radps = r.gyro_z_radps;
-      fs.accel_x_mps2 = r.accel_x_mps2;
-      fs.accel_y_mps2 = r.accel_y_mps2;
-      fs.battery_v = 16.0f;
-      fs.link_ok = true;
+      const firmware::RobotSensors fs = firmware_sensors(r, t, true);
       setpoints = controller.tick(cmd, fs, static_cast<float>(control_dt)).wheel_speed_radps;
       if (trace != nullptr) {
         const Vec2 v_local = to_local(body.vel_mps, body.theta_rad);

@@ -16,6 +16,7 @@
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
 #include "kickscope/sim/game_controller.h"
+#include "log_output.h"
 
 namespace kickscope::sim {
 
@@ -60,46 +61,9 @@ struct Snapshot {
   std::vector<RobotPose> robots;
 };
 
-struct QueuedRecord {
-  int64_t receiver_ns;
-  uint64_t seq;
-  int32_t type;
-  std::string payload;
-  bool operator>(const QueuedRecord& o) const {
-    return receiver_ns != o.receiver_ns ? receiver_ns > o.receiver_ns : seq > o.seq;
-  }
-};
-
-/// Orders records by receiver time (sources produce them with different delays).
-class RecordQueue {
- public:
-  void push(int64_t ns, int32_t type, std::string payload) {
-    q_.push(QueuedRecord{ns, seq_++, type, std::move(payload)});
-  }
-  Status flush_until(int64_t ns, ssl_log::LogWriter& w) {
-    while (!q_.empty() && q_.top().receiver_ns <= ns) {
-      const QueuedRecord& r = q_.top();
-      Status s = w.write(r.receiver_ns, r.type, std::string_view(r.payload));
-      if (!s.ok()) return s;
-      q_.pop();
-    }
-    return Ok{};
-  }
-
- private:
-  std::priority_queue<QueuedRecord, std::vector<QueuedRecord>, std::greater<>> q_;
-  uint64_t seq_ = 0;
-};
-
-bool ends_with(const std::string& s, std::string_view suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+using detail::ends_with;
+using detail::num;
+using detail::RecordQueue;
 
 control::Vec2f to_f(const Vec2& v) {
   return control::Vec2f(static_cast<float>(v.x()), static_cast<float>(v.y()));

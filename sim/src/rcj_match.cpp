@@ -16,6 +16,7 @@
 #include "kickscope/firmware/rcj/brain.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
+#include "log_output.h"
 
 namespace kickscope::sim {
 
@@ -28,15 +29,9 @@ constexpr double kDribblerMaxRpm = 1500.0;    // seed 000: 1500 rpm dribbler mot
 constexpr double kVisionProcessingS = 0.005;  // capture -> sent
 constexpr double kNetworkDelayS = 0.001;      // sent -> received
 
-bool ends_with(const std::string& s, std::string_view suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+using detail::ends_with;
+using detail::num;
+using detail::RecordQueue;
 
 double round_to(double v, double inv) {
   return std::round(v * inv) / inv;
@@ -47,36 +42,6 @@ Json xy(const Vec2& p) {
 std::string team_name(TeamColor t) {
   return std::string(to_string(t));
 }
-
-struct QueuedRecord {
-  int64_t receiver_ns;
-  uint64_t seq;
-  int32_t type;
-  std::string payload;
-  bool operator>(const QueuedRecord& o) const {
-    return receiver_ns != o.receiver_ns ? receiver_ns > o.receiver_ns : seq > o.seq;
-  }
-};
-
-/// Records ordered by receiver time (vision arrives later than it was captured).
-class RecordQueue {
- public:
-  void push(int64_t ns, int32_t type, std::string payload) {
-    q_.push(QueuedRecord{ns, seq_++, type, std::move(payload)});
-  }
-  Status flush_until(int64_t ns, ssl_log::LogWriter& w) {
-    while (!q_.empty() && q_.top().receiver_ns <= ns) {
-      const QueuedRecord& r = q_.top();
-      if (Status s = w.write(r.receiver_ns, r.type, std::string_view(r.payload)); !s.ok()) return s;
-      q_.pop();
-    }
-    return Ok{};
-  }
-
- private:
-  std::priority_queue<QueuedRecord, std::vector<QueuedRecord>, std::greater<>> q_;
-  uint64_t seq_ = 0;
-};
 
 /// A truth line of ours, merged with the TruthRecorder's lines by time.
 struct ExtraLine {
@@ -137,36 +102,6 @@ Status validate(const RcjSimConfig& c) {
   return Ok{};
 }
 
-GeometryPacket rcj_geometry_packet(const FieldGeometry& field, const std::vector<Camera>& cameras,
-                                   const BallParams& ball) {
-  GeometryPacket g;
-  g.field = field;
-  const double hl = field.half_length();
-  const double hw = field.half_width();
-  const double dd = field.defense_depth_m;
-  const double dw = 0.5 * field.defense_width_m;
-  const double t = field.line_width_m;
-  auto line = [&](std::string name, Vec2 a, Vec2 b, int shape) {
-    g.lines.push_back(FieldLine{std::move(name), a, b, t, shape});
-  };
-  // The outer white line and the penalty areas, with ssl-vision's names and shape types; RoboCupJunior fields
-  // have no halfway line.
-  line("TopTouchLine", Vec2(-hl, hw), Vec2(hl, hw), 1);
-  line("BottomTouchLine", Vec2(-hl, -hw), Vec2(hl, -hw), 2);
-  line("LeftGoalLine", Vec2(-hl, -hw), Vec2(-hl, hw), 3);
-  line("RightGoalLine", Vec2(hl, -hw), Vec2(hl, hw), 4);
-  line("LeftPenaltyStretch", Vec2(-hl + dd, -dw), Vec2(-hl + dd, dw), 7);
-  line("RightPenaltyStretch", Vec2(hl - dd, -dw), Vec2(hl - dd, dw), 8);
-  line("LeftFieldLeftPenaltyStretch", Vec2(-hl, -dw), Vec2(-hl + dd, -dw), 9);
-  line("LeftFieldRightPenaltyStretch", Vec2(-hl, dw), Vec2(-hl + dd, dw), 10);
-  line("RightFieldLeftPenaltyStretch", Vec2(hl, -dw), Vec2(hl - dd, -dw), 11);
-  line("RightFieldRightPenaltyStretch", Vec2(hl, dw), Vec2(hl - dd, dw), 12);
-  g.arcs.push_back(FieldArc{"CenterCircle", Vec2::Zero(), field.center_circle_radius_m, 0.0, 2.0 * kPi, t, 13});
-  for (const Camera& c : cameras) g.calibrations.push_back(c.calibration);
-  g.ball_model = BallModel{-ball.acc_slide_mps2, -ball.acc_roll_mps2, ball.k_switch};
-  return g;
-}
-
 Result<RcjSimSummary> run_rcj_match(const RcjSimConfig& cfg) {
   if (Status s = validate(cfg); !s.ok()) return s.error();
   const FieldGeometry field = rcj_2024::soccer_field();
@@ -224,7 +159,7 @@ Result<RcjSimSummary> run_rcj_match(const RcjSimConfig& cfg) {
   std::vector<Camera> cameras = make_cameras(field, cfg.camera_overlap_m);
   std::vector<double> next_frame_s(cameras.size());
   for (size_t i = 0; i < cameras.size(); ++i) next_frame_s[i] = cameras[i].offset_s;
-  const GeometryPacket geometry_msg = rcj_geometry_packet(field, cameras, cfg.ball);
+  const GeometryPacket geometry_msg = geometry_packet(field, cameras, cfg.ball);
 
   TruthRecorder truth(field.half_length());
   std::vector<ExtraLine> extra;

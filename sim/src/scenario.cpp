@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "kickscope/firmware/skills.h"
+#include "kickscope/sim/firmware_io.h"
 
 namespace kickscope::sim {
 namespace {
@@ -61,10 +62,8 @@ CommandKnot command_at(const std::vector<CommandKnot>& knots, bool hold, double 
 ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerConfig& controller_config) {
   if (spec.kind == ScenarioKind::kBallFollow) return run_ball_follow(spec, controller_config);
   ScenarioTrace out;
-  firmware::ControllerConfig cc = controller_config;
   const double control_dt = spec.physics_dt_s * spec.physics_steps_per_control;
-  cc.pid_xy.sample_time_s = static_cast<float>(control_dt);
-  cc.pid_omega.sample_time_s = static_cast<float>(control_dt);
+  const firmware::ControllerConfig cc = at_control_period(controller_config, control_dt);
   firmware::RobotController controller(cc);
   const DriveModel drive = make_drive(cc.geometry);
   RobotBody body;
@@ -174,14 +173,7 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
         fresh = true;
       }
       const SensorReading r = sensors.read(body, spec.robot, cc.geometry.num_wheels, control_dt, rng);
-      firmware::RobotSensors fs;
-      fs.t_s = static_cast<float>(t);
-      fs.wheel_speed_radps = r.wheel_speed_radps;
-      fs.gyro_z_radps = r.gyro_z_radps;
-      fs.accel_x_mps2 = r.accel_x_mps2;  // averaged over the control period by sim::Sensors
-      fs.accel_y_mps2 = r.accel_y_mps2;
-      fs.battery_v = 16.0f;
-      fs.link_ok = fresh || t < 0.05;
+      const firmware::RobotSensors fs = firmware_sensors(r, t, fresh || t < 0.05);
       const firmware::ActuatorOutputs outputs = controller.tick(latest, fs, static_cast<float>(control_dt));
       setpoints = outputs.wheel_speed_radps;
       if (spec.kind == ScenarioKind::kPass && held && outputs.kick_speed_mps > 0.0f) {

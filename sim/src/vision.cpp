@@ -128,8 +128,11 @@ GeometryPacket geometry_packet(const FieldGeometry& field, const std::vector<Cam
   line("BottomTouchLine", Vec2(-hl, -hw), Vec2(hl, -hw), 2);
   line("LeftGoalLine", Vec2(-hl, -hw), Vec2(-hl, hw), 3);
   line("RightGoalLine", Vec2(hl, -hw), Vec2(hl, hw), 4);
-  line("HalfwayLine", Vec2(0, -hw), Vec2(0, hw), 5);
-  line("CenterLine", Vec2(-hl, 0), Vec2(hl, 0), 6);
+  const bool rcj = field.kind == FieldKind::kRoboCupJunior;  // no halfway line, no chip kicks
+  if (!rcj) {
+    line("HalfwayLine", Vec2(0, -hw), Vec2(0, hw), 5);
+    line("CenterLine", Vec2(-hl, 0), Vec2(hl, 0), 6);
+  }
   line("LeftPenaltyStretch", Vec2(-hl + dd, -dw), Vec2(-hl + dd, dw), 7);
   line("RightPenaltyStretch", Vec2(hl - dd, -dw), Vec2(hl - dd, dw), 8);
   line("LeftFieldLeftPenaltyStretch", Vec2(-hl, -dw), Vec2(-hl + dd, -dw), 9);
@@ -139,7 +142,7 @@ GeometryPacket geometry_packet(const FieldGeometry& field, const std::vector<Cam
   g.arcs.push_back(FieldArc{"CenterCircle", Vec2::Zero(), field.center_circle_radius_m, 0.0, 2.0 * kPi, t, 13});
   for (const Camera& c : cameras) g.calibrations.push_back(c.calibration);
   g.ball_model = BallModel{-ball.acc_slide_mps2, -ball.acc_roll_mps2, ball.k_switch};
-  g.chip_model = ChipModel{ball.chip_damping_xy, ball.chip_damping_xy, ball.chip_damping_z};
+  if (!rcj) g.chip_model = ChipModel{ball.chip_damping_xy, ball.chip_damping_xy, ball.chip_damping_z};
   return g;
 }
 

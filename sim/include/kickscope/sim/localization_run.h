@@ -16,6 +16,7 @@
 
 #include "kickscope/core/control/omni.h"
 #include "kickscope/firmware/robot_controller.h"
+#include "kickscope/sim/firmware_io.h"
 #include "kickscope/sim/random.h"
 #include "kickscope/sim/robot_model.h"
 #include "kickscope/vision/particle_filter.h"
@@ -139,10 +140,8 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
   Rng rng(spec.seed);
   Rng scan_rng = rng.split();
 
-  firmware::ControllerConfig cc = firmware::ControllerConfig::match();
   const double control_dt = spec.physics_dt_s * spec.physics_steps_per_control;
-  cc.pid_xy.sample_time_s = static_cast<float>(control_dt);
-  cc.pid_omega.sample_time_s = static_cast<float>(control_dt);
+  const firmware::ControllerConfig cc = at_control_period(firmware::ControllerConfig::match(), control_dt);
   firmware::RobotController controller(cc);
   const DriveModel drive = make_drive(cc.geometry);
   RobotParams params;
@@ -218,14 +217,7 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
       cmd.vx_mps = static_cast<float>(c * v_field.x() + s * v_field.y());
       cmd.vy_mps = static_cast<float>(-s * v_field.x() + c * v_field.y());
       cmd.omega_radps = static_cast<float>(spec.omega_radps);
-      firmware::RobotSensors fs;
-      fs.t_s = static_cast<float>(t);
-      fs.wheel_speed_radps = r.wheel_speed_radps;
-      fs.gyro_z_radps = r.gyro_z_radps;
-      fs.accel_x_mps2 = r.accel_x_mps2;
-      fs.accel_y_mps2 = r.accel_y_mps2;
-      fs.battery_v = 16.0f;
-      fs.link_ok = true;
+      const firmware::RobotSensors fs = firmware_sensors(r, t, true);
       setpoints = controller.tick(cmd, fs, static_cast<float>(control_dt)).wheel_speed_radps;
       ++control_tick;
     }

@@ -44,7 +44,8 @@ struct VisionRobot {
 DetectionFrame detect(Camera& camera, double t_capture_s, double processing_s, const BallState& ball,
                       const std::vector<VisionRobot>& robots, const VisionNoise& noise, Rng& rng);
 
-/// The geometry packet: field size, the standard SSL field lines and arcs, the cameras and the ball model.
+/// The geometry packet: field size, the standard SSL field lines and arcs (a RoboCupJunior field: its outer line,
+/// penalty areas and centre circle, no halfway line and no chip model), the cameras and the ball model.
 GeometryPacket geometry_packet(const FieldGeometry& field, const std::vector<Camera>& cameras, const BallParams& ball);
 
 }  // namespace kickscope::sim

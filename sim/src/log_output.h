@@ -1,0 +1,61 @@
+// Helpers the simulated matches (SSL and RoboCupJunior) share to write their logs: records queued by receiver
+// time, and the small text helpers of their file names and summaries. Internal to sim/.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <queue>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kickscope/core/result.h"
+#include "kickscope/importers/ssl_log.h"
+
+namespace kickscope::sim::detail {
+
+struct QueuedRecord {
+  int64_t receiver_ns;
+  uint64_t seq;
+  int32_t type;
+  std::string payload;
+  bool operator>(const QueuedRecord& o) const {
+    return receiver_ns != o.receiver_ns ? receiver_ns > o.receiver_ns : seq > o.seq;
+  }
+};
+
+/// Orders records by receiver time (sources produce them with different delays: vision arrives later than it
+/// was captured); records with the same time keep the order they were pushed in.
+class RecordQueue {
+ public:
+  void push(int64_t ns, int32_t type, std::string payload) {
+    q_.push(QueuedRecord{ns, seq_++, type, std::move(payload)});
+  }
+  /// Writes every record received at or before `ns`.
+  Status flush_until(int64_t ns, ssl_log::LogWriter& w) {
+    while (!q_.empty() && q_.top().receiver_ns <= ns) {
+      const QueuedRecord& r = q_.top();
+      if (Status s = w.write(r.receiver_ns, r.type, std::string_view(r.payload)); !s.ok()) return s;
+      q_.pop();
+    }
+    return Ok{};
+  }
+
+ private:
+  std::priority_queue<QueuedRecord, std::vector<QueuedRecord>, std::greater<>> q_;
+  uint64_t seq_ = 0;
+};
+
+inline bool ends_with(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// A number as printf's %g writes it (option values in error messages).
+inline std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace kickscope::sim::detail
