@@ -2,6 +2,7 @@
 // time, and the small text helpers of their file names and summaries. Internal to sim/.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <functional>
@@ -12,6 +13,7 @@
 
 #include "kickscope/core/result.h"
 #include "kickscope/importers/ssl_log.h"
+#include "kickscope/sim/vision.h"
 
 namespace kickscope::sim::detail {
 
@@ -56,6 +58,25 @@ inline std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
+}
+
+/// The checks every simulated match makes of its length, output file and vision noise; errors read
+/// "<option>: <what>" with the command-line option's name.
+inline Status validate_match_output(double duration_s, const std::string& out_path, const VisionNoise& noise) {
+  if (!(duration_s > 0.0) || !std::isfinite(duration_s)) {
+    return Error{"duration: must be a positive number of seconds, got " + num(duration_s)};
+  }
+  if (out_path.empty()) return Error{"out: an output file is required"};
+  if (!ends_with(out_path, ".log") && !ends_with(out_path, ".log.gz")) {
+    return Error{"out: must end in .log or .log.gz, got '" + out_path + "'"};
+  }
+  if (!(noise.position_sigma_m >= 0.0) || !(noise.orientation_sigma_rad >= 0.0)) {
+    return Error{"noise-mm: must not be negative"};
+  }
+  if (!(noise.miss_rate >= 0.0 && noise.miss_rate < 1.0)) {
+    return Error{"miss-rate: must be in [0, 1), got " + num(noise.miss_rate)};
+  }
+  return Ok{};
 }
 
 }  // namespace kickscope::sim::detail

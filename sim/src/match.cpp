@@ -174,19 +174,7 @@ Status validate(const SimConfig& c) {
   if (c.players_per_team < 1 || c.players_per_team > 11) {
     return Error{"players: must be between 1 and 11, got " + std::to_string(c.players_per_team)};
   }
-  if (!(c.duration_s > 0.0) || !std::isfinite(c.duration_s)) {
-    return Error{"duration: must be a positive number of seconds, got " + num(c.duration_s)};
-  }
-  if (c.out_path.empty()) return Error{"out: an output file is required"};
-  if (!ends_with(c.out_path, ".log") && !ends_with(c.out_path, ".log.gz")) {
-    return Error{"out: must end in .log or .log.gz, got '" + c.out_path + "'"};
-  }
-  if (!(c.noise.position_sigma_m >= 0.0) || !(c.noise.orientation_sigma_rad >= 0.0)) {
-    return Error{"noise-mm: must not be negative"};
-  }
-  if (!(c.noise.miss_rate >= 0.0 && c.noise.miss_rate < 1.0)) {
-    return Error{"miss-rate: must be in [0, 1), got " + num(c.noise.miss_rate)};
-  }
+  if (Status s = detail::validate_match_output(c.duration_s, c.out_path, c.noise); !s.ok()) return s;
   if (!(c.physics_hz >= 200.0)) return Error{"physics-hz: must be at least 200"};
   if (c.control_divider < 1 || c.control_divider > 4) return Error{"control-divider: must be between 1 and 4"};
   return Ok{};

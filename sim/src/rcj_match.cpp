@@ -78,19 +78,7 @@ Status validate(const RcjSimConfig& c) {
   if (c.robots_per_team < 1 || c.robots_per_team > 2) {
     return Error{"robots: must be 1 or 2, got " + std::to_string(c.robots_per_team)};
   }
-  if (!(c.duration_s > 0.0) || !std::isfinite(c.duration_s)) {
-    return Error{"duration: must be a positive number of seconds, got " + num(c.duration_s)};
-  }
-  if (c.out_path.empty()) return Error{"out: an output file is required"};
-  if (!ends_with(c.out_path, ".log") && !ends_with(c.out_path, ".log.gz")) {
-    return Error{"out: must end in .log or .log.gz, got '" + c.out_path + "'"};
-  }
-  if (!(c.vision.position_sigma_m >= 0.0) || !(c.vision.orientation_sigma_rad >= 0.0)) {
-    return Error{"noise-mm: must not be negative"};
-  }
-  if (!(c.vision.miss_rate >= 0.0 && c.vision.miss_rate < 1.0)) {
-    return Error{"miss-rate: must be in [0, 1), got " + num(c.vision.miss_rate)};
-  }
+  if (Status s = detail::validate_match_output(c.duration_s, c.out_path, c.vision); !s.ok()) return s;
   if (!(c.radio_byte_loss >= 0.0 && c.radio_byte_loss <= 1.0)) {
     return Error{"radio-loss: must be in [0, 1], got " + num(c.radio_byte_loss)};
   }
