@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <queue>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "kickscope/core/result.h"
 #include "kickscope/importers/ssl_log.h"
+#include "kickscope/sim/truth.h"
 #include "kickscope/sim/vision.h"
 
 namespace kickscope::sim::detail {
@@ -58,6 +60,19 @@ inline std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
+}
+
+/// Writes the truth file, then completes the log; when the log cannot be completed the truth file is removed
+/// again, so a match's two files appear together or not at all.
+inline Status finish_log_and_truth(ssl_log::LogWriter& writer, const std::string& truth_path,
+                                   const std::string& truth_jsonl) {
+  if (Status s = write_file_atomically(truth_path, truth_jsonl); !s.ok()) return s;
+  if (Status s = writer.finish(); !s.ok()) {
+    std::error_code ec;
+    std::filesystem::remove(truth_path, ec);
+    return s;
+  }
+  return Ok{};
 }
 
 /// The checks every simulated match makes of its length, output file and vision noise; errors read

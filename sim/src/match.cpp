@@ -687,12 +687,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   summary.records = writer.records_written();
   summary.log_bytes = writer.bytes_written();
   const std::string truth_path = truth_path_for(cfg.out_path);
-  if (Status s = write_file_atomically(truth_path, truth.to_jsonl()); !s.ok()) return s.error();
-  if (Status s = writer.finish(); !s.ok()) {
-    std::error_code ec;
-    std::filesystem::remove(truth_path, ec);
-    return s.error();
-  }
+  if (Status s = detail::finish_log_and_truth(writer, truth_path, truth.to_jsonl()); !s.ok()) return s.error();
   summary.yellow_score = gc.team(TeamColor::kYellow).score;
   summary.blue_score = gc.team(TeamColor::kBlue).score;
   summary.counts = truth.counts();

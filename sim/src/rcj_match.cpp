@@ -365,12 +365,8 @@ Result<RcjSimSummary> run_rcj_match(const RcjSimConfig& cfg) {
   summary.records = writer.records_written();
   summary.log_bytes = writer.bytes_written();
   const std::string truth_path = truth_path_for(cfg.out_path);
-  if (Status s = write_file_atomically(truth_path, merge_truth(truth.to_jsonl(), extra)); !s.ok()) return s.error();
-  if (Status s = writer.finish(); !s.ok()) {
-    std::error_code ec;
-    std::filesystem::remove(truth_path, ec);
+  if (Status s = detail::finish_log_and_truth(writer, truth_path, merge_truth(truth.to_jsonl(), extra)); !s.ok())
     return s.error();
-  }
   summary.yellow_score = referee.team(TeamColor::kYellow).score;
   summary.blue_score = referee.team(TeamColor::kBlue).score;
   summary.counts = truth.counts();
