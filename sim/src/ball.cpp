@@ -48,6 +48,19 @@ void step_ball_motion(BallState& ball, const BallParams& params, double dt_s) {
   ball.vel_mps = dir * new_speed;
 }
 
+void push_disc_out_of_wall(Vec2& pos_m, Vec2& vel_mps, double radius_m, const WallSegment& w) {
+  const Vec2 ab = w.b_m - w.a_m;
+  const double t = std::clamp((pos_m - w.a_m).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  const Vec2 diff = pos_m - (w.a_m + t * ab);
+  const double dist = diff.norm();
+  const double reach = radius_m + w.half_thickness_m;
+  if (dist >= reach || dist < 1e-9) return;
+  const Vec2 n = diff / dist;
+  pos_m += (reach - dist) * n;
+  const double vn = vel_mps.dot(n);
+  if (vn < 0.0) vel_mps -= vn * n;
+}
+
 std::vector<WallSegment> field_walls(const FieldGeometry& field) {
   std::vector<WallSegment> walls;
   const Rect w = field.wall_area();

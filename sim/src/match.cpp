@@ -496,16 +496,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       const double goal_zone_x = field.half_length() - robot_r - 0.05;
       for (const WallSegment& w : goal_walls) {
         if (std::abs(a.pos_m.x()) < goal_zone_x) break;
-        const Vec2 ab = w.b_m - w.a_m;
-        const double t = std::clamp((a.pos_m - w.a_m).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-        const Vec2 diff = a.pos_m - (w.a_m + t * ab);
-        const double dist = diff.norm();
-        const double reach = robot_r + w.half_thickness_m;
-        if (dist >= reach || dist < 1e-9) continue;
-        const Vec2 n = diff / dist;
-        a.pos_m += (reach - dist) * n;
-        const double vn = a.vel_mps.dot(n);
-        if (vn < 0.0) a.vel_mps -= vn * n;
+        push_disc_out_of_wall(a.pos_m, a.vel_mps, robot_r, w);
       }
     }
 

@@ -179,16 +179,7 @@ void RcjWorld::resolve_robot_contacts() {
       }
       for (const WallSegment& w : walls_) {
         if (w.half_thickness_m == 0.0) continue;
-        const Vec2 ab = w.b_m - w.a_m;
-        const double t = std::clamp((a.pos_m - w.a_m).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-        const Vec2 diff = a.pos_m - (w.a_m + t * ab);
-        const double dist = diff.norm();
-        const double reach = rr + w.half_thickness_m;
-        if (dist >= reach || dist < 1e-9) continue;
-        const Vec2 n = diff / dist;
-        a.pos_m += (reach - dist) * n;
-        const double vn = a.vel_mps.dot(n);
-        if (vn < 0.0) a.vel_mps -= vn * n;
+        push_disc_out_of_wall(a.pos_m, a.vel_mps, rr, w);
       }
     }
   }

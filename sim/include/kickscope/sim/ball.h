@@ -55,6 +55,10 @@ struct WallSegment {
   double half_thickness_m = 0.0;
 };
 
+/// Pushes a disc (a robot body of `radius_m`) at `pos_m` out of the wall `w` along the wall's normal and removes
+/// its velocity into the wall; nothing happens when the disc does not reach the wall.
+void push_disc_out_of_wall(Vec2& pos_m, Vec2& vel_mps, double radius_m, const WallSegment& w);
+
 /// The walls of an SSL field: the four boundary walls (inside faces) and for each goal the two side walls and
 /// the back wall (0.02 m thick, inner faces at the goal width/depth of `field`).
 std::vector<WallSegment> field_walls(const FieldGeometry& field);
