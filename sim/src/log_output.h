@@ -62,6 +62,15 @@ inline std::string num(double v) {
   return buf;
 }
 
+/// Opens a match's log for writing: gzip when the name ends in .gz (at `gzip_level`), written to a temporary file
+/// that becomes `out_path` only when finished.
+inline Result<ssl_log::LogWriter> create_match_log(const std::string& out_path, int gzip_level) {
+  ssl_log::WriterOptions options;
+  options.gzip = ends_with(out_path, ".gz");
+  options.gzip_level = gzip_level;
+  return ssl_log::LogWriter::create(out_path, options);
+}
+
 /// Writes the truth file, then completes the log; when the log cannot be completed the truth file is removed
 /// again, so a match's two files appear together or not at all.
 inline Status finish_log_and_truth(ssl_log::LogWriter& writer, const std::string& truth_path,

@@ -201,10 +201,7 @@ SimConfig demo_config(const std::string& out_path) {
 Result<SimSummary> run_match(const SimConfig& cfg) {
   if (Status s = validate(cfg); !s.ok()) return s.error();
   const FieldGeometry field = cfg.division == 'A' ? ssl_2024::division_a() : ssl_2024::division_b();
-  ssl_log::WriterOptions wopt;
-  wopt.gzip = ends_with(cfg.out_path, ".gz");
-  wopt.gzip_level = cfg.gzip_level;
-  auto writer_r = ssl_log::LogWriter::create(cfg.out_path, wopt);
+  auto writer_r = detail::create_match_log(cfg.out_path, cfg.gzip_level);
   if (!writer_r.ok()) return writer_r.error();
   ssl_log::LogWriter writer = std::move(writer_r).value();
 
@@ -468,14 +465,9 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       RobotBody& a = robots[i].body;
       for (size_t j = i + 1; j < robots.size(); ++j) {
         RobotBody& b = robots[j].body;
-        const Vec2 d = b.pos_m - a.pos_m;
-        const double dist2 = d.squaredNorm();
-        if (dist2 >= 4.0 * robot_r * robot_r) continue;
-        const double dist = std::sqrt(dist2);
-        const Vec2 n = dist > 1e-9 ? Vec2(d / dist) : Vec2(1.0, 0.0);
-        const double overlap = 2.0 * robot_r - dist;
-        a.pos_m -= 0.5 * overlap * n;
-        b.pos_m += 0.5 * overlap * n;
+        const std::optional<Vec2> contact = separate_discs(a.pos_m, b.pos_m, robot_r);
+        if (!contact) continue;
+        const Vec2& n = *contact;
         const double vn = (b.vel_mps - a.vel_mps).dot(n);
         if (vn < 0.0) {
           a.vel_mps += 0.5 * vn * n;

@@ -93,10 +93,7 @@ Status validate(const RcjSimConfig& c) {
 Result<RcjSimSummary> run_rcj_match(const RcjSimConfig& cfg) {
   if (Status s = validate(cfg); !s.ok()) return s.error();
   const FieldGeometry field = rcj_2024::soccer_field();
-  ssl_log::WriterOptions wopt;
-  wopt.gzip = ends_with(cfg.out_path, ".gz");
-  wopt.gzip_level = cfg.gzip_level;
-  auto writer_r = ssl_log::LogWriter::create(cfg.out_path, wopt);
+  auto writer_r = detail::create_match_log(cfg.out_path, cfg.gzip_level);
   if (!writer_r.ok()) return writer_r.error();
   ssl_log::LogWriter writer = std::move(writer_r).value();
 

@@ -153,14 +153,7 @@ void RcjWorld::resolve_robot_contacts() {
       RcjRobot& a = robots_[i];
       for (size_t j = i + 1; j < robots_.size(); ++j) {
         RcjRobot& b = robots_[j];
-        const Vec2 d = b.pos_m - a.pos_m;
-        const double dist2 = d.squaredNorm();
-        if (dist2 >= 4.0 * rr * rr) continue;
-        const double dist = std::sqrt(dist2);
-        const Vec2 n = dist > 1e-9 ? Vec2(d / dist) : Vec2(1.0, 0.0);
-        const double overlap = 2.0 * rr - dist;
-        a.pos_m -= 0.5 * overlap * n;
-        b.pos_m += 0.5 * overlap * n;
+        separate_discs(a.pos_m, b.pos_m, rr);
       }
     }
     for (RcjRobot& a : robots_) {

@@ -2,6 +2,7 @@
 // boundary walls and the goal frames.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "kickscope/core/field.h"
@@ -58,6 +59,10 @@ struct WallSegment {
 /// Pushes a disc (a robot body of `radius_m`) at `pos_m` out of the wall `w` along the wall's normal and removes
 /// its velocity into the wall; nothing happens when the disc does not reach the wall.
 void push_disc_out_of_wall(Vec2& pos_m, Vec2& vel_mps, double radius_m, const WallSegment& w);
+
+/// Moves two overlapping discs of `radius_m` (robot bodies) apart by half the overlap each; returns the unit
+/// normal from `a` to `b` when they overlapped (for the caller's velocity exchange), nothing otherwise.
+std::optional<Vec2> separate_discs(Vec2& a_m, Vec2& b_m, double radius_m);
 
 /// The walls of an SSL field: the four boundary walls (inside faces) and for each goal the two side walls and
 /// the back wall (0.02 m thick, inner faces at the goal width/depth of `field`).
