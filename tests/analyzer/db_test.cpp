@@ -123,6 +123,38 @@ TEST_F(db_test, streamed_samples_and_abandoned_writer) {
   EXPECT_EQ(again.error().message, db_path() + ": cannot store the match (closed)");
 }
 
+TEST_F(db_test, an_insert_error_on_the_tracked_sample_thread_fails_the_match_and_stores_nothing) {
+  MatchResult r = short_match();
+  r.tracked.clear();
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok());
+  // Stands in for a full disk: every tracked-sample insert fails, on the background thread.
+  ASSERT_TRUE(db->exec("CREATE TRIGGER no_room BEFORE INSERT ON tracked_samples BEGIN "
+                       "SELECT RAISE(ABORT, 'database or disk is full'); END")
+                  .ok());
+  auto w = db->begin_match(MatchSource{"a.log", "", "0.1.0"});
+  ASSERT_TRUE(w.ok());
+  TrackedSample sample;
+  sample.team = TeamColor::kYellow;
+  Status last = Ok{};
+  // Far more than one batch: the thread's error must reach a later add_tracked() or finish().
+  for (int i = 0; i < 40000 && last.ok(); ++i) {
+    sample.t_s = 0.01 * i;
+    last = w->add_tracked(sample);
+  }
+  const std::string expected = db_path() + ": cannot store the match (tracked_samples): database or disk is full";
+  if (last.ok()) {
+    w->set_sha256("aaa");
+    auto id = w->finish(r);
+    ASSERT_FALSE(id.ok());
+    EXPECT_EQ(id.error().message, expected);
+  } else {
+    EXPECT_EQ(last.error().message, expected);
+  }
+  EXPECT_EQ(count(*db, "matches"), 0);
+  EXPECT_EQ(count(*db, "tracked_samples"), 0);
+}
+
 TEST_F(db_test, summary_tables) {
   const MatchResult r = short_match();
   auto db = MatchDatabase::open(db_path());
