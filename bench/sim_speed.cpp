@@ -21,18 +21,24 @@ void run(benchmark::State& state, char division, int players, const char* ext) {
   c.out_path = (dir / (std::string("bench") + ext)).string();
   double simulated = 0.0;
   uint64_t bytes = 0;
-  const std::clock_t cpu0 = std::clock();
+  double cpu_s = 0.0;
   for (auto _ : state) {
     c.seed += 1;
+    const std::clock_t cpu0 = std::clock();
     auto r = kickscope::sim::run_match(c);
+    cpu_s += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     if (!r.ok()) {
       state.SkipWithError(r.error().message.c_str());
       return;
     }
     simulated += r->simulated_s;
     bytes += r->log_bytes;
+    // Deleting the previous run's files (the kernel drops their cached pages) is not part of simulating.
+    state.PauseTiming();
+    std::filesystem::remove(r->log_path);
+    std::filesystem::remove(r->truth_path);
+    state.ResumeTiming();
   }
-  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   // Wall-clock rate (kIsRate with UseRealTime) and the rate per CPU second of this process, which is the
   // meaningful figure on a shared machine.
   state.counters["sim_s_per_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
@@ -53,8 +59,8 @@ void div_a_11v11(benchmark::State& s) {
 
 }  // namespace
 
-BENCHMARK(div_b_6v6)->Arg(120)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(div_b_6v6_gzip)->Arg(120)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(div_a_11v11)->Arg(120)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(div_b_6v6)->Arg(120)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(div_b_6v6_gzip)->Arg(120)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(div_a_11v11)->Arg(120)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -93,9 +93,17 @@ Vec2f intercept_point(const Vec2f& robot_pos_m, float robot_speed_mps, const Vec
   const float t_stop = ball_decel_mps2 > 0.0f ? v / ball_decel_mps2 : 5.0f;
   constexpr int kSteps = 60;
   const float horizon_s = std::min(t_stop, 5.0f);
+  // ball_position_after with its per-call direction and stopping time taken out of the loop (same arithmetic).
+  const Vec2f dir = ball_vel_mps / v;
+  const float t_rest = ball_decel_mps2 > 0.0f ? v / ball_decel_mps2 : std::numeric_limits<float>::infinity();
   for (int i = 0; i <= kSteps; ++i) {
     const float t = horizon_s * static_cast<float>(i) / static_cast<float>(kSteps);
-    const Vec2f p = ball_position_after(ball_pos_m, ball_vel_mps, ball_decel_mps2, t);
+    if (t <= 0.0f) {
+      if ((ball_pos_m - robot_pos_m).norm() / robot_speed_mps <= t) return ball_pos_m;
+      continue;
+    }
+    const float tc = std::min(t, t_rest);
+    const Vec2f p = ball_pos_m + dir * (v * tc - 0.5f * ball_decel_mps2 * tc * tc);
     if ((p - robot_pos_m).norm() / robot_speed_mps <= t) return p;
   }
   return ball_position_after(ball_pos_m, ball_vel_mps, ball_decel_mps2, horizon_s);

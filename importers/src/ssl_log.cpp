@@ -390,6 +390,8 @@ Result<LogWriter> LogWriter::create(const std::string& path, const WriterOptions
   } else {
     w.sink_->file = std::fopen(w.temp_path_.c_str(), "wb");
     if (w.sink_->file == nullptr) return Error{path + ": cannot create: " + std::strerror(errno)};
+    // Large writes: with stdio's 4 KiB buffer the write calls took about a tenth of a simulation's CPU time.
+    std::setvbuf(w.sink_->file, nullptr, _IOFBF, 1u << 20);
   }
   uint8_t header[kHeaderSize];
   std::memcpy(header, kMagic.data(), kMagic.size());

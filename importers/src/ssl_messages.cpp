@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "google/protobuf/arena.h"
 #include "kickscope/core/units.h"
 #include "kickscope_telemetry.pb.h"
 #include "ssl_gc_referee_message.pb.h"
@@ -601,8 +602,13 @@ void referee_from_pb(const ::Referee& r, RefereeMessage& o) {
 // Tracker
 
 void tracker_from_pb(const ::TrackerWrapperPacket& w, TrackedFrame& o) {
-  o.uuid = w.uuid();
-  o.source_name = w.has_source_name() ? std::optional<std::string>(w.source_name()) : std::nullopt;
+  o.uuid = w.uuid();  // assignments into the kept strings: no allocation per frame
+  if (w.has_source_name()) {
+    if (!o.source_name) o.source_name.emplace();
+    *o.source_name = w.source_name();
+  } else {
+    o.source_name.reset();
+  }
   const auto& f = w.tracked_frame();
   o.frame_number = f.frame_number();
   o.t_s = f.timestamp();
@@ -754,87 +760,35 @@ Status MessageDecoder::decode_telemetry(std::span<const uint8_t> payload, std::v
   return Ok{};
 }
 
-std::string encode_vision(const VisionPacket& packet, bool legacy) {
-  if (legacy) {
-    RoboCup2014Legacy::SSL_WrapperPacket w;
-    if (packet.detection) detection_to_pb(*packet.detection, w.mutable_detection());
-    if (packet.geometry) legacy_geometry_to_pb(*packet.geometry, w.mutable_geometry());
-    return w.SerializeAsString();
-  }
-  ::SSL_WrapperPacket w;
+namespace {
+
+/// Fills a message built on an arena whose first block is on the stack and serialises it: encoding a packet
+/// allocates nothing but its output string (larger packets take further arena blocks from the heap).
+template <class Message, class Fill>
+std::string encode_on_arena(Fill&& fill) {
+  alignas(16) char block[32768];
+  google::protobuf::ArenaOptions options;
+  options.initial_block = block;
+  options.initial_block_size = sizeof block;
+  google::protobuf::Arena arena(options);
+  Message* m = google::protobuf::Arena::CreateMessage<Message>(&arena);
+  fill(*m);
+  return m->SerializeAsString();
+}
+
+void vision_to_pb(const VisionPacket& packet, ::SSL_WrapperPacket& w) {
   if (packet.detection) detection_to_pb(*packet.detection, w.mutable_detection());
   if (packet.geometry) geometry_to_pb(*packet.geometry, w.mutable_geometry());
   if (packet.source && ::SSL_Source_IsValid(*packet.source)) w.set_source(static_cast<::SSL_Source>(*packet.source));
-  return w.SerializeAsString();
 }
 
-std::string encode_referee(const RefereeMessage& m) {
-  ::Referee r;
-  r.set_packet_timestamp(static_cast<uint64_t>(s_to_us(m.packet_t_s)));
-  r.set_stage(static_cast<::Referee::Stage>(m.stage));
-  if (m.stage_time_left_s) r.set_stage_time_left(s_to_us(*m.stage_time_left_s));
-  r.set_command(static_cast<::Referee::Command>(m.command));
-  r.set_command_counter(m.command_counter);
-  r.set_command_timestamp(static_cast<uint64_t>(s_to_us(m.command_t_s)));
-  team_to_pb(m.yellow, r.mutable_yellow());
-  team_to_pb(m.blue, r.mutable_blue());
-  if (m.designated_position_m) {
-    r.mutable_designated_position()->set_x(f_mm(m.designated_position_m->x()));
-    r.mutable_designated_position()->set_y(f_mm(m.designated_position_m->y()));
-  }
-  if (m.blue_team_on_positive_half) r.set_blue_team_on_positive_half(*m.blue_team_on_positive_half);
-  if (m.next_command) r.set_next_command(static_cast<::Referee::Command>(*m.next_command));
-  if (m.current_action_time_remaining_s)
-    r.set_current_action_time_remaining(s_to_us(*m.current_action_time_remaining_s));
-  for (const auto& e : m.game_events) game_event_to_pb(e, r.add_game_events());
-  if (m.source_identifier) r.set_source_identifier(*m.source_identifier);
-  if (m.match_type && ::MatchType_IsValid(*m.match_type)) r.set_match_type(static_cast<::MatchType>(*m.match_type));
-  if (m.status_message) r.set_status_message(*m.status_message);
-  return r.SerializeAsString();
+void legacy_vision_to_pb(const VisionPacket& packet, RoboCup2014Legacy::SSL_WrapperPacket& w) {
+  if (packet.detection) detection_to_pb(*packet.detection, w.mutable_detection());
+  if (packet.geometry) legacy_geometry_to_pb(*packet.geometry, w.mutable_geometry());
 }
 
-std::string encode_tracker(const TrackedFrame& t) {
-  ::TrackerWrapperPacket w;
-  w.set_uuid(t.uuid);
-  if (t.source_name) w.set_source_name(*t.source_name);
-  auto* f = w.mutable_tracked_frame();
-  f->set_frame_number(t.frame_number);
-  f->set_timestamp(t.t_s);
-  for (const auto& b : t.balls) {
-    auto* o = f->add_balls();
-    m_to(b.pos_m, o->mutable_pos());
-    if (b.vel_mps) m_to(*b.vel_mps, o->mutable_vel());
-    if (b.visibility) o->set_visibility(static_cast<float>(*b.visibility));
-  }
-  for (const auto& r : t.robots) {
-    auto* o = f->add_robots();
-    o->mutable_robot_id()->set_id(r.id);
-    o->mutable_robot_id()->set_team(team_to_pb(r.team));
-    m_to(r.pos_m, o->mutable_pos());
-    o->set_orientation(static_cast<float>(r.orientation_rad));
-    if (r.vel_mps) m_to(*r.vel_mps, o->mutable_vel());
-    if (r.vel_angular_radps) o->set_vel_angular(static_cast<float>(*r.vel_angular_radps));
-    if (r.visibility) o->set_visibility(static_cast<float>(*r.visibility));
-  }
-  if (t.kicked_ball) {
-    const auto& k = *t.kicked_ball;
-    auto* o = f->mutable_kicked_ball();
-    m_to(k.pos_m, o->mutable_pos());
-    m_to(k.vel_mps, o->mutable_vel());
-    o->set_start_timestamp(k.start_t_s);
-    if (k.stop_t_s) o->set_stop_timestamp(*k.stop_t_s);
-    if (k.stop_pos_m) m_to(*k.stop_pos_m, o->mutable_stop_pos());
-    if (k.robot_team) o->mutable_robot_id()->set_team(team_to_pb(*k.robot_team));
-    if (k.robot_id) o->mutable_robot_id()->set_id(*k.robot_id);
-  }
-  for (int c : t.capabilities) {
-    if (::Capability_IsValid(c)) f->add_capabilities(static_cast<::Capability>(c));
-  }
-  return w.SerializeAsString();
-}
-
-std::string encode_telemetry(std::span<const RobotTelemetry> samples) {
-  kickscope::pb::RobotTelemetryPacket p;
+void telemetry_to_pb(std::span<const RobotTelemetry> samples, kickscope::pb::RobotTelemetryPacket& p) {
+  p.mutable_samples()->Reserve(static_cast<int>(samples.size()));
   for (const auto& s : samples) {
     auto* o = p.add_samples();
     o->set_t(s.t_s);
@@ -846,6 +800,7 @@ std::string encode_telemetry(std::span<const RobotTelemetry> samples) {
     o->set_cmd_kick_speed(static_cast<float>(s.cmd_kick_speed_mps));
     o->set_cmd_chip(s.cmd_chip);
     o->set_cmd_dribbler_rpm(static_cast<float>(s.cmd_dribbler_rpm));
+    o->mutable_wheel_speed()->Reserve(std::min(s.num_wheels, kMaxWheels));
     for (int w = 0; w < std::min(s.num_wheels, kMaxWheels); ++w) {
       o->add_wheel_speed(static_cast<float>(s.wheel_speed_radps[static_cast<size_t>(w)]));
     }
@@ -865,7 +820,107 @@ std::string encode_telemetry(std::span<const RobotTelemetry> samples) {
       o->set_est_heading(static_cast<float>(s.est_pose->z()));
     }
   }
-  return p.SerializeAsString();
+}
+
+}  // namespace
+
+std::string encode_vision(const VisionPacket& packet, bool legacy) {
+  if (legacy) {
+    return encode_on_arena<RoboCup2014Legacy::SSL_WrapperPacket>([&](auto& w) { legacy_vision_to_pb(packet, w); });
+  }
+  return encode_on_arena<::SSL_WrapperPacket>([&](::SSL_WrapperPacket& w) { vision_to_pb(packet, w); });
+}
+
+std::string encode_referee(const RefereeMessage& m) {
+  return encode_on_arena<::Referee>([&](::Referee& r) {
+    r.set_packet_timestamp(static_cast<uint64_t>(s_to_us(m.packet_t_s)));
+    r.set_stage(static_cast<::Referee::Stage>(m.stage));
+    if (m.stage_time_left_s) r.set_stage_time_left(s_to_us(*m.stage_time_left_s));
+    r.set_command(static_cast<::Referee::Command>(m.command));
+    r.set_command_counter(m.command_counter);
+    r.set_command_timestamp(static_cast<uint64_t>(s_to_us(m.command_t_s)));
+    team_to_pb(m.yellow, r.mutable_yellow());
+    team_to_pb(m.blue, r.mutable_blue());
+    if (m.designated_position_m) {
+      r.mutable_designated_position()->set_x(f_mm(m.designated_position_m->x()));
+      r.mutable_designated_position()->set_y(f_mm(m.designated_position_m->y()));
+    }
+    if (m.blue_team_on_positive_half) r.set_blue_team_on_positive_half(*m.blue_team_on_positive_half);
+    if (m.next_command) r.set_next_command(static_cast<::Referee::Command>(*m.next_command));
+    if (m.current_action_time_remaining_s)
+      r.set_current_action_time_remaining(s_to_us(*m.current_action_time_remaining_s));
+    for (const auto& e : m.game_events) game_event_to_pb(e, r.add_game_events());
+    if (m.source_identifier) r.set_source_identifier(*m.source_identifier);
+    if (m.match_type && ::MatchType_IsValid(*m.match_type)) r.set_match_type(static_cast<::MatchType>(*m.match_type));
+    if (m.status_message) r.set_status_message(*m.status_message);
+  });
+}
+
+std::string encode_tracker(const TrackedFrame& t) {
+  return encode_on_arena<::TrackerWrapperPacket>([&](::TrackerWrapperPacket& w) {
+    w.set_uuid(t.uuid);
+    if (t.source_name) w.set_source_name(*t.source_name);
+    auto* f = w.mutable_tracked_frame();
+    f->set_frame_number(t.frame_number);
+    f->set_timestamp(t.t_s);
+    for (const auto& b : t.balls) {
+      auto* o = f->add_balls();
+      m_to(b.pos_m, o->mutable_pos());
+      if (b.vel_mps) m_to(*b.vel_mps, o->mutable_vel());
+      if (b.visibility) o->set_visibility(static_cast<float>(*b.visibility));
+    }
+    for (const auto& r : t.robots) {
+      auto* o = f->add_robots();
+      o->mutable_robot_id()->set_id(r.id);
+      o->mutable_robot_id()->set_team(team_to_pb(r.team));
+      m_to(r.pos_m, o->mutable_pos());
+      o->set_orientation(static_cast<float>(r.orientation_rad));
+      if (r.vel_mps) m_to(*r.vel_mps, o->mutable_vel());
+      if (r.vel_angular_radps) o->set_vel_angular(static_cast<float>(*r.vel_angular_radps));
+      if (r.visibility) o->set_visibility(static_cast<float>(*r.visibility));
+    }
+    if (t.kicked_ball) {
+      const auto& k = *t.kicked_ball;
+      auto* o = f->mutable_kicked_ball();
+      m_to(k.pos_m, o->mutable_pos());
+      m_to(k.vel_mps, o->mutable_vel());
+      o->set_start_timestamp(k.start_t_s);
+      if (k.stop_t_s) o->set_stop_timestamp(*k.stop_t_s);
+      if (k.stop_pos_m) m_to(*k.stop_pos_m, o->mutable_stop_pos());
+      if (k.robot_team) o->mutable_robot_id()->set_team(team_to_pb(*k.robot_team));
+      if (k.robot_id) o->mutable_robot_id()->set_id(*k.robot_id);
+    }
+    for (int c : t.capabilities) {
+      if (::Capability_IsValid(c)) f->add_capabilities(static_cast<::Capability>(c));
+    }
+  });
+}
+
+std::string encode_telemetry(std::span<const RobotTelemetry> samples) {
+  return encode_on_arena<kickscope::pb::RobotTelemetryPacket>(
+      [&](kickscope::pb::RobotTelemetryPacket& p) { telemetry_to_pb(samples, p); });
+}
+
+struct MessageEncoder::Impl {
+  ::SSL_WrapperPacket wrapper;
+  kickscope::pb::RobotTelemetryPacket telemetry;
+};
+
+MessageEncoder::MessageEncoder() : impl_(std::make_unique<Impl>()) {}
+MessageEncoder::~MessageEncoder() = default;
+MessageEncoder::MessageEncoder(MessageEncoder&&) noexcept = default;
+MessageEncoder& MessageEncoder::operator=(MessageEncoder&&) noexcept = default;
+
+std::string MessageEncoder::vision(const VisionPacket& packet) {
+  impl_->wrapper.Clear();
+  vision_to_pb(packet, impl_->wrapper);
+  return impl_->wrapper.SerializeAsString();
+}
+
+std::string MessageEncoder::telemetry(std::span<const RobotTelemetry> samples) {
+  impl_->telemetry.Clear();
+  telemetry_to_pb(samples, impl_->telemetry);
+  return impl_->telemetry.SerializeAsString();
 }
 
 }  // namespace kickscope::ssl_log

@@ -61,18 +61,6 @@ void push_disc_out_of_wall(Vec2& pos_m, Vec2& vel_mps, double radius_m, const Wa
   if (vn < 0.0) vel_mps -= vn * n;
 }
 
-std::optional<Vec2> separate_discs(Vec2& a_m, Vec2& b_m, double radius_m) {
-  const Vec2 d = b_m - a_m;
-  const double dist2 = d.squaredNorm();
-  if (dist2 >= 4.0 * radius_m * radius_m) return std::nullopt;
-  const double dist = std::sqrt(dist2);
-  const Vec2 n = dist > 1e-9 ? Vec2(d / dist) : Vec2(1.0, 0.0);
-  const double overlap = 2.0 * radius_m - dist;
-  a_m -= 0.5 * overlap * n;
-  b_m += 0.5 * overlap * n;
-  return n;
-}
-
 std::vector<WallSegment> field_walls(const FieldGeometry& field) {
   std::vector<WallSegment> walls;
   const Rect w = field.wall_area();

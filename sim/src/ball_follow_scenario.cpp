@@ -63,7 +63,7 @@ RobotRun run_robot(const ScenarioSpec& spec, const firmware::ControllerConfig& c
   const double control_dt = spec.physics_dt_s * spec.physics_steps_per_control;
   const firmware::ControllerConfig cc = at_control_period(controller_config, control_dt);
   firmware::RobotController controller(cc);
-  const DriveModel drive = make_drive(cc.geometry);
+  const DriveModel drive = make_drive(cc.geometry, spec.robot);
   RobotBody body;
   body.set_pose(spec.start_pos_m, spec.start_theta_rad);
   Sensors sensors;
@@ -112,7 +112,7 @@ RobotRun run_robot(const ScenarioSpec& spec, const firmware::ControllerConfig& c
         trace->poses.push_back({t, body.pos_m, body.theta_rad});
       }
     }
-    step_robot(body, spec.robot, drive, setpoints, spec.physics_dt_s);
+    step_robot(body, drive, setpoints, spec.physics_dt_s);
   }
   return out;
 }

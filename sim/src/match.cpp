@@ -213,7 +213,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   const double dt = 1.0 / cfg.physics_hz;
   const double control_dt = dt * cfg.control_divider;
   const control::WheelGeometry geometry = firmware::ControllerConfig::match().geometry;
-  const DriveModel drive = make_drive(geometry);
+  const DriveModel drive = make_drive(geometry, cfg.robot);
   const std::vector<WallSegment> walls = field_walls(field);
   std::vector<WallSegment> goal_walls;
   for (const WallSegment& w : walls) {
@@ -264,6 +264,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
 
   TruthRecorder truth(field.half_length(), field.goal_width_m);
   RecordQueue queue;
+  ssl_log::MessageEncoder encoder;
   BallState ball;
   int held_by = -1;
   GameInput gin;
@@ -443,7 +444,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
     const bool control_tick = step % cfg.control_divider == 0;
     for (SimRobot& r : robots) {
       if (!control_tick) {
-        step_robot(r.body, cfg.robot, drive, r.out.wheel_speed_radps, dt);
+        step_robot(r.body, drive, r.out.wheel_speed_radps, dt);
         continue;
       }
       r.reading = r.sensors.read(r.body, cfg.robot, geometry.num_wheels, control_dt, sensor_rng);
@@ -457,7 +458,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       s.link_ok = r.new_command;
       r.new_command = false;
       r.out = r.controller.tick(r.command, s, static_cast<float>(control_dt));
-      step_robot(r.body, cfg.robot, drive, r.out.wheel_speed_radps, dt);
+      step_robot(r.body, drive, r.out.wheel_speed_radps, dt);
     }
     // Robot-robot and robot-wall contacts (inelastic).
     const Rect inner = field.wall_area();
@@ -613,7 +614,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
         s.status = status_of(ct.status);
         samples.push_back(s);
       }
-      queue.push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, ssl_log::encode_telemetry(samples));
+      queue.push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, encoder.telemetry(samples));
     }
     seen.clear();
     for (size_t c = 0; c < cameras.size(); ++c) {
@@ -624,8 +625,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       }
       VisionPacket p;
       p.detection = detect(cameras[c], t_unix, cfg.vision_processing_s, ball, seen, cfg.noise, vision_rng);
-      queue.push(now_ns + s_to_ns(cfg.vision_processing_s) + network_ns, ssl_log::kVision2014,
-                 ssl_log::encode_vision(p));
+      queue.push(now_ns + s_to_ns(cfg.vision_processing_s) + network_ns, ssl_log::kVision2014, encoder.vision(p));
     }
     if (sim_t >= next_geometry_s) {
       next_geometry_s += 1.0;

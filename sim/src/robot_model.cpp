@@ -16,28 +16,34 @@ double sign(double x) {
 
 }  // namespace
 
-DriveModel make_drive(const control::WheelGeometry& geometry) {
+DriveModel make_drive(const control::WheelGeometry& geometry, const RobotParams& params) {
   DriveModel d;
   d.geometry = geometry;
+  d.params = params;
   for (int i = 0; i < geometry.num_wheels; ++i) {
     d.dir[i] = Vec2(-std::sin(geometry.angle_rad[i]), std::cos(geometry.angle_rad[i]));
   }
+  d.inv_wheel_radius = 1.0 / geometry.wheel_radius_m;
+  const double normal_n = params.mass_kg * params.gravity_mps2 / geometry.num_wheels;
+  d.grip_limit_n = params.friction_static * normal_n;
+  d.slide_force_n = params.friction_kinetic * normal_n;
   return d;
 }
 
-void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& drive,
+void step_robot(RobotBody& body, const DriveModel& drive,
                 const std::array<float, control::kMaxWheels>& wheel_setpoints_radps, double dt_s) {
   const control::WheelGeometry& geometry = drive.geometry;
+  const RobotParams& params = drive.params;
   const auto& dir = drive.dir;
   const int n = geometry.num_wheels;
   const double r = geometry.wheel_radius_m;
-  const double inv_r = 1.0 / r;
+  const double inv_r = drive.inv_wheel_radius;
   const double big_r = geometry.robot_radius_m;
-  const double normal_n = params.mass_kg * params.gravity_mps2 / n;
-  const double grip_limit = params.friction_static * normal_n;
-  const double slide_force = params.friction_kinetic * normal_n;
+  const double grip_limit = drive.grip_limit_n;
+  const double slide_force = drive.slide_force_n;
   const double kv = params.motor_gain_nm_per_radps;
   const double j = params.wheel_inertia_kgm2;
+  const double max_torque = params.motor_max_torque_nm;
 
   const double c0 = body.cos_theta;
   const double s0 = body.sin_theta;
@@ -51,7 +57,7 @@ void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& dr
     double f = 0.0;
     if (!body.slipping[i]) {
       w = floor_speed * inv_r;
-      f = std::clamp(kv * (set - w), -params.motor_max_torque_nm, params.motor_max_torque_nm) * inv_r;
+      f = std::clamp(kv * (set - w), -max_torque, max_torque) * inv_r;
       if (std::abs(f) > grip_limit) body.slipping[i] = true;
     }
     if (body.slipping[i]) {
@@ -60,9 +66,7 @@ void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& dr
       // Wheel: J dw/dt = tau - r f, motor term implicit (the wheel inertia is tiny against the gain).
       double w_new = (w + dt_s / j * (kv * set - r * f)) / (1.0 + dt_s * kv / j);
       const double tau = kv * (set - w_new);
-      if (std::abs(tau) > params.motor_max_torque_nm) {
-        w_new = w + dt_s / j * (sign(tau) * params.motor_max_torque_nm - r * f);
-      }
+      if (std::abs(tau) > max_torque) w_new = w + dt_s / j * (sign(tau) * max_torque - r * f);
       w = w_new;
     }
     force_local += f * dir[i];
@@ -109,7 +113,10 @@ SensorReading Sensors::read(const RobotBody& body, const RobotParams& params, in
   SensorReading s;
   const double quantum = 2.0 * kPi / params.encoder_counts_per_rev;
   for (int i = 0; i < num_wheels; ++i) {
-    const auto counts = static_cast<long long>(std::floor(body.wheel_angle_rad[i] / quantum));
+    // floor() without the libm call (the baseline x86-64 target has no SSE4.1 round instruction).
+    const double turns = body.wheel_angle_rad[i] / quantum;
+    auto counts = static_cast<long long>(turns);
+    if (static_cast<double>(counts) > turns) --counts;
     if (primed_) {
       s.wheel_speed_radps[i] = static_cast<float>(static_cast<double>(counts - last_counts_[i]) * quantum / dt_s);
     } else {

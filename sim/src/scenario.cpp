@@ -65,7 +65,7 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
   const double control_dt = spec.physics_dt_s * spec.physics_steps_per_control;
   const firmware::ControllerConfig cc = at_control_period(controller_config, control_dt);
   firmware::RobotController controller(cc);
-  const DriveModel drive = make_drive(cc.geometry);
+  const DriveModel drive = make_drive(cc.geometry, spec.robot);
   RobotBody body;
   body.set_pose(spec.start_pos_m, spec.start_theta_rad);
   Sensors sensors;
@@ -203,7 +203,7 @@ ScenarioTrace run_scenario(const ScenarioSpec& spec, const firmware::ControllerC
         time_to_ball_s = t;
       }
     }
-    step_robot(body, spec.robot, drive, setpoints, spec.physics_dt_s);
+    step_robot(body, drive, setpoints, spec.physics_dt_s);
     if (spec.kind == ScenarioKind::kIntercept) step_ball_motion(ball, spec.ball, spec.physics_dt_s);
     if (spec.kind == ScenarioKind::kPass && !sequence_over) {
       if (held) {

@@ -195,8 +195,8 @@ TEST(sim_ball, post_deflects_the_ball) {
 double odometry_error(double accel_mps2, bool* slipped) {
   const control::WheelGeometry g = control::default_ssl_robot();
   const control::OmniKinematics kin(g);
-  const DriveModel drive = make_drive(g);
   RobotParams params;
+  const DriveModel drive = make_drive(g, params);
   RobotBody body;
   Sensors sensors;
   Rng rng(1);
@@ -206,7 +206,7 @@ double odometry_error(double accel_mps2, bool* slipped) {
     const double t = i * kDt;
     const float v_ref = static_cast<float>(std::min(2.0, accel_mps2 * t));
     const control::WheelSpeeds set = kin.wheel_speeds({v_ref, 0.0f, 0.0f});
-    step_robot(body, params, drive, set, kDt);
+    step_robot(body, drive, set, kDt);
     for (bool s : body.slipping) *slipped = *slipped || s;
     const SensorReading r = sensors.read(body, params, g.num_wheels, kDt, rng);
     if (i < 10) continue;
@@ -230,9 +230,9 @@ TEST(sim_robot, gentle_acceleration_grips_hard_acceleration_slips) {
 TEST(sim_robot, accelerometer_averages_over_the_reading_interval) {
   const control::WheelGeometry g = control::default_ssl_robot();
   const control::OmniKinematics kin(g);
-  const DriveModel drive = make_drive(g);
   RobotParams params;
   params.accel_noise_mps2 = 0.0;
+  const DriveModel drive = make_drive(g, params);
   RobotBody body;
   Sensors sensors;
   Rng rng(1);
@@ -240,8 +240,8 @@ TEST(sim_robot, accelerometer_averages_over_the_reading_interval) {
   for (int i = 0; i < 200; ++i) {
     const control::WheelSpeeds set = kin.wheel_speeds({static_cast<float>(1.0 * (i + 1) * kDt), 0.0f, 0.0f});
     const double v0 = body.vel_mps.x();
-    step_robot(body, params, drive, set, kDt);
-    step_robot(body, params, drive, set, kDt);
+    step_robot(body, drive, set, kDt);
+    step_robot(body, drive, set, kDt);
     const SensorReading r = sensors.read(body, params, g.num_wheels, 2 * kDt, rng);
     ASSERT_NEAR(r.accel_x_mps2, (body.vel_mps.x() - v0) / (2 * kDt), 1e-4) << i;
   }
@@ -250,11 +250,11 @@ TEST(sim_robot, accelerometer_averages_over_the_reading_interval) {
 TEST(sim_robot, traction_limits_the_acceleration) {
   const control::WheelGeometry g = control::default_ssl_robot();
   const control::OmniKinematics kin(g);
-  const DriveModel drive = make_drive(g);
   RobotParams params;
+  const DriveModel drive = make_drive(g, params);
   RobotBody body;
   const control::WheelSpeeds set = kin.wheel_speeds({3.0f, 0.0f, 0.0f});
-  for (int i = 0; i < 40; ++i) step_robot(body, params, drive, set, kDt);
+  for (int i = 0; i < 40; ++i) step_robot(body, drive, set, kDt);
   // Kinetic friction on all wheels: a = sum(mu_k N |d_x|) / m with |d_x| = sin(59 deg), sin(135 deg).
   const double n = params.mass_kg * params.gravity_mps2 / 4;
   const double a_max =
@@ -273,8 +273,8 @@ namespace {
 TEST(sim_robot, firmware_controller_tracks_a_command_on_the_simulated_body) {
   const firmware::ControllerConfig cfg = firmware::ControllerConfig::match();
   firmware::RobotController controller(cfg);
-  const DriveModel drive = make_drive(cfg.geometry);
   RobotParams params;
+  const DriveModel drive = make_drive(cfg.geometry, params);
   RobotBody body;
   Sensors sensors;
   Rng rng(3);
@@ -297,7 +297,7 @@ TEST(sim_robot, firmware_controller_tracks_a_command_on_the_simulated_body) {
       s.link_ok = true;
       out = controller.tick(cmd, s, static_cast<float>(2 * kDt));
     }
-    step_robot(body, params, drive, out.wheel_speed_radps, kDt);
+    step_robot(body, drive, out.wheel_speed_radps, kDt);
   }
   const Vec2 v_local(body.cos_theta * body.vel_mps.x() + body.sin_theta * body.vel_mps.y(),
                      -body.sin_theta * body.vel_mps.x() + body.cos_theta * body.vel_mps.y());

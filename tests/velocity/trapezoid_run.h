@@ -73,7 +73,7 @@ inline TrapezoidRun run_trapezoid(const TrapezoidRunConfig& c) {
   firmware::KalmanEstimatorConfig kc;
   kc.geometry = cc.geometry;
   firmware::KalmanVelocityEstimator fused(kc);
-  const sim::DriveModel drive = sim::make_drive(cc.geometry);
+  const sim::DriveModel drive = sim::make_drive(cc.geometry, params);
   sim::RobotBody body;
   body.set_pose(Vec2::Zero(), 0.0);
   sim::Sensors sensors;
@@ -153,7 +153,7 @@ inline TrapezoidRun run_trapezoid(const TrapezoidRunConfig& c) {
       for (bool s : body.slipping) slipping = slipping || s;
       out.slip_ticks += slipping ? 1 : 0;
     }
-    sim::step_robot(body, params, drive, setpoints, c.physics_dt_s);
+    sim::step_robot(body, drive, setpoints, c.physics_dt_s);
   }
   return out;
 }

@@ -50,22 +50,4 @@ OmniKinematics::OmniKinematics(const WheelGeometry& geometry) : geometry_(geomet
   }
 }
 
-WheelSpeeds OmniKinematics::wheel_speeds(const BodyVelocity& body) const {
-  WheelSpeeds w{};
-  for (int i = 0; i < geometry_.num_wheels; ++i) {
-    w[i] = forward_[i][0] * body.vx_mps + forward_[i][1] * body.vy_mps + forward_[i][2] * body.omega_radps;
-  }
-  return w;
-}
-
-BodyVelocity OmniKinematics::body_velocity(const WheelSpeeds& wheels) const {
-  std::array<float, 3> b{};
-  for (int k = 0; k < 3; ++k) {
-    float s = 0.0f;
-    for (int i = 0; i < geometry_.num_wheels; ++i) s += inverse_[k][i] * wheels[i];
-    b[k] = s;
-  }
-  return {b[0], b[1], b[2]};
-}
-
 }  // namespace kickscope::control

@@ -45,6 +45,23 @@ std::string encode_referee(const RefereeMessage& message);
 std::string encode_tracker(const TrackedFrame& frame);
 std::string encode_telemetry(std::span<const RobotTelemetry> samples);
 
+/// The same encoders over protobuf messages kept from call to call, so that a long stream of packets (the
+/// simulator's) allocates little more than its output strings. Output is byte-identical to the free functions.
+class MessageEncoder {
+ public:
+  MessageEncoder();
+  ~MessageEncoder();
+  MessageEncoder(MessageEncoder&&) noexcept;
+  MessageEncoder& operator=(MessageEncoder&&) noexcept;
+
+  std::string vision(const VisionPacket& packet);  ///< current layout (type 4)
+  std::string telemetry(std::span<const RobotTelemetry> samples);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Geometry from a current-layout geometry packet; FieldGeometry::kind is kFromLog unless it matches a
 /// known field (SSL Division A or B, RoboCupJunior) within 10 % (the rules' tolerance).
 FieldKind classify_field(const FieldGeometry& field);

@@ -2,6 +2,7 @@
 // boundary walls and the goal frames.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -62,7 +63,18 @@ void push_disc_out_of_wall(Vec2& pos_m, Vec2& vel_mps, double radius_m, const Wa
 
 /// Moves two overlapping discs of `radius_m` (robot bodies) apart by half the overlap each; returns the unit
 /// normal from `a` to `b` when they overlapped (for the caller's velocity exchange), nothing otherwise.
-std::optional<Vec2> separate_discs(Vec2& a_m, Vec2& b_m, double radius_m);
+/// Inline: the match loop tests every robot pair at every step, and almost all of them are apart.
+inline std::optional<Vec2> separate_discs(Vec2& a_m, Vec2& b_m, double radius_m) {
+  const Vec2 d = b_m - a_m;
+  const double dist2 = d.squaredNorm();
+  if (dist2 >= 4.0 * radius_m * radius_m) return std::nullopt;
+  const double dist = std::sqrt(dist2);
+  const Vec2 n = dist > 1e-9 ? Vec2(d / dist) : Vec2(1.0, 0.0);
+  const double overlap = 2.0 * radius_m - dist;
+  a_m -= 0.5 * overlap * n;
+  b_m += 0.5 * overlap * n;
+  return n;
+}
 
 /// The walls of an SSL field: the four boundary walls (inside faces) and for each goal the two side walls and
 /// the back wall (0.02 m thick, inner faces at the goal width/depth of `field`).

@@ -143,8 +143,8 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
   const double control_dt = spec.physics_dt_s * spec.physics_steps_per_control;
   const firmware::ControllerConfig cc = at_control_period(firmware::ControllerConfig::match(), control_dt);
   firmware::RobotController controller(cc);
-  const DriveModel drive = make_drive(cc.geometry);
   RobotParams params;
+  const DriveModel drive = make_drive(cc.geometry, params);
   // The odometry's kinematics believe in a slightly wrong wheel radius.
   control::WheelGeometry odo_geometry = cc.geometry;
   odo_geometry.wheel_radius_m = static_cast<float>(cc.geometry.wheel_radius_m * (1.0 + spec.wheel_radius_error));
@@ -221,7 +221,7 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
       setpoints = controller.tick(cmd, fs, static_cast<float>(control_dt)).wheel_speed_radps;
       ++control_tick;
     }
-    step_robot(body, params, drive, setpoints, spec.physics_dt_s);
+    step_robot(body, drive, setpoints, spec.physics_dt_s);
   }
 
   const auto pos_err = [](const LocalizationSample& s) { return (s.estimate.pos_m - s.truth.pos_m).norm(); };

@@ -52,17 +52,21 @@ struct RobotBody {
   }
 };
 
-/// The drive geometry with the wheels' rolling directions precomputed (local frame).
+/// One robot's drive: its wheel geometry and physical parameters, with what step_robot needs precomputed.
 struct DriveModel {
   control::WheelGeometry geometry;
-  std::array<Vec2, control::kMaxWheels> dir{};  ///< (-sin a_i, cos a_i)
+  RobotParams params;
+  std::array<Vec2, control::kMaxWheels> dir{};  ///< (-sin a_i, cos a_i), local frame
+  double inv_wheel_radius = 0.0;                ///< 1/m
+  double grip_limit_n = 0.0;                    ///< mu_s * N per wheel, N = m g / wheels
+  double slide_force_n = 0.0;                   ///< mu_k * N per wheel
 };
-DriveModel make_drive(const control::WheelGeometry& geometry);
+DriveModel make_drive(const control::WheelGeometry& geometry, const RobotParams& params);
 
 /// Advances the body by dt_s with the motors tracking `wheel_setpoints_radps`. Each wheel grips (rim speed =
 /// floor speed) until the force the motor asks for exceeds mu_s * N (N = m g / wheels), then slips with
 /// kinetic friction until the rim and floor speeds meet again.
-void step_robot(RobotBody& body, const RobotParams& params, const DriveModel& drive,
+void step_robot(RobotBody& body, const DriveModel& drive,
                 const std::array<float, control::kMaxWheels>& wheel_setpoints_radps, double dt_s);
 
 /// The robot's sensors as the firmware reads them at its control rate.

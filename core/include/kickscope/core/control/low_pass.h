@@ -16,7 +16,17 @@ class LowPass {
     primed_ = true;
   }
   /// Filters one sample taken dt_s after the previous one; the first sample primes the filter.
-  float update(float x, float dt_s);
+  float update(float x, float dt_s) {
+    if (!primed_ || tau_s_ <= 0.0f) {
+      y_ = x;
+      primed_ = true;
+      return y_;
+    }
+    if (dt_s <= 0.0f) return y_;
+    const float alpha = dt_s / (tau_s_ + dt_s);
+    y_ += alpha * (x - y_);
+    return y_;
+  }
   float value() const { return y_; }
 
  private:

@@ -42,10 +42,24 @@ class OmniKinematics {
   explicit OmniKinematics(const WheelGeometry& geometry);
 
   /// Wheel angular speeds that realise `body` exactly.
-  WheelSpeeds wheel_speeds(const BodyVelocity& body) const;
+  WheelSpeeds wheel_speeds(const BodyVelocity& body) const {
+    WheelSpeeds w{};
+    for (int i = 0; i < geometry_.num_wheels; ++i) {
+      w[i] = forward_[i][0] * body.vx_mps + forward_[i][1] * body.vy_mps + forward_[i][2] * body.omega_radps;
+    }
+    return w;
+  }
   /// The body velocity whose wheel speeds are nearest to `wheels` in the least-squares sense (exact for 3
   /// wheels and for consistent 4-wheel sets).
-  BodyVelocity body_velocity(const WheelSpeeds& wheels) const;
+  BodyVelocity body_velocity(const WheelSpeeds& wheels) const {
+    std::array<float, 3> b{};
+    for (int k = 0; k < 3; ++k) {
+      float s = 0.0f;
+      for (int i = 0; i < geometry_.num_wheels; ++i) s += inverse_[k][i] * wheels[i];
+      b[k] = s;
+    }
+    return {b[0], b[1], b[2]};
+  }
 
   const WheelGeometry& geometry() const { return geometry_; }
 

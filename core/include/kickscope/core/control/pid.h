@@ -6,6 +6,7 @@
 // section 2.4 (ros2_control NONE / CONDITIONAL_INTEGRATION / BACK_CALCULATION, TIGERs integrator clamping).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -77,5 +78,63 @@ class Pid {
   float output_ = 0.0f;
   bool saturated_ = false;
 };
+
+// Inline: three of these run per robot and control tick.
+inline float Pid::update(float setpoint, float measurement, float feedforward, float dt_s) {
+  if (dt_s <= 0.0f) return output_;
+  const PidGains& g = config_.gains;
+  const float error = setpoint - measurement;
+  const float p = g.kp * (config_.setpoint_weight * setpoint - measurement);
+
+  // Derivative on the measurement (no kick on setpoint steps), low-pass filtered.
+  float d = 0.0f;
+  if (has_prev_) {
+    const float dy = d_filter_.update((measurement - prev_measurement_) / dt_s, dt_s);
+    d = -g.kd * dy;
+  } else {
+    d_filter_.reset(0.0f);
+  }
+  prev_measurement_ = measurement;
+  has_prev_ = true;
+
+  const float lo = config_.output_min;
+  const float hi = config_.output_max;
+  const float step = g.ki * error * dt_s;
+  const float other = p + d + feedforward;
+
+  switch (config_.anti_windup) {
+    case AntiWindup::kNone:
+      integral_ += step;
+      break;
+    case AntiWindup::kClamping: {
+      integral_ += step;
+      const float i_hi = std::max(0.0f, hi - other);
+      const float i_lo = std::min(0.0f, lo - other);
+      integral_ = std::clamp(integral_, i_lo, i_hi);
+      break;
+    }
+    case AntiWindup::kConditional: {
+      const float trial = other + integral_ + step;
+      const bool pushes_high = trial > hi && step > 0.0f;
+      const bool pushes_low = trial < lo && step < 0.0f;
+      if (!pushes_high && !pushes_low) integral_ += step;
+      break;
+    }
+    case AntiWindup::kBackCalculation: {
+      integral_ += step;
+      const float u = other + integral_;
+      const float u_sat = std::clamp(u, lo, hi);
+      float tt = config_.tracking_time_s;
+      if (tt <= 0.0f) tt = g.ki > 0.0f && g.kp > 0.0f ? 0.2f * g.kp / g.ki : 1.0f;
+      integral_ += (u_sat - u) * std::min(1.0f, dt_s / tt);
+      break;
+    }
+  }
+
+  const float u = other + integral_;
+  output_ = std::clamp(u, lo, hi);
+  saturated_ = output_ != u;
+  return output_;
+}
 
 }  // namespace kickscope::control
