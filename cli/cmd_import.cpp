@@ -89,8 +89,9 @@ class BatchQueue {
 /// ("path:offset: message") are kept in log order.
 class DecodingReader {
  public:
-  DecodingReader(std::string path, ssl_log::LogReader reader, bool telemetry, bool threaded)
-      : path_(std::move(path)), reader_(std::move(reader)), telemetry_(telemetry) {
+  DecodingReader(std::string path, ssl_log::LogReader reader, const analysis::TrackingConfig& tracking, bool telemetry,
+                 bool threaded)
+      : path_(std::move(path)), reader_(std::move(reader)), gate_(tracking), telemetry_(telemetry) {
     if (threaded) thread_ = std::thread([this] { run(); });
   }
   DecodingReader(const DecodingReader&) = delete;
@@ -159,9 +160,13 @@ class DecodingReader {
       bool keep = true;
       switch (rec_.type) {
         case ssl_log::kVision2010:
+          d.kind = DecodedRecord::Kind::kVision;
+          st = decoder_.decode_vision(rec_.payload, true, d.vision);
+          if (st && d.vision.detection) gate_.on_detection(d.vision.detection->t_capture_s);
+          break;
         case ssl_log::kVision2014:
           d.kind = DecodedRecord::Kind::kVision;
-          st = decoder_.decode_vision(rec_.payload, rec_.type == ssl_log::kVision2010, d.vision);
+          st = decode_detection(d.vision);
           break;
         case ssl_log::kRefbox2013:
           d.kind = DecodedRecord::Kind::kReferee;
@@ -171,10 +176,12 @@ class DecodingReader {
           keep = telemetry_;
           d.kind = DecodedRecord::Kind::kTelemetry;
           if (keep) st = decoder_.decode_telemetry(rec_.payload, d.telemetry);
+          if (keep && st && !d.telemetry.empty()) velocity_wants_detections_ = true;
           break;
         case ssl_log::kTracker2020:
           d.kind = DecodedRecord::Kind::kTracked;
           st = decoder_.decode_tracker(rec_.payload, d.tracked);
+          if (st) gate_seen_tracker_ = gate_.on_tracked(d.tracked) || gate_seen_tracker_;
           break;
         default:
           keep = false;
@@ -186,8 +193,30 @@ class DecodingReader {
     return true;
   }
 
+  /// A type-4 packet, with the detection's objects left undecoded while nobody would use them: the tracker
+  /// drives the analysis (a gate fed like the analyzer's decides alike) and velocity tracking has no
+  /// telemetry yet (it keeps poses only after the first telemetry).
+  Status decode_detection(VisionPacket& out) {
+    if (!gate_seen_tracker_ || velocity_wants_detections_) {
+      Status st = decoder_.decode_vision(rec_.payload, false, out);
+      if (st && out.detection) gate_.on_detection(out.detection->t_capture_s);
+      return st;
+    }
+    Status st = decoder_.decode_vision_frame_only(rec_.payload, out);
+    if (!st || !out.detection || out.detection->robots.size() + out.detection->balls.size() > 0) {
+      if (st && out.detection) gate_.on_detection(out.detection->t_capture_s);
+      return st;  // an error, no detection, or the full decode already ran
+    }
+    if (gate_.on_detection(out.detection->t_capture_s)) return st;
+    // The raw detections count at this moment: the objects after all.
+    return decoder_.decode_vision(rec_.payload, false, out);
+  }
+
   std::string path_;
   ssl_log::LogReader reader_;
+  analysis::TrackerGate gate_;
+  bool gate_seen_tracker_ = false;
+  bool velocity_wants_detections_ = false;
   bool telemetry_;
   ssl_log::MessageDecoder decoder_;
   ssl_log::Record rec_;
@@ -221,7 +250,7 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
     });
   }
   const bool threaded = !reader->compressed();
-  DecodingReader decoded(path, std::move(*reader), extras != nullptr, threaded);
+  DecodingReader decoded(path, std::move(*reader), config.tracking, extras != nullptr, threaded);
   while (auto batch = decoded.next()) {
     for (size_t i = 0; i < batch->used; ++i) {
       const DecodedRecord& d = batch->records[i];

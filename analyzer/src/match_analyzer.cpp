@@ -91,10 +91,7 @@ struct MatchAnalyzer::Impl {
 
   // Clock: the latest vision (or tracker) time; referee messages take effect at it.
   std::optional<double> now_s;
-  std::optional<double> last_tracked_s;
-  bool have_tracker_source = false;
-  std::string tracker_source_name;
-  std::string tracker_uuid;
+  TrackerGate gate{config.tracking};
 
   // Window of recent samples.
   std::deque<Sample> window;
@@ -558,9 +555,7 @@ void MatchAnalyzer::add_detection(const DetectionFrame& frame) {
   m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);
   // While tracker packets drive the analysis the raw trackers stay idle (they were half of the analysis time
   // of a log with a tracker); after the fallback they pick the objects up from the next detections.
-  const bool tracker_active = m.config.tracking.use_tracker_packets && m.last_tracked_s &&
-                              *m.now_s - *m.last_tracked_s <= m.config.tracking.tracker_timeout_s;
-  if (tracker_active) return;
+  if (m.gate.on_detection(t)) return;
   m.robots.add_frame(t, frame.robots);
   auto ball = m.balls.add_frame(t, frame.balls);
   m.result.stats.ball_candidates_rejected = m.balls.rejected();
@@ -574,17 +569,8 @@ void MatchAnalyzer::add_detection(const DetectionFrame& frame) {
 void MatchAnalyzer::add_tracked(const TrackedFrame& frame) {
   Impl& m = *impl_;
   ++m.result.stats.tracked_frames;
-  if (!m.config.tracking.use_tracker_packets) return;
-  // One tracker only (several may publish): the first source name and uuid seen.
-  const std::string_view name = frame.source_name ? std::string_view(*frame.source_name) : std::string_view();
-  if (!m.have_tracker_source) {
-    m.have_tracker_source = true;
-    m.tracker_source_name = name;
-    m.tracker_uuid = frame.uuid;
-  }
-  if (name != m.tracker_source_name || frame.uuid != m.tracker_uuid) return;
+  if (!m.gate.on_tracked(frame)) return;  // not used, or not the tracker in use
   const double t = frame.t_s;
-  m.last_tracked_s = t;
   if (!m.now_s) m.result.info.t_first_s = t;
   m.now_s = std::max(m.now_s.value_or(t), t);
   m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);

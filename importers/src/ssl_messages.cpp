@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "google/protobuf/arena.h"
+#include "google/protobuf/io/coded_stream.h"
+#include "google/protobuf/wire_format_lite.h"
 #include "kickscope/core/units.h"
 #include "kickscope_telemetry.pb.h"
 #include "ssl_gc_referee_message.pb.h"
@@ -714,6 +716,85 @@ Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool lega
     out.geometry.reset();
   }
   out.source = w.has_source() ? std::optional<int>(w.source()) : std::nullopt;
+  return Ok{};
+}
+
+Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload, VisionPacket& out) {
+  using google::protobuf::internal::WireFormatLite;
+  if (payload.size() > static_cast<size_t>(INT32_MAX)) return decode_vision(payload, false, out);
+  google::protobuf::io::CodedInputStream in(payload.data(), static_cast<int>(payload.size()));
+  DetectionFrame f;
+  bool have_detection = false;
+  unsigned seen = 0;  // bits: frame_number, t_capture, t_sent, camera_id (the required fields)
+  std::optional<int> source;
+  for (uint32_t tag = in.ReadTag(); tag != 0; tag = in.ReadTag()) {
+    const int field = WireFormatLite::GetTagFieldNumber(tag);
+    const auto wire = WireFormatLite::GetTagWireType(tag);
+    if (field == 1 && wire == WireFormatLite::WIRETYPE_LENGTH_DELIMITED && !have_detection) {
+      uint32_t len = 0;
+      if (!in.ReadVarint32(&len)) return decode_vision(payload, false, out);
+      const auto limit = in.PushLimit(static_cast<int>(len));
+      for (uint32_t t2 = in.ReadTag(); t2 != 0; t2 = in.ReadTag()) {
+        const int f2 = WireFormatLite::GetTagFieldNumber(t2);
+        const auto w2 = WireFormatLite::GetTagWireType(t2);
+        bool ok = true;
+        if (f2 == 1 && w2 == WireFormatLite::WIRETYPE_VARINT) {
+          ok = in.ReadVarint32(&f.frame_number);
+          seen |= 1u;
+        } else if ((f2 == 2 || f2 == 3 || f2 == 8) && w2 == WireFormatLite::WIRETYPE_FIXED64) {
+          uint64_t bits = 0;
+          ok = in.ReadLittleEndian64(&bits);
+          const double v = WireFormatLite::DecodeDouble(bits);
+          if (f2 == 2) {
+            f.t_capture_s = v;
+            seen |= 2u;
+          } else if (f2 == 3) {
+            f.t_sent_s = v;
+            seen |= 4u;
+          } else {
+            f.t_capture_camera_s = v;
+          }
+        } else if (f2 == 4 && w2 == WireFormatLite::WIRETYPE_VARINT) {
+          ok = in.ReadVarint32(&f.camera_id);
+          seen |= 8u;
+        } else if (f2 >= 5 && f2 <= 7 && w2 == WireFormatLite::WIRETYPE_LENGTH_DELIMITED) {
+          uint32_t skip = 0;
+          ok = in.ReadVarint32(&skip) && in.Skip(static_cast<int>(skip));
+        } else {
+          ok = false;  // an unknown field or a wire type we do not expect: let the full parser judge
+        }
+        if (!ok) return decode_vision(payload, false, out);
+      }
+      if (!in.ConsumedEntireMessage()) return decode_vision(payload, false, out);
+      in.PopLimit(limit);
+      have_detection = true;
+    } else if (field == 3 && wire == WireFormatLite::WIRETYPE_VARINT) {
+      uint32_t v = 0;
+      if (!in.ReadVarint32(&v)) return decode_vision(payload, false, out);
+      source = static_cast<int>(v);
+    } else {
+      return decode_vision(payload, false, out);  // geometry (or something unexpected): the full decode
+    }
+  }
+  if (!in.ConsumedEntireMessage() || in.CurrentPosition() != static_cast<int>(payload.size()) ||
+      (have_detection && seen != 15u) || (source && !::SSL_Source_IsValid(*source))) {
+    return decode_vision(payload, false, out);
+  }
+  out.geometry.reset();
+  if (have_detection) {
+    if (!out.detection) out.detection.emplace();
+    DetectionFrame& d = *out.detection;
+    d.camera_id = f.camera_id;
+    d.frame_number = f.frame_number;
+    d.t_capture_s = f.t_capture_s;
+    d.t_sent_s = f.t_sent_s;
+    d.t_capture_camera_s = f.t_capture_camera_s;
+    d.balls.clear();
+    d.robots.clear();
+  } else {
+    out.detection.reset();
+  }
+  out.source = source;
   return Ok{};
 }
 

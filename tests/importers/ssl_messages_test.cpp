@@ -360,5 +360,76 @@ TEST(ssl_messages_test, garbage_does_not_parse_and_names_the_message) {
             "command_timestamp, yellow, blue)");
 }
 
+TEST(ssl_messages_test, frame_only_vision_decoding_keeps_the_frame_and_drops_the_objects) {
+  VisionPacket p;
+  DetectionFrame d;
+  d.camera_id = 2;
+  d.frame_number = 98765;
+  d.t_capture_s = 1782900001.25;
+  d.t_sent_s = 1782900001.255;
+  d.t_capture_camera_s = 7.5;
+  d.balls.push_back({0.9, Vec2(1.0, 2.0), std::nullopt, 12u, Vec2(1, 2)});
+  d.robots.push_back({TeamColor::kYellow, 4u, 0.9, Vec2(-3.0, 1.5), 1.25, 0.15, Vec2(10, 20)});
+  d.robots.push_back({TeamColor::kBlue, 1u, 0.8, Vec2(4.5, -0.75), -2.0, std::nullopt, Vec2(30, 40)});
+  p.detection = d;
+  p.source = 2;
+  const std::string wire = encode_vision(p);
+  MessageDecoder dec;
+  VisionPacket full;
+  VisionPacket quick;
+  quick.detection = d;  // stale objects from an earlier packet must go
+  ASSERT_TRUE(dec.decode_vision(bytes(wire), false, full));
+  ASSERT_TRUE(dec.decode_vision_frame_only(bytes(wire), quick));
+  ASSERT_TRUE(quick.detection);
+  DetectionFrame expected = *full.detection;
+  expected.balls.clear();
+  expected.robots.clear();
+  EXPECT_EQ(*quick.detection, expected);
+  EXPECT_EQ(quick.source, 2);
+  EXPECT_FALSE(quick.geometry);
+
+  // Geometry goes through the full decoder: the same packet as decode_vision gives.
+  VisionPacket g;
+  g.geometry = sample_geometry();
+  g.detection = d;
+  const std::string gwire = encode_vision(g);
+  VisionPacket gfull;
+  VisionPacket gquick;
+  ASSERT_TRUE(dec.decode_vision(bytes(gwire), false, gfull));
+  ASSERT_TRUE(dec.decode_vision_frame_only(bytes(gwire), gquick));
+  EXPECT_EQ(encode_vision(gquick), encode_vision(gfull));
+  ASSERT_TRUE(gquick.detection);
+  EXPECT_EQ(gquick.detection->robots.size(), 2u);
+}
+
+TEST(ssl_messages_test, frame_only_vision_decoding_reports_what_the_full_decoder_reports) {
+  MessageDecoder dec;
+  VisionPacket p;
+  DetectionFrame d;
+  d.t_capture_s = 5.0;
+  d.t_sent_s = 5.01;
+  d.robots.push_back({TeamColor::kYellow, 4u, 0.9, Vec2(-3.0, 1.5), 1.25, 0.15, Vec2(10, 20)});
+  p.detection = d;
+  const std::string wire = encode_vision(p);
+  std::vector<std::string> bad = {
+      "\xff\xff\xff\xff\x0f",              // not protobuf
+      wire.substr(0, wire.size() - 3),     // truncated inside a robot
+      std::string("\x0a\x02\x08\x01", 4),  // a detection without its required times and camera
+      wire + std::string("\x18\x63", 2),   // an SSL_Source value that does not exist
+  };
+  for (const std::string& b : bad) {
+    VisionPacket a;
+    VisionPacket q;
+    const Status full = dec.decode_vision(bytes(b), false, a);
+    const Status quick = dec.decode_vision_frame_only(bytes(b), q);
+    ASSERT_EQ(full.ok(), quick.ok()) << testing::PrintToString(b);
+    if (!full.ok()) {
+      EXPECT_EQ(quick.error().message, full.error().message);
+    } else {
+      EXPECT_EQ(q.source, a.source);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kickscope::ssl_log

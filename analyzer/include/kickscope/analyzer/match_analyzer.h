@@ -5,8 +5,12 @@
 // match_analyzer.cpp): tracking -> touches/kicks -> possessions -> passes/shots/goals -> attack starts -> offside.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "kickscope/analyzer/config.h"
 #include "kickscope/analyzer/events.h"
@@ -14,6 +18,44 @@
 #include "kickscope/core/world.h"
 
 namespace kickscope::analysis {
+
+/// Whether tracker packets (type 5) drive the analysis at a moment, by AnalysisConfig::tracking: while they do,
+/// raw detections are not used (their objects need not even be decoded). Fed the same records in the same
+/// order, every gate decides alike: the analyzer keeps one, and a decoder running ahead of it can keep another.
+class TrackerGate {
+ public:
+  explicit TrackerGate(const TrackingConfig& config)
+      : use_(config.use_tracker_packets), timeout_s_(config.tracker_timeout_s) {}
+
+  /// A tracked frame. Returns whether it comes from the tracker in use: the first source (name and uuid) seen.
+  bool on_tracked(const TrackedFrame& frame) {
+    if (!use_) return false;
+    const std::string_view name = frame.source_name ? std::string_view(*frame.source_name) : std::string_view();
+    if (!have_source_) {
+      have_source_ = true;
+      source_name_ = name;
+      uuid_ = frame.uuid;
+    }
+    if (name != source_name_ || frame.uuid != uuid_) return false;
+    last_tracked_s_ = frame.t_s;
+    now_s_ = std::max(now_s_.value_or(frame.t_s), frame.t_s);
+    return true;
+  }
+  /// A detection frame captured at `t_capture_s`. Returns true when the tracker drives the analysis then.
+  bool on_detection(double t_capture_s) {
+    now_s_ = std::max(now_s_.value_or(t_capture_s), t_capture_s);
+    return use_ && last_tracked_s_ && *now_s_ - *last_tracked_s_ <= timeout_s_;
+  }
+
+ private:
+  bool use_;
+  double timeout_s_;
+  bool have_source_ = false;
+  std::string source_name_;
+  std::string uuid_;
+  std::optional<double> now_s_;
+  std::optional<double> last_tracked_s_;
+};
 
 class MatchAnalyzer {
  public:
