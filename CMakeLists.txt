@@ -43,9 +43,16 @@ find_package(SQLite3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-# OpenCV: only core, imgproc and imgcodecs (Debian's per-module -dev packages ship no CMake config).
+# OpenCV: only core and imgproc (Debian's per-module -dev packages ship no CMake config). Image files go through
+# libpng and TurboJPEG (reports/image_io.h): OpenCV's imgcodecs loads about 120 shared libraries at start-up.
+find_package(PNG REQUIRED)
+find_path(TURBOJPEG_INCLUDE_DIR turbojpeg.h REQUIRED)
+find_library(TURBOJPEG_LIBRARY turbojpeg REQUIRED)
+add_library(TurboJPEG::TurboJPEG UNKNOWN IMPORTED)
+set_target_properties(TurboJPEG::TurboJPEG PROPERTIES IMPORTED_LOCATION ${TURBOJPEG_LIBRARY}
+                                                      INTERFACE_INCLUDE_DIRECTORIES ${TURBOJPEG_INCLUDE_DIR})
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-foreach(module core imgproc imgcodecs)
+foreach(module core imgproc)
   find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
   add_library(OpenCV::${module} UNKNOWN IMPORTED)
   set_target_properties(OpenCV::${module} PROPERTIES IMPORTED_LOCATION ${OPENCV_${module}_LIBRARY}

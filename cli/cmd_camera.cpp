@@ -7,7 +7,6 @@
 #include <fstream>
 #include <map>
 #include <numbers>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <string>
 #include <utility>
@@ -16,6 +15,7 @@
 #include "commands.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
+#include "kickscope/reports/image_io.h"
 #include "kickscope/vision/render.h"
 #include "options.h"
 
@@ -276,8 +276,8 @@ int cmd_camera(const Args& args) {
     const vision::Pose2 pose{self->second.pos_m, self->second.orientation_rad};
     const vision::RenderedFrame frame = vision::render_view(scene, camera, pose, noise, static_cast<uint64_t>(written));
     const std::string name = num("frame_%06.0f.png", static_cast<double>(written));
-    if (!cv::imwrite((std::filesystem::path(out_dir) / name).string(), frame.bgr)) {
-      std::fprintf(stderr, "%s/%s: cannot write the image\n", out_dir.c_str(), name.c_str());
+    if (Status s = reports::write_png((std::filesystem::path(out_dir) / name).string(), frame.bgr); !s) {
+      std::fprintf(stderr, "%s\n", s.error().message.c_str());
       return kExitFailure;
     }
     csv << written << "," << num("%.6f", t) << "," << name << "," << num("%.4f", pose.pos_m.x()) << ","

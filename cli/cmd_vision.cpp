@@ -9,12 +9,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "kickscope/reports/image_io.h"
 #include "kickscope/vision/beacon.h"
 #include "kickscope/vision/camera.h"
 #include "kickscope/vision/wall_scan.h"
@@ -74,14 +74,10 @@ Result<std::map<std::string, FramePose>> read_poses(const std::string& path) {
   return out;
 }
 
-/// The image in a PNG/JPEG/... file as BGR, or empty. Read here and decoded from memory, so that OpenCV does not
-/// log its own warning about a missing file next to ours.
+/// The image in a PNG or JPEG file as BGR, or empty.
 cv::Mat read_image(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.empty()) return {};
-  return cv::imdecode(bytes, cv::IMREAD_COLOR);
+  auto image = reports::read_image(path);
+  return image ? *image : cv::Mat();
 }
 
 std::string fmt(const char* format, double v) {

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libopencv-core-dev libopencv-imgproc-dev libpng-dev libturbojpeg0-dev
   libsqlite3-dev sqlite3
   libboost-program-options-dev libboost-iostreams-dev
   libprotobuf-dev protobuf-compiler

@@ -1,6 +1,8 @@
 // Writes the figures of each match and index.html, the offline match report (see report.h).
 #include "kickscope/reports/report.h"
+
 #include "kickscope/core/text.h"
+#include "kickscope/reports/image_io.h"
 
 #include <cmath>
 #include <cstdio>
@@ -9,8 +11,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "figures.h"
 #include "match_data.h"
@@ -216,7 +216,6 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
 
   ReportFiles files;
   std::ostringstream body;
-  const std::vector<int> png_params = {cv::IMWRITE_PNG_COMPRESSION, 6};
   for (const auto& d : data) {
     const std::string prefix = "match" + std::to_string(d.meta.id) + "_";
     std::vector<Figure> figs;
@@ -256,7 +255,7 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
     body << summary_html(d);
     for (const auto& f : figs) {
       const std::string path = (std::filesystem::path(options.out_dir) / f.file).string();
-      if (!cv::imwrite(path, f.image, png_params)) return Error{path + ": cannot write"};
+      if (Status s = write_png(path, f.image); !s) return s.error();
       files.images.push_back(path);
       body << "<figure><img src=\"" << html_escape(f.file) << "\" alt=\"" << html_escape(f.caption) << "\" width=\""
            << f.image.cols << "\" height=\"" << f.image.rows << "\"><figcaption>" << html_escape(f.caption)

@@ -3,12 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "kickscope/analyzer/match_db.h"
 #include "kickscope/analyzer/referee_stats_db.h"
 #include "kickscope/reports/field_view.h"
+#include "kickscope/reports/image_io.h"
 #include "kickscope/reports/report.h"
 #include "support/temp_dir.h"
 
@@ -51,8 +51,9 @@ TEST(phase_timeline_test, phases_are_painted_where_and_how_long_they_were) {
   auto files = reports::write_report({db_path, std::nullopt, dir.file("out")});
   ASSERT_TRUE(files) << files.error().message;
   const std::string png = dir.file("out/match" + std::to_string(id) + "_phases.png");
-  const cv::Mat img = cv::imread(png);
-  ASSERT_FALSE(img.empty()) << png;
+  const auto read = reports::read_image(png);
+  ASSERT_TRUE(read) << read.error().message;
+  const cv::Mat& img = *read;
   // The command row spans x = 170 .. 1550 for 60 s; the first half is running (green), the second a
   // substitution HALT (purple). Sample a quarter and three quarters across, in the middle of the row.
   const int y = reports::kTitleBandPx + 60 + 190 / 4;  // the middle of the command row (axes y 2 .. 0)

@@ -6,11 +6,10 @@
 #include <fstream>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "fixture.h"
 #include "kickscope/analyzer/velocity_db.h"
 #include "kickscope/reports/field_view.h"
+#include "kickscope/reports/image_io.h"
 #include "kickscope/reports/report.h"
 
 namespace kickscope::reports {
@@ -34,9 +33,9 @@ class report_test : public ::testing::Test {
     return files.ok() ? *files : ReportFiles{};
   }
   cv::Mat image(const std::string& sub, const std::string& name) {
-    cv::Mat img = cv::imread((dir_ / sub / name).string(), cv::IMREAD_COLOR);
-    EXPECT_FALSE(img.empty()) << name;
-    return img;
+    auto img = reports::read_image((dir_ / sub / name).string());
+    EXPECT_TRUE(img) << name << ": " << (img ? "" : img.error().message);
+    return img ? *img : cv::Mat();
   }
   fs::path dir_;
   std::string db_;

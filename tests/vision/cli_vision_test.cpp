@@ -8,12 +8,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "kickscope/importers/csv_tracking.h"
+#include "kickscope/reports/image_io.h"
 #include "support/run.h"
 #include "support/temp_dir.h"
 
@@ -211,7 +211,9 @@ TEST(CliCamera, RendersASimulatedLogAndTheDetectionsImportBack) {
   std::string frames;
   std::map<std::string, std::map<std::string, std::string>> by_file;
   for (const auto& row : rows) {
-    const cv::Mat img = cv::imread(out + "/" + row.at("file"));
+    const auto read = reports::read_image(out + "/" + row.at("file"));
+    ASSERT_TRUE(read) << read.error().message;
+    const cv::Mat& img = *read;
     ASSERT_EQ(img.cols, 640);
     ASSERT_EQ(img.rows, 480);
     by_file[row.at("file")] = row;

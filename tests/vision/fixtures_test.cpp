@@ -4,10 +4,10 @@
 
 #include <cstdlib>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
+#include "kickscope/reports/image_io.h"
 #include "kickscope/vision/render.h"
 
 namespace kickscope::vision {
@@ -68,7 +68,11 @@ TEST(VisionFixtures, AreWhatTheRendererDraws) {
     const RenderedFrame f = render_fixture(fx);
     const bool jpeg = fx.file.ends_with(".jpg");
     if (write) {
-      ASSERT_TRUE(cv::imwrite(data_path(fx.file), f.bgr, {cv::IMWRITE_JPEG_QUALITY, 90}));
+      if (jpeg) {
+        ASSERT_TRUE(reports::write_jpeg(data_path(fx.file), f.bgr, 90));
+      } else {
+        ASSERT_TRUE(reports::write_png(data_path(fx.file), f.bgr));
+      }
       truth << fx.file << "," << fx.pose.pos_m.x() << "," << fx.pose.pos_m.y() << "," << fx.pose.theta_rad << ",";
       if (f.beacons.empty()) {
         truth << ",,\n";
@@ -80,8 +84,9 @@ TEST(VisionFixtures, AreWhatTheRendererDraws) {
       }
       continue;
     }
-    const cv::Mat stored = cv::imread(data_path(fx.file), cv::IMREAD_COLOR);
-    ASSERT_FALSE(stored.empty()) << data_path(fx.file);
+    const auto read = reports::read_image(data_path(fx.file));
+    ASSERT_TRUE(read) << read.error().message;
+    const cv::Mat& stored = *read;
     ASSERT_EQ(stored.size(), f.bgr.size());
     // PNG is lossless (differences only from libm rounding at polygon edges); JPEG at quality 90 is not.
     const double mean_diff = cv::norm(stored, f.bgr, cv::NORM_L1) / static_cast<double>(stored.total() * 3);
