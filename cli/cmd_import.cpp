@@ -1,4 +1,7 @@
 // `kickscope import LOG... --db FILE [--config FILE] [-j N]`: decode, analyse and store matches in the database.
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <boost/program_options.hpp>
 #include <condition_variable>
@@ -306,7 +309,14 @@ std::optional<int> store_job(analysis::MatchDatabase& db, ImportJob& job, const 
   const std::string& f = job.path;
   // Streaming, the file's digest is computed on another thread while the log is analysed.
   std::future<Result<std::string>> digest;
-  if (config != nullptr) digest = std::async(std::launch::async, analysis::sha256_file, f);
+  // It runs at a lower priority: on a machine with fewer cores than busy threads the decoder, the analysis and
+  // the database writer go first, and the digest fills the gaps (it is done long before them anyway).
+  if (config != nullptr) {
+    digest = std::async(std::launch::async, [&f] {
+      ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);  // Linux: this thread only
+      return analysis::sha256_file(f);
+    });
+  }
   const bool analysed = config == nullptr;
   const analysis::MatchSource source{std::filesystem::path(f).filename().string(),
                                      analysed && job.digest ? *job.digest : std::string(), KICKSCOPE_VERSION};

@@ -92,6 +92,8 @@ struct MatchAnalyzer::Impl {
   // Clock: the latest vision (or tracker) time; referee messages take effect at it.
   std::optional<double> now_s;
   TrackerGate gate{config.tracking};
+  /// Robot lists of samples that left the window, reused for new samples (no allocation per tracker frame).
+  std::vector<std::vector<RobotEstimate>> spare_robots;
 
   // Window of recent samples.
   std::deque<Sample> window;
@@ -213,6 +215,7 @@ void MatchAnalyzer::Impl::on_sample(Sample sample) {
   sample_running_play(s);
   // Keep one second (and always the samples still to be evaluated).
   while (window.size() > 2 && s.ball.t_s - window.front().ball.t_s > 1.0 && window.front().seq + 1 < next_eval_seq) {
+    if (spare_robots.size() < 8) spare_robots.push_back(std::move(window.front().robots));
     window.pop_front();
   }
 }
@@ -582,13 +585,22 @@ void MatchAnalyzer::add_tracked(const TrackedFrame& frame) {
   s.ball.measured_m = s.ball.pos_m;
   s.ball.vel_mps = b.vel_mps ? Vec2(b.vel_mps->head<2>()) : Vec2::Zero();
   s.ball.z_m = b.pos_m.z();
+  if (!m.spare_robots.empty()) {
+    s.robots = std::move(m.spare_robots.back());
+    m.spare_robots.pop_back();
+    s.robots.clear();
+  }
+  s.robots.reserve(frame.robots.size());
   for (const auto& r : frame.robots) {
     s.robots.push_back(
         RobotEstimate{r.team, r.id, t, r.pos_m, r.vel_mps.value_or(Vec2::Zero()), r.orientation_rad, true});
   }
-  std::sort(s.robots.begin(), s.robots.end(), [](const RobotEstimate& a, const RobotEstimate& c) {
+  const auto by_team_and_id = [](const RobotEstimate& a, const RobotEstimate& c) {
     return a.team != c.team ? a.team < c.team : a.id < c.id;
-  });
+  };
+  if (!std::is_sorted(s.robots.begin(), s.robots.end(), by_team_and_id)) {
+    std::sort(s.robots.begin(), s.robots.end(), by_team_and_id);
+  }
   m.on_sample(std::move(s));
 }
 
