@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "kickscope/importers/synthetic_log.h"
 #include "run_kickscope.h"
@@ -100,6 +101,47 @@ BENCHMARK(BM_zcat)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_import_gzip)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK(BM_import_gzip_raw_tracking)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
+/// The plain .log of the same match (the gzip one decompressed by our reader), made once next to it.
+std::string plain_log(const std::string& gz) {
+  const std::string path = gz.substr(0, gz.size() - 3);
+  if (std::filesystem::exists(path)) return path;
+  std::fprintf(stderr, "writing %s ...\n", path.c_str());
+  const std::string cmd = "zcat '" + gz + "' > '" + path + ".tmp' && mv '" + path + ".tmp' '" + path + "'";
+  if (std::system(cmd.c_str()) != 0) {
+    std::fprintf(stderr, "cannot write %s\n", path.c_str());
+    std::exit(1);
+  }
+  return path;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+/// The issue-11 figures in one run: median wall time of `zcat` and of `kickscope import` on the same .gz (their
+/// ratio; target <= 0.6), and of `kickscope import` on the plain .log (MB/s; target >= 400).
+void report_ratios(int runs) {
+  const std::string plain = plain_log(g_long);
+  const std::string db = bench_dir() + "/bench-ratio.db";
+  std::vector<double> zcat, gz, raw;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (std::system(("zcat '" + g_long + "' >/dev/null").c_str()) != 0) std::exit(1);
+    zcat.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const auto a = import_with_kickscope(g_long, db, "");
+    const auto b = import_with_kickscope(plain, db, "");
+    if (a.exit_code != 0 || b.exit_code != 0) std::exit(1);
+    gz.push_back(a.seconds);
+    raw.push_back(b.seconds);
+  }
+  const double mb = static_cast<double>(std::filesystem::file_size(plain)) / 1e6;
+  std::printf("zcat %.2f s, import .log.gz %.2f s: ratio %.2f (target <= 0.6); median of %d\n", median(zcat),
+              median(gz), median(gz) / median(zcat), runs);
+  std::printf("import .log (%.0f MB) %.2f s: %.0f MB/s (target >= 400; best %.0f MB/s); median of %d\n", mb,
+              median(raw), mb / median(raw), mb / *std::min_element(raw.begin(), raw.end()), runs);
+}
+
 /// Peak resident memory of one import (of the real command) for a log length.
 void report_peak_memory(const std::string& path) {
   const auto r = import_with_kickscope(path, bench_dir() + "/bench-peak.db", "");
@@ -116,6 +158,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  report_ratios(5);
   report_peak_memory(short_log);
   report_peak_memory(g_long);
   return 0;

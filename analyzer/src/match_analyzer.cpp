@@ -396,6 +396,16 @@ bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
     k.team = kicker->team;
     k.robot_id = kicker->id;
   }
+  // Candidates split from one motion (a kick blocked at once turns the ball twice) can refine to the onset of
+  // the kick already emitted, or to one a frame later: by the same robot within half a fit window it is that
+  // kick, counted once (no kicker recharges that fast; a blocker is another robot).
+  if (!raw.kicks.empty()) {
+    const Kick& prev = raw.kicks.back();
+    if (k.t_s - prev.t_s < 0.5 * ec.fit_window_s && prev.team == k.team && prev.robot_id == k.robot_id) {
+      last_kick_s = cand.t_s;
+      return true;
+    }
+  }
   for (const auto& r : s.robots) k.robots.push_back(RobotSnapshot{r.team, r.id, r.pos_m, r.vel_mps});
   last_kick_s = cand.t_s;
   raw.kicks.push_back(std::move(k));

@@ -44,6 +44,10 @@ void step_robot(RobotBody& body, const DriveModel& drive,
   const double kv = params.motor_gain_nm_per_radps;
   const double j = params.wheel_inertia_kgm2;
   const double max_torque = params.motor_max_torque_nm;
+  // Loop invariants of the slipping wheel's implicit update, hoisted by hand (the compiler may not move a
+  // division out of a conditional); the same expressions, so the same bits.
+  const double dt_over_j = dt_s / j;
+  const double implicit_den = 1.0 + dt_s * kv / j;
 
   const double c0 = body.cos_theta;
   const double s0 = body.sin_theta;
@@ -64,9 +68,9 @@ void step_robot(RobotBody& body, const DriveModel& drive,
       const double slip = r * w - floor_speed;
       f = slide_force * sign(slip);
       // Wheel: J dw/dt = tau - r f, motor term implicit (the wheel inertia is tiny against the gain).
-      double w_new = (w + dt_s / j * (kv * set - r * f)) / (1.0 + dt_s * kv / j);
+      double w_new = (w + dt_over_j * (kv * set - r * f)) / implicit_den;
       const double tau = kv * (set - w_new);
-      if (std::abs(tau) > max_torque) w_new = w + dt_s / j * (sign(tau) * max_torque - r * f);
+      if (std::abs(tau) > max_torque) w_new = w + dt_over_j * (sign(tau) * max_torque - r * f);
       w = w_new;
     }
     force_local += f * dir[i];

@@ -70,6 +70,14 @@ double f1(int matched, int truth, int found) {
 }
 
 void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
+  // One kick is one event: no robot kicks twice within half a fit window (seed 41 once gave one kick three
+  // times, each also a shot).
+  for (size_t i = 1; i < r.kicks.size(); ++i) {
+    const Kick& a = r.kicks[i - 1];
+    const Kick& b = r.kicks[i];
+    EXPECT_FALSE(a.team == b.team && a.robot_id == b.robot_id && b.t_s - a.t_s < 0.05)
+        << "kick " << i << " repeats kick " << i - 1 << " at t " << a.t_s;
+  }
   // Shots and passes as issue 4 defines them (docs/analysis.md, "Ground truth"): a shot is a kick with shot
   // intent whose true path crosses the goal line between the posts plus the margin ("aimed"), or that scored;
   // kicks smothered by a robot at the kicker's front (no visible velocity change) are no kicks.
@@ -168,8 +176,8 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   const fs::path dir = fs::path(KICKSCOPE_BINARY_DIR) / "tests" / "analyzer_sim";
   fs::create_directories(dir);
   Figures f;
-  // CI runs seeds 11-14; KICKSCOPE_SIM_SEEDS="31 32 33 34" checks others (held out from the tuning).
-  std::vector<uint64_t> seeds{11, 12, 13, 14};
+  // CI runs seeds 11-14 and 41; KICKSCOPE_SIM_SEEDS="21 22 23 24 31 32 33 34 42 43 44" checks others.
+  std::vector<uint64_t> seeds{11, 12, 13, 14, 41};
   if (const char* env = std::getenv("KICKSCOPE_SIM_SEEDS")) {
     seeds.clear();
     std::istringstream in(env);
@@ -203,8 +211,8 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   EXPECT_GT(f.goals_truth, 0);
   EXPECT_EQ(goal_precision, 1.0);
   EXPECT_EQ(goal_recall, 1.0);
-  // Issue 4: shots and passes F1 >= 0.95. Measured (docs/analysis.md): shots 1.000 (16 of 19 attempts by
-  // the issue's definition), passes 0.960 on these seeds; seeds 31-34 (not run here): shots 1.000, passes 0.967.
+  // Issue 4: shots and passes F1 >= 0.95. Measured (docs/analysis.md): shots 0.976, passes 0.965 on these
+  // seeds; on the 16 seeds 11-14, 21-24, 31-34, 41-44: shots 0.964, passes 0.955.
   EXPECT_GE(f1(f.shots_matched, f.shots_truth, f.shots_found), 0.95);
   EXPECT_GE(f1(f.passes_matched, f.passes_truth, f.passes_found), 0.95);
   EXPECT_LE(median, 0.15);

@@ -10,7 +10,10 @@ class LowPass {
   LowPass() = default;
   explicit LowPass(float tau_s) : tau_s_(tau_s) {}
 
-  void set_time_constant(float tau_s) { tau_s_ = tau_s; }
+  void set_time_constant(float tau_s) {
+    tau_s_ = tau_s;
+    alpha_dt_s_ = -1.0f;
+  }
   void reset(float value) {
     y_ = value;
     primed_ = true;
@@ -23,8 +26,11 @@ class LowPass {
       return y_;
     }
     if (dt_s <= 0.0f) return y_;
-    const float alpha = dt_s / (tau_s_ + dt_s);
-    y_ += alpha * (x - y_);
+    if (dt_s != alpha_dt_s_) {  // a fixed control period divides once
+      alpha_dt_s_ = dt_s;
+      alpha_ = dt_s / (tau_s_ + dt_s);
+    }
+    y_ += alpha_ * (x - y_);
     return y_;
   }
   float value() const { return y_; }
@@ -32,6 +38,8 @@ class LowPass {
  private:
   float tau_s_ = 0.0f;
   float y_ = 0.0f;
+  float alpha_ = 0.0f;
+  float alpha_dt_s_ = -1.0f;  ///< the dt alpha_ was computed for
   bool primed_ = false;
 };
 
