@@ -442,6 +442,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
 
     // Firmware control ticks and robot dynamics.
     const bool control_tick = step % cfg.control_divider == 0;
+    const double battery_v = 16.4 - 0.8 * sim_t / max_sim_s;  // all robots drain alike
     for (SimRobot& r : robots) {
       if (!control_tick) {
         step_robot(r.body, drive, r.out.wheel_speed_radps, dt);
@@ -454,7 +455,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       s.gyro_z_radps = r.reading.gyro_z_radps;
       s.accel_x_mps2 = r.reading.accel_x_mps2;
       s.accel_y_mps2 = r.reading.accel_y_mps2;
-      s.battery_v = static_cast<float>(16.4 - 0.8 * sim_t / max_sim_s);
+      s.battery_v = static_cast<float>(battery_v);
       s.link_ok = r.new_command;
       r.new_command = false;
       r.out = r.controller.tick(r.command, s, static_cast<float>(control_dt));
@@ -610,7 +611,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
         s.accel_local_mps2 = Vec2(r.reading.accel_x_mps2, r.reading.accel_y_mps2);
         const firmware::ControllerTelemetry& ct = r.controller.telemetry();
         s.est_local_vel = Vec3(ct.est_vx_mps, ct.est_vy_mps, ct.est_omega_radps);
-        s.battery_v = 16.4 - 0.8 * sim_t / max_sim_s;
+        s.battery_v = battery_v;
         s.status = status_of(ct.status);
         samples.push_back(s);
       }
