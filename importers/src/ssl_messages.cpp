@@ -719,6 +719,30 @@ Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool lega
   return Ok{};
 }
 
+namespace {
+
+/// One ball or robot of a detection frame checked as the full parser would judge it, without building it: the
+/// wire structure, and the required fields confidence, x, y, pixel_x and pixel_y (1, 3, 4, 6, 7, floats), which
+/// SSL_DetectionBall and SSL_DetectionRobot share.
+bool detection_object_is_valid(google::protobuf::io::CodedInputStream& in, uint32_t len) {
+  using google::protobuf::internal::WireFormatLite;
+  constexpr unsigned kRequired = (1u << 1) | (1u << 3) | (1u << 4) | (1u << 6) | (1u << 7);
+  // PushLimit clamps to the enclosing limit: a length beyond it (a truncated object) must be caught here.
+  if (static_cast<int64_t>(len) > in.BytesUntilLimit()) return false;
+  const auto limit = in.PushLimit(static_cast<int>(len));
+  unsigned seen = 0;
+  for (uint32_t tag = in.ReadTag(); tag != 0; tag = in.ReadTag()) {
+    const int field = WireFormatLite::GetTagFieldNumber(tag);
+    if (WireFormatLite::GetTagWireType(tag) == WireFormatLite::WIRETYPE_FIXED32 && field < 8) seen |= 1u << field;
+    if (!WireFormatLite::SkipField(&in, tag)) return false;
+  }
+  if (!in.ConsumedEntireMessage()) return false;
+  in.PopLimit(limit);
+  return (seen & kRequired) == kRequired;
+}
+
+}  // namespace
+
 Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload, VisionPacket& out) {
   using google::protobuf::internal::WireFormatLite;
   if (payload.size() > static_cast<size_t>(INT32_MAX)) return decode_vision(payload, false, out);
@@ -732,7 +756,9 @@ Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload
     const auto wire = WireFormatLite::GetTagWireType(tag);
     if (field == 1 && wire == WireFormatLite::WIRETYPE_LENGTH_DELIMITED && !have_detection) {
       uint32_t len = 0;
-      if (!in.ReadVarint32(&len)) return decode_vision(payload, false, out);
+      if (!in.ReadVarint32(&len) || static_cast<int64_t>(len) > in.BytesUntilLimit()) {
+        return decode_vision(payload, false, out);  // (a length beyond the payload: truncated)
+      }
       const auto limit = in.PushLimit(static_cast<int>(len));
       for (uint32_t t2 = in.ReadTag(); t2 != 0; t2 = in.ReadTag()) {
         const int f2 = WireFormatLite::GetTagFieldNumber(t2);
@@ -758,8 +784,8 @@ Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload
           ok = in.ReadVarint32(&f.camera_id);
           seen |= 8u;
         } else if (f2 >= 5 && f2 <= 7 && w2 == WireFormatLite::WIRETYPE_LENGTH_DELIMITED) {
-          uint32_t skip = 0;
-          ok = in.ReadVarint32(&skip) && in.Skip(static_cast<int>(skip));
+          uint32_t object_len = 0;
+          ok = in.ReadVarint32(&object_len) && detection_object_is_valid(in, object_len);
         } else {
           ok = false;  // an unknown field or a wire type we do not expect: let the full parser judge
         }

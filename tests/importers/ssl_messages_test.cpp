@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <map>
 
 #include "kickscope/importers/ssl_messages.h"
@@ -417,6 +419,13 @@ TEST(ssl_messages_test, frame_only_vision_decoding_reports_what_the_full_decoder
       std::string("\x0a\x02\x08\x01", 4),  // a detection without its required times and camera
       wire + std::string("\x18\x63", 2),   // an SSL_Source value that does not exist
   };
+  // Two inputs the fuzzer found where the first quick scan accepted what the full parser rejects: damage inside a
+  // ball or robot it skipped, and a detection cut off exactly between two objects.
+  for (const char* name : {"frame_only_damaged_object.bin", "frame_only_detection_cut_at_an_object.bin"}) {
+    std::ifstream in(std::string(KICKSCOPE_DATA_DIR) + "/fuzz/messages/" + name, std::ios::binary);
+    ASSERT_TRUE(in) << name;
+    bad.emplace_back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
   for (const std::string& b : bad) {
     VisionPacket a;
     VisionPacket q;

@@ -26,10 +26,11 @@ class MessageDecoder {
 
   /// Type 4 (`legacy` false) or type 2 (`legacy` true, 2010 geometry layout).
   Status decode_vision(std::span<const uint8_t> payload, bool legacy, VisionPacket& out);
-  /// Type 4 with the detection's balls and robots left unread (`out.detection` gets the frame's number,
-  /// camera and times, and no objects): for a consumer that uses none of them. A packet with geometry, or
-  /// anything the quick scan does not expect, goes through decode_vision, so geometry and errors come out
-  /// exactly as there.
+  /// Type 4 with the detection's balls and robots checked but not built (`out.detection` gets the frame's
+  /// number, camera and times, and no objects): for a consumer that uses none of them. Damaged objects are
+  /// still errors: a packet with geometry, or anything the quick scan does not accept (a malformed or
+  /// incomplete ball or robot included), goes through decode_vision, so geometry and errors come out exactly as
+  /// there.
   Status decode_vision_frame_only(std::span<const uint8_t> payload, VisionPacket& out);
   /// Type 3.
   Status decode_referee(std::span<const uint8_t> payload, RefereeMessage& out);
