@@ -53,6 +53,9 @@ Result<cv::Mat> decode_png(std::span<const uint8_t> bytes) {
   if (static_cast<uint64_t>(p.img.width) * p.img.height > kMaxImagePixels) {
     return Error{"image too large (" + std::to_string(p.img.width) + " x " + std::to_string(p.img.height) + ")"};
   }
+  // 16-bit samples are taken as sRGB-encoded like the 8-bit ones (libpng would otherwise assume linear data
+  // and brighten them); they are simply reduced to 8 bits, as OpenCV did.
+  p.img.flags |= PNG_IMAGE_FLAG_16BIT_sRGB;
   p.img.format = PNG_FORMAT_BGR;
   cv::Mat out(static_cast<int>(p.img.height), static_cast<int>(p.img.width), CV_8UC3);
   // Alpha is composited onto black, as if dropped for opaque pixels.

@@ -6,6 +6,8 @@
 #include <iterator>
 #include <vector>
 
+#include <zlib.h>
+
 #include <opencv2/core.hpp>
 
 #include "kickscope/reports/image_io.h"
@@ -61,6 +63,43 @@ TEST(image_io_test, png_round_trips_exactly) {
   for (int c = 0; c < 3; ++c) cv::extractChannel(bgra, parts[c], c);
   cv::merge(parts, 3, expected);
   EXPECT_EQ(cv::norm(*back, expected, cv::NORM_INF), 0.0);
+}
+
+/// A minimal 16-bit grey PNG without gAMA or sRGB chunk (as cameras write them): signature, IHDR, IDAT, IEND.
+std::vector<uint8_t> grey16_png(const std::vector<uint16_t>& row) {
+  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  auto be32 = [](std::vector<uint8_t>& v, uint32_t x) {
+    for (int s = 24; s >= 0; s -= 8) v.push_back(static_cast<uint8_t>(x >> s));
+  };
+  auto chunk = [&](const char* type, const std::vector<uint8_t>& data) {
+    be32(out, static_cast<uint32_t>(data.size()));
+    std::vector<uint8_t> body(type, type + 4);
+    body.insert(body.end(), data.begin(), data.end());
+    out.insert(out.end(), body.begin(), body.end());
+    be32(out, static_cast<uint32_t>(crc32(0, body.data(), static_cast<uInt>(body.size()))));
+  };
+  std::vector<uint8_t> ihdr;
+  be32(ihdr, static_cast<uint32_t>(row.size()));
+  be32(ihdr, 1);
+  ihdr.insert(ihdr.end(), {16, 0, 0, 0, 0});  // bit depth 16, grey, deflate, no filter method, no interlace
+  chunk("IHDR", ihdr);
+  std::vector<uint8_t> raw = {0};  // filter type none
+  for (uint16_t v : row) raw.insert(raw.end(), {static_cast<uint8_t>(v >> 8), static_cast<uint8_t>(v & 0xff)});
+  uLongf len = compressBound(static_cast<uLong>(raw.size()));
+  std::vector<uint8_t> z(len);
+  EXPECT_EQ(compress(z.data(), &len, raw.data(), static_cast<uLong>(raw.size())), Z_OK);
+  z.resize(len);
+  chunk("IDAT", z);
+  chunk("IEND", {});
+  return out;
+}
+
+TEST(image_io_test, sixteen_bit_png_is_reduced_to_eight_bits_without_a_gamma_change) {
+  auto back = decode_image(grey16_png({0, 0x4000, 0x8000, 0xffff}));
+  ASSERT_TRUE(back) << back.error().message;
+  ASSERT_EQ(back->cols, 4);
+  const int expected[4] = {0, 64, 128, 255};
+  for (int x = 0; x < 4; ++x) EXPECT_NEAR(back->at<cv::Vec3b>(0, x)[0], expected[x], 1) << x;
 }
 
 TEST(image_io_test, jpeg_round_trips_within_its_loss) {
