@@ -73,10 +73,20 @@ Result<Db> Db::open(const std::string& path) {
   Db db;
   db.path_ = path;
   sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+  // Read-write but query-only where the file allows it: the last connection to a WAL database then removes the
+  // -wal and -shm files when it closes (a read-only one cannot), and nothing here can write.
+  int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr);
+  if (rc != SQLITE_OK) {
+    sqlite3_close(raw);
+    raw = nullptr;
+    rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+  }
   db.db_.reset(raw);
   if (rc != SQLITE_OK) return Error{path + ": sqlite: " + (raw ? sqlite3_errmsg(raw) : "cannot open")};
   sqlite3_busy_timeout(raw, 5000);
+  if (sqlite3_exec(raw, "PRAGMA query_only = 1", nullptr, nullptr, nullptr) != SQLITE_OK) {
+    return Error{path + ": sqlite: " + sqlite3_errmsg(raw)};
+  }
   // A file that is not a database fails on its first read, not at open: read the schema now.
   if (sqlite3_exec(raw, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) != SQLITE_OK) {
     return Error{path + ": sqlite: " + sqlite3_errmsg(raw)};

@@ -1,9 +1,11 @@
 // Report figures read back as pixels: markers where the shots were, field lines where the geometry says,
 // determinism, the velocity note, and the error texts.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "fixture.h"
@@ -75,6 +77,24 @@ TEST(field_view_test, division_b_at_1600_px) {
   EXPECT_EQ(v.to_px({0.0, 3.0}).y, 672 - 448);            // touch line: 3.0 m * 149.23 px/m = 447.7 px
   EXPECT_EQ(v.to_px({-5.2, 3.7}), (Pixel{24, 96 + 24}));  // the wall corner sits at the margins
   EXPECT_EQ(v.height_px, 96 + 1104 + 48 + 120);
+}
+
+TEST_F(report_test, reading_leaves_the_database_file_as_it_was_and_no_wal_files_behind) {
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(db_.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "PRAGMA journal_mode=WAL", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  auto bytes = [&] {
+    std::ifstream in(db_, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string before = bytes();
+  write("out");
+  EXPECT_EQ(bytes(), before);
+  EXPECT_FALSE(fs::exists(db_ + "-wal"));
+  EXPECT_FALSE(fs::exists(db_ + "-shm"));
 }
 
 TEST_F(report_test, shot_markers_paint_their_kick_positions) {
