@@ -165,7 +165,7 @@ class DecodingReader {
         case ssl_log::kVision2010:
           d.kind = DecodedRecord::Kind::kVision;
           st = decoder_.decode_vision(rec_.payload, true, d.vision);
-          if (st && d.vision.detection) gate_.on_detection(d.vision.detection->t_capture_s);
+          if (st && d.vision.detection) tracker_drove_last_ = gate_.on_detection(d.vision.detection->t_capture_s);
           break;
         case ssl_log::kVision2014:
           d.kind = DecodedRecord::Kind::kVision;
@@ -184,7 +184,7 @@ class DecodingReader {
         case ssl_log::kTracker2020:
           d.kind = DecodedRecord::Kind::kTracked;
           st = decoder_.decode_tracker(rec_.payload, d.tracked);
-          if (st) gate_seen_tracker_ = gate_.on_tracked(d.tracked) || gate_seen_tracker_;
+          if (st) gate_.on_tracked(d.tracked);
           break;
         default:
           keep = false;
@@ -198,27 +198,25 @@ class DecodingReader {
 
   /// A type-4 packet, with the detection's objects left undecoded while nobody would use them: the tracker
   /// drives the analysis (a gate fed like the analyzer's decides alike) and velocity tracking has no
-  /// telemetry yet (it keeps poses only after the first telemetry).
+  /// telemetry yet (it keeps poses only after the first telemetry: the same rule as VelocityCollector's).
+  /// The frame's time is known only after decoding, so the gate's answer for the previous detection picks the
+  /// decoder; a wrong guess (at a switch between tracker and raw detections) costs one second decode.
   Status decode_detection(VisionPacket& out) {
-    if (!gate_seen_tracker_ || velocity_wants_detections_) {
-      Status st = decoder_.decode_vision(rec_.payload, false, out);
-      if (st && out.detection) gate_.on_detection(out.detection->t_capture_s);
-      return st;
-    }
-    Status st = decoder_.decode_vision_frame_only(rec_.payload, out);
-    if (!st || !out.detection || out.detection->robots.size() + out.detection->balls.size() > 0) {
-      if (st && out.detection) gate_.on_detection(out.detection->t_capture_s);
-      return st;  // an error, no detection, or the full decode already ran
-    }
-    if (gate_.on_detection(out.detection->t_capture_s)) return st;
-    // The raw detections count at this moment: the objects after all.
-    return decoder_.decode_vision(rec_.payload, false, out);
+    const bool quick = tracker_drove_last_ && !velocity_wants_detections_;
+    Status st =
+        quick ? decoder_.decode_vision_frame_only(rec_.payload, out) : decoder_.decode_vision(rec_.payload, false, out);
+    if (!st || !out.detection) return st;
+    tracker_drove_last_ = gate_.on_detection(out.detection->t_capture_s);
+    const bool objects_needed = !tracker_drove_last_ || velocity_wants_detections_;
+    const bool objects_missing = quick && out.detection->robots.empty() && out.detection->balls.empty();
+    if (objects_needed && objects_missing) return decoder_.decode_vision(rec_.payload, false, out);
+    return st;
   }
 
   std::string path_;
   ssl_log::LogReader reader_;
   analysis::TrackerGate gate_;
-  bool gate_seen_tracker_ = false;
+  bool tracker_drove_last_ = false;  ///< the gate's answer for the previous detection frame
   bool velocity_wants_detections_ = false;
   bool telemetry_;
   ssl_log::MessageDecoder decoder_;

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -72,12 +71,6 @@ Result<std::map<std::string, FramePose>> read_poses(const std::string& path) {
     }
   }
   return out;
-}
-
-/// The image in a PNG or JPEG file as BGR, or empty.
-cv::Mat read_image(const std::string& path) {
-  auto image = reports::read_image(path);
-  return image ? *image : cv::Mat();
 }
 
 std::string fmt(const char* format, double v) {
@@ -183,12 +176,13 @@ int cmd_vision(const Args& args) {
   scan_options.max_range_m = max_range;
   for (size_t i = 0; i < files.size(); ++i) {
     const std::string& f = files[i];
-    const cv::Mat img = read_image(f);
-    if (img.empty()) {
-      std::fprintf(stderr, "%s: cannot read image\n", f.c_str());
+    const auto read = reports::read_image(f);
+    if (!read) {
+      std::fprintf(stderr, "%s\n", read.error().message.c_str());  // "path: what was wrong"
       rc = kExitInputProblems;
       continue;
     }
+    const cv::Mat& img = *read;
     vision::Camera camera;
     camera.intrinsics = vision::intrinsics_from_hfov(img.cols, img.rows, hfov_deg / kDegPerRad);
     camera.mount.height_m = cam_height;

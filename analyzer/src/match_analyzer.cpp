@@ -89,8 +89,8 @@ struct MatchAnalyzer::Impl {
   MatchResult result;
   detail::RawEvents raw;
 
-  // Clock: the latest vision (or tracker) time; referee messages take effect at it.
-  std::optional<double> now_s;
+  // Which of tracker packets and raw detections drive the analysis, and the clock (gate.now_s(): the latest
+  // vision or tracker time; referee messages take effect at it).
   TrackerGate gate{config.tracking};
   /// Robot lists of samples that left the window, reused for new samples (no allocation per tracker frame).
   std::vector<std::vector<RobotEstimate>> spare_robots;
@@ -563,12 +563,12 @@ void MatchAnalyzer::add_detection(const DetectionFrame& frame) {
   Impl& m = *impl_;
   ++m.result.stats.detection_frames;
   const double t = frame.t_capture_s;
-  if (!m.now_s) m.result.info.t_first_s = t;
-  m.now_s = std::max(m.now_s.value_or(t), t);
+  if (!m.gate.now_s()) m.result.info.t_first_s = t;
+  const bool tracker_drives = m.gate.on_detection(t);
   m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);
   // While tracker packets drive the analysis the raw trackers stay idle (they were half of the analysis time
   // of a log with a tracker); after the fallback they pick the objects up from the next detections.
-  if (m.gate.on_detection(t)) return;
+  if (tracker_drives) return;
   m.robots.add_frame(t, frame.robots);
   auto ball = m.balls.add_frame(t, frame.balls);
   m.result.stats.ball_candidates_rejected = m.balls.rejected();
@@ -582,10 +582,10 @@ void MatchAnalyzer::add_detection(const DetectionFrame& frame) {
 void MatchAnalyzer::add_tracked(const TrackedFrame& frame) {
   Impl& m = *impl_;
   ++m.result.stats.tracked_frames;
+  const bool first = !m.gate.now_s();
   if (!m.gate.on_tracked(frame)) return;  // not used, or not the tracker in use
   const double t = frame.t_s;
-  if (!m.now_s) m.result.info.t_first_s = t;
-  m.now_s = std::max(m.now_s.value_or(t), t);
+  if (first) m.result.info.t_first_s = t;
   m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);
   if (frame.balls.empty()) return;
   Sample s;
@@ -618,13 +618,13 @@ void MatchAnalyzer::add_referee(const RefereeMessage& msg) {
   Impl& m = *impl_;
   ++m.result.stats.referee_messages;
   m.raw.have_referee = true;
-  const double t = m.now_s.value_or(msg.packet_t_s);
+  const double t = m.gate.now_s().value_or(msg.packet_t_s);
   MatchInfo& info = m.result.info;
   info.yellow_name = msg.yellow.name;
   info.blue_name = msg.blue.name;
   info.yellow_score = msg.yellow.score;
   info.blue_score = msg.blue.score;
-  if (!m.now_s && info.t_first_s == 0.0) info.t_first_s = t;
+  if (!m.gate.now_s() && info.t_first_s == 0.0) info.t_first_s = t;
 
   auto score_change = [&](std::optional<uint32_t>& prev, uint32_t now, TeamColor team) {
     if (prev && now != *prev) {

@@ -13,6 +13,27 @@ float cross(const Vec2f& a, const Vec2f& b) {
   return a.x() * b.y() - a.y() * b.x();
 }
 
+/// A ball rolling straight and slowing at a constant rate, with what does not depend on the time computed once.
+struct BallPath {
+  Vec2f pos_m;
+  Vec2f dir;
+  float speed_mps;
+  float decel_mps2;
+  float t_stop_s;
+  /// `v_mps` is |ball_vel_mps| > 0, `ball_decel_mps2` >= 0.
+  BallPath(const Vec2f& ball_pos_m, const Vec2f& ball_vel_mps, float v_mps, float ball_decel_mps2)
+      : pos_m(ball_pos_m),
+        dir(ball_vel_mps / v_mps),
+        speed_mps(v_mps),
+        decel_mps2(ball_decel_mps2),
+        t_stop_s(ball_decel_mps2 > 0.0f ? v_mps / ball_decel_mps2 : std::numeric_limits<float>::infinity()) {}
+  Vec2f at(float t_s) const {
+    if (t_s <= 0.0f) return pos_m;
+    const float t = std::min(t_s, t_stop_s);
+    return pos_m + dir * (speed_mps * t - 0.5f * decel_mps2 * t * t);
+  }
+};
+
 }  // namespace
 
 float distance_to_segment(const Vec2f& p, const Vec2f& a, const Vec2f& b) {
@@ -79,10 +100,7 @@ Vec2f ball_position_after(const Vec2f& ball_pos_m, const Vec2f& ball_vel_mps, fl
   ball_decel_mps2 = std::abs(ball_decel_mps2);  // either sign convention means slowing down
   const float v = ball_vel_mps.norm();
   if (v <= 1e-4f || t_s <= 0.0f) return ball_pos_m;
-  const Vec2f dir = ball_vel_mps / v;
-  const float t_stop = ball_decel_mps2 > 0.0f ? v / ball_decel_mps2 : std::numeric_limits<float>::infinity();
-  const float t = std::min(t_s, t_stop);
-  return ball_pos_m + dir * (v * t - 0.5f * ball_decel_mps2 * t * t);
+  return BallPath(ball_pos_m, ball_vel_mps, v, ball_decel_mps2).at(t_s);
 }
 
 Vec2f intercept_point(const Vec2f& robot_pos_m, float robot_speed_mps, const Vec2f& ball_pos_m,
@@ -93,20 +111,13 @@ Vec2f intercept_point(const Vec2f& robot_pos_m, float robot_speed_mps, const Vec
   const float t_stop = ball_decel_mps2 > 0.0f ? v / ball_decel_mps2 : 5.0f;
   constexpr int kSteps = 60;
   const float horizon_s = std::min(t_stop, 5.0f);
-  // ball_position_after with its per-call direction and stopping time taken out of the loop (same arithmetic).
-  const Vec2f dir = ball_vel_mps / v;
-  const float t_rest = ball_decel_mps2 > 0.0f ? v / ball_decel_mps2 : std::numeric_limits<float>::infinity();
+  const BallPath path(ball_pos_m, ball_vel_mps, v, ball_decel_mps2);
   for (int i = 0; i <= kSteps; ++i) {
     const float t = horizon_s * static_cast<float>(i) / static_cast<float>(kSteps);
-    if (t <= 0.0f) {
-      if ((ball_pos_m - robot_pos_m).norm() / robot_speed_mps <= t) return ball_pos_m;
-      continue;
-    }
-    const float tc = std::min(t, t_rest);
-    const Vec2f p = ball_pos_m + dir * (v * tc - 0.5f * ball_decel_mps2 * tc * tc);
+    const Vec2f p = path.at(t);
     if ((p - robot_pos_m).norm() / robot_speed_mps <= t) return p;
   }
-  return ball_position_after(ball_pos_m, ball_vel_mps, ball_decel_mps2, horizon_s);
+  return path.at(horizon_s);
 }
 
 ShotChoice choose_shot(const Vec2f& ball_m, const Vec2f& goal_center_m, float goal_width_m,

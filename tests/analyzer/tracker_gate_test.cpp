@@ -1,14 +1,18 @@
 // TrackerGate's contract: a decoder that drops the objects of every detection frame its own gate calls
 // tracker-driven changes no result of the analysis, also across a gap in the tracker packets (fallback to the
-// raw detections and back).
+// raw detections and back); and `kickscope import`, whose decoder does exactly that, finds the same kicks.
 #include <gtest/gtest.h>
 
+#include <sqlite3.h>
+
 #include <filesystem>
+#include <vector>
 
 #include "kickscope/analyzer/match_analyzer.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
 #include "kickscope/sim/match.h"
+#include "support/run.h"
 #include "support/temp_dir.h"
 
 namespace kickscope::analysis {
@@ -54,6 +58,25 @@ MatchResult analyse(const std::string& path, bool strip, double gap_from_s, doub
   return analyzer.finish();
 }
 
+/// A copy of the log without telemetry (so that no velocity tracking asks for the detections) and without the
+/// tracker packets between gap_from_s and gap_to_s of log time.
+void write_without(const std::string& in_path, const std::string& out_path, double gap_from_s, double gap_to_s) {
+  auto reader = ssl_log::LogReader::open(in_path);
+  ASSERT_TRUE(reader.ok());
+  auto writer = ssl_log::LogWriter::create(out_path);
+  ASSERT_TRUE(writer.ok());
+  ssl_log::Record rec;
+  double t0 = -1.0;
+  while (reader->next(rec)) {
+    const double t = static_cast<double>(rec.receiver_ns) * 1e-9;
+    if (t0 < 0) t0 = t;
+    if (rec.type == ssl_log::kKickscopeTelemetry) continue;
+    if (rec.type == ssl_log::kTracker2020 && t - t0 >= gap_from_s && t - t0 < gap_to_s) continue;
+    ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, rec.payload));
+  }
+  ASSERT_TRUE(writer->finish());
+}
+
 TEST(tracker_gate_test, dropping_what_the_gate_calls_unused_changes_no_result) {
   testing::TempDir dir;
   sim::SimConfig cfg;
@@ -88,6 +111,45 @@ TEST(tracker_gate_test, dropping_what_the_gate_calls_unused_changes_no_result) {
   for (const auto& s : full.tracked)
     in_gap = in_gap || (s.t_s - full.info.t_first_s > 22.0 && s.t_s - full.info.t_first_s < 30.0);
   EXPECT_TRUE(in_gap);
+}
+
+TEST(tracker_gate_test, the_import_finds_the_kicks_of_the_full_analysis) {
+  testing::TempDir dir;
+  sim::SimConfig cfg;
+  cfg.division = 'B';
+  cfg.players_per_team = 4;
+  cfg.seed = 22;
+  cfg.duration_s = 60.0;
+  cfg.half_time_break_s = 2.0;
+  cfg.tracker = true;
+  cfg.out_path = dir.file("m.log");
+  ASSERT_TRUE(sim::run_match(cfg).ok());
+  const std::string log = dir.file("gap.log");
+  write_without(cfg.out_path, log, 20.0, 32.0);
+  int unused = 0;
+  const MatchResult full = analyse(log, false, 0.0, 0.0, &unused);
+  ASSERT_GT(full.kicks.size(), 3u);
+  const std::string db = dir.file("m.db");
+  const auto r = testing::run_kickscope("import '" + log + "' --db '" + db + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  auto column = [&](const char* sql) {
+    std::vector<double> v;
+    sqlite3_stmt* st = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(h, sql, -1, &st, nullptr), SQLITE_OK) << sql;
+    while (sqlite3_step(st) == SQLITE_ROW) v.push_back(sqlite3_column_double(st, 0));
+    sqlite3_finalize(st);
+    return v;
+  };
+  const std::vector<double> kicks = column("SELECT t_s FROM kicks ORDER BY kick_idx");
+  // The tracked samples inside the gap come from the raw detections: there the objects must have been decoded.
+  const std::vector<double> xs = column("SELECT x_m FROM tracked_samples ORDER BY rowid");
+  sqlite3_close(h);
+  ASSERT_EQ(kicks.size(), full.kicks.size());
+  for (size_t i = 0; i < kicks.size(); ++i) EXPECT_EQ(kicks[i], full.kicks[i].t_s) << i;
+  ASSERT_EQ(xs.size(), full.tracked.size());
+  for (size_t i = 0; i < xs.size(); ++i) EXPECT_EQ(xs[i], full.tracked[i].pos_m.x()) << i;
 }
 
 }  // namespace

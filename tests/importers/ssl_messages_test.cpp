@@ -58,8 +58,8 @@ std::multimap<int, WireField> walk(const std::string& msg) {
   return out;
 }
 
-TEST(ssl_messages_test, detection_frame_converts_mm_to_m_and_round_trips) {
-  VisionPacket p;
+/// A detection frame with a ball and three robots (one without id or orientation).
+DetectionFrame sample_detection() {
   DetectionFrame d;
   d.camera_id = 3;
   d.frame_number = 123456;
@@ -70,6 +70,12 @@ TEST(ssl_messages_test, detection_frame_converts_mm_to_m_and_round_trips) {
   d.robots.push_back({TeamColor::kYellow, 4u, 0.9, Vec2(-3.0, 1.5), 1.25, 0.15, Vec2(10, 20)});
   d.robots.push_back({TeamColor::kBlue, 0u, 0.8, Vec2(4.5, -0.75), -2.0, std::nullopt, Vec2(30, 40)});
   d.robots.push_back({TeamColor::kYellow, std::nullopt, 0.5, Vec2(0.5, 0.25), std::nullopt, std::nullopt, Vec2(1, 2)});
+  return d;
+}
+
+TEST(ssl_messages_test, detection_frame_converts_mm_to_m_and_round_trips) {
+  VisionPacket p;
+  const DetectionFrame d = sample_detection();
   p.detection = d;
   p.source = 2;
   const std::string wire = encode_vision(p);
@@ -364,15 +370,7 @@ TEST(ssl_messages_test, garbage_does_not_parse_and_names_the_message) {
 
 TEST(ssl_messages_test, frame_only_vision_decoding_keeps_the_frame_and_drops_the_objects) {
   VisionPacket p;
-  DetectionFrame d;
-  d.camera_id = 2;
-  d.frame_number = 98765;
-  d.t_capture_s = 1782900001.25;
-  d.t_sent_s = 1782900001.255;
-  d.t_capture_camera_s = 7.5;
-  d.balls.push_back({0.9, Vec2(1.0, 2.0), std::nullopt, 12u, Vec2(1, 2)});
-  d.robots.push_back({TeamColor::kYellow, 4u, 0.9, Vec2(-3.0, 1.5), 1.25, 0.15, Vec2(10, 20)});
-  d.robots.push_back({TeamColor::kBlue, 1u, 0.8, Vec2(4.5, -0.75), -2.0, std::nullopt, Vec2(30, 40)});
+  const DetectionFrame d = sample_detection();
   p.detection = d;
   p.source = 2;
   const std::string wire = encode_vision(p);
@@ -401,17 +399,13 @@ TEST(ssl_messages_test, frame_only_vision_decoding_keeps_the_frame_and_drops_the
   ASSERT_TRUE(dec.decode_vision_frame_only(bytes(gwire), gquick));
   EXPECT_EQ(encode_vision(gquick), encode_vision(gfull));
   ASSERT_TRUE(gquick.detection);
-  EXPECT_EQ(gquick.detection->robots.size(), 2u);
+  EXPECT_EQ(gquick.detection->robots.size(), 3u);
 }
 
 TEST(ssl_messages_test, frame_only_vision_decoding_reports_what_the_full_decoder_reports) {
   MessageDecoder dec;
   VisionPacket p;
-  DetectionFrame d;
-  d.t_capture_s = 5.0;
-  d.t_sent_s = 5.01;
-  d.robots.push_back({TeamColor::kYellow, 4u, 0.9, Vec2(-3.0, 1.5), 1.25, 0.15, Vec2(10, 20)});
-  p.detection = d;
+  p.detection = sample_detection();
   const std::string wire = encode_vision(p);
   std::vector<std::string> bad = {
       "\xff\xff\xff\xff\x0f",              // not protobuf

@@ -112,7 +112,8 @@ TEST(CliVision, UnreadableFramesAreReportedAndTheOthersProcessed) {
   const auto r = run_kickscope("vision '" + dir.file("missing.png") + "' " + fixture("beacon_violet.png") + " '" +
                                dir.file("text.png") + "' " + kViolet);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, dir.file("missing.png") + ": cannot read image\n" + dir.file("text.png") + ": cannot read image\n");
+  EXPECT_EQ(r.err, dir.file("missing.png") + ": cannot open the file\n" + dir.file("text.png") +
+                       ": not a PNG or JPEG image\n");
   EXPECT_EQ(r.out.rfind(kData + "beacon_violet.png: found cx=", 0), 0u) << r.out;
 }
 

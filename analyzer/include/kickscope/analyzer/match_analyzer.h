@@ -21,7 +21,8 @@ namespace kickscope::analysis {
 
 /// Whether tracker packets (type 5) drive the analysis at a moment, by AnalysisConfig::tracking: while they do,
 /// raw detections are not used (their objects need not even be decoded). Fed the same records in the same
-/// order, every gate decides alike: the analyzer keeps one, and a decoder running ahead of it can keep another.
+/// order, every gate decides alike: the analyzer keeps one (also as its clock), and a decoder running ahead of
+/// it can keep another.
 class TrackerGate {
  public:
   explicit TrackerGate(const TrackingConfig& config)
@@ -46,6 +47,8 @@ class TrackerGate {
     now_s_ = std::max(now_s_.value_or(t_capture_s), t_capture_s);
     return use_ && last_tracked_s_ && *now_s_ - *last_tracked_s_ <= timeout_s_;
   }
+  /// The latest detection time or time of a frame from the tracker in use; none before the first.
+  std::optional<double> now_s() const { return now_s_; }
 
  private:
   bool use_;
