@@ -2,8 +2,10 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <boost/program_options.hpp>
+#include <cassert>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -11,6 +13,7 @@
 #include <filesystem>
 #include <future>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -32,12 +35,24 @@ namespace {
 
 /// One decoded record of the kinds the analysis reads.
 struct DecodedRecord {
-  enum class Kind : uint8_t { kVision, kReferee, kTelemetry, kTracked };
+  /// kTrackedRaw: a tracker packet left for the analysis thread to decode (see DecodingReader).
+  enum class Kind : uint8_t { kVision, kReferee, kTelemetry, kTracked, kTrackedRaw };
   Kind kind = Kind::kVision;
+  uint64_t offset = 0;  ///< of the record in the log
   VisionPacket vision;
   RefereeMessage referee;
   std::vector<RobotTelemetry> telemetry;
   TrackedFrame tracked;
+  /// A detection decoded without its objects keeps its payload here, so that the analysis thread can decode
+  /// them after all when its own gate needs them; a kTrackedRaw record keeps the packet here.
+  std::vector<uint8_t> payload;
+  bool objects_dropped = false;
+};
+
+/// A problem met while reading, with the log offset it belongs to (the order in which problems are printed).
+struct Problem {
+  uint64_t offset = 0;
+  std::string message;
 };
 
 /// Records travel from the decoding thread to the analysis in batches; batches are recycled so their slots keep
@@ -50,16 +65,20 @@ struct DecodedBatch {
 constexpr size_t kBatchRecords = 128;
 constexpr size_t kQueuedBatches = 8;
 
-/// A hand-over of batches between two threads, holding at most `capacity` (nullptr ends the stream).
+/// A hand-over of batches between two threads, holding at most `capacity` (nullptr ends the stream). A waiting
+/// consumer is woken once `wake_at` batches are there (or the stream ends), not for each one: every wake-up of
+/// the consumer can preempt the producer on its core.
 class BatchQueue {
  public:
-  explicit BatchQueue(size_t capacity) : capacity_(capacity) {}
+  BatchQueue(size_t capacity, size_t wake_at) : capacity_(capacity), wake_at_(std::min(wake_at, capacity)) {}
   void push(std::unique_ptr<DecodedBatch> batch) {
     std::unique_lock lock(mutex_);
     changed_.wait(lock, [&] { return items_.size() < capacity_; });
+    const bool last = batch == nullptr;
     items_.push_back(std::move(batch));
+    const bool wake = last || items_.size() >= wake_at_;
     lock.unlock();
-    changed_.notify_all();
+    if (wake) changed_.notify_all();
   }
   std::unique_ptr<DecodedBatch> pop() {
     std::unique_lock lock(mutex_);
@@ -81,6 +100,7 @@ class BatchQueue {
 
  private:
   size_t capacity_;
+  size_t wake_at_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<std::unique_ptr<DecodedBatch>> items_;
@@ -90,11 +110,15 @@ class BatchQueue {
 /// log, so the analysis thread only analyses; on the caller's thread for a gzip log, whose inflating already
 /// has a thread of its own (a third busy thread costs more in hand-over than it gains on two cores). Problems
 /// ("path:offset: message") are kept in log order.
+///
+/// On its own thread it is the busier of the two, so it leaves every second tracker packet undecoded (kTrackedRaw)
+/// for the analysis thread. Its gate then misses those frames and may guess wrong about a detection's objects;
+/// the analysis thread, whose gate sees every frame, decodes the kept payload of such a detection again.
 class DecodingReader {
  public:
   DecodingReader(std::string path, ssl_log::LogReader reader, const analysis::TrackingConfig& tracking, bool telemetry,
                  bool threaded)
-      : path_(std::move(path)), reader_(std::move(reader)), gate_(tracking), telemetry_(telemetry) {
+      : path_(std::move(path)), reader_(std::move(reader)), gate_(tracking), telemetry_(telemetry), defer_(threaded) {
     if (threaded) thread_ = std::thread([this] { run(); });
   }
   DecodingReader(const DecodingReader&) = delete;
@@ -131,7 +155,7 @@ class DecodingReader {
     free_.push(std::move(batch));
   }
   /// After next() returned nullptr: every problem met, in log order.
-  std::vector<std::string>& problems() { return problems_; }
+  std::vector<Problem>& problems() { return problems_; }
 
  private:
   void run() {
@@ -153,12 +177,14 @@ class DecodingReader {
     while (batch.used < kBatchRecords) {
       if (!reader_.next(rec_)) {
         if (reader_.end() != ssl_log::ReadEnd::kEndOfFile && reader_.error()) {
-          problems_.push_back(reader_.error()->message);
+          problems_.push_back({UINT64_MAX, reader_.error()->message});
         }
         return false;
       }
       if (batch.used == batch.records.size()) batch.records.emplace_back();
       DecodedRecord& d = batch.records[batch.used];
+      d.offset = rec_.offset;
+      d.objects_dropped = false;
       Status st = Ok{};
       bool keep = true;
       switch (rec_.type) {
@@ -169,7 +195,7 @@ class DecodingReader {
           break;
         case ssl_log::kVision2014:
           d.kind = DecodedRecord::Kind::kVision;
-          st = decode_detection(d.vision);
+          st = decode_detection(d);
           break;
         case ssl_log::kRefbox2013:
           d.kind = DecodedRecord::Kind::kReferee;
@@ -182,6 +208,11 @@ class DecodingReader {
           if (keep && st && !d.telemetry.empty()) velocity_wants_detections_ = true;
           break;
         case ssl_log::kTracker2020:
+          if (defer_ && (tracker_records_++ & 1) != 0) {
+            d.kind = DecodedRecord::Kind::kTrackedRaw;
+            d.payload.assign(rec_.payload.begin(), rec_.payload.end());
+            break;
+          }
           d.kind = DecodedRecord::Kind::kTracked;
           st = decoder_.decode_tracker(rec_.payload, d.tracked);
           if (st) gate_.on_tracked(d.tracked);
@@ -190,7 +221,8 @@ class DecodingReader {
           keep = false;
           break;
       }
-      if (!st) problems_.push_back(path_ + ":" + std::to_string(rec_.offset) + ": " + st.error().message);
+      if (!st)
+        problems_.push_back({rec_.offset, path_ + ":" + std::to_string(rec_.offset) + ": " + st.error().message});
       if (st && keep) ++batch.used;
     }
     return true;
@@ -201,7 +233,8 @@ class DecodingReader {
   /// telemetry yet (it keeps poses only after the first telemetry: the same rule as VelocityCollector's).
   /// The frame's time is known only after decoding, so the gate's answer for the previous detection picks the
   /// decoder; a wrong guess (at a switch between tracker and raw detections) costs one second decode.
-  Status decode_detection(VisionPacket& out) {
+  Status decode_detection(DecodedRecord& d) {
+    VisionPacket& out = d.vision;
     const bool quick = tracker_drove_last_ && !velocity_wants_detections_;
     Status st =
         quick ? decoder_.decode_vision_frame_only(rec_.payload, out) : decoder_.decode_vision(rec_.payload, false, out);
@@ -210,6 +243,10 @@ class DecodingReader {
     const bool objects_needed = !tracker_drove_last_ || velocity_wants_detections_;
     const bool objects_missing = quick && out.detection->robots.empty() && out.detection->balls.empty();
     if (objects_needed && objects_missing) return decoder_.decode_vision(rec_.payload, false, out);
+    if (objects_missing && defer_) {
+      d.objects_dropped = true;
+      d.payload.assign(rec_.payload.begin(), rec_.payload.end());
+    }
     return st;
   }
 
@@ -219,11 +256,13 @@ class DecodingReader {
   bool tracker_drove_last_ = false;  ///< the gate's answer for the previous detection frame
   bool velocity_wants_detections_ = false;
   bool telemetry_;
+  bool defer_;  ///< leave every second tracker packet to the analysis thread
+  uint64_t tracker_records_ = 0;
   ssl_log::MessageDecoder decoder_;
   ssl_log::Record rec_;
-  BatchQueue full_{kQueuedBatches};
-  BatchQueue free_{kQueuedBatches + 2};  ///< never full: at most kQueuedBatches + 2 batches exist
-  std::vector<std::string> problems_;    ///< written by the decoding thread; read after it has ended
+  BatchQueue full_{kQueuedBatches, kQueuedBatches / 2};
+  BatchQueue free_{kQueuedBatches + 2, 1};  ///< never full: at most kQueuedBatches + 2 batches exist
+  std::vector<Problem> problems_;           ///< written by the decoding thread; read after it has ended
   std::exception_ptr failure_;
   std::atomic<bool> stop_{false};
   bool ended_ = false;
@@ -252,30 +291,64 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
   }
   const bool threaded = !reader->compressed();
   DecodingReader decoded(path, std::move(*reader), config.tracking, extras != nullptr, threaded);
+  // What this thread decodes itself (kTrackedRaw, and the objects of a detection the decoding thread dropped
+  // on a wrong guess), and a gate fed exactly like the analyzer's own, which says when the objects are needed.
+  analysis::TrackerGate gate(config.tracking);
+  bool velocity_has_telemetry = false;  // VelocityCollector's rule: poses are kept after the first telemetry
+  ssl_log::MessageDecoder decoder;
+  VisionPacket redecoded;
+  TrackedFrame tracked;
+  std::vector<Problem> late_problems;
   while (auto batch = decoded.next()) {
     for (size_t i = 0; i < batch->used; ++i) {
       const DecodedRecord& d = batch->records[i];
       switch (d.kind) {
-        case DecodedRecord::Kind::kVision:
-          if (d.vision.geometry) analyzer.add_geometry(*d.vision.geometry);
-          if (d.vision.detection) analyzer.add_detection(*d.vision.detection);
-          if (d.vision.detection && extras != nullptr) extras->velocity.add_detection(*d.vision.detection);
+        case DecodedRecord::Kind::kVision: {
+          const VisionPacket* v = &d.vision;
+          if (v->detection) {
+            const bool tracker_drives = gate.on_detection(v->detection->t_capture_s);
+            const bool objects_needed = !tracker_drives || (extras != nullptr && velocity_has_telemetry);
+            if (d.objects_dropped && objects_needed) {
+              // The quick scan accepted the objects, so the full decode does too.
+              Status st = decoder.decode_vision(d.payload, false, redecoded);
+              assert(st);
+              if (st) v = &redecoded;
+            }
+          }
+          if (v->geometry) analyzer.add_geometry(*v->geometry);
+          if (v->detection) analyzer.add_detection(*v->detection);
+          if (v->detection && extras != nullptr) extras->velocity.add_detection(*v->detection);
           break;
+        }
         case DecodedRecord::Kind::kReferee:
           analyzer.add_referee(d.referee);
           if (extras != nullptr) extras->referee.add(d.referee);
           break;
         case DecodedRecord::Kind::kTelemetry:
+          velocity_has_telemetry = velocity_has_telemetry || !d.telemetry.empty();
           if (extras != nullptr) extras->velocity.add_telemetry(d.telemetry);
           break;
         case DecodedRecord::Kind::kTracked:
+          gate.on_tracked(d.tracked);
           analyzer.add_tracked(d.tracked);
+          break;
+        case DecodedRecord::Kind::kTrackedRaw:
+          if (Status st = decoder.decode_tracker(d.payload, tracked); !st) {
+            late_problems.push_back({d.offset, path + ":" + std::to_string(d.offset) + ": " + st.error().message});
+          } else {
+            gate.on_tracked(tracked);
+            analyzer.add_tracked(tracked);
+          }
           break;
       }
     }
     decoded.recycle(std::move(batch));
   }
-  for (auto& p : decoded.problems()) problems.push_back(std::move(p));
+  // Both lists are in log order; merged, the problems are too.
+  std::vector<Problem> all;
+  std::merge(decoded.problems().begin(), decoded.problems().end(), late_problems.begin(), late_problems.end(),
+             std::back_inserter(all), [](const Problem& a, const Problem& b) { return a.offset < b.offset; });
+  for (auto& p : all) problems.push_back(std::move(p.message));
   if (sink_error) throw std::runtime_error(sink_error->message);  // the database failed: an environment failure
   return analyzer.finish();
 }

@@ -1,6 +1,7 @@
 // TrackerGate's contract: a decoder that drops the objects of every detection frame its own gate calls
 // tracker-driven changes no result of the analysis, also across a gap in the tracker packets (fallback to the
-// raw detections and back); and `kickscope import`, whose decoder does exactly that, finds the same kicks.
+// raw detections and back); and `kickscope import`, whose decoder does exactly that, finds the same kicks, also
+// when the tracker packets it leaves to the analysis thread would have changed its gate's answer.
 #include <gtest/gtest.h>
 
 #include <sqlite3.h>
@@ -47,7 +48,7 @@ MatchResult analyse(const std::string& path, bool strip, double gap_from_s, doub
       analyzer.add_detection(*vision.detection);
     } else if (rec.type == ssl_log::kTracker2020) {
       if (t - t0 >= gap_from_s && t - t0 < gap_to_s) continue;
-      EXPECT_TRUE(dec.decode_tracker(rec.payload, tracked));
+      if (!dec.decode_tracker(rec.payload, tracked)) continue;  // (a damaged packet, on purpose)
       gate.on_tracked(tracked);
       analyzer.add_tracked(tracked);
     } else if (rec.type == ssl_log::kRefbox2013) {
@@ -146,6 +147,106 @@ TEST(tracker_gate_test, the_import_finds_the_kicks_of_the_full_analysis) {
   // The tracked samples inside the gap come from the raw detections: there the objects must have been decoded.
   const std::vector<double> xs = column("SELECT x_m FROM tracked_samples ORDER BY rowid");
   sqlite3_close(h);
+  ASSERT_EQ(kicks.size(), full.kicks.size());
+  for (size_t i = 0; i < kicks.size(); ++i) EXPECT_EQ(kicks[i], full.kicks[i].t_s) << i;
+  ASSERT_EQ(xs.size(), full.tracked.size());
+  for (size_t i = 0; i < xs.size(); ++i) EXPECT_EQ(xs[i], full.tracked[i].pos_m.x()) << i;
+}
+
+/// Kicks and tracked samples (x) of the match `kickscope import` stored in `db`.
+std::pair<std::vector<double>, std::vector<double>> stored_kicks_and_xs(const std::string& db) {
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  auto column = [&](const char* sql) {
+    std::vector<double> v;
+    sqlite3_stmt* st = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(h, sql, -1, &st, nullptr), SQLITE_OK) << sql;
+    while (sqlite3_step(st) == SQLITE_ROW) v.push_back(sqlite3_column_double(st, 0));
+    sqlite3_finalize(st);
+    return v;
+  };
+  auto kicks = column("SELECT t_s FROM kicks ORDER BY kick_idx");
+  auto xs = column("SELECT x_m FROM tracked_samples ORDER BY rowid");
+  sqlite3_close(h);
+  return {kicks, xs};
+}
+
+TEST(tracker_gate_test, the_import_decodes_dropped_objects_again_when_the_deferred_tracker_packets_say_so) {
+  // The import's decoding thread decodes the tracker packets 0, 2, 4, ... of a plain log and leaves 1, 3, 5, ...
+  // to the analysis thread, so its gate misses those. Packet 0 is damaged, so for the analysis the first
+  // tracker is packet 1's, "other", which falls silent after 20 s; the decoding thread only ever sees the
+  // simulator's tracker, which goes on. After 20 s the analysis runs on raw detections whose objects the
+  // decoding thread dropped: the analysis thread has to decode them again.
+  testing::TempDir dir;
+  sim::SimConfig cfg;
+  cfg.division = 'B';
+  cfg.players_per_team = 4;
+  cfg.seed = 23;
+  cfg.duration_s = 60.0;
+  cfg.half_time_break_s = 2.0;
+  cfg.tracker = true;
+  cfg.out_path = dir.file("m.log");
+  ASSERT_TRUE(sim::run_match(cfg).ok());
+  const std::string log = dir.file("two-trackers.log");
+  std::vector<uint64_t> damaged_at;  // offsets in the copy
+  {
+    auto reader = ssl_log::LogReader::open(cfg.out_path);
+    ASSERT_TRUE(reader.ok());
+    auto writer = ssl_log::LogWriter::create(log);
+    ASSERT_TRUE(writer.ok());
+    ssl_log::MessageDecoder dec;
+    ssl_log::Record rec;
+    TrackedFrame tracked;
+    double t0 = -1.0;
+    int tracker_packets = 0;
+    damaged_at.clear();
+    uint64_t written = ssl_log::kHeaderSize;  // the copy's offset of the next record
+    auto write = [&](const ssl_log::Record& r, std::span<const uint8_t> payload) {
+      ASSERT_TRUE(writer->write(r.receiver_ns, r.type, payload));
+      written += ssl_log::kRecordHeaderSize + payload.size();
+    };
+    const std::string damaged = "\xff\xff\xff";
+    while (reader->next(rec)) {
+      const double t = static_cast<double>(rec.receiver_ns) * 1e-9;
+      if (t0 < 0) t0 = t;
+      if (rec.type == ssl_log::kKickscopeTelemetry) continue;
+      if (rec.type != ssl_log::kTracker2020) {
+        write(rec, rec.payload);
+        continue;
+      }
+      const int k = tracker_packets++;
+      if (k == 0 || k == 3 || k == 4) {
+        damaged_at.push_back(written);
+        write(rec, std::span(reinterpret_cast<const uint8_t*>(damaged.data()), damaged.size()));
+        continue;
+      }
+      if (k % 2 == 1 && t - t0 >= 20.0) continue;  // "other" falls silent
+      ASSERT_TRUE(dec.decode_tracker(rec.payload, tracked));
+      if (k % 2 == 1) tracked.source_name = "other";
+      const std::string bytes = ssl_log::encode_tracker(tracked);
+      write(rec, std::span(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+    }
+    ASSERT_TRUE(writer->finish());
+  }
+  int unused = 0;
+  const MatchResult full = analyse(log, false, 0.0, 0.0, &unused);
+  ASSERT_GT(full.kicks.size(), 3u);
+  bool raw_after_20 = false;
+  for (const auto& s : full.tracked) raw_after_20 = raw_after_20 || s.t_s - full.info.t_first_s > 25.0;
+  ASSERT_TRUE(raw_after_20);
+  const std::string db = dir.file("m.db");
+  const auto r = testing::run_kickscope("import '" + log + "' --db '" + db + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.err;  // the damaged packet: reported, the rest analysed
+  // Packets 0 and 4 are reported by the decoding thread, 3 by the analysis thread: all three in log order.
+  ASSERT_EQ(damaged_at.size(), 3u);
+  size_t at = 0;
+  for (uint64_t offset : damaged_at) {
+    const std::string line = log + ":" + std::to_string(offset) + ": payload (3 bytes) does not parse as";
+    const size_t found = r.err.find(line, at);
+    ASSERT_NE(found, std::string::npos) << line << "\n" << r.err;
+    at = found + line.size();
+  }
+  const auto [kicks, xs] = stored_kicks_and_xs(db);
   ASSERT_EQ(kicks.size(), full.kicks.size());
   for (size_t i = 0; i < kicks.size(); ++i) EXPECT_EQ(kicks[i], full.kicks[i].t_s) << i;
   ASSERT_EQ(xs.size(), full.tracked.size());
