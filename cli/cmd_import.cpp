@@ -274,7 +274,8 @@ class DecodingReader {
 /// Reads one log and feeds its vision, referee and tracker records to a MatchAnalyzer, in log order (see
 /// DecodingReader for the threads). Undecodable records are skipped and reported in `problems`
 /// ("path:offset: message"); a log that cannot be opened is an error.
-/// With a `writer`, tracked samples stream into it as they are taken (memory independent of the log length).
+/// With a `writer`, tracked and offside samples stream into it as they are taken (memory independent of the log
+/// length, and the inserts overlap the analysis).
 /// With `extras`, the same pass also feeds the referee statistics and the velocity tracking.
 Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
                                           std::vector<std::string>& problems, analysis::MatchWriter* writer,
@@ -287,6 +288,10 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
     analyzer.set_tracked_sink([&](const analysis::TrackedSample& s) {
       if (sink_error) return;
       if (Status st = writer->add_tracked(s); !st) sink_error = st.error();
+    });
+    analyzer.set_offside_sink([&](const analysis::OffsideSample& o) {
+      if (sink_error) return;
+      if (Status st = writer->add_offside(o); !st) sink_error = st.error();
     });
   }
   const bool threaded = !reader->compressed();

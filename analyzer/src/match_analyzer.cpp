@@ -146,6 +146,7 @@ struct MatchAnalyzer::Impl {
   double side_evidence = 0.0;
 
   std::function<void(const TrackedSample&)> tracked_sink;
+  std::function<void(const OffsideSample&)> offside_sink;
   double next_offside_s = -1e18;
   double next_tracked_s = -1e18;
 
@@ -541,7 +542,12 @@ void MatchAnalyzer::Impl::sample_running_play(const Sample& s) {
     }
     if (xs.size() < 2) continue;
     std::sort(xs.begin(), xs.end(), std::greater<>());
-    result.offside_samples.push_back(OffsideSample{t, defending, xs[1]});
+    const OffsideSample o{t, defending, xs[1]};
+    if (offside_sink) {
+      offside_sink(o);
+    } else {
+      result.offside_samples.push_back(o);
+    }
   }
 }
 
@@ -557,6 +563,10 @@ void MatchAnalyzer::add_geometry(const GeometryPacket& geometry) {
 
 void MatchAnalyzer::set_tracked_sink(std::function<void(const TrackedSample&)> sink) {
   impl_->tracked_sink = std::move(sink);
+}
+
+void MatchAnalyzer::set_offside_sink(std::function<void(const OffsideSample&)> sink) {
+  impl_->offside_sink = std::move(sink);
 }
 
 void MatchAnalyzer::add_detection(const DetectionFrame& frame) {

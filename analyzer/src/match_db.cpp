@@ -163,6 +163,22 @@ bool insert_tracked(sqlite3_stmt* single, sqlite3_stmt* multi, int64_t match_id,
   return true;
 }
 
+constexpr const char* kInsertOffside = "INSERT INTO offside_samples VALUES (?,?,?,?)";
+
+/// Inserts offside samples with `stmt` (kInsertOffside); false on the first failing step.
+bool insert_offside(sqlite3_stmt* stmt, int64_t match_id, std::span<const OffsideSample> samples) {
+  for (const auto& o : samples) {
+    sqlite3_reset(stmt);
+    sqlite3_bind_int64(stmt, 1, match_id);
+    sqlite3_bind_double(stmt, 2, o.t_s);
+    sqlite3_bind_text(stmt, 3, o.defending == TeamColor::kYellow ? "yellow" : "blue", -1, SQLITE_STATIC);
+    sqlite3_bind_double(stmt, 4, o.line_x_m);
+    if (sqlite3_step(stmt) != SQLITE_DONE) return false;
+  }
+  sqlite3_reset(stmt);
+  return true;
+}
+
 /// Binds values by position and steps a prepared insert; resets it for reuse.
 class Inserter {
  public:
@@ -229,14 +245,20 @@ void MatchDatabase::Closer::operator()(sqlite3* db) const {
 
 MatchDatabase::~MatchDatabase() = default;
 
-/// The background inserter of a MatchWriter's streamed tracked samples. While it lives, only its thread uses
-/// the connection; batches of kBatch samples queue up to kMaxQueued deep (then add() waits), so memory stays
-/// bounded however long the match.
+/// The background inserter of a MatchWriter's streamed tracked and offside samples. While it lives, only its
+/// thread uses the connection; batches of kBatch samples queue up to kMaxQueued deep (then add() waits), so
+/// memory stays bounded however long the match.
 class TrackedSampleWriter {
  public:
-  TrackedSampleWriter(std::string path, sqlite3* db, Statement single, Statement multi, int64_t match_id)
-      : path_(std::move(path)), db_(db), single_(std::move(single)), multi_(std::move(multi)), match_id_(match_id) {
-    batch_.reserve(kBatch);
+  TrackedSampleWriter(std::string path, sqlite3* db, Statement single, Statement multi, Statement offside,
+                      int64_t match_id)
+      : path_(std::move(path)),
+        db_(db),
+        single_(std::move(single)),
+        multi_(std::move(multi)),
+        offside_(std::move(offside)),
+        match_id_(match_id) {
+    batch_.tracked.reserve(kBatch);
   }
   TrackedSampleWriter(const TrackedSampleWriter&) = delete;
   TrackedSampleWriter& operator=(const TrackedSampleWriter&) = delete;
@@ -252,14 +274,19 @@ class TrackedSampleWriter {
   }
 
   Status add(const TrackedSample& t) {
-    batch_.push_back(t);
-    if (batch_.size() < kBatch) return Ok{};
+    batch_.tracked.push_back(t);
+    if (batch_.tracked.size() < kBatch) return Ok{};
+    return hand_over();
+  }
+  Status add(const OffsideSample& o) {
+    batch_.offside.push_back(o);
+    if (batch_.offside.size() < kBatch) return Ok{};
     return hand_over();
   }
 
   /// Inserts everything added and stops the thread; the first insert error, if any.
   Status finish() {
-    if (!batch_.empty()) {
+    if (!batch_.tracked.empty() || !batch_.offside.empty()) {
       if (Status st = hand_over(); !st) return st;
     }
     {
@@ -276,6 +303,11 @@ class TrackedSampleWriter {
   static constexpr size_t kBatch = 4096;
   static constexpr size_t kMaxQueued = 4;
 
+  struct Batch {
+    std::vector<TrackedSample> tracked;
+    std::vector<OffsideSample> offside;
+  };
+
   Status hand_over() {
     std::unique_lock lock(mutex_);
     if (error_) return *error_;
@@ -284,7 +316,7 @@ class TrackedSampleWriter {
     if (error_) return *error_;
     queue_.push_back(std::move(batch_));
     batch_ = {};
-    batch_.reserve(kBatch);
+    batch_.tracked.reserve(kBatch);
     lock.unlock();
     changed_.notify_all();
     return Ok{};
@@ -295,15 +327,17 @@ class TrackedSampleWriter {
     for (;;) {
       changed_.wait(lock, [&] { return !queue_.empty() || stop_; });
       if (abandon_ || queue_.empty()) return;
-      std::vector<TrackedSample> samples = std::move(queue_.front());
+      Batch batch = std::move(queue_.front());
       queue_.pop_front();
       lock.unlock();
       changed_.notify_all();
-      const bool ok = insert_tracked(single_.get(), multi_.get(), match_id_, samples);
+      const bool tracked_ok = insert_tracked(single_.get(), multi_.get(), match_id_, batch.tracked);
+      const bool ok = tracked_ok && insert_offside(offside_.get(), match_id_, batch.offside);
       const std::string message = ok ? std::string() : sqlite3_errmsg(db_);
       lock.lock();
       if (!ok) {
-        error_ = Error{path_ + ": cannot store the match (tracked_samples): " + message};
+        error_ = Error{path_ + ": cannot store the match (" + (tracked_ok ? "offside_samples" : "tracked_samples") +
+                       "): " + message};
         changed_.notify_all();
         return;
       }
@@ -314,11 +348,12 @@ class TrackedSampleWriter {
   sqlite3* db_;
   Statement single_;
   Statement multi_;
+  Statement offside_;
   int64_t match_id_;
-  std::vector<TrackedSample> batch_;  ///< filled by the caller's thread only
+  Batch batch_;  ///< filled by the caller's thread only
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<std::vector<TrackedSample>> queue_;
+  std::deque<Batch> queue_;
   std::optional<Error> error_;
   bool stop_ = false;
   bool abandon_ = false;
@@ -397,8 +432,11 @@ Result<MatchWriter> MatchDatabase::begin_match(const MatchSource& source) {
   auto single = prepare(kInsertTracked);
   auto multi = prepare(insert_tracked_sql(kTrackedRowsPerInsert));
   if (!single || !multi) return fail("tracked_samples");
+  auto offside = prepare(kInsertOffside);
+  if (!offside) return fail("offside_samples");
   return MatchWriter(this, id,
-                     std::make_unique<TrackedSampleWriter>(path_, handle(), std::move(*single), std::move(*multi), id));
+                     std::make_unique<TrackedSampleWriter>(path_, handle(), std::move(*single), std::move(*multi),
+                                                           std::move(*offside), id));
 }
 
 MatchWriter::MatchWriter(MatchDatabase* db, int64_t id, std::unique_ptr<TrackedSampleWriter> tracked)
@@ -425,6 +463,15 @@ void MatchWriter::rollback() {
 Status MatchWriter::add_tracked(const TrackedSample& t) {
   if (!open_ || !tracked_) return Error{db_->path() + ": cannot store the match (closed)"};
   if (Status st = tracked_->add(t); !st) {
+    rollback();
+    return st;
+  }
+  return Ok{};
+}
+
+Status MatchWriter::add_offside(const OffsideSample& o) {
+  if (!open_ || !tracked_) return Error{db_->path() + ": cannot store the match (closed)"};
+  if (Status st = tracked_->add(o); !st) {
     rollback();
     return st;
   }
@@ -615,11 +662,8 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCom
       return fail("attack_starts");
     }
   }
-  st = prep("INSERT INTO offside_samples VALUES (?,?,?,?)");
-  if (!st) return fail("offside_samples");
-  for (const auto& o : r.offside_samples) {
-    if (!Inserter(st).i(id).d(o.t_s).s(team_text(o.defending)).d(o.line_x_m).run()) return fail("offside_samples");
-  }
+  st = prep(kInsertOffside);
+  if (!st || !insert_offside(st, id, r.offside_samples)) return fail("offside_samples");
   st = prep("INSERT INTO referee_commands VALUES (?,?,?,?,?,?,?,?,?)");
   if (!st) return fail("referee_commands");
   for (const auto& c : r.commands) {

@@ -74,6 +74,8 @@ class MatchAnalyzer {
   /// Hands tracked samples to `sink` as they are taken instead of keeping them in MatchResult::tracked
   /// (memory independent of the log length when the sink writes them out).
   void set_tracked_sink(std::function<void(const TrackedSample&)> sink);
+  /// The same for offside-line samples (MatchResult::offside_samples stays empty then).
+  void set_offside_sink(std::function<void(const OffsideSample&)> sink);
   /// Ends the match and classifies the events. Call once.
   MatchResult finish();
 

@@ -74,6 +74,8 @@ class MatchWriter {
   /// inserted in batches by a background thread, so the caller's analysis and SQLite run at the same time; an
   /// insert error is returned by a later add_tracked() or by finish().
   Status add_tracked(const TrackedSample& sample);
+  /// The same for one offside-line sample.
+  Status add_offside(const OffsideSample& sample);
   /// Runs inside the match's transaction just before the commit, with the match id; an error rolls the whole
   /// match back (so results stored next to the match, like referee statistics, are atomic with it).
   using BeforeCommit = std::function<Status(int64_t match_id)>;
