@@ -1,6 +1,8 @@
 // Match database: round trip, re-import without duplicates, a failed import leaves nothing, summaries.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <filesystem>
 #include <fstream>
 
@@ -153,6 +155,39 @@ TEST_F(db_test, an_insert_error_on_the_tracked_sample_thread_fails_the_match_and
   }
   EXPECT_EQ(count(*db, "matches"), 0);
   EXPECT_EQ(count(*db, "tracked_samples"), 0);
+}
+
+TEST_F(db_test, streamed_offside_samples_are_stored_like_those_of_the_result) {
+  MatchResult r = short_match();
+  for (int i = 0; i < 5000; ++i) {  // more than one batch of the writer's thread
+    r.offside_samples.push_back({0.1 * i, i % 2 == 0 ? TeamColor::kYellow : TeamColor::kBlue, 0.001 * i});
+  }
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok());
+  ASSERT_TRUE(db->store(MatchSource{"a.log", "aaa", "0.1.0"}, r).ok());
+  const std::vector<OffsideSample> offside = std::move(r.offside_samples);
+  r.offside_samples.clear();
+  auto w = db->begin_match(MatchSource{"b.log", "bbb", "0.1.0"});
+  ASSERT_TRUE(w.ok());
+  for (const auto& o : offside) ASSERT_TRUE(w->add_offside(o).ok());
+  ASSERT_TRUE(w->finish(r).ok());
+  const char* per_match =
+      "SELECT COUNT(*) FROM (SELECT t_s, defending_team, line_x_m FROM offside_samples WHERE match_id = %d "
+      "EXCEPT SELECT t_s, defending_team, line_x_m FROM offside_samples WHERE match_id = %d)";
+  char sql[300];
+  std::snprintf(sql, sizeof sql, per_match, 1, 2);
+  EXPECT_EQ(*db->query_int(sql), 0);
+  std::snprintf(sql, sizeof sql, per_match, 2, 1);
+  EXPECT_EQ(*db->query_int(sql), 0);
+  const auto n = static_cast<int64_t>(offside.size());
+  EXPECT_EQ(*db->query_int("SELECT COUNT(*) FROM offside_samples WHERE match_id = 2"), n);
+  // Rolled back with the match when the writer is abandoned.
+  {
+    auto abandoned = db->begin_match(MatchSource{"c.log", "ccc", "0.1.0"});
+    ASSERT_TRUE(abandoned.ok());
+    for (const auto& o : offside) ASSERT_TRUE(abandoned->add_offside(o).ok());
+  }
+  EXPECT_EQ(count(*db, "offside_samples"), 2 * n);
 }
 
 TEST_F(db_test, summary_tables) {
