@@ -733,8 +733,18 @@ bool detection_object_is_valid(google::protobuf::io::CodedInputStream& in, uint3
   unsigned seen = 0;
   for (uint32_t tag = in.ReadTag(); tag != 0; tag = in.ReadTag()) {
     const int field = WireFormatLite::GetTagFieldNumber(tag);
-    if (WireFormatLite::GetTagWireType(tag) == WireFormatLite::WIRETYPE_FIXED32 && field < 8) seen |= 1u << field;
-    if (!WireFormatLite::SkipField(&in, tag)) return false;
+    const auto wire = WireFormatLite::GetTagWireType(tag);
+    // The fields of a ball or robot are floats and varints: those are skipped here, anything else by SkipField.
+    if (wire == WireFormatLite::WIRETYPE_FIXED32) {
+      if (field < 8) seen |= 1u << field;
+      uint32_t bits = 0;
+      if (!in.ReadLittleEndian32(&bits)) return false;
+    } else if (wire == WireFormatLite::WIRETYPE_VARINT) {
+      uint64_t v = 0;
+      if (!in.ReadVarint64(&v)) return false;
+    } else if (!WireFormatLite::SkipField(&in, tag)) {
+      return false;
+    }
   }
   if (!in.ConsumedEntireMessage()) return false;
   in.PopLimit(limit);
