@@ -245,9 +245,11 @@ void MatchDatabase::Closer::operator()(sqlite3* db) const {
 
 MatchDatabase::~MatchDatabase() = default;
 
-/// The background inserter of a MatchWriter's streamed tracked and offside samples. While it lives, only its
-/// thread uses the connection; batches of kBatch samples queue up to kMaxQueued deep (then add() waits), so
-/// memory stays bounded however long the match.
+/// The background inserter of a MatchWriter's streamed tracked and offside samples. Batches of kBatch samples
+/// queue up to kMaxQueued deep (then add() waits), so memory stays bounded however long the match. Its thread
+/// shares the connection with the caller's: MatchWriter::finish inserts the events while the last batches go
+/// in, which SQLite's default (serialized) threading mode makes safe; a connection opened with
+/// SQLITE_OPEN_NOMUTEX would race here.
 class TrackedSampleWriter {
  public:
   TrackedSampleWriter(std::string path, sqlite3* db, Statement single, Statement multi, Statement offside,

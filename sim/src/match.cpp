@@ -371,6 +371,11 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
     if (sim_t >= next_ai_s) {
       next_ai_s += 1.0 / cfg.ai_hz;
       Snapshot now;
+      if (snapshots.size() > view_delay_ticks) {  // the oldest leaves now: its storage is reused
+        now = std::move(snapshots.front());
+        snapshots.pop_front();
+        now.robots.clear();
+      }
       now.ball_pos_m = ball.pos_m;
       now.ball_vel_mps = ball.vel_mps;
       for (const SimRobot& r : robots) {

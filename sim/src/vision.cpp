@@ -77,6 +77,8 @@ DetectionFrame detect(Camera& camera, double t_capture_s, double processing_s, c
   f.t_capture_s = t_capture_s;
   f.t_sent_s = t_capture_s + processing_s;
   f.t_capture_camera_s = t_capture_s;
+  f.balls.reserve(2);
+  f.robots.reserve(robots.size());
   if (camera.view_m.contains(ball.pos_m) && !rng.chance(noise.miss_rate)) {
     BallDetection b;
     b.pos_m =
