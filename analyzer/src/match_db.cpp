@@ -462,22 +462,22 @@ void MatchWriter::rollback() {
   sqlite3_exec(db_->handle(), "ROLLBACK", nullptr, nullptr, nullptr);
 }
 
-Status MatchWriter::add_tracked(const TrackedSample& t) {
+template <class Sample>
+Status MatchWriter::add_streamed(const Sample& sample) {
   if (!open_ || !tracked_) return Error{db_->path() + ": cannot store the match (closed)"};
-  if (Status st = tracked_->add(t); !st) {
+  if (Status st = tracked_->add(sample); !st) {
     rollback();
     return st;
   }
   return Ok{};
 }
 
+Status MatchWriter::add_tracked(const TrackedSample& t) {
+  return add_streamed(t);
+}
+
 Status MatchWriter::add_offside(const OffsideSample& o) {
-  if (!open_ || !tracked_) return Error{db_->path() + ": cannot store the match (closed)"};
-  if (Status st = tracked_->add(o); !st) {
-    rollback();
-    return st;
-  }
-  return Ok{};
+  return add_streamed(o);
 }
 
 Result<int64_t> MatchWriter::finish(const MatchResult& r, const BeforeCommit& before_commit) {

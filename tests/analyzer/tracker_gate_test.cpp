@@ -78,22 +78,46 @@ void write_without(const std::string& in_path, const std::string& out_path, doub
   ASSERT_TRUE(writer->finish());
 }
 
-TEST(tracker_gate_test, dropping_what_the_gate_calls_unused_changes_no_result) {
-  testing::TempDir dir;
+/// A 60-second Division B 4 v 4 match with tracker packets, written to `path`.
+bool simulate(uint64_t seed, const std::string& path) {
   sim::SimConfig cfg;
   cfg.division = 'B';
   cfg.players_per_team = 4;
-  cfg.seed = 21;
+  cfg.seed = seed;
   cfg.duration_s = 60.0;
   cfg.half_time_break_s = 2.0;
   cfg.tracker = true;
-  cfg.out_path = dir.file("m.log");
-  ASSERT_TRUE(sim::run_match(cfg).ok());
+  cfg.out_path = path;
+  return sim::run_match(cfg).ok();
+}
+
+/// Kicks and tracked samples (x) of the match `kickscope import` stored in `db`.
+std::pair<std::vector<double>, std::vector<double>> stored_kicks_and_xs(const std::string& db) {
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  auto column = [&](const char* sql) {
+    std::vector<double> v;
+    sqlite3_stmt* st = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(h, sql, -1, &st, nullptr), SQLITE_OK) << sql;
+    while (sqlite3_step(st) == SQLITE_ROW) v.push_back(sqlite3_column_double(st, 0));
+    sqlite3_finalize(st);
+    return v;
+  };
+  auto kicks = column("SELECT t_s FROM kicks ORDER BY kick_idx");
+  auto xs = column("SELECT x_m FROM tracked_samples ORDER BY rowid");
+  sqlite3_close(h);
+  return {kicks, xs};
+}
+
+TEST(tracker_gate_test, dropping_what_the_gate_calls_unused_changes_no_result) {
+  testing::TempDir dir;
+  const std::string simulated = dir.file("m.log");
+  ASSERT_TRUE(simulate(21, simulated));
   int stripped = 0;
   int none = 0;
   // The tracker falls silent from 20 s to 32 s of the log: the raw detections carry the analysis meanwhile.
-  const MatchResult full = analyse(cfg.out_path, false, 20.0, 32.0, &none);
-  const MatchResult quick = analyse(cfg.out_path, true, 20.0, 32.0, &stripped);
+  const MatchResult full = analyse(simulated, false, 20.0, 32.0, &none);
+  const MatchResult quick = analyse(simulated, true, 20.0, 32.0, &stripped);
   EXPECT_GT(stripped, 1000);
   ASSERT_GT(full.kicks.size(), 3u);
   EXPECT_TRUE(quick.kicks == full.kicks);
@@ -116,59 +140,22 @@ TEST(tracker_gate_test, dropping_what_the_gate_calls_unused_changes_no_result) {
 
 TEST(tracker_gate_test, the_import_finds_the_kicks_of_the_full_analysis) {
   testing::TempDir dir;
-  sim::SimConfig cfg;
-  cfg.division = 'B';
-  cfg.players_per_team = 4;
-  cfg.seed = 22;
-  cfg.duration_s = 60.0;
-  cfg.half_time_break_s = 2.0;
-  cfg.tracker = true;
-  cfg.out_path = dir.file("m.log");
-  ASSERT_TRUE(sim::run_match(cfg).ok());
+  const std::string simulated = dir.file("m.log");
+  ASSERT_TRUE(simulate(22, simulated));
   const std::string log = dir.file("gap.log");
-  write_without(cfg.out_path, log, 20.0, 32.0);
+  write_without(simulated, log, 20.0, 32.0);
   int unused = 0;
   const MatchResult full = analyse(log, false, 0.0, 0.0, &unused);
   ASSERT_GT(full.kicks.size(), 3u);
   const std::string db = dir.file("m.db");
   const auto r = testing::run_kickscope("import '" + log + "' --db '" + db + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  sqlite3* h = nullptr;
-  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
-  auto column = [&](const char* sql) {
-    std::vector<double> v;
-    sqlite3_stmt* st = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(h, sql, -1, &st, nullptr), SQLITE_OK) << sql;
-    while (sqlite3_step(st) == SQLITE_ROW) v.push_back(sqlite3_column_double(st, 0));
-    sqlite3_finalize(st);
-    return v;
-  };
-  const std::vector<double> kicks = column("SELECT t_s FROM kicks ORDER BY kick_idx");
   // The tracked samples inside the gap come from the raw detections: there the objects must have been decoded.
-  const std::vector<double> xs = column("SELECT x_m FROM tracked_samples ORDER BY rowid");
-  sqlite3_close(h);
+  const auto [kicks, xs] = stored_kicks_and_xs(db);
   ASSERT_EQ(kicks.size(), full.kicks.size());
   for (size_t i = 0; i < kicks.size(); ++i) EXPECT_EQ(kicks[i], full.kicks[i].t_s) << i;
   ASSERT_EQ(xs.size(), full.tracked.size());
   for (size_t i = 0; i < xs.size(); ++i) EXPECT_EQ(xs[i], full.tracked[i].pos_m.x()) << i;
-}
-
-/// Kicks and tracked samples (x) of the match `kickscope import` stored in `db`.
-std::pair<std::vector<double>, std::vector<double>> stored_kicks_and_xs(const std::string& db) {
-  sqlite3* h = nullptr;
-  EXPECT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
-  auto column = [&](const char* sql) {
-    std::vector<double> v;
-    sqlite3_stmt* st = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(h, sql, -1, &st, nullptr), SQLITE_OK) << sql;
-    while (sqlite3_step(st) == SQLITE_ROW) v.push_back(sqlite3_column_double(st, 0));
-    sqlite3_finalize(st);
-    return v;
-  };
-  auto kicks = column("SELECT t_s FROM kicks ORDER BY kick_idx");
-  auto xs = column("SELECT x_m FROM tracked_samples ORDER BY rowid");
-  sqlite3_close(h);
-  return {kicks, xs};
 }
 
 TEST(tracker_gate_test, the_import_decodes_dropped_objects_again_when_the_deferred_tracker_packets_say_so) {
@@ -178,19 +165,12 @@ TEST(tracker_gate_test, the_import_decodes_dropped_objects_again_when_the_deferr
   // simulator's tracker, which goes on. After 20 s the analysis runs on raw detections whose objects the
   // decoding thread dropped: the analysis thread has to decode them again.
   testing::TempDir dir;
-  sim::SimConfig cfg;
-  cfg.division = 'B';
-  cfg.players_per_team = 4;
-  cfg.seed = 23;
-  cfg.duration_s = 60.0;
-  cfg.half_time_break_s = 2.0;
-  cfg.tracker = true;
-  cfg.out_path = dir.file("m.log");
-  ASSERT_TRUE(sim::run_match(cfg).ok());
+  const std::string simulated = dir.file("m.log");
+  ASSERT_TRUE(simulate(23, simulated));
   const std::string log = dir.file("two-trackers.log");
   std::vector<uint64_t> damaged_at;  // offsets in the copy
   {
-    auto reader = ssl_log::LogReader::open(cfg.out_path);
+    auto reader = ssl_log::LogReader::open(simulated);
     ASSERT_TRUE(reader.ok());
     auto writer = ssl_log::LogWriter::create(log);
     ASSERT_TRUE(writer.ok());

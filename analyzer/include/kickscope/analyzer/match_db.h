@@ -91,6 +91,8 @@ class MatchWriter {
   friend class MatchDatabase;
   MatchWriter(MatchDatabase* db, int64_t id, std::unique_ptr<TrackedSampleWriter> tracked);
   Result<int64_t> finish_events(const MatchResult& result, const BeforeCommit& before_commit);
+  template <class Sample>
+  Status add_streamed(const Sample& sample);
   void rollback();
 
   MatchDatabase* db_ = nullptr;
