@@ -64,6 +64,7 @@ struct DecodedBatch {
 
 constexpr size_t kBatchRecords = 128;
 constexpr size_t kQueuedBatches = 8;
+constexpr size_t kKeptPayloadBytes = size_t{64} << 10;
 
 /// A hand-over of batches between two threads, holding at most `capacity` (nullptr ends the stream). A waiting
 /// consumer is woken once `wake_at` batches are there (or the stream ends), not for each one: every wake-up of
@@ -151,6 +152,12 @@ class DecodingReader {
     return batch;
   }
   void recycle(std::unique_ptr<DecodedBatch> batch) {
+    // A slot keeps its payload's capacity for the next record, but not that of an outsized one (a record may
+    // claim up to the reader's 64 MiB limit): memory stays bounded by what typical records need.
+    for (size_t i = 0; i < batch->used; ++i) {
+      if (batch->records[i].payload.capacity() > kKeptPayloadBytes)
+        std::vector<uint8_t>().swap(batch->records[i].payload);
+    }
     batch->used = 0;
     free_.push(std::move(batch));
   }

@@ -171,7 +171,8 @@ bool insert_offside(sqlite3_stmt* stmt, int64_t match_id, std::span<const Offsid
     sqlite3_reset(stmt);
     sqlite3_bind_int64(stmt, 1, match_id);
     sqlite3_bind_double(stmt, 2, o.t_s);
-    sqlite3_bind_text(stmt, 3, o.defending == TeamColor::kYellow ? "yellow" : "blue", -1, SQLITE_STATIC);
+    const std::string_view team = to_string(o.defending);  // static text
+    sqlite3_bind_text(stmt, 3, team.data(), static_cast<int>(team.size()), SQLITE_STATIC);
     sqlite3_bind_double(stmt, 4, o.line_x_m);
     if (sqlite3_step(stmt) != SQLITE_DONE) return false;
   }

@@ -381,8 +381,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       for (const SimRobot& r : robots) {
         now.robots.push_back(RobotPose{r.body.pos_m, r.body.theta_rad, r.body.vel_mps, r.body.omega_radps});
       }
-      snapshots.push_back(std::move(now));
-      while (snapshots.size() > view_delay_ticks + 1) snapshots.pop_front();
+      snapshots.push_back(std::move(now));  // (at most view_delay_ticks + 1 are kept)
       const Snapshot& view = snapshots.front();
       const double ps = cfg.noise.position_sigma_m;
       // Both teams see the same vision (as in SSL): one noisy copy of the delayed state.

@@ -190,6 +190,31 @@ TEST_F(db_test, streamed_offside_samples_are_stored_like_those_of_the_result) {
   EXPECT_EQ(count(*db, "offside_samples"), 2 * n);
 }
 
+TEST_F(db_test, an_insert_error_on_the_offside_samples_fails_the_match_and_stores_nothing) {
+  MatchResult r = short_match();
+  r.tracked.clear();
+  r.offside_samples.clear();
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok());
+  ASSERT_TRUE(db->exec("CREATE TRIGGER no_room BEFORE INSERT ON offside_samples BEGIN "
+                       "SELECT RAISE(ABORT, 'database or disk is full'); END")
+                  .ok());
+  auto w = db->begin_match(MatchSource{"a.log", "aaa", "0.1.0"});
+  ASSERT_TRUE(w.ok());
+  Status last = Ok{};
+  for (int i = 0; i < 40000 && last.ok(); ++i) last = w->add_offside({0.01 * i, TeamColor::kBlue, 1.0});
+  const std::string expected = db_path() + ": cannot store the match (offside_samples): database or disk is full";
+  if (last.ok()) {
+    auto id = w->finish(r);
+    ASSERT_FALSE(id.ok());
+    EXPECT_EQ(id.error().message, expected);
+  } else {
+    EXPECT_EQ(last.error().message, expected);
+  }
+  EXPECT_EQ(count(*db, "matches"), 0);
+  EXPECT_EQ(count(*db, "offside_samples"), 0);
+}
+
 TEST_F(db_test, summary_tables) {
   const MatchResult r = short_match();
   auto db = MatchDatabase::open(db_path());
