@@ -125,26 +125,26 @@ TEST_F(db_test, streamed_samples_and_abandoned_writer) {
   EXPECT_EQ(again.error().message, db_path() + ": cannot store the match (closed)");
 }
 
-TEST_F(db_test, an_insert_error_on_the_tracked_sample_thread_fails_the_match_and_stores_nothing) {
+namespace {
+
+/// Every insert into `table` fails on the writer's background thread, as on a full disk; `add(writer, i)`
+/// streams sample i. Far more than one batch goes in, so the thread's error must reach a later add or finish(),
+/// and the match must be rolled back.
+template <class Add>
+void expect_a_failing_stream_to_store_nothing(const std::string& db_path, const std::string& table, Add add) {
   MatchResult r = short_match();
   r.tracked.clear();
-  auto db = MatchDatabase::open(db_path());
+  r.offside_samples.clear();
+  auto db = MatchDatabase::open(db_path);
   ASSERT_TRUE(db.ok());
-  // Stands in for a full disk: every tracked-sample insert fails, on the background thread.
-  ASSERT_TRUE(db->exec("CREATE TRIGGER no_room BEFORE INSERT ON tracked_samples BEGIN "
-                       "SELECT RAISE(ABORT, 'database or disk is full'); END")
+  ASSERT_TRUE(db->exec("CREATE TRIGGER no_room BEFORE INSERT ON " + table +
+                       " BEGIN SELECT RAISE(ABORT, 'database or disk is full'); END")
                   .ok());
   auto w = db->begin_match(MatchSource{"a.log", "", "0.1.0"});
   ASSERT_TRUE(w.ok());
-  TrackedSample sample;
-  sample.team = TeamColor::kYellow;
   Status last = Ok{};
-  // Far more than one batch: the thread's error must reach a later add_tracked() or finish().
-  for (int i = 0; i < 40000 && last.ok(); ++i) {
-    sample.t_s = 0.01 * i;
-    last = w->add_tracked(sample);
-  }
-  const std::string expected = db_path() + ": cannot store the match (tracked_samples): database or disk is full";
+  for (int i = 0; i < 40000 && last.ok(); ++i) last = add(*w, i);
+  const std::string expected = db_path + ": cannot store the match (" + table + "): database or disk is full";
   if (last.ok()) {
     w->set_sha256("aaa");
     auto id = w->finish(r);
@@ -154,7 +154,21 @@ TEST_F(db_test, an_insert_error_on_the_tracked_sample_thread_fails_the_match_and
     EXPECT_EQ(last.error().message, expected);
   }
   EXPECT_EQ(count(*db, "matches"), 0);
-  EXPECT_EQ(count(*db, "tracked_samples"), 0);
+  EXPECT_EQ(count(*db, table), 0);
+}
+
+}  // namespace
+
+TEST_F(db_test, an_insert_error_on_the_sample_thread_fails_the_match_and_stores_nothing) {
+  expect_a_failing_stream_to_store_nothing(db_path(), "tracked_samples", [](MatchWriter& w, int i) {
+    TrackedSample sample;
+    sample.team = TeamColor::kYellow;
+    sample.t_s = 0.01 * i;
+    return w.add_tracked(sample);
+  });
+  expect_a_failing_stream_to_store_nothing(db_path() + "-offside", "offside_samples", [](MatchWriter& w, int i) {
+    return w.add_offside({0.01 * i, TeamColor::kBlue, 1.0});
+  });
 }
 
 TEST_F(db_test, streamed_offside_samples_are_stored_like_those_of_the_result) {
@@ -188,31 +202,6 @@ TEST_F(db_test, streamed_offside_samples_are_stored_like_those_of_the_result) {
     for (const auto& o : offside) ASSERT_TRUE(abandoned->add_offside(o).ok());
   }
   EXPECT_EQ(count(*db, "offside_samples"), 2 * n);
-}
-
-TEST_F(db_test, an_insert_error_on_the_offside_samples_fails_the_match_and_stores_nothing) {
-  MatchResult r = short_match();
-  r.tracked.clear();
-  r.offside_samples.clear();
-  auto db = MatchDatabase::open(db_path());
-  ASSERT_TRUE(db.ok());
-  ASSERT_TRUE(db->exec("CREATE TRIGGER no_room BEFORE INSERT ON offside_samples BEGIN "
-                       "SELECT RAISE(ABORT, 'database or disk is full'); END")
-                  .ok());
-  auto w = db->begin_match(MatchSource{"a.log", "aaa", "0.1.0"});
-  ASSERT_TRUE(w.ok());
-  Status last = Ok{};
-  for (int i = 0; i < 40000 && last.ok(); ++i) last = w->add_offside({0.01 * i, TeamColor::kBlue, 1.0});
-  const std::string expected = db_path() + ": cannot store the match (offside_samples): database or disk is full";
-  if (last.ok()) {
-    auto id = w->finish(r);
-    ASSERT_FALSE(id.ok());
-    EXPECT_EQ(id.error().message, expected);
-  } else {
-    EXPECT_EQ(last.error().message, expected);
-  }
-  EXPECT_EQ(count(*db, "matches"), 0);
-  EXPECT_EQ(count(*db, "offside_samples"), 0);
 }
 
 TEST_F(db_test, summary_tables) {
