@@ -446,8 +446,9 @@ Status LogWriter::finish() {
     ok = gzclose(sink_->gz) == Z_OK;
     sink_->gz = nullptr;
   } else {
-    ok = std::fflush(sink_->file) == 0 && ::fsync(fileno(sink_->file)) == 0;
-    ok = (std::fclose(sink_->file) == 0) && ok;
+    // No fsync, as for .gz: the writer's files (simulated matches, synthetic logs) are made again from their
+    // seed, and waiting for the device took about a tenth of a simulation's wall time.
+    ok = std::fclose(sink_->file) == 0;
     sink_->file = nullptr;
   }
   if (!ok) {

@@ -118,4 +118,15 @@ bool collide_ball_with_walls(BallState& ball, const BallParams& params, const st
   return bounced;
 }
 
+void move_free_ball(BallState& ball, const BallParams& params, const std::vector<WallSegment>& walls,
+                    double goal_height_m, double dt_s, double max_step_m) {
+  const double travel_m = ball.vel_mps.norm() * dt_s;
+  const int substeps = travel_m > max_step_m ? static_cast<int>(std::ceil(travel_m / max_step_m)) : 1;
+  const double sub_dt = dt_s / substeps;
+  for (int k = 0; k < substeps; ++k) {
+    step_ball_motion(ball, params, sub_dt);
+    collide_ball_with_walls(ball, params, walls, goal_height_m);
+  }
+}
+
 }  // namespace kickscope::sim

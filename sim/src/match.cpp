@@ -29,6 +29,9 @@ constexpr double kDribbleLoseOmegaRadps = 10.0;
 constexpr double kTouchMarginM = 0.002;
 constexpr double kViewVelocityNoiseMps = 0.02;
 constexpr double kNearSquaredM2 = 0.2 * 0.2;  // beyond this the ball cannot touch a robot (0.09 + 0.0215 + margin)
+// Longest free-ball move per wall check (move_free_ball): a kicked ball (6.5 m/s plus the robot's speed) moves
+// up to 4 cm in a 5 ms step, enough to cross a 2 cm goal frame.
+constexpr double kMaxBallStepM = 0.02;
 
 struct SimRobot {
   TeamColor team = TeamColor::kUnknown;
@@ -512,7 +515,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
         ball.vz_mps = 0.0;
       }
     }
-    if (held_by < 0) step_ball_motion(ball, cfg.ball, dt);
+    if (held_by < 0) move_free_ball(ball, cfg.ball, walls, field.goal_height_m, dt, kMaxBallStepM);
 
     for (size_t i = 0; i < robots.size(); ++i) {
       SimRobot& r = robots[i];

@@ -57,7 +57,7 @@ std::string_view to_string(KickIntent intent) {
 constexpr double kShotGoalMarginM = 0.3;
 // A kick whose ball touches another robot before it has travelled this far never left the kicker's front
 // (kicked into a robot standing at the ball): no change of ball velocity anyone can see (issue 4: a kick is a
-// change of ball velocity next to a robot). Two ball diameters; the ball moves 1-2 cm in one 2.5 ms step.
+// change of ball velocity next to a robot). Two ball diameters; a kicked ball moves 2-4 cm in one 5 ms physics step.
 constexpr double kSmotheredKickM = 0.05;
 
 TruthRecorder::TruthRecorder(double half_length_m, double goal_width_m)

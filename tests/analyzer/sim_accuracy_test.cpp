@@ -176,8 +176,10 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   const fs::path dir = fs::path(KICKSCOPE_BINARY_DIR) / "tests" / "analyzer_sim";
   fs::create_directories(dir);
   Figures f;
-  // CI runs seeds 11-14 and 41; KICKSCOPE_SIM_SEEDS="21 22 23 24 31 32 33 34 42 43 44" checks others.
-  std::vector<uint64_t> seeds{11, 12, 13, 14, 41};
+  // Sixteen 5-minute matches: on four or five the F1 of shots and passes moves by 0.02-0.03 per event and
+  // ranges over 0.92-0.98 from one set of matches to the next (docs/analysis.md); KICKSCOPE_SIM_SEEDS="1 2 3"
+  // checks others.
+  std::vector<uint64_t> seeds{11, 12, 13, 14, 21, 22, 23, 24, 31, 32, 33, 34, 41, 42, 43, 44};
   if (const char* env = std::getenv("KICKSCOPE_SIM_SEEDS")) {
     seeds.clear();
     std::istringstream in(env);

@@ -175,6 +175,30 @@ TEST(sim_ball, ball_into_the_goal_stops_at_the_back_wall) {
   EXPECT_EQ(b.vel_mps.norm(), 0.0);
 }
 
+TEST(sim_ball, a_fast_ball_does_not_cross_a_goal_frame_in_one_long_step) {
+  // A 8 m/s ball (a 6.5 m/s kick from a moving robot) at a goal's side wall from outside, at the match's 5 ms
+  // step: 4 cm per step against a frame whose touching band is 6.3 cm wide. Depending on where the ball starts,
+  // one step can end past the frame's middle line, and a single wall check then pushes it out on the inside.
+  const FieldGeometry field = ssl_2024::division_b();
+  const auto walls = field_walls(field);
+  const BallParams p;
+  const double dt = 1.0 / 200.0;
+  const double wall_y = 0.5 * field.goal_width_m + 0.01;  // middle line of the +y side wall
+  auto ends_inside_the_goal = [&](double max_step_m) {
+    int inside = 0;
+    for (int k = 0; k < 40; ++k) {
+      BallState b;
+      b.pos_m = Vec2(field.half_length() + 0.09, wall_y + 0.0315 + 0.001 * k);
+      kick_ball(b, Vec2(0.0, -8.0), 0.0);
+      for (int i = 0; i < 20; ++i) move_free_ball(b, p, walls, field.goal_height_m, dt, max_step_m);
+      if (b.pos_m.y() < wall_y) ++inside;
+    }
+    return inside;
+  };
+  EXPECT_EQ(ends_inside_the_goal(0.02), 0);
+  EXPECT_GT(ends_inside_the_goal(1.0), 0);  // one check per step: the ball crosses the frame
+}
+
 TEST(sim_ball, post_deflects_the_ball) {
   const FieldGeometry field = ssl_2024::division_b();
   const auto walls = field_walls(field);

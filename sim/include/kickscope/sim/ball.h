@@ -85,4 +85,10 @@ std::vector<WallSegment> field_walls(const FieldGeometry& field);
 bool collide_ball_with_walls(BallState& ball, const BallParams& params, const std::vector<WallSegment>& walls,
                              double goal_height_m);
 
+/// Moves the free ball by dt_s in equal substeps of at most `max_step_m` of travel, each followed by the wall
+/// collisions. A goal frame is 2 cm thick: a ball centre within radius + 1 cm of its middle line touches it, so
+/// a longer move per check could carry the ball across the frame (into the goal through its side wall).
+void move_free_ball(BallState& ball, const BallParams& params, const std::vector<WallSegment>& walls,
+                    double goal_height_m, double dt_s, double max_step_m);
+
 }  // namespace kickscope::sim

@@ -28,10 +28,13 @@ struct SimConfig {
   std::string yellow_name = "KS Yellow";
   std::string blue_name = "KS Blue";
   double half_time_break_s = 10.0;
-  double physics_hz = 400.0;  ///< internal step
-  int control_divider = 2;    ///< the robot controllers (and their sensors) run every this many steps (200 Hz)
-  double ai_hz = 60.0;        ///< team AI per team, on the delayed noisy vision view
-  double vision_hz = 60.0;    ///< per camera
+  /// Internal step. At 200 Hz the stiffest mode of the robot model (rotation with all wheels gripping:
+  /// 4 kv R^2 / (r^2 J), about 200 /s) is still damped by the explicit step (k dt = 1.0 < 2); a fast free ball
+  /// is substepped against the goal frames (kMaxBallStepM in match.cpp).
+  double physics_hz = 200.0;
+  int control_divider = 1;  ///< the robot controllers (and their sensors) run every this many steps (200 Hz)
+  double ai_hz = 60.0;      ///< team AI per team, on the delayed noisy vision view
+  double vision_hz = 60.0;  ///< per camera
   double referee_hz = 20.0;
   double telemetry_hz = 100.0;         ///< decimated control-rate telemetry (type 10100)
   double vision_processing_s = 0.005;  ///< capture -> sent
