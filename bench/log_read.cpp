@@ -80,7 +80,9 @@ void decode_all(benchmark::State& state, const std::string& path, Inflater infla
   VisionPacket v;
   RefereeMessage ref;
   for (auto _ : state) {
-    auto r = LogReader::open(path, ReaderOptions{kDefaultMaxRecordSize, inflater});
+    ReaderOptions options;
+    options.inflater = inflater;
+    auto r = LogReader::open(path, options);
     Record rec;
     while (r->next(rec)) {
       ++records;

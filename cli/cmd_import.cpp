@@ -286,8 +286,15 @@ class DecodingReader {
 /// With `extras`, the same pass also feeds the referee statistics and the velocity tracking.
 Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
                                           std::vector<std::string>& problems, analysis::MatchWriter* writer,
-                                          LogExtras* extras) {
-  auto reader = ssl_log::LogReader::open(path);
+                                          LogExtras* extras, analysis::Sha256* file_digest) {
+  ssl_log::ReaderOptions options;
+  if (file_digest != nullptr) {
+    // A plain log is read on a thread of its own that also feeds the digest: the file is read once, and the
+    // decoding thread takes its records from that thread's buffers without a copy.
+    options.background_read = true;
+    options.on_file_bytes = [file_digest](std::span<const uint8_t> bytes) { file_digest->update(bytes); };
+  }
+  auto reader = ssl_log::LogReader::open(path, options);
   if (!reader) return reader.error();
   analysis::MatchAnalyzer analyzer(config);
   std::optional<Error> sink_error;
@@ -390,11 +397,14 @@ std::unique_ptr<ImportJob> analyse_job(const std::string& path, const analysis::
 /// the finished analysis. Returns the worst exit code, or nullopt after an environment failure (printed).
 std::optional<int> store_job(analysis::MatchDatabase& db, ImportJob& job, const analysis::AnalysisConfig* config) {
   const std::string& f = job.path;
-  // Streaming, the file's digest is computed on another thread while the log is analysed.
+  // Streaming, the file's digest is computed on another thread while the log is analysed: for a plain log by
+  // the thread that reads it for the decoder (analyze_log), for a compressed one by a thread of its own.
+  analysis::Sha256 plain_digest;
+  const bool plain = config != nullptr && !ssl_log::is_gzip_file(f);
   std::future<Result<std::string>> digest;
   // It runs at a lower priority: on a machine with fewer cores than busy threads the decoder, the analysis and
   // the database writer go first, and the digest fills the gaps (it is done long before them anyway).
-  if (config != nullptr) {
+  if (config != nullptr && !plain) {
     digest = std::async(std::launch::async, [&f] {
       ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);  // Linux: this thread only
       return analysis::sha256_file(f);
@@ -409,8 +419,9 @@ std::optional<int> store_job(analysis::MatchDatabase& db, ImportJob& job, const 
     return std::nullopt;
   }
   if (!analysed) {
-    job.result = analyze_log(f, *config, job.problems, &*writer, &job.extras);
-    job.digest = digest.get();
+    job.result = analyze_log(f, *config, job.problems, &*writer, &job.extras, plain ? &plain_digest : nullptr);
+    // The reader read the file to its end, or stopped early (a corrupt record): then the rest is read here.
+    job.digest = plain ? analysis::sha256_file_rest(f, plain_digest) : digest.get();
   }
   for (const auto& p : job.problems) std::fprintf(stderr, "%s\n", p.c_str());
   if (!job.result) {

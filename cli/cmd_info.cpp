@@ -28,8 +28,10 @@ int cmd_info(const Args& args) {
     return kExitUsage;
   }
   int rc = kExitOk;
+  ssl_log::ReaderOptions reader_options;
+  reader_options.max_record_size = max_record;
   for (const auto& f : files) {
-    auto s = ssl_log::summarize_log(f, ssl_log::ReaderOptions{max_record});
+    auto s = ssl_log::summarize_log(f, reader_options);
     if (!s) {
       std::fprintf(stderr, "%s\n", s.error().message.c_str());
       rc = std::max(rc, static_cast<int>(kExitUnreadable));

@@ -29,10 +29,11 @@ struct LogExtras {
   VelocityCollector velocity;
 };
 
-/// Reads one log and feeds every record to the analysis (see cmd_import.cpp).
+/// Reads one log and feeds every record to the analysis (see cmd_import.cpp). With `file_digest`, a plain log's
+/// bytes are fed to it as they are read (from byte 0; fewer than the file's if the read stopped early).
 Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
                                           std::vector<std::string>& problems, analysis::MatchWriter* writer,
-                                          LogExtras* extras);
+                                          LogExtras* extras, analysis::Sha256* file_digest = nullptr);
 
 int cmd_analyze(const Args& args);
 int cmd_demo(const Args& args);

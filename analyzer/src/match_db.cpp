@@ -763,7 +763,39 @@ Result<std::vector<MatchRow>> MatchDatabase::matches() {
   return rows;
 }
 
+Sha256::Sha256() : ctx_(EVP_MD_CTX_new()) {
+  if (!ctx_ || EVP_DigestInit_ex(static_cast<EVP_MD_CTX*>(ctx_.get()), EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("OpenSSL SHA-256 failed");
+}
+
+void Sha256::Free::operator()(void* ctx) const {
+  EVP_MD_CTX_free(static_cast<EVP_MD_CTX*>(ctx));
+}
+
+void Sha256::update(std::span<const uint8_t> bytes) {
+  EVP_DigestUpdate(static_cast<EVP_MD_CTX*>(ctx_.get()), bytes.data(), bytes.size());
+  size_ += bytes.size();
+}
+
+std::string Sha256::hex() {
+  std::array<unsigned char, EVP_MAX_MD_SIZE> md{};
+  unsigned int len = 0;
+  EVP_DigestFinal_ex(static_cast<EVP_MD_CTX*>(ctx_.get()), md.data(), &len);
+  std::string hex;
+  char two[3];
+  for (unsigned int i = 0; i < len; ++i) {
+    std::snprintf(two, sizeof two, "%02x", md[i]);
+    hex += two;
+  }
+  return hex;
+}
+
 Result<std::string> sha256_file(const std::string& path) {
+  Sha256 digest;
+  return sha256_file_rest(path, digest);
+}
+
+Result<std::string> sha256_file_rest(const std::string& path, Sha256& digest) {
   // Plain read(2) into a large buffer, with the kernel told the file is read once from start to end.
   struct Fd {
     int fd;
@@ -773,28 +805,19 @@ Result<std::string> sha256_file(const std::string& path) {
   } const file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
   const int fd = file.fd;
   if (fd < 0) return Error{path + ": cannot open the file"};
+  if (digest.size() > 0 && ::lseek(fd, static_cast<off_t>(digest.size()), SEEK_SET) < 0) {
+    return Error{path + ": seek failed: " + std::strerror(errno)};
+  }
   ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
-  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), &EVP_MD_CTX_free);
-  if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1)
-    throw std::runtime_error("OpenSSL SHA-256 failed");
-  std::vector<unsigned char> buf(size_t{1} << 22);
+  std::vector<uint8_t> buf(size_t{1} << 22);
   for (;;) {
     const ssize_t n = ::read(fd, buf.data(), buf.size());
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) return Error{path + ": read error: " + std::strerror(errno)};
     if (n == 0) break;
-    EVP_DigestUpdate(ctx.get(), buf.data(), static_cast<size_t>(n));
+    digest.update(std::span<const uint8_t>(buf.data(), static_cast<size_t>(n)));
   }
-  std::array<unsigned char, EVP_MAX_MD_SIZE> md{};
-  unsigned int len = 0;
-  EVP_DigestFinal_ex(ctx.get(), md.data(), &len);
-  std::string hex;
-  char two[3];
-  for (unsigned int i = 0; i < len; ++i) {
-    std::snprintf(two, sizeof two, "%02x", md[i]);
-    hex += two;
-  }
-  return hex;
+  return digest.hex();
 }
 
 }  // namespace kickscope::analysis

@@ -41,6 +41,13 @@ Result<UniqueFd> open_for_reading(const std::string& path, uint64_t& size) {
   return fd;
 }
 
+std::span<const uint8_t> ByteSource::next_chunk() {
+  constexpr size_t kChunkBytes = size_t{1} << 20;
+  if (chunk_.size() != kChunkBytes) chunk_.resize(kChunkBytes);
+  const size_t got = read(chunk_.data(), chunk_.size());
+  return {chunk_.data(), got};
+}
+
 namespace {
 
 class FileSource final : public ByteSource {
@@ -105,6 +112,11 @@ class MemorySource final : public ByteSource {
     if (k > 0) std::memcpy(dst, data_.data() + pos_, k);
     pos_ += k;
     return k;
+  }
+  std::span<const uint8_t> next_chunk() override {
+    const auto start = static_cast<size_t>(pos_);
+    pos_ = data_.size();
+    return data_.subspan(start);
   }
   uint64_t file_offset() const override { return pos_; }
   bool seekable() const override { return true; }
@@ -321,8 +333,12 @@ class IsalGzipSource final : public ByteSource {
 // Producer/consumer over a bounded queue: the producer thread owns `inner_` until it stops.
 class ThreadedSource final : public ByteSource {
  public:
-  ThreadedSource(std::unique_ptr<ByteSource> inner, size_t buffers, size_t buffer_size)
-      : inner_(std::move(inner)), max_buffers_(std::max<size_t>(buffers, 2)), buffer_size_(buffer_size) {
+  ThreadedSource(std::unique_ptr<ByteSource> inner, size_t buffers, size_t buffer_size,
+                 std::function<void(std::span<const uint8_t>)> on_bytes)
+      : inner_(std::move(inner)),
+        max_buffers_(std::max<size_t>(buffers, 2)),
+        buffer_size_(buffer_size),
+        on_bytes_(std::move(on_bytes)) {
     producer_ = std::thread([this] { produce(); });
   }
   ~ThreadedSource() override {
@@ -348,6 +364,13 @@ class ThreadedSource final : public ByteSource {
       done += k;
     }
     return done;
+  }
+
+  std::span<const uint8_t> next_chunk() override {
+    if (current_pos_ == current_.size() && !next_buffer()) return {};
+    const std::span<const uint8_t> rest(current_.data() + current_pos_, current_.size() - current_pos_);
+    current_pos_ = current_.size();
+    return rest;
   }
 
   uint64_t file_offset() const override { return file_offset_.load(std::memory_order_relaxed); }
@@ -389,6 +412,7 @@ class ThreadedSource final : public ByteSource {
         filled += got;
       }
       buf.resize(filled);
+      if (on_bytes_ && filled > 0) on_bytes_(std::span<const uint8_t>(buf.data(), filled));
       file_offset_.store(inner_->file_offset(), std::memory_order_relaxed);
       std::lock_guard<std::mutex> lock(mu_);
       if (filled > 0) queue_.push_back(std::move(buf));
@@ -405,6 +429,7 @@ class ThreadedSource final : public ByteSource {
   std::unique_ptr<ByteSource> inner_;
   const size_t max_buffers_;
   const size_t buffer_size_;
+  const std::function<void(std::span<const uint8_t>)> on_bytes_;
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::vector<uint8_t>> queue_;
@@ -424,9 +449,9 @@ std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd f
   return std::make_unique<FileSource>(path, std::move(fd));
 }
 
-std::unique_ptr<ByteSource> make_threaded_source(std::unique_ptr<ByteSource> inner, size_t buffers,
-                                                 size_t buffer_size) {
-  return std::make_unique<ThreadedSource>(std::move(inner), buffers, buffer_size);
+std::unique_ptr<ByteSource> make_threaded_source(std::unique_ptr<ByteSource> inner, size_t buffers, size_t buffer_size,
+                                                 std::function<void(std::span<const uint8_t>)> on_bytes) {
+  return std::make_unique<ThreadedSource>(std::move(inner), buffers, buffer_size, std::move(on_bytes));
 }
 
 std::unique_ptr<ByteSource> make_memory_source(std::span<const uint8_t> data) {

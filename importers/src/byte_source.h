@@ -2,10 +2,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "kickscope/core/result.h"
 #include "kickscope/importers/ssl_log.h"
@@ -23,6 +25,10 @@ class ByteSource {
   virtual ~ByteSource() = default;
   /// Reads up to n bytes into dst; returns the count, 0 at the end of the data or after a fault (see fault()).
   virtual size_t read(uint8_t* dst, size_t n) = 0;
+  /// The next bytes without a copy where the source has them in memory (a background thread's buffer, a
+  /// memory source); valid until the next call of next_chunk() or read(). Empty at the end of the data or after
+  /// a fault. The default reads into a buffer of the source's own. A reader uses either this or read().
+  virtual std::span<const uint8_t> next_chunk();
   /// Bytes of the underlying file consumed so far.
   virtual uint64_t file_offset() const = 0;
   const std::optional<SourceFault>& fault() const { return fault_; }
@@ -37,6 +43,9 @@ class ByteSource {
 
  protected:
   std::optional<SourceFault> fault_;
+
+ private:
+  std::vector<uint8_t> chunk_;
 };
 
 /// A file descriptor owned by RAII.
@@ -66,11 +75,13 @@ Result<UniqueFd> open_for_reading(const std::string& path, uint64_t& size);
 std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd fd);
 /// A source over bytes in memory (not owned).
 std::unique_ptr<ByteSource> make_memory_source(std::span<const uint8_t> data);
-/// Runs `inner` (typically a decompressor) on a background thread that fills a bounded queue of buffers
-/// (`buffers` x `buffer_size` bytes of memory at most); read() consumes them. Faults arrive after the data
-/// read before them. Not seekable.
+/// Runs `inner` (a decompressor, or a plain file) on a background thread that fills a bounded queue of buffers
+/// (`buffers` x `buffer_size` bytes of memory at most); read() and next_chunk() consume them. Faults arrive
+/// after the data read before them. Not seekable. `on_bytes`, if set, sees every buffer on the background
+/// thread, in order, before it is queued.
 std::unique_ptr<ByteSource> make_threaded_source(std::unique_ptr<ByteSource> inner, size_t buffers = 4,
-                                                 size_t buffer_size = size_t{4} << 20);
+                                                 size_t buffer_size = size_t{4} << 20,
+                                                 std::function<void(std::span<const uint8_t>)> on_bytes = {});
 std::unique_ptr<ByteSource> make_gzip_source(const std::string& path, std::unique_ptr<ByteSource> file,
                                              Inflater inflater);
 

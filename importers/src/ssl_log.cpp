@@ -16,7 +16,7 @@ namespace kickscope::ssl_log {
 
 namespace {
 
-constexpr size_t kInitialBuffer = size_t{1} << 20;
+constexpr size_t kInitialBuffer = size_t{1} << 16;  // for records that straddle two chunks
 
 int64_t get_be64(const uint8_t* p) {
   uint64_t v = 0;
@@ -117,6 +117,13 @@ LogReader::LogReader(LogReader&&) noexcept = default;
 LogReader& LogReader::operator=(LogReader&&) noexcept = default;
 LogReader::~LogReader() = default;
 
+bool is_gzip_file(const std::string& path) {
+  uint64_t size = 0;
+  auto fd = open_for_reading(path, size);
+  uint8_t magic[2] = {0, 0};
+  return fd && ::pread(fd->get(), magic, 2, 0) == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+}
+
 Result<LogReader> LogReader::open(const std::string& path, const ReaderOptions& options) {
   uint64_t size = 0;
   auto fd = open_for_reading(path, size);
@@ -136,6 +143,8 @@ Result<LogReader> LogReader::open(const std::string& path, const ReaderOptions& 
   if (r.compressed_) {
     r.source_ = make_gzip_source(path, std::move(r.source_), options.inflater);
     if (options.background_inflate) r.source_ = make_threaded_source(std::move(r.source_));
+  } else if (options.background_read) {
+    r.source_ = make_threaded_source(std::move(r.source_), 8, size_t{1} << 20, options.on_file_bytes);
   }
 
   return start(std::move(r));
@@ -197,12 +206,18 @@ bool LogReader::fill(size_t n) {
     buf_pos_ = 0;
   }
   while (buf_len_ < n) {
-    // Grow only as data actually arrives, so a lying size field cannot make us allocate it up front.
-    if (buf_len_ == buf_.size())
-      buf_.resize(std::min(std::max(buf_.size() * 2, kInitialBuffer), std::max(n, kInitialBuffer)));
-    const size_t got = source_->read(buf_.data() + buf_len_, buf_.size() - buf_len_);
-    if (got == 0) return false;
-    buf_len_ += got;
+    if (chunk_pos_ == chunk_.size()) {
+      chunk_ = source_->next_chunk();
+      chunk_pos_ = 0;
+      if (chunk_.empty()) return false;
+    }
+    // Only the bytes this record needs, so that the next one can be read in place in the chunk; and the buffer
+    // grows only as data actually arrives, so a lying size field cannot make us allocate it up front.
+    const size_t k = std::min(n - buf_len_, chunk_.size() - chunk_pos_);
+    if (buf_len_ + k > buf_.size()) buf_.resize(std::max(buf_len_ + k, std::min(2 * buf_.size(), n)));
+    std::memcpy(buf_.data() + buf_len_, chunk_.data() + chunk_pos_, k);
+    chunk_pos_ += k;
+    buf_len_ += k;
   }
   return true;
 }
@@ -215,6 +230,22 @@ bool LogReader::fail(ReadEnd end, std::string message) {
 
 bool LogReader::next(Record& record) {
   if (end_ != ReadEnd::kNotYet) return false;
+  if (buf_pos_ == buf_len_ && chunk_.size() - chunk_pos_ >= kRecordHeaderSize) {
+    // In place: the whole record lies in the current chunk (a bad size goes the checked way below).
+    const uint8_t* h = chunk_.data() + chunk_pos_;
+    const int32_t size = get_be32(h + 12);
+    if (size >= 0 && size <= options_.max_record_size &&
+        chunk_.size() - chunk_pos_ - kRecordHeaderSize >= static_cast<size_t>(size)) {
+      record.receiver_ns = get_be64(h);
+      record.type = get_be32(h + 8);
+      record.offset = offset_;
+      record.payload = std::span<const uint8_t>(h + kRecordHeaderSize, static_cast<size_t>(size));
+      const size_t total = kRecordHeaderSize + static_cast<size_t>(size);
+      chunk_pos_ += total;
+      offset_ += total;
+      return true;
+    }
+  }
   if (!fill(kRecordHeaderSize)) {
     const size_t have = buf_len_ - buf_pos_;
     if (source_->fault()) {
@@ -314,6 +345,8 @@ Status LogReader::seek(uint64_t offset) {
     return Error{path_ + ": seek offset " + std::to_string(offset) + " is outside the file"};
   }
   if (auto s = source_->seek(offset); !s) return s;
+  chunk_ = {};
+  chunk_pos_ = 0;
   buf_pos_ = 0;
   buf_len_ = 0;
   offset_ = offset;

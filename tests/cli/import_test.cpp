@@ -2,6 +2,7 @@
 // its referee statistics and its velocity tracking are all in the database; importing it again replaces them.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "support/run.h"
@@ -10,8 +11,17 @@
 namespace kickscope {
 namespace {
 
+using testing::read_bytes;
 using testing::run_kickscope;
 using testing::TempDir;
+using testing::write_bytes;
+
+std::string sha256sum(const std::string& path) {
+  std::unique_ptr<FILE, int (*)(FILE*)> p(::popen(("sha256sum '" + path + "'").c_str(), "r"), ::pclose);
+  char hex[65] = {};
+  if (!p || std::fread(hex, 1, 64, p.get()) != 64) return "";
+  return hex;
+}
 
 TEST(import_cli_test, referee_statistics_and_velocity_tracking_are_stored_with_the_match) {
   TempDir dir;
@@ -48,6 +58,43 @@ TEST(import_cli_test, referee_statistics_and_velocity_tracking_are_stored_with_t
     ++rows;
   }
   EXPECT_EQ(rows, 2u * 3u * 3u) << r.out;
+}
+
+TEST(import_cli_test, the_stored_digest_is_the_whole_files_sha256_also_when_the_read_stops_early) {
+  // A plain log's digest is taken from the bytes its reading thread reads; when the records end early (here a
+  // negative size field at a quarter of the file), the rest of the file is read for the digest afterwards.
+  TempDir dir;
+  const std::string log = dir.file("m.log");
+  auto r = run_kickscope("sim --division B --players 6 --seed 9 --duration 120 --out '" + log + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<uint8_t> bytes = read_bytes(log);
+  // The break must lie more than the reading thread's look-ahead (8 MiB) before the end.
+  ASSERT_GT(bytes.size(), size_t{16} << 20);
+  size_t at = 16;  // walk the record headers to a quarter of the file
+  while (at < bytes.size() / 4) {
+    at += 16 + ((size_t{bytes[at + 12]} << 24) | (size_t{bytes[at + 13]} << 16) | (size_t{bytes[at + 14]} << 8) |
+                size_t{bytes[at + 15]});
+  }
+  std::vector<uint8_t> broken = bytes;
+  for (int i = 12; i < 16; ++i) broken[at + static_cast<size_t>(i)] = 0xff;  // size -1
+  write_bytes(dir.file("broken.log"), broken);
+  for (const std::string name : {"m.log", "broken.log"}) {
+    for (const std::string jobs : {"", " -j 2"}) {
+      SCOPED_TRACE(name + jobs);
+      const std::string db = dir.file(name + std::to_string(jobs.size()) + ".db");
+      r = run_kickscope("import" + jobs + " '" + dir.file(name) + "' --db '" + db + "'");
+      EXPECT_EQ(r.exit_code, name == "m.log" ? 0 : 1) << r.err;
+      if (name != "m.log") {
+        EXPECT_NE(r.err.find(":" + std::to_string(at) + ": record size -1 is negative"), std::string::npos) << r.err;
+      }
+      r = run_kickscope("analyze --db '" + db + "' --json");
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      const auto j = nlohmann::json::parse(r.out);
+      ASSERT_EQ(j["matches"].size(), 1u);
+      EXPECT_EQ(j["matches"][0]["sha256"], sha256sum(dir.file(name)));
+    }
+  }
+  EXPECT_NE(sha256sum(log), sha256sum(dir.file("broken.log")));
 }
 
 TEST(import_cli_test, parallel_import_stores_the_same_matches_in_the_order_given) {

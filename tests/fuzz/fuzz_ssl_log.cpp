@@ -20,7 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace kickscope::ssl_log;
   const std::span<const uint8_t> bytes(data, size);
   // A small record cap keeps the fuzzer's memory small and exercises the cap path.
-  const ReaderOptions options{1 << 20};
+  ReaderOptions options;
+  options.max_record_size = 1 << 20;
   auto reader = LogReader::open_buffer("fuzz.log", bytes, options);
   if (!reader) {
     check_names_input(reader.error().message);

@@ -43,9 +43,16 @@ void write_log(const std::string& path, const std::vector<Rec>& recs, WriterOpti
   ASSERT_TRUE(w->finish());
 }
 
+ReaderOptions reader_options(int64_t max_record_size, Inflater inflater = Inflater::kIsal) {
+  ReaderOptions o;
+  o.max_record_size = max_record_size;
+  o.inflater = inflater;
+  return o;
+}
+
 std::vector<Rec> read_log(const std::string& path, ReadEnd* end = nullptr, std::string* error = nullptr,
                           Inflater inflater = Inflater::kIsal) {
-  auto reader = LogReader::open(path, ReaderOptions{kDefaultMaxRecordSize, inflater});
+  auto reader = LogReader::open(path, reader_options(kDefaultMaxRecordSize, inflater));
   EXPECT_TRUE(reader) << (reader ? "" : reader.error().message);
   if (!reader) return {};
   std::vector<Rec> out;
@@ -56,6 +63,80 @@ std::vector<Rec> read_log(const std::string& path, ReadEnd* end = nullptr, std::
   if (end != nullptr) *end = reader->end();
   if (error != nullptr) *error = reader->error() ? reader->error()->message : "";
   return out;
+}
+
+// Reads with explicit options; the records, the end and the message.
+struct ReadOut {
+  std::vector<Rec> recs;
+  ReadEnd end = ReadEnd::kNotYet;
+  std::string error;
+};
+ReadOut read_with(Result<LogReader> opened) {
+  ReadOut out;
+  EXPECT_TRUE(opened) << (opened ? "" : opened.error().message);
+  if (!opened) return out;
+  LogReader& reader = *opened;
+  Record rec;
+  while (reader.next(rec))
+    out.recs.push_back({rec.receiver_ns, rec.type, std::string(rec.payload.begin(), rec.payload.end())});
+  out.end = reader.end();
+  out.error = reader.error() ? reader.error()->message : "";
+  return out;
+}
+
+TEST(ssl_log_test, records_across_chunk_boundaries_read_alike_from_file_thread_memory_and_gzip) {
+  // Records are read in place from the source's chunks (1 MiB from a file or its reading thread, 4 MiB from the
+  // inflating thread, the whole buffer from memory) and assembled only when they straddle two: sizes from 0 to
+  // 2.5 MiB put record headers and payloads across every kind of boundary.
+  TempDir dir;
+  std::vector<Rec> recs;
+  int64_t t = 1'782'900'000'000'000'000;
+  const size_t sizes[] = {0, 1, 7, 1000, 65'535, 300'001, 1'048'576, 13, 2'621'440, 5, 999'983, 16, 524'288};
+  for (int round = 0; round < 3; ++round) {
+    for (size_t n : sizes) {
+      std::string payload(n, '\0');
+      for (size_t j = 0; j < n; ++j) payload[j] = static_cast<char>((j * 31 + recs.size()) & 0xff);
+      recs.push_back({t, static_cast<int32_t>(recs.size() % 6), std::move(payload)});
+      t += 1'000'000;
+    }
+  }
+  write_log(dir.file("c.log"), recs, {});
+  write_log(dir.file("c.log.gz"), recs, WriterOptions{true, 1, false});
+  const std::vector<uint8_t> bytes = read_bytes(dir.file("c.log"));
+
+  ReaderOptions threaded;
+  threaded.background_read = true;
+  std::vector<uint8_t> seen;
+  threaded.on_file_bytes = [&seen](std::span<const uint8_t> b) { seen.insert(seen.end(), b.begin(), b.end()); };
+  ReaderOptions inline_gzip;
+  inline_gzip.background_inflate = false;
+  for (const char* name : {"c.log", "c.log.gz"}) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(read_with(LogReader::open(dir.file(name))).recs, recs);
+    EXPECT_EQ(read_with(LogReader::open(dir.file(name), inline_gzip)).recs, recs);
+  }
+  EXPECT_EQ(read_with(LogReader::open(dir.file("c.log"), threaded)).recs, recs);
+  EXPECT_EQ(seen, bytes);  // the reading thread handed over every byte of the file, in order
+  EXPECT_EQ(read_with(LogReader::open_buffer("c.log", bytes)).recs, recs);
+
+  // Cut inside the 2.5 MiB record of the second round: the same records and message from every source.
+  const size_t keep = std::size(sizes) + 8;
+  ASSERT_EQ(recs[keep].payload.size(), 2'621'440u);
+  size_t offset = 16;
+  for (size_t i = 0; i < keep; ++i) offset += 16 + recs[i].payload.size();
+  const std::string want =
+      dir.file("cut.log") + ":" + std::to_string(offset) + ": truncated record: payload has 1000000 of 2621440 bytes";
+  std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(offset + 16 + 1'000'000));
+  write_bytes(dir.file("cut.log"), cut);
+  for (const ReaderOptions& o : {ReaderOptions{}, threaded}) {
+    const ReadOut r = read_with(LogReader::open(dir.file("cut.log"), o));
+    EXPECT_EQ(r.recs, std::vector<Rec>(recs.begin(), recs.begin() + static_cast<std::ptrdiff_t>(keep)));
+    EXPECT_EQ(r.end, ReadEnd::kTruncated);
+    EXPECT_EQ(r.error, want);
+  }
+  const ReadOut m = read_with(LogReader::open_buffer(dir.file("cut.log"), cut));
+  EXPECT_EQ(m.recs.size(), keep);
+  EXPECT_EQ(m.error, want);
 }
 
 class RoundTrip : public ::testing::TestWithParam<std::tuple<bool, bool>> {};
@@ -298,7 +379,7 @@ TEST(ssl_log_corruption_test, size_under_the_cap_but_past_the_end_is_truncation)
 TEST(ssl_log_corruption_test, configurable_size_cap) {
   TempDir dir;
   valid_plain(dir);
-  auto reader = LogReader::open(dir.file("valid.log"), ReaderOptions{5});
+  auto reader = LogReader::open(dir.file("valid.log"), reader_options(5));
   ASSERT_TRUE(reader);
   Record rec;
   EXPECT_FALSE(reader->next(rec));

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -139,7 +140,28 @@ class MatchDatabase {
   std::unique_ptr<sqlite3, Closer> db_;
 };
 
+/// SHA-256 fed piece by piece (OpenSSL), e.g. with a file's bytes as a reader reads them.
+class Sha256 {
+ public:
+  Sha256();
+  void update(std::span<const uint8_t> bytes);
+  /// Bytes fed so far.
+  uint64_t size() const { return size_; }
+  /// The digest in lower-case hex; ends the feeding.
+  std::string hex();
+
+ private:
+  struct Free {
+    void operator()(void* ctx) const;
+  };
+  std::unique_ptr<void, Free> ctx_;
+  uint64_t size_ = 0;
+};
+
 /// Hex SHA-256 of a file's bytes; "path: message" when it cannot be read.
 Result<std::string> sha256_file(const std::string& path);
+/// Feeds `digest` the bytes of `path` from byte `digest.size()` to the end (a digest begun while the file was
+/// read by something that stopped early) and returns it in hex.
+Result<std::string> sha256_file_rest(const std::string& path, Sha256& digest);
 
 }  // namespace kickscope::analysis

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -47,6 +48,10 @@ struct ReaderOptions {
   /// Decompress on a background thread (a bounded queue of 4 x 4 MiB), so that decoding and analysis on the
   /// calling thread overlap with it. Compressed files only.
   bool background_inflate = true;
+  /// Plain files: read on a background thread as well (the same kind of queue, 8 x 1 MiB), and hand each
+  /// buffer read to `on_file_bytes` there, in file order from byte 0 (e.g. for a digest of the file).
+  bool background_read = false;
+  std::function<void(std::span<const uint8_t>)> on_file_bytes;
 };
 
 /// One record. `payload` points into the reader's buffer and is valid until the next call to next().
@@ -69,6 +74,9 @@ enum class ReadEnd : uint8_t {
 std::string_view to_string(ReadEnd end);
 
 class ByteSource;
+
+/// Whether the file starts with the gzip magic (1f 8b), as LogReader decides; false if it cannot be read.
+bool is_gzip_file(const std::string& path);
 
 /// Streams the records of one log in constant memory (bounded by the largest record actually present).
 /// The gzip decision is made from the first bytes (1f 8b), never from the file name.
@@ -115,12 +123,17 @@ class LogReader {
   LogReader() = default;
   static Result<LogReader> start(LogReader r);
   bool fail(ReadEnd end, std::string message);
-  // Makes `n` bytes available at buf_pos_; false at end of data (with available bytes fewer than n).
+  // Makes `n` bytes available at buf_pos_ (copied from the source's chunks); false at end of data (with
+  // available bytes fewer than n).
   bool fill(size_t n);
 
   std::string path_;
   ReaderOptions options_;
   std::unique_ptr<ByteSource> source_;
+  // Records lie in the source's current chunk (no copy) unless one straddles two chunks: then it is assembled
+  // in buf_.
+  std::span<const uint8_t> chunk_;
+  size_t chunk_pos_ = 0;
   std::vector<uint8_t> buf_;
   size_t buf_pos_ = 0;
   size_t buf_len_ = 0;
