@@ -248,9 +248,9 @@ MatchDatabase::~MatchDatabase() = default;
 
 /// The background inserter of a MatchWriter's streamed tracked and offside samples. Batches of kBatch samples
 /// queue up to kMaxQueued deep (then add() waits), so memory stays bounded however long the match. Its thread
-/// shares the connection with the caller's: MatchWriter::finish inserts the events while the last batches go
-/// in, which SQLite's default (serialized) threading mode makes safe; a connection opened with
-/// SQLITE_OPEN_NOMUTEX would race here.
+/// takes the connection over from the caller's between the first hand-over and finish() (or destruction): the
+/// connection has no mutexes of its own (SQLITE_OPEN_NOMUTEX; they cost a lock pair per bind, step and reset), so the
+/// caller must not use it in between (MatchWriter::finish_events joins this thread first).
 class TrackedSampleWriter {
  public:
   TrackedSampleWriter(std::string path, sqlite3* db, Statement single, Statement multi, Statement offside,
@@ -371,7 +371,9 @@ Result<MatchDatabase> MatchDatabase::open(const std::string& path) {
   MatchDatabase db;
   db.path_ = path;
   sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  // Multi-thread mode: a connection is used by one thread at a time (TrackedSampleWriter hands it over).
+  const int rc =
+      sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
   db.db_.reset(raw);
   if (rc != SQLITE_OK) return db.sqlite_error("cannot open the database");
   sqlite3_busy_timeout(raw, 5000);
@@ -494,6 +496,13 @@ Result<int64_t> MatchWriter::finish(const MatchResult& r, const BeforeCommit& be
 
 Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCommit& before_commit) {
   const int64_t id = id_;
+  // The streamed samples first: their thread ends here, before this thread uses the connection again (it is
+  // opened without SQLite's mutexes, so two threads must never use it at once).
+  if (tracked_) {
+    Status streamed = tracked_->finish();
+    tracked_.reset();
+    if (!streamed) return streamed.error();
+  }
   std::vector<Statement> owned;
   auto prep = [&](const char* sql) -> sqlite3_stmt* {
     auto st = db_->prepare(sql);
@@ -707,12 +716,6 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCom
       ins.null();
     }
     if (!ins.run()) return fail("game_events");
-  }
-  // The streamed samples first (their thread ends here), then those the result holds.
-  if (tracked_) {
-    Status streamed = tracked_->finish();
-    tracked_.reset();
-    if (!streamed) return streamed.error();
   }
   if (pending_sha256_) {
     sqlite3_stmt* del = prep("DELETE FROM matches WHERE sha256 = ? AND id != ?");
