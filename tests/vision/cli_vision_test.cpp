@@ -286,8 +286,9 @@ TEST(CliCamera, BadArguments) {
   ASSERT_EQ(w.exit_code, 0) << w.err;
   const auto rows = read_csv(win + "/frames.csv");
   ASSERT_EQ(rows.size(), 4u);
-  // (Capture times are on the simulator's 5 ms physics steps: 5 frames are 80 or 85 ms apart.)
-  EXPECT_NEAR(std::stod(rows[1].at("t_s")) - std::stod(rows[0].at("t_s")), 5.0 / 60.0, 5e-3);
+  // Capture times are on the simulator's 5 ms physics steps: 5 frames (83.3 ms) are 80 or 85 ms apart.
+  const double apart_s = std::stod(rows[1].at("t_s")) - std::stod(rows[0].at("t_s"));
+  EXPECT_TRUE(std::abs(apart_s - 0.080) < 1e-6 || std::abs(apart_s - 0.085) < 1e-6) << apart_s;
   EXPECT_EQ(run_kickscope("camera '" + log + "' --robot yellow:0 --out '" + win + "' --from 2 --to 1").err,
             "kickscope camera: --from/--to: need 0 <= from < to\n");
   const auto missing = run_kickscope("camera '" + dir.file("none.log") + "' --robot blue:3" + out);
