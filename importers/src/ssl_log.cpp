@@ -39,6 +39,16 @@ void put_be32(uint8_t* p, int32_t value) {
   for (int i = 0; i < 4; ++i) p[i] = static_cast<uint8_t>(v >> (24 - 8 * i));
 }
 
+/// The record whose header (its size already checked) starts at `h`, the payload right after it.
+Record record_at(const uint8_t* h, uint64_t offset) {
+  Record r;
+  r.receiver_ns = get_be64(h);
+  r.type = get_be32(h + 8);
+  r.offset = offset;
+  r.payload = std::span<const uint8_t>(h + kRecordHeaderSize, static_cast<size_t>(get_be32(h + 12)));
+  return r;
+}
+
 std::string where(const std::string& path, uint64_t offset) {
   return path + ":" + std::to_string(offset) + ": ";
 }
@@ -236,11 +246,8 @@ bool LogReader::next(Record& record) {
     const int32_t size = get_be32(h + 12);
     if (size >= 0 && size <= options_.max_record_size &&
         chunk_.size() - chunk_pos_ - kRecordHeaderSize >= static_cast<size_t>(size)) {
-      record.receiver_ns = get_be64(h);
-      record.type = get_be32(h + 8);
-      record.offset = offset_;
-      record.payload = std::span<const uint8_t>(h + kRecordHeaderSize, static_cast<size_t>(size));
-      const size_t total = kRecordHeaderSize + static_cast<size_t>(size);
+      record = record_at(h, offset_);
+      const size_t total = kRecordHeaderSize + record.payload.size();
       chunk_pos_ += total;
       offset_ += total;
       return true;
@@ -259,10 +266,7 @@ bool LogReader::next(Record& record) {
     return fail(ReadEnd::kTruncated,
                 where(path_, offset_) + "truncated record header (" + std::to_string(have) + " of 16 bytes)");
   }
-  const uint8_t* h = buf_.data() + buf_pos_;
-  const int64_t t_ns = get_be64(h);
-  const int32_t type = get_be32(h + 8);
-  const int32_t size = get_be32(h + 12);
+  const int32_t size = get_be32(buf_.data() + buf_pos_ + 12);
   if (size < 0) {
     return fail(ReadEnd::kCorrupt, where(path_, offset_) + "record size " + std::to_string(size) + " is negative");
   }
@@ -282,10 +286,7 @@ bool LogReader::next(Record& record) {
     if (source_->fault()) msg += " (" + source_->fault()->message + ")";
     return fail(ReadEnd::kTruncated, std::move(msg));
   }
-  record.receiver_ns = t_ns;
-  record.type = type;
-  record.offset = offset_;
-  record.payload = std::span<const uint8_t>(buf_.data() + buf_pos_ + kRecordHeaderSize, static_cast<size_t>(size));
+  record = record_at(buf_.data() + buf_pos_, offset_);
   buf_pos_ += total;
   offset_ += total;
   return true;
