@@ -124,7 +124,7 @@ double median(std::vector<double> v) {
 void report_ratios(int runs) {
   const std::string plain = plain_log(g_long);
   const std::string db = bench_dir() + "/bench-ratio.db";
-  std::vector<double> zcat, gz, raw;
+  std::vector<double> zcat, gz, raw, raw_cpu;
   for (int i = 0; i < runs; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     if (std::system(("zcat '" + g_long + "' >/dev/null").c_str()) != 0) std::exit(1);
@@ -134,12 +134,17 @@ void report_ratios(int runs) {
     if (a.exit_code != 0 || b.exit_code != 0) std::exit(1);
     gz.push_back(a.seconds);
     raw.push_back(b.seconds);
+    raw_cpu.push_back(b.cpu_seconds);
   }
   const double mb = static_cast<double>(std::filesystem::file_size(plain)) / 1e6;
   std::printf("zcat %.2f s, import .log.gz %.2f s: ratio %.2f (target <= 0.6); median of %d\n", median(zcat),
               median(gz), median(gz) / median(zcat), runs);
-  std::printf("import .log (%.0f MB) %.2f s: %.0f MB/s (target >= 400; best %.0f MB/s); median of %d\n", mb,
-              median(raw), mb / median(raw), mb / *std::min_element(raw.begin(), raw.end()), runs);
+  // The CPU time shows what a shared host did to a run: the same import's work takes 1.4-1.9 CPU seconds there.
+  std::printf(
+      "import .log (%.0f MB) %.2f s: %.0f MB/s (target >= 400; best %.0f MB/s); median of %d; CPU %.2f s "
+      "(%.2f-%.2f)\n",
+      mb, median(raw), mb / median(raw), mb / *std::min_element(raw.begin(), raw.end()), runs, median(raw_cpu),
+      *std::min_element(raw_cpu.begin(), raw_cpu.end()), *std::max_element(raw_cpu.begin(), raw_cpu.end()));
 }
 
 /// Peak resident memory of one import (of the real command) for a log length.

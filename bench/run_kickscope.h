@@ -1,4 +1,5 @@
-// Runs the kickscope executable as a child of a benchmark and reports its exit code, wall time and peak memory.
+// Runs the kickscope executable as a child of a benchmark and reports its exit code, wall and CPU time and peak
+// memory.
 #pragma once
 
 #include <fcntl.h>
@@ -15,7 +16,8 @@ namespace kickscope::bench {
 struct ChildRun {
   int exit_code = -1;
   double seconds = 0.0;
-  double peak_mb = 0.0;  ///< the child's maximum resident set size
+  double cpu_seconds = 0.0;  ///< user + system time of the child, all its threads
+  double peak_mb = 0.0;      ///< the child's maximum resident set size
 };
 
 /// Runs KICKSCOPE_EXE with `args` (stdout to /dev/null) and waits for it.
@@ -40,6 +42,8 @@ inline ChildRun run_kickscope(const std::vector<std::string>& args) {
   ChildRun r;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  r.cpu_seconds = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                  1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   r.peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
   return r;
 }
