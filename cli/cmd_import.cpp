@@ -402,8 +402,9 @@ std::optional<int> store_job(analysis::MatchDatabase& db, ImportJob& job, const 
   analysis::Sha256 plain_digest;
   const bool plain = config != nullptr && !ssl_log::is_gzip_file(f);
   std::future<Result<std::string>> digest;
-  // It runs at a lower priority: on a machine with fewer cores than busy threads the decoder, the analysis and
-  // the database writer go first, and the digest fills the gaps (it is done long before them anyway).
+  // The compressed log's digest thread runs at a lower priority: on a machine with fewer cores than busy
+  // threads the inflater, the analysis and the database writer go first, and the digest fills the gaps (it is
+  // done long before them anyway).
   if (config != nullptr && !plain) {
     digest = std::async(std::launch::async, [&f] {
       ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);  // Linux: this thread only
