@@ -139,7 +139,7 @@ void report_ratios(int runs) {
   const double mb = static_cast<double>(std::filesystem::file_size(plain)) / 1e6;
   std::printf("zcat %.2f s, import .log.gz %.2f s: ratio %.2f (target <= 0.6); median of %d\n", median(zcat),
               median(gz), median(gz) / median(zcat), runs);
-  // The CPU time shows what a shared host did to a run: the same import's work takes 1.4-1.9 CPU seconds there.
+  // The CPU time shows what a shared host did to a run: there the same work's CPU time varies from run to run.
   std::printf(
       "import .log (%.0f MB) %.2f s: %.0f MB/s (target >= 400; best %.0f MB/s); median of %d; CPU %.2f s "
       "(%.2f-%.2f)\n",

@@ -127,11 +127,20 @@ LogReader::LogReader(LogReader&&) noexcept = default;
 LogReader& LogReader::operator=(LogReader&&) noexcept = default;
 LogReader::~LogReader() = default;
 
+namespace {
+
+// The gzip magic (1f 8b) at the start of the file, read without moving the file position.
+bool starts_with_gzip_magic(int fd) {
+  uint8_t magic[2] = {0, 0};
+  return ::pread(fd, magic, 2, 0) == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+}
+
+}  // namespace
+
 bool is_gzip_file(const std::string& path) {
   uint64_t size = 0;
   auto fd = open_for_reading(path, size);
-  uint8_t magic[2] = {0, 0};
-  return fd && ::pread(fd->get(), magic, 2, 0) == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+  return fd && starts_with_gzip_magic(fd->get());
 }
 
 Result<LogReader> LogReader::open(const std::string& path, const ReaderOptions& options) {
@@ -145,10 +154,7 @@ Result<LogReader> LogReader::open(const std::string& path, const ReaderOptions& 
   r.file_size_ = size;
   r.buf_.resize(kInitialBuffer);
 
-  // Sniff the gzip magic (1f 8b) without consuming: read the first bytes, then rewind or feed them back.
-  uint8_t magic[2] = {0, 0};
-  const ssize_t got = ::pread(fd->get(), magic, 2, 0);
-  r.compressed_ = got == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+  r.compressed_ = starts_with_gzip_magic(fd->get());
   r.source_ = make_file_source(path, std::move(fd).value());
   if (r.compressed_) {
     r.source_ = make_gzip_source(path, std::move(r.source_), options.inflater);

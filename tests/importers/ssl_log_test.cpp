@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "kickscope/importers/ssl_log.h"
@@ -86,20 +87,41 @@ ReadOut read_with(Result<LogReader> opened) {
 
 TEST(ssl_log_test, records_across_chunk_boundaries_read_alike_from_file_thread_memory_and_gzip) {
   // Records are read in place from the source's chunks (1 MiB from a file or its reading thread, 4 MiB from the
-  // inflating thread, the whole buffer from memory) and assembled only when they straddle two: sizes from 0 to
-  // 2.5 MiB put record headers and payloads across every kind of boundary.
+  // inflating thread, the whole buffer from memory) and assembled only when they straddle two: payloads of 0 B
+  // to 2.5 MiB cross boundaries, and padding records put record headers across a 1 MiB and a 4 MiB boundary.
   TempDir dir;
   std::vector<Rec> recs;
   int64_t t = 1'782'900'000'000'000'000;
+  size_t end = 16;  // file offset after the last record
+  auto add = [&](size_t n) {
+    std::string payload(n, '\0');
+    for (size_t j = 0; j < n; ++j) payload[j] = static_cast<char>((j * 31 + recs.size()) & 0xff);
+    recs.push_back({t, static_cast<int32_t>(recs.size() % 6), std::move(payload)});
+    t += 1'000'000;
+    end += 16 + n;
+  };
+  // The next header starts `before` bytes ahead of the next multiple of `chunk`.
+  auto header_across = [&](size_t chunk, size_t before) {
+    const size_t at = (end / chunk + 1) * chunk - before;
+    add(at - end - 16);
+  };
   const size_t sizes[] = {0, 1, 7, 1000, 65'535, 300'001, 1'048'576, 13, 2'621'440, 5, 999'983, 16, 524'288};
+  size_t cut_record = 0;  // the 2.5 MiB record of the second round
   for (int round = 0; round < 3; ++round) {
     for (size_t n : sizes) {
-      std::string payload(n, '\0');
-      for (size_t j = 0; j < n; ++j) payload[j] = static_cast<char>((j * 31 + recs.size()) & 0xff);
-      recs.push_back({t, static_cast<int32_t>(recs.size() % 6), std::move(payload)});
-      t += 1'000'000;
+      if (round == 1 && n == 2'621'440) cut_record = recs.size();
+      add(n);
     }
+    if (round == 0) header_across(size_t{1} << 20, 7);
+    if (round == 1) header_across(size_t{4} << 20, 9);
   }
+  std::vector<size_t> starts{16};
+  for (const Rec& r : recs) starts.push_back(starts.back() + 16 + r.payload.size());
+  auto a_header_straddles = [&](size_t chunk) {
+    return std::any_of(starts.begin(), starts.end() - 1, [&](size_t o) { return o / chunk != (o + 15) / chunk; });
+  };
+  ASSERT_TRUE(a_header_straddles(size_t{1} << 20));
+  ASSERT_TRUE(a_header_straddles(size_t{4} << 20));
   write_log(dir.file("c.log"), recs, {});
   write_log(dir.file("c.log.gz"), recs, WriterOptions{true, 1, false});
   const std::vector<uint8_t> bytes = read_bytes(dir.file("c.log"));
@@ -120,10 +142,9 @@ TEST(ssl_log_test, records_across_chunk_boundaries_read_alike_from_file_thread_m
   EXPECT_EQ(read_with(LogReader::open_buffer("c.log", bytes)).recs, recs);
 
   // Cut inside the 2.5 MiB record of the second round: the same records and message from every source.
-  const size_t keep = std::size(sizes) + 8;
+  const size_t keep = cut_record;
   ASSERT_EQ(recs[keep].payload.size(), 2'621'440u);
-  size_t offset = 16;
-  for (size_t i = 0; i < keep; ++i) offset += 16 + recs[i].payload.size();
+  const size_t offset = starts[keep];
   const std::string want =
       dir.file("cut.log") + ":" + std::to_string(offset) + ": truncated record: payload has 1000000 of 2621440 bytes";
   std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(offset + 16 + 1'000'000));
