@@ -108,6 +108,14 @@ std::string team_text(TeamColor t) {
   return std::string(to_string(t));
 }
 
+/// The page cache of a connection, 64 MiB: a 30-minute Division A match's rows (35 MB) fit, so its commit is the
+/// only time its pages are written (see MatchDatabase::open); a larger match spills into the file before.
+constexpr const char* kCacheSize = "PRAGMA cache_size=-65536";
+
+/// How long a statement waits for another connection's lock: a commit waits for the readers that are reading
+/// (new ones wait for it), and an import for another process's import of a match to commit.
+constexpr int kBusyTimeoutMs = 60000;
+
 /// The matches.sha256 of a row whose digest is still being computed (never committed).
 constexpr std::string_view kPendingSha256 = "pending";
 
@@ -376,8 +384,15 @@ Result<MatchDatabase> MatchDatabase::open(const std::string& path) {
       sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
   db.db_.reset(raw);
   if (rc != SQLITE_OK) return db.sqlite_error("cannot open the database");
-  sqlite3_busy_timeout(raw, 5000);
-  for (const char* sql : {"PRAGMA journal_mode=WAL", "PRAGMA foreign_keys=ON", kSchema}) {
+  // A rollback journal, not WAL: a match's new pages stay in the page cache until its commit writes them once
+  // into the database file. WAL wrote them twice (into the log, then a checkpoint copied them) and the
+  // checkpoint, its fsync and removing the log were a serial tenth of a long import. Readers still read the
+  // committed matches while an import runs; they wait only while a commit writes (or, for a match larger than
+  // the cache, from its first spill on). A database that an earlier kickscope left in WAL mode is converted
+  // here; while another connection has it open the conversion fails at once (no busy wait yet) and it stays WAL.
+  (void)sqlite3_exec(raw, "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr);
+  sqlite3_busy_timeout(raw, kBusyTimeoutMs);
+  for (const char* sql : {kCacheSize, "PRAGMA foreign_keys=ON", "BEGIN", kSchema, "COMMIT"}) {
     if (sqlite3_exec(raw, sql, nullptr, nullptr, nullptr) != SQLITE_OK) return db.sqlite_error("cannot set up");
   }
   return db;

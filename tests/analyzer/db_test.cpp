@@ -1,5 +1,7 @@
-// Match database: round trip, re-import without duplicates, a failed import leaves nothing, summaries.
+// Match database: round trip, re-import without duplicates, a failed import leaves nothing, summaries, the
+// journal mode.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <cstdio>
 
@@ -230,6 +232,68 @@ TEST_F(db_test, summary_tables) {
   auto missing = summarize(*db, 99);
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error().message, db_path() + ": no match with id 99");
+}
+
+/// The first column of the first row of `sql` on `db`, as text ("" without a row).
+std::string query_text(sqlite3* db, const char* sql) {
+  sqlite3_stmt* st = nullptr;
+  std::string out;
+  if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW) {
+    const unsigned char* t = sqlite3_column_text(st, 0);
+    if (t != nullptr) out = reinterpret_cast<const char*>(t);
+  }
+  sqlite3_finalize(st);
+  return out;
+}
+
+struct SqliteCloser {
+  void operator()(sqlite3* db) const { sqlite3_close(db); }
+};
+
+/// A database as an earlier kickscope left it: in WAL mode, with one row in a table of its own.
+std::unique_ptr<sqlite3, SqliteCloser> open_wal_database(const std::string& path) {
+  sqlite3* raw = nullptr;
+  EXPECT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  std::unique_ptr<sqlite3, SqliteCloser> db(raw);
+  EXPECT_EQ(
+      sqlite3_exec(raw, "PRAGMA journal_mode=WAL; CREATE TABLE IF NOT EXISTS note (x); INSERT INTO note VALUES (1)",
+                   nullptr, nullptr, nullptr),
+      SQLITE_OK);
+  EXPECT_EQ(query_text(raw, "PRAGMA journal_mode"), "wal");
+  return db;
+}
+
+TEST_F(db_test, a_database_left_in_wal_mode_gets_a_rollback_journal_and_keeps_its_content) {
+  open_wal_database(db_path()).reset();
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  EXPECT_EQ(query_text(db->handle(), "PRAGMA journal_mode"), "delete");
+  ASSERT_TRUE(db->store(MatchSource{"a.log.gz", "abc123", "0.1.0"}, short_match()).ok());
+  EXPECT_EQ(count(*db, "note"), 1);
+  EXPECT_EQ(count(*db, "matches"), 1);
+  EXPECT_FALSE(fs::exists(db_path() + "-wal"));
+  EXPECT_FALSE(fs::exists(db_path() + "-journal")) << "no journal outlives its commit";
+}
+
+TEST_F(db_test, a_wal_database_that_another_connection_reads_stays_wal_and_takes_matches) {
+  auto other = open_wal_database(db_path());
+  ASSERT_EQ(sqlite3_exec(other.get(), "BEGIN; SELECT count(*) FROM note", nullptr, nullptr, nullptr), SQLITE_OK);
+  {
+    auto db = MatchDatabase::open(db_path());
+    ASSERT_TRUE(db.ok()) << db.error().message;
+    EXPECT_EQ(query_text(db->handle(), "PRAGMA journal_mode"), "wal");
+    ASSERT_TRUE(db->store(MatchSource{"a.log.gz", "abc123", "0.1.0"}, short_match()).ok());
+    EXPECT_EQ(count(*db, "matches"), 1);
+  }
+  EXPECT_EQ(query_text(other.get(), "SELECT count(*) FROM sqlite_master WHERE name = 'matches'"), "0")
+      << "the reader keeps the snapshot it began with";
+  ASSERT_EQ(sqlite3_exec(other.get(), "COMMIT", nullptr, nullptr, nullptr), SQLITE_OK);
+  EXPECT_EQ(query_text(other.get(), "SELECT count(*) FROM matches"), "1");
+  other.reset();
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  EXPECT_EQ(query_text(db->handle(), "PRAGMA journal_mode"), "delete") << "converted once nobody else has it open";
+  EXPECT_EQ(count(*db, "matches"), 1);
 }
 
 TEST_F(db_test, sha256_of_a_file) {

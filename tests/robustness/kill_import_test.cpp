@@ -1,5 +1,6 @@
 // An import is atomic per match: `kickscope import` killed with SIGKILL at random moments leaves a consistent
-// database with no partial match, a rerun completes it, and readers can query while an import runs (WAL).
+// database with no partial match, a rerun completes it, and readers can query while an import runs (they read
+// the committed matches; an import's pages reach the file only at its commit).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
@@ -57,12 +58,20 @@ struct SqliteCloser {
 };
 using SqlitePtr = std::unique_ptr<sqlite3, SqliteCloser>;
 
-SqlitePtr open_reader(const std::string& path) {
+/// A reader of the database: read-only, or read-write and query-only as `kickscope report` opens it. Only the
+/// latter can roll back the journal that a killed import leaves (a read-only connection refuses such a file with
+/// "attempt to write a readonly database" until a read-write one has opened it).
+enum class Access { kReadOnly, kQueryOnly };
+
+SqlitePtr open_reader(const std::string& path, Access access = Access::kReadOnly) {
   sqlite3* db = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  const int rc = sqlite3_open_v2(path.c_str(), &db,
+                                 access == Access::kReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE, nullptr);
   SqlitePtr p(db);
   if (rc != SQLITE_OK) return nullptr;
   sqlite3_busy_timeout(db, 2000);
+  if (access == Access::kQueryOnly && sqlite3_exec(db, "PRAGMA query_only = 1", nullptr, nullptr, nullptr) != SQLITE_OK)
+    return nullptr;
   return p;
 }
 
@@ -122,7 +131,7 @@ Fingerprint fingerprint(sqlite3* db) {
 
 /// Fingerprint of a database that must pass SQLite's integrity check and hold no row without its match.
 Fingerprint checked_fingerprint(const std::string& path) {
-  auto db = open_reader(path);
+  auto db = open_reader(path, Access::kQueryOnly);
   if (db == nullptr) return {};  // killed before the file was created
   EXPECT_EQ(query(db.get(), "PRAGMA integrity_check"), std::vector<std::string>{"ok"}) << path;
   const auto tables = query(db.get(),

@@ -105,7 +105,7 @@ class MatchWriter {
 
 class MatchDatabase {
  public:
-  /// Opens (creating if needed) the database at `path`, in WAL mode, with the schema.
+  /// Opens (creating if needed) the database at `path`, with a rollback journal (see match_db.cpp) and the schema.
   static Result<MatchDatabase> open(const std::string& path);
 
   MatchDatabase(MatchDatabase&&) noexcept = default;
