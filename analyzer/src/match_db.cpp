@@ -390,6 +390,9 @@ Result<MatchDatabase> MatchDatabase::open(const std::string& path) {
   // committed matches while an import runs; they wait only while a commit writes (or, for a match larger than
   // the cache, from its first spill on). A database that an earlier kickscope left in WAL mode is converted
   // here; while another connection has it open the conversion fails at once (no busy wait yet) and it stays WAL.
+  // 16 KiB pages in a new file (an existing one keeps its size): a quarter of the page writes and b-tree
+  // page splits of 4 KiB pages for the same rows.
+  (void)sqlite3_exec(raw, "PRAGMA page_size=16384", nullptr, nullptr, nullptr);
   (void)sqlite3_exec(raw, "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr);
   sqlite3_busy_timeout(raw, kBusyTimeoutMs);
   for (const char* sql : {kCacheSize, "PRAGMA foreign_keys=ON", "BEGIN", kSchema, "COMMIT"}) {

@@ -263,11 +263,20 @@ std::unique_ptr<sqlite3, SqliteCloser> open_wal_database(const std::string& path
   return db;
 }
 
+TEST_F(db_test, a_new_database_has_a_rollback_journal_and_16_kib_pages) {
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  EXPECT_EQ(query_text(db->handle(), "PRAGMA journal_mode"), "delete");
+  EXPECT_EQ(query_text(db->handle(), "PRAGMA page_size"), "16384");
+  EXPECT_EQ(query_text(db->handle(), "PRAGMA foreign_keys"), "1");
+}
+
 TEST_F(db_test, a_database_left_in_wal_mode_gets_a_rollback_journal_and_keeps_its_content) {
   open_wal_database(db_path()).reset();
   auto db = MatchDatabase::open(db_path());
   ASSERT_TRUE(db.ok()) << db.error().message;
   EXPECT_EQ(query_text(db->handle(), "PRAGMA journal_mode"), "delete");
+  EXPECT_EQ(query_text(db->handle(), "PRAGMA page_size"), "4096") << "an existing file keeps its page size";
   ASSERT_TRUE(db->store(MatchSource{"a.log.gz", "abc123", "0.1.0"}, short_match()).ok());
   EXPECT_EQ(count(*db, "note"), 1);
   EXPECT_EQ(count(*db, "matches"), 1);
