@@ -18,6 +18,10 @@ namespace kickscope::analysis {
 
 namespace {
 
+/// How far a frame may lie before the latest analysed one and still be analysed: out-of-order frames of different
+/// cameras are a frame period or two apart (16-33 ms at 60 Hz).
+constexpr double kMaxStepBackS = 0.25;
+
 /// One moment of the world: the ball estimate and the robots predicted to its time.
 struct Sample {
   uint64_t seq = 0;
@@ -151,6 +155,23 @@ struct MatchAnalyzer::Impl {
   double next_tracked_s = -1e18;
 
   void on_sample(Sample sample);
+
+  // The window, the contacts, the trackers and the sampling clocks assume that time does not go back by more
+  // than out-of-order camera frames do. A frame further back than the latest analysed one (a tracker whose
+  // clock was reset, two logs joined into one) is skipped and counted, as is every frame after it until the
+  // clock has caught up; analysed, it would stop the window from trimming (memory would grow with the rest of
+  // the log) and restart every robot track.
+  std::optional<double> latest_frame_s;
+  std::optional<double> latest_referee_s;  ///< packet time of the latest referee message analysed
+  bool skip_step_back(double t_s) {
+    if (latest_frame_s && *latest_frame_s - t_s > kMaxStepBackS) {
+      if (result.stats.frames_back_in_time++ == 0) result.stats.first_step_back_t_s = *latest_frame_s;
+      result.stats.largest_step_back_s = std::max(result.stats.largest_step_back_s, *latest_frame_s - t_s);
+      return true;
+    }
+    latest_frame_s = std::max(latest_frame_s.value_or(t_s), t_s);
+    return false;
+  }
   void evaluate_kicks(bool flush);
   /// False when the candidate is no kick (a bounce, a push, no kicker).
   bool emit_kick(const KickCandidate& cand);
@@ -578,7 +599,7 @@ void MatchAnalyzer::add_detection(const DetectionFrame& frame) {
   m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);
   // While tracker packets drive the analysis the raw trackers stay idle (they were half of the analysis time
   // of a log with a tracker); after the fallback they pick the objects up from the next detections.
-  if (tracker_drives) return;
+  if (tracker_drives || m.skip_step_back(t)) return;
   m.robots.add_frame(t, frame.robots);
   auto ball = m.balls.add_frame(t, frame.balls);
   m.result.stats.ball_candidates_rejected = m.balls.rejected();
@@ -595,6 +616,7 @@ void MatchAnalyzer::add_tracked(const TrackedFrame& frame) {
   const bool first = !m.gate.now_s();
   if (!m.gate.on_tracked(frame)) return;  // not used, or not the tracker in use
   const double t = frame.t_s;
+  if (m.skip_step_back(t)) return;
   if (first) m.result.info.t_first_s = t;
   m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);
   if (frame.balls.empty()) return;
@@ -627,6 +649,13 @@ void MatchAnalyzer::add_tracked(const TrackedFrame& frame) {
 void MatchAnalyzer::add_referee(const RefereeMessage& msg) {
   Impl& m = *impl_;
   ++m.result.stats.referee_messages;
+  // The referee's own clock (the game controller's machine, not the vision's) going back: skipped like frames
+  // (see skip_step_back), or a joined log would count its scores and commands again.
+  if (m.latest_referee_s && *m.latest_referee_s - msg.packet_t_s > kMaxStepBackS) {
+    ++m.result.stats.referee_back_in_time;
+    return;
+  }
+  m.latest_referee_s = std::max(m.latest_referee_s.value_or(msg.packet_t_s), msg.packet_t_s);
   m.raw.have_referee = true;
   const double t = m.gate.now_s().value_or(msg.packet_t_s);
   MatchInfo& info = m.result.info;

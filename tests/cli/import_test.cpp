@@ -97,6 +97,34 @@ TEST(import_cli_test, the_stored_digest_is_the_whole_files_sha256_also_when_the_
   EXPECT_NE(sha256sum(log), sha256sum(dir.file("broken.log")));
 }
 
+TEST(import_cli_test, a_log_whose_clock_goes_back_is_analysed_up_to_the_step_and_says_so) {
+  // A simulated match joined to itself (its records again after its own, the second header dropped): the
+  // second copy starts on the same clock again, 42 s back, from the same cameras.
+  TempDir dir;
+  const std::string log = dir.file("m.log");
+  auto r = run_kickscope("sim --division B --players 4 --seed 3 --duration 20 --out '" + log + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<uint8_t> joined = read_bytes(log);
+  const std::vector<uint8_t> again = joined;
+  joined.insert(joined.end(), again.begin() + 16, again.end());
+  write_bytes(dir.file("joined.log"), joined);
+  std::string once;
+  for (const std::string name : {"m", "joined"}) {
+    r = run_kickscope("import '" + dir.file(name + ".log") + "' --db '" + dir.file(name + ".db") + "'");
+    if (name == "m") {
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      once = r.out.substr(r.out.find(": match"));
+      continue;
+    }
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find(dir.file("joined.log") + ": the log's clock went back (by up to 4"), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("referee messages before the latest analysed ones were skipped"), std::string::npos) << r.err;
+    // The events are those of the match once (kicks, passes, shots, goals, attack starts).
+    EXPECT_EQ(r.out.substr(r.out.find(": match")), once);
+  }
+}
+
 TEST(import_cli_test, parallel_import_stores_the_same_matches_in_the_order_given) {
   TempDir dir;
   std::string logs;
