@@ -340,8 +340,8 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
           break;
         }
         case DecodedRecord::Kind::kReferee:
-          analyzer.add_referee(d.referee);
-          if (extras != nullptr) extras->referee.add(d.referee);
+          // The referee statistics count what the analysis counts (not a replayed stretch of a joined log).
+          if (analyzer.add_referee(d.referee) && extras != nullptr) extras->referee.add(d.referee);
           break;
         case DecodedRecord::Kind::kTelemetry:
           velocity_has_telemetry = velocity_has_telemetry || !d.telemetry.empty();

@@ -646,14 +646,14 @@ void MatchAnalyzer::add_tracked(const TrackedFrame& frame) {
   m.on_sample(std::move(s));
 }
 
-void MatchAnalyzer::add_referee(const RefereeMessage& msg) {
+bool MatchAnalyzer::add_referee(const RefereeMessage& msg) {
   Impl& m = *impl_;
   ++m.result.stats.referee_messages;
   // The referee's own clock (the game controller's machine, not the vision's) going back: skipped like frames
   // (see skip_step_back), or a joined log would count its scores and commands again.
   if (m.latest_referee_s && *m.latest_referee_s - msg.packet_t_s > kMaxStepBackS) {
     ++m.result.stats.referee_back_in_time;
-    return;
+    return false;
   }
   m.latest_referee_s = std::max(m.latest_referee_s.value_or(msg.packet_t_s), msg.packet_t_s);
   m.raw.have_referee = true;
@@ -712,6 +712,7 @@ void MatchAnalyzer::add_referee(const RefereeMessage& msg) {
     if (!m.seen_event_keys.insert(key).second) continue;
     m.raw.game_events.push_back(GameEventRecord{t, ge});
   }
+  return true;
 }
 
 MatchResult MatchAnalyzer::finish() {

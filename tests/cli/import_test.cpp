@@ -123,6 +123,15 @@ TEST(import_cli_test, a_log_whose_clock_goes_back_is_analysed_up_to_the_step_and
     // The events are those of the match once (kicks, passes, shots, goals, attack starts).
     EXPECT_EQ(r.out.substr(r.out.find(": match")), once);
   }
+  // So are the referee statistics.
+  nlohmann::json referee[2];
+  for (int i = 0; i < 2; ++i) {
+    r = run_kickscope("analyze --db '" + dir.file(i == 0 ? "m.db" : "joined.db") + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    referee[i] = nlohmann::json::parse(r.out)["referee"];
+  }
+  EXPECT_FALSE(referee[0].empty());
+  EXPECT_EQ(referee[1], referee[0]);
 }
 
 TEST(import_cli_test, parallel_import_stores_the_same_matches_in_the_order_given) {

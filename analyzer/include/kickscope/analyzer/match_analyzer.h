@@ -68,7 +68,9 @@ class MatchAnalyzer {
   MatchAnalyzer& operator=(MatchAnalyzer&&) noexcept;
 
   void add_detection(const DetectionFrame& frame);
-  void add_referee(const RefereeMessage& message);
+  /// False when the message was skipped: its packet time lies more than 0.25 s before the latest analysed
+  /// message's (the referee's clock went back; see AnalysisStats::referee_back_in_time).
+  bool add_referee(const RefereeMessage& message);
   void add_tracked(const TrackedFrame& frame);
   void add_geometry(const GeometryPacket& geometry);
   /// Hands tracked samples to `sink` as they are taken instead of keeping them in MatchResult::tracked
