@@ -370,15 +370,20 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
   for (auto& p : all) problems.push_back(std::move(p.message));
   if (sink_error) throw std::runtime_error(sink_error->message);  // the database failed: an environment failure
   analysis::MatchResult result = analyzer.finish();
-  if (const auto& st = result.stats; st.frames_back_in_time > 0 || st.referee_back_in_time > 0) {
-    char text[320];
+  // A clock that went back (see MatchAnalyzer): what was skipped. The referee has a clock of its own.
+  const auto& st = result.stats;
+  if (st.frames_back_in_time > 0) {
+    char text[256];
     std::snprintf(text, sizeof text,
-                  ": the log's clock went back (by up to %.1f s, first %.1f s into the log): %llu frames and %llu "
-                  "referee messages before the latest analysed ones were skipped",
+                  ": the log's clock went back (by up to %.1f s, first %.1f s into the log): %llu frames before the "
+                  "latest analysed one were skipped",
                   st.largest_step_back_s, st.first_step_back_t_s - result.info.t_first_s,
-                  static_cast<unsigned long long>(st.frames_back_in_time),
-                  static_cast<unsigned long long>(st.referee_back_in_time));
+                  static_cast<unsigned long long>(st.frames_back_in_time));
     problems.push_back(path + text);
+  }
+  if (st.referee_back_in_time > 0) {
+    problems.push_back(path + ": the referee's clock went back: " + std::to_string(st.referee_back_in_time) +
+                       " referee messages before the latest analysed one were skipped");
   }
   return result;
 }

@@ -119,7 +119,8 @@ TEST(import_cli_test, a_log_whose_clock_goes_back_is_analysed_up_to_the_step_and
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_NE(r.err.find(dir.file("joined.log") + ": the log's clock went back (by up to 4"), std::string::npos)
         << r.err;
-    EXPECT_NE(r.err.find("referee messages before the latest analysed ones were skipped"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("frames before the latest analysed one were skipped"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(dir.file("joined.log") + ": the referee's clock went back: "), std::string::npos) << r.err;
     // The events are those of the match once (kicks, passes, shots, goals, attack starts).
     EXPECT_EQ(r.out.substr(r.out.find(": match")), once);
   }
