@@ -157,19 +157,21 @@ struct MatchAnalyzer::Impl {
   void on_sample(Sample sample);
 
   // The window, the contacts, the trackers and the sampling clocks assume that time does not go back by more
-  // than out-of-order camera frames do. A frame further back than the latest analysed one (a tracker whose
-  // clock was reset, two logs joined into one) is skipped and counted, as is every frame after it until the
-  // clock has caught up; analysed, it would stop the window from trimming (memory would grow with the rest of
-  // the log) and restart every robot track.
-  std::optional<double> latest_frame_s;
+  // than out-of-order camera frames do. A frame further back than the latest analysed one of its source (a
+  // tracker whose clock was reset, two logs joined into one) is skipped and counted, as is every frame after
+  // it until the clock has caught up; analysed, it would stop the window from trimming (memory would grow with
+  // the rest of the log) and restart every robot track. Tracker frames and detections are compared with their
+  // own kind: a tracker on another machine may run a little ahead of the cameras.
+  std::optional<double> latest_tracked_s;
+  std::optional<double> latest_detection_s;
   std::optional<double> latest_referee_s;  ///< packet time of the latest referee message analysed
-  bool skip_step_back(double t_s) {
-    if (latest_frame_s && *latest_frame_s - t_s > kMaxStepBackS) {
-      if (result.stats.frames_back_in_time++ == 0) result.stats.first_step_back_t_s = *latest_frame_s;
-      result.stats.largest_step_back_s = std::max(result.stats.largest_step_back_s, *latest_frame_s - t_s);
+  bool skip_step_back(double t_s, std::optional<double>& latest_s) {
+    if (latest_s && *latest_s - t_s > kMaxStepBackS) {
+      if (result.stats.frames_back_in_time++ == 0) result.stats.first_step_back_t_s = *latest_s;
+      result.stats.largest_step_back_s = std::max(result.stats.largest_step_back_s, *latest_s - t_s);
       return true;
     }
-    latest_frame_s = std::max(latest_frame_s.value_or(t_s), t_s);
+    latest_s = std::max(latest_s.value_or(t_s), t_s);
     return false;
   }
   void evaluate_kicks(bool flush);
@@ -599,7 +601,7 @@ void MatchAnalyzer::add_detection(const DetectionFrame& frame) {
   m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);
   // While tracker packets drive the analysis the raw trackers stay idle (they were half of the analysis time
   // of a log with a tracker); after the fallback they pick the objects up from the next detections.
-  if (tracker_drives || m.skip_step_back(t)) return;
+  if (tracker_drives || m.skip_step_back(t, m.latest_detection_s)) return;
   m.robots.add_frame(t, frame.robots);
   auto ball = m.balls.add_frame(t, frame.balls);
   m.result.stats.ball_candidates_rejected = m.balls.rejected();
@@ -616,7 +618,7 @@ void MatchAnalyzer::add_tracked(const TrackedFrame& frame) {
   const bool first = !m.gate.now_s();
   if (!m.gate.on_tracked(frame)) return;  // not used, or not the tracker in use
   const double t = frame.t_s;
-  if (m.skip_step_back(t)) return;
+  if (m.skip_step_back(t, m.latest_tracked_s)) return;
   if (first) m.result.info.t_first_s = t;
   m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);
   if (frame.balls.empty()) return;

@@ -200,8 +200,9 @@ struct AnalysisStats {
   uint64_t tracked_frames = 0;
   uint64_t ball_estimates = 0;
   uint64_t ball_candidates_rejected = 0;
-  /// Tracker or detection frames skipped because they lay more than 0.25 s before the latest analysed one (the
-  /// log's clock went back), the time of the latest frame when that first happened, and the largest step back.
+  /// Tracker or detection frames skipped because they lay more than 0.25 s before the latest analysed one of
+  /// their kind (the log's clock went back), the time of that latest frame when it first happened, and the
+  /// largest step back.
   uint64_t frames_back_in_time = 0;
   double first_step_back_t_s = 0.0;
   double largest_step_back_s = 0.0;
