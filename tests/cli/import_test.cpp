@@ -16,6 +16,13 @@ using testing::run_kickscope;
 using testing::TempDir;
 using testing::write_bytes;
 
+/// Simulates a match (`sim` with `sim_args`) into `path` and returns the log's bytes (empty after a failure).
+std::vector<uint8_t> simulated_log(const std::string& path, const std::string& sim_args) {
+  auto r = run_kickscope("sim " + sim_args + " --out '" + path + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.exit_code == 0 ? read_bytes(path) : std::vector<uint8_t>{};
+}
+
 std::string sha256sum(const std::string& path) {
   std::unique_ptr<FILE, int (*)(FILE*)> p(::popen(("sha256sum '" + path + "'").c_str(), "r"), ::pclose);
   char hex[65] = {};
@@ -65,9 +72,8 @@ TEST(import_cli_test, the_stored_digest_is_the_whole_files_sha256_also_when_the_
   // negative size field at a quarter of the file), the rest of the file is read for the digest afterwards.
   TempDir dir;
   const std::string log = dir.file("m.log");
-  auto r = run_kickscope("sim --division B --players 6 --seed 9 --duration 120 --out '" + log + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::vector<uint8_t> bytes = read_bytes(log);
+  std::vector<uint8_t> bytes = simulated_log(log, "--division B --players 6 --seed 9 --duration 120");
+  testing::RunResult r;
   // The break must lie more than the reading thread's look-ahead (8 MiB) before the end.
   ASSERT_GT(bytes.size(), size_t{16} << 20);
   size_t at = 16;  // walk the record headers to a quarter of the file
@@ -101,13 +107,12 @@ TEST(import_cli_test, a_log_whose_clock_goes_back_is_analysed_up_to_the_step_and
   // A simulated match joined to itself (its records again after its own, the second header dropped): the
   // second copy starts on the same clock again, 42 s back, from the same cameras.
   TempDir dir;
-  const std::string log = dir.file("m.log");
-  auto r = run_kickscope("sim --division B --players 4 --seed 3 --duration 20 --out '" + log + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::vector<uint8_t> joined = read_bytes(log);
+  std::vector<uint8_t> joined = simulated_log(dir.file("m.log"), "--division B --players 4 --seed 3 --duration 20");
+  ASSERT_FALSE(joined.empty());
   const std::vector<uint8_t> again = joined;
   joined.insert(joined.end(), again.begin() + 16, again.end());
   write_bytes(dir.file("joined.log"), joined);
+  testing::RunResult r;
   std::string once;
   for (const std::string name : {"m", "joined"}) {
     r = run_kickscope("import '" + dir.file(name + ".log") + "' --db '" + dir.file(name + ".db") + "'");
