@@ -8,6 +8,7 @@
 #include <cassert>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <exception>
 #include <filesystem>
@@ -19,6 +20,8 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
+#include <vector>
 
 #include "commands.h"
 #include "kickscope/analyzer/match_analyzer.h"
@@ -278,6 +281,88 @@ class DecodingReader {
 
 }  // namespace
 
+/// The tracked and offside samples of a finished analysis that waits for its turn to be stored (parallel import),
+/// in unnamed temporary files instead of memory: a 90-minute match has 1.2 million of them (about 60 MB), and
+/// `import -j N` holds up to N + 1 analyses. Adding never fails; a failure of the files is reported by replay().
+class SampleSpool {
+ public:
+  void add(const analysis::TrackedSample& s) {
+    put(tracked_,
+        TrackedRow{s.t_s, s.pos_m.x(), s.pos_m.y(), s.vel_mps.x(), s.vel_mps.y(), s.id, static_cast<int32_t>(s.team)});
+  }
+  void add(const analysis::OffsideSample& o) {
+    put(offside_, OffsideRow{o.t_s, o.line_x_m, static_cast<int32_t>(o.defending)});
+  }
+  /// Feeds every sample to `writer`, each kind in the order added, and frees the files; the first error of the
+  /// files or of the writer.
+  Status replay(analysis::MatchWriter& writer) {
+    if (failure_) return Error{"cannot keep the samples in a temporary file: " + *failure_};
+    Status st = drain<TrackedRow>(tracked_, [&](const TrackedRow& r) {
+      return writer.add_tracked(analysis::TrackedSample{r.t_s, static_cast<TeamColor>(r.team), r.id, Vec2(r.x_m, r.y_m),
+                                                        Vec2(r.vx_mps, r.vy_mps)});
+    });
+    if (!st) return st;
+    return drain<OffsideRow>(offside_, [&](const OffsideRow& r) {
+      return writer.add_offside(analysis::OffsideSample{r.t_s, static_cast<TeamColor>(r.defending), r.line_x_m});
+    });
+  }
+
+ private:
+  // The samples as plain rows: every value as it was (the doubles bit for bit).
+  struct TrackedRow {
+    double t_s, x_m, y_m, vx_mps, vy_mps;
+    uint32_t id;
+    int32_t team;
+  };
+  struct OffsideRow {
+    double t_s, line_x_m;
+    int32_t defending;
+  };
+  struct Closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  struct File {
+    std::unique_ptr<std::FILE, Closer> file;
+    uint64_t count = 0;
+  };
+
+  template <class Row>
+  void put(File& f, const Row& row) {
+    if (failure_) return;
+    if (!f.file) f.file.reset(std::tmpfile());
+    if (!f.file || std::fwrite(&row, sizeof row, 1, f.file.get()) != 1) {
+      failure_ = std::strerror(errno);
+      return;
+    }
+    ++f.count;
+  }
+
+  template <class Row, class Feed>
+  static Status drain(File& f, Feed&& feed) {
+    if (!f.file) return Ok{};
+    if (std::fflush(f.file.get()) != 0 || std::fseek(f.file.get(), 0, SEEK_SET) != 0) {
+      return Error{std::string("cannot read the samples back from a temporary file: ") + std::strerror(errno)};
+    }
+    std::vector<Row> chunk(4096);
+    for (uint64_t left = f.count; left > 0;) {
+      const size_t n = static_cast<size_t>(std::min<uint64_t>(left, chunk.size()));
+      if (std::fread(chunk.data(), sizeof(Row), n, f.file.get()) != n) {
+        return Error{"cannot read the samples back from a temporary file: it is shorter than written"};
+      }
+      for (size_t i = 0; i < n; ++i) {
+        if (Status st = feed(chunk[i]); !st) return st;
+      }
+      left -= n;
+    }
+    f.file.reset();
+    return Ok{};
+  }
+
+  File tracked_;
+  File offside_;
+  std::optional<std::string> failure_;
+};
+
 /// Reads one log and feeds its vision, referee and tracker records to a MatchAnalyzer, in log order (see
 /// DecodingReader for the threads). Undecodable records are skipped and reported in `problems`
 /// ("path:offset: message"); a log that cannot be opened is an error.
@@ -286,7 +371,7 @@ class DecodingReader {
 /// With `extras`, the same pass also feeds the referee statistics and the velocity tracking.
 Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
                                           std::vector<std::string>& problems, analysis::MatchWriter* writer,
-                                          LogExtras* extras, analysis::Sha256* file_digest) {
+                                          LogExtras* extras, analysis::Sha256* file_digest, SampleSpool* spool) {
   ssl_log::ReaderOptions options;
   if (file_digest != nullptr) {
     // A plain log is read on a thread of its own that also feeds the digest: the file is read once, and the
@@ -307,6 +392,9 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
       if (sink_error) return;
       if (Status st = writer->add_offside(o); !st) sink_error = st.error();
     });
+  } else if (spool != nullptr) {
+    analyzer.set_tracked_sink([spool](const analysis::TrackedSample& s) { spool->add(s); });
+    analyzer.set_offside_sink([spool](const analysis::OffsideSample& o) { spool->add(o); });
   }
   const bool threaded = !reader->compressed();
   DecodingReader decoded(path, std::move(*reader), config.tracking, extras != nullptr, threaded);
@@ -397,13 +485,15 @@ struct ImportJob {
   std::vector<std::string> problems;
   Result<analysis::MatchResult> result = Error{""};
   LogExtras extras;
+  std::unique_ptr<SampleSpool> samples;  ///< a parallel import's samples, until the match is stored
 };
 
-/// Analyses one log without a database (tracked samples stay in the result): the work of one thread.
+/// Analyses one log without a database (its samples wait in a spool): the work of one thread.
 std::unique_ptr<ImportJob> analyse_job(const std::string& path, const analysis::AnalysisConfig& config) {
   auto job = std::make_unique<ImportJob>();
   job->path = path;
-  job->result = analyze_log(path, config, job->problems, nullptr, &job->extras);
+  job->samples = std::make_unique<SampleSpool>();
+  job->result = analyze_log(path, config, job->problems, nullptr, &job->extras, nullptr, job->samples.get());
   if (job->result) job->digest = analysis::sha256_file(path);
   return job;
 }
@@ -460,6 +550,13 @@ std::optional<int> store_job(analysis::MatchDatabase& db, ImportJob& job, const 
     }
     return Ok{};
   };
+  if (job.samples) {
+    if (Status st = job.samples->replay(*writer); !st) {
+      std::fprintf(stderr, "%s: %s\n", f.c_str(), st.error().message.c_str());
+      return std::nullopt;
+    }
+    job.samples.reset();
+  }
   auto id = writer->finish(*job.result, store_extras);
   if (!id) {
     std::fprintf(stderr, "%s\n", id.error().message.c_str());
@@ -527,7 +624,7 @@ int cmd_import(const Args& args) {
     return rc;
   }
   // Parallel: up to `jobs` logs are analysed at once while the finished ones are stored in input order (SQLite
-  // has one writer), so at most `jobs` + 1 analyses are held in memory.
+  // has one writer), so at most `jobs` + 1 analyses are held; their samples wait in temporary files.
   std::vector<std::future<std::unique_ptr<ImportJob>>> pending(files.size());
   const auto launch = [&](size_t i) {
     if (i < files.size()) pending[i] = std::async(std::launch::async, analyse_job, files[i], config);

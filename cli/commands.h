@@ -29,11 +29,15 @@ struct LogExtras {
   VelocityCollector velocity;
 };
 
+class SampleSpool;
+
 /// Reads one log and feeds every record to the analysis (see cmd_import.cpp). With `file_digest`, a plain log's
-/// bytes are fed to it as they are read (from byte 0; fewer than the file's if the read stopped early).
+/// bytes are fed to it as they are read (from byte 0; fewer than the file's if the read stopped early). With
+/// `spool` (and no writer), the tracked and offside samples go there instead of into the result.
 Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
                                           std::vector<std::string>& problems, analysis::MatchWriter* writer,
-                                          LogExtras* extras, analysis::Sha256* file_digest = nullptr);
+                                          LogExtras* extras, analysis::Sha256* file_digest = nullptr,
+                                          SampleSpool* spool = nullptr);
 
 int cmd_analyze(const Args& args);
 int cmd_demo(const Args& args);

@@ -1,0 +1,68 @@
+// `kickscope import -j N` keeps each finished analysis's samples in a temporary file until its match is stored:
+// the tracked and offside samples it stores are those of a sequential (streaming) import, row for row.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <string>
+#include <vector>
+
+#include "support/run.h"
+#include "support/temp_dir.h"
+
+namespace kickscope::analysis {
+namespace {
+
+/// Every row of `sql` on the database at `path`, columns as text joined by '|'.
+std::vector<std::string> rows(const std::string& path, const char* sql) {
+  std::vector<std::string> out;
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << path;
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql, -1, &st, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    std::string row;
+    for (int c = 0; c < sqlite3_column_count(st); ++c) {
+      const unsigned char* t = sqlite3_column_text(st, c);
+      row += (c > 0 ? "|" : "") + std::string(t != nullptr ? reinterpret_cast<const char*>(t) : "NULL");
+    }
+    out.push_back(row);
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return out;
+}
+
+TEST(parallel_import, stores_the_samples_of_a_sequential_import_row_for_row) {
+  testing::TempDir dir;
+  std::string logs;
+  for (int i = 0; i < 3; ++i) {
+    const std::string log = dir.file("m" + std::to_string(i) + ".log");
+    const auto r = testing::run_kickscope("sim --division B --players 3 --seed " + std::to_string(60 + i) +
+                                          " --duration 20 --out '" + log + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    logs += " '" + log + "'";
+  }
+  for (const char* jobs : {"", " -j 2"}) {
+    const auto r = testing::run_kickscope(std::string("import") + jobs + logs + " --db '" +
+                                          dir.file(*jobs == 0 ? "seq.db" : "par.db") + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  // printf("%.17g") keeps every bit of a double, so equal text is equal values.
+  const char* tracked =
+      "SELECT match_id, printf('%.17g', t_s), object, robot_id, printf('%.17g|%.17g|%.17g|%.17g', x_m, y_m, vx_mps, "
+      "vy_mps) FROM tracked_samples ORDER BY rowid";
+  const char* offside =
+      "SELECT match_id, printf('%.17g', t_s), defending_team, printf('%.17g', line_x_m) FROM offside_samples "
+      "ORDER BY rowid";
+  for (const char* sql : {tracked, offside}) {
+    const auto a = rows(dir.file("seq.db"), sql);
+    const auto b = rows(dir.file("par.db"), sql);
+    EXPECT_GT(a.size(), 100u) << sql;
+    EXPECT_TRUE(a == b) << sql << ": " << a.size() << " rows sequentially, " << b.size() << " in parallel";
+  }
+  EXPECT_EQ(rows(dir.file("par.db"), "SELECT count(DISTINCT match_id) FROM tracked_samples"),
+            std::vector<std::string>{"3"});
+}
+
+}  // namespace
+}  // namespace kickscope::analysis
