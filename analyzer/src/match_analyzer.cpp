@@ -22,6 +22,14 @@ namespace {
 /// cameras are a frame period or two apart (16-33 ms at 60 Hz).
 constexpr double kMaxStepBackS = 0.25;
 
+/// How far `t_s` lies before `latest_s` when that is more than kMaxStepBackS (the clock went back: skip it);
+/// otherwise nothing, and `latest_s` moves on to `t_s` if that is later.
+std::optional<double> step_back(std::optional<double>& latest_s, double t_s) {
+  if (latest_s && *latest_s - t_s > kMaxStepBackS) return *latest_s - t_s;
+  latest_s = std::max(latest_s.value_or(t_s), t_s);
+  return std::nullopt;
+}
+
 /// One moment of the world: the ball estimate and the robots predicted to its time.
 struct Sample {
   uint64_t seq = 0;
@@ -166,13 +174,11 @@ struct MatchAnalyzer::Impl {
   std::optional<double> latest_detection_s;
   std::optional<double> latest_referee_s;  ///< packet time of the latest referee message analysed
   bool skip_step_back(double t_s, std::optional<double>& latest_s) {
-    if (latest_s && *latest_s - t_s > kMaxStepBackS) {
-      if (result.stats.frames_back_in_time++ == 0) result.stats.first_step_back_t_s = *latest_s;
-      result.stats.largest_step_back_s = std::max(result.stats.largest_step_back_s, *latest_s - t_s);
-      return true;
-    }
-    latest_s = std::max(latest_s.value_or(t_s), t_s);
-    return false;
+    const auto back_s = step_back(latest_s, t_s);
+    if (!back_s) return false;
+    if (result.stats.frames_back_in_time++ == 0) result.stats.first_step_back_t_s = *latest_s;
+    result.stats.largest_step_back_s = std::max(result.stats.largest_step_back_s, *back_s);
+    return true;
   }
   void evaluate_kicks(bool flush);
   /// False when the candidate is no kick (a bounce, a push, no kicker).
@@ -653,11 +659,10 @@ bool MatchAnalyzer::add_referee(const RefereeMessage& msg) {
   ++m.result.stats.referee_messages;
   // The referee's own clock (the game controller's machine, not the vision's) going back: skipped like frames
   // (see skip_step_back), or a joined log would count its scores and commands again.
-  if (m.latest_referee_s && *m.latest_referee_s - msg.packet_t_s > kMaxStepBackS) {
+  if (step_back(m.latest_referee_s, msg.packet_t_s)) {
     ++m.result.stats.referee_back_in_time;
     return false;
   }
-  m.latest_referee_s = std::max(m.latest_referee_s.value_or(msg.packet_t_s), msg.packet_t_s);
   m.raw.have_referee = true;
   const double t = m.gate.now_s().value_or(msg.packet_t_s);
   MatchInfo& info = m.result.info;

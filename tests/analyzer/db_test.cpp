@@ -11,6 +11,7 @@
 #include "kickscope/analyzer/match_db.h"
 #include "kickscope/analyzer/summary.h"
 #include "scenario.h"
+#include "support/sql_rows.h"
 
 namespace kickscope::analysis {
 namespace {
@@ -234,16 +235,10 @@ TEST_F(db_test, summary_tables) {
   EXPECT_EQ(missing.error().message, db_path() + ": no match with id 99");
 }
 
-/// The first column of the first row of `sql` on `db`, as text ("" without a row).
+/// The first row of `sql` on `db` as text ("" without a row).
 std::string query_text(sqlite3* db, const char* sql) {
-  sqlite3_stmt* st = nullptr;
-  std::string out;
-  if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW) {
-    const unsigned char* t = sqlite3_column_text(st, 0);
-    if (t != nullptr) out = reinterpret_cast<const char*>(t);
-  }
-  sqlite3_finalize(st);
-  return out;
+  const auto rows = kickscope::testing::sql_rows(db, sql);
+  return rows.empty() ? std::string() : rows.front();
 }
 
 struct SqliteCloser {

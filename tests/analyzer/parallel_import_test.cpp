@@ -7,27 +7,17 @@
 #include <vector>
 
 #include "support/run.h"
+#include "support/sql_rows.h"
 #include "support/temp_dir.h"
 
 namespace kickscope::analysis {
 namespace {
 
-/// Every row of `sql` on the database at `path`, columns as text joined by '|'.
+/// Every row of `sql` on the database at `path` (see testing::sql_rows).
 std::vector<std::string> rows(const std::string& path, const char* sql) {
-  std::vector<std::string> out;
   sqlite3* db = nullptr;
   EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << path;
-  sqlite3_stmt* st = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(db, sql, -1, &st, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-  while (sqlite3_step(st) == SQLITE_ROW) {
-    std::string row;
-    for (int c = 0; c < sqlite3_column_count(st); ++c) {
-      const unsigned char* t = sqlite3_column_text(st, c);
-      row += (c > 0 ? "|" : "") + std::string(t != nullptr ? reinterpret_cast<const char*>(t) : "NULL");
-    }
-    out.push_back(row);
-  }
-  sqlite3_finalize(st);
+  auto out = testing::sql_rows(db, sql);
   sqlite3_close(db);
   return out;
 }

@@ -17,12 +17,14 @@
 #include <vector>
 
 #include "support/run.h"
+#include "support/sql_rows.h"
 #include "support/temp_dir.h"
 
 namespace kickscope {
 namespace {
 
 using testing::run_kickscope;
+using testing::sql_rows;
 using testing::TempDir;
 using Clock = std::chrono::steady_clock;
 
@@ -75,29 +77,6 @@ SqlitePtr open_reader(const std::string& path, Access access = Access::kReadOnly
   return p;
 }
 
-/// Rows of `sql` as text, columns joined by '|'.
-std::vector<std::string> query(sqlite3* db, const std::string& sql) {
-  std::vector<std::string> rows;
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
-    ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db);
-    return rows;
-  }
-  int rc = 0;
-  while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
-    std::string row;
-    for (int c = 0; c < sqlite3_column_count(st); ++c) {
-      if (c > 0) row += '|';
-      const unsigned char* t = sqlite3_column_text(st, c);
-      row += t != nullptr ? reinterpret_cast<const char*>(t) : "NULL";
-    }
-    rows.push_back(row);
-  }
-  if (rc != SQLITE_DONE) ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db);
-  sqlite3_finalize(st);
-  return rows;
-}
-
 /// What the database holds per match file: the match row's analysis columns and the number of rows every table
 /// with a match_id column has for it. Equal fingerprints mean the same complete content.
 using Fingerprint = std::map<std::string, std::map<std::string, std::string>>;
@@ -110,20 +89,21 @@ Fingerprint fingerprint(sqlite3* db) {
     sqlite3* db;
     ~EndRead() { sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr); }
   } end_read{db};
-  if (query(db, "SELECT count(*) FROM sqlite_master WHERE name = 'matches'").at(0) == "0") return fp;  // no schema yet
-  const auto tables = query(db,
-                            "SELECT m.name FROM sqlite_master m WHERE m.type = 'table' AND EXISTS (SELECT 1 FROM "
-                            "pragma_table_info(m.name) WHERE name = 'match_id') ORDER BY m.name");
-  for (const auto& match : query(db,
-                                 "SELECT id, file_name, division, yellow_score, blue_score, duration_s FROM "
-                                 "matches ORDER BY id")) {
+  if (sql_rows(db, "SELECT count(*) FROM sqlite_master WHERE name = 'matches'").at(0) == "0")
+    return fp;  // no schema yet
+  const auto tables = sql_rows(db,
+                               "SELECT m.name FROM sqlite_master m WHERE m.type = 'table' AND EXISTS (SELECT 1 FROM "
+                               "pragma_table_info(m.name) WHERE name = 'match_id') ORDER BY m.name");
+  for (const auto& match : sql_rows(db,
+                                    "SELECT id, file_name, division, yellow_score, blue_score, duration_s FROM "
+                                    "matches ORDER BY id")) {
     const std::string id = match.substr(0, match.find('|'));
     const std::string rest = match.substr(match.find('|') + 1);
     const std::string file = rest.substr(0, rest.find('|'));
     auto& entry = fp[file];
     entry["matches"] = rest;
     for (const auto& t : tables) {
-      entry[t] = query(db, "SELECT count(*) FROM " + t + " WHERE match_id = " + id).at(0);
+      entry[t] = sql_rows(db, "SELECT count(*) FROM " + t + " WHERE match_id = " + id).at(0);
     }
   }
   return fp;
@@ -133,12 +113,12 @@ Fingerprint fingerprint(sqlite3* db) {
 Fingerprint checked_fingerprint(const std::string& path) {
   auto db = open_reader(path, Access::kQueryOnly);
   if (db == nullptr) return {};  // killed before the file was created
-  EXPECT_EQ(query(db.get(), "PRAGMA integrity_check"), std::vector<std::string>{"ok"}) << path;
-  const auto tables = query(db.get(),
-                            "SELECT m.name FROM sqlite_master m WHERE m.type = 'table' AND EXISTS (SELECT 1 FROM "
-                            "pragma_table_info(m.name) WHERE name = 'match_id')");
+  EXPECT_EQ(sql_rows(db.get(), "PRAGMA integrity_check"), std::vector<std::string>{"ok"}) << path;
+  const auto tables = sql_rows(db.get(),
+                               "SELECT m.name FROM sqlite_master m WHERE m.type = 'table' AND EXISTS (SELECT 1 FROM "
+                               "pragma_table_info(m.name) WHERE name = 'match_id')");
   for (const auto& t : tables) {
-    EXPECT_EQ(query(db.get(), "SELECT count(*) FROM " + t + " WHERE match_id NOT IN (SELECT id FROM matches)"),
+    EXPECT_EQ(sql_rows(db.get(), "SELECT count(*) FROM " + t + " WHERE match_id NOT IN (SELECT id FROM matches)"),
               std::vector<std::string>{"0"})
         << t << " has rows of no match";
   }
