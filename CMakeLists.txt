@@ -37,9 +37,19 @@ function(kickscope_warnings target)
 endfunction()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+# Protobuf and SQLite are linked from Debian's static archives (both -dev packages ship them): calls into them
+# then skip the PLT and the shared objects' interposable entry points. Measured on the import of a 30-minute
+# log (alternating binaries, 12 and 14 pairs): 7 % less CPU and 5 % less wall time, almost all of it SQLite's.
+set(Protobuf_USE_STATIC_LIBS ON)
 find_package(Protobuf REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_library(SQLITE3_STATIC_LIBRARY libsqlite3.a)
+if(SQLITE3_STATIC_LIBRARY)
+  set_target_properties(SQLite::SQLite3 PROPERTIES IMPORTED_LOCATION ${SQLITE3_STATIC_LIBRARY}
+                                                   INTERFACE_LINK_LIBRARIES "Threads::Threads;${CMAKE_DL_LIBS};m")
+endif()
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
@@ -58,7 +68,6 @@ foreach(module core imgproc)
   set_target_properties(OpenCV::${module} PROPERTIES IMPORTED_LOCATION ${OPENCV_${module}_LIBRARY}
                                                      INTERFACE_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR})
 endforeach()
-find_package(Threads REQUIRED)
 
 # One static library per folder from <folder>/src/*.cpp, public headers in <folder>/include/kickscope/<folder>/.
 function(kickscope_library name folder)

@@ -15,7 +15,7 @@ foreach(proto ${proto_files})
     VERBATIM)
 endforeach()
 add_library(kickscope_proto STATIC ${proto_srcs})
-target_link_libraries(kickscope_proto PUBLIC protobuf::libprotobuf)
+target_link_libraries(kickscope_proto PUBLIC protobuf::libprotobuf ZLIB::ZLIB)
 target_include_directories(kickscope_proto PUBLIC ${proto_out})
 
 kickscope_library(kickscope_importers importers DEPS kickscope_core)
