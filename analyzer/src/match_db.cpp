@@ -91,7 +91,7 @@ CREATE TABLE IF NOT EXISTS game_events (
   t_s REAL NOT NULL, type TEXT NOT NULL, by_team TEXT NOT NULL, by_bot INTEGER,
   x_m REAL, y_m REAL, kick_x_m REAL, kick_y_m REAL, speed_mps REAL, message TEXT);
 CREATE TABLE IF NOT EXISTS tracked_samples (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
+  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE DEFERRABLE INITIALLY DEFERRED,
   t_s REAL NOT NULL, object TEXT NOT NULL, robot_id INTEGER, x_m REAL NOT NULL, y_m REAL NOT NULL,
   vx_mps REAL NOT NULL, vy_mps REAL NOT NULL);
 CREATE INDEX IF NOT EXISTS touches_match ON touches(match_id, t_start_s);
@@ -119,15 +119,21 @@ constexpr int kBusyTimeoutMs = 60000;
 /// The matches.sha256 of a row whose digest is still being computed (never committed).
 constexpr std::string_view kPendingSha256 = "pending";
 
-constexpr const char* kInsertTracked = "INSERT INTO tracked_samples VALUES (?,?,?,?,?,?,?,?)";
+/// Tracked samples are inserted OR FAIL, and tracked_samples' foreign key is checked at the commit (DEFERRABLE
+/// INITIALLY DEFERRED): a multi-row INSERT that might abort half-way needs a statement journal, and SQLite then
+/// copies every page the statement touches for the first time into a temporary file (with 16 KiB pages about
+/// 750 MB of writes into /var/tmp for a 30-minute match, 45 000 pwrite calls). A failed insert still fails the
+/// match, whose transaction is rolled back. A database created before keeps its immediate foreign key, and with
+/// it the statement journal: the same rows, a little more time.
+constexpr const char* kInsertTracked = "INSERT OR FAIL INTO tracked_samples VALUES (?,?,?,?,?,?,?,?)";
 
 /// Rows per multi-row INSERT of tracked samples: one statement step per 64 rows costs about half the time of
 /// 64 single-row steps (the per-statement VDBE overhead dominates such narrow rows).
 constexpr int kTrackedRowsPerInsert = 64;
 
-/// "INSERT INTO tracked_samples VALUES (?,?,?,?,?,?,?,?),... " with `rows` rows.
+/// "INSERT OR FAIL INTO tracked_samples VALUES (?,?,?,?,?,?,?,?),... " with `rows` rows.
 std::string insert_tracked_sql(int rows) {
-  std::string sql = "INSERT INTO tracked_samples VALUES ";
+  std::string sql = "INSERT OR FAIL INTO tracked_samples VALUES ";
   for (int r = 0; r < rows; ++r) sql += r == 0 ? "(?,?,?,?,?,?,?,?)" : ",(?,?,?,?,?,?,?,?)";
   return sql;
 }

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <sys/inotify.h>
+#include <unistd.h>
+
 #include <cstdio>
 
 #include <filesystem>
@@ -298,6 +301,133 @@ TEST_F(db_test, a_wal_database_that_another_connection_reads_stays_wal_and_takes
   ASSERT_TRUE(db.ok()) << db.error().message;
   EXPECT_EQ(query_text(db->handle(), "PRAGMA journal_mode"), "delete") << "converted once nobody else has it open";
   EXPECT_EQ(count(*db, "matches"), 1);
+}
+
+namespace {
+
+/// `count` tracked samples of 23 objects at 10 Hz, as the analysis streams them.
+std::vector<TrackedSample> many_samples(int count) {
+  std::vector<TrackedSample> samples;
+  for (int i = 0; i < count; ++i) {
+    TrackedSample s;
+    s.t_s = 0.1 * (i / 23);
+    s.team = i % 23 == 22 ? TeamColor::kUnknown : (i % 23 < 11 ? TeamColor::kYellow : TeamColor::kBlue);
+    s.id = static_cast<uint32_t>(i % 11);
+    s.pos_m = Vec2(0.001 * i, -0.002 * i);
+    s.vel_mps = Vec2(1.0, 0.5);
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+/// Streams `samples` into a new match of `db` and finishes it.
+Result<int64_t> store_streamed(MatchDatabase& db, const std::vector<TrackedSample>& samples) {
+  MatchResult r = short_match();
+  r.tracked.clear();
+  auto w = db.begin_match(MatchSource{"a.log", "aaa", "0.1.0"});
+  if (!w.ok()) return w.error();
+  for (const auto& s : samples) {
+    if (Status st = w->add_tracked(s); !st.ok()) return st.error();
+  }
+  return w->finish(r);
+}
+
+/// Points SQLite's temporary files at an empty directory of its own while alive and counts the files created
+/// there (SQLite removes each right after opening it, so only inotify sees them).
+class TemporaryFileWatch {
+ public:
+  explicit TemporaryFileWatch(const fs::path& dir) : saved_(sqlite3_temp_directory), fd_(inotify_init1(IN_NONBLOCK)) {
+    fs::create_directories(dir);
+    sqlite3_temp_directory = sqlite3_mprintf("%s", dir.c_str());
+    EXPECT_GE(fd_, 0);
+    EXPECT_GE(inotify_add_watch(fd_, dir.c_str(), IN_CREATE), 0);
+  }
+  ~TemporaryFileWatch() {
+    sqlite3_free(sqlite3_temp_directory);
+    sqlite3_temp_directory = saved_;
+    ::close(fd_);
+  }
+  TemporaryFileWatch(const TemporaryFileWatch&) = delete;
+  TemporaryFileWatch& operator=(const TemporaryFileWatch&) = delete;
+
+  int created() const {
+    int n = 0;
+    alignas(inotify_event) char buf[4096];
+    for (ssize_t got; (got = ::read(fd_, buf, sizeof buf)) > 0;) {
+      for (ssize_t at = 0; at < got;) {
+        const auto* e = reinterpret_cast<const inotify_event*>(buf + at);
+        n += (e->mask & IN_CREATE) != 0 ? 1 : 0;
+        at += static_cast<ssize_t>(sizeof(inotify_event) + e->len);
+      }
+    }
+    return n;
+  }
+
+ private:
+  char* saved_;
+  int fd_;
+};
+
+}  // namespace
+
+TEST_F(db_test, streaming_a_matchs_samples_writes_no_temporary_file) {
+  // A multi-row INSERT that might abort half-way keeps a statement journal, which SQLite spills into a
+  // temporary file once a statement has touched 64 KiB of pages: about 750 MB of writes for a 30-minute match.
+  // The samples' inserts must not need one.
+  const auto samples = many_samples(50000);
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  const TemporaryFileWatch tmp(dir_ / "tmp");
+  auto id = store_streamed(*db, samples);
+  ASSERT_TRUE(id.ok()) << id.error().message;
+  EXPECT_EQ(count(*db, "tracked_samples"), 50000);
+  EXPECT_EQ(tmp.created(), 0) << "a statement journal was spilled";
+}
+
+TEST_F(db_test, a_database_whose_samples_have_an_immediate_foreign_key_takes_matches_as_before) {
+  // Databases created before session 7 check tracked_samples' foreign key at each statement, not at the commit.
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(db_path().c_str(), &raw), SQLITE_OK);
+    const std::unique_ptr<sqlite3, int (*)(sqlite3*)> old(raw, sqlite3_close);
+    ASSERT_EQ(
+        sqlite3_exec(raw,
+                     "CREATE TABLE matches (id INTEGER PRIMARY KEY, file_name TEXT NOT NULL, sha256 TEXT NOT NULL "
+                     "UNIQUE, division TEXT NOT NULL, yellow_team TEXT NOT NULL, blue_team TEXT NOT NULL, "
+                     "yellow_score INTEGER NOT NULL, blue_score INTEGER NOT NULL, t_start_s REAL NOT NULL, "
+                     "duration_s REAL NOT NULL, kickscope_version TEXT NOT NULL, imported_at TEXT NOT NULL "
+                     "DEFAULT (datetime('now')));"
+                     "CREATE TABLE tracked_samples (match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE "
+                     "CASCADE, t_s REAL NOT NULL, object TEXT NOT NULL, robot_id INTEGER, x_m REAL NOT NULL, "
+                     "y_m REAL NOT NULL, vx_mps REAL NOT NULL, vy_mps REAL NOT NULL);",
+                     nullptr, nullptr, nullptr),
+        SQLITE_OK);
+  }
+  const auto samples = many_samples(50000);
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  auto id = store_streamed(*db, samples);
+  ASSERT_TRUE(id.ok()) << id.error().message;
+  EXPECT_EQ(count(*db, "tracked_samples"), 50000);
+  EXPECT_EQ(query_text(db->handle(),
+                       "SELECT object || ' ' || robot_id || ' ' || x_m FROM tracked_samples "
+                       "WHERE rowid = 100"),
+            "yellow 0 0.099");
+  ASSERT_TRUE(db->exec("DELETE FROM matches").ok());
+  EXPECT_EQ(count(*db, "tracked_samples"), 0) << "the cascade still holds";
+}
+
+TEST_F(db_test, a_sample_of_no_match_fails_the_commit) {
+  // The foreign key is checked at the commit (DEFERRABLE INITIALLY DEFERRED), and still checked.
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  ASSERT_TRUE(db->exec("BEGIN").ok());
+  ASSERT_TRUE(db->exec("INSERT INTO tracked_samples VALUES (42, 0, 'ball', NULL, 0, 0, 0, 0)").ok());
+  const Status commit = db->exec("COMMIT");
+  ASSERT_FALSE(commit.ok());
+  EXPECT_NE(commit.error().message.find("FOREIGN KEY constraint failed"), std::string::npos) << commit.error().message;
+  (void)db->exec("ROLLBACK");
+  EXPECT_EQ(count(*db, "tracked_samples"), 0);
 }
 
 TEST_F(db_test, sha256_of_a_file) {
