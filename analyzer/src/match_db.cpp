@@ -91,9 +91,11 @@ CREATE TABLE IF NOT EXISTS game_events (
   t_s REAL NOT NULL, type TEXT NOT NULL, by_team TEXT NOT NULL, by_bot INTEGER,
   x_m REAL, y_m REAL, kick_x_m REAL, kick_y_m REAL, speed_mps REAL, message TEXT);
 CREATE TABLE IF NOT EXISTS tracked_samples (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE DEFERRABLE INITIALLY DEFERRED,
+  match_id INTEGER NOT NULL,
   t_s REAL NOT NULL, object TEXT NOT NULL, robot_id INTEGER, x_m REAL NOT NULL, y_m REAL NOT NULL,
   vx_mps REAL NOT NULL, vy_mps REAL NOT NULL);
+CREATE TRIGGER IF NOT EXISTS matches_delete_tracked_samples AFTER DELETE ON matches
+BEGIN DELETE FROM tracked_samples WHERE match_id = old.id; END;
 CREATE INDEX IF NOT EXISTS touches_match ON touches(match_id, t_start_s);
 CREATE INDEX IF NOT EXISTS shots_team_zone ON shots(match_id, team, zone);
 CREATE INDEX IF NOT EXISTS goals_team ON goals(match_id, team);
@@ -119,12 +121,16 @@ constexpr int kBusyTimeoutMs = 60000;
 /// The matches.sha256 of a row whose digest is still being computed (never committed).
 constexpr std::string_view kPendingSha256 = "pending";
 
-/// Tracked samples are inserted OR FAIL, and tracked_samples' foreign key is checked at the commit (DEFERRABLE
-/// INITIALLY DEFERRED): a multi-row INSERT that might abort half-way needs a statement journal, and SQLite then
-/// copies every page the statement touches for the first time into a temporary file (with 16 KiB pages about
-/// 750 MB of writes into /var/tmp for a 30-minute match, 45 000 pwrite calls). A failed insert still fails the
-/// match, whose transaction is rolled back. A database created before keeps its immediate foreign key, and with
-/// it the statement journal: the same rows, a little more time.
+/// tracked_samples goes with its match by a trigger (matches_delete_tracked_samples), not by a foreign key, and
+/// its rows are inserted OR FAIL. A foreign key costs twice: deleting a match's 414 000 samples (a re-import of a
+/// 30-minute match) takes 0.61 s with it against 0.29-0.37 s with the trigger (sqlite3 shell), since SQLite looks
+/// up the parent of every deleted child; and a multi-row INSERT that might abort half-way (an immediate foreign
+/// key, or NOT NULL with the default ABORT) needs a statement journal, into which SQLite copies every page the
+/// statement touches for the first time, spilling into a temporary file (with 16 KiB pages about 750 MB of writes
+/// into /var/tmp for a 30-minute match, 45 000 pwrite calls). A failed insert still fails the match, whose
+/// transaction is rolled back. A database created before keeps its foreign key, and with it the slower path:
+/// the same rows, more time. The trigger also holds for connections that leave foreign keys off (sqlite3's
+/// default).
 constexpr const char* kInsertTracked = "INSERT OR FAIL INTO tracked_samples VALUES (?,?,?,?,?,?,?,?)";
 
 /// Rows per multi-row INSERT of tracked samples: one statement step per 64 rows costs about half the time of

@@ -385,7 +385,7 @@ TEST_F(db_test, streaming_a_matchs_samples_writes_no_temporary_file) {
 }
 
 TEST_F(db_test, a_database_whose_samples_have_an_immediate_foreign_key_takes_matches_as_before) {
-  // Databases created before session 7 check tracked_samples' foreign key at each statement, not at the commit.
+  // Databases created before session 7 tie tracked_samples to matches by a foreign key, not by a trigger.
   {
     sqlite3* raw = nullptr;
     ASSERT_EQ(sqlite3_open(db_path().c_str(), &raw), SQLITE_OK);
@@ -417,17 +417,20 @@ TEST_F(db_test, a_database_whose_samples_have_an_immediate_foreign_key_takes_mat
   EXPECT_EQ(count(*db, "tracked_samples"), 0) << "the cascade still holds";
 }
 
-TEST_F(db_test, a_sample_of_no_match_fails_the_commit) {
-  // The foreign key is checked at the commit (DEFERRABLE INITIALLY DEFERRED), and still checked.
+TEST_F(db_test, deleting_a_match_deletes_its_samples_also_without_foreign_keys) {
+  // tracked_samples goes with its match by a trigger: also for a connection that leaves foreign keys off, as the
+  // sqlite3 shell does by default. Another match's samples stay.
   auto db = MatchDatabase::open(db_path());
   ASSERT_TRUE(db.ok()) << db.error().message;
-  ASSERT_TRUE(db->exec("BEGIN").ok());
-  ASSERT_TRUE(db->exec("INSERT INTO tracked_samples VALUES (42, 0, 'ball', NULL, 0, 0, 0, 0)").ok());
-  const Status commit = db->exec("COMMIT");
-  ASSERT_FALSE(commit.ok());
-  EXPECT_NE(commit.error().message.find("FOREIGN KEY constraint failed"), std::string::npos) << commit.error().message;
-  (void)db->exec("ROLLBACK");
-  EXPECT_EQ(count(*db, "tracked_samples"), 0);
+  ASSERT_TRUE(store_streamed(*db, many_samples(1000)).ok());
+  MatchResult other = short_match();
+  ASSERT_TRUE(db->store(MatchSource{"b.log", "bbb", "0.1.0"}, other).ok());
+  const int64_t other_samples = static_cast<int64_t>(other.tracked.size());
+  ASSERT_EQ(count(*db, "tracked_samples"), 1000 + other_samples);
+  ASSERT_TRUE(db->exec("PRAGMA foreign_keys=OFF").ok());
+  ASSERT_TRUE(db->exec("DELETE FROM matches WHERE sha256 = 'aaa'").ok());
+  EXPECT_EQ(count(*db, "tracked_samples"), other_samples);
+  EXPECT_EQ(*db->query_int("SELECT COUNT(*) FROM tracked_samples WHERE match_id NOT IN (SELECT id FROM matches)"), 0);
 }
 
 TEST_F(db_test, sha256_of_a_file) {
