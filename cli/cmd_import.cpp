@@ -458,7 +458,8 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
   for (auto& p : all) problems.push_back(std::move(p.message));
   if (sink_error) throw std::runtime_error(sink_error->message);  // the database failed: an environment failure
   analysis::MatchResult result = analyzer.finish();
-  // A clock that went back (see MatchAnalyzer): what was skipped. The referee has a clock of its own.
+  // A clock that went back, or single frames far ahead of it (see MatchAnalyzer): what was skipped. The referee
+  // has a clock of its own.
   const auto& st = result.stats;
   if (st.frames_back_in_time > 0) {
     char text[256];
@@ -468,6 +469,20 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
                   st.largest_step_back_s, st.first_step_back_t_s - result.info.t_first_s,
                   static_cast<unsigned long long>(st.frames_back_in_time));
     problems.push_back(path + text);
+  }
+  if (st.frames_far_ahead > 0) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  ": %llu frames lay far ahead of the log's clock (by up to %.1f s, first %.1f s into the log) and "
+                  "no frame after them followed: they were skipped as bad timestamps",
+                  static_cast<unsigned long long>(st.frames_far_ahead), st.largest_far_ahead_s,
+                  st.first_far_ahead_t_s - result.info.t_first_s);
+    problems.push_back(path + text);
+  }
+  if (st.referee_far_ahead > 0) {
+    problems.push_back(path + ": " + std::to_string(st.referee_far_ahead) +
+                       " referee messages lay far ahead of the referee's clock and no message after them followed: "
+                       "their content was used, their time was not");
   }
   if (st.referee_back_in_time > 0) {
     problems.push_back(path + ": the referee's clock went back: " + std::to_string(st.referee_back_in_time) +

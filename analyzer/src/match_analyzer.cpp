@@ -30,6 +30,22 @@ std::optional<double> step_back(std::optional<double>& latest_s, double t_s) {
   return std::nullopt;
 }
 
+/// How far a frame may lie after the latest analysed one of its kind and be analysed at once. A frame further
+/// ahead waits for the next frame of its kind (see AheadGuard).
+constexpr double kMaxAheadS = 0.25;
+
+/// Holds a frame that lies far after the latest one of its kind until the next frame of that kind says what it
+/// was. When the next frame follows the held one (the clock jumped: a tracker restarted after a pause, a gap in
+/// the log), both are analysed. When it does not (it follows the latest analysed frame instead), the held frame
+/// had a bad timestamp and is dropped. Analysed at once, a single frame with a time far in the future would
+/// move the clock forward, and every later frame would lie before it and be skipped as a step back.
+template <class Frame>
+struct AheadGuard {
+  std::optional<double> latest_s;  ///< the latest time of a frame let through
+  std::optional<Frame> held;
+  double held_s = 0.0;
+};
+
 /// One moment of the world: the ball estimate and the robots predicted to its time.
 struct Sample {
   uint64_t seq = 0;
@@ -173,6 +189,44 @@ struct MatchAnalyzer::Impl {
   std::optional<double> latest_tracked_s;
   std::optional<double> latest_detection_s;
   std::optional<double> latest_referee_s;  ///< packet time of the latest referee message analysed
+  AheadGuard<TrackedFrame> tracked_ahead;
+  AheadGuard<DetectionFrame> detection_ahead;
+  std::optional<double> referee_ahead_s;  ///< a referee packet time far ahead, waiting for the next to follow it
+  void count_far_ahead(double latest_s, double ahead_s) {
+    if (result.stats.frames_far_ahead++ == 0) result.stats.first_far_ahead_t_s = latest_s;
+    result.stats.largest_far_ahead_s = std::max(result.stats.largest_far_ahead_s, ahead_s);
+  }
+  /// Passes `frame` (at `t_s`) through `guard`: calls `analyse` for a held frame that `frame` confirms, and
+  /// returns whether `frame` is to be analysed now (false: it is held).
+  template <class Frame, class Analyse>
+  bool let_through(AheadGuard<Frame>& guard, const Frame& frame, double t_s, Analyse&& analyse) {
+    if (guard.held) {
+      if (t_s >= guard.held_s - kMaxStepBackS && t_s - guard.held_s <= kMaxAheadS) {
+        Frame held = std::move(*guard.held);
+        guard.held.reset();
+        guard.latest_s = guard.held_s;
+        analyse(held);
+      } else {
+        count_far_ahead(*guard.latest_s, guard.held_s - *guard.latest_s);
+        guard.held.reset();
+      }
+    }
+    if (guard.latest_s && t_s - *guard.latest_s > kMaxAheadS) {
+      guard.held = frame;
+      guard.held_s = t_s;
+      return false;
+    }
+    guard.latest_s = std::max(guard.latest_s.value_or(t_s), t_s);
+    return true;
+  }
+  /// A held frame that no later frame confirmed (the log ended): dropped.
+  template <class Frame>
+  void drop_held(AheadGuard<Frame>& guard) {
+    if (guard.held) count_far_ahead(*guard.latest_s, guard.held_s - *guard.latest_s);
+    guard.held.reset();
+  }
+  void analyse_tracked(const TrackedFrame& frame);
+  void analyse_detection(const DetectionFrame& frame);
   bool skip_step_back(double t_s, std::optional<double>& latest_s) {
     const auto back_s = step_back(latest_s, t_s);
     if (!back_s) return false;
@@ -601,6 +655,12 @@ void MatchAnalyzer::set_offside_sink(std::function<void(const OffsideSample&)> s
 void MatchAnalyzer::add_detection(const DetectionFrame& frame) {
   Impl& m = *impl_;
   ++m.result.stats.detection_frames;
+  const auto analyse = [&m](const DetectionFrame& f) { m.analyse_detection(f); };
+  if (m.let_through(m.detection_ahead, frame, frame.t_capture_s, analyse)) m.analyse_detection(frame);
+}
+
+void MatchAnalyzer::Impl::analyse_detection(const DetectionFrame& frame) {
+  Impl& m = *this;
   const double t = frame.t_capture_s;
   if (!m.gate.now_s()) m.result.info.t_first_s = t;
   const bool tracker_drives = m.gate.on_detection(t);
@@ -621,8 +681,15 @@ void MatchAnalyzer::add_detection(const DetectionFrame& frame) {
 void MatchAnalyzer::add_tracked(const TrackedFrame& frame) {
   Impl& m = *impl_;
   ++m.result.stats.tracked_frames;
+  if (!m.gate.in_use(frame)) return;  // not used, or not the tracker in use
+  const auto analyse = [&m](const TrackedFrame& f) { m.analyse_tracked(f); };
+  if (m.let_through(m.tracked_ahead, frame, frame.t_s, analyse)) m.analyse_tracked(frame);
+}
+
+void MatchAnalyzer::Impl::analyse_tracked(const TrackedFrame& frame) {
+  Impl& m = *this;
   const bool first = !m.gate.now_s();
-  if (!m.gate.on_tracked(frame)) return;  // not used, or not the tracker in use
+  m.gate.on_tracked(frame);
   const double t = frame.t_s;
   if (m.skip_step_back(t, m.latest_tracked_s)) return;
   if (first) m.result.info.t_first_s = t;
@@ -659,7 +726,16 @@ bool MatchAnalyzer::add_referee(const RefereeMessage& msg) {
   ++m.result.stats.referee_messages;
   // The referee's own clock (the game controller's machine, not the vision's) going back: skipped like frames
   // (see skip_step_back), or a joined log would count its scores and commands again.
-  if (step_back(m.latest_referee_s, msg.packet_t_s)) {
+  // A packet time far ahead is the referee's clock only once the next message follows it; until then the
+  // message is used and the clock stays (a single bad timestamp would make every later message a step back).
+  const bool far_ahead = m.latest_referee_s && msg.packet_t_s - *m.latest_referee_s > kMaxAheadS;
+  const bool confirms = m.referee_ahead_s && msg.packet_t_s >= *m.referee_ahead_s - kMaxStepBackS &&
+                        msg.packet_t_s - *m.referee_ahead_s <= kMaxAheadS;
+  if (m.referee_ahead_s && !confirms) ++m.result.stats.referee_far_ahead;
+  m.referee_ahead_s.reset();
+  if (far_ahead && !confirms) {
+    m.referee_ahead_s = msg.packet_t_s;
+  } else if (step_back(m.latest_referee_s, msg.packet_t_s)) {
     ++m.result.stats.referee_back_in_time;
     return false;
   }
@@ -724,6 +800,9 @@ bool MatchAnalyzer::add_referee(const RefereeMessage& msg) {
 
 MatchResult MatchAnalyzer::finish() {
   Impl& m = *impl_;
+  m.drop_held(m.tracked_ahead);
+  m.drop_held(m.detection_ahead);
+  if (m.referee_ahead_s) ++m.result.stats.referee_far_ahead;
   if (!m.window.empty()) {
     m.update_contact(m.window.back(), true);
     m.evaluate_kicks(true);

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "kickscope/importers/ssl_log.h"
+#include "kickscope/importers/ssl_messages.h"
 #include "support/run.h"
 #include "support/temp_dir.h"
 
@@ -138,6 +140,44 @@ TEST(import_cli_test, a_log_whose_clock_goes_back_is_analysed_up_to_the_step_and
   }
   EXPECT_FALSE(referee[0].empty());
   EXPECT_EQ(referee[1], referee[0]);
+}
+
+TEST(import_cli_test, a_camera_frame_with_a_time_far_in_the_future_is_skipped_and_named) {
+  // A simulated match (camera frames, no tracker) with one camera frame repeated right after itself, its time
+  // 1000 s ahead (a bad timestamp): the rest of the log is analysed as without it, and the import says what
+  // it skipped.
+  TempDir dir;
+  const std::vector<uint8_t> bytes =
+      simulated_log(dir.file("m.log"), "--division B --players 4 --seed 3 --duration 20");
+  ASSERT_FALSE(bytes.empty());
+  auto reader = ssl_log::LogReader::open_buffer("m.log", bytes);
+  ASSERT_TRUE(reader.ok()) << reader.error().message;
+  auto writer = ssl_log::LogWriter::create(dir.file("bad.log"));
+  ASSERT_TRUE(writer.ok()) << writer.error().message;
+  ssl_log::MessageDecoder decoder;
+  ssl_log::Record rec;
+  int frames = 0;
+  while (reader->next(rec)) {
+    ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, rec.payload).ok());
+    if (rec.type != ssl_log::kVision2014) continue;
+    VisionPacket packet;
+    ASSERT_TRUE(decoder.decode_vision(rec.payload, false, packet).ok());
+    if (!packet.detection || ++frames != 300) continue;
+    packet.detection->t_capture_s += 1000.0;
+    packet.detection->t_sent_s += 1000.0;
+    ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, ssl_log::encode_vision(packet)).ok());
+  }
+  ASSERT_GT(frames, 300);
+  ASSERT_TRUE(writer->finish().ok());
+  auto good = run_kickscope("import '" + dir.file("m.log") + "' --db '" + dir.file("m.db") + "'");
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  auto bad = run_kickscope("import '" + dir.file("bad.log") + "' --db '" + dir.file("bad.db") + "'");
+  EXPECT_EQ(bad.exit_code, 1) << bad.err;
+  EXPECT_NE(bad.err.find(dir.file("bad.log") + ": 1 frames lay far ahead of the log's clock (by up to 1000.0 s, "),
+            std::string::npos)
+      << bad.err;
+  EXPECT_EQ(bad.err.find("went back"), std::string::npos) << bad.err;
+  EXPECT_EQ(bad.out.substr(bad.out.find(": match")), good.out.substr(good.out.find(": match")));
 }
 
 TEST(import_cli_test, parallel_import_stores_the_same_matches_in_the_order_given) {

@@ -208,6 +208,15 @@ struct AnalysisStats {
   double largest_step_back_s = 0.0;
   /// Referee messages skipped because their packet time lay more than 0.25 s before the latest analysed one's.
   uint64_t referee_back_in_time = 0;
+  /// Tracker or detection frames skipped because they lay more than 0.25 s after the latest analysed one of
+  /// their kind and the next frame of that kind did not follow them (a single bad timestamp), the time of that
+  /// latest frame when it first happened, and the largest such jump.
+  uint64_t frames_far_ahead = 0;
+  double first_far_ahead_t_s = 0.0;
+  double largest_far_ahead_s = 0.0;
+  /// Referee messages whose packet time lay far ahead in the same way: their content was used, their time was
+  /// not taken as the referee's clock.
+  uint64_t referee_far_ahead = 0;
 };
 
 struct MatchResult {

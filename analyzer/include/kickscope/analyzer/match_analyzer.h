@@ -28,8 +28,9 @@ class TrackerGate {
   explicit TrackerGate(const TrackingConfig& config)
       : use_(config.use_tracker_packets), timeout_s_(config.tracker_timeout_s) {}
 
-  /// A tracked frame. Returns whether it comes from the tracker in use: the first source (name and uuid) seen.
-  bool on_tracked(const TrackedFrame& frame) {
+  /// Whether a tracked frame comes from the tracker in use: the first source (name and uuid) seen. Notes only
+  /// the source, not the frame's time.
+  bool in_use(const TrackedFrame& frame) {
     if (!use_) return false;
     const std::string_view name = frame.source_name ? std::string_view(*frame.source_name) : std::string_view();
     if (!have_source_) {
@@ -37,7 +38,11 @@ class TrackerGate {
       source_name_ = name;
       uuid_ = frame.uuid;
     }
-    if (name != source_name_ || frame.uuid != uuid_) return false;
+    return name == source_name_ && frame.uuid == uuid_;
+  }
+  /// A tracked frame. Returns whether it comes from the tracker in use (see in_use).
+  bool on_tracked(const TrackedFrame& frame) {
+    if (!in_use(frame)) return false;
     last_tracked_s_ = frame.t_s;
     now_s_ = std::max(now_s_.value_or(frame.t_s), frame.t_s);
     return true;
