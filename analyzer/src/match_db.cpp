@@ -106,6 +106,18 @@ CREATE INDEX IF NOT EXISTS game_events_match ON game_events(match_id, type);
 CREATE INDEX IF NOT EXISTS tracked_samples_match ON tracked_samples(match_id, t_s);
 )sql";
 
+/// SQLite's message for the last error of `db`, and for a lock that did not come free in time what holds it: in
+/// rollback-journal mode a commit (or a page spill) waits for every connection that is reading.
+std::string error_text(sqlite3* db) {
+  std::string text = sqlite3_errmsg(db);
+  if ((sqlite3_extended_errcode(db) & 0xff) == SQLITE_BUSY) {
+    text +=
+        " (another connection holds it: a read transaction left open, e.g. after BEGIN in a sqlite3 shell, or "
+        "another import that is committing; kickscope waits up to 60 s)";
+  }
+  return text;
+}
+
 std::string team_text(TeamColor t) {
   return std::string(to_string(t));
 }
@@ -356,7 +368,7 @@ class TrackedSampleWriter {
       changed_.notify_all();
       const bool tracked_ok = insert_tracked(single_.get(), multi_.get(), match_id_, batch.tracked);
       const bool ok = tracked_ok && insert_offside(offside_.get(), match_id_, batch.offside);
-      const std::string message = ok ? std::string() : sqlite3_errmsg(db_);
+      const std::string message = ok ? std::string() : error_text(db_);
       lock.lock();
       if (!ok) {
         error_ = Error{path_ + ": cannot store the match (" + (tracked_ok ? "offside_samples" : "tracked_samples") +
@@ -384,7 +396,7 @@ class TrackedSampleWriter {
 };
 
 Error MatchDatabase::sqlite_error(const std::string& what) const {
-  return Error{path_ + ": " + what + ": " + (db_ ? sqlite3_errmsg(db_.get()) : "no database")};
+  return Error{path_ + ": " + what + ": " + (db_ ? error_text(db_.get()) : std::string("no database"))};
 }
 
 Result<MatchDatabase> MatchDatabase::open(const std::string& path) {

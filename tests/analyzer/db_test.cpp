@@ -433,6 +433,27 @@ TEST_F(db_test, deleting_a_match_deletes_its_samples_also_without_foreign_keys) 
   EXPECT_EQ(*db->query_int("SELECT COUNT(*) FROM tracked_samples WHERE match_id NOT IN (SELECT id FROM matches)"), 0);
 }
 
+TEST_F(db_test, a_commit_that_a_reader_blocks_fails_with_a_message_saying_what_holds_the_lock) {
+  auto db = MatchDatabase::open(db_path());
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  ASSERT_TRUE(db->store(MatchSource{"a.log", "aaa", "0.1.0"}, short_match()).ok());
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(db_path().c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  const std::unique_ptr<sqlite3, int (*)(sqlite3*)> reader(raw, sqlite3_close);
+  ASSERT_EQ(sqlite3_exec(raw, "BEGIN; SELECT count(*) FROM matches", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_busy_timeout(db->handle(), 50);  // instead of 60 s
+  auto id = db->store(MatchSource{"b.log", "bbb", "0.1.0"}, short_match());
+  ASSERT_FALSE(id.ok());
+  EXPECT_EQ(id.error().message, db_path() +
+                                    ": cannot store the match (commit): database is locked (another connection holds "
+                                    "it: a read transaction left open, e.g. after BEGIN in a sqlite3 shell, or another "
+                                    "import that is committing; kickscope waits up to 60 s)");
+  ASSERT_EQ(sqlite3_exec(raw, "COMMIT", nullptr, nullptr, nullptr), SQLITE_OK);
+  EXPECT_EQ(count(*db, "matches"), 1) << "the failed match left nothing";
+  ASSERT_TRUE(db->store(MatchSource{"b.log", "bbb", "0.1.0"}, short_match()).ok()) << "and the next one goes in";
+  EXPECT_EQ(count(*db, "matches"), 2);
+}
+
 TEST_F(db_test, sha256_of_a_file) {
   const std::string path = (dir_ / "abc.txt").string();
   std::ofstream(path) << "abc";
