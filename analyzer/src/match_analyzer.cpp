@@ -185,8 +185,9 @@ struct MatchAnalyzer::Impl {
   // tracker whose clock was reset, two logs joined into one) is skipped and counted, as is every frame after
   // it until the clock has caught up; analysed, it would stop the window from trimming (memory would grow with
   // the rest of the log) and restart every robot track. Tracker frames and detections are compared with their
-  // own kind: a tracker on another machine may run a little ahead of the cameras.
-  std::optional<double> latest_tracked_s;
+  // own kind: a tracker on another machine may run a little ahead of the cameras. The tracker frames' clock is
+  // that of their AheadGuard (the latest time let through is the latest time analysed); detections have one of
+  // their own, since the raw path checks them only while the tracker does not drive.
   std::optional<double> latest_detection_s;
   std::optional<double> latest_referee_s;  ///< packet time of the latest referee message analysed
   AheadGuard<TrackedFrame> tracked_ahead;
@@ -691,7 +692,7 @@ void MatchAnalyzer::Impl::analyse_tracked(const TrackedFrame& frame) {
   const bool first = !m.gate.now_s();
   m.gate.on_tracked(frame);
   const double t = frame.t_s;
-  if (m.skip_step_back(t, m.latest_tracked_s)) return;
+  if (m.skip_step_back(t, m.tracked_ahead.latest_s)) return;
   if (first) m.result.info.t_first_s = t;
   m.result.info.t_last_s = std::max(m.result.info.t_last_s, t);
   if (frame.balls.empty()) return;
