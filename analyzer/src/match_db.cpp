@@ -106,18 +106,6 @@ CREATE INDEX IF NOT EXISTS game_events_match ON game_events(match_id, type);
 CREATE INDEX IF NOT EXISTS tracked_samples_match ON tracked_samples(match_id, t_s);
 )sql";
 
-/// SQLite's message for the last error of `db`, and for a lock that did not come free in time what holds it: in
-/// rollback-journal mode a commit (or a page spill) waits for every connection that is reading.
-std::string error_text(sqlite3* db) {
-  std::string text = sqlite3_errmsg(db);
-  if ((sqlite3_extended_errcode(db) & 0xff) == SQLITE_BUSY) {
-    text +=
-        " (another connection holds it: a read transaction left open, e.g. after BEGIN in a sqlite3 shell, or "
-        "another import that is committing; kickscope waits up to 60 s)";
-  }
-  return text;
-}
-
 std::string team_text(TeamColor t) {
   return std::string(to_string(t));
 }
@@ -129,6 +117,19 @@ constexpr const char* kCacheSize = "PRAGMA cache_size=-65536";
 /// How long a statement waits for another connection's lock: a commit waits for the readers that are reading
 /// (new ones wait for it), and an import for another process's import of a match to commit.
 constexpr int kBusyTimeoutMs = 60000;
+
+/// SQLite's message for the last error of `db`, and for a lock that did not come free in time what holds it: in
+/// rollback-journal mode a commit (or a page spill) waits for every connection that is reading.
+std::string error_text(sqlite3* db) {
+  std::string text = sqlite3_errmsg(db);
+  if ((sqlite3_extended_errcode(db) & 0xff) == SQLITE_BUSY) {
+    text +=
+        " (another connection holds it: a read transaction left open, e.g. after BEGIN in a sqlite3 shell, or "
+        "another import that is committing; kickscope waits up to " +
+        std::to_string(kBusyTimeoutMs / 1000) + " s)";
+  }
+  return text;
+}
 
 /// The matches.sha256 of a row whose digest is still being computed (never committed).
 constexpr std::string_view kPendingSha256 = "pending";
