@@ -682,6 +682,59 @@ MessageDecoder::~MessageDecoder() = default;
 MessageDecoder::MessageDecoder(MessageDecoder&&) noexcept = default;
 MessageDecoder& MessageDecoder::operator=(MessageDecoder&&) noexcept = default;
 
+namespace {
+
+/// A value the analysis computes with must be a number: one NaN position would turn every estimate it reaches
+/// into NaN (and a NaN cannot be stored). ssl-vision and the trackers never send one; a packet that has one is
+/// damaged and is rejected whole, like one that does not parse.
+Status finite(double v, const char* what) {
+  if (std::isfinite(v)) return Ok{};
+  return Error{std::string(what) + " is not a finite number (" + std::to_string(v) + ")"};
+}
+
+Status check_finite(const DetectionFrame& f) {
+  const std::string camera = "detection frame of camera " + std::to_string(f.camera_id) + ": ";
+  for (const auto& [v, what] : {std::pair{f.t_capture_s, "t_capture"}, std::pair{f.t_sent_s, "t_sent"}}) {
+    if (Status st = finite(v, what); !st) return Error{camera + st.error().message};
+  }
+  for (size_t i = 0; i < f.balls.size(); ++i) {
+    const auto& b = f.balls[i];
+    if (!std::isfinite(b.pos_m.x()) || !std::isfinite(b.pos_m.y()) || !std::isfinite(b.confidence) ||
+        (b.z_m && !std::isfinite(*b.z_m))) {
+      return Error{camera + "ball " + std::to_string(i) + " has a value that is not a finite number"};
+    }
+  }
+  for (const auto& r : f.robots) {
+    if (!std::isfinite(r.pos_m.x()) || !std::isfinite(r.pos_m.y()) || !std::isfinite(r.confidence) ||
+        (r.orientation_rad && !std::isfinite(*r.orientation_rad))) {
+      return Error{camera + std::string(to_string(r.team)) + " robot " + (r.id ? std::to_string(*r.id) : "?") +
+                   " has a value that is not a finite number"};
+    }
+  }
+  return Ok{};
+}
+
+Status check_finite(const TrackedFrame& f) {
+  if (Status st = finite(f.t_s, "tracked frame: timestamp"); !st) return st;
+  const auto all_finite = [](const auto& v) { return v.allFinite(); };
+  for (size_t i = 0; i < f.balls.size(); ++i) {
+    const auto& b = f.balls[i];
+    if (!all_finite(b.pos_m) || (b.vel_mps && !all_finite(*b.vel_mps))) {
+      return Error{"tracked frame: ball " + std::to_string(i) + " has a value that is not a finite number"};
+    }
+  }
+  for (const auto& r : f.robots) {
+    if (!all_finite(r.pos_m) || !std::isfinite(r.orientation_rad) || (r.vel_mps && !all_finite(*r.vel_mps)) ||
+        (r.vel_angular_radps && !std::isfinite(*r.vel_angular_radps))) {
+      return Error{"tracked frame: " + std::string(to_string(r.team)) + " robot " + std::to_string(r.id) +
+                   " has a value that is not a finite number"};
+    }
+  }
+  return Ok{};
+}
+
+}  // namespace
+
 Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool legacy, VisionPacket& out) {
   if (legacy) {
     auto& w = impl_->legacy_wrapper;
@@ -689,6 +742,7 @@ Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool lega
     if (w.has_detection()) {
       if (!out.detection) out.detection.emplace();
       detection_from_pb(w.detection(), *out.detection);
+      if (Status st = check_finite(*out.detection); !st) return st;
     } else {
       out.detection.reset();
     }
@@ -706,6 +760,7 @@ Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool lega
   if (w.has_detection()) {
     if (!out.detection) out.detection.emplace();
     detection_from_pb(w.detection(), *out.detection);
+    if (Status st = check_finite(*out.detection); !st) return st;
   } else {
     out.detection.reset();
   }
@@ -739,6 +794,7 @@ bool detection_object_is_valid(google::protobuf::io::CodedInputStream& in, uint3
       if (field < 8) seen |= 1u << field;
       uint32_t bits = 0;
       if (!in.ReadLittleEndian32(&bits)) return false;
+      if ((bits & 0x7f800000u) == 0x7f800000u) return false;  // NaN or infinite: the full decode names it
     } else if (wire == WireFormatLite::WIRETYPE_VARINT) {
       uint64_t v = 0;
       if (!in.ReadVarint64(&v)) return false;
@@ -781,6 +837,7 @@ Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload
           uint64_t bits = 0;
           ok = in.ReadLittleEndian64(&bits);
           const double v = WireFormatLite::DecodeDouble(bits);
+          ok = ok && std::isfinite(v);  // otherwise the full decode names it
           if (f2 == 2) {
             f.t_capture_s = v;
             seen |= 2u;
@@ -843,7 +900,7 @@ Status MessageDecoder::decode_referee(std::span<const uint8_t> payload, RefereeM
 Status MessageDecoder::decode_tracker(std::span<const uint8_t> payload, TrackedFrame& out) {
   if (auto s = parse(impl_->tracker, payload, "TrackerWrapperPacket"); !s) return s;
   tracker_from_pb(impl_->tracker, out);
-  return Ok{};
+  return check_finite(out);
 }
 
 Status MessageDecoder::decode_telemetry(std::span<const uint8_t> payload, std::vector<RobotTelemetry>& out) {

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "kickscope/importers/ssl_log.h"
@@ -142,17 +145,12 @@ TEST(import_cli_test, a_log_whose_clock_goes_back_is_analysed_up_to_the_step_and
   EXPECT_EQ(referee[1], referee[0]);
 }
 
-TEST(import_cli_test, a_camera_frame_with_a_time_far_in_the_future_is_skipped_and_named) {
-  // A simulated match (camera frames, no tracker) with one camera frame repeated right after itself, its time
-  // 1000 s ahead (a bad timestamp): the rest of the log is analysed as without it, and the import says what
-  // it skipped.
-  TempDir dir;
-  const std::vector<uint8_t> bytes =
-      simulated_log(dir.file("m.log"), "--division B --players 4 --seed 3 --duration 20");
-  ASSERT_FALSE(bytes.empty());
+/// Copies the log `bytes` to `path` with its 300th camera frame repeated right after itself, changed by `edit`.
+template <class Edit>
+void write_with_a_repeated_camera_frame(const std::vector<uint8_t>& bytes, const std::string& path, Edit&& edit) {
   auto reader = ssl_log::LogReader::open_buffer("m.log", bytes);
   ASSERT_TRUE(reader.ok()) << reader.error().message;
-  auto writer = ssl_log::LogWriter::create(dir.file("bad.log"));
+  auto writer = ssl_log::LogWriter::create(path);
   ASSERT_TRUE(writer.ok()) << writer.error().message;
   ssl_log::MessageDecoder decoder;
   ssl_log::Record rec;
@@ -163,12 +161,25 @@ TEST(import_cli_test, a_camera_frame_with_a_time_far_in_the_future_is_skipped_an
     VisionPacket packet;
     ASSERT_TRUE(decoder.decode_vision(rec.payload, false, packet).ok());
     if (!packet.detection || ++frames != 300) continue;
-    packet.detection->t_capture_s += 1000.0;
-    packet.detection->t_sent_s += 1000.0;
+    edit(*packet.detection);
     ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, ssl_log::encode_vision(packet)).ok());
   }
   ASSERT_GT(frames, 300);
   ASSERT_TRUE(writer->finish().ok());
+}
+
+TEST(import_cli_test, a_camera_frame_with_a_time_far_in_the_future_is_skipped_and_named) {
+  // A simulated match (camera frames, no tracker) with one camera frame repeated right after itself, its time
+  // 1000 s ahead (a bad timestamp): the rest of the log is analysed as without it, and the import says what
+  // it skipped.
+  TempDir dir;
+  const std::vector<uint8_t> bytes =
+      simulated_log(dir.file("m.log"), "--division B --players 4 --seed 3 --duration 20");
+  ASSERT_FALSE(bytes.empty());
+  write_with_a_repeated_camera_frame(bytes, dir.file("bad.log"), [](DetectionFrame& d) {
+    d.t_capture_s += 1000.0;
+    d.t_sent_s += 1000.0;
+  });
   auto good = run_kickscope("import '" + dir.file("m.log") + "' --db '" + dir.file("m.db") + "'");
   ASSERT_EQ(good.exit_code, 0) << good.err;
   auto bad = run_kickscope("import '" + dir.file("bad.log") + "' --db '" + dir.file("bad.db") + "'");
@@ -178,6 +189,32 @@ TEST(import_cli_test, a_camera_frame_with_a_time_far_in_the_future_is_skipped_an
       << bad.err;
   EXPECT_EQ(bad.err.find("went back"), std::string::npos) << bad.err;
   EXPECT_EQ(bad.out.substr(bad.out.find(": match")), good.out.substr(good.out.find(": match")));
+}
+
+TEST(import_cli_test, a_camera_frame_with_a_value_that_is_not_a_number_is_skipped_and_named) {
+  // One NaN time or position used to reach the estimates, and the import failed at storing a NaN
+  // ("NOT NULL constraint failed: tracked_samples.x_m", exit 4, nothing stored).
+  TempDir dir;
+  const std::vector<uint8_t> bytes =
+      simulated_log(dir.file("m.log"), "--division B --players 4 --seed 3 --duration 20");
+  ASSERT_FALSE(bytes.empty());
+  auto good = run_kickscope("import '" + dir.file("m.log") + "' --db '" + dir.file("m.db") + "'");
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto edits = {std::function<void(DetectionFrame&)>([nan](DetectionFrame& d) { d.t_capture_s = nan; }),
+                      std::function<void(DetectionFrame&)>([nan](DetectionFrame& d) {
+                        for (auto& r : d.robots) r.pos_m.x() = nan;
+                      })};
+  for (const auto& edit : edits) {
+    write_with_a_repeated_camera_frame(bytes, dir.file("bad.log"), edit);
+    std::filesystem::remove(dir.file("bad.db"));
+    auto bad = run_kickscope("import '" + dir.file("bad.log") + "' --db '" + dir.file("bad.db") + "'");
+    EXPECT_EQ(bad.exit_code, 1) << bad.err;
+    EXPECT_NE(bad.err.find(dir.file("bad.log") + ":"), std::string::npos) << bad.err;
+    EXPECT_NE(bad.err.find(": detection frame of camera "), std::string::npos) << bad.err;
+    EXPECT_NE(bad.err.find("not a finite number"), std::string::npos) << bad.err;
+    EXPECT_EQ(bad.out.substr(bad.out.find(": match")), good.out.substr(good.out.find(": match")));
+  }
 }
 
 TEST(import_cli_test, parallel_import_stores_the_same_matches_in_the_order_given) {

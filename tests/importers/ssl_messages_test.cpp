@@ -2,6 +2,8 @@
 // oneof numbers that differ from the type values, and the legacy geometry layout.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -400,6 +402,54 @@ TEST(ssl_messages_test, frame_only_vision_decoding_keeps_the_frame_and_drops_the
   EXPECT_EQ(encode_vision(gquick), encode_vision(gfull));
   ASSERT_TRUE(gquick.detection);
   EXPECT_EQ(gquick.detection->robots.size(), 3u);
+}
+
+TEST(ssl_messages_test, a_value_that_is_not_a_finite_number_rejects_the_packet_with_its_name) {
+  // One NaN position would make every estimate it reaches NaN, and a NaN cannot be stored: such a packet is
+  // damaged. The quick decoder hands it to the full one, so both say the same.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  MessageDecoder dec;
+  const auto expect_rejected = [&](const VisionPacket& p, const std::string& message) {
+    const std::string wire = encode_vision(p);
+    VisionPacket out;
+    const Status full = dec.decode_vision(bytes(wire), false, out);
+    ASSERT_FALSE(full.ok());
+    EXPECT_EQ(full.error().message, message);
+    const Status quick = dec.decode_vision_frame_only(bytes(wire), out);
+    ASSERT_FALSE(quick.ok());
+    EXPECT_EQ(quick.error().message, message);
+  };
+  VisionPacket p;
+  p.detection = sample_detection();
+  p.detection->t_capture_s = nan;
+  expect_rejected(p, "detection frame of camera " + std::to_string(p.detection->camera_id) +
+                         ": t_capture is not a finite number (nan)");
+  p.detection = sample_detection();
+  ASSERT_FALSE(p.detection->robots.empty());
+  p.detection->robots[0].pos_m.x() = std::numeric_limits<double>::infinity();
+  const RobotDetection& r = p.detection->robots[0];
+  expect_rejected(p, "detection frame of camera " + std::to_string(p.detection->camera_id) + ": " +
+                         std::string(to_string(r.team)) + " robot " + std::to_string(*r.id) +
+                         " has a value that is not a finite number");
+  p.detection = sample_detection();
+  ASSERT_FALSE(p.detection->balls.empty());
+  p.detection->balls[0].pos_m.y() = nan;
+  expect_rejected(p, "detection frame of camera " + std::to_string(p.detection->camera_id) +
+                         ": ball 0 has a value that is not a finite number");
+
+  TrackedFrame t;
+  t.uuid = "u-1";
+  t.t_s = 1782900000.5;
+  t.robots.push_back({TeamColor::kBlue, 7, Vec2(-1.0, nan), 1.5, std::nullopt, std::nullopt, std::nullopt});
+  TrackedFrame back;
+  Status st = dec.decode_tracker(bytes(encode_tracker(t)), back);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().message, "tracked frame: blue robot 7 has a value that is not a finite number");
+  t.robots.clear();
+  t.t_s = nan;
+  st = dec.decode_tracker(bytes(encode_tracker(t)), back);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().message, "tracked frame: timestamp is not a finite number (nan)");
 }
 
 TEST(ssl_messages_test, frame_only_vision_decoding_reports_what_the_full_decoder_reports) {
