@@ -684,12 +684,17 @@ MessageDecoder& MessageDecoder::operator=(MessageDecoder&&) noexcept = default;
 
 namespace {
 
-/// A value the analysis computes with must be a number: one NaN position would turn every estimate it reaches
-/// into NaN (and a NaN cannot be stored). ssl-vision and the trackers never send one; a packet that has one is
-/// damaged and is rejected whole, like one that does not parse.
+/// The times, positions, orientations, confidences and velocities of camera and tracker packets must be numbers:
+/// one NaN position would turn every estimate it reaches into NaN (and a NaN cannot be stored). ssl-vision and the
+/// trackers never send one; a packet that has one is damaged and is rejected whole, like one that does not parse.
 Status finite(double v, const char* what) {
   if (std::isfinite(v)) return Ok{};
   return Error{std::string(what) + " is not a finite number (" + std::to_string(v) + ")"};
+}
+
+/// A detected ball or robot: position, confidence and the optional height or orientation.
+bool detection_is_finite(const Vec2& pos_m, double confidence, const std::optional<double>& extra) {
+  return pos_m.allFinite() && std::isfinite(confidence) && (!extra || std::isfinite(*extra));
 }
 
 Status check_finite(const DetectionFrame& f) {
@@ -698,15 +703,12 @@ Status check_finite(const DetectionFrame& f) {
     if (Status st = finite(v, what); !st) return Error{camera + st.error().message};
   }
   for (size_t i = 0; i < f.balls.size(); ++i) {
-    const auto& b = f.balls[i];
-    if (!std::isfinite(b.pos_m.x()) || !std::isfinite(b.pos_m.y()) || !std::isfinite(b.confidence) ||
-        (b.z_m && !std::isfinite(*b.z_m))) {
+    if (!detection_is_finite(f.balls[i].pos_m, f.balls[i].confidence, f.balls[i].z_m)) {
       return Error{camera + "ball " + std::to_string(i) + " has a value that is not a finite number"};
     }
   }
   for (const auto& r : f.robots) {
-    if (!std::isfinite(r.pos_m.x()) || !std::isfinite(r.pos_m.y()) || !std::isfinite(r.confidence) ||
-        (r.orientation_rad && !std::isfinite(*r.orientation_rad))) {
+    if (!detection_is_finite(r.pos_m, r.confidence, r.orientation_rad)) {
       return Error{camera + std::string(to_string(r.team)) + " robot " + (r.id ? std::to_string(*r.id) : "?") +
                    " has a value that is not a finite number"};
     }
@@ -794,7 +796,7 @@ bool detection_object_is_valid(google::protobuf::io::CodedInputStream& in, uint3
       if (field < 8) seen |= 1u << field;
       uint32_t bits = 0;
       if (!in.ReadLittleEndian32(&bits)) return false;
-      if ((bits & 0x7f800000u) == 0x7f800000u) return false;  // NaN or infinite: the full decode names it
+      if ((bits & 0x7f800000u) == 0x7f800000u) return false;  // NaN or infinite: the full decoder judges it
     } else if (wire == WireFormatLite::WIRETYPE_VARINT) {
       uint64_t v = 0;
       if (!in.ReadVarint64(&v)) return false;
@@ -837,7 +839,7 @@ Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload
           uint64_t bits = 0;
           ok = in.ReadLittleEndian64(&bits);
           const double v = WireFormatLite::DecodeDouble(bits);
-          ok = ok && std::isfinite(v);  // otherwise the full decode names it
+          ok = ok && std::isfinite(v);  // NaN or infinite: the full decoder judges it
           if (f2 == 2) {
             f.t_capture_s = v;
             seen |= 2u;
