@@ -6,6 +6,7 @@
 #include <atomic>
 #include <boost/program_options.hpp>
 #include <cassert>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <cstring>
@@ -363,6 +364,18 @@ class SampleSpool {
   std::optional<std::string> failure_;
 };
 
+namespace {
+
+/// Seconds for a message: one decimal, or three digits and an exponent for a time far off (a bad timestamp can
+/// lie 1e300 s away, and 300 digits would bury the message).
+std::string seconds_text(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, std::abs(s) < 1e9 ? "%.1f" : "%.3g", s);
+  return text;
+}
+
+}  // namespace
+
 /// Reads one log and feeds its vision, referee and tracker records to a MatchAnalyzer, in log order (see
 /// DecodingReader for the threads). Undecodable records are skipped and reported in `problems`
 /// ("path:offset: message"); a log that cannot be opened is an error.
@@ -462,22 +475,16 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
   // has a clock of its own.
   const auto& st = result.stats;
   if (st.frames_back_in_time > 0) {
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  ": the log's clock went back (by up to %.1f s, first %.1f s into the log): %llu frames before the "
-                  "latest analysed one were skipped",
-                  st.largest_step_back_s, st.first_step_back_t_s - result.info.t_first_s,
-                  static_cast<unsigned long long>(st.frames_back_in_time));
-    problems.push_back(path + text);
+    problems.push_back(path + ": the log's clock went back (by up to " + seconds_text(st.largest_step_back_s) +
+                       " s, first " + seconds_text(st.first_step_back_t_s - result.info.t_first_s) +
+                       " s into the log): " + std::to_string(st.frames_back_in_time) +
+                       " frames before the latest analysed one were skipped");
   }
   if (st.frames_far_ahead > 0) {
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  ": %llu frames lay far ahead of the log's clock (by up to %.1f s, first %.1f s into the log) and "
-                  "no frame after them followed: they were skipped as bad timestamps",
-                  static_cast<unsigned long long>(st.frames_far_ahead), st.largest_far_ahead_s,
-                  st.first_far_ahead_t_s - result.info.t_first_s);
-    problems.push_back(path + text);
+    problems.push_back(path + ": " + std::to_string(st.frames_far_ahead) +
+                       " frames lay far ahead of the log's clock (by up to " + seconds_text(st.largest_far_ahead_s) +
+                       " s, first " + seconds_text(st.first_far_ahead_t_s - result.info.t_first_s) +
+                       " s into the log) and no frame after them followed: they were skipped as bad timestamps");
   }
   if (st.referee_far_ahead > 0) {
     problems.push_back(path + ": " + std::to_string(st.referee_far_ahead) +

@@ -189,6 +189,12 @@ TEST(import_cli_test, a_camera_frame_with_a_time_far_in_the_future_is_skipped_an
       << bad.err;
   EXPECT_EQ(bad.err.find("went back"), std::string::npos) << bad.err;
   EXPECT_EQ(bad.out.substr(bad.out.find(": match")), good.out.substr(good.out.find(": match")));
+  // A time 1e300 s away is written with an exponent; 300 digits would have cut the message short.
+  write_with_a_repeated_camera_frame(bytes, dir.file("far.log"), [](DetectionFrame& d) { d.t_capture_s = 1e300; });
+  auto far = run_kickscope("import '" + dir.file("far.log") + "' --db '" + dir.file("far.db") + "'");
+  EXPECT_EQ(far.exit_code, 1) << far.err;
+  EXPECT_NE(far.err.find("far ahead of the log's clock (by up to 1e+300 s, first "), std::string::npos) << far.err;
+  EXPECT_NE(far.err.find("they were skipped as bad timestamps\n"), std::string::npos) << far.err;
 }
 
 TEST(import_cli_test, a_camera_frame_with_a_value_that_is_not_a_number_is_skipped_and_named) {
