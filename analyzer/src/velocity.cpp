@@ -2,8 +2,16 @@
 #include "kickscope/analyzer/velocity.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <cassert>
 #include <cmath>
+#include <complex>
+#include <deque>
 #include <limits>
+#include <optional>
+
+#include <unsupported/Eigen/FFT>
 
 #include "kickscope/core/units.h"
 
@@ -40,8 +48,15 @@ std::vector<double> on_grid(std::span<const LocalVelocitySample> s, int axis, do
   return out;
 }
 
+/// Whether a series varies over the points of a correlation: its variance times the count (sum_sq - sum^2 / count)
+/// is more than 1e-9 of its sum of squares. Below that the one-pass variance is mostly rounding (it gave
+/// correlations of 1.2 on a near-constant overlap), and the series does not vary in any sense that matters.
+bool varies(double count_times_variance, double sum_sq) {
+  return count_times_variance > 1e-9 * sum_sq;
+}
+
 /// Normalised cross-correlation of ref[k] with meas[k + lag] over the points where both exist.
-double correlation(const std::vector<double>& ref, const std::vector<double>& meas, long lag) {
+double correlation(std::span<const double> ref, std::span<const double> meas, long lag) {
   double sr = 0, sm = 0, srr = 0, smm = 0, srm = 0;
   long count = 0;
   const long n = static_cast<long>(ref.size());
@@ -61,9 +76,169 @@ double correlation(const std::vector<double>& ref, const std::vector<double>& me
   const double cov = srm - sr * sm / c;
   const double vr = srr - sr * sr / c;
   const double vm = smm - sm * sm / c;
-  if (vr <= 0.0 || vm <= 0.0) return kNaN;
+  if (!varies(vr, srr) || !varies(vm, smm)) return kNaN;
   return cov / std::sqrt(vr * vm);
 }
+
+/// The normalised cross-correlation of `correlation` for every lag in [-max_lag, max_lag] (index lag + max_lag),
+/// from its six sums per lag: the count, and the sums of r, r^2, m, m^2 and r m, over the points where both
+/// exist. Each sum is a cross-correlation of two series that are zero where a value is missing. They are computed
+/// in blocks of nfft - 2 max_lag reference points against the measured points within max_lag of the block
+/// (overlap-save), with the spectra's products summed over the blocks and one inverse transform per sum:
+/// O(n log nfft) instead of the direct O(n max_lag). Where one side of a block is complete, its presence is the
+/// same box in every such block, so the other side's values and squares are summed over those blocks first (in the
+/// time domain for the squares) and transformed once: a complete block costs two transforms, not six. Accurate to
+/// rounding (about 1e-12 of the correlation).
+std::vector<double> correlations_in_frequency_domain(std::span<const double> ref, std::span<const double> meas,
+                                                     long max_lag) {
+  using Complex = std::complex<double>;
+  using Spectrum = std::vector<Complex>;
+  const size_t n = ref.size();
+  const auto lags = static_cast<size_t>(2 * max_lag + 1);
+  const auto m_lag = static_cast<size_t>(max_lag);
+  size_t nfft = std::bit_ceil(std::max<size_t>(4 * lags, 64));
+  if (n + lags - 1 < nfft) nfft = std::bit_ceil(std::max<size_t>(n + lags - 1, 16));  // one block holds it all
+  const size_t block = nfft - (lags - 1);
+  const size_t window = block + lags - 1;  // measured points a block's reference points meet
+  const size_t bins = nfft / 2 + 1;
+
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  const auto transform = [&](const std::vector<double>& x) {
+    Spectrum f;
+    fft.fwd(f, x);
+    return f;
+  };
+  const auto box = [&](size_t len) {
+    std::vector<double> x(nfft, 0.0);
+    std::fill_n(x.begin(), len, 1.0);
+    return transform(x);
+  };
+  const Spectrum ref_box = box(block), meas_box = box(window);
+  const auto mac = [&](Spectrum& acc, const Spectrum& x, const Spectrum& y) {
+    for (size_t k = 0; k < bins; ++k) acc[k] += std::conj(x[k]) * y[k];
+  };
+
+  Spectrum rm(bins), r(bins), rr(bins), m(bins), mm(bins), count(bins);
+  // Sums over the blocks whose other side is complete: spectra of r and m, squares in the time domain.
+  Spectrum r_full_meas(bins), m_full_ref(bins);
+  std::vector<double> rr_full_meas(nfft, 0.0), mm_full_ref(nfft, 0.0);
+  double blocks_both_full = 0.0;
+
+  std::vector<double> r0(nfft), r2(nfft), wr(nfft), m0(nfft), m2(nfft), wm(nfft);
+  for (size_t start = 0; start < n; start += block) {
+    bool ref_full = true, meas_full = true;
+    for (size_t j = 0; j < nfft; ++j) {
+      const double x = j < block && start + j < n ? ref[start + j] : kNaN;
+      const bool have = !std::isnan(x);
+      ref_full = ref_full && (have || j >= block);
+      r0[j] = have ? x : 0.0;
+      r2[j] = have ? x * x : 0.0;
+      wr[j] = have ? 1.0 : 0.0;
+      // meas[start - max_lag + j]: the block's points and max_lag on either side.
+      const bool in = j < window && start + j >= m_lag && start + j - m_lag < n;
+      const double y = in ? meas[start + j - m_lag] : kNaN;
+      const bool have_m = !std::isnan(y);
+      meas_full = meas_full && (have_m || j >= window);
+      m0[j] = have_m ? y : 0.0;
+      m2[j] = have_m ? y * y : 0.0;
+      wm[j] = have_m ? 1.0 : 0.0;
+    }
+    const Spectrum fr = transform(r0), fm = transform(m0);
+    mac(rm, fr, fm);
+    const Spectrum fwr = ref_full ? Spectrum() : transform(wr);
+    const Spectrum fwm = meas_full ? Spectrum() : transform(wm);
+    if (meas_full) {
+      for (size_t k = 0; k < bins; ++k) r_full_meas[k] += fr[k];
+      for (size_t j = 0; j < nfft; ++j) rr_full_meas[j] += r2[j];
+    } else {
+      mac(r, fr, fwm);
+      mac(rr, transform(r2), fwm);
+    }
+    if (ref_full) {
+      for (size_t k = 0; k < bins; ++k) m_full_ref[k] += fm[k];
+      for (size_t j = 0; j < nfft; ++j) mm_full_ref[j] += m2[j];
+    } else {
+      mac(m, fwr, fm);
+      mac(mm, fwr, transform(m2));
+    }
+    if (ref_full && meas_full) {
+      blocks_both_full += 1.0;
+    } else {
+      mac(count, ref_full ? ref_box : fwr, meas_full ? meas_box : fwm);
+    }
+  }
+  mac(r, r_full_meas, meas_box);
+  mac(rr, transform(rr_full_meas), meas_box);
+  mac(m, ref_box, m_full_ref);
+  mac(mm, ref_box, transform(mm_full_ref));
+  for (size_t k = 0; k < bins; ++k) count[k] += blocks_both_full * std::conj(ref_box[k]) * meas_box[k];
+
+  const auto inverse = [&](const Spectrum& f) {
+    std::vector<double> x;
+    fft.inv(x, f, static_cast<Eigen::Index>(nfft));
+    return x;
+  };
+  const std::vector<double> s_rm = inverse(rm), s_r = inverse(r), s_rr = inverse(rr), s_m = inverse(m),
+                            s_mm = inverse(mm), s_count = inverse(count);
+  std::vector<double> out(lags, kNaN);
+  for (size_t d = 0; d < lags; ++d) {
+    const double c = std::round(s_count[d]);
+    if (c < 3.0) continue;
+    const double cov = s_rm[d] - s_r[d] * s_m[d] / c;
+    const double vr = s_rr[d] - s_r[d] * s_r[d] / c;
+    const double vm = s_mm[d] - s_m[d] * s_m[d] / c;
+    if (!varies(vr, s_rr[d]) || !varies(vm, s_mm[d])) continue;
+    out[d] = cov / std::sqrt(vr * vm);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<LagPeak> correlation_peak(std::span<const double> ref, std::span<const double> meas, long max_lag) {
+  assert(ref.size() == meas.size() && max_lag >= 0);
+  // The frequency-domain correlations pick the candidates: every lag within kCandidateMargin of their maximum
+  // (100 times their error, at least) gets its direct value, so the peak is the direct search's.
+  constexpr double kCandidateMargin = 1e-6;
+  const auto lags = static_cast<size_t>(2 * max_lag + 1);
+  std::vector<double> exact(lags, kNaN);
+  std::vector<bool> known(lags, false);
+  const auto direct = [&](long lag) {
+    const auto i = static_cast<size_t>(lag + max_lag);
+    if (!known[i]) {
+      exact[i] = correlation(ref, meas, lag);
+      known[i] = true;
+    }
+    return exact[i];
+  };
+  const std::vector<double> approx = correlations_in_frequency_domain(ref, meas, max_lag);
+  double approx_best = kNaN;
+  for (double c : approx) {
+    if (!std::isnan(c) && !(c <= approx_best)) approx_best = c;
+  }
+  std::optional<LagPeak> peak;
+  for (long lag = -max_lag; lag <= max_lag; ++lag) {
+    const double c = approx[static_cast<size_t>(lag + max_lag)];
+    // Without any approximate value (every lag degenerate), every lag is a candidate.
+    if (!std::isnan(approx_best) && !(c >= approx_best - kCandidateMargin)) continue;
+    const double e = direct(lag);
+    if (!std::isnan(e) && (!peak || e > peak->at)) peak = LagPeak{lag, e, kNaN, kNaN};
+  }
+  if (!peak && !std::isnan(approx_best)) {
+    // The approximation saw variation the direct sums do not (a near-constant overlap): search directly.
+    for (long lag = -max_lag; lag <= max_lag; ++lag) {
+      const double e = direct(lag);
+      if (!std::isnan(e) && (!peak || e > peak->at)) peak = LagPeak{lag, e, kNaN, kNaN};
+    }
+  }
+  if (!peak) return std::nullopt;
+  if (peak->lag > -max_lag) peak->before = direct(peak->lag - 1);
+  if (peak->lag < max_lag) peak->after = direct(peak->lag + 1);
+  return peak;
+}
+
+namespace {
 
 double rmse_at(const std::vector<double>& ref, const std::vector<double>& meas, double lag_samples) {
   // Reference delayed by a fractional lag: ref(t - lag) against meas(t).
@@ -90,25 +265,41 @@ struct Plateau {
   double level = 0.0;
 };
 
+/// Maximal runs of at least min_len points whose range is within 2 tol, found greedily from the left: from each
+/// start the run extends as far as it can; a long enough run is kept and the scan goes on after it, else it goes
+/// on at the next point. The run's end never moves back as its start moves on, so the minimum and maximum of the
+/// run are kept in monotonic queues: O(n), where extending from every start again was O(n min_len).
 std::vector<Plateau> plateaus(const std::vector<double>& r, double tol, size_t min_len) {
   std::vector<Plateau> out;
-  size_t i = 0;
+  std::deque<size_t> lo, hi;  // indices into the run [i, j) of increasing minima and decreasing maxima
+  const auto push = [&](size_t k) {
+    while (!lo.empty() && r[lo.back()] >= r[k]) lo.pop_back();
+    lo.push_back(k);
+    while (!hi.empty() && r[hi.back()] <= r[k]) hi.pop_back();
+    hi.push_back(k);
+  };
+  size_t i = 0, j = 0;
   while (i < r.size()) {
     if (std::isnan(r[i])) {
       ++i;
       continue;
     }
-    double lo = r[i], hi = r[i];
-    size_t j = i + 1;
-    while (j < r.size() && !std::isnan(r[j]) && std::max(hi, r[j]) - std::min(lo, r[j]) <= 2.0 * tol) {
-      lo = std::min(lo, r[j]);
-      hi = std::max(hi, r[j]);
-      ++j;
+    if (j <= i) {
+      lo.clear();
+      hi.clear();
+      push(i);
+      j = i + 1;
+    }
+    while (j < r.size() && !std::isnan(r[j]) &&
+           std::max(r[hi.front()], r[j]) - std::min(r[lo.front()], r[j]) <= 2.0 * tol) {
+      push(j++);
     }
     if (j - i >= min_len) {
-      out.push_back({i, j, 0.5 * (lo + hi)});
+      out.push_back({i, j, 0.5 * (r[lo.front()] + r[hi.front()])});
       i = j;
     } else {
+      if (lo.front() == i) lo.pop_front();
+      if (hi.front() == i) hi.pop_front();
       ++i;
     }
   }
@@ -191,16 +382,19 @@ TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
     const std::vector<double> ref = on_grid(reference, a, t0, dt, n, options.max_gap_s);
     const std::vector<double> meas = on_grid(measured, a, t0, dt, n, options.max_gap_s);
     AxisMetrics& m = report.axes[static_cast<size_t>(a)];
-    double sum2 = 0, sr = 0, srr = 0;
+    double sum2 = 0, sr = 0, srr = 0, max_abs = 0;
+    int64_t samples = 0;
     for (size_t k = 0; k < n; ++k) {
       if (std::isnan(ref[k]) || std::isnan(meas[k])) continue;
       const double e = meas[k] - ref[k];
       sum2 += e * e;
-      m.max_abs_error = std::max(m.max_abs_error, std::abs(e));
+      max_abs = std::max(max_abs, std::abs(e));
       sr += ref[k];
       srr += ref[k] * ref[k];
-      ++m.samples;
+      ++samples;
     }
+    m.max_abs_error = max_abs;
+    m.samples = samples;
     if (m.samples == 0) continue;
     const double c = static_cast<double>(m.samples);
     m.rmse = std::sqrt(sum2 / c);
@@ -209,30 +403,15 @@ TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
     m.peak_correlation = kNaN;
     m.rmse_aligned = m.rmse;
     if (ref_sigma >= options.min_variation * scale) {
-      long best = 0;
-      double best_c = -2.0;
-      std::vector<double> corr(static_cast<size_t>(2 * max_lag + 1), kNaN);
-      for (long lag = -max_lag; lag <= max_lag; ++lag) {
-        const double cc = correlation(ref, meas, lag);
-        corr[static_cast<size_t>(lag + max_lag)] = cc;
-        if (!std::isnan(cc) && cc > best_c) {
-          best_c = cc;
-          best = lag;
-        }
-      }
-      if (best_c > -2.0) {
+      if (const auto peak = correlation_peak(ref, meas, max_lag)) {
         // Parabolic refinement through the peak and its neighbours.
         double frac = 0.0;
-        if (best > -max_lag && best < max_lag) {
-          const double y0 = corr[static_cast<size_t>(best - 1 + max_lag)];
-          const double y1 = best_c;
-          const double y2 = corr[static_cast<size_t>(best + 1 + max_lag)];
-          const double den = y0 - 2.0 * y1 + y2;
-          if (!std::isnan(y0) && !std::isnan(y2) && den < 0.0) frac = std::clamp(0.5 * (y0 - y2) / den, -0.5, 0.5);
-        }
-        const double lag_samples = static_cast<double>(best) + frac;
+        const double y0 = peak->before, y1 = peak->at, y2 = peak->after;
+        const double den = y0 - 2.0 * y1 + y2;
+        if (!std::isnan(y0) && !std::isnan(y2) && den < 0.0) frac = std::clamp(0.5 * (y0 - y2) / den, -0.5, 0.5);
+        const double lag_samples = static_cast<double>(peak->lag) + frac;
         m.latency_s = lag_samples * dt;
-        m.peak_correlation = best_c;
+        m.peak_correlation = peak->at;
         m.rmse_aligned = rmse_at(ref, meas, lag_samples);
       }
     }

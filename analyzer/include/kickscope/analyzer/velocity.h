@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -76,6 +78,21 @@ struct TrackingReport {
   std::array<AxisMetrics, 3> axes{};
   std::vector<StepSegment> segments;  ///< in time order, all axes
 };
+
+/// The peak of the normalised cross-correlation of ref[k] with meas[k + lag] (both on one time grid, NaN where a
+/// series has no value; Pearson's r over the points where both exist, NaN with fewer than 3 of them or where a
+/// series does not vary there: its variance within 1e-9 of its mean square).
+struct LagPeak {
+  long lag = 0;     ///< in grid steps, |lag| <= max_lag; the first (most negative) of equal maxima
+  double at = 0.0;  ///< the correlation at lag
+  /// At lag - 1 and lag + 1; NaN outside [-max_lag, max_lag] or where undefined.
+  double before = std::numeric_limits<double>::quiet_NaN();
+  double after = std::numeric_limits<double>::quiet_NaN();
+};
+/// The lag in [-max_lag, max_lag] with the largest correlation, exactly as a direct search over every lag finds
+/// it, in O(n log max_lag) (the sums of every lag in the frequency domain, then the direct value of the few lags
+/// they cannot tell apart); nullopt if no lag has a correlation. `ref` and `meas` have the same length.
+std::optional<LagPeak> correlation_peak(std::span<const double> ref, std::span<const double> meas, long max_lag);
 
 /// Compares `measured` with `reference` (both sorted by time). Segments come from the reference's levels.
 TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
