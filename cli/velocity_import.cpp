@@ -1,9 +1,18 @@
 // Velocity tracking during import (see velocity_import.h).
 #include "velocity_import.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <condition_variable>
+#include <cstring>
+#include <functional>
+#include <mutex>
+#include <new>
 #include <string>
+#include <thread>
 
 #include <sqlite3.h>
 
@@ -33,14 +42,87 @@ std::optional<Vec3> at(const std::vector<analysis::LocalVelocitySample>& s, doub
   return a.vel + w * (b.vel - a.vel);
 }
 
+/// Command, vision-measured and firmware velocity at one time (vision and firmware where known).
+struct PlotRow {
+  double t_s = 0.0;
+  Vec3 command = Vec3::Zero();
+  std::optional<Vec3> vision, firmware;
+};
+
+// Time series for the report's plots: command, vision-measured and firmware velocities every kSampleDt_s.
+std::vector<PlotRow> plot_samples(const std::vector<analysis::LocalVelocitySample>& command,
+                                  const std::vector<analysis::LocalVelocitySample>& firmware,
+                                  const std::vector<analysis::LocalVelocitySample>& measured) {
+  constexpr double kSampleDt_s = 0.05;
+  constexpr double kMaxGap_s = 0.1;
+  std::vector<PlotRow> out;
+  double next_t = command.front().t_s;
+  // Firmware estimates are either in every telemetry sample (then index-aligned with the commands) or in none.
+  const bool has_firmware = firmware.size() == command.size();
+  for (size_t i = 0; i < command.size(); ++i) {
+    const double t = command[i].t_s;
+    if (t < next_t) continue;
+    next_t = t + kSampleDt_s;
+    PlotRow row;
+    row.t_s = t;
+    row.command = command[i].vel;
+    row.vision = at(measured, t, kMaxGap_s);
+    if (has_firmware) row.firmware = firmware[i].vel;
+    out.push_back(row);
+  }
+  return out;
+}
+
 }  // namespace
+
+std::optional<uint64_t> VelocityCollector::SpoolFile::append(std::span<const Row> rows) {
+  if (failure_) return std::nullopt;
+  if (!file_) file_.reset(std::tmpfile());
+  const size_t bytes = rows.size_bytes();
+  if (!file_ ||
+      ::pwrite(::fileno(file_.get()), rows.data(), bytes, static_cast<off_t>(size_)) != static_cast<ssize_t>(bytes)) {
+    failure_ = errno != 0 ? std::strerror(errno) : "short write";
+    return std::nullopt;
+  }
+  const uint64_t at = size_;
+  size_ += bytes;
+  return at;
+}
+
+bool VelocityCollector::SpoolFile::read(uint64_t offset, std::span<Row> rows) const {
+  const size_t bytes = rows.size_bytes();
+  return file_ &&
+         ::pread(::fileno(file_.get()), rows.data(), bytes, static_cast<off_t>(offset)) == static_cast<ssize_t>(bytes);
+}
+
+void VelocityCollector::Series::push_back(const Row& row, SpoolFile& file) {
+  // A full chunk goes to the file before the next row, so the last row stays in memory for back().
+  if (chunk_.size() == kChunkRecords) {
+    if (auto at = file.append(chunk_)) offsets_.push_back(*at);
+    chunk_.clear();
+  }
+  if (chunk_.capacity() == 0) chunk_.reserve(kChunkRecords);
+  chunk_.push_back(row);
+}
+
+bool VelocityCollector::Series::for_each(const SpoolFile& file, const std::function<void(const Row&)>& f) const {
+  std::vector<Row> chunk(kChunkRecords);
+  for (uint64_t offset : offsets_) {
+    if (!file.read(offset, chunk)) return false;
+    for (const Row& row : chunk) f(row);
+  }
+  for (const Row& row : chunk_) f(row);
+  return true;
+}
 
 void VelocityCollector::add_telemetry(std::span<const RobotTelemetry> samples) {
   has_telemetry_ = has_telemetry_ || !samples.empty();
   for (const auto& s : samples) {
     auto& r = robots_[{static_cast<int>(s.team), s.id}];
-    r.command.push_back({s.t_s, s.cmd_local_vel});
-    if (s.est_local_vel) r.firmware.push_back({s.t_s, *s.est_local_vel});
+    r.command.push_back({s.t_s, s.cmd_local_vel.x(), s.cmd_local_vel.y(), s.cmd_local_vel.z()}, *file_);
+    if (s.est_local_vel) {
+      r.firmware.push_back({s.t_s, s.est_local_vel->x(), s.est_local_vel->y(), s.est_local_vel->z()}, *file_);
+    }
   }
 }
 
@@ -54,46 +136,79 @@ void VelocityCollector::add_detection(const DetectionFrame& frame) {
     if (it == robots_.end()) continue;
     auto& poses = it->second.poses;
     if (!poses.empty() && std::abs(poses.back().t_s - frame.t_capture_s) < kSameFrame_s) {
-      poses.back().pos_m = 0.5 * (poses.back().pos_m + d.pos_m);
+      Row& last = poses.back();
+      last.a = 0.5 * (last.a + d.pos_m.x());
+      last.b = 0.5 * (last.b + d.pos_m.y());
       continue;
     }
-    poses.push_back(analysis::PoseSample{frame.t_capture_s, d.pos_m, *d.orientation_rad});
+    poses.push_back({frame.t_capture_s, d.pos_m.x(), d.pos_m.y(), *d.orientation_rad}, *file_);
   }
 }
 
-// Time series for the report's plots: command, vision-measured and firmware velocities every kSampleDt_s.
-Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t match_id, const std::string& team,
-                                        int64_t robot_id, const RobotSeries& r,
-                                        const std::vector<analysis::LocalVelocitySample>& measured) {
-  constexpr double kSampleDt_s = 0.05;
-  constexpr double kMaxGap_s = 0.1;
+/// What the analysis made of one robot's series: both reports and the rows of velocity_samples.
+struct VelocityCollector::Analysed {
+  std::string team;
+  int64_t id = 0;
+  bool analysed = false;  // false: too few samples (nothing is stored)
+  analysis::TrackingReport followed;
+  std::optional<analysis::TrackingReport> estimate;
+  std::vector<PlotRow> samples;  // velocity_samples
+};
+
+Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<int, uint32_t>& key,
+                                                               const RobotSeries& r) const {
+  constexpr double kVelocityWindow_s = 0.1;  // least-squares slope over +-50 ms of 60 Hz vision (about 6 frames)
+  Analysed a;
+  a.team = std::string(to_string(static_cast<TeamColor>(key.first)));
+  a.id = static_cast<int64_t>(key.second);
+  if (r.command.empty() || r.poses.size() < 10) return a;
+  const auto read = [&](const Series& series, auto&& add) -> Status {
+    if (!series.for_each(*file_, add))
+      return Error{std::string("cannot read back the samples: ") + std::strerror(errno)};
+    return Ok{};
+  };
+  std::vector<analysis::PoseSample> poses;
+  poses.reserve(r.poses.size());
+  if (auto s = read(r.poses, [&](const Row& w) { poses.push_back({w.t_s, Vec2(w.a, w.b), w.c}); }); !s) {
+    return s.error();
+  }
+  std::sort(poses.begin(), poses.end(), [](const auto& x, const auto& y) { return x.t_s < y.t_s; });
+  const auto measured = analysis::local_velocity_from_poses(poses, kVelocityWindow_s);
+  if (measured.empty()) return a;
+  poses = {};
+  std::vector<analysis::LocalVelocitySample> command, firmware;
+  for (auto [series, out] : {std::pair{&r.command, &command}, std::pair{&r.firmware, &firmware}}) {
+    out->reserve(series->size());
+    if (auto s = read(*series, [&](const Row& w) { out->push_back({w.t_s, Vec3(w.a, w.b, w.c)}); }); !s) {
+      return s.error();
+    }
+  }
+  a.followed = analysis::track_velocity(command, measured);
+  // A firmware without a velocity estimate (no sample carries one) has nothing to compare.
+  if (!firmware.empty()) a.estimate = analysis::track_velocity(measured, firmware);
+  a.samples = plot_samples(command, firmware, measured);
+  a.analysed = true;
+  return a;
+}
+
+Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a) {
   auto st = db.prepare("INSERT INTO velocity_samples VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
   if (!st) return st.error();
   if (auto s = db.exec("SAVEPOINT velocity_samples"); !s) return s;
-  double next_t = r.command.front().t_s;
-  // Firmware estimates are either in every telemetry sample (then index-aligned with the commands) or in none.
-  const bool has_firmware = r.firmware.size() == r.command.size();
-  for (size_t i = 0; i < r.command.size(); ++i) {
-    const double t = r.command[i].t_s;
-    if (t < next_t) continue;
-    next_t = t + kSampleDt_s;
+  for (const auto& row : a.samples) {
     sqlite3_stmt* q = st->get();
     sqlite3_bind_int64(q, 1, match_id);
-    sqlite3_bind_text(q, 2, team.c_str(), static_cast<int>(team.size()), SQLITE_TRANSIENT);
-    sqlite3_bind_int64(q, 3, robot_id);
-    sqlite3_bind_double(q, 4, t);
-    const auto meas = at(measured, t, kMaxGap_s);
+    sqlite3_bind_text(q, 2, a.team.c_str(), static_cast<int>(a.team.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_int64(q, 3, a.id);
+    sqlite3_bind_double(q, 4, row.t_s);
     for (int axis = 0; axis < 3; ++axis) {
-      sqlite3_bind_double(q, 5 + 3 * axis, r.command[i].vel[axis]);
-      if (meas) {
-        sqlite3_bind_double(q, 6 + 3 * axis, (*meas)[axis]);
-      } else {
-        sqlite3_bind_null(q, 6 + 3 * axis);
-      }
-      if (has_firmware) {
-        sqlite3_bind_double(q, 7 + 3 * axis, r.firmware[i].vel[axis]);
-      } else {
-        sqlite3_bind_null(q, 7 + 3 * axis);
+      sqlite3_bind_double(q, 5 + 3 * axis, row.command[axis]);
+      for (const auto& [column, value] : {std::pair{6, &row.vision}, std::pair{7, &row.firmware}}) {
+        if (*value) {
+          sqlite3_bind_double(q, column + 3 * axis, (**value)[axis]);
+        } else {
+          sqlite3_bind_null(q, column + 3 * axis);
+        }
       }
     }
     const int rc = sqlite3_step(q);
@@ -110,6 +225,7 @@ Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t mat
 
 Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_id) {
   if (!has_telemetry_) return 0;
+  if (file_->failure()) return Error{"cannot keep the samples in a temporary file: " + *file_->failure()};
   if (auto s = analysis::ensure_velocity_tables(db); !s) return s.error();
   // Results of matches that were replaced or removed have no match any more.
   for (const char* table : {"velocity_tracking", "velocity_segments"}) {
@@ -123,27 +239,77 @@ Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_
       !s) {
     return s.error();
   }
-  int analysed = 0;
-  constexpr double kVelocityWindow_s = 0.1;  // least-squares slope over +-50 ms of 60 Hz vision (about 6 frames)
-  for (auto& [key, r] : robots_) {
-    if (r.command.empty() || r.poses.size() < 10) continue;
-    std::sort(r.poses.begin(), r.poses.end(), [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
-    const auto measured = analysis::local_velocity_from_poses(r.poses, kVelocityWindow_s);
-    if (measured.empty()) continue;
-    const std::string team(to_string(static_cast<TeamColor>(key.first)));
-    const auto id = static_cast<int64_t>(key.second);
-    const auto followed = analysis::track_velocity(r.command, measured);
-    if (auto s = analysis::store_velocity(db, match_id, team, id, "command", "vision", followed); !s) return s.error();
-    // A firmware without a velocity estimate (no sample carries one) has nothing to compare.
-    if (!r.firmware.empty()) {
-      const auto estimate = analysis::track_velocity(measured, r.firmware);
-      if (auto s = analysis::store_velocity(db, match_id, team, id, "vision", "firmware", estimate); !s) {
-        return s.error();
+
+  // Workers analyse the robots in order, at most kAhead beyond the one being stored; this thread stores them.
+  std::vector<const std::pair<const std::pair<int, uint32_t>, RobotSeries>*> robots;
+  for (const auto& entry : robots_) robots.push_back(&entry);
+  const size_t workers = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 4);
+  const size_t kAhead = workers;
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::vector<std::optional<Result<Analysed>>> done(robots.size());
+  size_t next = 0, storing = 0;
+  bool stop = false;
+  const auto work = [&] {
+    for (;;) {
+      size_t i = 0;
+      {
+        std::unique_lock lock(mutex);
+        changed.wait(lock, [&] { return stop || next >= robots.size() || next < storing + kAhead; });
+        if (stop || next >= robots.size()) return;
+        i = next++;
       }
+      Result<Analysed> a = Error{"velocity analysis failed"};
+      try {
+        a = analyse(robots[i]->first, robots[i]->second);
+      } catch (const std::bad_alloc&) {
+        a = Error{"out of memory"};
+      }
+      {
+        std::lock_guard lock(mutex);
+        done[i] = std::move(a);
+      }
+      changed.notify_all();
     }
-    if (auto s = store_samples(db, match_id, team, id, r, measured); !s) return s.error();
+  };
+  std::vector<std::jthread> pool;
+  for (size_t w = 0; w < std::min(workers, robots.size()); ++w) pool.emplace_back(work);
+  const auto finish = [&] {
+    {
+      std::lock_guard lock(mutex);
+      stop = true;
+    }
+    changed.notify_all();
+    pool.clear();  // joins
+  };
+
+  int analysed = 0;
+  for (size_t i = 0; i < robots.size(); ++i) {
+    Result<Analysed> a = Error{""};
+    {
+      std::unique_lock lock(mutex);
+      changed.wait(lock, [&] { return done[i].has_value(); });
+      a = std::move(*done[i]);
+      done[i].reset();
+      storing = i + 1;
+    }
+    changed.notify_all();
+    if (!a) {
+      finish();
+      return a.error();
+    }
+    if (!a->analysed) continue;
+    Status st = analysis::store_velocity(db, match_id, a->team, a->id, "command", "vision", a->followed);
+    if (st && a->estimate)
+      st = analysis::store_velocity(db, match_id, a->team, a->id, "vision", "firmware", *a->estimate);
+    if (st) st = store_samples(db, match_id, *a);
+    if (!st) {
+      finish();
+      return st.error();
+    }
     ++analysed;
   }
+  finish();
   return analysed;
 }
 

@@ -3,7 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
+#include <functional>
 #include <map>
+#include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -17,27 +21,69 @@
 
 namespace kickscope::cli {
 
-/// Collects, in log order, the telemetry samples and vision poses of every robot. Memory grows with the
-/// telemetry in the log (simulated logs carry it at 100 Hz): about 100 bytes per robot and telemetry sample.
+/// Collects, in log order, the telemetry samples and vision poses of every robot. They wait in one temporary file,
+/// in chunks of kChunkRecords per robot and series (about 2 MB of memory for 11 v 11, whatever the length of the
+/// log: a 30-minute simulated match carries 330 MB of them); only the robots being analysed are read back.
 class VelocityCollector {
  public:
   void add_telemetry(std::span<const RobotTelemetry> samples);
   void add_detection(const DetectionFrame& frame);
   bool has_telemetry() const { return has_telemetry_; }
   /// For every robot with telemetry stores "command vs vision" (how the robot followed its commands) and
-  /// "vision vs firmware" (how good the firmware's own estimate was). Returns the number of robots analysed.
+  /// "vision vs firmware" (how good the firmware's own estimate was). The robots are analysed on all cores, a few
+  /// ahead of the one being stored, and stored in (team, id) order. Returns the number of robots analysed.
   Result<int> store(analysis::MatchDatabase& db, int64_t match_id);
 
  private:
-  struct RobotSeries {
-    std::vector<analysis::PoseSample> poses;
-    std::vector<analysis::LocalVelocitySample> command;
-    std::vector<analysis::LocalVelocitySample> firmware;
+  /// A sample as plain doubles (time and three values), every value as it was.
+  struct Row {
+    double t_s, a, b, c;
   };
-  Status store_samples(analysis::MatchDatabase& db, int64_t match_id, const std::string& team, int64_t robot_id,
-                       const RobotSeries& r, const std::vector<analysis::LocalVelocitySample>& measured);
+  static constexpr size_t kChunkRecords = 1024;  // 32 KiB
 
-  std::map<std::pair<int, uint32_t>, RobotSeries> robots_;  // (team, id)
+  /// The collector's temporary file, written and read by offset (several threads read it at once).
+  class SpoolFile {
+   public:
+    /// Appends the rows and returns their offset; nullopt after a failure (then failure() says what it was).
+    std::optional<uint64_t> append(std::span<const Row> rows);
+    bool read(uint64_t offset, std::span<Row> rows) const;
+    const std::optional<std::string>& failure() const { return failure_; }
+
+   private:
+    struct Closer {
+      void operator()(std::FILE* f) const { std::fclose(f); }
+    };
+    std::unique_ptr<std::FILE, Closer> file_;
+    uint64_t size_ = 0;
+    std::optional<std::string> failure_;
+  };
+
+  /// One series: full chunks in the file, the newest rows (at least the last one) in memory.
+  class Series {
+   public:
+    void push_back(const Row& row, SpoolFile& file);
+    Row& back() { return chunk_.back(); }
+    bool empty() const { return size() == 0; }
+    size_t size() const { return offsets_.size() * kChunkRecords + chunk_.size(); }
+    /// Calls f with every row in order; false if the file could not be read.
+    bool for_each(const SpoolFile& file, const std::function<void(const Row&)>& f) const;
+
+   private:
+    std::vector<Row> chunk_;
+    std::vector<uint64_t> offsets_;  // of the full chunks in the file
+  };
+
+  struct RobotSeries {
+    Series poses;     // t, x, y, theta
+    Series command;   // t, vx, vy, omega
+    Series firmware;  // t, vx, vy, omega
+  };
+  struct Analysed;
+  Result<Analysed> analyse(const std::pair<int, uint32_t>& key, const RobotSeries& r) const;
+  static Status store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a);
+
+  std::unique_ptr<SpoolFile> file_ = std::make_unique<SpoolFile>();  // (a pointer: the collector moves)
+  std::map<std::pair<int, uint32_t>, RobotSeries> robots_;           // (team, id)
   bool has_telemetry_ = false;
 };
 
