@@ -7,7 +7,6 @@
 #include <cassert>
 #include <cmath>
 #include <complex>
-#include <deque>
 #include <limits>
 #include <optional>
 
@@ -268,15 +267,23 @@ struct Plateau {
 /// Maximal runs of at least min_len points whose range is within 2 tol, found greedily from the left: from each
 /// start the run extends as far as it can; a long enough run is kept and the scan goes on after it, else it goes
 /// on at the next point. The run's end never moves back as its start moves on, so the minimum and maximum of the
-/// run are kept in monotonic queues: O(n), where extending from every start again was O(n min_len).
+/// run are kept in monotonic queues: O(n), where extending from every start again was O(n min_len) (and
+/// std::deque for the queues cost as much as that).
 std::vector<Plateau> plateaus(const std::vector<double>& r, double tol, size_t min_len) {
   std::vector<Plateau> out;
-  std::deque<size_t> lo, hi;  // indices into the run [i, j) of increasing minima and decreasing maxima
+  // Monotonic queues of indices into the run [i, j): increasing minima and decreasing maxima. Each is a vector
+  // whose front is at its head index (indices only ever leave at the front or the back).
+  struct Queue {
+    std::vector<size_t> at;
+    size_t head = 0;
+    size_t front() const { return at[head]; }
+  };
+  Queue lo, hi;
   const auto push = [&](size_t k) {
-    while (!lo.empty() && r[lo.back()] >= r[k]) lo.pop_back();
-    lo.push_back(k);
-    while (!hi.empty() && r[hi.back()] <= r[k]) hi.pop_back();
-    hi.push_back(k);
+    while (lo.at.size() > lo.head && r[lo.at.back()] >= r[k]) lo.at.pop_back();
+    lo.at.push_back(k);
+    while (hi.at.size() > hi.head && r[hi.at.back()] <= r[k]) hi.at.pop_back();
+    hi.at.push_back(k);
   };
   size_t i = 0, j = 0;
   while (i < r.size()) {
@@ -285,8 +292,10 @@ std::vector<Plateau> plateaus(const std::vector<double>& r, double tol, size_t m
       continue;
     }
     if (j <= i) {
-      lo.clear();
-      hi.clear();
+      lo = Queue{std::move(lo.at), 0};
+      hi = Queue{std::move(hi.at), 0};
+      lo.at.clear();
+      hi.at.clear();
       push(i);
       j = i + 1;
     }
@@ -298,8 +307,8 @@ std::vector<Plateau> plateaus(const std::vector<double>& r, double tol, size_t m
       out.push_back({i, j, 0.5 * (r[lo.front()] + r[hi.front()])});
       i = j;
     } else {
-      if (lo.front() == i) lo.pop_front();
-      if (hi.front() == i) hi.pop_front();
+      if (lo.front() == i) ++lo.head;
+      if (hi.front() == i) ++hi.head;
       ++i;
     }
   }
