@@ -1,6 +1,6 @@
 // `kickscope import` throughput on the full-match benchmark log (issue 4): read + decode + analyse + store,
 // next to `zcat` of the same .gz, and the peak memory of an import in a child process for two log lengths
-// (bounded memory: the peak must not grow with the log).
+// (bounded memory: the peak must not grow with the log); and the import of a simulated match with telemetry.
 //
 // The logs are the synthetic full-match logs of bench/log_read.cpp, generated once into $KICKSCOPE_BENCH_DIR
 // (default /tmp/kickscope-bench): 4 cameras at 60 Hz, 11 v 11, referee 60 Hz, tracker 150 Hz;
@@ -153,6 +153,41 @@ void report_peak_memory(const std::string& path) {
   std::printf("import %s: exit %d, %.2f s, peak RSS %.1f MB\n", path.c_str(), r.exit_code, r.seconds, r.peak_mb);
 }
 
+/// A log as kickscope's own simulator writes it (what a team records of its own robots): Division A, 11 v 11,
+/// tracker packets, and 100 Hz telemetry of every robot, which adds velocity tracking (two cross-correlations
+/// per robot and axis over the whole match) to the import. Simulated once into the bench directory;
+/// KICKSCOPE_BENCH_TELEMETRY_MINUTES (default 10) of play.
+void report_telemetry_match(int runs) {
+  const char* m = std::getenv("KICKSCOPE_BENCH_TELEMETRY_MINUTES");
+  const int seconds = static_cast<int>(60.0 * (m != nullptr ? std::atof(m) : 10.0));
+  const std::string log = bench_dir() + "/sim-telemetry-" + std::to_string(seconds) + "s.log.gz";
+  if (!std::filesystem::exists(log)) {
+    std::fprintf(stderr, "simulating %s ...\n", log.c_str());
+    const auto r = kickscope::bench::run_kickscope({"sim", "--division", "A", "--players", "11", "--tracker",
+                                                    "--duration", std::to_string(seconds), "--out", log});
+    if (r.exit_code != 0) {
+      std::fprintf(stderr, "kickscope sim failed (exit %d)\n", r.exit_code);
+      std::exit(1);
+    }
+  }
+  std::vector<double> zcat, import, cpu, peak;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (std::system(("zcat '" + log + "' >/dev/null").c_str()) != 0) std::exit(1);
+    zcat.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const auto r = import_with_kickscope(log, bench_dir() + "/bench-telemetry.db", "");
+    if (r.exit_code != 0) std::exit(1);
+    import.push_back(r.seconds);
+    cpu.push_back(r.cpu_seconds);
+    peak.push_back(r.peak_mb);
+  }
+  std::printf(
+      "simulated match with telemetry (%d s of play, %.0f MB gzip): zcat %.2f s, import %.2f s (CPU %.2f s): ratio "
+      "%.2f; peak RSS %.0f MB; median of %d\n",
+      seconds, static_cast<double>(std::filesystem::file_size(log)) / 1e6, median(zcat), median(import), median(cpu),
+      median(import) / median(zcat), *std::max_element(peak.begin(), peak.end()), runs);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -166,5 +201,6 @@ int main(int argc, char** argv) {
   report_ratios(5);
   report_peak_memory(short_log);
   report_peak_memory(g_long);
+  report_telemetry_match(3);
   return 0;
 }
