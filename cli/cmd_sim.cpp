@@ -40,6 +40,8 @@ int cmd_sim(const Args& args) {
       "playing time of both halves in seconds")("out", po::value<std::string>(&c.out_path),
                                                 "output log; .gz compresses; truth goes to <name>.truth.jsonl")(
       "tracker", po::bool_switch(&c.tracker), "also write tracker packets (type 5)")(
+      "telemetry-hz", po::value<double>(&c.telemetry_hz)->default_value(c.telemetry_hz, "100"),
+      "robot telemetry records (type 10100) per second; 0 for none, as in the league's official logs")(
       "noise-mm", po::value<double>(&noise_mm)->default_value(noise_mm, "3"), "vision position noise (sigma, mm)")(
       "noise-deg", po::value<double>(&noise_deg)->default_value(noise_deg, "2"),
       "vision orientation noise (sigma, deg)")(

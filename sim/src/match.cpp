@@ -179,6 +179,9 @@ Status validate(const SimConfig& c) {
   }
   if (Status s = detail::validate_match_output(c.duration_s, c.out_path, c.noise); !s.ok()) return s;
   if (!(c.physics_hz >= 200.0)) return Error{"physics-hz: must be at least 200"};
+  if (!(c.telemetry_hz >= 0.0 && c.telemetry_hz <= c.physics_hz)) {
+    return Error{"telemetry-hz: must be between 0 (none) and the physics rate"};
+  }
   if (c.control_divider < 1 || c.control_divider > 4) return Error{"control-divider: must be between 1 and 4"};
   return Ok{};
 }
@@ -600,7 +603,7 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
     if (held_by < 0 && ball.vel_mps.norm() < 0.05) truth.ball_stopped(t_unix, ball.pos_m);
 
     // Outputs.
-    if (sim_t >= next_telemetry_s) {
+    if (cfg.telemetry_hz > 0.0 && sim_t >= next_telemetry_s) {
       next_telemetry_s += 1.0 / cfg.telemetry_hz;
       samples.clear();
       for (const SimRobot& r : robots) {

@@ -72,6 +72,36 @@ TEST(import_cli_test, referee_statistics_and_velocity_tracking_are_stored_with_t
   EXPECT_EQ(rows, 2u * 3u * 3u) << r.out;
 }
 
+TEST(import_cli_test, a_log_simulated_without_telemetry_has_no_velocity_tracking_and_the_same_events) {
+  // --telemetry-hz 0 writes a log as the league's official ones are: vision, tracker and referee only.
+  TempDir dir;
+  const std::string with = dir.file("with.log"), without = dir.file("without.log");
+  const std::string args = "--division B --players 3 --seed 5 --duration 20 --tracker";
+  ASSERT_FALSE(simulated_log(with, args).empty());
+  ASSERT_FALSE(simulated_log(without, args + " --telemetry-hz 0").empty());
+  auto r = run_kickscope("info '" + without + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("telemetry"), std::string::npos) << r.out;
+  EXPECT_NE(run_kickscope("info '" + with + "'").out.find("telemetry"), std::string::npos);
+  std::vector<std::string> summaries;  // "match 1: KS Yellow 0:0 KS Blue, 6 kicks, 5 passes, ..."
+  for (const std::string& log : {with, without}) {
+    const std::string db = log + ".db";
+    r = run_kickscope("import '" + log + "' --db '" + db + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ASSERT_NE(r.out.find(": match "), std::string::npos) << r.out;
+    summaries.push_back(r.out.substr(r.out.find(": match ")));
+    r = run_kickscope("velocity --db '" + db + "'");
+    if (log == with) {
+      EXPECT_NE(r.out.find("command   vision"), std::string::npos) << r.out << r.err;
+    } else {
+      EXPECT_EQ(r.out.find("command   vision"), std::string::npos) << r.out;
+    }
+  }
+  // Telemetry is output only: the play, and so the score and every event, is the same.
+  EXPECT_NE(summaries[0].find(" kicks, "), std::string::npos) << summaries[0];
+  EXPECT_EQ(summaries[0], summaries[1]);
+}
+
 TEST(import_cli_test, the_stored_digest_is_the_whole_files_sha256_also_when_the_read_stops_early) {
   // A plain log's digest is taken from the bytes its reading thread reads; when the records end early (here a
   // negative size field at a quarter of the file), the rest of the file is read for the digest afterwards.

@@ -36,7 +36,7 @@ struct SimConfig {
   double ai_hz = 60.0;      ///< team AI per team, on the delayed noisy vision view
   double vision_hz = 60.0;  ///< per camera
   double referee_hz = 20.0;
-  double telemetry_hz = 100.0;         ///< decimated control-rate telemetry (type 10100)
+  double telemetry_hz = 100.0;         ///< decimated control-rate telemetry (type 10100); 0: none
   double vision_processing_s = 0.005;  ///< capture -> sent
   double network_delay_s = 0.001;      ///< sent -> received (the log's receiver time)
   double ai_view_delay_s = 0.03;       ///< age of the world view the team AI acts on
