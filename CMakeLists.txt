@@ -36,6 +36,44 @@ function(kickscope_warnings target)
   endif()
 endfunction()
 
+# Profile-guided optimisation of the import path: scripts/build.sh builds with GENERATE, runs a training import
+# (scripts/pgo_train.sh) that writes the profile into KICKSCOPE_PGO_DIR, and rebuilds the same tree with USE.
+# Only the code an import runs is instrumented (kickscope_pgo below); everything else is built once.
+set(KICKSCOPE_PGO "OFF" CACHE STRING "Profile-guided optimisation of the import path: OFF, GENERATE or USE")
+set_property(CACHE KICKSCOPE_PGO PROPERTY STRINGS OFF GENERATE USE)
+set(KICKSCOPE_PGO_DIR "${CMAKE_BINARY_DIR}/pgo" CACHE PATH "Where the training run writes the profile")
+if(NOT KICKSCOPE_PGO MATCHES "^(OFF|GENERATE|USE)$")
+  message(FATAL_ERROR "KICKSCOPE_PGO must be OFF, GENERATE or USE, not '${KICKSCOPE_PGO}'")
+endif()
+# Instruments target (or, with SOURCES, only those of its files) in the GENERATE stage and compiles it with the
+# profile in the USE stage. -fprofile-update=atomic: the import runs several threads over the same code.
+# USE: a function the training did not run is optimised as without a profile (-fprofile-partial-training); a
+# file edited after the training only loses its profile (-Wno-coverage-mismatch); and GCC 12's
+# -Wmaybe-uninitialized gives false positives on std::optional copies after the profile's inlining (the other
+# builds keep the warning as an error).
+function(kickscope_pgo target)
+  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+  if(KICKSCOPE_PGO STREQUAL "GENERATE")
+    set(opts -fprofile-generate=${KICKSCOPE_PGO_DIR} -fprofile-update=atomic)
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "STATIC_LIBRARY")
+      target_link_options(${target} INTERFACE -fprofile-generate=${KICKSCOPE_PGO_DIR})
+    else()
+      target_link_options(${target} PRIVATE -fprofile-generate=${KICKSCOPE_PGO_DIR})
+    endif()
+  elseif(KICKSCOPE_PGO STREQUAL "USE")
+    set(opts -fprofile-use=${KICKSCOPE_PGO_DIR} -fprofile-partial-training -Wno-missing-profile
+             -Wno-coverage-mismatch -Wno-maybe-uninitialized)
+  else()
+    return()
+  endif()
+  if(ARG_SOURCES)
+    set_source_files_properties(${ARG_SOURCES} TARGET_DIRECTORY ${target} PROPERTIES COMPILE_OPTIONS "${opts}")
+  else()
+    target_compile_options(${target} PRIVATE ${opts})
+  endif()
+endfunction()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 # Protobuf and SQLite are linked from Debian's static archives (both -dev packages ship them): calls into them

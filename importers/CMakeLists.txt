@@ -20,3 +20,5 @@ target_include_directories(kickscope_proto PUBLIC ${proto_out})
 
 kickscope_library(kickscope_importers importers DEPS kickscope_core)
 target_link_libraries(kickscope_importers PRIVATE kickscope_proto ZLIB::ZLIB isal csv nlohmann_json::nlohmann_json)
+kickscope_pgo(kickscope_proto)
+kickscope_pgo(kickscope_importers)
