@@ -240,11 +240,12 @@ Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_
     return s.error();
   }
 
-  // Workers analyse the robots in order, at most kAhead beyond the one being stored; this thread stores them.
+  // Workers analyse the robots in order, never more than `ahead` beyond the one being stored; this thread stores
+  // them.
   std::vector<const std::pair<const std::pair<int, uint32_t>, RobotSeries>*> robots;
   for (const auto& entry : robots_) robots.push_back(&entry);
   const size_t workers = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 4);
-  const size_t kAhead = workers;
+  const size_t ahead = workers;
   std::mutex mutex;
   std::condition_variable changed;
   std::vector<std::optional<Result<Analysed>>> done(robots.size());
@@ -255,7 +256,7 @@ Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_
       size_t i = 0;
       {
         std::unique_lock lock(mutex);
-        changed.wait(lock, [&] { return stop || next >= robots.size() || next < storing + kAhead; });
+        changed.wait(lock, [&] { return stop || next >= robots.size() || next < storing + ahead; });
         if (stop || next >= robots.size()) return;
         i = next++;
       }

@@ -30,8 +30,10 @@ class VelocityCollector {
   void add_detection(const DetectionFrame& frame);
   bool has_telemetry() const { return has_telemetry_; }
   /// For every robot with telemetry stores "command vs vision" (how the robot followed its commands) and
-  /// "vision vs firmware" (how good the firmware's own estimate was). The robots are analysed on all cores, a few
-  /// ahead of the one being stored, and stored in (team, id) order. Returns the number of robots analysed.
+  /// "vision vs firmware" (how good the firmware's own estimate was). The robots are analysed by one worker per core
+  /// (at most 4), never more robots ahead of the one being stored than there are workers, and stored in (team, id)
+  /// order; a robot being analysed holds its series and grids in memory (about 30 MB for 30 minutes). Returns the
+  /// number of robots analysed.
   Result<int> store(analysis::MatchDatabase& db, int64_t match_id);
 
  private:
