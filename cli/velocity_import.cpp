@@ -182,6 +182,9 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
     if (auto s = read(*series, [&](const Row& w) { out->push_back({w.t_s, Vec3(w.a, w.b, w.c)}); }); !s) {
       return s.error();
     }
+    // In time order, as the analysis needs them: a sample with a bad (far-off) time then sits at an end, beyond a
+    // gap, instead of cutting the series. Stable, so commands and firmware estimates (same times) stay aligned.
+    std::stable_sort(out->begin(), out->end(), [](const auto& x, const auto& y) { return x.t_s < y.t_s; });
   }
   a.followed = analysis::track_velocity(command, measured);
   // A firmware without a velocity estimate (no sample carries one) has nothing to compare.

@@ -735,6 +735,20 @@ Status check_finite(const TrackedFrame& f) {
   return Ok{};
 }
 
+/// The telemetry values the analyses use (time, commanded and estimated velocity, estimated pose): a sample with a
+/// value that is not finite rejects its packet, as a bad camera or tracker packet does.
+Status check_finite(const std::vector<RobotTelemetry>& samples) {
+  for (const auto& o : samples) {
+    const std::string robot = "telemetry of " + std::string(to_string(o.team)) + " robot " + std::to_string(o.id);
+    if (Status st = finite(o.t_s, (robot + ": t").c_str()); !st) return st;
+    if (!o.cmd_local_vel.allFinite() || (o.est_local_vel && !o.est_local_vel->allFinite()) ||
+        (o.est_pose && !o.est_pose->allFinite())) {
+      return Error{robot + " has a velocity or pose that is not a finite number"};
+    }
+  }
+  return Ok{};
+}
+
 }  // namespace
 
 Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool legacy, VisionPacket& out) {
@@ -933,7 +947,7 @@ Status MessageDecoder::decode_telemetry(std::span<const uint8_t> payload, std::v
       o.est_pose = Vec3(s.est_x(), s.est_y(), s.est_heading());
     }
   }
-  return Ok{};
+  return check_finite(out);
 }
 
 namespace {

@@ -2,10 +2,12 @@
 // its referee statistics and its velocity tracking are all in the database; importing it again replaces them.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "kickscope/importers/ssl_log.h"
@@ -250,6 +252,93 @@ TEST(import_cli_test, a_camera_frame_with_a_value_that_is_not_a_number_is_skippe
     EXPECT_NE(bad.err.find(": detection frame of camera "), std::string::npos) << bad.err;
     EXPECT_NE(bad.err.find("not a finite number"), std::string::npos) << bad.err;
     EXPECT_EQ(bad.out.substr(bad.out.find(": match")), good.out.substr(good.out.find(": match")));
+  }
+}
+
+/// Writes `bytes` to `path` with the 300th telemetry record's samples changed by `edit`.
+template <class Edit>
+void write_with_an_edited_telemetry_record(const std::vector<uint8_t>& bytes, const std::string& path, Edit&& edit) {
+  auto reader = ssl_log::LogReader::open_buffer("m.log", bytes);
+  ASSERT_TRUE(reader.ok()) << reader.error().message;
+  auto writer = ssl_log::LogWriter::create(path);
+  ASSERT_TRUE(writer.ok()) << writer.error().message;
+  ssl_log::MessageDecoder decoder;
+  ssl_log::Record rec;
+  int records = 0;
+  while (reader->next(rec)) {
+    if (rec.type == ssl_log::kKickscopeTelemetry && ++records == 300) {
+      std::vector<RobotTelemetry> samples;
+      ASSERT_TRUE(decoder.decode_telemetry(rec.payload, samples).ok());
+      edit(samples);
+      ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, ssl_log::encode_telemetry(samples)).ok());
+      continue;
+    }
+    ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, rec.payload).ok());
+  }
+  ASSERT_GT(records, 300);
+  ASSERT_TRUE(writer->finish().ok());
+}
+
+/// The velocity rows of a database as JSON (kickscope export), keyed "team robot reference signal axis".
+std::map<std::string, nlohmann::json> velocity_rows(const std::string& db) {
+  auto r = run_kickscope("export --db '" + db + "' --table velocity --format json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::map<std::string, nlohmann::json> out;
+  for (const auto& row : nlohmann::json::parse(r.out)) {
+    out[row["team"].get<std::string>() + " " + std::to_string(row["robot_id"].get<int>()) + " " +
+        row["reference"].get<std::string>() + " " + row["signal"].get<std::string>() + " " +
+        row["axis"].get<std::string>()] = row;
+  }
+  return out;
+}
+
+TEST(import_cli_test, a_telemetry_sample_with_a_bad_time_or_velocity_loses_no_more_than_itself) {
+  TempDir dir;
+  const std::vector<uint8_t> bytes =
+      simulated_log(dir.file("m.log"), "--division B --players 2 --seed 3 --duration 20");
+  ASSERT_FALSE(bytes.empty());
+  auto good = run_kickscope("import '" + dir.file("m.log") + "' --db '" + dir.file("m.db") + "'");
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  const auto good_rows = velocity_rows(dir.file("m.db"));
+  ASSERT_EQ(good_rows.size(), 2u * 2u * 2u * 3u);
+
+  // A NaN time or velocity rejects its record, named; the rest is analysed (a NaN used to be sorted and
+  // interpolated with the other samples).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int field = 0; field < 2; ++field) {
+    const std::string log = dir.file("nan" + std::to_string(field) + ".log");
+    write_with_an_edited_telemetry_record(bytes, log, [&](std::vector<RobotTelemetry>& s) {
+      if (field == 0) s[0].t_s = nan;
+      if (field == 1) s[0].cmd_local_vel.x() = nan;
+    });
+    const std::string db = log + ".db";
+    auto bad = run_kickscope("import '" + log + "' --db '" + db + "'");
+    EXPECT_EQ(bad.exit_code, 1) << bad.err;
+    EXPECT_NE(bad.err.find(field == 0 ? ": telemetry of yellow robot 0: t is not a finite number (nan)"
+                                      : ": telemetry of yellow robot 0 has a velocity or pose that is not a finite"),
+              std::string::npos)
+        << bad.err;
+    EXPECT_EQ(bad.out.substr(bad.out.find(": match")), good.out.substr(good.out.find(": match")));
+    const auto rows = velocity_rows(db);
+    ASSERT_EQ(rows.size(), good_rows.size());
+    for (const auto& [key, row] : rows) {
+      EXPECT_NEAR(row["samples"].get<double>(), good_rows.at(key)["samples"].get<double>(), 10.0) << key;
+    }
+  }
+
+  // A finite but far-off time (a bad clock in one sample) sorts to an end of its robot's series, beyond a gap:
+  // the robot's comparison keeps all but a few grid points. Unsorted, it cut the series there.
+  for (double t : {1e300, 1e9, -1e300}) {
+    const std::string log = dir.file("far.log");
+    write_with_an_edited_telemetry_record(bytes, log, [&](std::vector<RobotTelemetry>& s) { s[0].t_s = t; });
+    const std::string db = dir.file("far" + std::to_string(static_cast<int>(std::log10(std::abs(t)))) + ".db");
+    auto r = run_kickscope("import '" + log + "' --db '" + db + "'");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const auto rows = velocity_rows(db);
+    ASSERT_EQ(rows.size(), good_rows.size()) << t;
+    for (const auto& [key, row] : rows) {
+      EXPECT_NEAR(row["samples"].get<double>(), good_rows.at(key)["samples"].get<double>(), 10.0) << key << " " << t;
+    }
   }
 }
 
