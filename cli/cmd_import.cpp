@@ -1,4 +1,5 @@
 // `kickscope import LOG... --db FILE [--config FILE] [-j N]`: decode, analyse and store matches in the database.
+#include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -597,6 +598,11 @@ std::optional<int> store_job(analysis::MatchDatabase& db, ImportJob& job, const 
 
 int cmd_import(const Args& args) {
   namespace po = boost::program_options;
+  // Blocks of 1 MiB and more come from mmap and go back to the system when freed. glibc raises this threshold to
+  // the size of the first such block freed, after which the velocity analysis's grids (several MB per robot)
+  // stayed in the heap and fragmented it: peak RSS of a 30-minute match with telemetry 186 -> 161 MB; the same
+  // time, also for logs without telemetry.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   std::vector<std::string> files;
   std::string db_path, config_path;
   int jobs = 1;
