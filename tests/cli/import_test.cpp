@@ -177,27 +177,36 @@ TEST(import_cli_test, a_log_whose_clock_goes_back_is_analysed_up_to_the_step_and
   EXPECT_EQ(referee[1], referee[0]);
 }
 
-/// Copies the log `bytes` to `path` with its 300th camera frame repeated right after itself, changed by `edit`.
-template <class Edit>
-void write_with_a_repeated_camera_frame(const std::vector<uint8_t>& bytes, const std::string& path, Edit&& edit) {
+/// Copies the log `bytes` to `path` through `copy(record, write)`, which writes the record's replacement (none,
+/// one or more payloads) with `write(payload)` at the record's time and type.
+template <class Copy>
+void rewrite_log(const std::vector<uint8_t>& bytes, const std::string& path, Copy&& copy) {
   auto reader = ssl_log::LogReader::open_buffer("m.log", bytes);
   ASSERT_TRUE(reader.ok()) << reader.error().message;
   auto writer = ssl_log::LogWriter::create(path);
   ASSERT_TRUE(writer.ok()) << writer.error().message;
-  ssl_log::MessageDecoder decoder;
   ssl_log::Record rec;
-  int frames = 0;
   while (reader->next(rec)) {
-    ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, rec.payload).ok());
-    if (rec.type != ssl_log::kVision2014) continue;
+    copy(rec, [&](auto payload) { ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, payload).ok()); });
+  }
+  ASSERT_TRUE(writer->finish().ok());
+}
+
+/// Copies the log `bytes` to `path` with its 300th camera frame repeated right after itself, changed by `edit`.
+template <class Edit>
+void write_with_a_repeated_camera_frame(const std::vector<uint8_t>& bytes, const std::string& path, Edit&& edit) {
+  ssl_log::MessageDecoder decoder;
+  int frames = 0;
+  rewrite_log(bytes, path, [&](const ssl_log::Record& rec, auto&& write) {
+    write(rec.payload);
+    if (rec.type != ssl_log::kVision2014) return;
     VisionPacket packet;
     ASSERT_TRUE(decoder.decode_vision(rec.payload, false, packet).ok());
-    if (!packet.detection || ++frames != 300) continue;
+    if (!packet.detection || ++frames != 300) return;
     edit(*packet.detection);
-    ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, ssl_log::encode_vision(packet)).ok());
-  }
+    write(ssl_log::encode_vision(packet));
+  });
   ASSERT_GT(frames, 300);
-  ASSERT_TRUE(writer->finish().ok());
 }
 
 TEST(import_cli_test, a_camera_frame_with_a_time_far_in_the_future_is_skipped_and_named) {
@@ -255,28 +264,19 @@ TEST(import_cli_test, a_camera_frame_with_a_value_that_is_not_a_number_is_skippe
   }
 }
 
-/// Writes `bytes` to `path` with the 300th telemetry record's samples changed by `edit`.
+/// Copies the log `bytes` to `path` with the 300th telemetry record's samples changed by `edit`.
 template <class Edit>
 void write_with_an_edited_telemetry_record(const std::vector<uint8_t>& bytes, const std::string& path, Edit&& edit) {
-  auto reader = ssl_log::LogReader::open_buffer("m.log", bytes);
-  ASSERT_TRUE(reader.ok()) << reader.error().message;
-  auto writer = ssl_log::LogWriter::create(path);
-  ASSERT_TRUE(writer.ok()) << writer.error().message;
   ssl_log::MessageDecoder decoder;
-  ssl_log::Record rec;
   int records = 0;
-  while (reader->next(rec)) {
-    if (rec.type == ssl_log::kKickscopeTelemetry && ++records == 300) {
-      std::vector<RobotTelemetry> samples;
-      ASSERT_TRUE(decoder.decode_telemetry(rec.payload, samples).ok());
-      edit(samples);
-      ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, ssl_log::encode_telemetry(samples)).ok());
-      continue;
-    }
-    ASSERT_TRUE(writer->write(rec.receiver_ns, rec.type, rec.payload).ok());
-  }
+  rewrite_log(bytes, path, [&](const ssl_log::Record& rec, auto&& write) {
+    if (rec.type != ssl_log::kKickscopeTelemetry || ++records != 300) return write(rec.payload);
+    std::vector<RobotTelemetry> samples;
+    ASSERT_TRUE(decoder.decode_telemetry(rec.payload, samples).ok());
+    edit(samples);
+    write(ssl_log::encode_telemetry(samples));
+  });
   ASSERT_GT(records, 300);
-  ASSERT_TRUE(writer->finish().ok());
 }
 
 /// The velocity rows of a database as JSON (kickscope export), keyed "team robot reference signal axis".
