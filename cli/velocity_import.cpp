@@ -263,11 +263,12 @@ Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_
         if (stop || next >= robots.size()) return;
         i = next++;
       }
+      // An exception cannot leave the worker: it becomes this robot's error (an environment failure).
       Result<Analysed> a = Error{"velocity analysis failed"};
       try {
         a = analyse(robots[i]->first, robots[i]->second);
-      } catch (const std::bad_alloc&) {
-        a = Error{"out of memory"};
+      } catch (const std::exception& e) {
+        a = Error{std::string("velocity analysis failed: ") + e.what()};
       }
       {
         std::lock_guard lock(mutex);
@@ -276,16 +277,22 @@ Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_
       changed.notify_all();
     }
   };
-  std::vector<std::jthread> pool;
-  for (size_t w = 0; w < std::min(workers, robots.size()); ++w) pool.emplace_back(work);
-  const auto finish = [&] {
-    {
-      std::lock_guard lock(mutex);
-      stop = true;
-    }
-    changed.notify_all();
-    pool.clear();  // joins
-  };
+  // However this function is left (an error, an exception), the workers are told to stop and joined; a worker
+  // waiting for room would otherwise wait for ever.
+  struct Pool {
+    std::mutex& mutex;
+    std::condition_variable& changed;
+    bool& stop;
+    std::vector<std::jthread> threads;
+    ~Pool() {
+      {
+        std::lock_guard lock(mutex);
+        stop = true;
+      }
+      changed.notify_all();
+    }  // then the threads join
+  } pool{mutex, changed, stop, {}};
+  for (size_t w = 0; w < std::min(workers, robots.size()); ++w) pool.threads.emplace_back(work);
 
   int analysed = 0;
   for (size_t i = 0; i < robots.size(); ++i) {
@@ -298,22 +305,15 @@ Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_
       storing = i + 1;
     }
     changed.notify_all();
-    if (!a) {
-      finish();
-      return a.error();
-    }
+    if (!a) return a.error();
     if (!a->analysed) continue;
     Status st = analysis::store_velocity(db, match_id, a->team, a->id, "command", "vision", a->followed);
     if (st && a->estimate)
       st = analysis::store_velocity(db, match_id, a->team, a->id, "vision", "firmware", *a->estimate);
     if (st) st = store_samples(db, match_id, *a);
-    if (!st) {
-      finish();
-      return st.error();
-    }
+    if (!st) return st.error();
     ++analysed;
   }
-  finish();
   return analysed;
 }
 

@@ -198,7 +198,9 @@ std::vector<double> correlations_in_frequency_domain(std::span<const double> ref
 std::optional<LagPeak> correlation_peak(std::span<const double> ref, std::span<const double> meas, long max_lag) {
   assert(ref.size() == meas.size() && max_lag >= 0);
   // The frequency-domain correlations pick the candidates: every lag within kCandidateMargin of their maximum
-  // (100 times their error, at least) gets its direct value, so the peak is the direct search's.
+  // (about a million times their error) gets its direct value, so the peak is the direct search's. Where they
+  // have no value at all, neither has the direct search (but for a variance within rounding of the threshold of
+  // `varies`); searching directly then would cost O(n max_lag) for nothing.
   constexpr double kCandidateMargin = 1e-6;
   const auto lags = static_cast<size_t>(2 * max_lag + 1);
   std::vector<double> exact(lags, kNaN);
@@ -217,19 +219,11 @@ std::optional<LagPeak> correlation_peak(std::span<const double> ref, std::span<c
     if (!std::isnan(c) && !(c <= approx_best)) approx_best = c;
   }
   std::optional<LagPeak> peak;
+  if (std::isnan(approx_best)) return peak;
   for (long lag = -max_lag; lag <= max_lag; ++lag) {
-    const double c = approx[static_cast<size_t>(lag + max_lag)];
-    // Without any approximate value (every lag degenerate), every lag is a candidate.
-    if (!std::isnan(approx_best) && !(c >= approx_best - kCandidateMargin)) continue;
+    if (!(approx[static_cast<size_t>(lag + max_lag)] >= approx_best - kCandidateMargin)) continue;
     const double e = direct(lag);
     if (!std::isnan(e) && (!peak || e > peak->at)) peak = LagPeak{lag, e, kNaN, kNaN};
-  }
-  if (!peak && !std::isnan(approx_best)) {
-    // The approximation saw variation the direct sums do not (a near-constant overlap): search directly.
-    for (long lag = -max_lag; lag <= max_lag; ++lag) {
-      const double e = direct(lag);
-      if (!std::isnan(e) && (!peak || e > peak->at)) peak = LagPeak{lag, e, kNaN, kNaN};
-    }
   }
   if (!peak) return std::nullopt;
   if (peak->lag > -max_lag) peak->before = direct(peak->lag - 1);
@@ -292,10 +286,10 @@ std::vector<Plateau> plateaus(const std::vector<double>& r, double tol, size_t m
       continue;
     }
     if (j <= i) {
-      lo = Queue{std::move(lo.at), 0};
-      hi = Queue{std::move(hi.at), 0};
-      lo.at.clear();
-      hi.at.clear();
+      for (Queue* q : {&lo, &hi}) {
+        q->at.clear();
+        q->head = 0;
+      }
       push(i);
       j = i + 1;
     }

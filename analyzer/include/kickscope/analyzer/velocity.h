@@ -90,8 +90,9 @@ struct LagPeak {
   double after = std::numeric_limits<double>::quiet_NaN();
 };
 /// The lag in [-max_lag, max_lag] with the largest correlation, exactly as a direct search over every lag finds
-/// it, in O(n log max_lag) (the sums of every lag in the frequency domain, then the direct value of the few lags
-/// they cannot tell apart); nullopt if no lag has a correlation. `ref` and `meas` have the same length.
+/// it (but where a lag's variance lies within rounding of the "does not vary" threshold), in O(n log max_lag): the
+/// sums of every lag in the frequency domain, then the direct value of the few lags they cannot tell apart;
+/// nullopt if no lag has a correlation. `ref` and `meas` have the same length.
 std::optional<LagPeak> correlation_peak(std::span<const double> ref, std::span<const double> meas, long max_lag);
 
 /// Compares `measured` with `reference` (both sorted by time). Segments come from the reference's levels.
