@@ -568,8 +568,11 @@ std::optional<int> store_job(analysis::MatchDatabase& db, ImportJob& job, const 
       return Error{f + ": referee statistics: " + s.error().message};
     }
     if (auto s = analysis::prune_referee_stats(db); !s) return Error{f + ": referee statistics: " + s.error().message};
-    if (auto v = job.extras.velocity.store(db, match_id); !v) {
-      return Error{f + ": velocity tracking: " + v.error().message};
+    auto v = job.extras.velocity.store(db, match_id);
+    if (!v) return Error{f + ": velocity tracking: " + v.error().message};
+    for (const auto& note : v->notes) {
+      job.problems.push_back(f + ": velocity tracking: " + note);
+      std::fprintf(stderr, "%s\n", job.problems.back().c_str());
     }
     return Ok{};
   };

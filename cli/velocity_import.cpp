@@ -8,7 +8,10 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <mutex>
 #include <new>
 #include <string>
@@ -30,48 +33,6 @@ CREATE TABLE IF NOT EXISTS velocity_samples (
   cmd_omega_radps REAL, vision_omega_radps REAL, firmware_omega_radps REAL);
 CREATE INDEX IF NOT EXISTS velocity_samples_robot ON velocity_samples (match_id, team, robot_id, t_s);
 )sql";
-
-// Linear interpolation of a time-sorted series at t; nullopt outside it or across a gap longer than max_gap_s.
-std::optional<Vec3> at(const std::vector<analysis::LocalVelocitySample>& s, double t, double max_gap_s) {
-  auto it = std::lower_bound(s.begin(), s.end(), t, [](const auto& a, double v) { return a.t_s < v; });
-  if (it == s.end() || it == s.begin()) return std::nullopt;
-  const auto& b = *it;
-  const auto& a = *(it - 1);
-  if (b.t_s - a.t_s > max_gap_s) return std::nullopt;
-  const double w = (t - a.t_s) / (b.t_s - a.t_s);
-  return a.vel + w * (b.vel - a.vel);
-}
-
-/// Command, vision-measured and firmware velocity at one time (vision and firmware where known).
-struct PlotRow {
-  double t_s = 0.0;
-  Vec3 command = Vec3::Zero();
-  std::optional<Vec3> vision, firmware;
-};
-
-// Time series for the report's plots: command, vision-measured and firmware velocities every kSampleDt_s.
-std::vector<PlotRow> plot_samples(const std::vector<analysis::LocalVelocitySample>& command,
-                                  const std::vector<analysis::LocalVelocitySample>& firmware,
-                                  const std::vector<analysis::LocalVelocitySample>& measured) {
-  constexpr double kSampleDt_s = 0.05;
-  constexpr double kMaxGap_s = 0.1;
-  std::vector<PlotRow> out;
-  double next_t = command.front().t_s;
-  // Firmware estimates are either in every telemetry sample (then index-aligned with the commands) or in none.
-  const bool has_firmware = firmware.size() == command.size();
-  for (size_t i = 0; i < command.size(); ++i) {
-    const double t = command[i].t_s;
-    if (t < next_t) continue;
-    next_t = t + kSampleDt_s;
-    PlotRow row;
-    row.t_s = t;
-    row.command = command[i].vel;
-    row.vision = at(measured, t, kMaxGap_s);
-    if (has_firmware) row.firmware = firmware[i].vel;
-    out.push_back(row);
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -105,14 +66,98 @@ void VelocityCollector::Series::push_back(const Row& row, SpoolFile& file) {
   chunk_.push_back(row);
 }
 
-bool VelocityCollector::Series::for_each(const SpoolFile& file, const std::function<void(const Row&)>& f) const {
-  std::vector<Row> chunk(kChunkRecords);
-  for (uint64_t offset : offsets_) {
-    if (!file.read(offset, chunk)) return false;
-    for (const Row& row : chunk) f(row);
+/// A spooled series read back in time order: the rows in log order pass a sorted buffer of kReorderRows that gives
+/// the earliest (equal times keep their log order). A row earlier than one already given cannot take its place and is
+/// left out; a row with a far-off time ahead only waits in the buffer and comes last, beyond a gap.
+class VelocityCollector::SortedReader {
+ public:
+  SortedReader(const Series& series, const SpoolFile& file, ReadStatus& status)
+      : series_(series), file_(file), status_(status) {}
+  SortedReader(const SortedReader&) = delete;
+  SortedReader& operator=(const SortedReader&) = delete;
+  ~SortedReader() { status_.left_out = std::max(status_.left_out, left_out_); }  // every full read counts the same
+
+  bool next(Row& out) {
+    Row row;
+    while (buffer_.size() <= kReorderRows && raw(row)) {
+      if (!(row.t_s >= last_t_)) {  // (or not a time at all)
+        ++left_out_;
+        continue;
+      }
+      // After the rows of equal time; nearly every row comes in order and goes to the back.
+      if (buffer_.empty() || buffer_.back().t_s <= row.t_s) {
+        buffer_.push_back(row);
+      } else {
+        buffer_.insert(
+            std::upper_bound(buffer_.begin(), buffer_.end(), row.t_s, [](double t, const Row& r) { return t < r.t_s; }),
+            row);
+      }
+    }
+    if (buffer_.empty()) return false;
+    out = buffer_.front();
+    buffer_.pop_front();
+    last_t_ = out.t_s;
+    return true;
   }
-  for (const Row& row : chunk_) f(row);
-  return true;
+
+ private:
+  /// The next row in log order: the chunks in the file, then the newest rows in memory.
+  bool raw(Row& out) {
+    while (pos_ == rows_.size()) {
+      if (chunk_ < series_.offsets_.size()) {
+        rows_.resize(kChunkRecords);
+        if (!file_.read(series_.offsets_[chunk_++], rows_)) {
+          status_.error = errno;
+          rows_.clear();
+          chunk_ = series_.offsets_.size();
+          tail_read_ = true;  // the rest cannot be read in order
+          return false;
+        }
+      } else if (!tail_read_) {
+        rows_ = series_.chunk_;
+        tail_read_ = true;
+      } else {
+        return false;
+      }
+      pos_ = 0;
+    }
+    out = rows_[pos_++];
+    return true;
+  }
+
+  const Series& series_;
+  const SpoolFile& file_;
+  ReadStatus& status_;
+  std::vector<Row> rows_;  // the chunk being read
+  size_t chunk_ = 0, pos_ = 0;
+  bool tail_read_ = false;
+  std::deque<Row> buffer_;  // sorted by time, equal times in log order
+  double last_t_ = -std::numeric_limits<double>::infinity();
+  size_t left_out_ = 0;
+};
+
+analysis::VelocitySeries VelocityCollector::velocity_series(const Series& s, ReadStatus& status) const {
+  return [this, &s, &status]() -> analysis::VelocityReader {
+    auto reader = std::make_shared<SortedReader>(s, *file_, status);
+    return [reader](analysis::LocalVelocitySample& out) {
+      Row w;
+      if (!reader->next(w)) return false;
+      out = {w.t_s, Vec3(w.a, w.b, w.c)};
+      return true;
+    };
+  };
+}
+
+analysis::PoseSeries VelocityCollector::pose_series(const Series& s, ReadStatus& status) const {
+  return [this, &s, &status]() -> analysis::PoseReader {
+    auto reader = std::make_shared<SortedReader>(s, *file_, status);
+    return [reader](analysis::PoseSample& out) {
+      Row w;
+      if (!reader->next(w)) return false;
+      out = {w.t_s, Vec2(w.a, w.b), w.c};
+      return true;
+    };
+  };
 }
 
 void VelocityCollector::add_telemetry(std::span<const RobotTelemetry> samples) {
@@ -145,68 +190,113 @@ void VelocityCollector::add_detection(const DetectionFrame& frame) {
   }
 }
 
-/// What the analysis made of one robot's series: both reports and the rows of velocity_samples.
+namespace {
+
+constexpr double kVelocityWindow_s = 0.1;  // least-squares slope over +-50 ms of 60 Hz vision (about 6 frames)
+
+/// A time-sorted series interpolated at increasing times: nullopt before its second sample, after its last, or
+/// across a gap longer than max_gap_s.
+class Interpolator {
+ public:
+  Interpolator(analysis::VelocityReader read, double max_gap_s) : read_(std::move(read)), max_gap_s_(max_gap_s) {
+    have_b_ = read_(b_);
+  }
+  std::optional<Vec3> at(double t) {
+    while (have_b_ && b_.t_s < t) {
+      a_ = b_;
+      have_a_ = true;
+      have_b_ = read_(b_);
+    }
+    if (!have_a_ || !have_b_ || b_.t_s - a_.t_s > max_gap_s_) return std::nullopt;
+    const double w = (t - a_.t_s) / (b_.t_s - a_.t_s);
+    return a_.vel + w * (b_.vel - a_.vel);
+  }
+
+ private:
+  analysis::VelocityReader read_;
+  double max_gap_s_;
+  analysis::LocalVelocitySample a_, b_;  // b_ the first sample at or after t, a_ the one before it
+  bool have_a_ = false, have_b_ = false;
+};
+
+std::string read_error(int error) {
+  return std::string("cannot read back the samples: ") + (error != 0 ? std::strerror(error) : "short read");
+}
+
+}  // namespace
+
+/// What the analysis made of one robot's series: both reports, and what velocity_samples needs.
 struct VelocityCollector::Analysed {
   std::string team;
   int64_t id = 0;
   bool analysed = false;  // false: too few samples (nothing is stored)
   analysis::TrackingReport followed;
   std::optional<analysis::TrackingReport> estimate;
-  std::vector<PlotRow> samples;  // velocity_samples
+  std::vector<std::string> notes;
 };
 
 Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<int, uint32_t>& key,
                                                                const RobotSeries& r) const {
-  constexpr double kVelocityWindow_s = 0.1;  // least-squares slope over +-50 ms of 60 Hz vision (about 6 frames)
   Analysed a;
   a.team = std::string(to_string(static_cast<TeamColor>(key.first)));
   a.id = static_cast<int64_t>(key.second);
   if (r.command.empty() || r.poses.size() < 10) return a;
-  const auto read = [&](const Series& series, auto&& add) -> Status {
-    if (!series.for_each(*file_, add))
-      return Error{std::string("cannot read back the samples: ") + std::strerror(errno)};
-    return Ok{};
-  };
-  std::vector<analysis::PoseSample> poses;
-  poses.reserve(r.poses.size());
-  if (auto s = read(r.poses, [&](const Row& w) { poses.push_back({w.t_s, Vec2(w.a, w.b), w.c}); }); !s) {
-    return s.error();
-  }
-  std::sort(poses.begin(), poses.end(), [](const auto& x, const auto& y) { return x.t_s < y.t_s; });
-  const auto measured = analysis::local_velocity_from_poses(poses, kVelocityWindow_s);
-  if (measured.empty()) return a;
-  poses = {};
-  std::vector<analysis::LocalVelocitySample> command, firmware;
-  for (auto [series, out] : {std::pair{&r.command, &command}, std::pair{&r.firmware, &firmware}}) {
-    out->reserve(series->size());
-    if (auto s = read(*series, [&](const Row& w) { out->push_back({w.t_s, Vec3(w.a, w.b, w.c)}); }); !s) {
-      return s.error();
-    }
-    // In time order, as the analysis needs them: a sample with a bad (far-off) time then sits at an end, beyond a
-    // gap, instead of cutting the series. Stable, so commands and firmware estimates (same times) stay aligned.
-    std::stable_sort(out->begin(), out->end(), [](const auto& x, const auto& y) { return x.t_s < y.t_s; });
-  }
-  a.followed = analysis::track_velocity(command, measured);
+  ReadStatus poses, command, firmware;
+  const auto measured = analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s);
+  analysis::LocalVelocitySample first;
+  const bool any = measured()(first);
+  if (poses.error) return Error{read_error(*poses.error)};
+  if (!any) return a;
+  a.followed = analysis::track_velocity(velocity_series(r.command, command), measured);
   // A firmware without a velocity estimate (no sample carries one) has nothing to compare.
-  if (!firmware.empty()) a.estimate = analysis::track_velocity(measured, firmware);
-  a.samples = plot_samples(command, firmware, measured);
+  if (!r.firmware.empty()) a.estimate = analysis::track_velocity(measured, velocity_series(r.firmware, firmware));
+  for (const auto& [what, status] : {std::pair{"vision poses", &poses}, std::pair{"commands", &command},
+                                     std::pair{"firmware estimates", &firmware}}) {
+    if (status->error) return Error{read_error(*status->error)};
+    if (status->left_out > 0) {
+      a.notes.push_back(a.team + " " + std::to_string(a.id) + ": " + std::to_string(status->left_out) + " " + what +
+                        " left out: earlier than samples more than " + std::to_string(kReorderRows) +
+                        " places before them in the log");
+    }
+  }
   a.analysed = true;
   return a;
 }
 
-Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a) {
+Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a,
+                                        const RobotSeries& r) const {
+  // The report's plots: command, vision-measured and firmware velocities every kSampleDt_s of the commands.
+  // Firmware estimates are either in every telemetry sample (then in step with the commands) or not used.
+  constexpr double kSampleDt_s = 0.05;
+  constexpr double kMaxGap_s = 0.1;
   auto st = db.prepare("INSERT INTO velocity_samples VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
   if (!st) return st.error();
+  ReadStatus poses, command, firmware;
+  Interpolator vision(analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s)(), kMaxGap_s);
+  analysis::VelocityReader commands = velocity_series(r.command, command)();
+  analysis::VelocityReader estimates;
+  if (r.firmware.size() == r.command.size()) estimates = velocity_series(r.firmware, firmware)();
   if (auto s = db.exec("SAVEPOINT velocity_samples"); !s) return s;
-  for (const auto& row : a.samples) {
+  const auto fail = [&](std::string msg) -> Status {
+    (void)db.exec("ROLLBACK TO velocity_samples");
+    (void)db.exec("RELEASE velocity_samples");
+    return Error{std::move(msg)};
+  };
+  std::optional<double> next_t;
+  for (analysis::LocalVelocitySample c, f; commands(c);) {
+    const bool has_firmware = estimates && estimates(f);
+    if (next_t && c.t_s < *next_t) continue;
+    next_t = c.t_s + kSampleDt_s;
+    const std::optional<Vec3> seen = vision.at(c.t_s);
     sqlite3_stmt* q = st->get();
     sqlite3_bind_int64(q, 1, match_id);
     sqlite3_bind_text(q, 2, a.team.c_str(), static_cast<int>(a.team.size()), SQLITE_TRANSIENT);
     sqlite3_bind_int64(q, 3, a.id);
-    sqlite3_bind_double(q, 4, row.t_s);
+    sqlite3_bind_double(q, 4, c.t_s);
     for (int axis = 0; axis < 3; ++axis) {
-      sqlite3_bind_double(q, 5 + 3 * axis, row.command[axis]);
-      for (const auto& [column, value] : {std::pair{6, &row.vision}, std::pair{7, &row.firmware}}) {
+      sqlite3_bind_double(q, 5 + 3 * axis, c.vel[axis]);
+      const std::optional<Vec3> fw = has_firmware ? std::optional(f.vel) : std::nullopt;
+      for (const auto& [column, value] : {std::pair{6, &seen}, std::pair{7, &fw}}) {
         if (*value) {
           sqlite3_bind_double(q, column + 3 * axis, (**value)[axis]);
         } else {
@@ -216,18 +306,16 @@ Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t mat
     }
     const int rc = sqlite3_step(q);
     sqlite3_reset(q);
-    if (rc != SQLITE_DONE) {
-      const std::string msg = sqlite3_errmsg(db.handle());
-      (void)db.exec("ROLLBACK TO velocity_samples");
-      (void)db.exec("RELEASE velocity_samples");
-      return Error{"velocity samples: " + msg};
-    }
+    if (rc != SQLITE_DONE) return fail("velocity samples: " + std::string(sqlite3_errmsg(db.handle())));
+  }
+  for (const ReadStatus* s : {&poses, &command, &firmware}) {
+    if (s->error) return fail(read_error(*s->error));
   }
   return db.exec("RELEASE velocity_samples");
 }
 
-Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_id) {
-  if (!has_telemetry_) return 0;
+Result<VelocityCollector::Stored> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_id) {
+  if (!has_telemetry_) return Stored{};
   if (file_->failure()) return Error{"cannot keep the samples in a temporary file: " + *file_->failure()};
   if (auto s = analysis::ensure_velocity_tables(db); !s) return s.error();
   // Results of matches that were replaced or removed have no match any more.
@@ -294,7 +382,7 @@ Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_
   } pool{mutex, changed, stop, {}};
   for (size_t w = 0; w < std::min(workers, robots.size()); ++w) pool.threads.emplace_back(work);
 
-  int analysed = 0;
+  Stored stored;
   for (size_t i = 0; i < robots.size(); ++i) {
     Result<Analysed> a = Error{""};
     {
@@ -310,11 +398,12 @@ Result<int> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_
     Status st = analysis::store_velocity(db, match_id, a->team, a->id, "command", "vision", a->followed);
     if (st && a->estimate)
       st = analysis::store_velocity(db, match_id, a->team, a->id, "vision", "firmware", *a->estimate);
-    if (st) st = store_samples(db, match_id, *a);
+    if (st) st = store_samples(db, match_id, *a, robots[i]->second);
     if (!st) return st.error();
-    ++analysed;
+    ++stored.robots;
+    stored.notes.insert(stored.notes.end(), a->notes.begin(), a->notes.end());
   }
-  return analysed;
+  return stored;
 }
 
 }  // namespace kickscope::cli

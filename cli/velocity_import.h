@@ -23,18 +23,22 @@ namespace kickscope::cli {
 
 /// Collects, in log order, the telemetry samples and vision poses of every robot. They wait in one temporary file,
 /// in chunks of kChunkRecords per robot and series (about 2 MB of memory for 11 v 11, whatever the length of the
-/// log: a 30-minute simulated match carries 330 MB of them); only the robots being analysed are read back.
+/// log: a 30-minute simulated match carries 330 MB of them), and are read back in time order, a pass at a time.
 class VelocityCollector {
  public:
   void add_telemetry(std::span<const RobotTelemetry> samples);
   void add_detection(const DetectionFrame& frame);
   bool has_telemetry() const { return has_telemetry_; }
+  struct Stored {
+    int robots = 0;                  ///< robots analysed
+    std::vector<std::string> notes;  ///< samples left out, per robot and series
+  };
   /// For every robot with telemetry stores "command vs vision" (how the robot followed its commands) and
   /// "vision vs firmware" (how good the firmware's own estimate was). The robots are analysed by one worker per core
   /// (at most 4), never more robots ahead of the one being stored than there are workers, and stored in (team, id)
-  /// order; a robot being analysed holds its series and grids in memory (about 30 MB for 30 minutes). Returns the
-  /// number of robots analysed.
-  Result<int> store(analysis::MatchDatabase& db, int64_t match_id);
+  /// order. The series are read back from the file in passes (analysis::track_velocity over series), so a robot
+  /// being analysed holds a few MB whatever the length of the log.
+  Result<Stored> store(analysis::MatchDatabase& db, int64_t match_id);
 
  private:
   /// A sample as plain doubles (time and three values), every value as it was.
@@ -42,6 +46,9 @@ class VelocityCollector {
     double t_s, a, b, c;
   };
   static constexpr size_t kChunkRecords = 1024;  // 32 KiB
+  /// How far out of time order a row of one series may be (in rows of that series) and still take its place:
+  /// about 10 s of telemetry, 17 s of vision. A row later than that is left out.
+  static constexpr size_t kReorderRows = 1024;
 
   /// The collector's temporary file, written and read by offset (several threads read it at once).
   class SpoolFile {
@@ -60,6 +67,8 @@ class VelocityCollector {
     std::optional<std::string> failure_;
   };
 
+  class SortedReader;
+
   /// One series: full chunks in the file, the newest rows (at least the last one) in memory.
   class Series {
    public:
@@ -67,10 +76,9 @@ class VelocityCollector {
     Row& back() { return chunk_.back(); }
     bool empty() const { return size() == 0; }
     size_t size() const { return offsets_.size() * kChunkRecords + chunk_.size(); }
-    /// Calls f with every row in order; false if the file could not be read.
-    bool for_each(const SpoolFile& file, const std::function<void(const Row&)>& f) const;
 
    private:
+    friend class SortedReader;
     std::vector<Row> chunk_;
     std::vector<uint64_t> offsets_;  // of the full chunks in the file
   };
@@ -80,9 +88,16 @@ class VelocityCollector {
     Series command;   // t, vx, vy, omega
     Series firmware;  // t, vx, vy, omega
   };
+  /// How reading one series back went: the errno of a failed read, the rows left out of time order.
+  struct ReadStatus {
+    std::optional<int> error;
+    size_t left_out = 0;
+  };
+  analysis::VelocitySeries velocity_series(const Series& s, ReadStatus& status) const;
+  analysis::PoseSeries pose_series(const Series& s, ReadStatus& status) const;
   struct Analysed;
   Result<Analysed> analyse(const std::pair<int, uint32_t>& key, const RobotSeries& r) const;
-  static Status store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a);
+  Status store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a, const RobotSeries& r) const;
 
   std::unique_ptr<SpoolFile> file_ = std::make_unique<SpoolFile>();  // (a pointer: the collector moves)
   std::map<std::pair<int, uint32_t>, RobotSeries> robots_;           // (team, id)

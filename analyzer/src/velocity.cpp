@@ -1,14 +1,23 @@
 // Velocity-tracking metrics (see velocity.h): vision to local velocity, common grid, errors, latency, segments.
 #include "kickscope/analyzer/velocity.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cassert>
+#include <cerrno>
 #include <cmath>
 #include <complex>
+#include <cstdio>
+#include <cstring>
+#include <deque>
 #include <limits>
+#include <memory>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include <unsupported/Eigen/FFT>
 
@@ -25,28 +34,6 @@ double axis_scale(Axis axis) {
   return axis == Axis::kAngular ? 5.0 : 1.0;
 }
 
-/// Linear interpolation of one axis onto t0 + k dt; NaN outside the series or across gaps > max_gap_s.
-std::vector<double> on_grid(std::span<const LocalVelocitySample> s, int axis, double t0, double dt, size_t n,
-                            double max_gap_s) {
-  std::vector<double> out(n, kNaN);
-  size_t j = 0;
-  for (size_t k = 0; k < n; ++k) {
-    const double t = t0 + dt * static_cast<double>(k);
-    while (j + 1 < s.size() && s[j + 1].t_s < t) ++j;
-    if (j + 1 >= s.size()) {
-      if (!s.empty() && std::abs(s.back().t_s - t) < 1e-9) out[k] = s.back().vel(axis);
-      continue;
-    }
-    const LocalVelocitySample& a = s[j];
-    const LocalVelocitySample& b = s[j + 1];
-    if (t < a.t_s || b.t_s - a.t_s > max_gap_s) continue;
-    const double span = b.t_s - a.t_s;
-    const double u = span > 0.0 ? (t - a.t_s) / span : 0.0;
-    out[k] = a.vel(axis) + u * (b.vel(axis) - a.vel(axis));
-  }
-  return out;
-}
-
 /// Whether a series varies over the points of a correlation: its variance times the count (sum_sq - sum^2 / count)
 /// is more than 1e-9 of its sum of squares. Below that the one-pass variance is mostly rounding (it gave
 /// correlations of 1.2 on a near-constant overlap), and the series does not vary in any sense that matters.
@@ -54,32 +41,212 @@ bool varies(double count_times_variance, double sum_sq) {
   return count_times_variance > 1e-9 * sum_sq;
 }
 
-/// Normalised cross-correlation of ref[k] with meas[k + lag] over the points where both exist.
-double correlation(std::span<const double> ref, std::span<const double> meas, long lag) {
-  double sr = 0, sm = 0, srr = 0, smm = 0, srm = 0;
-  long count = 0;
-  const long n = static_cast<long>(ref.size());
-  for (long k = std::max(0L, -lag); k < n && k + lag < n; ++k) {
-    const double r = ref[static_cast<size_t>(k)];
-    const double m = meas[static_cast<size_t>(k + lag)];
-    if (std::isnan(r) || std::isnan(m)) continue;
-    sr += r;
-    sm += m;
-    srr += r * r;
-    smm += m * m;
-    srm += r * m;
-    ++count;
+/// A series interpolated linearly onto the grid t0 + k dt as it is read (k = 0, 1, ...), all three axes: NaN
+/// outside the series or across gaps between samples longer than max_gap_s.
+class GridCursor {
+ public:
+  GridCursor(const VelocitySeries& series, double t0, double dt, double max_gap_s)
+      : read_(series()), t0_(t0), dt_(dt), max_gap_s_(max_gap_s) {
+    have_a_ = read_(a_);
+    have_b_ = have_a_ && read_(b_);
   }
-  if (count < 3) return kNaN;
-  const double c = static_cast<double>(count);
-  const double cov = srm - sr * sm / c;
-  const double vr = srr - sr * sr / c;
-  const double vm = smm - sm * sm / c;
-  if (!varies(vr, srr) || !varies(vm, smm)) return kNaN;
-  return cov / std::sqrt(vr * vm);
+
+  Vec3 next() {
+    const double t = t0_ + dt_ * static_cast<double>(k_++);
+    while (have_b_ && b_.t_s < t) {
+      a_ = b_;
+      have_b_ = read_(b_);
+    }
+    Vec3 out = Vec3::Constant(kNaN);
+    if (!have_b_) {  // a_ is the last sample (if any)
+      if (have_a_) last_time_ = a_.t_s;
+      if (have_a_ && std::abs(a_.t_s - t) < 1e-9) out = a_.vel;
+      return out;
+    }
+    if (t < a_.t_s || b_.t_s - a_.t_s > max_gap_s_) return out;
+    const double span = b_.t_s - a_.t_s;
+    const double u = span > 0.0 ? (t - a_.t_s) / span : 0.0;
+    for (int i = 0; i < 3; ++i) out(i) = a_.vel(i) + u * (b_.vel(i) - a_.vel(i));
+    return out;
+  }
+  /// The time of the series' last sample, once the grid has passed it.
+  std::optional<double> last_time() const { return last_time_; }
+
+ private:
+  VelocityReader read_;
+  double t0_, dt_, max_gap_s_;
+  std::optional<double> last_time_;
+  size_t k_ = 0;
+  LocalVelocitySample a_, b_;  // the samples around the grid point, while have_b_
+  bool have_a_ = false, have_b_ = false;
+};
+
+/// The grid values of one series as the passes read them: windows [lo, hi) of grid points that only move forward.
+class GridWindow {
+ public:
+  virtual ~GridWindow() = default;
+  /// The values of `axis` at [lo, hi): lo <= hi <= the grid's size, hi - lo within the capacity, and lo never
+  /// less than in an earlier call. Valid until the next call.
+  virtual const double* at(size_t axis, size_t lo, size_t hi) = 0;
+};
+
+/// Grid values in memory (an axis not given is empty).
+class SpanWindow final : public GridWindow {
+ public:
+  explicit SpanWindow(std::array<std::span<const double>, 3> axes) : axes_(axes) {}
+  const double* at(size_t axis, size_t lo, size_t hi) override {
+    assert(lo <= hi && hi <= axes_[axis].size());
+    (void)hi;
+    return axes_[axis].data() + lo;
+  }
+
+ private:
+  std::array<std::span<const double>, 3> axes_;
+};
+
+/// The grid values of one series (3 axes), written once in order and read back through windows: in memory up to
+/// `memory_points`, beyond that (all of them) in a temporary file. A file that cannot be written or read is an
+/// environment failure (std::runtime_error).
+class GridStore {
+ public:
+  explicit GridStore(size_t memory_points) : memory_points_(memory_points) {}
+
+  void push(const Vec3& v) {
+    if (!file_ && size_ == memory_points_) spill();
+    if (file_) {
+      for (int a = 0; a < 3; ++a) pending_.push_back(v(a));
+      if (pending_.size() >= 3 * kFileChunk) flush();
+    } else {
+      for (size_t a = 0; a < 3; ++a) memory_[a].push_back(v(static_cast<Eigen::Index>(a)));
+    }
+    ++size_;
+  }
+  size_t size() const { return size_; }
+  /// Forgets the points from n on (n <= size()).
+  void truncate(size_t n) {
+    assert(n <= size_);
+    size_ = n;
+    if (!file_) {
+      for (auto& m : memory_) m.resize(n);
+      return;
+    }
+    const size_t in_file = written_ / (3 * sizeof(double));
+    pending_.resize(n > in_file ? 3 * (n - in_file) : 0);
+  }
+
+  /// A window onto the values (after the last push) that holds up to `capacity` points of each axis; one at a time.
+  std::unique_ptr<GridWindow> window(size_t capacity);
+
+ private:
+  static constexpr size_t kFileChunk = 4096;  // points written at once
+  struct Closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  class FileWindow;
+
+  void spill() {
+    file_.reset(std::tmpfile());
+    if (!file_) throw std::runtime_error(std::string("velocity grid: no temporary file: ") + std::strerror(errno));
+    for (size_t k = 0; k < size_; ++k) {
+      for (const auto& m : memory_) pending_.push_back(m[k]);
+      if (pending_.size() >= 3 * kFileChunk) flush();
+    }
+    memory_ = {};
+  }
+  void flush() {
+    const size_t bytes = pending_.size() * sizeof(double);
+    if (::pwrite(::fileno(file_.get()), pending_.data(), bytes, static_cast<off_t>(written_)) !=
+        static_cast<ssize_t>(bytes)) {
+      throw std::runtime_error(std::string("velocity grid: cannot write the temporary file: ") +
+                               (errno != 0 ? std::strerror(errno) : "short write"));
+    }
+    written_ += bytes;
+    pending_.clear();
+  }
+
+  size_t memory_points_;
+  size_t size_ = 0;
+  std::array<std::vector<double>, 3> memory_;         // while not in a file
+  std::unique_ptr<std::FILE, Closer> file_;           // 3 doubles per point
+  std::vector<double> pending_;                       // not yet written
+  uint64_t written_ = 0;                              // bytes
+  std::array<std::vector<double>, 3> window_values_;  // FileWindow's, kept from pass to pass
+  std::vector<double> window_rows_;
+};
+
+/// A window onto a store in a file: `capacity` points of each axis in memory.
+class GridStore::FileWindow final : public GridWindow {
+ public:
+  /// `values` (the store's, reused by every pass) holds `capacity` points per axis.
+  FileWindow(const GridStore& store, size_t capacity, std::array<std::vector<double>, 3>& values,
+             std::vector<double>& rows)
+      : store_(store), capacity_(capacity), values_(values), rows_(rows) {
+    for (auto& v : values_) v.resize(capacity);
+  }
+
+  const double* at(size_t axis, size_t lo, size_t hi) override {
+    assert(lo >= base_ && lo <= hi && hi <= store_.size() && hi - lo <= capacity_);
+    if (hi > base_ + filled_) {
+      if (hi > base_ + capacity_) {
+        const size_t drop = std::min(lo - base_, filled_);
+        for (auto& v : values_) {
+          std::copy(v.begin() + static_cast<std::ptrdiff_t>(drop), v.begin() + static_cast<std::ptrdiff_t>(filled_),
+                    v.begin());
+        }
+        filled_ -= drop;
+        base_ = lo;  // (beyond everything read when filled_ was less than lo - base_)
+      }
+      const size_t from = base_ + filled_, until = std::min(store_.size(), base_ + capacity_);
+      rows_.resize(3 * (until - from));
+      const size_t bytes = rows_.size() * sizeof(double);
+      if (::pread(::fileno(store_.file_.get()), rows_.data(), bytes, static_cast<off_t>(3 * from * sizeof(double))) !=
+          static_cast<ssize_t>(bytes)) {
+        throw std::runtime_error(std::string("velocity grid: cannot read the temporary file: ") +
+                                 (errno != 0 ? std::strerror(errno) : "short read"));
+      }
+      for (size_t i = 0; i < until - from; ++i) {
+        for (size_t a = 0; a < 3; ++a) values_[a][filled_ + i] = rows_[3 * i + a];
+      }
+      filled_ = until - base_;
+    }
+    return values_[axis].data() + (lo - base_);
+  }
+
+ private:
+  const GridStore& store_;
+  size_t capacity_;
+  std::array<std::vector<double>, 3>& values_;
+  std::vector<double>& rows_;     // as read from the file
+  size_t base_ = 0, filled_ = 0;  // values_[a][i] is grid point base_ + i, for i < filled_
+};
+
+std::unique_ptr<GridWindow> GridStore::window(size_t capacity) {
+  if (!file_) {
+    return std::make_unique<SpanWindow>(std::array<std::span<const double>, 3>{memory_[0], memory_[1], memory_[2]});
+  }
+  if (!pending_.empty()) flush();
+  return std::make_unique<FileWindow>(*this, capacity, window_values_, window_rows_);
 }
 
-/// The normalised cross-correlation of `correlation` for every lag in [-max_lag, max_lag] (index lag + max_lag),
+/// The block layout of the frequency-domain sums (LagSums): blocks of `block` reference points meet the
+/// nfft = block + 2 max_lag measured points within max_lag of them. Every pass reads its series in such blocks.
+struct Blocks {
+  size_t nfft = 0, block = 0;
+};
+
+Blocks blocks_for(size_t n, long max_lag) {
+  const auto lags = static_cast<size_t>(2 * max_lag + 1);
+  size_t nfft = std::bit_ceil(std::max<size_t>(4 * lags, 64));
+  if (n + lags - 1 < nfft) nfft = std::bit_ceil(std::max<size_t>(n + lags - 1, 16));  // one block holds it all
+  return {nfft, nfft - (lags - 1)};
+}
+
+/// The measured points a block of reference points [start, end) meets: within max_lag of it.
+std::pair<size_t, size_t> around(size_t start, size_t end, size_t n, size_t margin) {
+  return {start >= margin ? start - margin : 0, std::min(n, end + margin)};
+}
+
+/// The normalised cross-correlation of `DirectSums` for every lag in [-max_lag, max_lag] (index lag + max_lag),
 /// from its six sums per lag: the count, and the sums of r, r^2, m, m^2 and r m, over the points where both
 /// exist. Each sum is a cross-correlation of two series that are zero where a value is missing. They are computed
 /// in blocks of nfft - 2 max_lag reference points against the measured points within max_lag of the block
@@ -87,108 +254,227 @@ double correlation(std::span<const double> ref, std::span<const double> meas, lo
 /// O(n log nfft) instead of the direct O(n max_lag). Where one side of a block is complete, its presence is the
 /// same box in every such block, so the other side's values and squares are summed over those blocks first (in the
 /// time domain for the squares) and transformed once: a complete block costs two transforms, not six. Accurate to
-/// rounding (about 1e-12 of the correlation).
-std::vector<double> correlations_in_frequency_domain(std::span<const double> ref, std::span<const double> meas,
-                                                     long max_lag) {
+/// rounding (about 1e-12 of the correlation). The blocks are added in order, as a pass reads them.
+class LagSums {
+ public:
   using Complex = std::complex<double>;
   using Spectrum = std::vector<Complex>;
-  const size_t n = ref.size();
-  const auto lags = static_cast<size_t>(2 * max_lag + 1);
-  const auto m_lag = static_cast<size_t>(max_lag);
-  size_t nfft = std::bit_ceil(std::max<size_t>(4 * lags, 64));
-  if (n + lags - 1 < nfft) nfft = std::bit_ceil(std::max<size_t>(n + lags - 1, 16));  // one block holds it all
-  const size_t block = nfft - (lags - 1);
-  const size_t window = block + lags - 1;  // measured points a block's reference points meet
-  const size_t bins = nfft / 2 + 1;
 
-  Eigen::FFT<double> fft;
-  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
-  const auto transform = [&](const std::vector<double>& x) {
-    Spectrum f;
-    fft.fwd(f, x);
-    return f;
-  };
-  const auto box = [&](size_t len) {
-    std::vector<double> x(nfft, 0.0);
-    std::fill_n(x.begin(), len, 1.0);
-    return transform(x);
-  };
-  const Spectrum ref_box = box(block), meas_box = box(window);
-  const auto mac = [&](Spectrum& acc, const Spectrum& x, const Spectrum& y) {
-    for (size_t k = 0; k < bins; ++k) acc[k] += std::conj(x[k]) * y[k];
-  };
+  LagSums(size_t n, long max_lag)
+      : n_(n),
+        m_lag_(static_cast<size_t>(max_lag)),
+        lags_(static_cast<size_t>(2 * max_lag + 1)),
+        blocks_(blocks_for(n, max_lag)),
+        bins_(blocks_.nfft / 2 + 1) {
+    fft_.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+    ref_box_ = box(blocks_.block);
+    meas_box_ = box(blocks_.nfft);
+    for (Spectrum* s : {&rm_, &r_, &rr_, &m_, &mm_, &count_, &r_full_meas_, &m_full_ref_}) s->assign(bins_, 0.0);
+    for (auto* v : {&rr_full_meas_, &mm_full_ref_, &r0_, &r2_, &wr_, &m0_, &m2_, &wm_}) v->assign(blocks_.nfft, 0.0);
+  }
 
-  Spectrum rm(bins), r(bins), rr(bins), m(bins), mm(bins), count(bins);
-  // Sums over the blocks whose other side is complete: spectra of r and m, squares in the time domain.
-  Spectrum r_full_meas(bins), m_full_ref(bins);
-  std::vector<double> rr_full_meas(nfft, 0.0), mm_full_ref(nfft, 0.0);
-  double blocks_both_full = 0.0;
-
-  std::vector<double> r0(nfft), r2(nfft), wr(nfft), m0(nfft), m2(nfft), wm(nfft);
-  for (size_t start = 0; start < n; start += block) {
+  /// Adds the block of reference points at `start` (the next multiple of the block length): `ref` holds them,
+  /// `meas` the measured points around(start, start + block, n, max_lag).
+  void add(size_t start, const double* ref, const double* meas) {
+    const size_t nfft = blocks_.nfft, block = blocks_.block, window = nfft;
+    const size_t meas_lo = around(start, start, n_, m_lag_).first;
     bool ref_full = true, meas_full = true;
     for (size_t j = 0; j < nfft; ++j) {
-      const double x = j < block && start + j < n ? ref[start + j] : kNaN;
+      const double x = j < block && start + j < n_ ? ref[j] : kNaN;
       const bool have = !std::isnan(x);
       ref_full = ref_full && (have || j >= block);
-      r0[j] = have ? x : 0.0;
-      r2[j] = have ? x * x : 0.0;
-      wr[j] = have ? 1.0 : 0.0;
+      r0_[j] = have ? x : 0.0;
+      r2_[j] = have ? x * x : 0.0;
+      wr_[j] = have ? 1.0 : 0.0;
       // meas[start - max_lag + j]: the block's points and max_lag on either side.
-      const bool in = j < window && start + j >= m_lag && start + j - m_lag < n;
-      const double y = in ? meas[start + j - m_lag] : kNaN;
+      const bool in = j < window && start + j >= m_lag_ && start + j - m_lag_ < n_;
+      const double y = in ? meas[start + j - m_lag_ - meas_lo] : kNaN;
       const bool have_m = !std::isnan(y);
       meas_full = meas_full && (have_m || j >= window);
-      m0[j] = have_m ? y : 0.0;
-      m2[j] = have_m ? y * y : 0.0;
-      wm[j] = have_m ? 1.0 : 0.0;
+      m0_[j] = have_m ? y : 0.0;
+      m2_[j] = have_m ? y * y : 0.0;
+      wm_[j] = have_m ? 1.0 : 0.0;
     }
-    const Spectrum fr = transform(r0), fm = transform(m0);
-    mac(rm, fr, fm);
-    const Spectrum fwr = ref_full ? Spectrum() : transform(wr);
-    const Spectrum fwm = meas_full ? Spectrum() : transform(wm);
+    const Spectrum fr = transform(r0_), fm = transform(m0_);
+    mac(rm_, fr, fm);
+    const Spectrum fwr = ref_full ? Spectrum() : transform(wr_);
+    const Spectrum fwm = meas_full ? Spectrum() : transform(wm_);
     if (meas_full) {
-      for (size_t k = 0; k < bins; ++k) r_full_meas[k] += fr[k];
-      for (size_t j = 0; j < nfft; ++j) rr_full_meas[j] += r2[j];
+      for (size_t k = 0; k < bins_; ++k) r_full_meas_[k] += fr[k];
+      for (size_t j = 0; j < nfft; ++j) rr_full_meas_[j] += r2_[j];
     } else {
-      mac(r, fr, fwm);
-      mac(rr, transform(r2), fwm);
+      mac(r_, fr, fwm);
+      mac(rr_, transform(r2_), fwm);
     }
     if (ref_full) {
-      for (size_t k = 0; k < bins; ++k) m_full_ref[k] += fm[k];
-      for (size_t j = 0; j < nfft; ++j) mm_full_ref[j] += m2[j];
+      for (size_t k = 0; k < bins_; ++k) m_full_ref_[k] += fm[k];
+      for (size_t j = 0; j < nfft; ++j) mm_full_ref_[j] += m2_[j];
     } else {
-      mac(m, fwr, fm);
-      mac(mm, fwr, transform(m2));
+      mac(m_, fwr, fm);
+      mac(mm_, fwr, transform(m2_));
     }
     if (ref_full && meas_full) {
-      blocks_both_full += 1.0;
+      blocks_both_full_ += 1.0;
     } else {
-      mac(count, ref_full ? ref_box : fwr, meas_full ? meas_box : fwm);
+      mac(count_, ref_full ? ref_box_ : fwr, meas_full ? meas_box_ : fwm);
     }
   }
-  mac(r, r_full_meas, meas_box);
-  mac(rr, transform(rr_full_meas), meas_box);
-  mac(m, ref_box, m_full_ref);
-  mac(mm, ref_box, transform(mm_full_ref));
-  for (size_t k = 0; k < bins; ++k) count[k] += blocks_both_full * std::conj(ref_box[k]) * meas_box[k];
 
-  const auto inverse = [&](const Spectrum& f) {
+  /// After the last block: the correlations (NaN where a lag has none).
+  std::vector<double> correlations() {
+    mac(r_, r_full_meas_, meas_box_);
+    mac(rr_, transform(rr_full_meas_), meas_box_);
+    mac(m_, ref_box_, m_full_ref_);
+    mac(mm_, ref_box_, transform(mm_full_ref_));
+    for (size_t k = 0; k < bins_; ++k) count_[k] += blocks_both_full_ * std::conj(ref_box_[k]) * meas_box_[k];
+    const std::vector<double> s_rm = inverse(rm_), s_r = inverse(r_), s_rr = inverse(rr_), s_m = inverse(m_),
+                              s_mm = inverse(mm_), s_count = inverse(count_);
+    std::vector<double> out(lags_, kNaN);
+    for (size_t d = 0; d < lags_; ++d) {
+      const double c = std::round(s_count[d]);
+      if (c < 3.0) continue;
+      const double cov = s_rm[d] - s_r[d] * s_m[d] / c;
+      const double vr = s_rr[d] - s_r[d] * s_r[d] / c;
+      const double vm = s_mm[d] - s_m[d] * s_m[d] / c;
+      if (!varies(vr, s_rr[d]) || !varies(vm, s_mm[d])) continue;
+      out[d] = cov / std::sqrt(vr * vm);
+    }
+    return out;
+  }
+
+ private:
+  Spectrum transform(const std::vector<double>& x) {
+    Spectrum f;
+    fft_.fwd(f, x);
+    return f;
+  }
+  std::vector<double> inverse(const Spectrum& f) {
     std::vector<double> x;
-    fft.inv(x, f, static_cast<Eigen::Index>(nfft));
+    fft_.inv(x, f, static_cast<Eigen::Index>(blocks_.nfft));
     return x;
-  };
-  const std::vector<double> s_rm = inverse(rm), s_r = inverse(r), s_rr = inverse(rr), s_m = inverse(m),
-                            s_mm = inverse(mm), s_count = inverse(count);
-  std::vector<double> out(lags, kNaN);
-  for (size_t d = 0; d < lags; ++d) {
-    const double c = std::round(s_count[d]);
-    if (c < 3.0) continue;
-    const double cov = s_rm[d] - s_r[d] * s_m[d] / c;
-    const double vr = s_rr[d] - s_r[d] * s_r[d] / c;
-    const double vm = s_mm[d] - s_m[d] * s_m[d] / c;
-    if (!varies(vr, s_rr[d]) || !varies(vm, s_mm[d])) continue;
-    out[d] = cov / std::sqrt(vr * vm);
+  }
+  Spectrum box(size_t len) {
+    std::vector<double> x(blocks_.nfft, 0.0);
+    std::fill_n(x.begin(), len, 1.0);
+    return transform(x);
+  }
+  void mac(Spectrum& acc, const Spectrum& x, const Spectrum& y) const {
+    for (size_t k = 0; k < bins_; ++k) acc[k] += std::conj(x[k]) * y[k];
+  }
+
+  size_t n_, m_lag_, lags_;
+  Blocks blocks_;
+  size_t bins_;
+  Eigen::FFT<double> fft_;
+  Spectrum ref_box_, meas_box_;
+  Spectrum rm_, r_, rr_, m_, mm_, count_;
+  // Sums over the blocks whose other side is complete: spectra of r and m, squares in the time domain.
+  Spectrum r_full_meas_, m_full_ref_;
+  std::vector<double> rr_full_meas_, mm_full_ref_;
+  double blocks_both_full_ = 0.0;
+  std::vector<double> r0_, r2_, wr_, m0_, m2_, wm_;  // one block's series, zero where missing
+};
+
+/// Pearson's r of ref[k] and meas[k + lag] over the points where both exist, summed directly in order of k.
+struct DirectSums {
+  double sr = 0, sm = 0, srr = 0, smm = 0, srm = 0;
+  long count = 0;
+
+  void add(double r, double m) {
+    if (std::isnan(r) || std::isnan(m)) return;
+    sr += r;
+    sm += m;
+    srr += r * r;
+    smm += m * m;
+    srm += r * m;
+    ++count;
+  }
+  double correlation() const {
+    if (count < 3) return kNaN;
+    const double c = static_cast<double>(count);
+    const double cov = srm - sr * sm / c;
+    const double vr = srr - sr * sr / c;
+    const double vm = smm - sm * sm / c;
+    if (!varies(vr, srr) || !varies(vm, smm)) return kNaN;
+    return cov / std::sqrt(vr * vm);
+  }
+};
+
+/// The lags whose direct correlation decides the peak: every lag within kCandidateMargin of the frequency-domain
+/// maximum (about a million times their error) and its neighbours; none where no lag has a value (then neither
+/// has the direct search, but for a variance within rounding of the threshold of `varies`, and searching directly
+/// would cost O(n max_lag) for nothing).
+constexpr double kCandidateMargin = 1e-6;
+
+double approx_best(const std::vector<double>& approx) {
+  double best = kNaN;
+  for (double c : approx) {
+    if (!std::isnan(c) && !(c <= best)) best = c;
+  }
+  return best;
+}
+
+std::vector<long> lags_to_check(const std::vector<double>& approx, long max_lag) {
+  std::vector<long> out;
+  const double best = approx_best(approx);
+  if (std::isnan(best)) return out;
+  for (long lag = -max_lag; lag <= max_lag; ++lag) {
+    if (!(approx[static_cast<size_t>(lag + max_lag)] >= best - kCandidateMargin)) continue;
+    for (long l = std::max(lag - 1, -max_lag); l <= std::min(lag + 1, max_lag); ++l) {
+      if (out.empty() || out.back() < l) out.push_back(l);
+    }
+  }
+  return out;
+}
+
+/// The peak among the candidates of lags_to_check, from the direct correlations `exact` (index lag + max_lag).
+std::optional<LagPeak> pick_peak(const std::vector<double>& approx, const std::vector<double>& exact, long max_lag) {
+  std::optional<LagPeak> peak;
+  const double best = approx_best(approx);
+  if (std::isnan(best)) return peak;
+  for (long lag = -max_lag; lag <= max_lag; ++lag) {
+    if (!(approx[static_cast<size_t>(lag + max_lag)] >= best - kCandidateMargin)) continue;
+    const double e = exact[static_cast<size_t>(lag + max_lag)];
+    if (!std::isnan(e) && (!peak || e > peak->at)) peak = LagPeak{lag, e, kNaN, kNaN};
+  }
+  if (!peak) return std::nullopt;
+  if (peak->lag > -max_lag) peak->before = exact[static_cast<size_t>(peak->lag - 1 + max_lag)];
+  if (peak->lag < max_lag) peak->after = exact[static_cast<size_t>(peak->lag + 1 + max_lag)];
+  return peak;
+}
+
+/// One pass: the direct correlations of `lags[axis]` (sorted) of each axis, index lag + max_lag (NaN elsewhere).
+std::array<std::vector<double>, 3> direct_correlations(GridWindow& ref, GridWindow& meas, size_t n, long max_lag,
+                                                       size_t chunk, const std::array<std::vector<long>, 3>& lags) {
+  std::array<std::vector<DirectSums>, 3> sums;
+  for (size_t a = 0; a < 3; ++a) sums[a].resize(lags[a].size());
+  const auto m_lag = static_cast<size_t>(max_lag);
+  const auto ln = static_cast<long>(n);
+  for (size_t c = 0; c < n; c += chunk) {
+    const size_t ce = std::min(n, c + chunk);
+    const auto [mlo, mhi] = around(c, ce, n, m_lag);
+    for (size_t a = 0; a < 3; ++a) {
+      if (lags[a].empty()) continue;
+      const double* r = ref.at(a, c, ce);
+      const double* m = meas.at(a, mlo, mhi);
+      for (size_t i = 0; i < lags[a].size(); ++i) {
+        const long lag = lags[a][i];
+        // k in [max(0, -lag), min(n, n - lag)), within the chunk
+        const long kb = std::max(static_cast<long>(c), -lag), ke = std::min(static_cast<long>(ce), ln - lag);
+        DirectSums s = sums[a][i];  // (a copy, as in track_velocity's pass 1)
+        for (long k = kb; k < ke; ++k) {
+          s.add(r[static_cast<size_t>(k) - c], m[static_cast<size_t>(k + lag) - mlo]);
+        }
+        sums[a][i] = s;
+      }
+    }
+  }
+  std::array<std::vector<double>, 3> out;
+  for (size_t a = 0; a < 3; ++a) {
+    out[a].assign(static_cast<size_t>(2 * max_lag + 1), kNaN);
+    for (size_t i = 0; i < lags[a].size(); ++i) {
+      out[a][static_cast<size_t>(lags[a][i] + max_lag)] = sums[a][i].correlation();
+    }
   }
   return out;
 }
@@ -197,125 +483,234 @@ std::vector<double> correlations_in_frequency_domain(std::span<const double> ref
 
 std::optional<LagPeak> correlation_peak(std::span<const double> ref, std::span<const double> meas, long max_lag) {
   assert(ref.size() == meas.size() && max_lag >= 0);
-  // The frequency-domain correlations pick the candidates: every lag within kCandidateMargin of their maximum
-  // (about a million times their error) gets its direct value, so the peak is the direct search's. Where they
-  // have no value at all, neither has the direct search (but for a variance within rounding of the threshold of
-  // `varies`); searching directly then would cost O(n max_lag) for nothing.
-  constexpr double kCandidateMargin = 1e-6;
-  const auto lags = static_cast<size_t>(2 * max_lag + 1);
-  std::vector<double> exact(lags, kNaN);
-  std::vector<bool> known(lags, false);
-  const auto direct = [&](long lag) {
-    const auto i = static_cast<size_t>(lag + max_lag);
-    if (!known[i]) {
-      exact[i] = correlation(ref, meas, lag);
-      known[i] = true;
-    }
-    return exact[i];
-  };
-  const std::vector<double> approx = correlations_in_frequency_domain(ref, meas, max_lag);
-  double approx_best = kNaN;
-  for (double c : approx) {
-    if (!std::isnan(c) && !(c <= approx_best)) approx_best = c;
+  const size_t n = ref.size();
+  SpanWindow r({ref, {}, {}}), m({meas, {}, {}});
+  LagSums sums(n, max_lag);
+  const size_t block = blocks_for(n, max_lag).block;
+  for (size_t start = 0; start < n; start += block) {
+    const size_t end = std::min(n, start + block);
+    const auto [mlo, mhi] = around(start, end, n, static_cast<size_t>(max_lag));
+    sums.add(start, r.at(0, start, end), m.at(0, mlo, mhi));
   }
-  std::optional<LagPeak> peak;
-  if (std::isnan(approx_best)) return peak;
-  for (long lag = -max_lag; lag <= max_lag; ++lag) {
-    if (!(approx[static_cast<size_t>(lag + max_lag)] >= approx_best - kCandidateMargin)) continue;
-    const double e = direct(lag);
-    if (!std::isnan(e) && (!peak || e > peak->at)) peak = LagPeak{lag, e, kNaN, kNaN};
-  }
-  if (!peak) return std::nullopt;
-  if (peak->lag > -max_lag) peak->before = direct(peak->lag - 1);
-  if (peak->lag < max_lag) peak->after = direct(peak->lag + 1);
-  return peak;
+  const std::vector<double> approx = sums.correlations();
+  const std::array<std::vector<long>, 3> lags{lags_to_check(approx, max_lag), {}, {}};
+  if (lags[0].empty()) return std::nullopt;
+  return pick_peak(approx, direct_correlations(r, m, n, max_lag, block, lags)[0], max_lag);
 }
 
 namespace {
-
-double rmse_at(const std::vector<double>& ref, const std::vector<double>& meas, double lag_samples) {
-  // Reference delayed by a fractional lag: ref(t - lag) against meas(t).
-  const long whole = static_cast<long>(std::floor(lag_samples));
-  const double frac = lag_samples - static_cast<double>(whole);
-  double sum = 0;
-  long count = 0;
-  const long n = static_cast<long>(ref.size());
-  for (long k = 0; k < n; ++k) {
-    const long i0 = k - whole - 1, i1 = k - whole;
-    if (i0 < 0 || i1 >= n) continue;
-    const double r0 = ref[static_cast<size_t>(i0)], r1 = ref[static_cast<size_t>(i1)];
-    const double m = meas[static_cast<size_t>(k)];
-    if (std::isnan(r0) || std::isnan(r1) || std::isnan(m)) continue;
-    const double r = r1 + frac * (r0 - r1);
-    sum += (m - r) * (m - r);
-    ++count;
-  }
-  return count > 0 ? std::sqrt(sum / static_cast<double>(count)) : kNaN;
-}
 
 struct Plateau {
   size_t begin = 0, end = 0;  ///< grid indices [begin, end)
   double level = 0.0;
 };
 
-/// Maximal runs of at least min_len points whose range is within 2 tol, found greedily from the left: from each
-/// start the run extends as far as it can; a long enough run is kept and the scan goes on after it, else it goes
-/// on at the next point. The run's end never moves back as its start moves on, so the minimum and maximum of the
-/// run are kept in monotonic queues: O(n), where extending from every start again was O(n min_len) (and
-/// std::deque for the queues cost as much as that).
-std::vector<Plateau> plateaus(const std::vector<double>& r, double tol, size_t min_len) {
-  std::vector<Plateau> out;
-  // Monotonic queues of indices into the run [i, j): increasing minima and decreasing maxima. Each is a vector
-  // whose front is at its head index (indices only ever leave at the front or the back).
-  struct Queue {
-    std::vector<size_t> at;
-    size_t head = 0;
-    size_t front() const { return at[head]; }
-  };
-  Queue lo, hi;
-  const auto push = [&](size_t k) {
-    while (lo.at.size() > lo.head && r[lo.at.back()] >= r[k]) lo.at.pop_back();
-    lo.at.push_back(k);
-    while (hi.at.size() > hi.head && r[hi.at.back()] <= r[k]) hi.at.pop_back();
-    hi.at.push_back(k);
-  };
-  size_t i = 0, j = 0;
-  while (i < r.size()) {
-    if (std::isnan(r[i])) {
-      ++i;
-      continue;
-    }
-    if (j <= i) {
-      for (Queue* q : {&lo, &hi}) {
-        q->at.clear();
-        q->head = 0;
+/// Maximal runs of at least min_len points whose range is within 2 tol, found greedily from the left as the
+/// points arrive: from each start the run extends as far as it can; a long enough run is kept and the scan goes on
+/// after it, else it goes on at the next point. The run's end never moves back as its start moves on, so the
+/// minimum and maximum of the run are kept in monotonic queues of (index, value): O(n), and the queues hold only
+/// the run's successive minima and maxima (a few points, but for a run that creeps monotonically within the tolerance).
+class PlateauScan {
+ public:
+  PlateauScan(double tol, size_t min_len) : tol_(tol), min_len_(min_len) {}
+
+  /// The next point, k = 0, 1, ...
+  void add(size_t k, double v) {
+    assert(k == j_);
+    for (;;) {
+      if (i_ == j_) {  // no run: v starts one, or is skipped
+        lo_.clear();
+        hi_.clear();
+        if (std::isnan(v)) {
+          i_ = k + 1;
+        } else {
+          push(k, v);
+        }
+        j_ = k + 1;
+        return;
       }
-      push(i);
-      j = i + 1;
-    }
-    while (j < r.size() && !std::isnan(r[j]) &&
-           std::max(r[hi.front()], r[j]) - std::min(r[lo.front()], r[j]) <= 2.0 * tol) {
-      push(j++);
-    }
-    if (j - i >= min_len) {
-      out.push_back({i, j, 0.5 * (r[lo.front()] + r[hi.front()])});
-      i = j;
-    } else {
-      if (lo.front() == i) ++lo.head;
-      if (hi.front() == i) ++hi.head;
-      ++i;
+      if (!std::isnan(v) && std::max(hi_.front().v, v) - std::min(lo_.front().v, v) <= 2.0 * tol_) {
+        push(k, v);
+        j_ = k + 1;
+        return;
+      }
+      if (j_ - i_ >= min_len_) {
+        out_.push_back({i_, j_, 0.5 * (lo_.front().v + hi_.front().v)});
+        i_ = j_;
+        continue;
+      }
+      if (lo_.front().k == i_) lo_.pop_front();
+      if (hi_.front().k == i_) hi_.pop_front();
+      ++i_;
     }
   }
-  return out;
+
+  std::vector<Plateau> finish() {
+    if (j_ - i_ >= min_len_) out_.push_back({i_, j_, 0.5 * (lo_.front().v + hi_.front().v)});
+    i_ = j_;
+    return std::move(out_);
+  }
+
+ private:
+  struct Point {
+    size_t k;
+    double v;
+  };
+  /// Points leave at the front or the back; the front is at head_, compacted now and then (std::deque cost as
+  /// much as the whole scan).
+  struct Queue {
+    std::vector<Point> at;
+    size_t head = 0;
+    const Point& front() const { return at[head]; }
+    const Point& back() const { return at.back(); }
+    bool empty() const { return head == at.size(); }
+    void pop_front() {
+      if (++head >= 1024 && 2 * head >= at.size()) {
+        at.erase(at.begin(), at.begin() + static_cast<std::ptrdiff_t>(head));
+        head = 0;
+      }
+    }
+    void clear() {
+      at.clear();
+      head = 0;
+    }
+  };
+  void push(size_t k, double v) {
+    while (!lo_.empty() && lo_.back().v >= v) lo_.at.pop_back();
+    lo_.at.push_back({k, v});
+    while (!hi_.empty() && hi_.back().v <= v) hi_.at.pop_back();
+    hi_.at.push_back({k, v});
+  }
+
+  double tol_;
+  size_t min_len_;
+  size_t i_ = 0, j_ = 0;  // the run [i_, j_); j_ is the next point
+  Queue lo_, hi_;         // increasing minima, decreasing maxima of the run
+  std::vector<Plateau> out_;
+};
+
+/// One segment between two held levels, measured as the points go by: the first crossings of 10 % and 90 % of the
+/// step by the command and by the measured series (90 % from the 10 % crossing on), the peak beyond the new level,
+/// and the last point outside the settling band.
+struct SegmentScan {
+  size_t k0 = 0, k1 = 0;  ///< grid points [k0, k1): from the last point of the old level to the end of the new one
+  double from = 0, to = 0, step = 0, dir = 0, lo_level = 0, hi_level = 0, band = 0;
+  double c10 = kNaN, c90 = kNaN, m10 = kNaN, m90 = kNaN, peak = 0.0;
+  size_t last_out = 0;
+  bool ends_inside = false;
+
+  SegmentScan(const Plateau& a, const Plateau& b, double band_width)
+      : k0(a.end - 1),
+        k1(b.end),
+        from(a.level),
+        to(b.level),
+        step(b.level - a.level),
+        dir(step > 0 ? 1.0 : -1.0),
+        lo_level(a.level + 0.1 * step),
+        hi_level(a.level + 0.9 * step),
+        band(band_width),
+        last_out(k0) {}
+
+  void add(size_t k, double r, double m) {
+    const auto kd = static_cast<double>(k);
+    if (!std::isnan(r)) {
+      if (std::isnan(c10) && (r - lo_level) * dir >= 0.0) c10 = kd;
+      if (std::isnan(c90) && (r - hi_level) * dir >= 0.0) c90 = kd;
+    }
+    if (std::isnan(m)) return;
+    if (std::isnan(m10) && (m - lo_level) * dir >= 0.0) m10 = kd;
+    if (!std::isnan(m10) && std::isnan(m90) && (m - hi_level) * dir >= 0.0) m90 = kd;
+    peak = std::max(peak, (m - to) * dir);
+    const bool inside = std::abs(m - to) <= band;
+    if (!inside) last_out = k;
+    ends_inside = inside;
+  }
+
+  StepSegment result(Axis axis, double t0, double dt) const {
+    StepSegment seg;
+    seg.axis = axis;
+    seg.t_start_s = t0 + dt * static_cast<double>(k0);
+    seg.t_end_s = t0 + dt * static_cast<double>(k1 - 1);
+    seg.from = from;
+    seg.to = to;
+    seg.cmd_rise_time_s = (c90 - c10) * dt;
+    seg.rise_time_s = (m90 - m10) * dt;
+    seg.overshoot = peak / std::abs(step);
+    seg.settling_time_s = ends_inside ? dt * static_cast<double>(last_out + 1 - k0) : kNaN;
+    return seg;
+  }
+};
+
+/// The time of a series' first sample; nullopt if it is empty.
+std::optional<double> first_time(const VelocitySeries& series) {
+  LocalVelocitySample s;
+  if (!series()(s)) return std::nullopt;
+  return s.t_s;
 }
 
-/// First index in [from, to) where the signal crosses `level` in the direction `dir` (NaN-aware).
-double first_crossing(const std::vector<double>& s, size_t from, size_t to, double level, double dir) {
-  for (size_t k = from; k < to; ++k) {
-    if (!std::isnan(s[k]) && (s[k] - level) * dir >= 0.0) return static_cast<double>(k);
+/// local_velocity_from_poses as a reader: the poses within +-half of the current one wait in a deque.
+class LocalVelocityReader {
+ public:
+  LocalVelocityReader(PoseReader read, double half) : read_(std::move(read)), half_(half) { have_next_ = read_(next_); }
+
+  bool operator()(LocalVelocitySample& out) {
+    for (;; ++i_) {
+      if (i_ == first_ + window_.size()) {
+        if (!have_next_) return false;
+        load();
+      }
+      const Entry& centre = window_[i_ - first_];
+      const double t = centre.t_s;
+      while (first_ < i_ && window_.front().t_s < t - half_) {
+        window_.pop_front();
+        ++first_;
+      }
+      while (have_next_ && next_.t_s <= t + half_) load();
+      const Entry& c = window_[i_ - first_];
+      const size_t n = window_.size();
+      if (n < 3) continue;
+      double st = 0, stt = 0;
+      Vec3 sy = Vec3::Zero(), sty = Vec3::Zero();
+      for (const Entry& e : window_) {
+        const double dt = e.t_s - t;
+        const Vec3 y(e.x, e.y, e.theta);
+        st += dt;
+        stt += dt * dt;
+        sy += y;
+        sty += dt * y;
+      }
+      const auto cn = static_cast<double>(n);
+      const double den = stt - st * st / cn;
+      if (den <= 0.0) continue;
+      const Vec3 slope = (sty - st * sy / cn) / den;
+      const double ct = std::cos(c.theta_raw), sn = std::sin(c.theta_raw);
+      out.t_s = t;
+      out.vel = Vec3(ct * slope.x() + sn * slope.y(), -sn * slope.x() + ct * slope.y(), slope.z());
+      ++i_;
+      return true;
+    }
   }
-  return kNaN;
-}
+
+ private:
+  struct Entry {
+    double t_s, x, y, theta, theta_raw;  // theta unwrapped along the whole series
+  };
+  void load() {
+    const double theta = loaded_ == 0 ? next_.theta_rad : unwrap_angle(last_theta_, next_.theta_rad);
+    window_.push_back({next_.t_s, next_.pos_m.x(), next_.pos_m.y(), theta, next_.theta_rad});
+    last_theta_ = theta;
+    ++loaded_;
+    have_next_ = read_(next_);
+  }
+
+  PoseReader read_;
+  double half_;
+  PoseSample next_;
+  bool have_next_ = false;
+  std::deque<Entry> window_;  // poses first_, first_ + 1, ...
+  size_t first_ = 0, i_ = 0, loaded_ = 0;
+  double last_theta_ = 0.0;
+};
 
 }  // namespace
 
@@ -331,135 +726,233 @@ std::string_view to_string(Axis axis) {
   return "?";
 }
 
+VelocitySeries series_of(std::span<const LocalVelocitySample> samples) {
+  return [samples] {
+    return [samples, i = size_t{0}](LocalVelocitySample& out) mutable {
+      if (i >= samples.size()) return false;
+      out = samples[i++];
+      return true;
+    };
+  };
+}
+
+PoseSeries series_of(std::span<const PoseSample> poses) {
+  return [poses] {
+    return [poses, i = size_t{0}](PoseSample& out) mutable {
+      if (i >= poses.size()) return false;
+      out = poses[i++];
+      return true;
+    };
+  };
+}
+
+VelocitySeries local_velocity_series(PoseSeries poses, double window_s) {
+  return [poses = std::move(poses), half = 0.5 * window_s]() -> VelocityReader {
+    // std::function wants a copyable callable: the reader's state is shared by its copies.
+    auto reader = std::make_shared<LocalVelocityReader>(poses(), half);
+    return [reader](LocalVelocitySample& out) { return (*reader)(out); };
+  };
+}
+
 std::vector<LocalVelocitySample> local_velocity_from_poses(std::span<const PoseSample> poses, double window_s) {
   std::vector<LocalVelocitySample> out;
-  if (poses.empty()) return out;
-  std::vector<double> theta(poses.size());
-  theta[0] = poses[0].theta_rad;
-  for (size_t i = 1; i < poses.size(); ++i) theta[i] = unwrap_angle(theta[i - 1], poses[i].theta_rad);
-  const double half = 0.5 * window_s;
-  size_t lo = 0, hi = 0;
   out.reserve(poses.size());
-  for (size_t i = 0; i < poses.size(); ++i) {
-    const double t = poses[i].t_s;
-    while (poses[lo].t_s < t - half) ++lo;
-    while (hi + 1 < poses.size() && poses[hi + 1].t_s <= t + half) ++hi;
-    const size_t n = hi - lo + 1;
-    if (n < 3) continue;
-    double st = 0, stt = 0;
-    Vec3 sy = Vec3::Zero(), sty = Vec3::Zero();
-    for (size_t k = lo; k <= hi; ++k) {
-      const double dt = poses[k].t_s - t;
-      const Vec3 y(poses[k].pos_m.x(), poses[k].pos_m.y(), theta[k]);
-      st += dt;
-      stt += dt * dt;
-      sy += y;
-      sty += dt * y;
-    }
-    const double c = static_cast<double>(n);
-    const double den = stt - st * st / c;
-    if (den <= 0.0) continue;
-    const Vec3 slope = (sty - st * sy / c) / den;
-    const double ct = std::cos(poses[i].theta_rad), sn = std::sin(poses[i].theta_rad);
-    LocalVelocitySample s;
-    s.t_s = t;
-    s.vel = Vec3(ct * slope.x() + sn * slope.y(), -sn * slope.x() + ct * slope.y(), slope.z());
-    out.push_back(s);
-  }
+  VelocityReader read = local_velocity_series(series_of(poses), window_s)();
+  for (LocalVelocitySample s; read(s);) out.push_back(s);
   return out;
 }
 
 TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
                               std::span<const LocalVelocitySample> measured, const VelocityOptions& options) {
+  return track_velocity(series_of(reference), series_of(measured), options);
+}
+
+TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySeries& measured,
+                              const VelocityOptions& options) {
   TrackingReport report;
-  if (reference.empty() || measured.empty()) return report;
-  const double t0 = std::max(reference.front().t_s, measured.front().t_s);
-  const double t1 = std::min(reference.back().t_s, measured.back().t_s);
-  if (t1 <= t0) return report;
+  const auto ref_first = first_time(reference), meas_first = first_time(measured);
+  if (!ref_first || !meas_first) return report;
+  const double t0 = std::max(*ref_first, *meas_first);
   const double dt = options.grid_dt_s;
-  const auto n = static_cast<size_t>(std::floor((t1 - t0) / dt)) + 1;
   const auto max_lag = static_cast<long>(std::lround(options.max_lag_s / dt));
-  for (Axis axis : kAxes) {
-    const int a = static_cast<int>(axis);
-    const double scale = axis_scale(axis);
-    const std::vector<double> ref = on_grid(reference, a, t0, dt, n, options.max_gap_s);
-    const std::vector<double> meas = on_grid(measured, a, t0, dt, n, options.max_gap_s);
-    AxisMetrics& m = report.axes[static_cast<size_t>(a)];
+  const auto m_lag = static_cast<size_t>(max_lag);
+
+  // Pass 0: both series onto the grid t0 + k dt, k < n, into the stores. The grid ends at t1, the end of the
+  // series that ends first: known when the grid passes it (the other has a sample beyond that point).
+  GridStore ref_grid(options.window_points), meas_grid(options.window_points);
+  {
+    GridCursor ref(reference, t0, dt, options.max_gap_s), meas(measured, t0, dt, options.max_gap_s);
+    std::optional<size_t> grid_points;
+    for (size_t k = 0; !grid_points || k < *grid_points; ++k) {  // (ends: every series ends)
+      const Vec3 r = ref.next(), m = meas.next();
+      if (!grid_points && (ref.last_time() || meas.last_time())) {
+        constexpr double kInf = std::numeric_limits<double>::infinity();
+        const double t1 = std::min(ref.last_time().value_or(kInf), meas.last_time().value_or(kInf));
+        if (t1 <= t0) return report;
+        grid_points = static_cast<size_t>(std::floor((t1 - t0) / dt)) + 1;
+        if (k >= *grid_points) break;
+      }
+      ref_grid.push(r);
+      meas_grid.push(m);
+    }
+    // (The formula can end the grid a point before the point where a series was seen to end: rounding.)
+    ref_grid.truncate(*grid_points);
+    meas_grid.truncate(*grid_points);
+  }
+  const size_t n = ref_grid.size();
+  const size_t block = blocks_for(n, max_lag).block;
+  // Every pass reads in blocks; the widest window is a block and max_lag + 2 on either side.
+  const size_t capacity = std::max(options.window_points, block + 2 * m_lag + 8);
+  const auto scale = [](size_t a) { return axis_scale(static_cast<Axis>(a)); };
+
+  // Pass 1: the errors at zero lag, the reference's spread and its held levels.
+  struct ZeroLag {
     double sum2 = 0, sr = 0, srr = 0, max_abs = 0;
     int64_t samples = 0;
-    for (size_t k = 0; k < n; ++k) {
-      if (std::isnan(ref[k]) || std::isnan(meas[k])) continue;
-      const double e = meas[k] - ref[k];
-      sum2 += e * e;
-      max_abs = std::max(max_abs, std::abs(e));
-      sr += ref[k];
-      srr += ref[k] * ref[k];
-      ++samples;
+  };
+  std::array<ZeroLag, 3> zero{};
+  const auto min_len = std::max<size_t>(static_cast<size_t>(std::ceil(options.plateau_hold_s / dt)), 2);
+  std::array<PlateauScan, 3> levels{PlateauScan(options.plateau_tol * scale(0), min_len),
+                                    PlateauScan(options.plateau_tol * scale(1), min_len),
+                                    PlateauScan(options.plateau_tol * scale(2), min_len)};
+  {
+    const auto ref = ref_grid.window(capacity), meas = meas_grid.window(capacity);
+    for (size_t start = 0; start < n; start += block) {
+      const size_t end = std::min(n, start + block);
+      for (size_t a = 0; a < 3; ++a) {
+        const double* r = ref->at(a, start, end);
+        const double* m = meas->at(a, start, end);
+        ZeroLag z = zero[a];  // (a copy: the pointers might alias its sums, which would then live in memory)
+        for (size_t k = start; k < end; ++k) {
+          const double rk = r[k - start], mk = m[k - start];
+          levels[a].add(k, rk);
+          if (std::isnan(rk) || std::isnan(mk)) continue;
+          const double e = mk - rk;
+          z.sum2 += e * e;
+          z.max_abs = std::max(z.max_abs, std::abs(e));
+          z.sr += rk;
+          z.srr += rk * rk;
+          ++z.samples;
+        }
+        zero[a] = z;
+      }
     }
-    m.max_abs_error = max_abs;
-    m.samples = samples;
+  }
+  std::array<std::optional<LagSums>, 3> lag_sums;
+  std::array<std::vector<SegmentScan>, 3> segments;
+  for (size_t a = 0; a < 3; ++a) {
+    AxisMetrics& m = report.axes[a];
+    const ZeroLag& z = zero[a];
+    m.max_abs_error = z.max_abs;
+    m.samples = z.samples;
+    std::vector<Plateau> plateaus = levels[a].finish();
     if (m.samples == 0) continue;
-    const double c = static_cast<double>(m.samples);
-    m.rmse = std::sqrt(sum2 / c);
-    const double ref_sigma = std::sqrt(std::max(0.0, srr / c - (sr / c) * (sr / c)));
+    const auto c = static_cast<double>(m.samples);
+    m.rmse = std::sqrt(z.sum2 / c);
+    const double ref_sigma = std::sqrt(std::max(0.0, z.srr / c - (z.sr / c) * (z.sr / c)));
     m.latency_s = kNaN;
     m.peak_correlation = kNaN;
     m.rmse_aligned = m.rmse;
-    if (ref_sigma >= options.min_variation * scale) {
-      if (const auto peak = correlation_peak(ref, meas, max_lag)) {
-        // Parabolic refinement through the peak and its neighbours.
-        double frac = 0.0;
-        const double y0 = peak->before, y1 = peak->at, y2 = peak->after;
-        const double den = y0 - 2.0 * y1 + y2;
-        if (!std::isnan(y0) && !std::isnan(y2) && den < 0.0) frac = std::clamp(0.5 * (y0 - y2) / den, -0.5, 0.5);
-        const double lag_samples = static_cast<double>(peak->lag) + frac;
-        m.latency_s = lag_samples * dt;
-        m.peak_correlation = peak->at;
-        m.rmse_aligned = rmse_at(ref, meas, lag_samples);
-      }
-    }
-
+    if (ref_sigma >= options.min_variation * scale(a)) lag_sums[a].emplace(n, max_lag);
     // Segments between held command levels.
-    const auto min_len = static_cast<size_t>(std::ceil(options.plateau_hold_s / dt));
-    const std::vector<Plateau> levels = plateaus(ref, options.plateau_tol * scale, std::max<size_t>(min_len, 2));
-    for (size_t p = 0; p + 1 < levels.size(); ++p) {
-      const Plateau& from = levels[p];
-      const Plateau& to = levels[p + 1];
-      const double step = to.level - from.level;
-      if (std::abs(step) < options.min_step * scale) continue;
-      const double dir = step > 0 ? 1.0 : -1.0;
-      const size_t k0 = from.end - 1;
-      const size_t k1 = to.end;
-      StepSegment seg;
-      seg.axis = axis;
-      seg.t_start_s = t0 + dt * static_cast<double>(k0);
-      seg.t_end_s = t0 + dt * static_cast<double>(k1 - 1);
-      seg.from = from.level;
-      seg.to = to.level;
-      const double lo_level = from.level + 0.1 * step, hi_level = from.level + 0.9 * step;
-      const double c10 = first_crossing(ref, k0, k1, lo_level, dir);
-      const double c90 = first_crossing(ref, k0, k1, hi_level, dir);
-      seg.cmd_rise_time_s = (c90 - c10) * dt;
-      const double m10 = first_crossing(meas, k0, k1, lo_level, dir);
-      const double m90 = std::isnan(m10) ? kNaN : first_crossing(meas, static_cast<size_t>(m10), k1, hi_level, dir);
-      seg.rise_time_s = (m90 - m10) * dt;
-      double peak = 0.0;
-      for (size_t k = k0; k < k1; ++k) {
-        if (!std::isnan(meas[k])) peak = std::max(peak, (meas[k] - to.level) * dir);
-      }
-      seg.overshoot = peak / std::abs(step);
-      const double band = std::max(options.settle_fraction * std::abs(step), options.settle_min * scale);
-      size_t last_out = k0;
-      bool ends_inside = false;
-      for (size_t k = k0; k < k1; ++k) {
-        if (std::isnan(meas[k])) continue;
-        const bool inside = std::abs(meas[k] - to.level) <= band;
-        if (!inside) last_out = k;
-        ends_inside = inside;
-      }
-      seg.settling_time_s = ends_inside ? dt * static_cast<double>(last_out + 1 - k0) : kNaN;
-      report.segments.push_back(seg);
+    for (size_t p = 0; p + 1 < plateaus.size(); ++p) {
+      const double step = plateaus[p + 1].level - plateaus[p].level;
+      if (std::abs(step) < options.min_step * scale(a)) continue;
+      const double band = std::max(options.settle_fraction * std::abs(step), options.settle_min * scale(a));
+      segments[a].emplace_back(plateaus[p], plateaus[p + 1], band);
     }
+  }
+
+  // Pass 2: the frequency-domain sums of the latency search; the segments (in order of k0, overlapping by at most
+  // one point: active ones are [first, next)).
+  {
+    const auto ref = ref_grid.window(capacity), meas = meas_grid.window(capacity);
+    std::array<size_t, 3> first{}, next{};
+    for (size_t start = 0; start < n; start += block) {
+      const size_t end = std::min(n, start + block);
+      const auto [mlo, mhi] = around(start, end, n, m_lag);
+      for (size_t a = 0; a < 3; ++a) {
+        if (!lag_sums[a] && first[a] == segments[a].size()) continue;
+        const double* r = ref->at(a, start, end);
+        const double* m = meas->at(a, mlo, mhi);
+        if (lag_sums[a]) lag_sums[a]->add(start, r, m);
+        std::vector<SegmentScan>& segs = segments[a];
+        for (size_t k = start; k < end && first[a] < segs.size(); ++k) {
+          while (next[a] < segs.size() && segs[next[a]].k0 == k) ++next[a];
+          for (size_t s = first[a]; s < next[a]; ++s) segs[s].add(k, r[k - start], m[k - mlo]);
+          while (first[a] < next[a] && segs[first[a]].k1 <= k + 1) ++first[a];
+        }
+      }
+    }
+  }
+  std::array<std::vector<double>, 3> approx;
+  std::array<std::vector<long>, 3> lags;
+  for (size_t a = 0; a < 3; ++a) {
+    if (!lag_sums[a]) continue;
+    approx[a] = lag_sums[a]->correlations();
+    lag_sums[a].reset();
+    lags[a] = lags_to_check(approx[a], max_lag);
+  }
+
+  // Pass 3: the direct correlations of the lags that decide each peak, with parabolic refinement through the peak
+  // and its neighbours.
+  std::array<std::optional<double>, 3> lag_samples;
+  if (std::any_of(lags.begin(), lags.end(), [](const auto& l) { return !l.empty(); })) {
+    const auto ref = ref_grid.window(capacity), meas = meas_grid.window(capacity);
+    const auto exact = direct_correlations(*ref, *meas, n, max_lag, block, lags);
+    for (size_t a = 0; a < 3; ++a) {
+      if (lags[a].empty()) continue;
+      const auto peak = pick_peak(approx[a], exact[a], max_lag);
+      if (!peak) continue;
+      double frac = 0.0;
+      const double y0 = peak->before, y1 = peak->at, y2 = peak->after;
+      const double den = y0 - 2.0 * y1 + y2;
+      if (!std::isnan(y0) && !std::isnan(y2) && den < 0.0) frac = std::clamp(0.5 * (y0 - y2) / den, -0.5, 0.5);
+      lag_samples[a] = static_cast<double>(peak->lag) + frac;
+      report.axes[a].latency_s = *lag_samples[a] * dt;
+      report.axes[a].peak_correlation = peak->at;
+    }
+  }
+
+  // Pass 4: the error with the reference delayed by the (fractional) latency: ref(t - lag) against meas(t).
+  if (std::any_of(lag_samples.begin(), lag_samples.end(), [](const auto& l) { return l.has_value(); })) {
+    const auto ref = ref_grid.window(capacity), meas = meas_grid.window(capacity);
+    std::array<double, 3> sum{};
+    std::array<long, 3> count{};
+    const long ln = static_cast<long>(n);
+    for (size_t start = 0; start < n; start += block) {
+      const size_t end = std::min(n, start + block);
+      const auto [rlo, rhi] = around(start, end, n, m_lag + 2);
+      for (size_t a = 0; a < 3; ++a) {
+        if (!lag_samples[a]) continue;
+        const long whole = static_cast<long>(std::floor(*lag_samples[a]));
+        const double frac = *lag_samples[a] - static_cast<double>(whole);
+        const double* r = ref->at(a, rlo, rhi);
+        const double* m = meas->at(a, start, end);
+        double sum_a = sum[a];
+        long count_a = count[a];
+        for (size_t k = start; k < end; ++k) {
+          const long i0 = static_cast<long>(k) - whole - 1, i1 = static_cast<long>(k) - whole;
+          if (i0 < 0 || i1 >= ln) continue;
+          const double r0 = r[static_cast<size_t>(i0) - rlo], r1 = r[static_cast<size_t>(i1) - rlo];
+          const double mk = m[k - start];
+          if (std::isnan(r0) || std::isnan(r1) || std::isnan(mk)) continue;
+          const double rv = r1 + frac * (r0 - r1);
+          sum_a += (mk - rv) * (mk - rv);
+          ++count_a;
+        }
+        sum[a] = sum_a;
+        count[a] = count_a;
+      }
+    }
+    for (size_t a = 0; a < 3; ++a) {
+      if (lag_samples[a])
+        report.axes[a].rmse_aligned = count[a] > 0 ? std::sqrt(sum[a] / static_cast<double>(count[a])) : kNaN;
+    }
+  }
+
+  for (size_t a = 0; a < 3; ++a) {
+    for (const SegmentScan& s : segments[a]) report.segments.push_back(s.result(static_cast<Axis>(a), t0, dt));
   }
   std::sort(report.segments.begin(), report.segments.end(),
             [](const StepSegment& x, const StepSegment& y) { return x.t_start_s < y.t_start_s; });

@@ -1,10 +1,12 @@
 // Velocity tracking: how well a robot follows its commanded local velocity (KIKS 2024 TDP section 3.1), per axis
 // (forward, left, angular): RMSE, maximum error, latency by cross-correlation, and per step or trapezoid
-// segment rise time, overshoot and settling time.
+// segment rise time, overshoot and settling time. Series too long to hold in memory are read as streams, in passes.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <span>
@@ -32,10 +34,24 @@ enum class Axis : uint8_t { kForward = 0, kLeft = 1, kAngular = 2 };
 inline constexpr std::array<Axis, 3> kAxes = {Axis::kForward, Axis::kLeft, Axis::kAngular};
 std::string_view to_string(Axis axis);
 
-/// Measured local velocity from a vision track: the field velocity is the slope of a least-squares line
-/// through the positions within +-window_s/2 (at least 3 samples, else no output for that time), rotated into
+/// A series as a stream: calling a *Series opens a reader at its start, and a reader gives the next sample (false at
+/// the end). A series gives the same samples, sorted by time, every time it is read; the analysis reads each
+/// series a few times (once per pass) and holds only a window of it, so its memory does not grow with the length.
+using VelocityReader = std::function<bool(LocalVelocitySample&)>;
+using VelocitySeries = std::function<VelocityReader()>;
+using PoseReader = std::function<bool(PoseSample&)>;
+using PoseSeries = std::function<PoseReader()>;
+
+/// The samples of a span as a series (the span must outlive it).
+VelocitySeries series_of(std::span<const LocalVelocitySample> samples);
+PoseSeries series_of(std::span<const PoseSample> poses);
+
+/// Measured local velocity from a vision track (sorted by time): the field velocity is the slope of a least-squares
+/// line through the positions within +-window_s/2 (at least 3 samples, else no output for that time), rotated into
 /// the robot frame by the orientation at that time; omega is the slope of the unwrapped orientation.
 std::vector<LocalVelocitySample> local_velocity_from_poses(std::span<const PoseSample> poses, double window_s);
+/// The same samples as a series, computed as they are read; a reader holds the poses within the window.
+VelocitySeries local_velocity_series(PoseSeries poses, double window_s);
 
 struct VelocityOptions {
   double grid_dt_s = 0.0025;  ///< common time grid both series are interpolated onto
@@ -48,6 +64,9 @@ struct VelocityOptions {
   double min_step = 0.2;          ///< m/s (rad/s for angular: times 5) between levels for a segment
   double settle_fraction = 0.05;  ///< settling band: this fraction of the step, at least settle_min
   double settle_min = 0.03;       ///< m/s (rad/s for angular: times 5)
+  /// Grid points of each series held at once (3 axes of 8 bytes each; at least what one block of the latency search
+  /// needs is held whatever this says). The results do not depend on it.
+  size_t window_points = size_t{1} << 16;
 };
 
 struct AxisMetrics {
@@ -98,5 +117,10 @@ std::optional<LagPeak> correlation_peak(std::span<const double> ref, std::span<c
 /// Compares `measured` with `reference` (both sorted by time). Segments come from the reference's levels.
 TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
                               std::span<const LocalVelocitySample> measured, const VelocityOptions& options = {});
+/// The same report from series: both are read five times (bounds, errors and levels, latency sums and segments,
+/// the candidate lags' direct correlations, the aligned error), and about 2 x 3 x window_points grid values and the
+/// latency search's spectra (well under 10 MB with the defaults) are held, whatever the length.
+TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySeries& measured,
+                              const VelocityOptions& options = {});
 
 }  // namespace kickscope::analysis
