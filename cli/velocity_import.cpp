@@ -254,9 +254,10 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
                                      std::pair{"firmware estimates", &firmware}}) {
     if (status->error) return Error{read_error(*status->error)};
     if (status->left_out > 0) {
-      a.notes.push_back(a.team + " " + std::to_string(a.id) + ": " + std::to_string(status->left_out) + " " + what +
-                        " left out: earlier than samples more than " + std::to_string(kReorderRows) +
-                        " places before them in the log");
+      a.notes.push_back(a.team + " " + std::to_string(a.id) + ": " + what + ": " + std::to_string(status->left_out) +
+                        (status->left_out == 1 ? " sample" : " samples") +
+                        " left out: earlier than a sample more than " + std::to_string(kReorderRows) +
+                        " samples before it in the log");
     }
   }
   a.analysed = true;

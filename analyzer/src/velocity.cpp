@@ -515,8 +515,25 @@ class PlateauScan {
   PlateauScan(double tol, size_t min_len) : tol_(tol), min_len_(min_len) {}
 
   /// The next point, k = 0, 1, ...
-  void add(size_t k, double v) {
+  [[gnu::always_inline]] void add(size_t k, double v) {
     assert(k == j_);
+    if (i_ != j_ && !std::isnan(v) && std::max(hi_.front().v, v) - std::min(lo_.front().v, v) <= 2.0 * tol_) {
+      push(k, v);  // the common case: the point extends the run
+      j_ = k + 1;
+      return;
+    }
+    add_otherwise(k, v);
+  }
+
+  std::vector<Plateau> finish() {
+    if (j_ - i_ >= min_len_) out_.push_back({i_, j_, 0.5 * (lo_.front().v + hi_.front().v)});
+    i_ = j_;
+    return std::move(out_);
+  }
+
+ private:
+  /// A point that does not extend the run: the run ends (kept if long enough) or its start moves on.
+  void add_otherwise(size_t k, double v) {
     for (;;) {
       if (i_ == j_) {  // no run: v starts one, or is skipped
         lo_.clear();
@@ -545,41 +562,41 @@ class PlateauScan {
     }
   }
 
-  std::vector<Plateau> finish() {
-    if (j_ - i_ >= min_len_) out_.push_back({i_, j_, 0.5 * (lo_.front().v + hi_.front().v)});
-    i_ = j_;
-    return std::move(out_);
-  }
-
- private:
   struct Point {
     size_t k;
     double v;
   };
-  /// Points leave at the front or the back; the front is at head_, compacted now and then (std::deque cost as
-  /// much as the whole scan).
+  /// Points leave at the front or the back: [head, tail) of a buffer that is compacted or grown when full
+  /// (std::deque cost as much as the whole scan, and so did std::vector::push_back where it was not inlined).
   struct Queue {
     std::vector<Point> at;
-    size_t head = 0;
+    size_t head = 0, tail = 0;
     const Point& front() const { return at[head]; }
-    const Point& back() const { return at.back(); }
-    bool empty() const { return head == at.size(); }
-    void pop_front() {
-      if (++head >= 1024 && 2 * head >= at.size()) {
-        at.erase(at.begin(), at.begin() + static_cast<std::ptrdiff_t>(head));
+    const Point& back() const { return at[tail - 1]; }
+    bool empty() const { return head == tail; }
+    void pop_front() { ++head; }
+    void pop_back() { --tail; }
+    void push_back(const Point& p) {
+      if (tail == at.size()) make_room();
+      at[tail++] = p;
+    }
+    void make_room() {
+      if (2 * head >= tail && head > 0) {
+        std::copy(at.begin() + static_cast<std::ptrdiff_t>(head), at.begin() + static_cast<std::ptrdiff_t>(tail),
+                  at.begin());
+        tail -= head;
         head = 0;
+      } else {
+        at.resize(std::max<size_t>(64, 2 * at.size()));
       }
     }
-    void clear() {
-      at.clear();
-      head = 0;
-    }
+    void clear() { head = tail = 0; }
   };
-  void push(size_t k, double v) {
-    while (!lo_.empty() && lo_.back().v >= v) lo_.at.pop_back();
-    lo_.at.push_back({k, v});
-    while (!hi_.empty() && hi_.back().v <= v) hi_.at.pop_back();
-    hi_.at.push_back({k, v});
+  [[gnu::always_inline]] void push(size_t k, double v) {
+    while (!lo_.empty() && lo_.back().v >= v) lo_.pop_back();
+    lo_.push_back({k, v});
+    while (!hi_.empty() && hi_.back().v <= v) hi_.pop_back();
+    hi_.push_back({k, v});
   }
 
   double tol_;
@@ -779,8 +796,56 @@ TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySer
 
   // Pass 0: both series onto the grid t0 + k dt, k < n, into the stores. The grid ends at t1, the end of the
   // series that ends first: known when the grid passes it (the other has a sample beyond that point).
+  // Pass 1 in the same loop: the errors at zero lag, the reference's spread and its held levels. It takes a point
+  // once kHeld points have followed it, as the formula for n can end the grid a point before the point where a
+  // series was seen to end (rounding); if it ever ended it before a point taken, pass 1 reads the store again.
+  const auto scale = [](size_t a) { return axis_scale(static_cast<Axis>(a)); };
+  const auto min_len = std::max<size_t>(static_cast<size_t>(std::ceil(options.plateau_hold_s / dt)), 2);
+  struct ZeroLag {
+    double sum2 = 0, sr = 0, srr = 0, max_abs = 0;
+    int64_t samples = 0;
+  };
+  /// Pass 1's sums, taking points in order: per axis, `count` points of ref and meas at once.
+  struct ErrorsAndLevels {
+    std::array<ZeroLag, 3> zero{};
+    std::array<PlateauScan, 3> levels;
+    size_t points = 0;
+    void add(size_t a, const double* r, const double* m, size_t count) {
+      ZeroLag z = zero[a];  // (a copy: the pointers might alias its sums, which would then live in memory)
+      PlateauScan& level = levels[a];
+      for (size_t i = 0; i < count; ++i) {
+        const double rk = r[i], mk = m[i];
+        level.add(points + i, rk);
+        if (std::isnan(rk) || std::isnan(mk)) continue;
+        const double e = mk - rk;
+        z.sum2 += e * e;
+        z.max_abs = std::max(z.max_abs, std::abs(e));
+        z.sr += rk;
+        z.srr += rk * rk;
+        ++z.samples;
+      }
+      zero[a] = z;
+    }
+  };
+  const auto fresh = [&] {
+    return ErrorsAndLevels{
+        {},
+        {PlateauScan(options.plateau_tol * scale(0), min_len), PlateauScan(options.plateau_tol * scale(1), min_len),
+         PlateauScan(options.plateau_tol * scale(2), min_len)}};
+  };
+  ErrorsAndLevels pass1 = fresh();
   GridStore ref_grid(options.window_points), meas_grid(options.window_points);
   {
+    constexpr size_t kHeld = 4, kChunk = 4096;
+    std::array<std::vector<double>, 3> rs, ms;  // the newest points, not yet taken by pass 1
+    const auto take = [&](size_t count) {
+      for (size_t a = 0; a < 3; ++a) {
+        pass1.add(a, rs[a].data(), ms[a].data(), count);
+        rs[a].erase(rs[a].begin(), rs[a].begin() + static_cast<std::ptrdiff_t>(count));
+        ms[a].erase(ms[a].begin(), ms[a].begin() + static_cast<std::ptrdiff_t>(count));
+      }
+      pass1.points += count;
+    };
     GridCursor ref(reference, t0, dt, options.max_gap_s), meas(measured, t0, dt, options.max_gap_s);
     std::optional<size_t> grid_points;
     for (size_t k = 0; !grid_points || k < *grid_points; ++k) {  // (ends: every series ends)
@@ -794,58 +859,37 @@ TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySer
       }
       ref_grid.push(r);
       meas_grid.push(m);
+      for (size_t a = 0; a < 3; ++a) {
+        rs[a].push_back(r(static_cast<Eigen::Index>(a)));
+        ms[a].push_back(m(static_cast<Eigen::Index>(a)));
+      }
+      if (rs[0].size() == kChunk + kHeld) take(kChunk);
     }
-    // (The formula can end the grid a point before the point where a series was seen to end: rounding.)
     ref_grid.truncate(*grid_points);
     meas_grid.truncate(*grid_points);
+    if (pass1.points <= *grid_points) take(std::min(rs[0].size(), *grid_points - pass1.points));
   }
   const size_t n = ref_grid.size();
   const size_t block = blocks_for(n, max_lag).block;
   // Every pass reads in blocks; the widest window is a block and max_lag + 2 on either side.
   const size_t capacity = std::max(options.window_points, block + 2 * m_lag + 8);
-  const auto scale = [](size_t a) { return axis_scale(static_cast<Axis>(a)); };
-
-  // Pass 1: the errors at zero lag, the reference's spread and its held levels.
-  struct ZeroLag {
-    double sum2 = 0, sr = 0, srr = 0, max_abs = 0;
-    int64_t samples = 0;
-  };
-  std::array<ZeroLag, 3> zero{};
-  const auto min_len = std::max<size_t>(static_cast<size_t>(std::ceil(options.plateau_hold_s / dt)), 2);
-  std::array<PlateauScan, 3> levels{PlateauScan(options.plateau_tol * scale(0), min_len),
-                                    PlateauScan(options.plateau_tol * scale(1), min_len),
-                                    PlateauScan(options.plateau_tol * scale(2), min_len)};
-  {
+  if (pass1.points != n) {
+    pass1 = fresh();
     const auto ref = ref_grid.window(capacity), meas = meas_grid.window(capacity);
     for (size_t start = 0; start < n; start += block) {
       const size_t end = std::min(n, start + block);
-      for (size_t a = 0; a < 3; ++a) {
-        const double* r = ref->at(a, start, end);
-        const double* m = meas->at(a, start, end);
-        ZeroLag z = zero[a];  // (a copy: the pointers might alias its sums, which would then live in memory)
-        for (size_t k = start; k < end; ++k) {
-          const double rk = r[k - start], mk = m[k - start];
-          levels[a].add(k, rk);
-          if (std::isnan(rk) || std::isnan(mk)) continue;
-          const double e = mk - rk;
-          z.sum2 += e * e;
-          z.max_abs = std::max(z.max_abs, std::abs(e));
-          z.sr += rk;
-          z.srr += rk * rk;
-          ++z.samples;
-        }
-        zero[a] = z;
-      }
+      for (size_t a = 0; a < 3; ++a) pass1.add(a, ref->at(a, start, end), meas->at(a, start, end), end - start);
+      pass1.points = end;
     }
   }
   std::array<std::optional<LagSums>, 3> lag_sums;
   std::array<std::vector<SegmentScan>, 3> segments;
   for (size_t a = 0; a < 3; ++a) {
     AxisMetrics& m = report.axes[a];
-    const ZeroLag& z = zero[a];
+    const ZeroLag& z = pass1.zero[a];
     m.max_abs_error = z.max_abs;
     m.samples = z.samples;
-    std::vector<Plateau> plateaus = levels[a].finish();
+    std::vector<Plateau> plateaus = pass1.levels[a].finish();
     if (m.samples == 0) continue;
     const auto c = static_cast<double>(m.samples);
     m.rmse = std::sqrt(z.sum2 / c);

@@ -264,19 +264,20 @@ TEST(import_cli_test, a_camera_frame_with_a_value_that_is_not_a_number_is_skippe
   }
 }
 
-/// Copies the log `bytes` to `path` with the 300th telemetry record's samples changed by `edit`.
+/// Copies the log `bytes` to `path` with the samples of telemetry record number `record` changed by `edit`.
 template <class Edit>
-void write_with_an_edited_telemetry_record(const std::vector<uint8_t>& bytes, const std::string& path, Edit&& edit) {
+void write_with_an_edited_telemetry_record(const std::vector<uint8_t>& bytes, const std::string& path, Edit&& edit,
+                                           int record = 300) {
   ssl_log::MessageDecoder decoder;
   int records = 0;
   rewrite_log(bytes, path, [&](const ssl_log::Record& rec, auto&& write) {
-    if (rec.type != ssl_log::kKickscopeTelemetry || ++records != 300) return write(rec.payload);
+    if (rec.type != ssl_log::kKickscopeTelemetry || ++records != record) return write(rec.payload);
     std::vector<RobotTelemetry> samples;
     ASSERT_TRUE(decoder.decode_telemetry(rec.payload, samples).ok());
     edit(samples);
     write(ssl_log::encode_telemetry(samples));
   });
-  ASSERT_GT(records, 300);
+  ASSERT_GT(records, record);
 }
 
 /// The velocity rows of a database as JSON (kickscope export), keyed "team robot reference signal axis".
@@ -338,6 +339,32 @@ TEST(import_cli_test, a_telemetry_sample_with_a_bad_time_or_velocity_loses_no_mo
     ASSERT_EQ(rows.size(), good_rows.size()) << t;
     for (const auto& [key, row] : rows) {
       EXPECT_NEAR(row["samples"].get<double>(), good_rows.at(key)["samples"].get<double>(), 10.0) << key << " " << t;
+    }
+  }
+
+  // Read back in time order through a buffer of 1024 samples per series: a sample earlier than one more than 1024
+  // samples before it cannot take its place; it is left out and named, the rest is analysed (the other robot's
+  // results are the same).
+  const std::string log = dir.file("late.log");
+  write_with_an_edited_telemetry_record(
+      bytes, log, [&](std::vector<RobotTelemetry>& s) { s[0].t_s -= 15.0; }, 1500);
+  const std::string db = dir.file("late.db");
+  auto r = run_kickscope("import '" + log + "' --db '" + db + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  for (const char* series : {"commands", "firmware estimates"}) {
+    EXPECT_NE(r.err.find(log + ": velocity tracking: yellow 0: " + series +
+                         ": 1 sample left out: earlier than a sample more than 1024 samples before it in the log"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_EQ(r.out.substr(r.out.find(": match")), good.out.substr(good.out.find(": match")));
+  const auto rows = velocity_rows(db);
+  ASSERT_EQ(rows.size(), good_rows.size());
+  for (const auto& [key, row] : rows) {
+    if (key.starts_with("yellow 0 ")) {
+      EXPECT_NEAR(row["samples"].get<double>(), good_rows.at(key)["samples"].get<double>(), 10.0) << key;
+    } else {
+      EXPECT_EQ(row, good_rows.at(key)) << key;
     }
   }
 }

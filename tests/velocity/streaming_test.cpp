@@ -123,8 +123,10 @@ TEST(velocity_streaming_test, the_grid_is_the_common_grid_of_both_series_at_epoc
   // At 1.78e9 s a double resolves 0.24 us: t0 + k dt and floor((t1 - t0) / dt) round differently now and then,
   // which once made the grid a point longer than the series it covers.
   int edges = 0;  // cases where the grid's last point lies before the end of both series
-  for (uint32_t seed = 1; seed <= 40; ++seed) {
-    const double start = 1782900000.0 + 0.0025 * seed;
+  // At 1e15 s (a clock gone wrong) it resolves 0.125 s, 50 grid steps: the grid's end moves by dozens of points,
+  // more than pass 0 holds back from pass 1 (which then reads the store again).
+  for (uint32_t seed = 1; seed <= 44; ++seed) {
+    const double start = seed > 40 ? 1e15 + 2.0 * seed : 1782900000.0 + 0.0025 * seed;
     const Series s = make_series(start, 20.0 + 0.37 * seed, 100.0, 0.05, seed, 0.0);
     const double t0 = std::max(s.command.front().t_s, s.measured.front().t_s);
     const double t1 = std::min(s.command.back().t_s, s.measured.back().t_s);
