@@ -114,31 +114,31 @@ class GridStore {
   void push(const Vec3& v) {
     if (!file_ && size_ == memory_points_) spill();
     if (file_) {
-      for (int a = 0; a < 3; ++a) pending_.push_back(v(a));
-      if (pending_.size() >= 3 * kFileChunk) flush();
+      const size_t i = size_ % kFileChunk;
+      for (size_t a = 0; a < 3; ++a) chunk_[a * kFileChunk + i] = v(static_cast<Eigen::Index>(a));
+      if (i + 1 == kFileChunk) write_chunk();
     } else {
       for (size_t a = 0; a < 3; ++a) memory_[a].push_back(v(static_cast<Eigen::Index>(a)));
     }
     ++size_;
   }
   size_t size() const { return size_; }
-  /// Forgets the points from n on (n <= size()).
+  /// Forgets the points from n on (n <= size()); no push after it.
   void truncate(size_t n) {
     assert(n <= size_);
     size_ = n;
     if (!file_) {
       for (auto& m : memory_) m.resize(n);
-      return;
     }
-    const size_t in_file = written_ / (3 * sizeof(double));
-    pending_.resize(n > in_file ? 3 * (n - in_file) : 0);
   }
 
   /// A window onto the values (after the last push) that holds up to `capacity` points of each axis; one at a time.
   std::unique_ptr<GridWindow> window(size_t capacity);
 
  private:
-  static constexpr size_t kFileChunk = 4096;  // points written at once
+  /// The file is a sequence of chunks of kFileChunk points, each axis after the other, so that a window reads
+  /// each axis straight into its own buffer.
+  static constexpr size_t kFileChunk = 4096;
   struct Closer {
     void operator()(std::FILE* f) const { std::fclose(f); }
   };
@@ -147,40 +147,49 @@ class GridStore {
   void spill() {
     file_.reset(std::tmpfile());
     if (!file_) throw std::runtime_error(std::string("velocity grid: no temporary file: ") + std::strerror(errno));
+    chunk_.assign(3 * kFileChunk, 0.0);
     for (size_t k = 0; k < size_; ++k) {
-      for (const auto& m : memory_) pending_.push_back(m[k]);
-      if (pending_.size() >= 3 * kFileChunk) flush();
+      for (size_t a = 0; a < 3; ++a) chunk_[a * kFileChunk + k % kFileChunk] = memory_[a][k];
+      if ((k + 1) % kFileChunk == 0) write_chunk();
     }
     memory_ = {};
   }
-  void flush() {
-    const size_t bytes = pending_.size() * sizeof(double);
-    if (::pwrite(::fileno(file_.get()), pending_.data(), bytes, static_cast<off_t>(written_)) !=
+  /// Writes chunk_ as chunk number chunks_written_ (full, or the last one partly filled).
+  void write_chunk() {
+    const size_t bytes = chunk_.size() * sizeof(double);
+    if (::pwrite(::fileno(file_.get()), chunk_.data(), bytes, static_cast<off_t>(chunks_written_ * bytes)) !=
         static_cast<ssize_t>(bytes)) {
       throw std::runtime_error(std::string("velocity grid: cannot write the temporary file: ") +
                                (errno != 0 ? std::strerror(errno) : "short write"));
     }
-    written_ += bytes;
-    pending_.clear();
+    ++chunks_written_;
+  }
+  /// Points [from, from + count) of `axis` (within one chunk) into out.
+  void read(size_t axis, size_t from, size_t count, double* out) const {
+    const size_t c = from / kFileChunk, i = from % kFileChunk;
+    const size_t bytes = count * sizeof(double);
+    const auto offset = static_cast<off_t>(((3 * c + axis) * kFileChunk + i) * sizeof(double));
+    if (::pread(::fileno(file_.get()), out, bytes, offset) != static_cast<ssize_t>(bytes)) {
+      throw std::runtime_error(std::string("velocity grid: cannot read the temporary file: ") +
+                               (errno != 0 ? std::strerror(errno) : "short read"));
+    }
   }
 
   size_t memory_points_;
   size_t size_ = 0;
-  std::array<std::vector<double>, 3> memory_;         // while not in a file
-  std::unique_ptr<std::FILE, Closer> file_;           // 3 doubles per point
-  std::vector<double> pending_;                       // not yet written
-  uint64_t written_ = 0;                              // bytes
+  std::array<std::vector<double>, 3> memory_;  // while not in a file
+  std::unique_ptr<std::FILE, Closer> file_;    // chunks of kFileChunk points of each axis
+  std::vector<double> chunk_;                  // the chunk being filled (3 x kFileChunk)
+  size_t chunks_written_ = 0;
   std::array<std::vector<double>, 3> window_values_;  // FileWindow's, kept from pass to pass
-  std::vector<double> window_rows_;
 };
 
 /// A window onto a store in a file: `capacity` points of each axis in memory.
 class GridStore::FileWindow final : public GridWindow {
  public:
   /// `values` (the store's, reused by every pass) holds `capacity` points per axis.
-  FileWindow(const GridStore& store, size_t capacity, std::array<std::vector<double>, 3>& values,
-             std::vector<double>& rows)
-      : store_(store), capacity_(capacity), values_(values), rows_(rows) {
+  FileWindow(const GridStore& store, size_t capacity, std::array<std::vector<double>, 3>& values)
+      : store_(store), capacity_(capacity), values_(values) {
     for (auto& v : values_) v.resize(capacity);
   }
 
@@ -196,16 +205,11 @@ class GridStore::FileWindow final : public GridWindow {
         filled_ -= drop;
         base_ = lo;  // (beyond everything read when filled_ was less than lo - base_)
       }
-      const size_t from = base_ + filled_, until = std::min(store_.size(), base_ + capacity_);
-      rows_.resize(3 * (until - from));
-      const size_t bytes = rows_.size() * sizeof(double);
-      if (::pread(::fileno(store_.file_.get()), rows_.data(), bytes, static_cast<off_t>(3 * from * sizeof(double))) !=
-          static_cast<ssize_t>(bytes)) {
-        throw std::runtime_error(std::string("velocity grid: cannot read the temporary file: ") +
-                                 (errno != 0 ? std::strerror(errno) : "short read"));
-      }
-      for (size_t i = 0; i < until - from; ++i) {
-        for (size_t a = 0; a < 3; ++a) values_[a][filled_ + i] = rows_[3 * i + a];
+      const size_t until = std::min(store_.size(), base_ + capacity_);
+      for (size_t from = base_ + filled_; from < until;) {
+        const size_t count = std::min(until, (from / kFileChunk + 1) * kFileChunk) - from;
+        for (size_t a = 0; a < 3; ++a) store_.read(a, from, count, values_[a].data() + (from - base_));
+        from += count;
       }
       filled_ = until - base_;
     }
@@ -216,7 +220,6 @@ class GridStore::FileWindow final : public GridWindow {
   const GridStore& store_;
   size_t capacity_;
   std::array<std::vector<double>, 3>& values_;
-  std::vector<double>& rows_;     // as read from the file
   size_t base_ = 0, filled_ = 0;  // values_[a][i] is grid point base_ + i, for i < filled_
 };
 
@@ -224,8 +227,9 @@ std::unique_ptr<GridWindow> GridStore::window(size_t capacity) {
   if (!file_) {
     return std::make_unique<SpanWindow>(std::array<std::span<const double>, 3>{memory_[0], memory_[1], memory_[2]});
   }
-  if (!pending_.empty()) flush();
-  return std::make_unique<FileWindow>(*this, capacity, window_values_, window_rows_);
+  // The last chunk, partly filled, unless the points left after a truncation are all in chunks written before.
+  if (size_ > chunks_written_ * kFileChunk) write_chunk();
+  return std::make_unique<FileWindow>(*this, capacity, window_values_);
 }
 
 /// The block layout of the frequency-domain sums (LagSums): blocks of `block` reference points meet the
@@ -514,15 +518,46 @@ class PlateauScan {
  public:
   PlateauScan(double tol, size_t min_len) : tol_(tol), min_len_(min_len) {}
 
-  /// The next point, k = 0, 1, ...
-  [[gnu::always_inline]] void add(size_t k, double v) {
-    assert(k == j_);
-    if (i_ != j_ && !std::isnan(v) && std::max(hi_.front().v, v) - std::min(lo_.front().v, v) <= 2.0 * tol_) {
-      push(k, v);  // the common case: the point extends the run
-      j_ = k + 1;
-      return;
+  /// The next `count` points, k0, k0 + 1, ... (k0 the point after the last one added), values v.
+  void add(size_t k0, const double* v, size_t count) {
+    // The common case, a point that extends the run, with the queues' state in locals: stored in the object, it
+    // would be loaded again after every point stored (a Point holds a size_t, as the queues' ends are).
+    assert(k0 == j_);
+    Point *lo = lo_.at.data(), *hi = hi_.at.data();
+    size_t lo_head = lo_.head, lo_tail = lo_.tail, hi_head = hi_.head, hi_tail = hi_.tail;
+    size_t i = i_, j = j_;
+    const double width = 2.0 * tol_;
+    const auto save = [&] {
+      lo_.head = lo_head, lo_.tail = lo_tail, hi_.head = hi_head, hi_.tail = hi_tail;
+      i_ = i, j_ = j;
+    };
+    const auto load = [&] {
+      lo = lo_.at.data(), hi = hi_.at.data();
+      lo_head = lo_.head, lo_tail = lo_.tail, hi_head = hi_.head, hi_tail = hi_.tail;
+      i = i_, j = j_;
+    };
+    for (size_t n = 0; n < count; ++n) {
+      const size_t k = k0 + n;
+      const double x = v[n];
+      if (i != j && !std::isnan(x) && std::max(hi[hi_head].v, x) - std::min(lo[lo_head].v, x) <= width) {
+        while (lo_tail > lo_head && lo[lo_tail - 1].v >= x) --lo_tail;
+        while (hi_tail > hi_head && hi[hi_tail - 1].v <= x) --hi_tail;
+        if (lo_tail == lo_.at.size() || hi_tail == hi_.at.size()) {
+          save();
+          if (lo_.tail == lo_.at.size()) lo_.make_room();
+          if (hi_.tail == hi_.at.size()) hi_.make_room();
+          load();
+        }
+        lo[lo_tail++] = {k, x};
+        hi[hi_tail++] = {k, x};
+        j = k + 1;
+        continue;
+      }
+      save();
+      add_otherwise(k, x);
+      load();
     }
-    add_otherwise(k, v);
+    save();
   }
 
   std::vector<Plateau> finish() {
@@ -592,7 +627,7 @@ class PlateauScan {
     }
     void clear() { head = tail = 0; }
   };
-  [[gnu::always_inline]] void push(size_t k, double v) {
+  void push(size_t k, double v) {
     while (!lo_.empty() && lo_.back().v >= v) lo_.pop_back();
     lo_.push_back({k, v});
     while (!hi_.empty() && hi_.back().v <= v) hi_.pop_back();
@@ -811,11 +846,10 @@ TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySer
     std::array<PlateauScan, 3> levels;
     size_t points = 0;
     void add(size_t a, const double* r, const double* m, size_t count) {
+      levels[a].add(points, r, count);
       ZeroLag z = zero[a];  // (a copy: the pointers might alias its sums, which would then live in memory)
-      PlateauScan& level = levels[a];
       for (size_t i = 0; i < count; ++i) {
         const double rk = r[i], mk = m[i];
-        level.add(points + i, rk);
         if (std::isnan(rk) || std::isnan(mk)) continue;
         const double e = mk - rk;
         z.sum2 += e * e;
