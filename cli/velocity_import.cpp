@@ -249,7 +249,12 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   if (!any) return a;
   a.followed = analysis::track_velocity(velocity_series(r.command, command), measured);
   // A firmware without a velocity estimate (no sample carries one) has nothing to compare.
-  if (!r.firmware.empty()) a.estimate = analysis::track_velocity(measured, velocity_series(r.firmware, firmware));
+  // (Segments are of commands: store_velocity keeps none of this comparison.)
+  analysis::VelocityOptions estimate;
+  estimate.segments = false;
+  if (!r.firmware.empty()) {
+    a.estimate = analysis::track_velocity(measured, velocity_series(r.firmware, firmware), estimate);
+  }
   for (const auto& [what, status] : {std::pair{"vision poses", &poses}, std::pair{"commands", &command},
                                      std::pair{"firmware estimates", &firmware}}) {
     if (status->error) return Error{read_error(*status->error)};

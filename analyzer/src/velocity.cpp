@@ -844,9 +844,10 @@ TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySer
   struct ErrorsAndLevels {
     std::array<ZeroLag, 3> zero{};
     std::array<PlateauScan, 3> levels;
+    bool find_levels = true;
     size_t points = 0;
     void add(size_t a, const double* r, const double* m, size_t count) {
-      levels[a].add(points, r, count);
+      if (find_levels) levels[a].add(points, r, count);
       ZeroLag z = zero[a];  // (a copy: the pointers might alias its sums, which would then live in memory)
       for (size_t i = 0; i < count; ++i) {
         const double rk = r[i], mk = m[i];
@@ -865,7 +866,8 @@ TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySer
     return ErrorsAndLevels{
         {},
         {PlateauScan(options.plateau_tol * scale(0), min_len), PlateauScan(options.plateau_tol * scale(1), min_len),
-         PlateauScan(options.plateau_tol * scale(2), min_len)}};
+         PlateauScan(options.plateau_tol * scale(2), min_len)},
+        options.segments};
   };
   ErrorsAndLevels pass1 = fresh();
   GridStore ref_grid(options.window_points), meas_grid(options.window_points);
@@ -923,7 +925,7 @@ TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySer
     const ZeroLag& z = pass1.zero[a];
     m.max_abs_error = z.max_abs;
     m.samples = z.samples;
-    std::vector<Plateau> plateaus = pass1.levels[a].finish();
+    const std::vector<Plateau> plateaus = options.segments ? pass1.levels[a].finish() : std::vector<Plateau>();
     if (m.samples == 0) continue;
     const auto c = static_cast<double>(m.samples);
     m.rmse = std::sqrt(z.sum2 / c);

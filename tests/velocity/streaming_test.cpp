@@ -99,6 +99,19 @@ TEST(velocity_streaming_test, the_report_does_not_depend_on_the_points_held_in_m
   }
 }
 
+TEST(velocity_streaming_test, without_segments_the_axes_are_the_same) {
+  const Series s = make_series(20.0, 120.0, 100.0, 0.04, 3);
+  const TrackingReport with = track_velocity(s.command, s.measured);
+  VelocityOptions o;
+  o.segments = false;
+  const TrackingReport without = track_velocity(s.command, s.measured, o);
+  ASSERT_GT(with.segments.size(), 10u);
+  EXPECT_TRUE(without.segments.empty());
+  TrackingReport axes_only = with;
+  axes_only.segments.clear();
+  expect_same_report(without, axes_only);
+}
+
 /// The definition, directly: both series interpolated at t0 + k dt for k < floor((t1 - t0) / dt) + 1 (NaN
 /// outside a series and across gaps longer than max_gap_s; a point on a series' last sample takes its value).
 std::vector<double> on_grid(const std::vector<LocalVelocitySample>& s, int axis, double t0, double dt, size_t n,

@@ -67,6 +67,7 @@ struct VelocityOptions {
   /// Grid points of each series held at once (3 axes of 8 bytes each; at least what one block of the latency search
   /// needs is held whatever this says). The results do not depend on it.
   size_t window_points = size_t{1} << 16;
+  bool segments = true;  ///< false: no segments (finding the reference's levels is a good part of the work)
 };
 
 struct AxisMetrics {
