@@ -136,28 +136,30 @@ class VelocityCollector::SortedReader {
   size_t left_out_ = 0;
 };
 
-analysis::VelocitySeries VelocityCollector::velocity_series(const Series& s, ReadStatus& status) const {
-  return [this, &s, &status]() -> analysis::VelocityReader {
-    auto reader = std::make_shared<SortedReader>(s, *file_, status);
-    return [reader](analysis::LocalVelocitySample& out) {
+template <class Sample, class FromRow>
+std::function<std::function<bool(Sample&)>()> VelocityCollector::sorted_series(const Series& s, ReadStatus& status,
+                                                                               FromRow from_row) const {
+  return [this, &s, &status, from_row]() -> std::function<bool(Sample&)> {
+    auto reader = std::make_shared<SortedReader>(s, *file_, status);  // (std::function copies: shared)
+    return [reader, from_row](Sample& out) {
       Row w;
       if (!reader->next(w)) return false;
-      out = {w.t_s, Vec3(w.a, w.b, w.c)};
+      out = from_row(w);
       return true;
     };
   };
 }
 
+analysis::VelocitySeries VelocityCollector::velocity_series(const Series& s, ReadStatus& status) const {
+  return sorted_series<analysis::LocalVelocitySample>(s, status, [](const Row& w) {
+    return analysis::LocalVelocitySample{w.t_s, Vec3(w.a, w.b, w.c)};
+  });
+}
+
 analysis::PoseSeries VelocityCollector::pose_series(const Series& s, ReadStatus& status) const {
-  return [this, &s, &status]() -> analysis::PoseReader {
-    auto reader = std::make_shared<SortedReader>(s, *file_, status);
-    return [reader](analysis::PoseSample& out) {
-      Row w;
-      if (!reader->next(w)) return false;
-      out = {w.t_s, Vec2(w.a, w.b), w.c};
-      return true;
-    };
-  };
+  return sorted_series<analysis::PoseSample>(s, status, [](const Row& w) {
+    return analysis::PoseSample{w.t_s, Vec2(w.a, w.b), w.c};
+  });
 }
 
 void VelocityCollector::add_telemetry(std::span<const RobotTelemetry> samples) {
@@ -194,8 +196,8 @@ namespace {
 
 constexpr double kVelocityWindow_s = 0.1;  // least-squares slope over +-50 ms of 60 Hz vision (about 6 frames)
 
-/// A time-sorted series interpolated at increasing times: nullopt before its second sample, after its last, or
-/// across a gap longer than max_gap_s.
+/// A time-sorted series interpolated at increasing times: nullopt at or before its first sample, after its last,
+/// or across a gap longer than max_gap_s.
 class Interpolator {
  public:
   Interpolator(analysis::VelocityReader read, double max_gap_s) : read_(std::move(read)), max_gap_s_(max_gap_s) {
@@ -225,7 +227,7 @@ std::string read_error(int error) {
 
 }  // namespace
 
-/// What the analysis made of one robot's series: both reports, and what velocity_samples needs.
+/// What the analysis made of one robot's series: both reports, and what there is to say of the series read.
 struct VelocityCollector::Analysed {
   std::string team;
   int64_t id = 0;

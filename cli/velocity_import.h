@@ -93,6 +93,10 @@ class VelocityCollector {
     std::optional<int> error;
     size_t left_out = 0;
   };
+  /// A series as the analysis reads it: rows in time order (SortedReader), as samples.
+  template <class Sample, class FromRow>
+  std::function<std::function<bool(Sample&)>()> sorted_series(const Series& s, ReadStatus& status,
+                                                              FromRow from_row) const;
   analysis::VelocitySeries velocity_series(const Series& s, ReadStatus& status) const;
   analysis::PoseSeries pose_series(const Series& s, ReadStatus& status) const;
   struct Analysed;

@@ -778,9 +778,12 @@ std::string_view to_string(Axis axis) {
   return "?";
 }
 
-VelocitySeries series_of(std::span<const LocalVelocitySample> samples) {
+namespace {
+
+template <class Sample>
+std::function<std::function<bool(Sample&)>()> span_series(std::span<const Sample> samples) {
   return [samples] {
-    return [samples, i = size_t{0}](LocalVelocitySample& out) mutable {
+    return [samples, i = size_t{0}](Sample& out) mutable {
       if (i >= samples.size()) return false;
       out = samples[i++];
       return true;
@@ -788,14 +791,14 @@ VelocitySeries series_of(std::span<const LocalVelocitySample> samples) {
   };
 }
 
+}  // namespace
+
+VelocitySeries series_of(std::span<const LocalVelocitySample> samples) {
+  return span_series(samples);
+}
+
 PoseSeries series_of(std::span<const PoseSample> poses) {
-  return [poses] {
-    return [poses, i = size_t{0}](PoseSample& out) mutable {
-      if (i >= poses.size()) return false;
-      out = poses[i++];
-      return true;
-    };
-  };
+  return span_series(poses);
 }
 
 VelocitySeries local_velocity_series(PoseSeries poses, double window_s) {

@@ -35,8 +35,8 @@ inline constexpr std::array<Axis, 3> kAxes = {Axis::kForward, Axis::kLeft, Axis:
 std::string_view to_string(Axis axis);
 
 /// A series as a stream: calling a *Series opens a reader at its start, and a reader gives the next sample (false at
-/// the end). A series gives the same samples, sorted by time, every time it is read; the analysis reads each
-/// series a few times (once per pass) and holds only a window of it, so its memory does not grow with the length.
+/// the end). A series gives the same samples, sorted by time, every time it is read. track_velocity reads each
+/// series twice (its first sample, then all of it) and holds only a window of it, whatever its length.
 using VelocityReader = std::function<bool(LocalVelocitySample&)>;
 using VelocitySeries = std::function<VelocityReader()>;
 using PoseReader = std::function<bool(PoseSample&)>;
@@ -64,8 +64,9 @@ struct VelocityOptions {
   double min_step = 0.2;          ///< m/s (rad/s for angular: times 5) between levels for a segment
   double settle_fraction = 0.05;  ///< settling band: this fraction of the step, at least settle_min
   double settle_min = 0.03;       ///< m/s (rad/s for angular: times 5)
-  /// Grid points of each series held at once (3 axes of 8 bytes each; at least what one block of the latency search
-  /// needs is held whatever this says). The results do not depend on it.
+  /// Grid points of each series (3 axes of 8 bytes each) held in memory; a longer grid goes to a temporary file
+  /// and is read back in windows of this many points (at least one block of the latency search and its margins).
+  /// The results do not depend on it.
   size_t window_points = size_t{1} << 16;
   bool segments = true;  ///< false: no segments (finding the reference's levels is a good part of the work)
 };
@@ -118,9 +119,11 @@ std::optional<LagPeak> correlation_peak(std::span<const double> ref, std::span<c
 /// Compares `measured` with `reference` (both sorted by time). Segments come from the reference's levels.
 TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
                               std::span<const LocalVelocitySample> measured, const VelocityOptions& options = {});
-/// The same report from series: both are read five times (bounds, errors and levels, latency sums and segments,
-/// the candidate lags' direct correlations, the aligned error), and about 2 x 3 x window_points grid values and the
-/// latency search's spectra (well under 10 MB with the defaults) are held, whatever the length.
+/// The same report from series. Pass 0 puts both on the grid (into memory, or a temporary file beyond
+/// window_points), and finds the errors at zero lag and the reference's levels; passes over the grid then find the
+/// latency search's sums and the segments, the candidate lags' direct correlations, and the aligned error. About
+/// 2 x 3 x window_points grid values and the latency search's spectra are held (under 10 MB with the defaults),
+/// whatever the length; a temporary file that cannot be written or read throws std::runtime_error.
 TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySeries& measured,
                               const VelocityOptions& options = {});
 
