@@ -293,6 +293,22 @@ std::map<std::string, nlohmann::json> velocity_rows(const std::string& db) {
   return out;
 }
 
+/// The comparisons in `rows` have the samples of those in `good` but for `tolerance`; where `near_only` names a
+/// robot ("team id "), the others' rows are the very same.
+void expect_rows_like(const std::map<std::string, nlohmann::json>& rows,
+                      const std::map<std::string, nlohmann::json>& good, double tolerance, const std::string& context,
+                      const std::string& near_only = "") {
+  ASSERT_EQ(rows.size(), good.size()) << context;
+  for (const auto& [key, row] : rows) {
+    if (near_only.empty() || key.starts_with(near_only)) {
+      EXPECT_NEAR(row["samples"].get<double>(), good.at(key)["samples"].get<double>(), tolerance)
+          << key << " " << context;
+    } else {
+      EXPECT_EQ(row, good.at(key)) << key << " " << context;
+    }
+  }
+}
+
 TEST(import_cli_test, a_telemetry_sample_with_a_bad_time_or_velocity_loses_no_more_than_itself) {
   TempDir dir;
   const std::vector<uint8_t> bytes =
@@ -320,26 +336,19 @@ TEST(import_cli_test, a_telemetry_sample_with_a_bad_time_or_velocity_loses_no_mo
               std::string::npos)
         << bad.err;
     EXPECT_EQ(bad.out.substr(bad.out.find(": match")), good.out.substr(good.out.find(": match")));
-    const auto rows = velocity_rows(db);
-    ASSERT_EQ(rows.size(), good_rows.size());
-    for (const auto& [key, row] : rows) {
-      EXPECT_NEAR(row["samples"].get<double>(), good_rows.at(key)["samples"].get<double>(), 10.0) << key;
-    }
+    expect_rows_like(velocity_rows(db), good_rows, 10.0, log);
   }
 
   // A finite but far-off time (a bad clock in one sample) sorts to an end of its robot's series, beyond a gap:
-  // the robot's comparison keeps all but a few grid points. Unsorted, it cut the series there.
+  // the robot's comparison keeps all but a few grid points. Unsorted, it cut the series there. (A time far back
+  // does so only within the first 1024 samples of a series, as here; later, see below.)
   for (double t : {1e300, 1e9, -1e300}) {
     const std::string log = dir.file("far.log");
     write_with_an_edited_telemetry_record(bytes, log, [&](std::vector<RobotTelemetry>& s) { s[0].t_s = t; });
     const std::string db = dir.file("far" + std::to_string(static_cast<int>(std::log10(std::abs(t)))) + ".db");
     auto r = run_kickscope("import '" + log + "' --db '" + db + "'");
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    const auto rows = velocity_rows(db);
-    ASSERT_EQ(rows.size(), good_rows.size()) << t;
-    for (const auto& [key, row] : rows) {
-      EXPECT_NEAR(row["samples"].get<double>(), good_rows.at(key)["samples"].get<double>(), 10.0) << key << " " << t;
-    }
+    expect_rows_like(velocity_rows(db), good_rows, 10.0, std::to_string(t));
   }
 
   // Read back in time order through a buffer of 1024 samples per series: a sample earlier than one more than 1024
@@ -358,15 +367,7 @@ TEST(import_cli_test, a_telemetry_sample_with_a_bad_time_or_velocity_loses_no_mo
         << r.err;
   }
   EXPECT_EQ(r.out.substr(r.out.find(": match")), good.out.substr(good.out.find(": match")));
-  const auto rows = velocity_rows(db);
-  ASSERT_EQ(rows.size(), good_rows.size());
-  for (const auto& [key, row] : rows) {
-    if (key.starts_with("yellow 0 ")) {
-      EXPECT_NEAR(row["samples"].get<double>(), good_rows.at(key)["samples"].get<double>(), 10.0) << key;
-    } else {
-      EXPECT_EQ(row, good_rows.at(key)) << key;
-    }
-  }
+  expect_rows_like(velocity_rows(db), good_rows, 10.0, log, "yellow 0 ");
 }
 
 TEST(import_cli_test, parallel_import_stores_the_same_matches_in_the_order_given) {
