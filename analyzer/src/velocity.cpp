@@ -405,25 +405,27 @@ struct DirectSums {
 };
 
 /// The lags whose direct correlation decides the peak: every lag within kCandidateMargin of the frequency-domain
-/// maximum (about a million times their error) and its neighbours; none where no lag has a value (then neither
-/// has the direct search, but for a variance within rounding of the threshold of `varies`, and searching directly
-/// would cost O(n max_lag) for nothing).
-constexpr double kCandidateMargin = 1e-6;
-
-double approx_best(const std::vector<double>& approx) {
+/// maximum (about a million times their error), in order; none where no lag has a value (then neither has the
+/// direct search, but for a variance within rounding of the threshold of `varies`, and searching directly would
+/// cost O(n max_lag) for nothing).
+std::vector<long> candidate_lags(const std::vector<double>& approx, long max_lag) {
+  constexpr double kCandidateMargin = 1e-6;
   double best = kNaN;
   for (double c : approx) {
     if (!std::isnan(c) && !(c <= best)) best = c;
   }
-  return best;
-}
-
-std::vector<long> lags_to_check(const std::vector<double>& approx, long max_lag) {
   std::vector<long> out;
-  const double best = approx_best(approx);
   if (std::isnan(best)) return out;
   for (long lag = -max_lag; lag <= max_lag; ++lag) {
-    if (!(approx[static_cast<size_t>(lag + max_lag)] >= best - kCandidateMargin)) continue;
+    if (approx[static_cast<size_t>(lag + max_lag)] >= best - kCandidateMargin) out.push_back(lag);
+  }
+  return out;
+}
+
+/// The candidates and their neighbours within [-max_lag, max_lag], in order: the lags pick_peak reads.
+std::vector<long> lags_to_check(const std::vector<long>& candidates, long max_lag) {
+  std::vector<long> out;
+  for (long lag : candidates) {
     for (long l = std::max(lag - 1, -max_lag); l <= std::min(lag + 1, max_lag); ++l) {
       if (out.empty() || out.back() < l) out.push_back(l);
     }
@@ -431,13 +433,11 @@ std::vector<long> lags_to_check(const std::vector<double>& approx, long max_lag)
   return out;
 }
 
-/// The peak among the candidates of lags_to_check, from the direct correlations `exact` (index lag + max_lag).
-std::optional<LagPeak> pick_peak(const std::vector<double>& approx, const std::vector<double>& exact, long max_lag) {
+/// The peak among the candidates (the first of equal maxima), from the direct correlations `exact` (index
+/// lag + max_lag) of lags_to_check.
+std::optional<LagPeak> pick_peak(const std::vector<long>& candidates, const std::vector<double>& exact, long max_lag) {
   std::optional<LagPeak> peak;
-  const double best = approx_best(approx);
-  if (std::isnan(best)) return peak;
-  for (long lag = -max_lag; lag <= max_lag; ++lag) {
-    if (!(approx[static_cast<size_t>(lag + max_lag)] >= best - kCandidateMargin)) continue;
+  for (long lag : candidates) {
     const double e = exact[static_cast<size_t>(lag + max_lag)];
     if (!std::isnan(e) && (!peak || e > peak->at)) peak = LagPeak{lag, e, kNaN, kNaN};
   }
@@ -496,10 +496,10 @@ std::optional<LagPeak> correlation_peak(std::span<const double> ref, std::span<c
     const auto [mlo, mhi] = around(start, end, n, static_cast<size_t>(max_lag));
     sums.add(start, r.at(0, start, end), m.at(0, mlo, mhi));
   }
-  const std::vector<double> approx = sums.correlations();
-  const std::array<std::vector<long>, 3> lags{lags_to_check(approx, max_lag), {}, {}};
-  if (lags[0].empty()) return std::nullopt;
-  return pick_peak(approx, direct_correlations(r, m, n, max_lag, block, lags)[0], max_lag);
+  const std::vector<long> candidates = candidate_lags(sums.correlations(), max_lag);
+  if (candidates.empty()) return std::nullopt;
+  const std::array<std::vector<long>, 3> lags{lags_to_check(candidates, max_lag), {}, {}};
+  return pick_peak(candidates, direct_correlations(r, m, n, max_lag, block, lags)[0], max_lag);
 }
 
 namespace {
@@ -520,44 +520,56 @@ class PlateauScan {
 
   /// The next `count` points, k0, k0 + 1, ... (k0 the point after the last one added), values v.
   void add(size_t k0, const double* v, size_t count) {
-    // The common case, a point that extends the run, with the queues' state in locals: stored in the object, it
-    // would be loaded again after every point stored (a Point holds a size_t, as the queues' ends are).
+    // The scan's state in locals: stored in the object, it would be loaded again after every point stored in a
+    // queue (a Point holds a size_t, as the queues' ends are). It goes back to the object where a queue grows.
     assert(k0 == j_);
     Point *lo = lo_.at.data(), *hi = hi_.at.data();
     size_t lo_head = lo_.head, lo_tail = lo_.tail, hi_head = hi_.head, hi_tail = hi_.tail;
     size_t i = i_, j = j_;
     const double width = 2.0 * tol_;
-    const auto save = [&] {
-      lo_.head = lo_head, lo_.tail = lo_tail, hi_.head = hi_head, hi_.tail = hi_tail;
-      i_ = i, j_ = j;
-    };
-    const auto load = [&] {
-      lo = lo_.at.data(), hi = hi_.at.data();
-      lo_head = lo_.head, lo_tail = lo_.tail, hi_head = hi_.head, hi_tail = hi_.tail;
-      i = i_, j = j_;
+    const auto push = [&](size_t k, double x) {
+      while (lo_tail > lo_head && lo[lo_tail - 1].v >= x) --lo_tail;
+      while (hi_tail > hi_head && hi[hi_tail - 1].v <= x) --hi_tail;
+      if (lo_tail == lo_.at.size() || hi_tail == hi_.at.size()) {
+        lo_.head = lo_head, lo_.tail = lo_tail, hi_.head = hi_head, hi_.tail = hi_tail;
+        if (lo_.tail == lo_.at.size()) lo_.make_room();
+        if (hi_.tail == hi_.at.size()) hi_.make_room();
+        lo = lo_.at.data(), hi = hi_.at.data();
+        lo_head = lo_.head, lo_tail = lo_.tail, hi_head = hi_.head, hi_tail = hi_.tail;
+      }
+      lo[lo_tail++] = {k, x};
+      hi[hi_tail++] = {k, x};
     };
     for (size_t n = 0; n < count; ++n) {
       const size_t k = k0 + n;
       const double x = v[n];
-      if (i != j && !std::isnan(x) && std::max(hi[hi_head].v, x) - std::min(lo[lo_head].v, x) <= width) {
-        while (lo_tail > lo_head && lo[lo_tail - 1].v >= x) --lo_tail;
-        while (hi_tail > hi_head && hi[hi_tail - 1].v <= x) --hi_tail;
-        if (lo_tail == lo_.at.size() || hi_tail == hi_.at.size()) {
-          save();
-          if (lo_.tail == lo_.at.size()) lo_.make_room();
-          if (hi_.tail == hi_.at.size()) hi_.make_room();
-          load();
+      for (;;) {
+        if (i == j) {  // no run: x starts one, or is skipped
+          lo_head = lo_tail = hi_head = hi_tail = 0;
+          if (std::isnan(x)) {
+            i = k + 1;
+          } else {
+            push(k, x);
+          }
+          break;
         }
-        lo[lo_tail++] = {k, x};
-        hi[hi_tail++] = {k, x};
-        j = k + 1;
-        continue;
+        if (!std::isnan(x) && std::max(hi[hi_head].v, x) - std::min(lo[lo_head].v, x) <= width) {
+          push(k, x);  // the common case: x extends the run
+          break;
+        }
+        if (j - i >= min_len_) {  // the run ends here, long enough: kept, and x tries again
+          out_.push_back({i, j, 0.5 * (lo[lo_head].v + hi[hi_head].v)});
+          i = j;
+          continue;
+        }
+        if (lo[lo_head].k == i) ++lo_head;  // too short: its start moves on, and x tries again
+        if (hi[hi_head].k == i) ++hi_head;
+        ++i;
       }
-      save();
-      add_otherwise(k, x);
-      load();
+      j = k + 1;
     }
-    save();
+    lo_.head = lo_head, lo_.tail = lo_tail, hi_.head = hi_head, hi_.tail = hi_tail;
+    i_ = i, j_ = j;
   }
 
   std::vector<Plateau> finish() {
@@ -567,54 +579,16 @@ class PlateauScan {
   }
 
  private:
-  /// A point that does not extend the run: the run ends (kept if long enough) or its start moves on.
-  void add_otherwise(size_t k, double v) {
-    for (;;) {
-      if (i_ == j_) {  // no run: v starts one, or is skipped
-        lo_.clear();
-        hi_.clear();
-        if (std::isnan(v)) {
-          i_ = k + 1;
-        } else {
-          push(k, v);
-        }
-        j_ = k + 1;
-        return;
-      }
-      if (!std::isnan(v) && std::max(hi_.front().v, v) - std::min(lo_.front().v, v) <= 2.0 * tol_) {
-        push(k, v);
-        j_ = k + 1;
-        return;
-      }
-      if (j_ - i_ >= min_len_) {
-        out_.push_back({i_, j_, 0.5 * (lo_.front().v + hi_.front().v)});
-        i_ = j_;
-        continue;
-      }
-      if (lo_.front().k == i_) lo_.pop_front();
-      if (hi_.front().k == i_) hi_.pop_front();
-      ++i_;
-    }
-  }
-
   struct Point {
     size_t k;
     double v;
   };
   /// Points leave at the front or the back: [head, tail) of a buffer that is compacted or grown when full
-  /// (std::deque cost as much as the whole scan, and so did std::vector::push_back where it was not inlined).
+  /// (std::deque cost as much as the whole scan).
   struct Queue {
     std::vector<Point> at;
     size_t head = 0, tail = 0;
     const Point& front() const { return at[head]; }
-    const Point& back() const { return at[tail - 1]; }
-    bool empty() const { return head == tail; }
-    void pop_front() { ++head; }
-    void pop_back() { --tail; }
-    void push_back(const Point& p) {
-      if (tail == at.size()) make_room();
-      at[tail++] = p;
-    }
     void make_room() {
       if (2 * head >= tail && head > 0) {
         std::copy(at.begin() + static_cast<std::ptrdiff_t>(head), at.begin() + static_cast<std::ptrdiff_t>(tail),
@@ -625,14 +599,7 @@ class PlateauScan {
         at.resize(std::max<size_t>(64, 2 * at.size()));
       }
     }
-    void clear() { head = tail = 0; }
   };
-  void push(size_t k, double v) {
-    while (!lo_.empty() && lo_.back().v >= v) lo_.pop_back();
-    lo_.push_back({k, v});
-    while (!hi_.empty() && hi_.back().v <= v) hi_.pop_back();
-    hi_.push_back({k, v});
-  }
 
   double tol_;
   size_t min_len_;
@@ -711,14 +678,13 @@ class LocalVelocityReader {
         if (!have_next_) return false;
         load();
       }
-      const Entry& centre = window_[i_ - first_];
-      const double t = centre.t_s;
+      const Entry& c = window_[i_ - first_];  // (a deque keeps its elements where they are)
+      const double t = c.t_s;
       while (first_ < i_ && window_.front().t_s < t - half_) {
         window_.pop_front();
         ++first_;
       }
       while (have_next_ && next_.t_s <= t + half_) load();
-      const Entry& c = window_[i_ - first_];
       const size_t n = window_.size();
       if (n < 3) continue;
       double st = 0, stt = 0;
@@ -748,10 +714,9 @@ class LocalVelocityReader {
     double t_s, x, y, theta, theta_raw;  // theta unwrapped along the whole series
   };
   void load() {
-    const double theta = loaded_ == 0 ? next_.theta_rad : unwrap_angle(last_theta_, next_.theta_rad);
+    const double theta = last_theta_ ? unwrap_angle(*last_theta_, next_.theta_rad) : next_.theta_rad;
     window_.push_back({next_.t_s, next_.pos_m.x(), next_.pos_m.y(), theta, next_.theta_rad});
     last_theta_ = theta;
-    ++loaded_;
     have_next_ = read_(next_);
   }
 
@@ -760,8 +725,8 @@ class LocalVelocityReader {
   PoseSample next_;
   bool have_next_ = false;
   std::deque<Entry> window_;  // poses first_, first_ + 1, ...
-  size_t first_ = 0, i_ = 0, loaded_ = 0;
-  double last_theta_ = 0.0;
+  size_t first_ = 0, i_ = 0;
+  std::optional<double> last_theta_;  // the unwrapped orientation of the last pose loaded
 };
 
 }  // namespace
@@ -968,13 +933,12 @@ TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySer
       }
     }
   }
-  std::array<std::vector<double>, 3> approx;
-  std::array<std::vector<long>, 3> lags;
+  std::array<std::vector<long>, 3> candidates, lags;
   for (size_t a = 0; a < 3; ++a) {
     if (!lag_sums[a]) continue;
-    approx[a] = lag_sums[a]->correlations();
+    candidates[a] = candidate_lags(lag_sums[a]->correlations(), max_lag);
     lag_sums[a].reset();
-    lags[a] = lags_to_check(approx[a], max_lag);
+    lags[a] = lags_to_check(candidates[a], max_lag);
   }
 
   // Pass 3: the direct correlations of the lags that decide each peak, with parabolic refinement through the peak
@@ -985,7 +949,7 @@ TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySer
     const auto exact = direct_correlations(*ref, *meas, n, max_lag, block, lags);
     for (size_t a = 0; a < 3; ++a) {
       if (lags[a].empty()) continue;
-      const auto peak = pick_peak(approx[a], exact[a], max_lag);
+      const auto peak = pick_peak(candidates[a], exact[a], max_lag);
       if (!peak) continue;
       double frac = 0.0;
       const double y0 = peak->before, y1 = peak->at, y2 = peak->after;
