@@ -1,10 +1,7 @@
 // Velocity tracking during import (see velocity_import.h).
 #include "velocity_import.h"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <condition_variable>
 #include <cstring>
@@ -38,22 +35,26 @@ CREATE INDEX IF NOT EXISTS velocity_samples_robot ON velocity_samples (match_id,
 
 std::optional<uint64_t> VelocityCollector::SpoolFile::append(std::span<const Row> rows) {
   if (failure_) return std::nullopt;
-  if (!file_) file_.reset(std::tmpfile());
-  const size_t bytes = rows.size_bytes();
-  if (!file_ ||
-      ::pwrite(::fileno(file_.get()), rows.data(), bytes, static_cast<off_t>(size_)) != static_cast<ssize_t>(bytes)) {
-    failure_ = errno != 0 ? std::strerror(errno) : "short write";
+  if (!file_) {
+    auto file = analysis::TempFile::create();
+    if (!file) {
+      failure_ = file.error().message;
+      return std::nullopt;
+    }
+    file_.emplace(std::move(file).value());
+  }
+  if (auto s = file_->write(size_, std::as_bytes(rows)); !s) {
+    failure_ = s.error().message;
     return std::nullopt;
   }
   const uint64_t at = size_;
-  size_ += bytes;
+  size_ += rows.size_bytes();
   return at;
 }
 
-bool VelocityCollector::SpoolFile::read(uint64_t offset, std::span<Row> rows) const {
-  const size_t bytes = rows.size_bytes();
-  return file_ &&
-         ::pread(::fileno(file_.get()), rows.data(), bytes, static_cast<off_t>(offset)) == static_cast<ssize_t>(bytes);
+Status VelocityCollector::SpoolFile::read(uint64_t offset, std::span<Row> rows) const {
+  if (!file_) return Error{"no temporary file"};
+  return file_->read(offset, std::as_writable_bytes(rows));
 }
 
 void VelocityCollector::Series::push_back(const Row& row, SpoolFile& file) {
@@ -106,8 +107,8 @@ class VelocityCollector::SortedReader {
     while (pos_ == rows_.size()) {
       if (chunk_ < series_.offsets_.size()) {
         rows_.resize(kChunkRecords);
-        if (!file_.read(series_.offsets_[chunk_++], rows_)) {
-          status_.error = errno;
+        if (auto s = file_.read(series_.offsets_[chunk_++], rows_); !s) {
+          status_.error = s.error().message;
           rows_.clear();
           chunk_ = series_.offsets_.size();
           tail_read_ = true;  // the rest cannot be read in order
@@ -221,8 +222,8 @@ class Interpolator {
   bool have_a_ = false, have_b_ = false;
 };
 
-std::string read_error(int error) {
-  return std::string("cannot read back the samples: ") + (error != 0 ? std::strerror(error) : "short read");
+std::string read_error(const std::string& what) {
+  return "reading back the samples: " + what;
 }
 
 }  // namespace
@@ -324,7 +325,7 @@ Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t mat
 
 Result<VelocityCollector::Stored> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_id) {
   if (!has_telemetry_) return Stored{};
-  if (file_->failure()) return Error{"cannot keep the samples in a temporary file: " + *file_->failure()};
+  if (file_->failure()) return Error{"keeping the samples: " + *file_->failure()};
   if (auto s = analysis::ensure_velocity_tables(db); !s) return s.error();
   // Results of matches that were replaced or removed have no match any more.
   for (const char* table : {"velocity_tracking", "velocity_segments"}) {

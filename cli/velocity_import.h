@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <functional>
 #include <map>
 #include <memory>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "kickscope/analyzer/match_db.h"
+#include "kickscope/analyzer/temp_file.h"
 #include "kickscope/analyzer/velocity.h"
 #include "kickscope/core/result.h"
 #include "kickscope/core/telemetry.h"
@@ -55,14 +55,11 @@ class VelocityCollector {
    public:
     /// Appends the rows and returns their offset; nullopt after a failure (then failure() says what it was).
     std::optional<uint64_t> append(std::span<const Row> rows);
-    bool read(uint64_t offset, std::span<Row> rows) const;
+    Status read(uint64_t offset, std::span<Row> rows) const;
     const std::optional<std::string>& failure() const { return failure_; }
 
    private:
-    struct Closer {
-      void operator()(std::FILE* f) const { std::fclose(f); }
-    };
-    std::unique_ptr<std::FILE, Closer> file_;
+    std::optional<analysis::TempFile> file_;  // made with the first rows
     uint64_t size_ = 0;
     std::optional<std::string> failure_;
   };
@@ -88,9 +85,9 @@ class VelocityCollector {
     Series command;   // t, vx, vy, omega
     Series firmware;  // t, vx, vy, omega
   };
-  /// How reading one series back went: the errno of a failed read, the rows left out of time order.
+  /// How reading one series back went: what failed, the rows left out of time order.
   struct ReadStatus {
-    std::optional<int> error;
+    std::optional<std::string> error;
     size_t left_out = 0;
   };
   /// A series as the analysis reads it: rows in time order (SortedReader), as samples.

@@ -1,17 +1,12 @@
 // Velocity-tracking metrics (see velocity.h): vision to local velocity, common grid, errors, latency, segments.
 #include "kickscope/analyzer/velocity.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cassert>
-#include <cerrno>
 #include <cmath>
 #include <complex>
-#include <cstdio>
-#include <cstring>
 #include <deque>
 #include <limits>
 #include <memory>
@@ -21,6 +16,7 @@
 
 #include <unsupported/Eigen/FFT>
 
+#include "kickscope/analyzer/temp_file.h"
 #include "kickscope/core/units.h"
 
 namespace kickscope::analysis {
@@ -139,14 +135,12 @@ class GridStore {
   /// The file is a sequence of chunks of kFileChunk points, each axis after the other, so that a window reads
   /// each axis straight into its own buffer.
   static constexpr size_t kFileChunk = 4096;
-  struct Closer {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
   class FileWindow;
 
   void spill() {
-    file_.reset(std::tmpfile());
-    if (!file_) throw std::runtime_error(std::string("velocity grid: no temporary file: ") + std::strerror(errno));
+    auto file = TempFile::create();
+    if (!file) throw std::runtime_error("velocity grid: " + file.error().message);
+    file_.emplace(std::move(file).value());
     chunk_.assign(3 * kFileChunk, 0.0);
     for (size_t k = 0; k < size_; ++k) {
       for (size_t a = 0; a < 3; ++a) chunk_[a * kFileChunk + k % kFileChunk] = memory_[a][k];
@@ -156,29 +150,26 @@ class GridStore {
   }
   /// Writes chunk_ as chunk number chunks_written_ (full, or the last one partly filled).
   void write_chunk() {
-    const size_t bytes = chunk_.size() * sizeof(double);
-    if (::pwrite(::fileno(file_.get()), chunk_.data(), bytes, static_cast<off_t>(chunks_written_ * bytes)) !=
-        static_cast<ssize_t>(bytes)) {
-      throw std::runtime_error(std::string("velocity grid: cannot write the temporary file: ") +
-                               (errno != 0 ? std::strerror(errno) : "short write"));
+    const auto bytes = std::as_bytes(std::span(chunk_));
+    if (auto s = file_->write(chunks_written_ * bytes.size(), bytes); !s) {
+      throw std::runtime_error("velocity grid: " + s.error().message);
     }
     ++chunks_written_;
   }
   /// Points [from, from + count) of `axis` (within one chunk) into out.
   void read(size_t axis, size_t from, size_t count, double* out) const {
     const size_t c = from / kFileChunk, i = from % kFileChunk;
-    const size_t bytes = count * sizeof(double);
-    const auto offset = static_cast<off_t>(((3 * c + axis) * kFileChunk + i) * sizeof(double));
-    if (::pread(::fileno(file_.get()), out, bytes, offset) != static_cast<ssize_t>(bytes)) {
-      throw std::runtime_error(std::string("velocity grid: cannot read the temporary file: ") +
-                               (errno != 0 ? std::strerror(errno) : "short read"));
+    if (auto s = file_->read(((3 * c + axis) * kFileChunk + i) * sizeof(double),
+                             std::as_writable_bytes(std::span(out, count)));
+        !s) {
+      throw std::runtime_error("velocity grid: " + s.error().message);
     }
   }
 
   size_t memory_points_;
   size_t size_ = 0;
   std::array<std::vector<double>, 3> memory_;  // while not in a file
-  std::unique_ptr<std::FILE, Closer> file_;    // chunks of kFileChunk points of each axis
+  std::optional<TempFile> file_;               // chunks of kFileChunk points of each axis
   std::vector<double> chunk_;                  // the chunk being filled (3 x kFileChunk)
   size_t chunks_written_ = 0;
   std::array<std::vector<double>, 3> window_values_;  // FileWindow's, kept from pass to pass
