@@ -12,7 +12,13 @@ endif()
 
 option(KICKSCOPE_WERROR "Treat warnings as errors in kickscope's own targets" ON)
 option(KICKSCOPE_BUILD_TESTS "Build the test suite" ON)
-option(KICKSCOPE_BUILD_BENCH "Build the benchmarks" ON)
+option(KICKSCOPE_BUILD_BENCH "Build the benchmarks (scripts/bench.sh turns this on)" OFF)
+# Unity build: each target's sources are compiled a few at a time as one translation unit, so the heavy headers
+# (Eigen, Boost.Program_options, nlohmann/json, protobuf, GoogleTest) are parsed and their templates instantiated
+# once per batch instead of once per file. A clean build of the command and the tests takes about half the time.
+# Every file still compiles on its own (KICKSCOPE_UNITY=OFF).
+option(KICKSCOPE_UNITY "Unity build of kickscope's own targets" ON)
+set(KICKSCOPE_UNITY_BATCH_SIZE 8 CACHE STRING "Source files per unity translation unit")
 set(KICKSCOPE_SANITIZE "" CACHE STRING "Sanitizers for all targets, e.g. address,undefined")
 
 option(KICKSCOPE_FUZZ "Build libFuzzer targets (needs clang); instruments every target for coverage" OFF)
@@ -27,12 +33,19 @@ if(KICKSCOPE_SANITIZE)
   add_link_options(-fsanitize=${KICKSCOPE_SANITIZE} -fno-sanitize=vptr)
 endif()
 
-# Warnings for our own targets only; generated protobuf code gets none of them.
+# Warnings for our own targets only; generated protobuf code gets none of them. Also the unity build setting:
+# every own target goes through here. In a unity batch a .cpp file is an included file, so GCC's
+# -Wsubobject-linkage (meant for headers) would flag a class holding a member of a type from the file's anonymous
+# namespace; it is off there.
 function(kickscope_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
                                            -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual)
   if(KICKSCOPE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(KICKSCOPE_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${KICKSCOPE_UNITY_BATCH_SIZE})
+    target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
   endif()
 endfunction()
 
@@ -68,7 +81,9 @@ function(kickscope_pgo target)
     return()
   endif()
   if(ARG_SOURCES)
-    set_source_files_properties(${ARG_SOURCES} TARGET_DIRECTORY ${target} PROPERTIES COMPILE_OPTIONS "${opts}")
+    # Options of single files: those files are compiled on their own, outside the target's unity batches.
+    set_source_files_properties(${ARG_SOURCES} TARGET_DIRECTORY ${target} PROPERTIES COMPILE_OPTIONS "${opts}"
+                                                                                  SKIP_UNITY_BUILD_INCLUSION ON)
   else()
     target_compile_options(${target} PRIVATE ${opts})
   endif()

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "kickscope/core/units.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
 #include "kickscope/reports/image_io.h"
@@ -23,7 +24,6 @@ namespace kickscope::cli {
 
 namespace {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 /// Objects not seen by any camera for longer than this are left out of the scene.
 constexpr double kStaleS = 0.1;
 
@@ -314,11 +314,6 @@ int cmd_camera(const Args& args) {
               static_cast<long long>(written), out_dir.c_str(), std::string(to_string(robot->team)).c_str(), robot->id,
               static_cast<long long>(seen), static_cast<long long>(ticks), reference_camera.value_or(0));
   return problems.empty() ? kExitOk : kExitInputProblems;
-}
-
-namespace {
-const CommandRegistration kRegistration{"camera", cmd_camera,
-                                        "render what one robot's own camera sees over a log (PNG frames + truth)"};
 }
 
 }  // namespace kickscope::cli

@@ -45,9 +45,4 @@ int cmd_localization(const Args& args) {
   return rep->problems.empty() ? kExitOk : kExitInputProblems;
 }
 
-namespace {
-const CommandRegistration kRegistration{"localization", cmd_localization,
-                                        "accuracy of the robots' own pose estimates against the truth or vision"};
-}  // namespace
-
 }  // namespace kickscope::cli

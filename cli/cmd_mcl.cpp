@@ -104,9 +104,4 @@ int cmd_mcl(const Args& args) {
   return kExitOk;
 }
 
-namespace {
-const CommandRegistration kRegistration{
-    "mcl", cmd_mcl, "Monte Carlo localisation (particle filter, wall map, camera pseudo scan) run in the simulator"};
-}  // namespace
-
 }  // namespace kickscope::cli

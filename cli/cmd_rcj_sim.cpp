@@ -53,9 +53,4 @@ int cmd_rcj_sim(const Args& args) {
   return kExitOk;
 }
 
-namespace {
-const CommandRegistration kRegistration{"rcj-sim", cmd_rcj_sim,
-                                        "simulate a RoboCupJunior 2 v 2 match running the robot firmware"};
-}  // namespace
-
 }  // namespace kickscope::cli

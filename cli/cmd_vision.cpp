@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "kickscope/core/units.h"
 #include "kickscope/reports/image_io.h"
 #include "kickscope/vision/beacon.h"
 #include "kickscope/vision/camera.h"
@@ -22,8 +23,6 @@
 namespace kickscope::cli {
 
 namespace {
-
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 /// Per-frame time and robot pose from the frames.csv that `kickscope camera` writes, keyed by image file name.
 struct FramePose {
@@ -259,11 +258,6 @@ int cmd_vision(const Args& args) {
     }
   }
   return rc;
-}
-
-namespace {
-const CommandRegistration kRegistration{"vision", cmd_vision,
-                                        "colour-beacon detection (HSV) or wall pseudo scan on camera images"};
 }
 
 }  // namespace kickscope::cli

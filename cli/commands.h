@@ -39,29 +39,20 @@ Result<analysis::MatchResult> analyze_log(const std::string& path, const analysi
                                           LogExtras* extras, analysis::Sha256* file_digest = nullptr,
                                           SampleSpool* spool = nullptr);
 
+/// The subcommands, one per cmd_<name>.cpp; main.cpp's table lists them with their summaries.
 int cmd_analyze(const Args& args);
+int cmd_camera(const Args& args);
 int cmd_demo(const Args& args);
 int cmd_export(const Args& args);
 int cmd_import(const Args& args);
 int cmd_info(const Args& args);
+int cmd_localization(const Args& args);
+int cmd_mcl(const Args& args);
+int cmd_rcj_sim(const Args& args);
 int cmd_regress(const Args& args);
 int cmd_report(const Args& args);
 int cmd_sim(const Args& args);
 int cmd_velocity(const Args& args);
-
-/// A subcommand defined in its own cmd_*.cpp that adds itself to `kickscope --help` and the dispatch table at
-/// static initialisation: `const CommandRegistration kRegistration{"name", cmd_name, "one-line summary"};`.
-struct CommandRegistration {
-  CommandRegistration(const char* name, int (*run)(const Args&), const char* summary);
-};
-
-struct RegisteredCommand {
-  const char* name;
-  int (*run)(const Args&);
-  const char* summary;
-};
-
-/// The self-registered subcommands, in registration order.
-const std::vector<RegisteredCommand>& registered_commands();
+int cmd_vision(const Args& args);
 
 }  // namespace kickscope::cli

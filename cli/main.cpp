@@ -6,25 +6,6 @@
 
 #include "commands.h"
 
-namespace kickscope::cli {
-
-namespace {
-std::vector<RegisteredCommand>& registry() {
-  static std::vector<RegisteredCommand> commands;
-  return commands;
-}
-}  // namespace
-
-CommandRegistration::CommandRegistration(const char* name, int (*run)(const Args&), const char* summary) {
-  registry().push_back({name, run, summary});
-}
-
-const std::vector<RegisteredCommand>& registered_commands() {
-  return registry();
-}
-
-}  // namespace kickscope::cli
-
 namespace {
 
 struct Subcommand {
@@ -44,6 +25,13 @@ constexpr Subcommand kSubcommands[] = {
     {"regress", kickscope::cli::cmd_regress,
      "replay stored controller runs in the simulator and compare them with their baselines"},
     {"velocity", kickscope::cli::cmd_velocity, "velocity tracking per robot and axis (commanded vs measured)"},
+    {"camera", kickscope::cli::cmd_camera, "render what one robot's own camera sees over a log (PNG frames + truth)"},
+    {"localization", kickscope::cli::cmd_localization,
+     "accuracy of the robots' own pose estimates against the truth or vision"},
+    {"mcl", kickscope::cli::cmd_mcl,
+     "Monte Carlo localisation (particle filter, wall map, camera pseudo scan) run in the simulator"},
+    {"rcj-sim", kickscope::cli::cmd_rcj_sim, "simulate a RoboCupJunior 2 v 2 match running the robot firmware"},
+    {"vision", kickscope::cli::cmd_vision, "colour-beacon detection (HSV) or wall pseudo scan on camera images"},
 };
 
 void print_usage(std::FILE* out) {
@@ -52,7 +40,6 @@ void print_usage(std::FILE* out) {
     std::fprintf(out, "  %-12.*s %.*s\n", static_cast<int>(c.name.size()), c.name.data(),
                  static_cast<int>(c.summary.size()), c.summary.data());
   }
-  for (const auto& c : kickscope::cli::registered_commands()) std::fprintf(out, "  %-12s %s\n", c.name, c.summary);
   std::fprintf(out, "\nRun 'kickscope <command> --help' for the options of a command.\n");
 }
 
@@ -85,9 +72,6 @@ int main(int argc, char** argv) {
   const char* const program = argv[1];
   const kickscope::cli::Args args(argv + 2, argv + argc);
   for (const auto& c : kSubcommands) {
-    if (c.name == name) return run_guarded(c.run, program, args);
-  }
-  for (const auto& c : kickscope::cli::registered_commands()) {
     if (c.name == name) return run_guarded(c.run, program, args);
   }
   std::fprintf(stderr, "kickscope: unknown command '%s'\n\n", argv[1]);

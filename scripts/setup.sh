@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake ninja-build ccache pkg-config git
   libeigen3-dev
   libopencv-core-dev libopencv-imgproc-dev libpng-dev libturbojpeg0-dev
   libsqlite3-dev sqlite3

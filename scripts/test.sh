@@ -1,35 +1,68 @@
 #!/usr/bin/env bash
-# Builds kickscope and runs the whole test suite (what .ci/run calls): first the normal build, then the same
-# tests built with AddressSanitizer and UndefinedBehaviorSanitizer (set KICKSCOPE_SANITIZERS=0 to skip those).
+# Builds kickscope and runs the whole test suite (what .ci/run calls): the normal build's tests, then the suites
+# that handle input built again with AddressSanitizer and UndefinedBehaviorSanitizer (KICKSCOPE_SANITIZERS=0
+# skips those). After each pass it prints the ten slowest tests from CTest's JUnit file of that run.
+# Every test carries the label fast or slow and a timeout from tests/test_times.txt (see tests/CMakeLists.txt).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="$(nproc)"
+build_dir="${KICKSCOPE_BUILD_DIR:-build}"
+asan_dir="${KICKSCOPE_ASAN_BUILD_DIR:-build-asan}"
 
-bash scripts/build.sh
-# Headless Chromium for the report test that opens index.html (tests only; the tools do not need it).
+bash scripts/setup.sh
+# shellcheck source=scripts/configure.sh
+source scripts/configure.sh
+
+# Headless Chromium for the report test that opens index.html (tests only; the tools do not need it). It is
+# installed while the code compiles; a failure only makes that test skip.
+chromium_pid=""
 if ! command -v chromium >/dev/null 2>&1; then
   sudo=""
   [ "$(id -u)" = 0 ] || sudo=sudo
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends chromium >/dev/null ||
-    echo "test.sh: chromium could not be installed; the browser test will skip" >&2
+  (DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends chromium >/dev/null 2>&1 ||
+    echo "test.sh: chromium could not be installed; the browser test will skip" >&2) &
+  chromium_pid=$!
 fi
-ctest --test-dir "${KICKSCOPE_BUILD_DIR:-build}" --output-on-failure -j"$jobs"
+
+# Prints the ten slowest tests of a run from the JUnit file ctest wrote (`ctest --output-junit`).
+slowest() {
+  echo "== the ten slowest tests of $1 (seconds)"
+  sed -n 's/.*<testcase name="\([^"]*\)".* time="\([0-9.e+-]*\)".*/\2 \1/p' "$2" | sort -rn | head -10 |
+    awk '{ printf "%8.2f  %s\n", $1, $2 }'
+}
+
+run_ctest() {
+  local dir="$1"
+  shift
+  local junit="$PWD/$dir/ctest-junit.xml"
+  local rc=0
+  ctest --test-dir "$dir" --output-on-failure -j"$jobs" --output-junit "$junit" "$@" || rc=$?
+  [ -f "$junit" ] && slowest "$dir" "$junit"
+  return "$rc"
+}
+
+kickscope_configure "$build_dir" -DKICKSCOPE_BUILD_TESTS=ON
+cmake --build "$build_dir" -j"$jobs"
+[ -z "$chromium_pid" ] || wait "$chromium_pid"
+run_ctest "$build_dir"
 
 if [ "${KICKSCOPE_SANITIZERS:-1}" != 0 ]; then
-  # The sanitizer pass covers the code that handles untrusted input and the allocation-free core: the log
-  # container and decoders, CSV, wire codecs, control, firmware, referee statistics, and every fuzz corpus. The
-  # simulator, analyzer and report suites run in the normal build only (their sanitizer build alone would take
-  # longer than the CI budget allows).
+  # The sanitizer pass runs every suite that handles untrusted input or allocates nothing by contract: the log
+  # container and decoders, CSV, wire codecs, control, firmware, referee statistics, the analyzer and the
+  # velocity analysis, the import pipeline through the command line, and every fuzz corpus. The simulator,
+  # vision and report suites run in the normal build only. The build is -O1 with line tables only (enough for
+  # the sanitizers' stack traces); tests that simulate long matches run shorter under it
+  # (KICKSCOPE_TEST_SANITIZED, see tests/support/scale.h).
   echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer" >&2
-  bash scripts/setup.sh
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKICKSCOPE_SANITIZE=address,undefined \
-    -DKICKSCOPE_BUILD_BENCH=OFF >/dev/null
-  areas=(core control wire firmware importers refstats)
-  targets=()
+  flags="-O1 -g1 -DNDEBUG"
+  kickscope_configure "$asan_dir" -DKICKSCOPE_SANITIZE=address,undefined -DKICKSCOPE_BUILD_TESTS=ON \
+    "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$flags" "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$flags"
+  areas=(core control wire firmware importers refstats analyzer velocity cli robustness)
+  targets=(kickscope)
   for a in "${areas[@]}"; do targets+=("kickscope_test_$a"); done
   for f in tests/fuzz/fuzz_*.cpp; do n="$(basename "$f" .cpp)"; targets+=("kickscope_fuzz_replay_${n#fuzz_}"); done
-  cmake --build build-asan -j"$jobs" --target "${targets[@]}"
+  cmake --build "$asan_dir" -j"$jobs" --target "${targets[@]}"
   labels="$(IFS='|'; echo "${areas[*]}|fuzz")"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" -L "^($labels)\$"
+    run_ctest "$asan_dir" -L "^($labels)\$"
 fi

@@ -4,6 +4,61 @@ include(GoogleTest)
 
 set(KICKSCOPE_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The read-only shared folder (real data)")
 
+# Labels and timeouts from measured times (tests/test_times.txt, written by scripts/test_times.sh from a run of
+# scripts/test.sh): a test is `fast` under 5 s and `slow` from 5 s, and its timeout is three times its time, never
+# under KICKSCOPE_TEST_MIN_TIMEOUT seconds (a process start on a busy 2-core machine can take a second or two). In a
+# sanitizer build the times of that build are used where measured, else KICKSCOPE_TEST_SANITIZER_SLOWDOWN times
+# the normal ones. A test not in the table counts as 0 ms: a new test over the floor fails by its timeout until its
+# time is recorded.
+set(KICKSCOPE_TEST_TIMES ${CMAKE_CURRENT_SOURCE_DIR}/test_times.txt)
+set(KICKSCOPE_TEST_MIN_TIMEOUT 10)
+set(KICKSCOPE_TEST_SANITIZER_SLOWDOWN 4)
+if(KICKSCOPE_SANITIZE)
+  set(KICKSCOPE_TEST_SANITIZED 1)
+else()
+  set(KICKSCOPE_TEST_SANITIZED 0)
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${KICKSCOPE_TEST_TIMES})
+file(STRINGS ${KICKSCOPE_TEST_TIMES} kickscope_test_time_lines REGEX "^[^#]")
+foreach(line IN LISTS kickscope_test_time_lines)
+  string(REGEX MATCHALL "[^ \t]+" fields "${line}")
+  list(GET fields 0 name)
+  list(GET fields 1 ms)
+  set(kickscope_test_ms_${name} ${ms})
+  list(LENGTH fields n)
+  if(n GREATER 2)
+    list(GET fields 2 ms)
+    set(kickscope_test_sms_${name} ${ms})
+  endif()
+endforeach()
+
+# Label and timeout of a test added with add_test (the discovered GoogleTest tests get theirs from
+# test_properties.cmake.in, by the same rule), plus the extra labels given.
+function(kickscope_test_timing name)
+  set(ms 0)
+  if(DEFINED kickscope_test_ms_${name})
+    set(ms ${kickscope_test_ms_${name}})
+  endif()
+  if(KICKSCOPE_TEST_SANITIZED)
+    if(DEFINED kickscope_test_sms_${name})
+      set(ms ${kickscope_test_sms_${name}})
+    else()
+      math(EXPR ms "${ms} * ${KICKSCOPE_TEST_SANITIZER_SLOWDOWN}")
+    endif()
+  endif()
+  math(EXPR timeout "(3 * ${ms} + 999) / 1000")
+  if(timeout LESS KICKSCOPE_TEST_MIN_TIMEOUT)
+    set(timeout ${KICKSCOPE_TEST_MIN_TIMEOUT})
+  endif()
+  if(ms LESS 5000)
+    set(speed fast)
+  else()
+    set(speed slow)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${ARGN};${speed}" TIMEOUT ${timeout})
+endfunction()
+set(KICKSCOPE_TEST_EXES)
+
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   if(NOT IS_DIRECTORY ${dir})
@@ -49,15 +104,19 @@ foreach(dir ${test_dirs})
     add_dependencies(${exe} kickscope)
     target_compile_definitions(${exe} PRIVATE KICKSCOPE_EXE="$<TARGET_FILE:kickscope>")
   endif()
-  gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${area})
+  gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
+  list(APPEND KICKSCOPE_TEST_EXES ${exe})
 endforeach()
+# After the discovered tests' own files (CTest includes these in order): labels fast/slow and timeouts.
+configure_file(test_properties.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/test_properties.cmake @ONLY)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/test_properties.cmake)
 
 add_subdirectory(fuzz)
 
-# The project's own controller regression gate (issue 7): every stored run in data/runs/ against its baseline.
+# The project's own controller regression gate: every stored run in data/runs/ against its baseline.
 if(TARGET kickscope)
   file(GLOB stored_runs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/runs/*.json)
   add_test(NAME regress_stored_runs
            COMMAND kickscope regress ${stored_runs} --junit ${CMAKE_BINARY_DIR}/regress-junit.xml)
-  set_tests_properties(regress_stored_runs PROPERTIES LABELS regress TIMEOUT 300)
+  kickscope_test_timing(regress_stored_runs regress)
 endif()

@@ -11,7 +11,7 @@ namespace kickscope::analysis {
 
 namespace {
 
-constexpr const char* kSchema = R"sql(
+constexpr const char* kRefereeSchema = R"sql(
 CREATE TABLE IF NOT EXISTS referee_match (
   match_id INTEGER PRIMARY KEY, packets INTEGER, repeated_packets INTEGER, start_t_s REAL, duration_s REAL,
   playing_time_s REAL, starts_mid_match INTEGER, extra_time INTEGER, shootout INTEGER, stages TEXT);
@@ -35,28 +35,28 @@ constexpr const char* kTables[] = {"referee_match", "referee_phases", "referee_t
                                    "referee_time"};
 
 // Binds and steps one prepared statement per row.
-class Inserter {
+class RefereeInserter {
  public:
-  Inserter(MatchDatabase& db, const char* sql) : db_(db) {
+  RefereeInserter(MatchDatabase& db, const char* sql) : db_(db) {
     auto st = db.prepare(sql);
     if (st)
       stmt_ = std::move(*st);
     else
       error_ = st.error();
   }
-  Inserter& i(int64_t v) {
+  RefereeInserter& i(int64_t v) {
     sqlite3_bind_int64(stmt_.get(), ++n_, v);
     return *this;
   }
-  Inserter& d(double v) {
+  RefereeInserter& d(double v) {
     sqlite3_bind_double(stmt_.get(), ++n_, v);
     return *this;
   }
-  Inserter& s(const std::string& v) {
+  RefereeInserter& s(const std::string& v) {
     sqlite3_bind_text(stmt_.get(), ++n_, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
     return *this;
   }
-  Inserter& null() {
+  RefereeInserter& null() {
     sqlite3_bind_null(stmt_.get(), ++n_);
     return *this;
   }
@@ -87,7 +87,7 @@ Status store_all(MatchDatabase& db, int64_t id, const RefereeStats& s) {
   }
   std::string stages;
   for (Stage st : s.stages) stages += (stages.empty() ? "" : " ") + std::string(to_string(st));
-  Inserter m(db, "INSERT INTO referee_match VALUES (?,?,?,?,?,?,?,?,?,?)");
+  RefereeInserter m(db, "INSERT INTO referee_match VALUES (?,?,?,?,?,?,?,?,?,?)");
   m.i(id).i(static_cast<int64_t>(s.packets)).i(static_cast<int64_t>(s.repeated_packets));
   if (s.start_t_s)
     m.d(*s.start_t_s);
@@ -96,7 +96,7 @@ Status store_all(MatchDatabase& db, int64_t id, const RefereeStats& s) {
   m.d(s.duration_s).d(s.playing_time_s).i(s.starts_mid_match).i(s.extra_time).i(s.shootout).s(stages);
   if (auto st = m.step(); !st) return st;
 
-  Inserter p(db, "INSERT INTO referee_phases VALUES (?,?,?,?,?,?,?,?,?)");
+  RefereeInserter p(db, "INSERT INTO referee_phases VALUES (?,?,?,?,?,?,?,?,?)");
   for (size_t k = 0; k < s.phases.size(); ++k) {
     const GamePhase& ph = s.phases[k];
     std::string events;
@@ -106,8 +106,8 @@ Status store_all(MatchDatabase& db, int64_t id, const RefereeStats& s) {
     if (auto st = p.step(); !st) return st;
   }
 
-  Inserter t(db, "INSERT INTO referee_team_stats VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-  Inserter f(db, "INSERT INTO referee_fouls VALUES (?,?,?,?,?)");
+  RefereeInserter t(db, "INSERT INTO referee_team_stats VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  RefereeInserter f(db, "INSERT INTO referee_fouls VALUES (?,?,?,?,?)");
   for (TeamColor c : {TeamColor::kYellow, TeamColor::kBlue}) {
     const TeamRefereeStats& ts = s.team(c);
     t.i(id).s(team_name(c)).s(ts.name).i(ts.goals).i(ts.goals_in_log).i(ts.goals_revoked).i(ts.conceded_goals);
@@ -126,7 +126,7 @@ Status store_all(MatchDatabase& db, int64_t id, const RefereeStats& s) {
     }
   }
 
-  Inserter g(db, "INSERT INTO referee_time VALUES (?,?,?,?)");
+  RefereeInserter g(db, "INSERT INTO referee_time VALUES (?,?,?,?)");
   for (size_t k = 0; k < kCommandGroups; ++k) {
     g.i(id).s(std::string(to_string(static_cast<CommandGroup>(k)))).d(s.time_playing_s[k]).d(s.time_total_s[k]);
     if (auto st = g.step(); !st) return st;
@@ -153,7 +153,7 @@ std::string col_text(sqlite3_stmt* s, int i) {
 }  // namespace
 
 Status ensure_referee_stats_tables(MatchDatabase& db) {
-  return db.exec(kSchema);
+  return db.exec(kRefereeSchema);
 }
 
 Status prune_referee_stats(MatchDatabase& db) {

@@ -23,8 +23,6 @@ namespace kickscope::analysis {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 /// Per-axis scale of the linear thresholds (angular thresholds are 5 times the linear ones, in rad/s).
 double axis_scale(Axis axis) {
   return axis == Axis::kAngular ? 5.0 : 1.0;

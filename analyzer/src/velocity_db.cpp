@@ -7,6 +7,8 @@
 
 #include <sqlite3.h>
 
+#include "kickscope/core/units.h"
+
 namespace kickscope::analysis {
 
 namespace {
@@ -24,8 +26,6 @@ CREATE TABLE IF NOT EXISTS velocity_segments (
   to_value REAL NOT NULL, cmd_rise_time_s REAL, rise_time_s REAL, overshoot REAL, settling_time_s REAL);
 CREATE INDEX IF NOT EXISTS velocity_segments_robot ON velocity_segments (match_id, team, robot_id, signal);
 )sql";
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void bind_real(sqlite3_stmt* st, int col, double v) {
   if (std::isnan(v)) {

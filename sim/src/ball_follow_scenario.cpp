@@ -10,10 +10,6 @@
 namespace kickscope::sim {
 namespace {
 
-control::Vec2f to_f(const Vec2& v) {
-  return {static_cast<float>(v.x()), static_cast<float>(v.y())};
-}
-
 /// The ball's prescribed motion (double precision truth): constant speed, constant turn rate.
 struct BallPath {
   Vec2 p0, v0;

@@ -15,6 +15,7 @@
 #include "kickscope/firmware/team_ai.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
+#include "kickscope/sim/firmware_io.h"
 #include "kickscope/sim/game_controller.h"
 #include "log_output.h"
 
@@ -67,10 +68,6 @@ struct Snapshot {
 using detail::ends_with;
 using detail::num;
 using detail::RecordQueue;
-
-control::Vec2f to_f(const Vec2& v) {
-  return control::Vec2f(static_cast<float>(v.x()), static_cast<float>(v.y()));
-}
 
 firmware::GameSituation situation_for(Command c, TeamColor team, bool in_play, bool* normal_start) {
   using firmware::GameSituation;

@@ -13,11 +13,12 @@
 #include <set>
 #include <sstream>
 
+#include "kickscope/core/units.h"
+
 namespace kickscope::sim {
 namespace {
 
 using Json = nlohmann::ordered_json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// A content error inside the manifest, converted to an Error by parse_manifest (never leaves this file).
 struct ContentError {

@@ -8,20 +8,15 @@
 #include <limits>
 #include <numbers>
 
+#include "kickscope/core/units.h"
 #include "kickscope/firmware/skills.h"
 #include "kickscope/sim/firmware_io.h"
 
 namespace kickscope::sim {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 double wrap_angle(double a) {
   return std::remainder(a, 2.0 * std::numbers::pi);
-}
-
-control::Vec2f to_f(const Vec2& v) {
-  return {static_cast<float>(v.x()), static_cast<float>(v.y())};
 }
 
 Vec2 to_local(const Vec2& field, double theta) {

@@ -20,7 +20,7 @@ namespace kickscope::analysis {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::short_match;
+using scenario::short_match;
 
 class db_test : public ::testing::Test {
  protected:

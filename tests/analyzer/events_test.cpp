@@ -7,9 +7,9 @@
 namespace kickscope::analysis {
 namespace {
 
-using testing::Scenario;
-using testing::ScenarioOptions;
-using testing::ScriptRobot;
+using scenario::Scenario;
+using scenario::ScenarioOptions;
+using scenario::ScriptRobot;
 
 /// Yellow attacks +x (blue defends +x). Y1 at (0.5, 0), Y2 at (2.0, 1.2), blue keeper B0 on its goal line,
 /// B1 and B2 defenders.

@@ -17,24 +17,24 @@ namespace {
 std::vector<std::string> rows(const std::string& path, const char* sql) {
   sqlite3* db = nullptr;
   EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << path;
-  auto out = testing::sql_rows(db, sql);
+  auto out = kickscope::testing::sql_rows(db, sql);
   sqlite3_close(db);
   return out;
 }
 
 TEST(parallel_import, stores_the_samples_of_a_sequential_import_row_for_row) {
-  testing::TempDir dir;
+  kickscope::testing::TempDir dir;
   std::string logs;
   for (int i = 0; i < 3; ++i) {
     const std::string log = dir.file("m" + std::to_string(i) + ".log");
-    const auto r = testing::run_kickscope("sim --division B --players 3 --seed " + std::to_string(60 + i) +
-                                          " --duration 20 --out '" + log + "'");
+    const auto r = kickscope::testing::run_kickscope("sim --division B --players 3 --seed " + std::to_string(60 + i) +
+                                                     " --duration 20 --out '" + log + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     logs += " '" + log + "'";
   }
   for (const char* jobs : {"", " -j 2"}) {
-    const auto r = testing::run_kickscope(std::string("import") + jobs + logs + " --db '" +
-                                          dir.file(*jobs == 0 ? "seq.db" : "par.db") + "'");
+    const auto r = kickscope::testing::run_kickscope(std::string("import") + jobs + logs + " --db '" +
+                                                     dir.file(*jobs == 0 ? "seq.db" : "par.db") + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   // printf("%.17g") keeps every bit of a double, so equal text is equal values.

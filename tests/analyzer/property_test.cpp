@@ -9,8 +9,8 @@
 namespace kickscope::analysis {
 namespace {
 
-using testing::ScenarioOptions;
-using testing::short_match;
+using scenario::ScenarioOptions;
+using scenario::short_match;
 
 /// How one result maps onto another: positions (identity or negation) and teams (identity or swap).
 struct Symmetry {

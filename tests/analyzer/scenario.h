@@ -12,7 +12,7 @@
 #include "kickscope/core/referee.h"
 #include "kickscope/core/world.h"
 
-namespace kickscope::analysis::testing {
+namespace kickscope::analysis::scenario {
 
 struct ScriptRobot {
   TeamColor team = TeamColor::kYellow;
@@ -227,4 +227,4 @@ inline MatchResult short_match(ScenarioOptions options = {}) {
   return a.finish();
 }
 
-}  // namespace kickscope::analysis::testing
+}  // namespace kickscope::analysis::scenario

@@ -8,13 +8,13 @@
 
 #include "kickscope/core/control/omni.h"
 #include "kickscope/firmware/rcj/brain.h"
+#include "rcj_fixture.h"
 
 namespace kickscope::firmware::rcj {
 namespace {
 
-// The ranges of rcj_localize_test for the robot at (-0.40, 0.60), heading 0 (derivation there).
-constexpr std::array<float, kSonarCount> kRanges{1.535f, 0.4435f, 0.26053f, 0.23f, 0.26053f, 0.4435f,
-                                                 0.735f, 0.678f,  1.27f,    1.43f, 1.55940f, 1.62307f};
+using fixture::body_of;
+using fixture::kRanges;
 
 /// Sensors of a robot at (-0.40, 0.60) facing +x with the ball `ahead_m` in front of it, camera tilted -0.2 rad.
 Sensors fixed_sensors(float ahead_m) {
@@ -42,18 +42,6 @@ GameState playing() {
   g.robot_address = 1;
   g.teammate_address = 2;
   return g;
-}
-
-/// Body velocity (vx, vy, omega) the duties command, by the omni kinematics of robot_io.h's motor layout.
-control::BodyVelocity body_of(const std::array<float, kMotorCount>& duty) {
-  control::WheelGeometry g;
-  g.num_wheels = 4;
-  g.angle_rad = {0.7853982f, 2.3561945f, 3.9269908f, 5.4977871f};
-  g.wheel_radius_m = 0.025f;
-  g.robot_radius_m = 0.075f;
-  control::WheelSpeeds w{};
-  for (size_t i = 0; i < 4; ++i) w[i] = duty[i] * 0.84f / 0.025f;
-  return control::OmniKinematics(g).body_velocity(w);
 }
 
 TEST(rcj_brain_test, fixed_sensor_sequence_gives_a_sane_command) {

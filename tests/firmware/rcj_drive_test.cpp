@@ -6,6 +6,7 @@
 #include "kickscope/core/control/omni.h"
 #include "kickscope/core/control/vec.h"
 #include "kickscope/firmware/rcj/drive.h"
+#include "rcj_fixture.h"
 
 namespace kickscope::firmware::rcj {
 namespace {
@@ -13,21 +14,7 @@ namespace {
 using control::deg_to_rad_f;
 using control::Vec2f;
 
-control::OmniKinematics rcj_kinematics() {
-  control::WheelGeometry g;
-  g.num_wheels = 4;
-  g.angle_rad = {deg_to_rad_f(45.0f), deg_to_rad_f(135.0f), deg_to_rad_f(225.0f), deg_to_rad_f(315.0f)};
-  g.wheel_radius_m = 0.025f;
-  g.robot_radius_m = 0.075f;
-  return control::OmniKinematics(g);
-}
-
-/// Body velocity the duties produce (duty 1 = 0.84 m/s at the wheel).
-control::BodyVelocity body_of(const MotorDuties& d) {
-  control::WheelSpeeds w{};
-  for (size_t i = 0; i < 4; ++i) w[i] = d[i] * 0.84f / 0.025f;
-  return rcj_kinematics().body_velocity(w);
-}
+using fixture::body_of;
 
 TEST(rcj_drive_test, forward_at_heading_zero_gives_the_expected_duties) {
   const MotorDuties d = mix_drive(0.0f, 1.0f, 0.0f, 0.0f);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "kickscope/firmware/rcj/localize.h"
+#include "rcj_fixture.h"
 
 namespace kickscope::firmware::rcj {
 namespace {
@@ -47,8 +48,7 @@ TEST(rcj_localize_test, voting_counts_strictly_within_the_tolerance) {
 // (-0.4693, 0.56)) has the left goal's post (-1.095, 0.30) in its cone at 202.6 deg: its echo comes from the
 // post at 0.678 m, not from the goal back (which would give x = -0.473), so it must be left out. Readings of
 // 1, 5 and 8 below are what their nearest echo roughly is.
-constexpr std::array<float, kSonarCount> kRanges{1.535f, 0.4435f, 0.26053f, 0.23f, 0.26053f, 0.4435f,
-                                                 0.735f, 0.678f,  1.27f,    1.43f, 1.55940f, 1.62307f};
+using fixture::kRanges;  // the readings above (rcj_fixture.h)
 
 TEST(rcj_localize_test, candidates_from_hand_computed_ranges) {
   AxisCandidates xs;

@@ -21,7 +21,7 @@ foreach(src ${fuzz_srcs})
   add_test(NAME fuzz_replay_${name}
            COMMAND kickscope_fuzz_replay_${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
                    ${CMAKE_SOURCE_DIR}/data/fuzz/${name})
-  set_tests_properties(fuzz_replay_${name} PROPERTIES TIMEOUT 300 LABELS fuzz)
+  kickscope_test_timing(fuzz_replay_${name} fuzz)
   if(KICKSCOPE_FUZZ)
     add_executable(kickscope_fuzz_${name} ${src})
     target_compile_options(kickscope_fuzz_${name} PRIVATE -fsanitize=fuzzer)

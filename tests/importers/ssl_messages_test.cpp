@@ -475,7 +475,7 @@ TEST(ssl_messages_test, frame_only_vision_decoding_reports_what_the_full_decoder
     VisionPacket q;
     const Status full = dec.decode_vision(bytes(b), false, a);
     const Status quick = dec.decode_vision_frame_only(bytes(b), q);
-    ASSERT_EQ(full.ok(), quick.ok()) << testing::PrintToString(b);
+    ASSERT_EQ(full.ok(), quick.ok()) << ::testing::PrintToString(b);
     if (!full.ok()) {
       EXPECT_EQ(quick.error().message, full.error().message);
     } else {

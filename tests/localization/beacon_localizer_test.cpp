@@ -6,10 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include "kickscope/core/units.h"
+
 namespace kickscope::vision {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 /// Noise-free readings of a robot at `pos` with heading `heading` against `wall` and `beacon`.
 struct Readings {

@@ -9,14 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include "kickscope/core/units.h"
 #include "kickscope/vision/particle_filter.h"
 #include "kickscope/vision/render.h"
 #include "kickscope/vision/wall_scan.h"
 
 namespace kickscope::vision {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 struct ChainCase {
   FieldGeometry field;

@@ -7,10 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include "kickscope/core/units.h"
+
 namespace kickscope::vision {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 /// A noise-free full-circle scan from `pose` (n rays).
 PseudoScan true_scan(const WallMap& map, const Pose2& pose, int n, double max_range_m) {

@@ -43,7 +43,7 @@ TEST(browser_test, every_image_of_index_html_loads) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string db = (dir / "matches.db").string();
-  testing::write_sample_db(db);
+  fixture::write_sample_db(db);
   auto files = write_report({db, std::nullopt, (dir / "out").string()});
   ASSERT_TRUE(files.ok()) << files.error().message;
 

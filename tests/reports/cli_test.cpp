@@ -47,7 +47,7 @@ class cli_test : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     db_ = (dir_ / "matches.db").string();
-    testing::write_sample_db(db_);
+    fixture::write_sample_db(db_);
   }
   fs::path dir_;
   std::string db_;

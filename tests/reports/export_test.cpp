@@ -21,7 +21,7 @@ class export_test : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     db_ = (dir_ / "matches.db").string();
-    testing::write_sample_db(db_);
+    fixture::write_sample_db(db_);
   }
   std::string run(std::string_view table, ExportFormat format, std::optional<int64_t> match = std::nullopt) {
     auto out = export_table(db_, table, format, match);

@@ -8,7 +8,7 @@
 
 #include "kickscope/analyzer/match_db.h"
 
-namespace kickscope::reports::testing {
+namespace kickscope::reports::fixture {
 
 inline constexpr double kT0_s = 1000.0;
 
@@ -141,4 +141,4 @@ inline void write_sample_db(const std::string& path) {
   ASSERT_EQ(*id, 1);
 }
 
-}  // namespace kickscope::reports::testing
+}  // namespace kickscope::reports::fixture

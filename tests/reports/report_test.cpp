@@ -27,7 +27,7 @@ class report_test : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     db_ = (dir_ / "matches.db").string();
-    testing::write_sample_db(db_);
+    fixture::write_sample_db(db_);
   }
   ReportFiles write(const std::string& sub) {
     auto files = write_report({db_, std::nullopt, (dir_ / sub).string()});
@@ -251,7 +251,7 @@ TEST_F(report_test, every_match_or_one) {
   {
     auto db = analysis::MatchDatabase::open(db_);
     ASSERT_TRUE(db.ok());
-    analysis::MatchResult second = testing::sample_match();
+    analysis::MatchResult second = fixture::sample_match();
     second.info.yellow_name = "Gamma";
     auto id = db->store(analysis::MatchSource{"second.log.gz", "ffff", "test"}, second);
     ASSERT_TRUE(id.ok()) << id.error().message;

@@ -11,7 +11,7 @@ namespace kickscope::sim {
 namespace {
 
 constexpr double kT0 = 1000.0;
-constexpr double kDt = 0.01;
+constexpr double kTickS = 0.01;
 
 GameControllerConfig config() {
   GameControllerConfig c;
@@ -31,7 +31,7 @@ struct Driver {
   void run(double s) {
     const double end = t + s;
     while (t < end) {
-      t += kDt;
+      t += kTickS;
       GameAction a = gc.update(t, in);
       if (a.teleport_ball_m) {
         in.ball_pos_m = *a.teleport_ball_m;

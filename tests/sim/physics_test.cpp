@@ -12,7 +12,7 @@
 namespace kickscope::sim {
 namespace {
 
-constexpr double kDt = 1.0 / 400.0;
+constexpr double kPhysicsDtS = 1.0 / 400.0;
 
 TEST(sim_random, same_seed_same_stream_other_seed_differs) {
   Rng a(42), b(42), c(43);
@@ -56,10 +56,10 @@ TEST(sim_ball, slides_then_rolls_from_the_switch_fraction) {
   double prev = b.vel_mps.norm();
   double switch_speed = -1.0;
   for (int i = 0; i < 4000 && b.vel_mps.norm() > 0.0; ++i) {
-    step_ball_motion(b, p, kDt);
+    step_ball_motion(b, p, kPhysicsDtS);
     const double v = b.vel_mps.norm();
     if (v == 0.0) break;
-    const double decel = (prev - v) / kDt;
+    const double decel = (prev - v) / kPhysicsDtS;
     if (switch_speed < 0.0) {
       if (std::abs(decel - p.acc_roll_mps2) < 1e-9) {
         switch_speed = prev;
@@ -73,7 +73,7 @@ TEST(sim_ball, slides_then_rolls_from_the_switch_fraction) {
   }
   // The first rolling step starts at or just below 0.7 * 4 m/s (one sliding step = 2.79 / 400 m/s).
   EXPECT_LE(switch_speed, 0.7 * 4.0);
-  EXPECT_GT(switch_speed, 0.7 * 4.0 - p.acc_slide_mps2 * kDt);
+  EXPECT_GT(switch_speed, 0.7 * 4.0 - p.acc_slide_mps2 * kPhysicsDtS);
   // Distance: sliding from 4 m/s to the switch speed, then rolling to rest.
   const double sw = switch_speed;
   const double expected = (16.0 - sw * sw) / (2 * p.acc_slide_mps2) + sw * sw / (2 * p.acc_roll_mps2);
@@ -86,8 +86,8 @@ TEST(sim_ball, switch_fraction_is_configurable) {
   p.k_switch = 0.5;
   BallState b;
   kick_ball(b, Vec2(0.0, 2.0), 0.0);
-  while (!b.rolling) step_ball_motion(b, p, kDt);
-  EXPECT_NEAR(b.vel_mps.norm(), 1.0, p.acc_slide_mps2 * kDt + 1e-9);
+  while (!b.rolling) step_ball_motion(b, p, kPhysicsDtS);
+  EXPECT_NEAR(b.vel_mps.norm(), 1.0, p.acc_slide_mps2 * kPhysicsDtS + 1e-9);
 }
 
 TEST(sim_ball, kick_speed_as_commanded_and_clamped) {
@@ -112,7 +112,7 @@ TEST(sim_ball, chip_flies_and_lands) {
   double max_z = 0.0;
   int steps = 0;
   while (b.airborne() && steps++ < 4000) {
-    step_ball_motion(b, p, kDt);
+    step_ball_motion(b, p, kPhysicsDtS);
     max_z = std::max(max_z, b.z_m);
   }
   EXPECT_NEAR(max_z, 9.0 / (2 * p.gravity_mps2), 0.01);
@@ -146,7 +146,7 @@ TEST(sim_ball, walls_and_goal_frames_keep_the_ball_inside) {
       const double a = rng.uniform(-kPi, kPi);
       kick_ball(b, 6.5 * Vec2(std::cos(a), std::sin(a)), 0.0);
       for (int i = 0; i < 2000; ++i) {
-        step_ball_motion(b, p, kDt);
+        step_ball_motion(b, p, kPhysicsDtS);
         if (collide_ball_with_walls(b, p, walls, field.goal_height_m)) ++bounces;
         ASSERT_TRUE(area.contains(b.pos_m, 1e-9)) << "shot " << shot << " step " << i;
         ASSERT_FALSE(inside_frame(b, walls)) << "shot " << shot << " step " << i;
@@ -165,7 +165,7 @@ TEST(sim_ball, ball_into_the_goal_stops_at_the_back_wall) {
   kick_ball(b, Vec2(6.0, 0.0), 0.0);
   bool crossed = false;
   for (int i = 0; i < 4000; ++i) {
-    step_ball_motion(b, p, kDt);
+    step_ball_motion(b, p, kPhysicsDtS);
     collide_ball_with_walls(b, p, walls, field.goal_height_m);
     crossed = crossed || b.pos_m.x() > field.half_length() + p.radius_m;
     ASSERT_LE(b.pos_m.x(), field.half_length() + field.goal_depth_m - p.radius_m + 1e-9);
@@ -207,7 +207,7 @@ TEST(sim_ball, post_deflects_the_ball) {
   b.pos_m = Vec2(3.5, 0.51);  // straight at the +y post
   kick_ball(b, Vec2(5.0, 0.0), 0.0);
   for (int i = 0; i < 400; ++i) {
-    step_ball_motion(b, p, kDt);
+    step_ball_motion(b, p, kPhysicsDtS);
     collide_ball_with_walls(b, p, walls, field.goal_height_m);
   }
   EXPECT_LT(b.pos_m.x(), field.half_length());  // bounced back into the field
@@ -227,12 +227,12 @@ double odometry_error(double accel_mps2, bool* slipped) {
   double worst = 0.0;
   *slipped = false;
   for (int i = 0; i < 800; ++i) {
-    const double t = i * kDt;
+    const double t = i * kPhysicsDtS;
     const float v_ref = static_cast<float>(std::min(2.0, accel_mps2 * t));
     const control::WheelSpeeds set = kin.wheel_speeds({v_ref, 0.0f, 0.0f});
-    step_robot(body, drive, set, kDt);
+    step_robot(body, drive, set, kPhysicsDtS);
     for (bool s : body.slipping) *slipped = *slipped || s;
-    const SensorReading r = sensors.read(body, params, g.num_wheels, kDt, rng);
+    const SensorReading r = sensors.read(body, params, g.num_wheels, kPhysicsDtS, rng);
     if (i < 10) continue;
     const control::BodyVelocity est = kin.body_velocity(r.wheel_speed_radps);
     worst = std::max(worst, std::abs(static_cast<double>(est.vx_mps) - body.vel_mps.x()));
@@ -260,14 +260,14 @@ TEST(sim_robot, accelerometer_averages_over_the_reading_interval) {
   RobotBody body;
   Sensors sensors;
   Rng rng(1);
-  sensors.read(body, params, g.num_wheels, 2 * kDt, rng);
+  sensors.read(body, params, g.num_wheels, 2 * kPhysicsDtS, rng);
   for (int i = 0; i < 200; ++i) {
-    const control::WheelSpeeds set = kin.wheel_speeds({static_cast<float>(1.0 * (i + 1) * kDt), 0.0f, 0.0f});
+    const control::WheelSpeeds set = kin.wheel_speeds({static_cast<float>(1.0 * (i + 1) * kPhysicsDtS), 0.0f, 0.0f});
     const double v0 = body.vel_mps.x();
-    step_robot(body, drive, set, kDt);
-    step_robot(body, drive, set, kDt);
-    const SensorReading r = sensors.read(body, params, g.num_wheels, 2 * kDt, rng);
-    ASSERT_NEAR(r.accel_x_mps2, (body.vel_mps.x() - v0) / (2 * kDt), 1e-4) << i;
+    step_robot(body, drive, set, kPhysicsDtS);
+    step_robot(body, drive, set, kPhysicsDtS);
+    const SensorReading r = sensors.read(body, params, g.num_wheels, 2 * kPhysicsDtS, rng);
+    ASSERT_NEAR(r.accel_x_mps2, (body.vel_mps.x() - v0) / (2 * kPhysicsDtS), 1e-4) << i;
   }
 }
 
@@ -278,12 +278,12 @@ TEST(sim_robot, traction_limits_the_acceleration) {
   const DriveModel drive = make_drive(g, params);
   RobotBody body;
   const control::WheelSpeeds set = kin.wheel_speeds({3.0f, 0.0f, 0.0f});
-  for (int i = 0; i < 40; ++i) step_robot(body, drive, set, kDt);
+  for (int i = 0; i < 40; ++i) step_robot(body, drive, set, kPhysicsDtS);
   // Kinetic friction on all wheels: a = sum(mu_k N |d_x|) / m with |d_x| = sin(59 deg), sin(135 deg).
   const double n = params.mass_kg * params.gravity_mps2 / 4;
   const double a_max =
       params.friction_kinetic * n * (2 * std::sin(59.0 * kPi / 180) + 2 * std::sin(135.0 * kPi / 180)) / params.mass_kg;
-  EXPECT_NEAR(body.vel_mps.x() / (40 * kDt), a_max, 0.05 * a_max);
+  EXPECT_NEAR(body.vel_mps.x() / (40 * kPhysicsDtS), a_max, 0.05 * a_max);
 }
 
 }  // namespace
@@ -310,18 +310,18 @@ TEST(sim_robot, firmware_controller_tracks_a_command_on_the_simulated_body) {
   // 200 Hz control over a 400 Hz body, as in a match; local velocity compared after 1.5 s.
   for (int i = 0; i < 600; ++i) {
     if (i % 2 == 0) {
-      const SensorReading r = sensors.read(body, params, cfg.geometry.num_wheels, 2 * kDt, rng);
+      const SensorReading r = sensors.read(body, params, cfg.geometry.num_wheels, 2 * kPhysicsDtS, rng);
       firmware::RobotSensors s;
-      s.t_s = static_cast<float>(i * kDt);
+      s.t_s = static_cast<float>(i * kPhysicsDtS);
       s.wheel_speed_radps = r.wheel_speed_radps;
       s.gyro_z_radps = r.gyro_z_radps;
       s.accel_x_mps2 = r.accel_x_mps2;
       s.accel_y_mps2 = r.accel_y_mps2;
       s.battery_v = 16.0f;
       s.link_ok = true;
-      out = controller.tick(cmd, s, static_cast<float>(2 * kDt));
+      out = controller.tick(cmd, s, static_cast<float>(2 * kPhysicsDtS));
     }
-    step_robot(body, drive, out.wheel_speed_radps, kDt);
+    step_robot(body, drive, out.wheel_speed_radps, kPhysicsDtS);
   }
   const Vec2 v_local(body.cos_theta * body.vel_mps.x() + body.sin_theta * body.vel_mps.y(),
                      -body.sin_theta * body.vel_mps.x() + body.cos_theta * body.vel_mps.y());

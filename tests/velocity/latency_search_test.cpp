@@ -9,11 +9,10 @@
 #include <vector>
 
 #include "kickscope/analyzer/velocity.h"
+#include "kickscope/core/units.h"
 
 namespace kickscope::analysis {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The definition: Pearson's r of ref[k] and meas[k + lag] over the k where both exist; a series whose variance is
 // within 1e-9 of its mean square does not vary.
@@ -100,7 +99,7 @@ TEST(latency_search_test, finds_the_direct_searchs_peak_on_noisy_series_with_gap
       for (double noise : {0.0, 0.05, 0.5}) {
         const Pair p = make_pair(rng, n, delay, noise);
         const long max_lag = 160;
-        SCOPED_TRACE(testing::Message() << "n " << n << " delay " << delay << " noise " << noise);
+        SCOPED_TRACE(::testing::Message() << "n " << n << " delay " << delay << " noise " << noise);
         const auto want = direct_peak(p.ref, p.meas, max_lag);
         expect_same(correlation_peak(p.ref, p.meas, max_lag), want);
         if (want) ++checked;

@@ -12,11 +12,10 @@
 #include <vector>
 
 #include "kickscope/analyzer/velocity.h"
+#include "kickscope/core/units.h"
 
 namespace kickscope::analysis {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// A command with held levels and ramps on every axis, and a measured response: delayed by `delay_s`, first-order
 /// lag, noise, and gaps of its own. Times from t_start_s at `hz`.

@@ -3,11 +3,16 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
 namespace kickscope {
 
 inline constexpr double kPi = std::numbers::pi;
+/// Degrees per radian (multiply radians by it, divide degrees by it).
+inline constexpr double kDegPerRad = 180.0 / kPi;
+/// A quiet NaN: "no value" in analysis series and stored rows.
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 constexpr double mm_to_m(double mm) {
   return mm * 1e-3;

@@ -10,6 +10,11 @@ namespace kickscope::sim {
 /// A full 4S battery as the simulated robots report it (above ControllerConfig::low_battery_v).
 inline constexpr float kSimBatteryV = 16.0f;
 
+/// A simulator vector (double, metres) as the firmware's single-precision vector.
+inline control::Vec2f to_f(const Vec2& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y())};
+}
+
 /// The firmware's sensors at `t_s` from a simulated reading; `link_ok`: the radio link is up.
 inline firmware::RobotSensors firmware_sensors(const SensorReading& r, double t_s, bool link_ok) {
   firmware::RobotSensors fs;
