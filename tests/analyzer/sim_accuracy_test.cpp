@@ -17,6 +17,7 @@
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
 #include "kickscope/sim/match.h"
+#include "support/sanitized.h"
 
 namespace kickscope::analysis {
 namespace {
@@ -180,6 +181,11 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   // ranges over 0.92-0.98 from one set of matches to the next (docs/analysis.md); KICKSCOPE_SIM_SEEDS="1 2 3"
   // checks others.
   std::vector<uint64_t> seeds{11, 12, 13, 14, 21, 22, 23, 24, 31, 32, 33, 34, 41, 42, 43, 44};
+  // Under the sanitizers (about 5x slower) two matches run: they go through every stage of simulation and
+  // analysis, which is what that pass checks for memory errors and undefined behaviour; the F1 figures of two
+  // matches vary too much for the thresholds below, which the normal build checks on all sixteen. Each of the
+  // two has a goal, so the goal checks still apply.
+  if (kickscope::testing::kSanitized) seeds = {12, 22};
   if (const char* env = std::getenv("KICKSCOPE_SIM_SEEDS")) {
     seeds.clear();
     std::istringstream in(env);
@@ -213,6 +219,7 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   EXPECT_GT(f.goals_truth, 0);
   EXPECT_EQ(goal_precision, 1.0);
   EXPECT_EQ(goal_recall, 1.0);
+  if (kickscope::testing::kSanitized) return;
   // Issue 4: shots and passes F1 >= 0.95. Measured (docs/analysis.md): shots 0.976, passes 0.965 on these
   // seeds; on the 16 seeds 11-14, 21-24, 31-34, 41-44: shots 0.964, passes 0.955.
   EXPECT_GE(f1(f.shots_matched, f.shots_truth, f.shots_found), 0.95);

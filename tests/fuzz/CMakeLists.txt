@@ -16,7 +16,7 @@ foreach(src ${fuzz_srcs})
     set(libs kickscope_importers kickscope_analyzer)
   endif()
   add_executable(kickscope_fuzz_replay_${name} ${src} replay_main.cpp)
-  kickscope_warnings(kickscope_fuzz_replay_${name})
+  kickscope_test_program(kickscope_fuzz_replay_${name})
   target_link_libraries(kickscope_fuzz_replay_${name} PRIVATE ${libs})
   add_test(NAME fuzz_replay_${name}
            COMMAND kickscope_fuzz_replay_${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
