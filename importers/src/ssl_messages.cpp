@@ -4,7 +4,9 @@
 #include <cmath>
 
 #include "google/protobuf/arena.h"
+#include "google/protobuf/descriptor.h"
 #include "google/protobuf/io/coded_stream.h"
+#include "google/protobuf/message.h"
 #include "google/protobuf/wire_format_lite.h"
 #include "kickscope/core/units.h"
 #include "kickscope_telemetry.pb.h"
@@ -907,8 +909,52 @@ Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload
   return Ok{};
 }
 
+namespace {
+
+/// The first float or double field of `m` or of a message inside it (walked through protobuf's reflection, so
+/// every such field of the referee schema and of its game events, now and as they are added) whose value is not
+/// a finite number, as "referee: designated_position.x is not a finite number (nan)", with the names from the
+/// .proto and [index] for repeated fields; `prefix` is the name of `m` ("" at the top).
+Status check_finite_fields(const google::protobuf::Message& m, const std::string& prefix) {
+  using google::protobuf::FieldDescriptor;
+  const google::protobuf::Reflection* reflection = m.GetReflection();
+  std::vector<const FieldDescriptor*> fields;
+  reflection->ListFields(m, &fields);  // the fields that are set
+  for (const FieldDescriptor* field : fields) {
+    const auto type = field->cpp_type();
+    if (type != FieldDescriptor::CPPTYPE_FLOAT && type != FieldDescriptor::CPPTYPE_DOUBLE &&
+        type != FieldDescriptor::CPPTYPE_MESSAGE) {
+      continue;
+    }
+    const int n = field->is_repeated() ? reflection->FieldSize(m, field) : 1;
+    for (int i = 0; i < n; ++i) {
+      const std::string name =
+          prefix + field->name() + (field->is_repeated() ? "[" + std::to_string(i) + "]" : std::string());
+      if (type == FieldDescriptor::CPPTYPE_MESSAGE) {
+        const auto& sub =
+            field->is_repeated() ? reflection->GetRepeatedMessage(m, field, i) : reflection->GetMessage(m, field);
+        if (Status st = check_finite_fields(sub, name + "."); !st) return st;
+        continue;
+      }
+      double v = 0.0;
+      if (type == FieldDescriptor::CPPTYPE_FLOAT) {
+        v = field->is_repeated() ? reflection->GetRepeatedFloat(m, field, i) : reflection->GetFloat(m, field);
+      } else {
+        v = field->is_repeated() ? reflection->GetRepeatedDouble(m, field, i) : reflection->GetDouble(m, field);
+      }
+      if (Status st = finite(v, name.c_str()); !st) return Error{"referee: " + st.error().message};
+    }
+  }
+  return Ok{};
+}
+
+}  // namespace
+
 Status MessageDecoder::decode_referee(std::span<const uint8_t> payload, RefereeMessage& out) {
   if (auto s = parse(impl_->referee, payload, "Referee"); !s) return s;
+  // A ball placement position, a game event's location or any other float that is not a number would reach the
+  // statistics and the stored rows as a camera packet's would: such a packet is rejected whole, like those.
+  if (Status st = check_finite_fields(impl_->referee, ""); !st) return st;
   referee_from_pb(impl_->referee, out);
   return Ok{};
 }

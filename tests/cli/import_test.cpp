@@ -264,6 +264,48 @@ TEST(import_cli_test, a_camera_frame_with_a_value_that_is_not_a_number_is_skippe
   }
 }
 
+TEST(import_cli_test, a_referee_packet_with_a_float_that_is_not_a_number_is_skipped_and_named) {
+  // The 200th referee packet repeated right after itself with a NaN ball placement position or game event
+  // location: that copy is rejected with the field's name, as a camera packet's NaN is, and the rest is kept.
+  TempDir dir;
+  const std::vector<uint8_t> bytes =
+      simulated_log(dir.file("m.log"), "--division B --players 4 --seed 3 --duration 20");
+  ASSERT_FALSE(bytes.empty());
+  auto good = run_kickscope("import '" + dir.file("m.log") + "' --db '" + dir.file("m.db") + "'");
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<std::pair<std::function<void(RefereeMessage&)>, std::string>> edits = {
+      {[nan](RefereeMessage& r) { r.designated_position_m = Vec2(nan, 0.5); },
+       ": referee: designated_position.x is not a finite number (nan)\n"},
+      {[nan](RefereeMessage& r) {
+         GameEvent e;
+         e.type = GameEventType::kBallLeftFieldTouchLine;
+         e.by_team = TeamColor::kBlue;
+         e.location_m = Vec2(1.0, nan);
+         r.game_events.push_back(e);
+       },
+       ".ball_left_field_touch_line.location.y is not a finite number (nan)\n"}};
+  for (const auto& [edit, message] : edits) {
+    ssl_log::MessageDecoder decoder;
+    int packets = 0;
+    rewrite_log(bytes, dir.file("bad.log"), [&](const ssl_log::Record& rec, auto&& write) {
+      write(rec.payload);
+      if (rec.type != ssl_log::kRefbox2013 || ++packets != 200) return;
+      RefereeMessage r;
+      ASSERT_TRUE(decoder.decode_referee(rec.payload, r).ok());
+      edit(r);
+      write(ssl_log::encode_referee(r));
+    });
+    ASSERT_GT(packets, 200);
+    std::filesystem::remove(dir.file("bad.db"));
+    auto bad = run_kickscope("import '" + dir.file("bad.log") + "' --db '" + dir.file("bad.db") + "'");
+    EXPECT_EQ(bad.exit_code, 1) << bad.err;
+    EXPECT_EQ(bad.err.rfind(dir.file("bad.log") + ":", 0), 0u) << bad.err;
+    EXPECT_NE(bad.err.find(message), std::string::npos) << bad.err;
+    EXPECT_EQ(bad.out.substr(bad.out.find(": match")), good.out.substr(good.out.find(": match")));
+  }
+}
+
 /// Copies the log `bytes` to `path` with the samples of telemetry record number `record` changed by `edit`.
 template <class Edit>
 void write_with_an_edited_telemetry_record(const std::vector<uint8_t>& bytes, const std::string& path, Edit&& edit,

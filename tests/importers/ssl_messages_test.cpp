@@ -452,6 +452,39 @@ TEST(ssl_messages_test, a_value_that_is_not_a_finite_number_rejects_the_packet_w
   EXPECT_EQ(st.error().message, "tracked frame: timestamp is not a finite number (nan)");
 }
 
+TEST(ssl_messages_test, a_referee_float_that_is_not_a_finite_number_rejects_the_packet_with_its_name) {
+  // Every float of the referee schema is checked as vision's are: the ball placement position, game event
+  // locations, speeds, ... (named by their .proto path).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  MessageDecoder dec;
+  const auto expect_rejected = [&](const RefereeMessage& r, const std::string& message) {
+    RefereeMessage back;
+    const Status st = dec.decode_referee(bytes(encode_referee(r)), back);
+    ASSERT_FALSE(st.ok()) << message;
+    EXPECT_EQ(st.error().message, message);
+    EXPECT_EQ(back, RefereeMessage{});  // nothing of the packet is kept
+  };
+  RefereeMessage r = sample_referee();
+  r.designated_position_m = Vec2(nan, 1.0);
+  expect_rejected(r, "referee: designated_position.x is not a finite number (nan)");
+  r = sample_referee();
+  r.designated_position_m = Vec2(1.0, -inf);
+  expect_rejected(r, "referee: designated_position.y is not a finite number (-inf)");
+  r = sample_referee();
+  r.game_events[0].location_m = Vec2(0.5, nan);
+  expect_rejected(r, "referee: game_events[0].goal.location.y is not a finite number (nan)");
+  r = sample_referee();
+  r.game_events[0].max_ball_height_m = inf;
+  expect_rejected(r, "referee: game_events[0].goal.max_ball_height is not a finite number (inf)");
+  r = sample_referee();
+  r.game_events[2].speed_mps = nan;
+  expect_rejected(r, "referee: game_events[2].bot_crash_unique.crash_speed is not a finite number (nan)");
+  // The same packet with finite values decodes.
+  RefereeMessage back;
+  EXPECT_TRUE(dec.decode_referee(bytes(encode_referee(sample_referee())), back).ok());
+}
+
 TEST(ssl_messages_test, frame_only_vision_decoding_reports_what_the_full_decoder_reports) {
   MessageDecoder dec;
   VisionPacket p;
