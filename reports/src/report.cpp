@@ -4,6 +4,8 @@
 #include "kickscope/core/text.h"
 #include "kickscope/reports/image_io.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +13,8 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "figures.h"
 #include "match_data.h"
@@ -25,6 +29,60 @@ struct Figure {
   std::string file;  ///< name inside out_dir
   std::string caption;
   cv::Mat image;
+};
+
+/// The files of one report, each written under a temporary name in its folder and renamed to its own name only
+/// once every file has been written: a report that fails (a file that cannot be written, a folder or other
+/// non-file in the way of one) leaves the files of the previous report as they were and no temporary file.
+class StagedFiles {
+ public:
+  StagedFiles() = default;
+  StagedFiles(const StagedFiles&) = delete;
+  StagedFiles& operator=(const StagedFiles&) = delete;
+  /// Removes the temporary files not renamed by commit().
+  ~StagedFiles() {
+    std::error_code ec;
+    for (const auto& f : files_) std::filesystem::remove(f.temporary, ec);
+  }
+
+  /// The temporary name to write `path` under: ".NAME.tmp-PID" in the same folder (a rename within one file
+  /// system replaces the target in one step; the pid keeps two reports into one folder apart).
+  std::string add(const std::string& path) {
+    const std::filesystem::path p(path);
+    const std::string temporary =
+        (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()))).string();
+    files_.push_back({path, temporary});
+    return temporary;
+  }
+
+  /// Renames every file to its name, in the order added, after checking that none of the names is taken by
+  /// anything but a regular file (renaming onto a folder fails, and then the files renamed before it would be
+  /// the new report's). Errors: "path: cannot write: ...".
+  Status commit() {
+    for (const auto& f : files_) {
+      std::error_code ec;
+      const auto status = std::filesystem::symlink_status(f.path, ec);
+      if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+        return Error{f.path + ": cannot write: a " +
+                     (std::filesystem::is_directory(status) ? std::string("folder") : std::string("non-file")) +
+                     " of that name is in the way"};
+      }
+    }
+    for (auto& f : files_) {
+      std::error_code ec;
+      std::filesystem::rename(f.temporary, f.path, ec);
+      if (ec) return Error{f.path + ": cannot write: " + ec.message()};
+      f.temporary.clear();
+    }
+    return Ok{};
+  }
+
+ private:
+  struct File {
+    std::string path;
+    std::string temporary;  ///< empty once renamed
+  };
+  std::vector<File> files_;
 };
 
 std::string html_escape(std::string_view s) {
@@ -215,6 +273,7 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
   size_t done = 0;
 
   ReportFiles files;
+  StagedFiles staged;
   std::ostringstream body;
   for (const auto& d : data) {
     const std::string prefix = "match" + std::to_string(d.meta.id) + "_";
@@ -255,7 +314,11 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
     body << summary_html(d);
     for (const auto& f : figs) {
       const std::string path = (std::filesystem::path(options.out_dir) / f.file).string();
-      if (Status s = write_png(path, f.image); !s) return s.error();
+      const std::string temporary = staged.add(path);
+      if (Status s = write_png(temporary, f.image); !s) {
+        const std::string& m = s.error().message;  // "temporary: cannot write the image: ..."
+        return Error{path + (m.rfind(temporary, 0) == 0 ? m.substr(temporary.size()) : ": " + m)};
+      }
       files.images.push_back(path);
       body << "<figure><img src=\"" << html_escape(f.file) << "\" alt=\"" << html_escape(f.caption) << "\" width=\""
            << f.image.cols << "\" height=\"" << f.image.rows << "\"><figcaption>" << html_escape(f.caption)
@@ -295,10 +358,11 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
   if (data.empty()) html << "<p class=\"note\">The database holds no matches.</p>\n";
   html << body.str() << "</body>\n</html>\n";
   files.index_html = (std::filesystem::path(options.out_dir) / "index.html").string();
-  std::ofstream out(files.index_html, std::ios::binary);
+  std::ofstream out(staged.add(files.index_html), std::ios::binary);
   out << html.str();
   out.close();
   if (!out) return Error{files.index_html + ": cannot write"};
+  if (Status s = staged.commit(); !s) return s.error();
   return files;
 }
 

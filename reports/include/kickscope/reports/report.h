@@ -29,7 +29,9 @@ using ProgressFn = std::function<void(size_t done, size_t total)>;
 
 /// Reads the database (read-only, by SQL) and writes the figures of every selected match and index.html.
 /// Same database, same bytes. Errors: "path: no such database", "path: no match N", "path: sqlite: ...",
-/// "out_dir: cannot create: ...", "file: cannot write".
+/// "out_dir: cannot create: ...", "file: cannot write...". Every file is written under a temporary name in out_dir
+/// and renamed to its own once all are written, so a report that fails leaves the previous report's files as they
+/// were (and no temporary file).
 Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn& progress = {});
 
 }  // namespace kickscope::reports
