@@ -32,7 +32,7 @@ int cmd_analyze(const Args& args) {
   auto summary = analysis::summarize(*db, vm.count("match") ? std::optional<int64_t>(match_id) : std::nullopt);
   if (!summary) {
     std::fprintf(stderr, "%s\n", summary.error().message.c_str());
-    return kExitUsage;
+    return database_failure(db_path, kExitUsage);
   }
   // Referee-level statistics per match (issue 12), after the event tables.
   if (json) {
@@ -42,7 +42,7 @@ int cmd_analyze(const Args& args) {
       auto r = analysis::referee_stats_json(*db, m.id);
       if (!r) {
         std::fprintf(stderr, "%s\n", r.error().message.c_str());
-        return kExitFailure;
+        return database_failure(db_path, kExitFailure);
       }
       referee[std::to_string(m.id)] = nlohmann::ordered_json::parse(*r);
     }
@@ -54,7 +54,7 @@ int cmd_analyze(const Args& args) {
     auto r = analysis::format_referee_stats(*db, m.id);
     if (!r) {
       std::fprintf(stderr, "%s\n", r.error().message.c_str());
-      return kExitFailure;
+      return database_failure(db_path, kExitFailure);
     }
     std::printf("\nMatch %lld: %s", static_cast<long long>(m.id), r->c_str());
   }

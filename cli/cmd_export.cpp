@@ -32,7 +32,7 @@ int cmd_export(const Args& args) {
     std::fprintf(stderr, "kickscope export: %s\n", format.error().message.c_str());
     return kExitUsage;
   }
-  if (auto rc = require_database(db_path)) return *rc;
+  if (auto rc = check_database(db_path)) return *rc;
   auto text = reports::export_table(db_path, table, *format,
                                     vm.count("match") ? std::optional<int64_t>(match_id) : std::nullopt);
   if (!text) {

@@ -637,10 +637,11 @@ int cmd_import(const Args& args) {
     }
     config = *c;
   }
+  // A file that is not an empty or a kickscope database is refused before anything is written to it.
   auto db = analysis::MatchDatabase::open(db_path);
   if (!db) {
     std::fprintf(stderr, "%s\n", db.error().message.c_str());
-    return kExitFailure;
+    return database_failure(db_path, kExitFailure);
   }
   int rc = kExitOk;
   if (jobs == 1 || files.size() == 1) {
@@ -649,7 +650,7 @@ int cmd_import(const Args& args) {
       ImportJob job;
       job.path = f;
       const auto code = store_job(*db, job, &config);
-      if (!code) return kExitFailure;
+      if (!code) return database_failure(db_path, kExitFailure);
       rc = std::max(rc, *code);
     }
     return rc;
@@ -669,7 +670,7 @@ int cmd_import(const Args& args) {
       for (size_t k = i + 1; k < files.size(); ++k) {
         if (pending[k].valid()) pending[k].wait();
       }
-      return kExitFailure;
+      return database_failure(db_path, kExitFailure);
     }
     rc = std::max(rc, *code);
   }

@@ -26,7 +26,7 @@ int cmd_report(const Args& args) {
     return kExitUsage;
   }
   if (vm.count("match")) options.match_id = match_id;
-  if (auto rc = require_database(options.db_path)) return *rc;
+  if (auto rc = check_database(options.db_path)) return *rc;
   std::error_code ec;
   std::filesystem::create_directories(options.out_dir, ec);
   if (ec) {
@@ -38,7 +38,7 @@ int cmd_report(const Args& args) {
   bar.finish();
   if (!files) {
     std::fprintf(stderr, "%s\n", files.error().message.c_str());
-    return options.match_id ? kExitUsage : kExitUnreadable;
+    return database_failure(options.db_path, options.match_id ? kExitUsage : kExitUnreadable);
   }
   for (const auto& note : files->notes) std::printf("note: %s\n", note.c_str());
   std::printf("%s\n", files->index_html.c_str());

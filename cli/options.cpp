@@ -39,12 +39,23 @@ std::optional<int> require_database(const std::string& path) {
 
 std::optional<analysis::MatchDatabase> open_database(const std::string& path) {
   if (require_database(path)) return std::nullopt;
-  auto db = analysis::MatchDatabase::open(path);
+  auto db = analysis::MatchDatabase::open(path, analysis::DbAccess::kRead);
   if (!db) {
     std::fprintf(stderr, "%s\n", db.error().message.c_str());
     return std::nullopt;
   }
   return std::move(db).value();
+}
+
+std::optional<int> check_database(const std::string& path) {
+  if (!open_database(path)) return kExitUnreadable;
+  return std::nullopt;
+}
+
+int database_failure(const std::string& path, int otherwise) {
+  std::error_code ec;
+  const bool damaged = std::filesystem::is_regular_file(path, ec) && analysis::MatchDatabase::damaged(path);
+  return damaged ? kExitUnreadable : otherwise;
 }
 
 }  // namespace kickscope::cli

@@ -22,7 +22,15 @@ std::optional<int> parse_options(std::string_view command, const Args& args,
 /// For commands that read a match database: prints "path: no such database" and gives kExitUnreadable unless
 /// `path` is a regular file.
 std::optional<int> require_database(const std::string& path);
-/// require_database, then opens it; on failure the error is printed and the result is empty (exit kExitUnreadable).
+/// require_database, then opens it for reading (checked: see analysis::MatchDatabase::open); on failure the error
+/// is printed and the result is empty (exit kExitUnreadable).
 std::optional<analysis::MatchDatabase> open_database(const std::string& path);
+/// For commands whose database is read by the reports library: the same checks as open_database (the connection
+/// is closed again). Returns an exit code (kExitUnreadable, the error printed) when the command should stop.
+std::optional<int> check_database(const std::string& path);
+/// The exit code of a command whose read or write of the database at `path` failed (its error already printed):
+/// kExitUnreadable when the file itself turns out damaged (SQLite meets a damaged page only when a query reads
+/// it), else `otherwise`.
+int database_failure(const std::string& path, int otherwise);
 
 }  // namespace kickscope::cli

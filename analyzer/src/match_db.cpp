@@ -4,12 +4,15 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -129,6 +132,109 @@ std::string error_text(sqlite3* db) {
         std::to_string(kBusyTimeoutMs / 1000) + " s)";
   }
   return text;
+}
+
+/// The error of a failed read while `path` is checked, naming what is wrong with the file when SQLite says so.
+Error check_error(sqlite3* db, const std::string& path) {
+  const int code = sqlite3_errcode(db) & 0xff;
+  if (code == SQLITE_NOTADB) return Error{path + ": not a SQLite database (" + sqlite3_errmsg(db) + ")"};
+  if (code == SQLITE_CORRUPT) return Error{path + ": the match database is damaged (" + sqlite3_errmsg(db) + ")"};
+  return Error{path + ": cannot read the database: " + error_text(db)};
+}
+
+/// Runs `sql` and appends the first column of each row, as text, to `out`; false on an error (see check_error).
+bool first_column(sqlite3* db, const char* sql, std::vector<std::string>& out) {
+  sqlite3_stmt* raw = nullptr;
+  if (sqlite3_prepare_v2(db, sql, -1, &raw, nullptr) != SQLITE_OK) return false;
+  const Statement stmt(raw);
+  int rc = 0;
+  while ((rc = sqlite3_step(raw)) == SQLITE_ROW) {
+    const unsigned char* t = sqlite3_column_text(raw, 0);
+    out.emplace_back(t != nullptr ? reinterpret_cast<const char*>(t) : "");
+  }
+  return rc == SQLITE_DONE;
+}
+
+/// Big-endian unsigned integer of `n` bytes at `at`.
+uint64_t big_endian(const unsigned char* at, int n) {
+  uint64_t v = 0;
+  for (int i = 0; i < n; ++i) v = (v << 8) | at[i];
+  return v;
+}
+
+/// A file shorter than its header's page count says (https://www.sqlite.org/fileformat.html, "in-header database
+/// size", valid when the change counter equals "version-valid-for") was cut short: SQLite itself sees that only
+/// when a query reaches a missing page. Called after SQLite has read the file (a hot journal is rolled back by
+/// then); a database in WAL mode may keep pages in its -wal file and is not checked here.
+Status check_length(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path + "-wal", ec)) return Ok{};
+  std::array<unsigned char, 100> header{};
+  std::ifstream in(path, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(header.data()), header.size())) return Ok{};  // SQLite's checks decide
+  uint64_t page_size = big_endian(&header[16], 2);
+  if (page_size == 1) page_size = 65536;
+  const uint64_t pages = big_endian(&header[28], 4);
+  if (pages == 0 || big_endian(&header[24], 4) != big_endian(&header[92], 4)) return Ok{};
+  const uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec || size >= pages * page_size) return Ok{};
+  return Error{path + ": the match database is damaged (cut short: " + std::to_string(size) + " of " +
+               std::to_string(pages * page_size) + " bytes)"};
+}
+
+/// What an open match database holds before anything is written to it.
+struct DbContents {
+  bool empty = false;  ///< no tables and version 0: a new database
+  int version = 0;     ///< PRAGMA user_version (0: none yet, or written before versions were kept)
+};
+
+/// Checks that the file open in `db` is SQLite, not cut short, either empty or kickscope's (its tables: matches,
+/// kicks, shots) and of a version this code knows; with `quick_check` every page too (PRAGMA quick_check, time
+/// linear in the file's size). Only reads.
+Result<DbContents> inspect(sqlite3* db, const std::string& path, bool quick_check) {
+  std::vector<std::string> tables;
+  constexpr const char* kTables =
+      R"(SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite\_%' ESCAPE '\')"
+      " ORDER BY name";
+  // A file cut short is named as such whether or not SQLite could still read its schema.
+  const bool read = first_column(db, kTables, tables);
+  if (Status st = check_length(path); !st) return st.error();
+  if (!read) return check_error(db, path);
+  std::vector<std::string> version;
+  if (!first_column(db, "PRAGMA user_version", version) || version.empty()) return check_error(db, path);
+  if (quick_check) {
+    std::vector<std::string> problems;
+    if (!first_column(db, "PRAGMA quick_check(1)", problems)) return check_error(db, path);
+    if (problems.empty() || problems.front() != "ok") {
+      // One line: "*** in database main ***\nPage 50: btreeInitPage() returns error code 11" -> "Page 50: ...".
+      std::string what = problems.empty() ? std::string("no answer") : problems.front();
+      if (const auto header = what.find("***\n"); what.rfind("*** ", 0) == 0 && header != std::string::npos) {
+        what.erase(0, header + 4);
+      }
+      std::replace(what.begin(), what.end(), '\n', ' ');
+      return Error{path + ": the match database is damaged (quick_check: " + what + ")"};
+    }
+  }
+  DbContents out;
+  out.version = std::atoi(version.front().c_str());
+  const auto has = [&](const char* name) { return std::find(tables.begin(), tables.end(), name) != tables.end(); };
+  if (!has("matches") || !has("kicks") || !has("shots")) {
+    if (tables.empty() && out.version == 0) {
+      out.empty = true;
+      return out;
+    }
+    std::string names;
+    for (size_t i = 0; i < tables.size() && i < 5; ++i) names += (i == 0 ? "" : ", ") + tables[i];
+    if (tables.size() > 5) names += ", ...";
+    return Error{path + ": not a kickscope match database (" +
+                 (tables.empty() ? "no tables, user_version " + version.front() : "its tables: " + names) + ")"};
+  }
+  if (out.version < 0 || out.version > kSchemaVersion) {
+    return Error{path + ": match database schema version " + version.front() +
+                 (out.version < 0 ? " is not one this kickscope knows (" : " is newer than this kickscope knows (") +
+                 std::to_string(kSchemaVersion) + "); read it with a newer kickscope"};
+  }
+  return out;
 }
 
 /// The matches.sha256 of a row whose digest is still being computed (never committed).
@@ -400,15 +506,38 @@ Error MatchDatabase::sqlite_error(const std::string& what) const {
   return Error{path_ + ": " + what + ": " + (db_ ? error_text(db_.get()) : std::string("no database"))};
 }
 
-Result<MatchDatabase> MatchDatabase::open(const std::string& path) {
+Result<MatchDatabase> MatchDatabase::open(const std::string& path, DbAccess access) {
+  const bool writing = access == DbAccess::kWrite;
+  std::error_code ec;
+  if (!writing && !std::filesystem::is_regular_file(path, ec)) return Error{path + ": no such database"};
   MatchDatabase db;
   db.path_ = path;
   sqlite3* raw = nullptr;
-  // Multi-thread mode: a connection is used by one thread at a time (TrackedSampleWriter hands it over).
-  const int rc =
-      sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
+  // Multi-thread mode: a connection is used by one thread at a time (TrackedSampleWriter hands it over). A reader
+  // opens read-write where the file allows it, so that it rolls back the journal of a killed import (a read-only
+  // connection refuses such a file), and is query-only below.
+  const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX | (writing ? SQLITE_OPEN_CREATE : 0);
+  int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
+  if (rc != SQLITE_OK && !writing) {
+    sqlite3_close(raw);
+    raw = nullptr;
+    rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr);
+  }
   db.db_.reset(raw);
   if (rc != SQLITE_OK) return db.sqlite_error("cannot open the database");
+  sqlite3_busy_timeout(raw, kBusyTimeoutMs);
+  // Nothing is written before the file is known to be an empty or a kickscope database. A writer reads only the
+  // schema and the header (the full check costs time linear in the file's size, on every import; a page that is
+  // damaged fails the store that reads it, see damaged()).
+  auto contents = inspect(raw, path, /*quick_check=*/!writing);
+  if (!contents) return contents.error();
+  if (!writing) {
+    if (contents->empty) return Error{path + ": not a kickscope match database (an empty database)"};
+    for (const char* sql : {kCacheSize, "PRAGMA query_only=1"}) {
+      if (sqlite3_exec(raw, sql, nullptr, nullptr, nullptr) != SQLITE_OK) return db.sqlite_error("cannot set up");
+    }
+    return db;
+  }
   // A rollback journal, not WAL: a match's new pages stay in the page cache until its commit writes them once
   // into the database file. WAL wrote them twice (into the log, then a checkpoint copied them) and the
   // checkpoint, its fsync and removing the log were a serial tenth of a long import. Readers still read the
@@ -419,11 +548,18 @@ Result<MatchDatabase> MatchDatabase::open(const std::string& path) {
   // page splits of 4 KiB pages for the same rows.
   (void)sqlite3_exec(raw, "PRAGMA page_size=16384", nullptr, nullptr, nullptr);
   (void)sqlite3_exec(raw, "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr);
-  sqlite3_busy_timeout(raw, kBusyTimeoutMs);
-  for (const char* sql : {kCacheSize, "PRAGMA foreign_keys=ON", "BEGIN", kSchema, "COMMIT"}) {
+  // The schema of a new database gets its version; a version-0 one (kickscope's tables, written before versions
+  // were kept) is the same schema and gets it too.
+  const std::string set_version = "PRAGMA user_version=" + std::to_string(kSchemaVersion);
+  const char* version_sql = contents->version == kSchemaVersion ? "" : set_version.c_str();
+  for (const char* sql : {kCacheSize, "PRAGMA foreign_keys=ON", "BEGIN", kSchema, version_sql, "COMMIT"}) {
     if (sqlite3_exec(raw, sql, nullptr, nullptr, nullptr) != SQLITE_OK) return db.sqlite_error("cannot set up");
   }
   return db;
+}
+
+bool MatchDatabase::damaged(const std::string& path) {
+  return !open(path, DbAccess::kRead);
 }
 
 Status MatchDatabase::exec(const std::string& sql) {

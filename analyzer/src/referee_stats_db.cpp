@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <cstdio>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -156,6 +157,22 @@ Status ensure_referee_stats_tables(MatchDatabase& db) {
   return db.exec(kSchema);
 }
 
+namespace {
+
+/// True when the referee tables exist, after creating them where the connection may: a reader's connection is
+/// query-only (see MatchDatabase::open), and a database stored before referee statistics were then reads as one
+/// with none stored.
+Result<bool> referee_tables_present(MatchDatabase& db) {
+  auto n = db.query_int(
+      "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN ('referee_match', 'referee_phases', "
+      "'referee_team_stats', 'referee_fouls', 'referee_time')");
+  if (!n) return n.error();
+  if (*n == static_cast<int64_t>(std::size(kTables))) return true;
+  return ensure_referee_stats_tables(db).ok();
+}
+
+}  // namespace
+
 Status prune_referee_stats(MatchDatabase& db) {
   for (const char* t : kTables) {
     if (auto st = db.exec(std::string("DELETE FROM ") + t + " WHERE match_id NOT IN (SELECT id FROM matches)"); !st) {
@@ -177,73 +194,75 @@ Status store_referee_stats(MatchDatabase& db, int64_t match_id, const RefereeSta
 }
 
 Result<std::string> format_referee_stats(MatchDatabase& db, int64_t id) {
-  if (auto st = ensure_referee_stats_tables(db); !st) return st.error();
+  auto present = referee_tables_present(db);
+  if (!present) return present.error();
+  const auto query_rows = [&](const std::string& sql, auto&& row) -> Status {
+    return *present ? for_each_row(db, sql, row) : Status(Ok{});
+  };
   const std::string where = " WHERE match_id = " + std::to_string(id);
   std::string out;
   char buf[512];
   bool have = false;
-  auto st = for_each_row(db,
-                         "SELECT duration_s, playing_time_s, starts_mid_match, extra_time, shootout, stages, "
-                         "packets FROM referee_match" +
-                             where,
-                         [&](sqlite3_stmt* s) {
-                           have = true;
-                           std::snprintf(buf, sizeof buf,
-                                         "Referee: %.0f s of log, %.0f s in playing stages, %lld packets%s%s%s\n"
-                                         "  stages: %s\n",
-                                         sqlite3_column_double(s, 0), sqlite3_column_double(s, 1),
-                                         static_cast<long long>(sqlite3_column_int64(s, 6)),
-                                         sqlite3_column_int(s, 2) ? ", starts mid-match" : "",
-                                         sqlite3_column_int(s, 3) ? ", extra time" : "",
-                                         sqlite3_column_int(s, 4) ? ", penalty shoot-out" : "", col_text(s, 5).c_str());
-                           out += buf;
-                         });
+  auto st = query_rows(
+      "SELECT duration_s, playing_time_s, starts_mid_match, extra_time, shootout, stages, "
+      "packets FROM referee_match" +
+          where,
+      [&](sqlite3_stmt* s) {
+        have = true;
+        std::snprintf(buf, sizeof buf,
+                      "Referee: %.0f s of log, %.0f s in playing stages, %lld packets%s%s%s\n"
+                      "  stages: %s\n",
+                      sqlite3_column_double(s, 0), sqlite3_column_double(s, 1),
+                      static_cast<long long>(sqlite3_column_int64(s, 6)),
+                      sqlite3_column_int(s, 2) ? ", starts mid-match" : "",
+                      sqlite3_column_int(s, 3) ? ", extra time" : "",
+                      sqlite3_column_int(s, 4) ? ", penalty shoot-out" : "", col_text(s, 5).c_str());
+        out += buf;
+      });
   if (!st) return st.error();
   if (!have) return std::string("Referee: no referee statistics stored for this match\n");
   out += "\nReferee statistics per team\n";
   std::snprintf(buf, sizeof buf, "  %-22s %5s %5s %5s %5s %5s %5s %9s %9s %8s %9s\n", "team", "goals", "conc", "fouls",
                 "yell", "red", "maxYC", "timeouts", "TO time", "penalty", "placement");
   out += buf;
-  st = for_each_row(db,
-                    "SELECT name, team, goals, conceded_goals, fouls, yellow_cards, red_cards, "
-                    "max_active_yellow_cards, timeouts_taken, timeouts_left, timeout_time_s, penalty_goals, "
-                    "penalty_shots, ball_placements, ball_placement_time_s, goals_revoked FROM referee_team_stats" +
-                        where + " ORDER BY team DESC",
-                    [&](sqlite3_stmt* s) {
-                      const std::string name = col_text(s, 0).empty() ? col_text(s, 1) : col_text(s, 0);
-                      char to[32], pen[32], pl[32];
-                      std::snprintf(to, sizeof to, "%d/%d", sqlite3_column_int(s, 8),
-                                    sqlite3_column_int(s, 8) + sqlite3_column_int(s, 9));
-                      std::snprintf(pen, sizeof pen, "%d/%d", sqlite3_column_int(s, 11), sqlite3_column_int(s, 12));
-                      std::snprintf(pl, sizeof pl, "%d %.0fs", sqlite3_column_int(s, 13), sqlite3_column_double(s, 14));
-                      std::snprintf(buf, sizeof buf, "  %-22.22s %5d %5d %5d %5d %5d %5d %9s %8.0fs %8s %9s%s\n",
-                                    name.c_str(), sqlite3_column_int(s, 2), sqlite3_column_int(s, 3),
-                                    sqlite3_column_int(s, 4), sqlite3_column_int(s, 5), sqlite3_column_int(s, 6),
-                                    sqlite3_column_int(s, 7), to, sqlite3_column_double(s, 10), pen, pl,
-                                    sqlite3_column_int(s, 15) > 0 ? "  (revoked goals)" : "");
-                      out += buf;
-                    });
+  st = query_rows(
+      "SELECT name, team, goals, conceded_goals, fouls, yellow_cards, red_cards, "
+      "max_active_yellow_cards, timeouts_taken, timeouts_left, timeout_time_s, penalty_goals, "
+      "penalty_shots, ball_placements, ball_placement_time_s, goals_revoked FROM referee_team_stats" +
+          where + " ORDER BY team DESC",
+      [&](sqlite3_stmt* s) {
+        const std::string name = col_text(s, 0).empty() ? col_text(s, 1) : col_text(s, 0);
+        char to[32], pen[32], pl[32];
+        std::snprintf(to, sizeof to, "%d/%d", sqlite3_column_int(s, 8),
+                      sqlite3_column_int(s, 8) + sqlite3_column_int(s, 9));
+        std::snprintf(pen, sizeof pen, "%d/%d", sqlite3_column_int(s, 11), sqlite3_column_int(s, 12));
+        std::snprintf(pl, sizeof pl, "%d %.0fs", sqlite3_column_int(s, 13), sqlite3_column_double(s, 14));
+        std::snprintf(buf, sizeof buf, "  %-22.22s %5d %5d %5d %5d %5d %5d %9s %8.0fs %8s %9s%s\n", name.c_str(),
+                      sqlite3_column_int(s, 2), sqlite3_column_int(s, 3), sqlite3_column_int(s, 4),
+                      sqlite3_column_int(s, 5), sqlite3_column_int(s, 6), sqlite3_column_int(s, 7), to,
+                      sqlite3_column_double(s, 10), pen, pl, sqlite3_column_int(s, 15) > 0 ? "  (revoked goals)" : "");
+        out += buf;
+      });
   if (!st) return st.error();
   bool any_foul = false;
-  st = for_each_row(db,
-                    "SELECT team, category, event_type, count FROM referee_fouls" + where +
-                        " ORDER BY team DESC, category, event_type",
-                    [&](sqlite3_stmt* s) {
-                      if (!any_foul) out += "\nFouls by category\n";
-                      any_foul = true;
-                      std::snprintf(buf, sizeof buf, "  %-7s %-28s %-40s %3d\n", col_text(s, 0).c_str(),
-                                    col_text(s, 1).c_str(), col_text(s, 2).c_str(), sqlite3_column_int(s, 3));
-                      out += buf;
-                    });
+  st = query_rows("SELECT team, category, event_type, count FROM referee_fouls" + where +
+                      " ORDER BY team DESC, category, event_type",
+                  [&](sqlite3_stmt* s) {
+                    if (!any_foul) out += "\nFouls by category\n";
+                    any_foul = true;
+                    std::snprintf(buf, sizeof buf, "  %-7s %-28s %-40s %3d\n", col_text(s, 0).c_str(),
+                                  col_text(s, 1).c_str(), col_text(s, 2).c_str(), sqlite3_column_int(s, 3));
+                    out += buf;
+                  });
   if (!st) return st.error();
   out += "\nTime per command (playing stages / whole log)\n";
   double playing_total = 0;
   std::vector<std::tuple<std::string, double, double>> rows;
-  st = for_each_row(db, "SELECT command_group, playing_s, total_s FROM referee_time" + where + " ORDER BY rowid",
-                    [&](sqlite3_stmt* s) {
-                      rows.emplace_back(col_text(s, 0), sqlite3_column_double(s, 1), sqlite3_column_double(s, 2));
-                      playing_total += sqlite3_column_double(s, 1);
-                    });
+  st = query_rows("SELECT command_group, playing_s, total_s FROM referee_time" + where + " ORDER BY rowid",
+                  [&](sqlite3_stmt* s) {
+                    rows.emplace_back(col_text(s, 0), sqlite3_column_double(s, 1), sqlite3_column_double(s, 2));
+                    playing_total += sqlite3_column_double(s, 1);
+                  });
   if (!st) return st.error();
   for (const auto& [group, playing, total] : rows) {
     std::snprintf(buf, sizeof buf, "  %-26s %8.1f s %6.1f %%   %8.1f s\n", group.c_str(), playing,
@@ -254,50 +273,53 @@ Result<std::string> format_referee_stats(MatchDatabase& db, int64_t id) {
 }
 
 Result<std::string> referee_stats_json(MatchDatabase& db, int64_t id) {
-  if (auto st = ensure_referee_stats_tables(db); !st) return st.error();
+  auto present = referee_tables_present(db);
+  if (!present) return present.error();
+  const auto query_rows = [&](const std::string& sql, auto&& row) -> Status {
+    return *present ? for_each_row(db, sql, row) : Status(Ok{});
+  };
   const std::string where = " WHERE match_id = " + std::to_string(id);
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  auto st = for_each_row(db,
-                         "SELECT duration_s, playing_time_s, starts_mid_match, extra_time, shootout, stages "
-                         "FROM referee_match" +
-                             where,
-                         [&](sqlite3_stmt* s) {
-                           j["duration_s"] = sqlite3_column_double(s, 0);
-                           j["playing_time_s"] = sqlite3_column_double(s, 1);
-                           j["starts_mid_match"] = sqlite3_column_int(s, 2) != 0;
-                           j["extra_time"] = sqlite3_column_int(s, 3) != 0;
-                           j["shootout"] = sqlite3_column_int(s, 4) != 0;
-                           j["stages"] = col_text(s, 5);
-                         });
+  auto st = query_rows(
+      "SELECT duration_s, playing_time_s, starts_mid_match, extra_time, shootout, stages "
+      "FROM referee_match" +
+          where,
+      [&](sqlite3_stmt* s) {
+        j["duration_s"] = sqlite3_column_double(s, 0);
+        j["playing_time_s"] = sqlite3_column_double(s, 1);
+        j["starts_mid_match"] = sqlite3_column_int(s, 2) != 0;
+        j["extra_time"] = sqlite3_column_int(s, 3) != 0;
+        j["shootout"] = sqlite3_column_int(s, 4) != 0;
+        j["stages"] = col_text(s, 5);
+      });
   if (!st) return st.error();
   auto& teams = j["teams"] = nlohmann::ordered_json::object();
-  st = for_each_row(db,
-                    "SELECT team, name, goals, goals_in_log, goals_revoked, conceded_goals, fouls, foul_counter, "
-                    "yellow_cards, red_cards, max_active_yellow_cards, timeouts_taken, timeouts_left, "
-                    "timeout_time_s, penalty_shots, penalty_goals, ball_placements, ball_placements_failed, "
-                    "ball_placement_time_s FROM referee_team_stats" +
-                        where,
-                    [&](sqlite3_stmt* s) {
-                      auto& t = teams[col_text(s, 0)];
-                      t["name"] = col_text(s, 1);
-                      const char* ints[] = {"goals", "goals_in_log", "goals_revoked", "conceded_goals", "fouls"};
-                      for (int k = 0; k < 5; ++k) t[ints[k]] = sqlite3_column_int(s, 2 + k);
-                      t["foul_counter"] = sqlite3_column_type(s, 7) == SQLITE_NULL
-                                              ? nlohmann::ordered_json(nullptr)
-                                              : nlohmann::ordered_json(sqlite3_column_int(s, 7));
-                      const char* more[] = {"yellow_cards", "red_cards", "max_active_yellow_cards", "timeouts_taken",
-                                            "timeouts_left"};
-                      for (int k = 0; k < 5; ++k) t[more[k]] = sqlite3_column_int(s, 8 + k);
-                      t["timeout_time_s"] = sqlite3_column_double(s, 13);
-                      t["penalty_shots"] = sqlite3_column_int(s, 14);
-                      t["penalty_goals"] = sqlite3_column_int(s, 15);
-                      t["ball_placements"] = sqlite3_column_int(s, 16);
-                      t["ball_placements_failed"] = sqlite3_column_int(s, 17);
-                      t["ball_placement_time_s"] = sqlite3_column_double(s, 18);
-                      t["fouls_by_type"] = nlohmann::ordered_json::object();
-                    });
+  st = query_rows(
+      "SELECT team, name, goals, goals_in_log, goals_revoked, conceded_goals, fouls, foul_counter, "
+      "yellow_cards, red_cards, max_active_yellow_cards, timeouts_taken, timeouts_left, "
+      "timeout_time_s, penalty_shots, penalty_goals, ball_placements, ball_placements_failed, "
+      "ball_placement_time_s FROM referee_team_stats" +
+          where,
+      [&](sqlite3_stmt* s) {
+        auto& t = teams[col_text(s, 0)];
+        t["name"] = col_text(s, 1);
+        const char* ints[] = {"goals", "goals_in_log", "goals_revoked", "conceded_goals", "fouls"};
+        for (int k = 0; k < 5; ++k) t[ints[k]] = sqlite3_column_int(s, 2 + k);
+        t["foul_counter"] = sqlite3_column_type(s, 7) == SQLITE_NULL ? nlohmann::ordered_json(nullptr)
+                                                                     : nlohmann::ordered_json(sqlite3_column_int(s, 7));
+        const char* more[] = {"yellow_cards", "red_cards", "max_active_yellow_cards", "timeouts_taken",
+                              "timeouts_left"};
+        for (int k = 0; k < 5; ++k) t[more[k]] = sqlite3_column_int(s, 8 + k);
+        t["timeout_time_s"] = sqlite3_column_double(s, 13);
+        t["penalty_shots"] = sqlite3_column_int(s, 14);
+        t["penalty_goals"] = sqlite3_column_int(s, 15);
+        t["ball_placements"] = sqlite3_column_int(s, 16);
+        t["ball_placements_failed"] = sqlite3_column_int(s, 17);
+        t["ball_placement_time_s"] = sqlite3_column_double(s, 18);
+        t["fouls_by_type"] = nlohmann::ordered_json::object();
+      });
   if (!st) return st.error();
-  st = for_each_row(db, "SELECT team, event_type, count FROM referee_fouls" + where, [&](sqlite3_stmt* s) {
+  st = query_rows("SELECT team, event_type, count FROM referee_fouls" + where, [&](sqlite3_stmt* s) {
     teams[col_text(s, 0)]["fouls_by_type"][col_text(s, 1)] = sqlite3_column_int(s, 2);
   });
   if (!st) return st.error();
@@ -309,19 +331,19 @@ Result<std::string> referee_stats_json(MatchDatabase& db, int64_t id) {
       });
   if (!st) return st.error();
   auto& phases = j["phases"] = nlohmann::ordered_json::array();
-  st = for_each_row(db,
-                    "SELECT stage, command, for_team, start_t_s, duration_s, robot_substitution, events FROM "
-                    "referee_phases" +
-                        where + " ORDER BY idx",
-                    [&](sqlite3_stmt* s) {
-                      phases.push_back({{"stage", col_text(s, 0)},
-                                        {"command", col_text(s, 1)},
-                                        {"for_team", col_text(s, 2)},
-                                        {"start_t_s", sqlite3_column_double(s, 3)},
-                                        {"duration_s", sqlite3_column_double(s, 4)},
-                                        {"robot_substitution", sqlite3_column_int(s, 5) != 0},
-                                        {"events", col_text(s, 6)}});
-                    });
+  st = query_rows(
+      "SELECT stage, command, for_team, start_t_s, duration_s, robot_substitution, events FROM "
+      "referee_phases" +
+          where + " ORDER BY idx",
+      [&](sqlite3_stmt* s) {
+        phases.push_back({{"stage", col_text(s, 0)},
+                          {"command", col_text(s, 1)},
+                          {"for_team", col_text(s, 2)},
+                          {"start_t_s", sqlite3_column_double(s, 3)},
+                          {"duration_s", sqlite3_column_double(s, 4)},
+                          {"robot_substitution", sqlite3_column_int(s, 5) != 0},
+                          {"events", col_text(s, 6)}});
+      });
   if (!st) return st.error();
   return j.dump();
 }

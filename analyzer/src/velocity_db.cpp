@@ -156,7 +156,13 @@ Status store_velocity(MatchDatabase& db, int64_t match_id, std::string_view team
 
 Result<VelocityTables> load_velocity(MatchDatabase& db, std::optional<int64_t> match_id,
                                      std::optional<int64_t> robot_id) {
-  if (Status s = ensure_velocity_tables(db); !s) return s.error();
+  // Created where the connection may; a reader's is query-only (see MatchDatabase::open), and a database stored
+  // before velocity tracking was then reads as one with no velocity rows.
+  auto present = db.query_int(
+      "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN ('velocity_tracking', "
+      "'velocity_segments')");
+  if (!present) return present.error();
+  if (*present != 2 && !ensure_velocity_tables(db)) return VelocityTables{};
   VelocityTables out;
   const std::string where = " WHERE (?1 IS NULL OR match_id=?1) AND (?2 IS NULL OR robot_id=?2)";
   auto bind_filters = [&](sqlite3_stmt* st) {

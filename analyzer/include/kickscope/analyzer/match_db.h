@@ -61,6 +61,17 @@ class Statement {
 class MatchDatabase;
 class TrackedSampleWriter;
 
+/// The version of the match database schema this code writes, kept in the file as `PRAGMA user_version`. A
+/// database written before versions were kept has 0 and kickscope's tables; it is read as it is and a writer
+/// sets its version. A higher version is refused (written by a newer kickscope).
+inline constexpr int kSchemaVersion = 1;
+
+/// How a command uses the match database (see MatchDatabase::open).
+enum class DbAccess {
+  kWrite,  ///< import: creates the file and its schema if absent, sets the version of a version-0 database
+  kRead,   ///< analyze, velocity, report, export: the file must exist and pass `PRAGMA quick_check`; never written
+};
+
 /// One match being stored: the transaction is open from MatchDatabase::begin_match() until finish();
 /// destroying an unfinished writer rolls everything back. The database must outlive it and stay in place.
 class MatchWriter {
@@ -105,8 +116,17 @@ class MatchWriter {
 
 class MatchDatabase {
  public:
-  /// Opens (creating if needed) the database at `path`, with a rollback journal (see match_db.cpp) and the schema.
-  static Result<MatchDatabase> open(const std::string& path);
+  /// Opens the database at `path`. Before anything is written it checks that the file is SQLite, not cut short,
+  /// either empty or holding kickscope's tables, and of a schema version this code knows; otherwise nothing is
+  /// written and the error is one line, `path: what is wrong` ("not a SQLite database", "not a kickscope match
+  /// database (its tables: t)", "the match database is damaged (...)", "schema version N is newer ..."). With
+  /// kWrite a missing or empty file becomes a new database (rollback journal, see match_db.cpp, and the schema);
+  /// with kRead the whole file is checked too (`PRAGMA quick_check`, time linear in its size) and the connection
+  /// is query-only.
+  static Result<MatchDatabase> open(const std::string& path, DbAccess access = DbAccess::kWrite);
+  /// True when the error of a failed read or write of the database at `path` came from the file itself: it no
+  /// longer passes the checks of open(path, kRead) (SQLite found a damaged page only when a query read it).
+  static bool damaged(const std::string& path);
 
   MatchDatabase(MatchDatabase&&) noexcept = default;
   MatchDatabase& operator=(MatchDatabase&&) noexcept = default;
