@@ -188,9 +188,9 @@ struct DbContents {
   int version = 0;     ///< PRAGMA user_version (0: none yet, or written before versions were kept)
 };
 
-/// Checks that the file open in `db` is SQLite, not cut short, either empty or kickscope's (its tables: matches,
-/// kicks, shots) and of a version this code knows; with `quick_check` every page too (PRAGMA quick_check, time
-/// linear in the file's size). Only reads.
+/// Checks that the file open in `db` is SQLite, not cut short, either empty or kickscope's (a matches table with
+/// columns sha256 and kickscope_version) and of a version this code knows; with `quick_check` every page too (PRAGMA
+/// quick_check, time linear in the file's size). Only reads.
 Result<DbContents> inspect(sqlite3* db, const std::string& path, bool quick_check) {
   std::vector<std::string> tables;
   constexpr const char* kTables =
@@ -217,8 +217,15 @@ Result<DbContents> inspect(sqlite3* db, const std::string& path, bool quick_chec
   }
   DbContents out;
   out.version = std::atoi(version.front().c_str());
-  const auto has = [&](const char* name) { return std::find(tables.begin(), tables.end(), name) != tables.end(); };
-  if (!has("matches") || !has("kicks") || !has("shots")) {
+  // kickscope's: a matches table with its digest and version columns (the other tables are created with it, or by
+  // a writer where an earlier kickscope did not have them yet).
+  std::vector<std::string> columns;
+  if (std::find(tables.begin(), tables.end(), "matches") != tables.end() &&
+      !first_column(db, "SELECT name FROM pragma_table_info('matches')", columns)) {
+    return check_error(db, path);
+  }
+  const auto has = [&](const char* name) { return std::find(columns.begin(), columns.end(), name) != columns.end(); };
+  if (!has("sha256") || !has("kickscope_version")) {
     if (tables.empty() && out.version == 0) {
       out.empty = true;
       return out;

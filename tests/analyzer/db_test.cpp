@@ -248,15 +248,26 @@ struct SqliteCloser {
   void operator()(sqlite3* db) const { sqlite3_close(db); }
 };
 
-/// A database as an earlier kickscope left it: in WAL mode, with one row in a table of its own.
+/// The matches table of an earlier kickscope (what makes a file a kickscope match database).
+constexpr const char* kEarlierMatchesTable =
+    "CREATE TABLE IF NOT EXISTS matches (id INTEGER PRIMARY KEY, file_name TEXT NOT NULL, sha256 TEXT NOT NULL "
+    "UNIQUE, division TEXT NOT NULL, yellow_team TEXT NOT NULL, blue_team TEXT NOT NULL, "
+    "yellow_score INTEGER NOT NULL, blue_score INTEGER NOT NULL, t_start_s REAL NOT NULL, "
+    "duration_s REAL NOT NULL, kickscope_version TEXT NOT NULL, imported_at TEXT NOT NULL "
+    "DEFAULT (datetime('now')));";
+
+/// A database as an earlier kickscope left it: in WAL mode, its matches table (no match yet) and one row in a
+/// table of its own.
 std::unique_ptr<sqlite3, SqliteCloser> open_wal_database(const std::string& path) {
   sqlite3* raw = nullptr;
   EXPECT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   std::unique_ptr<sqlite3, SqliteCloser> db(raw);
-  EXPECT_EQ(
-      sqlite3_exec(raw, "PRAGMA journal_mode=WAL; CREATE TABLE IF NOT EXISTS note (x); INSERT INTO note VALUES (1)",
-                   nullptr, nullptr, nullptr),
-      SQLITE_OK);
+  EXPECT_EQ(sqlite3_exec(raw,
+                         (std::string("PRAGMA journal_mode=WAL; ") + kEarlierMatchesTable +
+                          "CREATE TABLE IF NOT EXISTS note (x); INSERT INTO note VALUES (1)")
+                             .c_str(),
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
   EXPECT_EQ(query_text(raw, "PRAGMA journal_mode"), "wal");
   return db;
 }
@@ -292,8 +303,9 @@ TEST_F(db_test, a_wal_database_that_another_connection_reads_stays_wal_and_takes
     ASSERT_TRUE(db->store(MatchSource{"a.log.gz", "abc123", "0.1.0"}, short_match()).ok());
     EXPECT_EQ(count(*db, "matches"), 1);
   }
-  EXPECT_EQ(query_text(other.get(), "SELECT count(*) FROM sqlite_master WHERE name = 'matches'"), "0")
+  EXPECT_EQ(query_text(other.get(), "SELECT count(*) FROM sqlite_master WHERE name = 'kicks'"), "0")
       << "the reader keeps the snapshot it began with";
+  EXPECT_EQ(query_text(other.get(), "SELECT count(*) FROM matches"), "0");
   ASSERT_EQ(sqlite3_exec(other.get(), "COMMIT", nullptr, nullptr, nullptr), SQLITE_OK);
   EXPECT_EQ(query_text(other.get(), "SELECT count(*) FROM matches"), "1");
   other.reset();
