@@ -50,18 +50,14 @@ if [ "${KICKSCOPE_SANITIZERS:-1}" != 0 ]; then
   # The sanitizer pass runs every suite that handles untrusted input or allocates nothing by contract: the log
   # container and decoders, CSV, wire codecs, control, firmware, referee statistics, the analyzer and the
   # velocity analysis, the import pipeline through the command line, and every fuzz corpus. The simulator,
-  # vision and report suites run in the normal build only. The build is -O1 with line tables only (enough for
-  # the sanitizers' stack traces); tests that simulate long matches run shorter under it
-  # (KICKSCOPE_TEST_SANITIZED, see tests/support/scale.h).
+  # vision, report and SIGKILL (robustness) suites run in the normal build only. The libraries are built at
+  # -O1 with line tables only (enough for the sanitizers' stack traces), the tests' own files at -O0
+  # (tests/CMakeLists.txt); a test that simulates many matches runs fewer there (support/sanitized.h).
   echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer" >&2
   flags="-O1 -g1 -DNDEBUG"
-  # Clang compiles the instrumented code in about two thirds of GCC's time (386 s against 497 s for this tree).
-  compilers=()
-  if command -v clang++ >/dev/null 2>&1; then compilers=(CC=clang CXX=clang++); fi
-  env "${compilers[@]}" bash -c 'source scripts/configure.sh && kickscope_configure "$@"' configure "$asan_dir" \
-    -DKICKSCOPE_SANITIZE=address,undefined -DKICKSCOPE_BUILD_TESTS=ON \
+  kickscope_configure "$asan_dir" -DKICKSCOPE_SANITIZE=address,undefined -DKICKSCOPE_BUILD_TESTS=ON \
     "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$flags" "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$flags"
-  areas=(core control wire firmware importers refstats analyzer velocity cli robustness)
+  areas=(core control wire firmware importers refstats analyzer velocity cli)
   targets=(kickscope)
   for a in "${areas[@]}"; do targets+=("kickscope_test_$a"); done
   for f in tests/fuzz/fuzz_*.cpp; do n="$(basename "$f" .cpp)"; targets+=("kickscope_fuzz_replay_${n#fuzz_}"); done
