@@ -948,13 +948,52 @@ Status check_finite_fields(const google::protobuf::Message& m, const std::string
   return Ok{};
 }
 
+/// Whether every float or double field set in `m` and in the messages inside it is a finite number: the quick
+/// test of every referee packet (no names built); check_finite_fields names the first one that is not.
+bool all_fields_finite(const google::protobuf::Message& m) {
+  using google::protobuf::FieldDescriptor;
+  const google::protobuf::Reflection* reflection = m.GetReflection();
+  std::vector<const FieldDescriptor*> fields;
+  reflection->ListFields(m, &fields);
+  for (const FieldDescriptor* field : fields) {
+    const int n = field->is_repeated() ? reflection->FieldSize(m, field) : 1;
+    for (int i = 0; i < n; ++i) {
+      switch (field->cpp_type()) {
+        case FieldDescriptor::CPPTYPE_MESSAGE:
+          if (!all_fields_finite(field->is_repeated() ? reflection->GetRepeatedMessage(m, field, i)
+                                                      : reflection->GetMessage(m, field))) {
+            return false;
+          }
+          break;
+        case FieldDescriptor::CPPTYPE_FLOAT:
+          if (!std::isfinite(field->is_repeated() ? reflection->GetRepeatedFloat(m, field, i)
+                                                  : reflection->GetFloat(m, field))) {
+            return false;
+          }
+          break;
+        case FieldDescriptor::CPPTYPE_DOUBLE:
+          if (!std::isfinite(field->is_repeated() ? reflection->GetRepeatedDouble(m, field, i)
+                                                  : reflection->GetDouble(m, field))) {
+            return false;
+          }
+          break;
+        default:
+          break;
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 Status MessageDecoder::decode_referee(std::span<const uint8_t> payload, RefereeMessage& out) {
   if (auto s = parse(impl_->referee, payload, "Referee"); !s) return s;
   // A ball placement position, a game event's location or any other float that is not a number would reach the
   // statistics and the stored rows as a camera packet's would: such a packet is rejected whole, like those.
-  if (Status st = check_finite_fields(impl_->referee, ""); !st) return st;
+  if (!all_fields_finite(impl_->referee)) {
+    if (Status st = check_finite_fields(impl_->referee, ""); !st) return st;
+  }
   referee_from_pb(impl_->referee, out);
   return Ok{};
 }

@@ -35,7 +35,7 @@ std::map<std::string, std::vector<uint8_t>> contents(const fs::path& dir) {
 TEST(report_atomic_test, a_failed_report_leaves_the_previous_one_and_no_temporary_file) {
   TempDir dir;
   const std::string db = dir.file("m.db");
-  testing::write_sample_db(db);
+  fixture::write_sample_db(db);
   const fs::path out = dir.file("report");
   const std::string report = "report --db '" + db + "' --out '" + out.string() + "'";
   auto first = run_kickscope(report);

@@ -167,7 +167,7 @@ TEST_F(report_test, attack_starts_offside_lines_and_heatmap) {
   EXPECT_TRUE(near_color(heat, v.to_px({0.1, 2.4}), kGrassBgr));
 }
 
-std::string read_bytes(const fs::path& p) {
+std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
@@ -181,14 +181,14 @@ TEST_F(report_test, same_database_same_bytes) {
   ASSERT_EQ(a.images.size(), b.images.size());
   for (size_t i = 0; i < a.images.size(); ++i) {
     EXPECT_EQ(fs::path(a.images[i]).filename(), fs::path(b.images[i]).filename());
-    EXPECT_EQ(read_bytes(a.images[i]), read_bytes(b.images[i])) << a.images[i];
+    EXPECT_EQ(read_text(a.images[i]), read_text(b.images[i])) << a.images[i];
   }
-  EXPECT_EQ(read_bytes(a.index_html), read_bytes(b.index_html));
+  EXPECT_EQ(read_text(a.index_html), read_text(b.index_html));
 }
 
 TEST_F(report_test, index_lists_every_image_and_the_missing_velocity_figures) {
   const ReportFiles f = write("out");
-  const std::string html = read_bytes(f.index_html);
+  const std::string html = read_text(f.index_html);
   for (const auto& img : f.images) {
     EXPECT_NE(html.find("<img src=\"" + fs::path(img).filename().string() + "\""), std::string::npos) << img;
   }
@@ -238,7 +238,7 @@ TEST_F(report_test, velocity_metrics_from_the_velocity_analysis) {
   const ReportFiles f = write("out");
   ASSERT_EQ(f.images.size(), 9u);
   EXPECT_EQ(fs::path(f.images.back()).filename(), "match1_velocity_tracking.png");
-  const std::string html = read_bytes(f.index_html);
+  const std::string html = read_text(f.index_html);
   EXPECT_NE(html.find("<td class=\"n\">0.120</td><td class=\"n\">0.400</td><td class=\"n\">40</td>"),
             std::string::npos);
   ASSERT_EQ(f.notes.size(), 1u);  // metrics, but still no time series
@@ -260,7 +260,7 @@ TEST_F(report_test, every_match_or_one) {
   const ReportFiles all = write("all");
   ASSERT_EQ(all.images.size(), 16u);
   EXPECT_EQ(fs::path(all.images[8]).filename(), "match2_shot_map.png");
-  const std::string html = read_bytes(all.index_html);
+  const std::string html = read_text(all.index_html);
   EXPECT_NE(html.find("<a href=\"#match2\">Match 2: Gamma 0:1 Beta</a>"), std::string::npos);
   auto one = write_report({db_, 2, (dir_ / "one").string()});
   ASSERT_TRUE(one.ok()) << one.error().message;
@@ -317,7 +317,7 @@ TEST_F(report_test, absent_event_tables_leave_empty_figures_and_a_note) {
   ASSERT_EQ(f.images.size(), 8u);
   ASSERT_EQ(f.notes.size(), 2u);
   EXPECT_EQ(f.notes[0], "Match 1: the database has no table offside_samples");
-  const std::string html = read_bytes(f.index_html);
+  const std::string html = read_text(f.index_html);
   EXPECT_NE(html.find(f.notes[0]), std::string::npos);
 }
 
