@@ -5,6 +5,7 @@
 # Usage: scripts/test_times.sh [NORMAL_JUNIT [SANITIZED_JUNIT]]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+export LC_ALL=C
 normal="${1:-build/ctest-junit.xml}"
 sanitized="${2:-build-asan/ctest-junit.xml}"
 
