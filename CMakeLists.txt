@@ -1,5 +1,11 @@
 # kickscope: offline analysis of robot-soccer match logs, with a simulator and the robot firmware it checks.
 cmake_minimum_required(VERSION 3.25)
+# The default build type's debug information is line tables only (-g1): backtraces, perf and sanitizer reports
+# name functions, files and lines; a debugger sees no local variables (-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g
+# -DNDEBUG" gives full information). The code is the same either way (debug information never changes it); the
+# compile takes about a fifth less time.
+set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "C flags of the RelWithDebInfo build")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "C++ flags of the RelWithDebInfo build")
 project(kickscope VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
