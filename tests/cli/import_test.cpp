@@ -30,6 +30,22 @@ std::vector<uint8_t> simulated_log(const std::string& path, const std::string& s
   return r.exit_code == 0 ? read_bytes(path) : std::vector<uint8_t>{};
 }
 
+/// A short simulated Division B match in `dir`/m.log and its import into m.db: the reference that the tests of
+/// an edited copy compare with. `bytes` is empty after a failure (the failure is reported).
+struct ImportedLog {
+  std::vector<uint8_t> bytes;
+  testing::RunResult good;
+};
+ImportedLog simulated_and_imported(TempDir& dir) {
+  ImportedLog r;
+  r.bytes = simulated_log(dir.file("m.log"), "--division B --players 4 --seed 3 --duration 20");
+  if (r.bytes.empty()) return r;
+  r.good = run_kickscope("import '" + dir.file("m.log") + "' --db '" + dir.file("m.db") + "'");
+  EXPECT_EQ(r.good.exit_code, 0) << r.good.err;
+  if (r.good.exit_code != 0) r.bytes.clear();
+  return r;
+}
+
 std::string sha256sum(const std::string& path) {
   std::unique_ptr<FILE, int (*)(FILE*)> p(::popen(("sha256sum '" + path + "'").c_str(), "r"), ::pclose);
   char hex[65] = {};
@@ -242,11 +258,8 @@ TEST(import_cli_test, a_camera_frame_with_a_value_that_is_not_a_number_is_skippe
   // One NaN time or position used to reach the estimates, and the import failed at storing a NaN
   // ("NOT NULL constraint failed: tracked_samples.x_m", exit 4, nothing stored).
   TempDir dir;
-  const std::vector<uint8_t> bytes =
-      simulated_log(dir.file("m.log"), "--division B --players 4 --seed 3 --duration 20");
+  const auto [bytes, good] = simulated_and_imported(dir);
   ASSERT_FALSE(bytes.empty());
-  auto good = run_kickscope("import '" + dir.file("m.log") + "' --db '" + dir.file("m.db") + "'");
-  ASSERT_EQ(good.exit_code, 0) << good.err;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const auto edits = {std::function<void(DetectionFrame&)>([nan](DetectionFrame& d) { d.t_capture_s = nan; }),
                       std::function<void(DetectionFrame&)>([nan](DetectionFrame& d) {
@@ -268,11 +281,8 @@ TEST(import_cli_test, a_referee_packet_with_a_float_that_is_not_a_number_is_skip
   // The 200th referee packet repeated right after itself with a NaN ball placement position or game event
   // location: that copy is rejected with the field's name, as a camera packet's NaN is, and the rest is kept.
   TempDir dir;
-  const std::vector<uint8_t> bytes =
-      simulated_log(dir.file("m.log"), "--division B --players 4 --seed 3 --duration 20");
+  const auto [bytes, good] = simulated_and_imported(dir);
   ASSERT_FALSE(bytes.empty());
-  auto good = run_kickscope("import '" + dir.file("m.log") + "' --db '" + dir.file("m.db") + "'");
-  ASSERT_EQ(good.exit_code, 0) << good.err;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<std::pair<std::function<void(RefereeMessage&)>, std::string>> edits = {
       {[nan](RefereeMessage& r) { r.designated_position_m = Vec2(nan, 0.5); },
