@@ -62,7 +62,7 @@ set(KICKSCOPE_TEST_EXES)
 # Test programs are glue around the libraries they test, which keep the build type's flags: the tests' own files
 # are compiled with less optimisation and line tables only (enough for a backtrace), which takes about a third of
 # the time of -O2 -g (measured on the unity batch of tests/importers: 34 s at -O2 -g, 22 s at -O1 -g1). Under the
-# sanitizers they are compiled at -O0 (the libraries at -O1): 47 s -> 15 s for that batch with clang.
+# sanitizers they are compiled at -O0 (the libraries at -O1): 47 s -> 15 s for that batch (measured with clang).
 if(KICKSCOPE_SANITIZE)
   set(kickscope_default_test_flags -O0 -g1)
 else()
