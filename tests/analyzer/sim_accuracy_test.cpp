@@ -181,10 +181,10 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   // ranges over 0.92-0.98 from one set of matches to the next (docs/analysis.md); KICKSCOPE_SIM_SEEDS="1 2 3"
   // checks others.
   std::vector<uint64_t> seeds{11, 12, 13, 14, 21, 22, 23, 24, 31, 32, 33, 34, 41, 42, 43, 44};
-  // Under the sanitizers (a match takes about 5 times as long: 10.9 s against 2 s) one match runs: it goes through every stage of
-  // simulation and analysis, which is what that pass checks for memory errors and undefined behaviour; the F1
-  // figures of one match vary too much for the thresholds below, which the normal build checks on all sixteen.
-  // The match has a goal, so the goal checks still apply.
+  // Under the sanitizers a match takes about 5 times as long (10.9 s against 2 s), so one match runs: it goes
+  // through every stage of simulation and analysis, which is what that pass checks for memory errors and
+  // undefined behaviour; the F1 figures of one match vary too much for the thresholds below, which the normal
+  // build checks on all sixteen. The match has a goal, so the goal checks still apply.
   if (kickscope::testing::kSanitized) seeds = {12};
   if (const char* env = std::getenv("KICKSCOPE_SIM_SEEDS")) {
     seeds.clear();
