@@ -55,7 +55,7 @@ std::string gzip_log(double duration_s) {
 }
 
 /// What `kickscope import` does for one log: hash, read, decode, analyse, store (tracked samples streamed
-/// into the open transaction, as cli/cmd_import.cpp does).
+/// into the open transaction, as pipeline/src/import.cpp does).
 std::string g_long;  // the full-length log
 
 void BM_zcat(benchmark::State& state) {

@@ -34,7 +34,7 @@ int cmd_analyze(const Args& args) {
     std::fprintf(stderr, "%s\n", summary.error().message.c_str());
     return database_failure(db_path, kExitUsage);
   }
-  // Referee-level statistics per match (issue 12), after the event tables.
+  // Referee-level statistics per match, after the event tables.
   if (json) {
     auto j = nlohmann::ordered_json::parse(analysis::to_json(*summary));
     auto& referee = j["referee"] = nlohmann::ordered_json::object();
@@ -49,15 +49,12 @@ int cmd_analyze(const Args& args) {
     std::fputs((j.dump() + "\n").c_str(), stdout);
     return kExitOk;
   }
-  std::fputs(analysis::to_text(*summary).c_str(), stdout);
-  for (const auto& m : summary->matches) {
-    auto r = analysis::format_referee_stats(*db, m.id);
-    if (!r) {
-      std::fprintf(stderr, "%s\n", r.error().message.c_str());
-      return database_failure(db_path, kExitFailure);
-    }
-    std::printf("\nMatch %lld: %s", static_cast<long long>(m.id), r->c_str());
+  auto text = analysis::summary_text(*db, *summary);
+  if (!text) {
+    std::fprintf(stderr, "%s\n", text.error().message.c_str());
+    return database_failure(db_path, kExitFailure);
   }
+  std::fputs(text->c_str(), stdout);
   return kExitOk;
 }
 

@@ -1,13 +1,23 @@
 // `kickscope demo`: the main job on the embedded default: simulate a short match, read the log back, import
 // and analyse it into a match database, and leave everything in out/demo/.
+#include <malloc.h>
+
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "commands.h"
+#include "kickscope/analyzer/match_db.h"
+#include "kickscope/analyzer/summary.h"
 #include "kickscope/importers/log_summary.h"
+#include "kickscope/pipeline/import.h"
+#include "kickscope/reports/progress.h"
+#include "kickscope/reports/report.h"
 #include "kickscope/sim/match.h"
 #include "options.h"
 
@@ -51,20 +61,50 @@ int cmd_demo(const Args& args) {
   std::ofstream(out_dir + "/info.json") << ssl_log::to_json(*summary) << "\n";
   std::fputs(text.c_str(), stdout);
 
-  // 3. Import and analyse into the match database.
-  const std::string db = out_dir + "/demo.db";
+  // 3. Import and analyse into the match database (the heap as `kickscope import` sets it, see cmd_import.cpp).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  const std::string db_path = out_dir + "/demo.db";
   std::printf("\n== import and analyse\n");
   std::fflush(stdout);
-  if (const int rc = cmd_import({log_path, "--db", db}); rc != kExitOk) return rc;
-  std::fflush(stdout);
-  if (const int rc = cmd_analyze({"--db", db}); rc != kExitOk) return rc;
+  {
+    auto db = analysis::MatchDatabase::open(db_path);
+    if (!db) {
+      std::fprintf(stderr, "%s\n", db.error().message.c_str());
+      return database_failure(db_path, kExitFailure);
+    }
+    const std::vector<std::string> logs{log_path};
+    auto imported = pipeline::import_logs(*db, logs, pipeline::ImportOptions{}, printed_import_progress());
+    if (!imported) {
+      std::fprintf(stderr, "%s\n", imported.error().message.c_str());
+      return database_failure(db_path, kExitFailure);
+    }
+    if (const int rc = import_exit_code(*imported); rc != kExitOk) return rc;
+    auto tables = analysis::summarize(*db, std::nullopt);
+    auto printed = tables ? analysis::summary_text(*db, *tables) : Result<std::string>(tables.error());
+    if (!printed) {
+      std::fprintf(stderr, "%s\n", printed.error().message.c_str());
+      return database_failure(db_path, kExitFailure);
+    }
+    std::fputs(printed->c_str(), stdout);
+  }
 
   // 4. The report.
   std::printf("\n== report\n");
   std::fflush(stdout);
-  if (const int rc = cmd_report({"--db", db, "--out", out_dir}); rc != kExitOk) return rc;
+  reports::ReportOptions report;
+  report.db_path = db_path;
+  report.out_dir = out_dir;
+  reports::ProgressBar bar("report");
+  auto files = reports::write_report(report, [&](size_t done, size_t total) { bar.update(done, total); });
+  bar.finish();
+  if (!files) {
+    std::fprintf(stderr, "%s\n", files.error().message.c_str());
+    return database_failure(db_path, kExitUnreadable);
+  }
+  for (const auto& note : files->notes) std::printf("note: %s\n", note.c_str());
+  std::printf("%s\n", files->index_html.c_str());
   std::printf("\nwrote %s (log), %s (truth), %s (match database), %s/info.txt\nreport: %s/index.html\n",
-              log_path.c_str(), sim->truth_path.c_str(), db.c_str(), out_dir.c_str(), out_dir.c_str());
+              log_path.c_str(), sim->truth_path.c_str(), db_path.c_str(), out_dir.c_str(), out_dir.c_str());
   return kExitOk;
 }
 

@@ -4,11 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "kickscope/analyzer/config.h"
-#include "kickscope/analyzer/events.h"
 #include "kickscope/analyzer/match_db.h"
-#include "kickscope/analyzer/referee_stats.h"
-#include "velocity_import.h"
+#include "kickscope/pipeline/import.h"
 
 namespace kickscope::cli {
 
@@ -23,21 +20,11 @@ enum ExitCode : int {
 
 using Args = std::vector<std::string>;
 
-/// What one pass over a log gathers besides the match events.
-struct LogExtras {
-  analysis::RefereeStatsBuilder referee;
-  VelocityCollector velocity;
-};
-
-class SampleSpool;
-
-/// Reads one log and feeds every record to the analysis (see cmd_import.cpp). With `file_digest`, a plain log's
-/// bytes are fed to it as they are read (from byte 0; fewer than the file's if the read stopped early). With
-/// `spool` (and no writer), the tracked and offside samples go there instead of into the result.
-Result<analysis::MatchResult> analyze_log(const std::string& path, const analysis::AnalysisConfig& config,
-                                          std::vector<std::string>& problems, analysis::MatchWriter* writer,
-                                          LogExtras* extras, analysis::Sha256* file_digest = nullptr,
-                                          SampleSpool* spool = nullptr);
+/// The exit code of an import: the worst of its logs (kExitInputProblems for records skipped, kExitUnreadable
+/// for a log not stored).
+int import_exit_code(const std::vector<pipeline::ImportedLog>& logs);
+/// The import's problems to stderr and a line per stored match to stdout, as `kickscope import` prints them.
+pipeline::ImportProgress printed_import_progress();
 
 /// The subcommands, one per cmd_<name>.cpp; main.cpp's table lists them with their summaries.
 int cmd_analyze(const Args& args);

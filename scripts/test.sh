@@ -57,7 +57,7 @@ if [ "${KICKSCOPE_SANITIZERS:-1}" != 0 ]; then
   flags="-O1 -g1 -DNDEBUG"
   kickscope_configure "$asan_dir" -DKICKSCOPE_SANITIZE=address,undefined -DKICKSCOPE_BUILD_TESTS=ON \
     "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$flags" "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$flags"
-  areas=(core control wire firmware importers refstats analyzer velocity cli)
+  areas=(core control wire firmware importers refstats analyzer pipeline velocity cli)
   targets=(kickscope)
   for a in "${areas[@]}"; do targets+=("kickscope_test_$a"); done
   for f in tests/fuzz/fuzz_*.cpp; do n="$(basename "$f" .cpp)"; targets+=("kickscope_fuzz_replay_${n#fuzz_}"); done

@@ -7,6 +7,8 @@
 #include <sqlite3.h>
 #include <nlohmann/json.hpp>
 
+#include "kickscope/analyzer/referee_stats_db.h"
+
 namespace kickscope::analysis {
 
 namespace {
@@ -186,6 +188,16 @@ std::string to_json(const MatchSummary& s) {
     j["offside"].push_back(o);
   }
   return j.dump(2) + "\n";
+}
+
+Result<std::string> summary_text(MatchDatabase& db, const MatchSummary& summary) {
+  std::string text = to_text(summary);
+  for (const auto& m : summary.matches) {
+    auto r = format_referee_stats(db, m.id);
+    if (!r) return r.error();
+    text += "\nMatch " + std::to_string(m.id) + ": " + *r;
+  }
+  return text;
 }
 
 }  // namespace kickscope::analysis

@@ -13,9 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "kickscope/analyzer/match_analyzer.h"
-#include "kickscope/importers/ssl_log.h"
-#include "kickscope/importers/ssl_messages.h"
+#include "kickscope/analyzer/events.h"
+#include "kickscope/pipeline/import.h"
 #include "kickscope/sim/match.h"
 #include "support/sanitized.h"
 
@@ -33,27 +32,12 @@ Vec2 xy(const Json& j) {
   return Vec2(j.at(0).get<double>(), j.at(1).get<double>());
 }
 
-/// The log through the analyzer (the same glue as `kickscope import`).
+/// The log through the analysis exactly as `kickscope import` reads it (the pipeline's own function).
 MatchResult analyze(const std::string& path) {
-  auto reader = ssl_log::LogReader::open(path);
-  EXPECT_TRUE(reader.ok());
-  ssl_log::MessageDecoder decoder;
-  MatchAnalyzer analyzer(AnalysisConfig{});
-  ssl_log::Record rec;
-  VisionPacket vision;
-  RefereeMessage referee;
-  TrackedFrame tracked;
-  while (reader->next(rec)) {
-    if (rec.type == ssl_log::kVision2014 && decoder.decode_vision(rec.payload, false, vision).ok()) {
-      if (vision.geometry) analyzer.add_geometry(*vision.geometry);
-      if (vision.detection) analyzer.add_detection(*vision.detection);
-    } else if (rec.type == ssl_log::kRefbox2013 && decoder.decode_referee(rec.payload, referee).ok()) {
-      analyzer.add_referee(referee);
-    } else if (rec.type == ssl_log::kTracker2020 && decoder.decode_tracker(rec.payload, tracked).ok()) {
-      analyzer.add_tracked(tracked);
-    }
-  }
-  return analyzer.finish();
+  pipeline::LogAnalysis a = pipeline::analyze_log(path, AnalysisConfig{});
+  EXPECT_TRUE(a.result.ok()) << (a.result.ok() ? "" : a.result.error().message);
+  EXPECT_TRUE(a.problems.empty()) << a.problems.front();
+  return a.result.ok() ? std::move(a.result).value() : MatchResult{};
 }
 
 struct Figures {

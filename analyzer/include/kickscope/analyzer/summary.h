@@ -51,5 +51,7 @@ struct MatchSummary {
 Result<MatchSummary> summarize(MatchDatabase& db, std::optional<int64_t> match_id);
 std::string to_text(const MatchSummary& summary);
 std::string to_json(const MatchSummary& summary);
+/// What `kickscope analyze` prints: the summary tables (to_text), then each match's referee statistics.
+Result<std::string> summary_text(MatchDatabase& db, const MatchSummary& summary);
 
 }  // namespace kickscope::analysis

@@ -1,5 +1,5 @@
-// Velocity tracking during import (see velocity_import.h).
-#include "velocity_import.h"
+// Velocity tracking during import (see velocity_collector.h).
+#include "velocity_collector.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +18,7 @@
 
 #include "kickscope/analyzer/velocity_db.h"
 
-namespace kickscope::cli {
+namespace kickscope::pipeline {
 
 namespace {
 
@@ -415,4 +415,4 @@ Result<VelocityCollector::Stored> VelocityCollector::store(analysis::MatchDataba
   return stored;
 }
 
-}  // namespace kickscope::cli
+}  // namespace kickscope::pipeline

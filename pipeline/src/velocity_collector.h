@@ -19,7 +19,7 @@
 #include "kickscope/core/telemetry.h"
 #include "kickscope/core/world.h"
 
-namespace kickscope::cli {
+namespace kickscope::pipeline {
 
 /// Collects, in log order, the telemetry samples and vision poses of every robot. They wait in one temporary file,
 /// in chunks of kChunkRecords per robot and series (about 2 MB of memory for 11 v 11, whatever the length of the
@@ -105,4 +105,4 @@ class VelocityCollector {
   bool has_telemetry_ = false;
 };
 
-}  // namespace kickscope::cli
+}  // namespace kickscope::pipeline

@@ -10,7 +10,7 @@
 #include "support/sql_rows.h"
 #include "support/temp_dir.h"
 
-namespace kickscope::analysis {
+namespace kickscope::pipeline {
 namespace {
 
 /// Every row of `sql` on the database at `path` (see testing::sql_rows).
@@ -55,4 +55,4 @@ TEST(parallel_import, stores_the_samples_of_a_sequential_import_row_for_row) {
 }
 
 }  // namespace
-}  // namespace kickscope::analysis
+}  // namespace kickscope::pipeline
