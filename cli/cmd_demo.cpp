@@ -72,7 +72,7 @@ int cmd_demo(const Args& args) {
       std::fprintf(stderr, "%s\n", db.error().message.c_str());
       return database_failure(db_path, kExitFailure);
     }
-    const std::vector<std::string> logs{log_path};
+    const std::vector<pipeline::ImportSource> logs{{log_path, std::nullopt}};
     auto imported = pipeline::import_logs(*db, logs, pipeline::ImportOptions{}, printed_import_progress());
     if (!imported) {
       std::fprintf(stderr, "%s\n", imported.error().message.c_str());

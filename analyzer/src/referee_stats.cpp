@@ -226,6 +226,14 @@ void RefereeStatsBuilder::add(const RefereeMessage& m) {
   // do not cut phases. A stage change without a new command also starts a phase, so that time is attributed to
   // the right stage. The phase starts at the command's own timestamp when it is plausible (not in the future, not
   // before the previous phase), clamped to the first packet for a log that starts mid-phase.
+  if (after_gap_ && have_phase_) {
+    // The phase before the gap was closed at its start; this packet opens the next one.
+    after_gap_ = false;
+    const bool changed = m.command_counter != counter_;
+    counter_ = m.command_counter;
+    have_phase_ = false;
+    on_new_command(m, t, changed && !is_goal_command(m.command));
+  }
   const bool new_counter = !have_phase_ || m.command_counter != counter_;
   const bool new_stage = have_phase_ && m.stage != s_.phases.back().stage;
   counter_ = m.command_counter;
@@ -277,13 +285,20 @@ void RefereeStatsBuilder::add(const RefereeMessage& m) {
   }
 }
 
+void RefereeStatsBuilder::gap(double from_t_s, double to_t_s) {
+  if (!have_phase_ || to_t_s <= from_t_s) return;
+  close_phase(from_t_s);
+  gaps_s_ += to_t_s - std::max(from_t_s, last_packet_t_s_);
+  after_gap_ = true;
+}
+
 RefereeStats RefereeStatsBuilder::finish() const {
   RefereeStats s = s_;
   if (!s.phases.empty()) {
     GamePhase& last = s.phases.back();
     last.duration_s = std::max(0.0, last_packet_t_s_ - last.start_t_s);
   }
-  s.duration_s = s.start_t_s && s.end_t_s ? *s.end_t_s - *s.start_t_s : 0.0;
+  s.duration_s = s.start_t_s && s.end_t_s ? *s.end_t_s - *s.start_t_s - gaps_s_ : 0.0;
   s.yellow.conceded_goals = s.blue.goals;
   s.blue.conceded_goals = s.yellow.goals;
   for (const GamePhase& p : s.phases) {

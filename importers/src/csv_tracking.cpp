@@ -2,6 +2,8 @@
 // merging of ball and robot rows into detection frames.
 #include "kickscope/importers/csv_tracking.h"
 
+#include "kickscope/importers/csv_stream.h"
+
 #include <csv.h>
 
 #include <algorithm>
@@ -19,12 +21,6 @@ namespace {
 
 /// Fields longer than this are refused (a CSV line of 100 MB must not be buffered whole, nor echoed in errors).
 constexpr size_t kMaxFieldBytes = size_t{1} << 20;
-
-/// A value as shown in an error message: at most 40 characters, with the full length when cut.
-std::string shown(const std::string& v) {
-  if (v.size() <= 40) return v;
-  return v.substr(0, 40) + "... (" + std::to_string(v.size()) + " bytes)";
-}
 
 /// All rows of a CSV file as strings; the first row is the header. Row r is line r + 1 (no embedded newlines).
 struct Table {
@@ -110,16 +106,6 @@ Result<Index> index_columns(const std::string& path, const std::vector<std::stri
   return ix;
 }
 
-std::optional<double> to_double(const std::string& s) {
-  double v = 0.0;
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  while (b < e && *b == ' ') ++b;
-  const auto r = std::from_chars(b, e, v);
-  if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
 /// One parsed row, before grouping.
 struct Row {
   double t_s;
@@ -144,7 +130,7 @@ Status read_rows(const std::string& path, const CsvColumns& cols, bool robots, c
       return Error{where + "expected " + std::to_string(width) + " fields, found " + std::to_string(row.size())};
     }
     auto number = [&](int col, const std::string& name) -> Result<double> {
-      auto v = to_double(row[static_cast<size_t>(col)]);
+      auto v = parse_number(row[static_cast<size_t>(col)]);
       if (!v)
         return Error{where + "column '" + name + "': not a number: '" + shown(row[static_cast<size_t>(col)]) + "'"};
       return *v;

@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <future>
 #include <memory>
 #include <optional>
@@ -15,6 +17,7 @@
 #include <vector>
 
 #include "kickscope/analyzer/referee_stats_db.h"
+#include "kickscope/analyzer/robot_commands_db.h"
 #include "kickscope/importers/ssl_log.h"
 #include "log_analysis.h"
 
@@ -22,14 +25,40 @@ namespace kickscope::pipeline {
 
 namespace {
 
-/// Analyses one log without a database (its samples wait in a spool): the work of one thread of a parallel import.
-std::unique_ptr<ImportJob> analyse_job(const std::string& path, const analysis::AnalysisConfig& config) {
-  auto job = std::make_unique<ImportJob>();
-  job->path = path;
-  job->extras = std::make_unique<LogExtras>();
+/// SHA-256 of the files' bytes one after the other (a dataset's identity).
+Result<std::string> sha256_files(const std::vector<std::string>& files) {
+  analysis::Sha256 digest;
+  std::vector<uint8_t> buffer(size_t{1} << 16);
+  for (const auto& f : files) {
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(f.c_str(), "rb"), &std::fclose);
+    if (!in) return Error{f + ": cannot open the file"};
+    size_t n = 0;
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), in.get())) > 0) digest.update({buffer.data(), n});
+    if (std::ferror(in.get())) return Error{f + ": read error"};
+  }
+  return digest.hex();
+}
+
+ImportJob job_of(const ImportSource& source) {
+  ImportJob job;
+  job.path = source.path;
+  job.dataset = source.dataset;
+  job.extras = std::make_unique<LogExtras>();
+  return job;
+}
+
+/// Analyses one log or dataset without a database (its samples wait in a spool): the work of one thread of a
+/// parallel import.
+std::unique_ptr<ImportJob> analyse_job(const ImportSource& source, const analysis::AnalysisConfig& config) {
+  auto job = std::make_unique<ImportJob>(job_of(source));
   job->samples = std::make_unique<SampleSpool>();
-  analyze(*job, config, job->samples.get());
-  if (job->result) job->digest = analysis::sha256_file(path);
+  if (job->dataset) {
+    analyze_dataset(*job, config, job->samples.get());
+    if (job->result) job->digest = sha256_files(job->dataset_files);
+  } else {
+    analyze(*job, config, job->samples.get());
+    if (job->result) job->digest = analysis::sha256_file(job->path);
+  }
   return job;
 }
 
@@ -40,6 +69,12 @@ Status store_extras(analysis::MatchDatabase& db, int64_t match_id, ImportJob& jo
     return Error{f + ": referee statistics: " + s.error().message};
   }
   if (auto s = analysis::prune_referee_stats(db); !s) return Error{f + ": referee statistics: " + s.error().message};
+  if (job.dataset) {
+    Status st = job.commands.replay([&](const std::function<bool(RobotCommand&)>& next) {
+      return analysis::store_robot_commands(db, match_id, next);
+    });
+    if (!st) return Error{f + ": robot commands: " + st.error().message};
+  }
   auto v = job.extras->velocity.store(db, match_id);
   if (!v) return Error{f + ": velocity tracking: " + v.error().message};
   for (const auto& note : v->notes) {
@@ -61,23 +96,26 @@ Result<ImportedLog> store_job(analysis::MatchDatabase& db, ImportJob& job, const
   // Streaming, the file's digest is computed on another thread while the log is analysed: for a plain log by
   // the thread that reads it for the decoder (log_analysis.cpp), for a compressed one by a thread of its own.
   analysis::Sha256 plain_digest;
-  const bool plain = config != nullptr && !ssl_log::is_gzip_file(f);
+  const bool plain = config != nullptr && !job.dataset && !ssl_log::is_gzip_file(f);
   std::future<Result<std::string>> digest;
   // The compressed log's digest thread runs at a lower priority: on a machine with fewer cores than busy
   // threads the inflater, the analysis and the database writer go first, and the digest fills the gaps (it is
   // done long before them anyway).
-  if (config != nullptr && !plain) {
+  if (config != nullptr && !plain && !job.dataset) {
     digest = std::async(std::launch::async, [&f] {
       ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);  // Linux: this thread only
       return analysis::sha256_file(f);
     });
   }
   const bool analysed = config == nullptr;
-  const analysis::MatchSource source{std::filesystem::path(f).filename().string(),
-                                     analysed && job.digest ? *job.digest : std::string(), KICKSCOPE_VERSION};
+  const std::string name = job.dataset ? job.dataset->name : std::filesystem::path(f).filename().string();
+  const analysis::MatchSource source{name, analysed && job.digest ? *job.digest : std::string(), KICKSCOPE_VERSION};
   auto writer = db.begin_match(source);
   if (!writer) return writer.error();
-  if (!analysed) {
+  if (!analysed && job.dataset) {
+    analyze_dataset(job, *config, &*writer);
+    if (job.result) job.digest = sha256_files(job.dataset_files);
+  } else if (!analysed) {
     analyze(job, *config, &*writer, plain ? &plain_digest : nullptr);
     // The reader read the file to its end, or stopped early (a corrupt record): then the rest is read here.
     job.digest = plain ? analysis::sha256_file_rest(f, plain_digest) : digest.get();
@@ -114,16 +152,26 @@ LogAnalysis analyze_log(const std::string& path, const analysis::AnalysisConfig&
   return LogAnalysis{std::move(job.result), std::move(job.problems)};
 }
 
-Result<std::vector<ImportedLog>> import_logs(analysis::MatchDatabase& db, std::span<const std::string> paths,
+Result<ImportSource> source_of(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(path, ec)) return ImportSource{path, std::nullopt};
+  auto spec = csv::detect_preset(path);
+  if (!spec) {
+    return Error{path +
+                 ": a folder of no known dataset layout (RobôCIn: kickEvent*_raw_ball.csv, ...); describe it "
+                 "in a dataset file (--dataset FILE, see docs/datasets.md)"};
+  }
+  return ImportSource{path, std::move(spec)};
+}
+
+Result<std::vector<ImportedLog>> import_logs(analysis::MatchDatabase& db, std::span<const ImportSource> paths,
                                              const ImportOptions& options, const ImportProgress& progress) {
   std::vector<ImportedLog> logs;
   const size_t jobs = static_cast<size_t>(std::max(1, options.jobs));
   if (jobs == 1 || paths.size() == 1) {
     // Streaming: tracked samples go to the database as they are taken (memory independent of the log length).
     for (const auto& f : paths) {
-      ImportJob job;
-      job.path = f;
-      job.extras = std::make_unique<LogExtras>();
+      ImportJob job = job_of(f);
       auto log = store_job(db, job, &options.config, progress);
       if (!log) return log.error();
       logs.push_back(std::move(*log));

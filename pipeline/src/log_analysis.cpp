@@ -27,25 +27,6 @@ std::string seconds_text(double s) {
   return text;
 }
 
-/// Connects the analyzer's sample sinks to `target`; a database error is kept in `error` (the first one).
-void connect_samples(analysis::MatchAnalyzer& analyzer, SampleTarget target, std::optional<Error>& error) {
-  if (auto* writer = std::get_if<analysis::MatchWriter*>(&target)) {
-    analysis::MatchWriter* w = *writer;
-    analyzer.set_tracked_sink([w, &error](const analysis::TrackedSample& s) {
-      if (error) return;
-      if (Status st = w->add_tracked(s); !st) error = st.error();
-    });
-    analyzer.set_offside_sink([w, &error](const analysis::OffsideSample& o) {
-      if (error) return;
-      if (Status st = w->add_offside(o); !st) error = st.error();
-    });
-  } else if (auto* spool = std::get_if<SampleSpool*>(&target)) {
-    SampleSpool* sp = *spool;
-    analyzer.set_tracked_sink([sp](const analysis::TrackedSample& s) { sp->add(s); });
-    analyzer.set_offside_sink([sp](const analysis::OffsideSample& o) { sp->add(o); });
-  }
-}
-
 /// The clock's problems of a finished analysis: what was skipped (a clock that went back, or single frames far
 /// ahead of it, see MatchAnalyzer). The referee has a clock of its own.
 void add_clock_problems(const std::string& path, const analysis::MatchResult& result,
@@ -77,6 +58,24 @@ void add_clock_problems(const std::string& path, const analysis::MatchResult& re
 }
 
 }  // namespace
+
+void connect_samples(analysis::MatchAnalyzer& analyzer, SampleTarget target, std::optional<Error>& error) {
+  if (auto* writer = std::get_if<analysis::MatchWriter*>(&target)) {
+    analysis::MatchWriter* w = *writer;
+    analyzer.set_tracked_sink([w, &error](const analysis::TrackedSample& s) {
+      if (error) return;
+      if (Status st = w->add_tracked(s); !st) error = st.error();
+    });
+    analyzer.set_offside_sink([w, &error](const analysis::OffsideSample& o) {
+      if (error) return;
+      if (Status st = w->add_offside(o); !st) error = st.error();
+    });
+  } else if (auto* spool = std::get_if<SampleSpool*>(&target)) {
+    SampleSpool* sp = *spool;
+    analyzer.set_tracked_sink([sp](const analysis::TrackedSample& s) { sp->add(s); });
+    analyzer.set_offside_sink([sp](const analysis::OffsideSample& o) { sp->add(o); });
+  }
+}
 
 void analyze(ImportJob& job, const analysis::AnalysisConfig& config, SampleTarget samples,
              analysis::Sha256* file_digest) {

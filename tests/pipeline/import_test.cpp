@@ -55,7 +55,7 @@ TEST(import_logs, stores_what_analyze_log_finds) {
     stored.push_back(counts(r));
   };
   progress.problem = [](const std::string& m) { ADD_FAILURE() << m; };
-  const std::vector<std::string> paths{log};
+  const std::vector<ImportSource> paths{{log, std::nullopt}};
   auto logs = import_logs(*db, paths, ImportOptions{}, progress);
   ASSERT_TRUE(logs.ok()) << logs.error().message;
   ASSERT_EQ(logs->size(), 1u);
@@ -70,7 +70,7 @@ TEST(import_logs, reports_an_unreadable_log_by_name_and_stores_the_others_in_ord
   const std::string a = dir.file("a.log"), b = dir.file("b.log"), missing = dir.file("missing.log");
   simulate(a, 42);
   simulate(b, 43);
-  const std::vector<std::string> paths{a, missing, b};
+  const std::vector<ImportSource> paths{{a, std::nullopt}, {missing, std::nullopt}, {b, std::nullopt}};
   for (int jobs : {1, 2, 3}) {
     SCOPED_TRACE("jobs " + std::to_string(jobs));
     auto db = analysis::MatchDatabase::open(dir.file("j" + std::to_string(jobs) + ".db"));

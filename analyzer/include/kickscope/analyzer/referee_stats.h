@@ -89,7 +89,7 @@ struct RefereeStats {
   uint64_t repeated_packets = 0;  ///< packets that repeat the current command (no new phase)
   std::optional<double> start_t_s;
   std::optional<double> end_t_s;
-  double duration_s = 0.0;        ///< first to last referee packet
+  double duration_s = 0.0;        ///< first to last referee packet, gaps in the data left out
   double playing_time_s = 0.0;    ///< time in playing stages (halves, extra halves, shoot-out)
   bool starts_mid_match = false;  ///< the first stage seen is not NORMAL_FIRST_HALF_PRE
   bool extra_time = false;
@@ -113,6 +113,10 @@ CommandGroup command_group(Command command, bool robot_substitution);
 class RefereeStatsBuilder {
  public:
   void add(const RefereeMessage& message);
+  /// No data from `from_t_s` to `to_t_s` (a recording cut in windows): the current phase ends at `from_t_s`, the
+  /// next packet starts a new one (counted as a new command only if its counter changed), and the gap counts
+  /// towards no time.
+  void gap(double from_t_s, double to_t_s);
   RefereeStats finish() const;
 
  private:
@@ -122,6 +126,8 @@ class RefereeStatsBuilder {
 
   RefereeStats s_;
   bool have_phase_ = false;
+  bool after_gap_ = false;
+  double gaps_s_ = 0.0;
   uint32_t counter_ = 0;
   double last_packet_t_s_ = 0.0;
   std::optional<uint32_t> first_yellow_score_, first_blue_score_;

@@ -38,4 +38,16 @@ struct RobotTelemetry {
   bool operator==(const RobotTelemetry&) const = default;
 };
 
+/// A command sent to a robot, as a dataset records it (no telemetry from the robot): robot frame as above.
+struct RobotCommand {
+  double t_s = 0.0;
+  TeamColor team = TeamColor::kUnknown;
+  uint32_t robot_id = 0;
+  Vec3 vel_local = Vec3::Zero();  ///< vx, vy (m/s), omega (rad/s)
+  double kick_speed_mps = 0.0;    ///< 0: no kick asked for
+  bool chip = false;
+  bool dribbler = false;
+  bool operator==(const RobotCommand&) const = default;
+};
+
 }  // namespace kickscope

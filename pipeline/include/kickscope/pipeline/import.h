@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "kickscope/analyzer/events.h"
 #include "kickscope/analyzer/match_db.h"
 #include "kickscope/core/result.h"
+#include "kickscope/importers/csv_dataset.h"
 
 namespace kickscope::pipeline {
 
@@ -32,6 +34,16 @@ struct LogAnalysis {
 /// Reads the log at `path` and analyses it the way import_logs() does, without a database: the tracked and
 /// offside samples stay in the result.
 LogAnalysis analyze_log(const std::string& path, const analysis::AnalysisConfig& config);
+
+/// What to import: an SSL log file, or a CSV dataset (tracking, referee and command files; see csv_dataset.h).
+struct ImportSource {
+  std::string path;  ///< the log; for a dataset its folder or dataset file (named in messages and the matches table)
+  std::optional<csv::DatasetSpec> dataset;
+};
+
+/// `path` as a source: a folder is a CSV dataset of a built-in layout (csv::detect_preset), anything else a log.
+/// An error (naming the folder) for a folder of no known layout.
+Result<ImportSource> source_of(const std::string& path);
 
 /// How the import of one log ended.
 enum class LogOutcome {
@@ -63,11 +75,11 @@ struct ImportProgress {
   std::function<void(const ImportedLog& log, const analysis::MatchResult& match)> stored;
 };
 
-/// Imports `paths` into `db`: each log becomes one match, stored in one transaction with its referee statistics
-/// and velocity tracking (commands and firmware estimates of its telemetry records against vision). Returns how
-/// each log's import ended, in input order. An error is an environment failure (the database or a temporary
-/// file could not be written): the logs stored before it stay stored, nothing of the failing one is.
-Result<std::vector<ImportedLog>> import_logs(analysis::MatchDatabase& db, std::span<const std::string> paths,
+/// Imports `sources` into `db`: each log or dataset becomes one match, stored in one transaction with its referee
+/// statistics and velocity tracking (commands and firmware estimates of its telemetry records against vision). Returns
+/// how each log's import ended, in input order. An error is an environment failure (the database or a temporary file
+/// could not be written): the logs stored before it stay stored, nothing of the failing one is.
+Result<std::vector<ImportedLog>> import_logs(analysis::MatchDatabase& db, std::span<const ImportSource> sources,
                                              const ImportOptions& options, const ImportProgress& progress = {});
 
 /// The line `kickscope import` prints for a stored match: "path: match ID: yellow 2:1 blue, N kicks, ...".
