@@ -428,17 +428,20 @@ Result<DatasetSpec> load_dataset_spec(const std::string& path) {
   }
   std::string ally, frame, division;
   if (Status s = text(j, "ally", ally, ""); !s) return s.error();
-  if (!ally.empty()) {
-    if (ally != "yellow" && ally != "blue")
-      return Error{path + ": 'ally' must be \"yellow\" or \"blue\", not \"" + ally + "\""};
+  if (!ally.empty() && ally != "auto") {
+    if (ally != "yellow" && ally != "blue") {
+      return Error{path + ": 'ally' must be \"yellow\", \"blue\" or \"auto\", not \"" + ally + "\""};
+    }
     spec.ally = ally == "yellow" ? TeamColor::kYellow : TeamColor::kBlue;
+    spec.ally_from_data = false;
   }
   if (Status s = text(j, "command_frame", frame, ""); !s) return s.error();
-  if (!frame.empty()) {
+  if (!frame.empty() && frame != "auto") {
     if (frame != "robot" && frame != "field") {
-      return Error{path + ": 'command_frame' must be \"robot\" or \"field\", not \"" + frame + "\""};
+      return Error{path + ": 'command_frame' must be \"robot\", \"field\" or \"auto\", not \"" + frame + "\""};
     }
     spec.command_frame = frame == "robot" ? CommandFrame::kRobot : CommandFrame::kField;
+    spec.frame_from_data = false;
   }
   if (Status s = text(j, "division", division, ""); !s) return s.error();
   if (!division.empty()) {

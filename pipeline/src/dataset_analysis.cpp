@@ -7,6 +7,7 @@
 
 #include "kickscope/analyzer/match_analyzer.h"
 #include "kickscope/core/field.h"
+#include "dataset_evidence.h"
 #include "log_analysis.h"
 
 namespace kickscope::pipeline {
@@ -76,7 +77,13 @@ RobotTelemetry as_telemetry(const RobotCommand& c) {
 }  // namespace
 
 void analyze_dataset(ImportJob& job, const analysis::AnalysisConfig& base, SampleTarget samples) {
-  const csv::DatasetSpec& spec = *job.dataset;
+  csv::DatasetSpec& spec = *job.dataset;
+  if (spec.ally_from_data || spec.frame_from_data) {
+    const CommandEvidence e = examine_commands(spec);
+    spec.ally = e.ally;
+    spec.command_frame = e.frame;
+    job.notes.push_back(job.path + ": " + e.text);
+  }
   auto reader = csv::DatasetReader::open(spec);
   if (!reader) {
     job.result = reader.error();

@@ -120,6 +120,9 @@ Result<ImportedLog> store_job(analysis::MatchDatabase& db, ImportJob& job, const
     // The reader read the file to its end, or stopped early (a corrupt record): then the rest is read here.
     job.digest = plain ? analysis::sha256_file_rest(f, plain_digest) : digest.get();
   }
+  if (progress.note) {
+    for (const auto& n : job.notes) progress.note(n);
+  }
   for (const auto& p : job.problems) say(p);
   ImportedLog log{f, LogOutcome::kUnreadable, 0};
   if (!job.result) {

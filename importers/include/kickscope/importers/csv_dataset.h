@@ -51,6 +51,10 @@ struct DatasetSpec {
   /// The colour of the team the referee file calls "Ally" and whose robots the commands are for.
   TeamColor ally = TeamColor::kYellow;
   CommandFrame command_frame = CommandFrame::kRobot;
+  /// Whether `ally` and `command_frame` are to be found from the data before the import (the dataset file did not
+  /// name them; see pipeline's examine_commands).
+  bool ally_from_data = true;
+  bool frame_from_data = true;
   FieldKind division = FieldKind::kSslDivisionA;
   std::string yellow_name, blue_name;  ///< empty: the colour
 };
@@ -59,7 +63,7 @@ struct DatasetSpec {
 std::optional<DatasetSpec> detect_preset(const std::string& dir);
 /// A dataset file (JSON): {"dir": ..., "files": {"ball": ..., "robots": ..., "referee": ..., "commands": ...},
 /// "columns": {...}, "length_unit_m": ..., "time_unit_s": ..., "team_labels": {"yellow": ..., "blue": ...},
-/// "ally": "yellow"|"blue", "command_frame": "robot"|"field", "division": "ssl-div-a"|"ssl-div-b",
+/// "ally": "yellow"|"blue"|"auto", "command_frame": "robot"|"field"|"auto" (auto: found from the data), "division": "ssl-div-a"|"ssl-div-b",
 /// "names": {"yellow": ..., "blue": ...}}; "dir" is relative to the file's folder (default: that folder).
 /// Errors name the file and the key.
 Result<DatasetSpec> load_dataset_spec(const std::string& path);

@@ -71,6 +71,8 @@ struct ImportProgress {
   /// Every problem of a log (skipped records, clock notes, velocity notes) and why an unreadable log was not
   /// stored, one message each.
   std::function<void(const std::string& message)> problem;
+  /// What the import decided from the data, e.g. a dataset's command frame and team, with the evidence.
+  std::function<void(const std::string& message)> note;
   /// A log stored as a match.
   std::function<void(const ImportedLog& log, const analysis::MatchResult& match)> stored;
 };
