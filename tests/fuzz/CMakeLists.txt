@@ -4,6 +4,7 @@
 set(fuzz_libs_ssl_log kickscope_importers)
 set(fuzz_libs_messages kickscope_importers)
 set(fuzz_libs_csv kickscope_importers)
+set(fuzz_libs_dataset kickscope_importers)
 set(fuzz_libs_wire kickscope_core)
 set(fuzz_libs_image kickscope_reports)
 file(GLOB fuzz_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
