@@ -36,6 +36,7 @@ int import_exit_code(const std::vector<pipeline::ImportedLog>& logs) {
 pipeline::ImportProgress printed_import_progress() {
   pipeline::ImportProgress progress;
   progress.problem = [](const std::string& message) { std::fprintf(stderr, "%s\n", message.c_str()); };
+  progress.note = [](const std::string& message) { std::printf("note: %s\n", message.c_str()); };
   progress.stored = [](const pipeline::ImportedLog& log, const analysis::MatchResult& match) {
     std::printf("%s\n", pipeline::stored_match_line(log, match).c_str());
     std::fflush(stdout);

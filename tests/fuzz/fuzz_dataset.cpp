@@ -15,16 +15,18 @@
 
 namespace {
 
-/// A folder for this process's files, made once and removed at exit.
+/// A folder for this process's files, made once and removed at exit (its name kept in a plain array: the
+/// string is destroyed before the exit handler runs).
+char g_folder[] = "/tmp/kickscope-fuzz-dataset-XXXXXX";
+
 const std::string& folder() {
   static const std::string dir = [] {
-    std::string tmpl = "/tmp/kickscope-fuzz-dataset-XXXXXX";
-    if (mkdtemp(tmpl.data()) == nullptr) std::abort();
+    if (mkdtemp(g_folder) == nullptr) std::abort();
     std::atexit([] {
       std::error_code ec;
-      std::filesystem::remove_all(folder(), ec);
+      std::filesystem::remove_all(g_folder, ec);
     });
-    return tmpl;
+    return std::string(g_folder);
   }();
   return dir;
 }
