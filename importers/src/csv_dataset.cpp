@@ -403,7 +403,8 @@ Result<DatasetSpec> load_dataset_spec(const std::string& path) {
                                                                   {"kick_front", &k.kick_front},
                                                                   {"kick_chip", &k.kick_chip},
                                                                   {"dribbler", &k.dribbler}};
-    for (const auto& [key, value] : c.items()) {
+    for (const auto& item : c.items()) {
+      const std::string key = item.key();  // (clang 14 does not capture structured bindings)
       if (std::none_of(names.begin(), names.end(), [&](const auto& n) { return key == n.first; })) {
         return Error{path + ": unknown key 'columns." + key + "'"};
       }
