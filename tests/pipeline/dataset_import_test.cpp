@@ -16,18 +16,15 @@
 namespace kickscope::pipeline {
 namespace {
 
+using kickscope::testing::sql_rows;
+
 namespace fs = std::filesystem;
 
 const fs::path kDataset = fs::path(KICKSCOPE_SHARED_DIR) / "data" / "real" / "robocin-div-a" / "robocin-vs-tigers";
 
-std::vector<std::string> rows(const std::string& db_path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << db_path;
-  auto out = kickscope::testing::sql_rows(db, sql);
-  sqlite3_close(db);
-  return out;
+long long count(const std::string& db_path, const std::string& sql) {
+  return std::stoll(sql_rows(db_path, sql).at(0));
 }
-long long count(const std::string& db_path, const std::string& sql) { return std::stoll(rows(db_path, sql).at(0)); }
 
 TEST(dataset_import, the_real_dataset_is_imported_analysed_and_reported_from_the_command_line) {
   if (!fs::exists(kDataset)) GTEST_SKIP() << "real data not available: " << kDataset;
@@ -56,7 +53,8 @@ TEST(dataset_import, the_real_dataset_is_imported_analysed_and_reported_from_the
   }
   const auto report = kickscope::testing::run_kickscope("report --db '" + db + "' --out '" + dir.file("r") + "'");
   ASSERT_EQ(report.exit_code, 0) << report.err;
-  for (const char* figure : {"index.html", "match1_shot_map.png", "match1_velocity_tracking.png", "match1_phases.png"}) {
+  for (const char* figure :
+       {"index.html", "match1_shot_map.png", "match1_velocity_tracking.png", "match1_phases.png"}) {
     EXPECT_TRUE(fs::exists(dir.file("r") + "/" + figure)) << figure;
   }
 }
@@ -89,7 +87,8 @@ TEST(dataset_import, swapping_the_colours_swaps_the_teams_of_every_event) {
   copy_windows(dir.file("as_recorded"), 30, false);
   copy_windows(dir.file("swapped"), 30, true);
   for (const char* name : {"as_recorded", "swapped"}) {
-    const auto r = kickscope::testing::run_kickscope("import '" + dir.file(name) + "' --db '" + dir.file(name) + ".db'");
+    const auto r =
+        kickscope::testing::run_kickscope("import '" + dir.file(name) + "' --db '" + dir.file(name) + ".db'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string colour = std::string(name) == "swapped" ? "blue" : "yellow";
     EXPECT_NE(r.out.find("commands for the " + colour + " robots, in the robot frame"), std::string::npos) << r.out;
@@ -100,14 +99,14 @@ TEST(dataset_import, swapping_the_colours_swaps_the_teams_of_every_event) {
     const std::string t = table == "possessions" ? "t_start_s" : table == "passes" ? "kick_idx" : "t_s";
     const std::string cols = "printf('%.6f', " + t + ")" + (table == "kicks" ? ", robot_id" : "") +
                              (table == "passes" ? ", kicker_id, outcome" : "");
-    const auto original = rows(a, "SELECT " + cols + ", " + swap_team + " FROM " + table + " ORDER BY " + t);
-    const auto swapped = rows(b, "SELECT " + cols + ", team FROM " + table + " ORDER BY " + t);
+    const auto original = sql_rows(a, "SELECT " + cols + ", " + swap_team + " FROM " + table + " ORDER BY " + t);
+    const auto swapped = sql_rows(b, "SELECT " + cols + ", team FROM " + table + " ORDER BY " + t);
     EXPECT_GT(original.size(), 3u) << table;
     EXPECT_EQ(original, swapped) << table;
   }
   const std::string metrics = "SELECT robot_id, axis, printf('%.9f|%.9f', rmse, latency_s) FROM velocity_tracking";
-  EXPECT_EQ(rows(a, metrics + " WHERE team = 'yellow' ORDER BY 1, 2"),
-            rows(b, metrics + " WHERE team = 'blue' ORDER BY 1, 2"));
+  EXPECT_EQ(sql_rows(a, metrics + " WHERE team = 'yellow' ORDER BY 1, 2"),
+            sql_rows(b, metrics + " WHERE team = 'blue' ORDER BY 1, 2"));
 }
 
 }  // namespace

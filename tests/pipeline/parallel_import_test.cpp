@@ -13,14 +13,7 @@
 namespace kickscope::pipeline {
 namespace {
 
-/// Every row of `sql` on the database at `path` (see testing::sql_rows).
-std::vector<std::string> rows(const std::string& path, const char* sql) {
-  sqlite3* db = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << path;
-  auto out = kickscope::testing::sql_rows(db, sql);
-  sqlite3_close(db);
-  return out;
-}
+using kickscope::testing::sql_rows;
 
 TEST(parallel_import, stores_the_samples_of_a_sequential_import_row_for_row) {
   kickscope::testing::TempDir dir;
@@ -45,12 +38,12 @@ TEST(parallel_import, stores_the_samples_of_a_sequential_import_row_for_row) {
       "SELECT match_id, printf('%.17g', t_s), defending_team, printf('%.17g', line_x_m) FROM offside_samples "
       "ORDER BY rowid";
   for (const char* sql : {tracked, offside}) {
-    const auto a = rows(dir.file("seq.db"), sql);
-    const auto b = rows(dir.file("par.db"), sql);
+    const auto a = sql_rows(dir.file("seq.db"), sql);
+    const auto b = sql_rows(dir.file("par.db"), sql);
     EXPECT_GT(a.size(), 100u) << sql;
     EXPECT_TRUE(a == b) << sql << ": " << a.size() << " rows sequentially, " << b.size() << " in parallel";
   }
-  EXPECT_EQ(rows(dir.file("par.db"), "SELECT count(DISTINCT match_id) FROM tracked_samples"),
+  EXPECT_EQ(sql_rows(dir.file("par.db"), "SELECT count(DISTINCT match_id) FROM tracked_samples"),
             std::vector<std::string>{"3"});
 }
 

@@ -33,4 +33,17 @@ inline std::vector<std::string> sql_rows(sqlite3* db, const std::string& sql) {
   return rows;
 }
 
+/// The same on the database file at `path`, opened read-only for the query.
+inline std::vector<std::string> sql_rows(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    ADD_FAILURE() << path << ": " << sqlite3_errmsg(db);
+    sqlite3_close(db);
+    return {};
+  }
+  auto rows = sql_rows(db, sql);
+  sqlite3_close(db);
+  return rows;
+}
+
 }  // namespace kickscope::testing
