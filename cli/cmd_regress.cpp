@@ -8,7 +8,7 @@
 #include <iostream>
 
 #include "commands.h"
-#include "kickscope/sim/regress_run.h"
+#include "kickscope/evaluation/regress_run.h"
 #include "options.h"
 
 namespace kickscope::cli {
@@ -56,7 +56,7 @@ int cmd_regress(const Args& args) {
   std::vector<sim::RunResult> results;
   bool unreadable = false, regressed = false;
   for (const std::string& file : files) {
-    results.push_back(sim::regress_run(file, update));
+    results.push_back(evaluation::regress_run(file, update));
     if (!results.back().error.empty()) {
       std::fprintf(stderr, "%s\n", results.back().error.c_str());
       unreadable = true;

@@ -1,39 +1,63 @@
-// `kickscope sim`: simulate a match and write the SSL log plus its ground-truth file.
+// `kickscope sim`: simulate a match and write the SSL log plus its ground-truth file. The field decides the
+// simulator: SSL Division A or B here, RoboCupJunior in cmd_rcj_sim.cpp (which also serves `kickscope rcj-sim`).
 #include <boost/program_options.hpp>
 #include <cstdio>
-#include <iostream>
+#include <optional>
 #include <string>
 
 #include "commands.h"
+#include "kickscope/core/field.h"
+#include "kickscope/core/units.h"
 #include "kickscope/sim/match.h"
 #include "options.h"
 
 namespace kickscope::cli {
 
-int cmd_rcj_sim(const Args& args);  // cmd_rcj_sim.cpp
+namespace {
+
+/// The field named by a `sim` command line's --field (any spelling parse_field_name takes), or nothing for "ssl"
+/// and no --field (the division then comes from --division). Read before the options are parsed, because the
+/// field decides whose options apply; a malformed --field is left to that parse to report.
+Result<std::optional<FieldKind>> sim_field(const Args& args) {
+  namespace po = boost::program_options;
+  std::string name = "ssl";
+  po::options_description field_only;
+  field_only.add_options()("field", po::value<std::string>(&name));
+  try {
+    po::variables_map vm;
+    po::store(po::command_line_parser(args).options(field_only).allow_unregistered().run(), vm);
+    po::notify(vm);
+  } catch (const po::error&) {
+    return std::optional<FieldKind>();
+  }
+  if (name == "ssl") return std::optional<FieldKind>();
+  auto kind = parse_field_name(name);
+  if (!kind) return Error{"--field: " + kind.error().message};
+  return std::optional<FieldKind>(*kind);
+}
+
+}  // namespace
 
 int cmd_sim(const Args& args) {
   namespace po = boost::program_options;
-  // `--field rcj` runs the RoboCupJunior simulator (its own options: `kickscope rcj-sim --help`).
-  for (size_t i = 0; i < args.size(); ++i) {
-    const bool split = args[i] == "--field" && i + 1 < args.size();
-    if (args[i] == "--field=rcj" || (split && args[i + 1] == "rcj")) {
-      Args rest(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(i));
-      rest.insert(rest.end(), args.begin() + static_cast<std::ptrdiff_t>(i + (split ? 2 : 1)), args.end());
-      return cmd_rcj_sim(rest);
-    }
+  const auto named = sim_field(args);
+  if (!named) {
+    std::fprintf(stderr, "kickscope sim: %s\n", named.error().message.c_str());
+    return kExitUsage;
   }
+  if (*named == FieldKind::kRoboCupJunior) return run_rcj_sim("sim", args);
   std::string field = "ssl";
   sim::SimConfig c;
   std::string division = "B";
   double noise_mm = 1e3 * c.noise.position_sigma_m;
-  double noise_deg = 180.0 / 3.14159265358979323846 * c.noise.orientation_sigma_rad;
+  double noise_deg = kDegPerRad * c.noise.orientation_sigma_rad;
   po::options_description opts("kickscope sim --out FILE.log[.gz] [options]");
   opts.add_options()("help,h", "show this help")(
       "field", po::value<std::string>(&field)->default_value("ssl"),
-      "ssl, or rcj for a RoboCupJunior 2 v 2 match (options: kickscope rcj-sim --help)")(
+      "ssl-div-a (12 x 9 m, 4 cameras), ssl-div-b (9 x 6 m, 2 cameras) or rcj (a RoboCupJunior 2 v 2 match, options: "
+      "kickscope rcj-sim --help); older spellings: A or diva, B or divb, and ssl for the division of --division")(
       "division", po::value<std::string>(&division)->default_value("B"),
-      "A (12 x 9 m, 4 cameras) or B (9 x 6 m, 2 cameras)")(
+      "A or B: the SSL division when --field names none")(
       "players", po::value<int>(&c.players_per_team)->default_value(c.players_per_team), "robots per team, 1..11")(
       "seed", po::value<uint64_t>(&c.seed)->default_value(c.seed), "random seed (same seed, same bytes)")(
       "duration", po::value<double>(&c.duration_s)->default_value(c.duration_s, "600"),
@@ -51,9 +75,14 @@ int cmd_sim(const Args& args) {
       "blue-name", po::value<std::string>(&c.blue_name)->default_value(c.blue_name), "blue team name");
   po::variables_map vm;
   if (auto rc = parse_options("sim", args, opts, vm)) return *rc;
-  if (field != "ssl") {
-    std::fprintf(stderr, "kickscope sim: field: must be ssl or rcj, got '%s'\n", field.c_str());
-    return kExitUsage;
+  if (*named) {
+    const std::string named_division = *named == FieldKind::kSslDivisionA ? "A" : "B";
+    if (!vm["division"].defaulted() && division != named_division) {
+      std::fprintf(stderr, "kickscope sim: --field %s and --division %s name different divisions\n", field.c_str(),
+                   division.c_str());
+      return kExitUsage;
+    }
+    division = named_division;
   }
   if (division.size() != 1) {
     std::fprintf(stderr, "kickscope sim: division: must be A or B, got '%s'\n", division.c_str());
@@ -62,7 +91,7 @@ int cmd_sim(const Args& args) {
   c.division = division[0];
   // Only options given on the command line replace the library defaults (keeps runs identical to run_match).
   if (!vm["noise-mm"].defaulted()) c.noise.position_sigma_m = 1e-3 * noise_mm;
-  if (!vm["noise-deg"].defaulted()) c.noise.orientation_sigma_rad = noise_deg * 3.14159265358979323846 / 180.0;
+  if (!vm["noise-deg"].defaulted()) c.noise.orientation_sigma_rad = deg_to_rad(noise_deg);
   if (Status s = sim::validate(c); !s.ok()) {
     std::fprintf(stderr, "kickscope sim: %s\n", s.error().message.c_str());
     return kExitUsage;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "kickscope/analyzer/match_db.h"
@@ -41,5 +42,8 @@ int cmd_report(const Args& args);
 int cmd_sim(const Args& args);
 int cmd_velocity(const Args& args);
 int cmd_vision(const Args& args);
+
+/// The RoboCupJunior simulator behind `rcj-sim` and `sim --field rcj`; `command` names it in help and errors.
+int run_rcj_sim(std::string_view command, const Args& args);
 
 }  // namespace kickscope::cli

@@ -7,6 +7,7 @@
 
 #include <sqlite3.h>
 
+#include "kickscope/core/text.h"
 #include "kickscope/core/units.h"
 
 namespace kickscope::analysis {
@@ -59,17 +60,11 @@ Error step_error(MatchDatabase& db) {
 }
 
 std::string ms(double s) {
-  if (std::isnan(s)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", s * 1e3);
-  return buf;
+  return std::isnan(s) ? "-" : format_text("%.1f", s * 1e3);
 }
 
-std::string num(double v, const char* fmt) {
-  if (std::isnan(v)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
+std::string num(double v, const char* format) {
+  return std::isnan(v) ? "-" : format_text(format, v);
 }
 
 }  // namespace

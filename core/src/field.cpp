@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace kickscope {
 
@@ -18,6 +19,27 @@ std::string_view to_string(FieldKind kind) {
       return "from-log";
   }
   return "?";
+}
+
+Result<FieldKind> parse_field_name(std::string_view name) {
+  if (name == "ssl-div-a" || name == "A" || name == "diva") return FieldKind::kSslDivisionA;
+  if (name == "ssl-div-b" || name == "B" || name == "divb") return FieldKind::kSslDivisionB;
+  if (name == "rcj") return FieldKind::kRoboCupJunior;
+  return Error{"expected " + std::string(kFieldNames) + ", got '" + std::string(name) + "'"};
+}
+
+FieldGeometry field_geometry(FieldKind kind) {
+  switch (kind) {
+    case FieldKind::kSslDivisionA:
+      return ssl_2024::division_a();
+    case FieldKind::kSslDivisionB:
+      return ssl_2024::division_b();
+    case FieldKind::kRoboCupJunior:
+      return rcj_2024::soccer_field();
+    case FieldKind::kFromLog:
+      break;
+  }
+  return FieldGeometry{};
 }
 
 std::string_view to_string(Third third) {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <unordered_set>
 
+#include "kickscope/core/text.h"
 #include "kickscope/importers/ssl_messages.h"
 
 namespace kickscope::ssl_log {
@@ -142,17 +143,9 @@ LogSummary summarize_log(LogReader& r) {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 std::string duration_text(double s) {
   const auto total = static_cast<long>(std::lround(s));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%ld:%02ld", total / 60, total % 60);
-  return buf;
+  return format_text("%ld:%02ld", total / 60, total % 60);
 }
 
 }  // namespace
@@ -162,9 +155,9 @@ std::string to_text(const LogSummary& s) {
   o += s.path + "\n";
   o += "  format      " + s.format + " version " + std::to_string(s.version) + (s.compressed ? ", gzip" : ", plain") +
        (s.indexed ? ", indexed" : ", not indexed") + "\n";
-  o += "  size        " + fmt("%.1f", static_cast<double>(s.file_bytes) / 1e6) + " MB on disk, " +
-       fmt("%.1f", static_cast<double>(s.log_bytes) / 1e6) + " MB of log\n";
-  o += "  duration    " + duration_text(s.duration_s()) + " (" + fmt("%.1f", s.duration_s()) + " s), " +
+  o += "  size        " + format_text("%.1f", static_cast<double>(s.file_bytes) / 1e6) + " MB on disk, " +
+       format_text("%.1f", static_cast<double>(s.log_bytes) / 1e6) + " MB of log\n";
+  o += "  duration    " + duration_text(s.duration_s()) + " (" + format_text("%.1f", s.duration_s()) + " s), " +
        std::to_string(s.records) + " records\n";
   o += "  records    ";
   for (const auto& [type, n] : s.records_per_type) o += " " + type_name(type) + "=" + std::to_string(n);
@@ -173,13 +166,13 @@ std::string to_text(const LogSummary& s) {
   o += "  cameras     " + std::to_string(s.cameras.size());
   for (const auto& c : s.cameras) {
     o += "\n    camera " + std::to_string(c.camera_id) + ": " + std::to_string(c.frames) + " frames, " +
-         fmt("%.1f", c.rate_hz()) + " Hz";
+         format_text("%.1f", c.rate_hz()) + " Hz";
     if (c.frame_number_gaps > 0) o += ", " + std::to_string(c.frame_number_gaps) + " frames missing";
   }
   o += "\n";
   if (s.field) {
-    o += "  field       " + std::string(to_string(s.field->kind)) + " " + fmt("%.2f", s.field->length_m) + " x " +
-         fmt("%.2f", s.field->width_m) + " m\n";
+    o += "  field       " + std::string(to_string(s.field->kind)) + " " + format_text("%.2f", s.field->length_m) +
+         " x " + format_text("%.2f", s.field->width_m) + " m\n";
   }
   if (s.yellow_score || s.blue_score) {
     o += "  teams       yellow '" + s.yellow_name + "' vs blue '" + s.blue_name + "'\n";

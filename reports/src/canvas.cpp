@@ -8,6 +8,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "kickscope/core/text.h"
+
 namespace kickscope::reports {
 
 Pixel FieldView::to_px(const Vec2& pos_m) const {
@@ -232,15 +234,13 @@ std::vector<double> covering_ticks(double lo, double hi, int count) {
 }
 
 std::string format_tick(double v, double step) {
-  char buf[32];
   // As many decimals as the step needs (0.25 -> 2), so neighbouring ticks never print alike.
   int decimals = 0;
   while (decimals < 4 &&
          std::abs(step * std::pow(10.0, decimals) - std::round(step * std::pow(10.0, decimals))) > 1e-6) {
     ++decimals;
   }
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+  return format_text("%.*f", decimals, v);
 }
 
 int Axes::px(double x) const {
@@ -283,9 +283,7 @@ void draw_axes(cv::Mat& img, const Axes& a, const std::vector<double>& x_ticks, 
 
 std::string mmss(double t_s) {
   const int total = static_cast<int>(std::lround(std::max(0.0, t_s)));
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%d:%02d", total / 60, total % 60);
-  return buf;
+  return format_text("%d:%02d", total / 60, total % 60);
 }
 
 }  // namespace detail

@@ -11,17 +11,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "canvas.h"
+#include "kickscope/core/text.h"
 
 namespace kickscope::reports::detail {
 namespace {
 
 constexpr TeamColor kTeams[] = {TeamColor::kBlue, TeamColor::kYellow};
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 std::string count_text(size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
@@ -42,7 +37,7 @@ LegendItem team_item(const MatchMeta& meta, TeamColor team, Marker shape = Marke
 std::string match_subtitle(const MatchMeta& meta) {
   return meta.yellow_team + " " + std::to_string(meta.yellow_score) + ":" + std::to_string(meta.blue_score) + " " +
          meta.blue_team + ", " + meta.file_name + ", match " + std::to_string(meta.id) + ", " +
-         fmt("%.1f", meta.field.length_m) + " x " + fmt("%.1f", meta.field.width_m) + " m field (" +
+         format_text("%.1f", meta.field.length_m) + " x " + format_text("%.1f", meta.field.width_m) + " m field (" +
          (meta.field_from_log ? "from the log" : meta.division) + ")";
 }
 
@@ -185,8 +180,8 @@ cv::Mat zone_chart(const MatchData& m) {
         continue;
       }
       const double pct = all ? 100.0 * static_cast<double>(n) / static_cast<double>(all) : 0.0;
-      const std::string label =
-          (goals ? count_text(n, "goal", "goals") : count_text(n, "shot", "shots")) + " (" + fmt("%.0f", pct) + "%)";
+      const std::string label = (goals ? count_text(n, "goal", "goals") : count_text(n, "shot", "shots")) + " (" +
+                                format_text("%.0f", pct) + "%)";
       put_text(img, label, {a.px(x) + 10, by + kBarPx - 4}, 0.6, goals ? kGoalRed : kInk);
     }
   }
@@ -296,7 +291,7 @@ cv::Mat offside_map(const MatchData& m) {
     const cv::Point a = to_cv(v.to_px({x, play.min_m.y()})), b = to_cv(v.to_px({x, play.max_m.y()}));
     cv::line(img, a, b, kInk, 8, cv::LINE_AA);
     cv::line(img, a, b, team_color(t), 4, cv::LINE_AA);
-    const std::string label = team_name(m.meta, t) + ": average " + fmt("%.2f", avg) + " m";
+    const std::string label = team_name(m.meta, t) + ": average " + format_text("%.2f", avg) + " m";
     const cv::Point org = to_cv(v.to_px({x, play.max_m.y() - 0.35 - 0.35 * label_row}));
     const Align align = t == TeamColor::kBlue ? Align::kLeft : Align::kRight;
     const cv::Point shifted = org + cv::Point(t == TeamColor::kBlue ? 12 : -12, 0);
@@ -395,7 +390,7 @@ cv::Mat offside_histogram(const MatchData& m) {
                        cv::rectangle(im, c - cv::Point(12, 12), c + cv::Point(12, 12), kInk, 1);
                      },
                      team_name(m.meta, t) + " defending: " + std::to_string(lines.size()) + " samples, average " +
-                         fmt("%.2f", mean(lines)) + " m (vertical line)"});
+                         format_text("%.2f", mean(lines)) + " m (vertical line)"});
   }
   draw_legend(img, items, kHeight - kLegendBandPx + 20);
   return img;
@@ -436,7 +431,7 @@ cv::Mat possession_timeline(const MatchData& m) {
                        cv::rectangle(im, c - cv::Point(14, 10), c + cv::Point(14, 10), team_color(t), cv::FILLED);
                        cv::rectangle(im, c - cv::Point(14, 10), c + cv::Point(14, 10), kInk, 1);
                      },
-                     team_name(m.meta, t) + " " + fmt("%.0f", 100.0 * held_s[t] / total_s) + "% of the time"});
+                     team_name(m.meta, t) + " " + format_text("%.0f", 100.0 * held_s[t] / total_s) + "% of the time"});
   }
   items.push_back({[](cv::Mat& im, cv::Point c) {
                      cv::rectangle(im, c - cv::Point(14, 10), c + cv::Point(14, 10), cv::Scalar(245, 245, 245),
@@ -535,7 +530,7 @@ cv::Mat phase_timeline(const MatchData& m) {
                        cv::rectangle(im, c - cv::Point(14, 10), c + cv::Point(14, 10), color, cv::FILLED);
                        cv::rectangle(im, c - cv::Point(14, 10), c + cv::Point(14, 10), kInk, 1);
                      },
-                     std::string(kPhaseStyles[k].label) + " " + fmt("%.0f", 100.0 * time_s[k] / total) + "%"});
+                     std::string(kPhaseStyles[k].label) + " " + format_text("%.0f", 100.0 * time_s[k] / total) + "%"});
   }
   draw_legend(img, items, kHeight - kLegendBandPx);
   return img;
@@ -584,8 +579,9 @@ cv::Mat ball_heatmap(const MatchData& m) {
     }
   }
   draw_field_lines(img, v);
-  draw_title(img, "Ball position heatmap (" + std::to_string(m.ball.size()) + " tracked ball samples)",
-             match_subtitle(m.meta) + "; " + fmt("%.2f", kCell_m) + " m cells, every tracked sample (stoppages too)");
+  draw_title(
+      img, "Ball position heatmap (" + std::to_string(m.ball.size()) + " tracked ball samples)",
+      match_subtitle(m.meta) + "; " + format_text("%.2f", kCell_m) + " m cells, every tracked sample (stoppages too)");
   if (m.ball.empty())
     put_text(img, "no ball track in this match", to_cv(v.to_px({0.0, 0.6})), 1.0, kWhite, 2, Align::kCenter);
   // Colour bar legend.
@@ -600,7 +596,7 @@ cv::Mat ball_heatmap(const MatchData& m) {
   for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
     const int x = x0 + static_cast<int>(std::lround(f * (x1 - x0)));
     cv::line(img, {x, top + 30}, {x, top + 38}, kInk, 2);
-    put_text(img, fmt("%.1f s", f * f * max_s), {x, top + 64}, 0.6, kInk, 1, Align::kCenter);
+    put_text(img, format_text("%.1f s", f * f * max_s), {x, top + 64}, 0.6, kInk, 1, Align::kCenter);
   }
   return img;
 }
@@ -734,8 +730,8 @@ cv::Mat velocity_metrics_chart(const MatchData& m) {
       if (key.team == TeamColor::kYellow)
         cv::rectangle(img, {x + 1, y + 8}, {x + 1 + std::max(w, 1), y + kRowPx - 8}, kInk, 1);
       const std::string label =
-          fmt("%.3f", r.rmse) +
-          (std::isfinite(r.latency_s) ? ", lag " + fmt("%.0f", 1000.0 * r.latency_s) + " ms" : "");
+          format_text("%.3f", r.rmse) +
+          (std::isfinite(r.latency_s) ? ", lag " + format_text("%.0f", 1000.0 * r.latency_s) + " ms" : "");
       put_text(img, label, {x + 8 + std::max(w, 1), y + kRowPx / 2 + 7}, 0.55, kInk);
     }
     ++i;

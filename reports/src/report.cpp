@@ -89,14 +89,8 @@ std::string html_escape(std::string_view s) {
   return escape_markup(s);
 }
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 std::string pct(size_t n, size_t total) {
-  return total == 0 ? "-" : fmt("%.1f%%", 100.0 * static_cast<double>(n) / static_cast<double>(total));
+  return total == 0 ? "-" : format_text("%.1f%%", 100.0 * static_cast<double>(n) / static_cast<double>(total));
 }
 
 constexpr TeamColor kTeams[] = {TeamColor::kBlue, TeamColor::kYellow};
@@ -118,9 +112,9 @@ std::string summary_html(const MatchData& m) {
       h << "<tr>" << team_cell(meta, r.team) << "<td class=\"n\">" << r.goals << "</td><td class=\"n\">" << r.conceded
         << "</td><td class=\"n\">" << r.fouls << "</td><td class=\"n\">" << r.yellow_cards << "</td><td class=\"n\">"
         << r.red_cards << "</td><td class=\"n\">" << r.timeouts_taken << "</td><td class=\"n\">"
-        << fmt("%.0f s", r.timeout_time_s) << "</td><td class=\"n\">" << r.penalty_goals << "/" << r.penalty_shots
-        << "</td><td class=\"n\">" << r.ball_placements << "</td><td class=\"n\">"
-        << fmt("%.0f s", r.ball_placement_time_s) << "</td></tr>\n";
+        << format_text("%.0f s", r.timeout_time_s) << "</td><td class=\"n\">" << r.penalty_goals << "/"
+        << r.penalty_shots << "</td><td class=\"n\">" << r.ball_placements << "</td><td class=\"n\">"
+        << format_text("%.0f s", r.ball_placement_time_s) << "</td></tr>\n";
     }
     h << "</table>\n";
   }
@@ -134,7 +128,7 @@ std::string summary_html(const MatchData& m) {
     const int64_t score = t == TeamColor::kBlue ? meta.blue_score : meta.yellow_score;
     h << "<tr>" << team_cell(meta, t) << "<td>" << detail::team_label(t) << "</td><td class=\"n\">" << score
       << "</td><td class=\"n\">" << shots << "</td><td class=\"n\">"
-      << (meta.duration_s > 0 ? fmt("%.1f%%", 100.0 * held[t] / meta.duration_s) : "-") << "</td></tr>\n";
+      << (meta.duration_s > 0 ? format_text("%.1f%%", 100.0 * held[t] / meta.duration_s) : "-") << "</td></tr>\n";
   }
   h << "</table>\n";
 
@@ -197,15 +191,17 @@ std::string summary_html(const MatchData& m) {
       ssum += s.line_x_m;
     }
     h << "<tr>" << team_cell(meta, t) << "<td class=\"n\">" << n << "</td><td class=\"n\">" << off
-      << "</td><td class=\"n\">" << (n ? fmt("%.2f", sum / static_cast<double>(n)) : "-") << "</td><td class=\"n\">"
-      << (ns ? fmt("%.2f", ssum / static_cast<double>(ns)) + " (" + std::to_string(ns) + ")" : "-") << "</td></tr>\n";
+      << "</td><td class=\"n\">" << (n ? format_text("%.2f", sum / static_cast<double>(n)) : "-")
+      << "</td><td class=\"n\">"
+      << (ns ? format_text("%.2f", ssum / static_cast<double>(ns)) + " (" + std::to_string(ns) + ")" : "-")
+      << "</td></tr>\n";
   }
   h << "</table>\n";
   if (!m.velocity_metrics.empty()) {
     h << "<table><caption>Velocity tracking (m/s; rad/s for angular)</caption><tr><th>team</th><th>robot</th>"
          "<th>signal</th><th>reference</th><th>axis</th><th>samples</th><th>RMSE</th><th>max |error|</th>"
          "<th>latency (ms)</th></tr>\n";
-    auto num = [](double v, const char* f) { return std::isfinite(v) ? fmt(f, v) : std::string("-"); };
+    auto num = [](double v, const char* f) { return std::isfinite(v) ? format_text(f, v) : std::string("-"); };
     for (const auto& r : m.velocity_metrics) {
       h << "<tr>" << team_cell(meta, r.team) << "<td class=\"n\">" << r.robot_id << "</td><td>" << html_escape(r.signal)
         << "</td><td>" << html_escape(r.reference) << "</td><td>" << html_escape(r.axis) << "</td><td class=\"n\">"
@@ -308,8 +304,8 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
     body << "<section id=\"match" << d.meta.id << "\">\n<h2>Match " << d.meta.id << ": "
          << html_escape(d.meta.yellow_team) << " (yellow) " << d.meta.yellow_score << ":" << d.meta.blue_score << " "
          << html_escape(d.meta.blue_team) << " (blue)</h2>\n<p>" << html_escape(d.meta.file_name) << ", "
-         << fmt("%.0f", d.meta.duration_s) << " s, " << html_escape(d.meta.division) << " field "
-         << fmt("%.2f", d.meta.field.length_m) << " x " << fmt("%.2f", d.meta.field.width_m) << " m"
+         << format_text("%.0f", d.meta.duration_s) << " s, " << html_escape(d.meta.division) << " field "
+         << format_text("%.2f", d.meta.field.length_m) << " x " << format_text("%.2f", d.meta.field.width_m) << " m"
          << (d.meta.field_from_log ? " (geometry from the log)" : "") << "</p>\n";
     body << summary_html(d);
     for (const auto& f : figs) {

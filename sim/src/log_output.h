@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "kickscope/core/result.h"
+#include "kickscope/core/text.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/sim/truth.h"
 #include "kickscope/sim/vision.h"
@@ -55,13 +56,6 @@ inline bool ends_with(const std::string& s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-/// A number as printf's %g writes it (option values in error messages).
-inline std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 /// Opens a match's log for writing: gzip when the name ends in .gz (at `gzip_level`), written to a temporary file
 /// that becomes `out_path` only when finished.
 inline Result<ssl_log::LogWriter> create_match_log(const std::string& out_path, int gzip_level) {
@@ -88,7 +82,7 @@ inline Status finish_log_and_truth(ssl_log::LogWriter& writer, const std::string
 /// "<option>: <what>" with the command-line option's name.
 inline Status validate_match_output(double duration_s, const std::string& out_path, const VisionNoise& noise) {
   if (!(duration_s > 0.0) || !std::isfinite(duration_s)) {
-    return Error{"duration: must be a positive number of seconds, got " + num(duration_s)};
+    return Error{"duration: must be a positive number of seconds, got " + format_text("%g", duration_s)};
   }
   if (out_path.empty()) return Error{"out: an output file is required"};
   if (!ends_with(out_path, ".log") && !ends_with(out_path, ".log.gz")) {
@@ -98,7 +92,7 @@ inline Status validate_match_output(double duration_s, const std::string& out_pa
     return Error{"noise-mm: must not be negative"};
   }
   if (!(noise.miss_rate >= 0.0 && noise.miss_rate < 1.0)) {
-    return Error{"miss-rate: must be in [0, 1), got " + num(noise.miss_rate)};
+    return Error{"miss-rate: must be in [0, 1), got " + format_text("%g", noise.miss_rate)};
   }
   return Ok{};
 }

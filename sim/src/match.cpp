@@ -66,7 +66,6 @@ struct Snapshot {
 };
 
 using detail::ends_with;
-using detail::num;
 using detail::RecordQueue;
 
 firmware::GameSituation situation_for(Command c, TeamColor team, bool in_play, bool* normal_start) {

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kickscope/core/text.h"
 #include "kickscope/core/units.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
@@ -98,10 +99,7 @@ std::optional<double> mean(double sum, uint64_t n, double scale) {
 }
 
 std::string cell(std::optional<double> v) {
-  if (!v) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", *v);
-  return buf;
+  return v ? format_text("%.2f", *v) : "-";
 }
 
 Json stats_json(const DeviationStats& s) {
@@ -143,7 +141,7 @@ std::optional<double> DeviationStats::mad_y_cm() const {
   return mean(sum_abs_y_m, samples, 100.0);
 }
 std::optional<double> DeviationStats::mad_heading_deg() const {
-  return mean(sum_abs_heading_rad, samples, 180.0 / kPi);
+  return mean(sum_abs_heading_rad, samples, kDegPerRad);
 }
 
 Result<LocalizationReport> measure_localization(const std::string& log_path,

@@ -30,7 +30,6 @@ constexpr double kVisionProcessingS = 0.005;  // capture -> sent
 constexpr double kNetworkDelayS = 0.001;      // sent -> received
 
 using detail::ends_with;
-using detail::num;
 using detail::RecordQueue;
 
 double round_to(double v, double inv) {
@@ -80,7 +79,7 @@ Status validate(const RcjSimConfig& c) {
   }
   if (Status s = detail::validate_match_output(c.duration_s, c.out_path, c.vision); !s.ok()) return s;
   if (!(c.radio_byte_loss >= 0.0 && c.radio_byte_loss <= 1.0)) {
-    return Error{"radio-loss: must be in [0, 1], got " + num(c.radio_byte_loss)};
+    return Error{"radio-loss: must be in [0, 1], got " + format_text("%g", c.radio_byte_loss)};
   }
   if (!(c.physics_hz >= 200.0)) return Error{"physics-hz: must be at least 200"};
   if (c.control_divider < 1 || c.control_divider > 8) return Error{"control-divider: must be between 1 and 8"};

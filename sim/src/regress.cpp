@@ -1,100 +1,25 @@
 // Stored-run manifests for `kickscope regress`: strict JSON parsing, baseline comparison, table, JUnit XML and
 // the explicit baseline rewrite.
 #include "kickscope/sim/regress.h"
-#include "kickscope/core/text.h"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <sstream>
 
+#include "kickscope/core/json_reader.h"
+#include "kickscope/core/text.h"
 #include "kickscope/core/units.h"
 
 namespace kickscope::sim {
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-/// A content error inside the manifest, converted to an Error by parse_manifest (never leaves this file).
-struct ContentError {
-  std::string where;
-  std::string what;
-};
-
-/// Strict reader of one JSON object: every key must be consumed, so a misspelt gain is an error, not a default.
-class ObjectReader {
- public:
-  ObjectReader(const Json& j, std::string where) : j_(j), where_(std::move(where)) {
-    if (!j_.is_object()) throw ContentError{where_, "expected an object"};
-  }
-  ~ObjectReader() = default;
-  ObjectReader(const ObjectReader&) = delete;
-  ObjectReader& operator=(const ObjectReader&) = delete;
-
-  const Json* find(const std::string& key) {
-    seen_.insert(key);
-    const auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-  std::string key_path(const std::string& key) const { return where_.empty() ? key : where_ + "." + key; }
-
-  void number(const std::string& key, double& out) {
-    if (const Json* v = find(key)) out = as_number(*v, key_path(key));
-  }
-  void number(const std::string& key, float& out) {
-    if (const Json* v = find(key)) out = static_cast<float>(as_number(*v, key_path(key)));
-  }
-  void integer(const std::string& key, int& out, int lo, int hi) {
-    if (const Json* v = find(key)) {
-      if (!v->is_number_integer() || v->get<long long>() < lo || v->get<long long>() > hi) {
-        throw ContentError{key_path(key),
-                           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
-      }
-      out = v->get<int>();
-    }
-  }
-  void boolean(const std::string& key, bool& out) {
-    if (const Json* v = find(key)) {
-      if (!v->is_boolean()) throw ContentError{key_path(key), "expected true or false"};
-      out = v->get<bool>();
-    }
-  }
-  void string(const std::string& key, std::string& out) {
-    if (const Json* v = find(key)) {
-      if (!v->is_string()) throw ContentError{key_path(key), "expected a string"};
-      out = v->get<std::string>();
-    }
-  }
-  void vec2(const std::string& key, Vec2& out) {
-    if (const Json* v = find(key)) out = as_vec2(*v, key_path(key));
-  }
-  void finish() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (!seen_.count(it.key())) throw ContentError{key_path(it.key()), "unknown key"};
-    }
-  }
-
-  static double as_number(const Json& v, const std::string& where) {
-    if (!v.is_number()) throw ContentError{where, "expected a number"};
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) throw ContentError{where, "expected a finite number"};
-    return d;
-  }
-  static Vec2 as_vec2(const Json& v, const std::string& where) {
-    if (!v.is_array() || v.size() != 2) throw ContentError{where, "expected [x, y]"};
-    return {as_number(v[0], where + "[0]"), as_number(v[1], where + "[1]")};
-  }
-
- private:
-  const Json& j_;
-  std::string where_;
-  std::set<std::string> seen_;
-};
+using json::ContentError;
+using json::Json;
+using json::ObjectReader;
 
 void require_positive(double v, const std::string& where) {
   if (!(v > 0.0)) throw ContentError{where, "must be > 0"};
@@ -359,24 +284,8 @@ Result<std::string> read_file(const std::string& path) {
   return ss.str();
 }
 
-Result<Json> parse_json(std::string_view text, const std::string& path) {
-  try {
-    return Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    // nlohmann's what() is "[json.exception.parse_error.101] parse error at line L, column C: ..."
-    std::string what = e.what();
-    const auto colon = what.find("parse error");
-    // e.byte counts the bytes read including the offending one: byte - 1 is its offset (file size at the end).
-    return Error{path + ":" + std::to_string(e.byte > 0 ? e.byte - 1 : 0) + ": not a JSON run file (" +
-                 (colon == std::string::npos ? what : what.substr(colon)) + ")"};
-  }
-}
-
 std::string fmt(double v) {
-  if (std::isnan(v)) return "n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
+  return std::isnan(v) ? "n/a" : format_text("%.4g", v);
 }
 
 std::string xml_escape(std::string_view s) {
@@ -430,10 +339,8 @@ void dump_readable(const Json& j, int indent, std::string& out) {
 }  // namespace
 
 Result<Manifest> parse_manifest(std::string_view text, const std::string& path) {
-  auto json = parse_json(text, path);
-  if (!json) return json.error();
-  try {
-    ObjectReader r(*json, "");
+  return json::read_document(text, path, "run file", [&](const Json& document) -> Result<Manifest> {
+    ObjectReader r(document, "");
     std::string format;
     r.string("format", format);
     if (format != "kickscope-run/1") throw ContentError{"format", "expected \"kickscope-run/1\""};
@@ -470,9 +377,7 @@ Result<Manifest> parse_manifest(std::string_view text, const std::string& path) 
     }
     r.finish();
     return m;
-  } catch (const ContentError& e) {
-    return Error{path + ": " + (e.where.empty() ? "" : e.where + ": ") + e.what};
-  }
+  });
 }
 
 Result<Manifest> load_manifest(const std::string& path) {
@@ -530,12 +435,12 @@ Result<std::vector<MetricResult>> compare_metrics(const Manifest& manifest, cons
 Status write_baselines(const std::string& path, const std::map<std::string, double>& now) {
   auto text = read_file(path);
   if (!text) return text.error();
-  auto json = parse_json(*text, path);
-  if (!json) return json.error();
-  if (!json->is_object() || !json->contains("metrics") || !(*json)["metrics"].is_array()) {
+  auto document = json::parse(*text, path, "run file");
+  if (!document) return document.error();
+  if (!document->is_object() || !document->contains("metrics") || !(*document)["metrics"].is_array()) {
     return Error{path + ": metrics: expected a non-empty array"};
   }
-  for (Json& m : (*json)["metrics"]) {
+  for (Json& m : (*document)["metrics"]) {
     if (!m.is_object() || !m.contains("name") || !m["name"].is_string()) {
       return Error{path + ": metrics: every metric needs a name"};
     }
@@ -545,9 +450,7 @@ Status write_baselines(const std::string& path, const std::map<std::string, doub
       m["baseline"] = nullptr;
     } else {
       // Six significant digits: stable in the file, far below any sensible tolerance.
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.6g", it->second);
-      m["baseline"] = std::stod(buf);
+      m["baseline"] = std::stod(format_text("%.6g", it->second));
     }
   }
   const std::string tmp = path + ".tmp";
@@ -555,7 +458,7 @@ Status write_baselines(const std::string& path, const std::map<std::string, doub
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return Error{tmp + ": cannot write file"};
     std::string pretty;
-    dump_readable(*json, 0, pretty);
+    dump_readable(*document, 0, pretty);
     out << pretty << "\n";
     if (!out.flush()) return Error{tmp + ": write failed"};
   }
@@ -566,21 +469,17 @@ Status write_baselines(const std::string& path, const std::map<std::string, doub
 }
 
 std::string format_table(const std::vector<RunResult>& runs) {
-  std::string out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-22s %-32s %10s %10s %10s %10s  %s\n", "run", "metric", "baseline", "now", "delta",
-                "allowed", "verdict");
-  out += line;
+  std::string out = format_text("%-22s %-32s %10s %10s %10s %10s  %s\n", "run", "metric", "baseline", "now", "delta",
+                                "allowed", "verdict");
   for (const RunResult& run : runs) {
     if (!run.error.empty()) {
       out += run.error + "\n";
       continue;
     }
     for (const MetricResult& m : run.metrics) {
-      std::snprintf(line, sizeof line, "%-22s %-32s %10s %10s %10s %10s  %s\n", run.name.c_str(), m.name.c_str(),
-                    fmt(m.baseline).c_str(), fmt(m.now).c_str(), fmt(m.delta).c_str(), fmt(m.allowed).c_str(),
-                    std::string(to_string(m.verdict)).c_str());
-      out += line;
+      out += format_text("%-22s %-32s %10s %10s %10s %10s  %s\n", run.name.c_str(), m.name.c_str(),
+                         fmt(m.baseline).c_str(), fmt(m.now).c_str(), fmt(m.delta).c_str(), fmt(m.allowed).c_str(),
+                         std::string(to_string(m.verdict)).c_str());
     }
     if (run.updated) out += run.name + ": baseline rewritten in " + run.path + "\n";
   }

@@ -1,4 +1,7 @@
 // Field geometry and zone helpers: rule-book sizes, goals, defense areas, thirds, lanes, attack frame.
+#include <string>
+#include <utility>
+
 #include <gtest/gtest.h>
 
 #include "kickscope/core/field.h"
@@ -63,6 +66,33 @@ TEST(units_test, conversions_and_angles) {
   EXPECT_NEAR(wrap_angle(3 * kPi), -kPi, 1e-12);
   EXPECT_NEAR(wrap_angle(-0.5), -0.5, 1e-12);
   EXPECT_NEAR(unwrap_angle(3.1, -3.1), 3.1 + (2 * kPi - 6.2), 1e-12);
+}
+
+TEST(field_test, field_names_canonical_and_old_spellings) {
+  const std::pair<const char*, FieldKind> names[] = {
+      {"ssl-div-a", FieldKind::kSslDivisionA}, {"A", FieldKind::kSslDivisionA}, {"diva", FieldKind::kSslDivisionA},
+      {"ssl-div-b", FieldKind::kSslDivisionB}, {"B", FieldKind::kSslDivisionB}, {"divb", FieldKind::kSslDivisionB},
+      {"rcj", FieldKind::kRoboCupJunior},
+  };
+  for (const auto& [name, kind] : names) {
+    const auto parsed = parse_field_name(name);
+    ASSERT_TRUE(parsed.ok()) << name;
+    EXPECT_EQ(*parsed, kind) << name;
+    // The canonical name parses back to the same field and names its geometry.
+    EXPECT_EQ(*parse_field_name(to_string(kind)), kind);
+    EXPECT_EQ(field_geometry(kind).kind, kind);
+  }
+  EXPECT_DOUBLE_EQ(field_geometry(FieldKind::kSslDivisionA).length_m, 12.0);
+  EXPECT_DOUBLE_EQ(field_geometry(FieldKind::kSslDivisionB).length_m, 9.0);
+  EXPECT_DOUBLE_EQ(field_geometry(FieldKind::kRoboCupJunior).length_m, rcj_2024::soccer_field().length_m);
+}
+
+TEST(field_test, bad_field_name_lists_the_canonical_names) {
+  for (const char* bad : {"", "C", "a", "ssl", "from-log", "RCJ", "ssl-div-c"}) {
+    const auto parsed = parse_field_name(bad);
+    ASSERT_FALSE(parsed.ok()) << bad;
+    EXPECT_EQ(parsed.error().message, "expected ssl-div-a, ssl-div-b or rcj, got '" + std::string(bad) + "'");
+  }
 }
 
 }  // namespace

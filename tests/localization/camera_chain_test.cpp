@@ -3,7 +3,6 @@
 // the wall map from a belief 0.5 m and 30 degrees off while the robot turns on the spot.
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -77,10 +76,10 @@ TEST_P(camera_chain_test, particle_filter_converges_on_rendered_wall_scans) {
   const double heading_err = std::abs(std::remainder(est.theta_rad - pose.theta_rad, 2.0 * kPi));
   EXPECT_LT((est.pos_m - pose.pos_m).norm(), c.pos_tol_m)
       << est.pos_m.transpose() << " truth " << pose.pos_m.transpose();
-  EXPECT_LT(heading_err, 3.0 * kPi / 180.0);
+  EXPECT_LT(heading_err, deg_to_rad(3.0));
   std::printf("%s: after %d rendered frames the estimate is %.1f cm and %.2f deg off (belief started 50 cm, 30 deg)\n",
               std::string(to_string(c.field.kind)).c_str(), c.frames, 100.0 * (est.pos_m - pose.pos_m).norm(),
-              heading_err * 180.0 / kPi);
+              rad_to_deg(heading_err));
 }
 
 INSTANTIATE_TEST_SUITE_P(fields, camera_chain_test, ::testing::Values(0, 1, 2, 3));

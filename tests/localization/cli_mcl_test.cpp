@@ -22,18 +22,22 @@ TEST(cli_mcl_test, json_figures_for_robocup_junior) {
 }
 
 TEST(cli_mcl_test, text_output_names_the_figures) {
-  const auto r = testing::run_kickscope("mcl --field divb --duration 3");
+  const auto r = testing::run_kickscope("mcl --field ssl-div-b --duration 3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("field divb, seed 1, 3.0 s, 400 particles, 60 scans; start 0.50 m and 30 deg off"),
+  EXPECT_NE(r.out.find("field ssl-div-b, seed 1, 3.0 s, 400 particles, 60 scans; start 0.50 m and 30 deg off"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("mean absolute deviation over the whole run: x "), std::string::npos) << r.out;
+  // The older spelling runs the same experiment and prints the canonical name.
+  const auto old = testing::run_kickscope("mcl --field divb --duration 3");
+  ASSERT_EQ(old.exit_code, 0) << old.err;
+  EXPECT_EQ(old.out, r.out);
 }
 
 TEST(cli_mcl_test, usage_errors) {
   auto r = testing::run_kickscope("mcl --field moon");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "kickscope mcl: --field: expected rcj, divb or diva\n");
+  EXPECT_EQ(r.err, "kickscope mcl: --field: expected ssl-div-a, ssl-div-b or rcj, got 'moon'\n");
   r = testing::run_kickscope("mcl --duration 0");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "kickscope mcl: --duration: expected 0 < T <= 600\n");

@@ -1,13 +1,13 @@
-// The particle filter in the simulator (sim/localization_run.h): converges from a belief 0.5 m and 30 degrees off
-// on the RoboCupJunior and SSL Division B fields, with encoder/gyro odometry, noisy pseudo scans with dropouts and
+// The particle filter in the simulator (evaluation/localization_run.h): converges from a belief 0.5 m and 30 degrees
+// off on the RoboCupJunior and SSL Division B fields, with encoder/gyro odometry, noisy pseudo scans with dropouts and
 // three parked robots occluding rays.
-#include "kickscope/sim/localization_run.h"
+#include "kickscope/evaluation/localization_run.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-namespace kickscope::sim {
+namespace kickscope::evaluation {
 namespace {
 
 LocalizationRunSpec spec_for(FieldKind kind, uint64_t seed) {
@@ -29,7 +29,7 @@ TEST_P(localization_run_test, converges_from_half_a_metre_and_30_degrees_off) {
   const auto [kind, seed] = GetParam();
   const LocalizationRunSpec spec = spec_for(kind, seed);
   ASSERT_NEAR(spec.start_offset_m, 0.5, 1e-12);
-  ASSERT_NEAR(spec.start_heading_offset_rad * 180.0 / 3.14159265358979323846, 30.0, 1e-9);
+  ASSERT_NEAR(rad_to_deg(spec.start_heading_offset_rad), 30.0, 1e-9);
   const LocalizationRunResult r = run_localization(spec);
   ASSERT_EQ(r.samples.size(), 300u);  // 20 Hz for 15 s
   // The belief starts where the spec says.
@@ -54,7 +54,7 @@ TEST(localization_run_without_filter_updates_test, simulated_scan_has_noise_drop
   spec.range_sigma_m = 0.0;
   spec.range_sigma_fraction = 0.0;
   const vision::WallMap map = vision::make_wall_map(spec.field);
-  Rng rng(3);
+  sim::Rng rng(3);
   const vision::Pose2 pose{Vec2(0.0, 0.0), 0.0};
   // A robot 0.5 m ahead blocks the forward ray.
   const vision::PseudoScan blocked = simulate_scan(map, pose, {Vec2(0.5, 0.0)}, 0.09, spec, 0.0, rng);
@@ -68,4 +68,4 @@ TEST(localization_run_without_filter_updates_test, simulated_scan_has_noise_drop
 }
 
 }  // namespace
-}  // namespace kickscope::sim
+}  // namespace kickscope::evaluation

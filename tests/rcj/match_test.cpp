@@ -184,7 +184,10 @@ TEST(RcjMatch, SimFieldRcjRunsTheRoboCupJuniorMatch) {
   EXPECT_EQ(read_bytes(dir.file("a.log")), read_bytes(dir.file("b.log")));
   auto bad = run_kickscope("sim --field hockey --out '" + dir.file("c.log") + "'");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_EQ(bad.err, "kickscope sim: field: must be ssl or rcj, got 'hockey'\n");
+  EXPECT_EQ(bad.err, "kickscope sim: --field: expected ssl-div-a, ssl-div-b or rcj, got 'hockey'\n");
+  auto ssl = run_kickscope("rcj-sim --field ssl-div-b --out '" + dir.file("e.log") + "'");
+  EXPECT_EQ(ssl.exit_code, 2);
+  EXPECT_EQ(ssl.err, "kickscope rcj-sim: --field: the RoboCupJunior simulator runs on rcj only, got 'ssl-div-b'\n");
   auto robots = run_kickscope("rcj-sim --out '" + dir.file("d.log") + "' --robots 3");
   EXPECT_EQ(robots.exit_code, 2);
   EXPECT_EQ(robots.err, "kickscope rcj-sim: robots: must be 1 or 2, got 3\n");

@@ -8,12 +8,16 @@
 #include <limits>
 #include <sstream>
 
+#include "kickscope/evaluation/regress_run.h"
 #include "kickscope/sim/regress.h"
-#include "kickscope/sim/regress_run.h"
 #include "support/temp_dir.h"
 
 namespace kickscope::sim {
 namespace {
+
+using evaluation::evaluate_run;
+using evaluation::measure_run;
+using evaluation::regress_run;
 
 namespace fs = std::filesystem;
 
@@ -241,6 +245,9 @@ TEST(Regress, GoToKeepsClearOfTheObstacles) {
 
 namespace kickscope::sim {
 namespace {
+
+using evaluation::evaluate_run;
+using evaluation::regress_run;
 
 const std::string kRealDir = std::string(KICKSCOPE_SHARED_DIR) + "/data/real/robocin-div-a/robocin-vs-tigers";
 const std::string kRealRun = std::string(KICKSCOPE_DATA_DIR) + "/runs/real/robocin_w0_r3.json";

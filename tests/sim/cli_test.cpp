@@ -59,6 +59,25 @@ TEST(sim_cli, configuration_errors_exit_2_and_write_nothing) {
   EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 
+TEST(sim_cli, field_takes_the_canonical_names_and_the_old_spellings) {
+  const auto dir = testing::scratch_dir();
+  const std::string args = " --players 2 --duration 5 --seed 4 --out ";
+  const CliRun canonical = run_cli(dir, "--field ssl-div-a" + args + (dir / "a.log").string());
+  EXPECT_EQ(canonical.code, 0) << canonical.err;
+  EXPECT_EQ(canonical.out.rfind("Simulated 5 s of play (Division A, 2 v 2, seed 4): ", 0), 0u) << canonical.out;
+  const CliRun old = run_cli(dir, "--division A" + args + (dir / "b.log").string());
+  EXPECT_EQ(old.code, 0) << old.err;
+  EXPECT_EQ(testing::read_all((dir / "a.log").string()), testing::read_all((dir / "b.log").string()));
+  const std::string out = " --out " + (dir / "c.log").string();
+  CliRun r = run_cli(dir, "--field ssl-div-b --division A" + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "kickscope sim: --field ssl-div-b and --division A name different divisions\n");
+  r = run_cli(dir, "--field div-c" + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "kickscope sim: --field: expected ssl-div-a, ssl-div-b or rcj, got 'div-c'\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.log"));
+}
+
 TEST(sim_cli, unwritable_output_exits_4) {
   const auto dir = testing::scratch_dir();
   const CliRun r = run_cli(dir, "--duration 5 --out " + (dir / "no/such/dir/m.log").string());

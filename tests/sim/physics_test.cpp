@@ -282,7 +282,7 @@ TEST(sim_robot, traction_limits_the_acceleration) {
   // Kinetic friction on all wheels: a = sum(mu_k N |d_x|) / m with |d_x| = sin(59 deg), sin(135 deg).
   const double n = params.mass_kg * params.gravity_mps2 / 4;
   const double a_max =
-      params.friction_kinetic * n * (2 * std::sin(59.0 * kPi / 180) + 2 * std::sin(135.0 * kPi / 180)) / params.mass_kg;
+      params.friction_kinetic * n * (2 * std::sin(deg_to_rad(59.0)) + 2 * std::sin(deg_to_rad(135.0))) / params.mass_kg;
   EXPECT_NEAR(body.vel_mps.x() / (40 * kPhysicsDtS), a_max, 0.05 * a_max);
 }
 

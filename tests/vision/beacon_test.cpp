@@ -8,6 +8,7 @@
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 
+#include "kickscope/core/units.h"
 #include "kickscope/vision/beacon.h"
 #include "kickscope/vision/render.h"
 
@@ -59,8 +60,7 @@ TEST(Beacon, FoundInRenderedFramesNearTheTrueCentre) {
       const double err = (Vec2(d.cx_px, d.cy_px) - f.beacons[0].center_px).norm();
       EXPECT_LT(err, 1.5) << "pose " << p.transpose() << " offset " << offset;
       const double true_bearing = bearing_to(pose, target.head<2>());
-      max_bearing_err_deg =
-          std::max(max_bearing_err_deg, std::abs(d.bearing_rad - true_bearing) * 180.0 / std::numbers::pi);
+      max_bearing_err_deg = std::max(max_bearing_err_deg, rad_to_deg(std::abs(d.bearing_rad - true_bearing)));
       max_err_px = std::max(max_err_px, err);
       sum_err_px += err;
       ++frames;

@@ -4,12 +4,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "kickscope/core/units.h"
 #include "kickscope/vision/camera.h"
 
 namespace kickscope::vision {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = deg_to_rad(1.0);
 
 TEST(Camera, IntrinsicsFromFieldOfView) {
   const CameraIntrinsics k = intrinsics_from_hfov(640, 480, 90.0 * kDeg);

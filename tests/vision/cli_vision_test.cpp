@@ -7,11 +7,11 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "kickscope/core/units.h"
 #include "kickscope/importers/csv_tracking.h"
 #include "kickscope/reports/image_io.h"
 #include "support/run.h"
@@ -77,7 +77,7 @@ TEST(CliVision, FindsTheBeaconInTheFixtures) {
     const double dv = recs[i]["cy"].get<double>() - std::stod(t[name]["beacon_v_px"]);
     EXPECT_LT(std::hypot(du, dv), 1.0) << name;
     // Robot at (2.5, 1) facing 0.1 rad; beacon centre at (5.199, 1.2).
-    const double bearing = (std::atan2(0.2, 2.699) - 0.1) * 180.0 / std::numbers::pi;
+    const double bearing = rad_to_deg(std::atan2(0.2, 2.699) - 0.1);
     EXPECT_NEAR(recs[i]["bearing_deg"].get<double>(), bearing, 0.5) << name;
   }
   EXPECT_FALSE(recs[2]["found"].get<bool>());
@@ -151,7 +151,7 @@ TEST(CliVision, ScanOfTheWallFixtureMatchesTheRayCast) {
   for (const auto& ray : j["rays"]) {
     const double range = ray["range_m"].get<double>();
     if (range <= 0.0) continue;
-    const double a = 1.5 + ray["bearing_deg"].get<double>() * std::numbers::pi / 180.0;
+    const double a = 1.5 + deg_to_rad(ray["bearing_deg"].get<double>());
     const double truth_m = 1.7 / std::sin(a);
     EXPECT_LT(std::abs(range - truth_m), 0.05 * truth_m) << ray.dump();
     ++returns;
@@ -267,7 +267,8 @@ TEST(CliCamera, BadArguments) {
        "kickscope camera: --beacon: unknown colour 'pink' (red, orange, yellow, green, cyan, blue, violet, magenta "
        "or H:S:V)\n"},
       {"x.log --robot yellow:0", 2, "kickscope camera: need LOG, --robot and --out (see --help)\n"},
-      {"x.log --robot yellow:0" + out + " --field C", 2, "kickscope camera: --field: must be A, B or rcj, got 'C'\n"},
+      {"x.log --robot yellow:0" + out + " --field C", 2,
+       "kickscope camera: --field: expected ssl-div-a, ssl-div-b or rcj, got 'C'\n"},
   };
   for (const Case& c : cases) {
     const auto r = run_kickscope("camera " + c.args);
@@ -295,6 +296,25 @@ TEST(CliCamera, BadArguments) {
   EXPECT_EQ(missing.exit_code, 3);
   EXPECT_FALSE(missing.err.empty());
   EXPECT_FALSE(std::filesystem::exists(dir.file("o")));
+}
+
+TEST(CliCamera, FieldTakesTheCanonicalNameAndTheOldSpelling) {
+  TempDir dir;
+  const std::string log = dir.file("m.log");
+  ASSERT_EQ(run_kickscope("sim --duration 1 --players 2 --out '" + log + "'").exit_code, 0);
+  const std::string args = "' --robot yellow:0 --max-frames 2 --width 64 --height 48 --field ";
+  const auto canonical = run_kickscope("camera '" + log + "' --out '" + dir.file("c") + args + "ssl-div-a");
+  ASSERT_EQ(canonical.exit_code, 0) << canonical.err;
+  const auto old = run_kickscope("camera '" + log + "' --out '" + dir.file("o") + args + "A");
+  ASSERT_EQ(old.exit_code, 0) << old.err;
+  const auto from_log = run_kickscope("camera '" + log + "' --out '" + dir.file("l") +
+                                      "' --robot yellow:0 --max-frames 2 --width 64 --height 48");
+  ASSERT_EQ(from_log.exit_code, 0) << from_log.err;
+  EXPECT_EQ(testing::read_bytes(dir.file("c") + "/frame_000001.png"),
+            testing::read_bytes(dir.file("o") + "/frame_000001.png"));
+  // The log is Division B's: rendered as Division A the walls are elsewhere.
+  EXPECT_NE(testing::read_bytes(dir.file("c") + "/frame_000001.png"),
+            testing::read_bytes(dir.file("l") + "/frame_000001.png"));
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <numbers>
 
+#include "kickscope/core/units.h"
 #include "kickscope/vision/render.h"
 #include "kickscope/vision/wall_scan.h"
 
@@ -117,7 +117,7 @@ TEST(WallScan, ARobotInFrontReturnsItsDistanceAndBlankImagesNothing) {
   // An image of floor only (looking down from high above): no ray returns.
   Camera down = camera;
   down.mount.height_m = 1.0;
-  down.mount.tilt_rad = 80.0 * std::numbers::pi / 180.0;
+  down.mount.tilt_rad = deg_to_rad(80.0);
   const PseudoScan none = wall_scan(render_view(scene, down, Pose2{Vec2(-2.0, 0.0), 3.1}).bgr, down);
   ASSERT_EQ(none.rays.size(), 40u);
   for (const ScanRay& r : none.rays) EXPECT_EQ(r.range_m, 0.0);

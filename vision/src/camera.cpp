@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "kickscope/core/units.h"
+
 namespace kickscope::vision {
 
 namespace {
@@ -43,9 +45,9 @@ CameraIntrinsics intrinsics_from_hfov(int width_px, int height_px, double hfov_r
 
 Camera default_camera(int width_px, int height_px) {
   Camera c;
-  c.intrinsics = intrinsics_from_hfov(width_px, height_px, kDefaultHfovDeg * std::numbers::pi / 180.0);
+  c.intrinsics = intrinsics_from_hfov(width_px, height_px, deg_to_rad(kDefaultHfovDeg));
   c.mount.height_m = kDefaultCameraHeightM;
-  c.mount.tilt_rad = kDefaultTiltDeg * std::numbers::pi / 180.0;
+  c.mount.tilt_rad = deg_to_rad(kDefaultTiltDeg);
   return c;
 }
 

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "kickscope/core/result.h"
+
 namespace kickscope {
 
 using Vec2 = Eigen::Vector2d;
@@ -18,7 +20,17 @@ using Vec3 = Eigen::Vector3d;
 
 enum class FieldKind : uint8_t { kSslDivisionA, kSslDivisionB, kRoboCupJunior, kFromLog };
 
+/// The canonical name of a field: "ssl-div-a", "ssl-div-b", "rcj" (and "from-log").
 std::string_view to_string(FieldKind kind);
+
+/// The canonical field names, as every error about a field name lists them.
+inline constexpr std::string_view kFieldNames = "ssl-div-a, ssl-div-b or rcj";
+
+/// Parses a field name as every command (`--field`) and the analysis configuration ("field") take it: the
+/// canonical names of to_string(FieldKind), and the older spellings "A" and "diva" (Division A), "B" and "divb"
+/// (Division B). Never kFromLog. Error, without a location (the caller puts the option or key in front):
+/// "expected ssl-div-a, ssl-div-b or rcj, got 'NAME'".
+Result<FieldKind> parse_field_name(std::string_view name);
 
 /// Thirds of the field as seen by the team attacking in `attack_dir`.
 enum class Third : uint8_t { kDefensive, kMiddle, kAttacking };
@@ -98,6 +110,9 @@ namespace ssl_2024 {
 FieldGeometry division_a();
 FieldGeometry division_b();
 }  // namespace ssl_2024
+
+/// The rule-book geometry of a named field (kFromLog: the FieldGeometry defaults, which are Division B's).
+FieldGeometry field_geometry(FieldKind kind);
 
 /// RoboCupJunior Soccer (Open and Lightweight) field.
 namespace rcj_2024 {

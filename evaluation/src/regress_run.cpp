@@ -1,32 +1,21 @@
-// One regression run end to end: manifest -> scenario in the simulator with the current firmware controller ->
-// scenario metrics plus the velocity-tracking metrics of analyzer/velocity.h -> comparison with the baseline.
-//
-// Header-only because kickscope_sim does not link kickscope_analyzer (sim/CMakeLists.txt); every user of this
-// header (the kickscope command, tests) must link kickscope_analyzer.
-#pragma once
+// One controller regression run end to end (see regress_run.h).
+#include "kickscope/evaluation/regress_run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
-#include <string>
+#include <utility>
 #include <vector>
 
 #include "kickscope/analyzer/velocity.h"
-#include "kickscope/sim/regress.h"
-#include "kickscope/sim/scenario.h"
 
-namespace kickscope::sim {
+namespace kickscope::evaluation {
 
-/// Adds, per axis A in {forward, left, angular} (unit suffix mps, or radps for angular): vel_rmse_A, vel_max_error_A
-/// (command as sent vs. true local velocity), vel_rmse_aligned_A (the same with the command delayed by the
-/// latency: the controller's tracking without the link delay), latency_A_s (NaN when the command does not vary), and
-/// over the command's step/ramp segments of that axis the worst overshoot_A (fraction of the step), rise_A_s and
-/// settling_A_s (NaN when the axis has no segment or one never settles). Options: analysis::VelocityOptions defaults.
-inline void add_velocity_metrics(const ScenarioTrace& trace, std::map<std::string, double>& metrics) {
-  const auto convert = [](const std::vector<VelocitySample>& in) {
+void add_velocity_metrics(const sim::ScenarioTrace& trace, std::map<std::string, double>& metrics) {
+  const auto convert = [](const std::vector<sim::VelocitySample>& in) {
     std::vector<analysis::LocalVelocitySample> out;
     out.reserve(in.size());
-    for (const VelocitySample& s : in) out.push_back({s.t_s, s.vel});
+    for (const sim::VelocitySample& s : in) out.push_back({s.t_s, s.vel});
     return out;
   };
   const auto reference = convert(trace.command);
@@ -60,17 +49,14 @@ inline void add_velocity_metrics(const ScenarioTrace& trace, std::map<std::strin
   }
 }
 
-/// For a real-log run: the recorded local velocity (analysis::local_velocity_from_poses over 0.05 s) as the
-/// reference, the simulated true local velocity as the measurement: vs_recorded_rmse_A and vs_recorded_latency_A_s
-/// (the simulated robot behind the real one when positive).
-inline void add_recorded_metrics(const ScenarioSpec& spec, const ScenarioTrace& trace,
-                                 std::map<std::string, double>& metrics) {
+void add_recorded_metrics(const sim::ScenarioSpec& spec, const sim::ScenarioTrace& trace,
+                          std::map<std::string, double>& metrics) {
   if (spec.recorded_poses.empty()) return;
   std::vector<analysis::PoseSample> poses;
-  for (const PoseTrace& p : spec.recorded_poses) poses.push_back({p.t_s, p.pos_m, p.theta_rad});
+  for (const sim::PoseTrace& p : spec.recorded_poses) poses.push_back({p.t_s, p.pos_m, p.theta_rad});
   const auto recorded = analysis::local_velocity_from_poses(poses, 0.05);
   std::vector<analysis::LocalVelocitySample> simulated;
-  for (const VelocitySample& s : trace.truth) simulated.push_back({s.t_s, s.vel});
+  for (const sim::VelocitySample& s : trace.truth) simulated.push_back({s.t_s, s.vel});
   analysis::VelocityOptions options;
   options.max_gap_s = 0.2;  // vision frames of the real log come irregularly
   const analysis::TrackingReport report = analysis::track_velocity(recorded, simulated, options);
@@ -82,21 +68,19 @@ inline void add_recorded_metrics(const ScenarioSpec& spec, const ScenarioTrace& 
   }
 }
 
-/// Runs the manifest's scenario with its controller and returns every metric the run produces.
-inline std::map<std::string, double> measure_run(const Manifest& manifest) {
-  ScenarioTrace trace = run_scenario(manifest.scenario, manifest.controller);
+std::map<std::string, double> measure_run(const sim::Manifest& manifest) {
+  sim::ScenarioTrace trace = sim::run_scenario(manifest.scenario, manifest.controller);
   std::map<std::string, double> metrics = std::move(trace.metrics);
   add_velocity_metrics(trace, metrics);
   add_recorded_metrics(manifest.scenario, trace, metrics);
   return metrics;
 }
 
-/// Evaluates an already loaded manifest against its baseline.
-inline RunResult evaluate_run(const Manifest& manifest) {
-  RunResult run;
+sim::RunResult evaluate_run(const sim::Manifest& manifest) {
+  sim::RunResult run;
   run.path = manifest.path;
   run.name = manifest.name;
-  auto compared = compare_metrics(manifest, measure_run(manifest));
+  auto compared = sim::compare_metrics(manifest, measure_run(manifest));
   if (!compared) {
     run.error = compared.error().message;
   } else {
@@ -105,28 +89,26 @@ inline RunResult evaluate_run(const Manifest& manifest) {
   return run;
 }
 
-/// Loads and evaluates the run file at `path`; with `update` the baselines are rewritten with the fresh values
-/// afterwards (the returned comparison is still against the old baseline). Errors end up in RunResult::error.
-inline RunResult regress_run(const std::string& path, bool update) {
-  auto manifest = load_manifest(path);
+sim::RunResult regress_run(const std::string& path, bool update) {
+  auto manifest = sim::load_manifest(path);
   if (!manifest) {
-    RunResult run;
+    sim::RunResult run;
     run.path = path;
     run.error = manifest.error().message;
     return run;
   }
   const std::map<std::string, double> now = measure_run(*manifest);
-  RunResult run;
+  sim::RunResult run;
   run.path = path;
   run.name = manifest->name;
-  auto compared = compare_metrics(*manifest, now);
+  auto compared = sim::compare_metrics(*manifest, now);
   if (!compared) {
     run.error = compared.error().message;
     return run;
   }
   run.metrics = std::move(*compared);
   if (update) {
-    const Status st = write_baselines(path, now);
+    const Status st = sim::write_baselines(path, now);
     if (!st) {
       run.error = st.error().message;
       return run;
@@ -136,4 +118,4 @@ inline RunResult regress_run(const std::string& path, bool update) {
   return run;
 }
 
-}  // namespace kickscope::sim
+}  // namespace kickscope::evaluation

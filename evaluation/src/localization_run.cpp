@@ -1,95 +1,25 @@
-// Localisation accuracy in the simulator (issue 10): a robot drives a closed path under the firmware controller
-// with the slip model of robot_model.h; its wheel encoders and gyro give odometry, ray casts of the wall map from
-// the true pose give pseudo scans (range noise, dropouts, other robots occluding rays), and a particle filter
-// started 0.5 m and 30 degrees off localises it. Reports the thesis's mean absolute deviation per axis and the
-// convergence time.
-//
-// Header-only because kickscope_sim does not link kickscope_vision (sim/CMakeLists.txt); every user of this header
-// (the kickscope command, tests) must link kickscope_vision.
-#pragma once
+// The localisation experiment in the simulator (see localization_run.h).
+#include "kickscope/evaluation/localization_run.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
-#include <cstdint>
-#include <limits>
 #include <numbers>
-#include <vector>
 
 #include "kickscope/core/control/omni.h"
 #include "kickscope/firmware/robot_controller.h"
 #include "kickscope/sim/firmware_io.h"
-#include "kickscope/sim/random.h"
 #include "kickscope/sim/robot_model.h"
-#include "kickscope/vision/particle_filter.h"
-#include "kickscope/vision/wall_map.h"
 
-namespace kickscope::sim {
+namespace kickscope::evaluation {
+namespace {
 
-struct LocalizationRunSpec {
-  FieldGeometry field = rcj_2024::soccer_field();
-  uint64_t seed = 1;
-  double duration_s = 20.0;
-  double physics_dt_s = 1.0 / 400.0;
-  int physics_steps_per_control = 2;
-  double scan_rate_hz = 20.0;
-  /// Path: an ellipse around the centre with semi-axes path_fraction * (half length, half width), one lap per
-  /// path_period_s, while the robot turns at omega_radps.
-  double path_fraction = 0.6;
-  double path_period_s = 12.0;
-  double omega_radps = 0.4;
-  // Pseudo scan
-  int scan_rays = 72;                       ///< evenly over the field of view
-  double fov_rad = 2.0 * std::numbers::pi;  ///< 2 pi: an omnidirectional camera
-  double max_range_m = 4.0;
-  double range_sigma_m = 0.01;  ///< plus range_sigma_fraction * range
-  double range_sigma_fraction = 0.02;
-  double dropout = 0.1;  ///< probability that a ray has no return
-  int occluders = 3;     ///< other robots parked at seeded random spots (radius 0.09 m)
-  /// Odometry: encoder speeds through the controller's kinematics with this wheel-radius error (systematic), the
-  /// heading from the gyro.
-  double wheel_radius_error = 0.02;
-  // Filter start: the robot believes it is here relative to the truth.
-  double start_offset_m = 0.5;
-  double start_heading_offset_rad = 30.0 * std::numbers::pi / 180.0;
-  double init_sigma_xy_m = 0.4;
-  double init_sigma_theta_rad = 0.4;
-  vision::ParticleFilterConfig filter;
-  // Convergence: the error stays below both from then on.
-  double converged_pos_m = 0.05;
-  double converged_heading_rad = 5.0 * std::numbers::pi / 180.0;
-};
-
-struct LocalizationSample {
-  double t_s = 0.0;
-  vision::Pose2 truth;
-  vision::Pose2 estimate;
-  vision::Pose2 odometry;  ///< dead reckoning from the filter's start pose
-};
-
-struct LocalizationRunResult {
-  std::vector<LocalizationSample> samples;  ///< one per scan
-  /// Time from which on the position error stays below converged_pos_m and the heading error below
-  /// converged_heading_rad; NaN when it never does.
-  double convergence_time_s = std::numeric_limits<double>::quiet_NaN();
-  /// Mean absolute deviation per axis (thesis Eq. 3.9 / Table 4) after convergence (NaN when not converged) and
-  /// over the whole run; metres, heading radians.
-  double mad_x_m = std::numeric_limits<double>::quiet_NaN();
-  double mad_y_m = std::numeric_limits<double>::quiet_NaN();
-  double mad_theta_rad = std::numeric_limits<double>::quiet_NaN();
-  double mad_x_all_m = 0.0;
-  double mad_y_all_m = 0.0;
-  double final_pos_error_m = 0.0;
-  double final_heading_error_rad = 0.0;
-  double odometry_final_pos_error_m = 0.0;  ///< dead reckoning alone, for comparison
-};
-
-namespace detail {
-
-inline double wrap_pi(double a) {
+double wrap_pi(double a) {
   return std::remainder(a, 2.0 * std::numbers::pi);
 }
 
 /// Range along a ray to a disc (centre c, radius r), or +inf.
-inline double ray_disc(const Vec2& o, const Vec2& d, const Vec2& c, double r) {
+double ray_disc(const Vec2& o, const Vec2& d, const Vec2& c, double r) {
   const Vec2 oc = o - c;
   const double b = oc.dot(d);
   const double disc = b * b - (oc.squaredNorm() - r * r);
@@ -98,13 +28,33 @@ inline double ray_disc(const Vec2& o, const Vec2& d, const Vec2& c, double r) {
   return t >= 0.0 ? t : std::numeric_limits<double>::infinity();
 }
 
-}  // namespace detail
+}  // namespace
 
-/// A simulated pseudo scan from `pose` (true): ray casts of `map` with noise and dropouts, rays stopping at the
-/// first of `occluders_m` (robots of radius occluder_radius_m) they meet.
-inline vision::PseudoScan simulate_scan(const vision::WallMap& map, const vision::Pose2& pose,
-                                        const std::vector<Vec2>& occluders_m, double occluder_radius_m,
-                                        const LocalizationRunSpec& spec, double t_s, Rng& rng) {
+LocalizationRunSpec localization_spec(FieldKind kind) {
+  LocalizationRunSpec spec;
+  switch (kind) {
+    case FieldKind::kSslDivisionA:
+      spec.field = ssl_2024::division_a();
+      spec.max_range_m = 8.0;
+      spec.path_period_s = 24.0;
+      break;
+    case FieldKind::kSslDivisionB:
+      spec.field = ssl_2024::division_b();
+      spec.max_range_m = 6.0;
+      spec.path_period_s = 20.0;
+      break;
+    case FieldKind::kRoboCupJunior:
+    case FieldKind::kFromLog:
+      spec.field = rcj_2024::soccer_field();
+      spec.max_range_m = 3.0;
+      break;
+  }
+  return spec;
+}
+
+vision::PseudoScan simulate_scan(const vision::WallMap& map, const vision::Pose2& pose,
+                                 const std::vector<Vec2>& occluders_m, double occluder_radius_m,
+                                 const LocalizationRunSpec& spec, double t_s, sim::Rng& rng) {
   vision::PseudoScan scan;
   scan.t_s = t_s;
   scan.max_range_m = spec.max_range_m;
@@ -118,7 +68,7 @@ inline vision::PseudoScan simulate_scan(const vision::WallMap& map, const vision
     double range = vision::cast_ray(map, origin, angle, spec.max_range_m);
     const Vec2 d(std::cos(angle), std::sin(angle));
     for (const Vec2& c : occluders_m) {
-      const double t = detail::ray_disc(origin, d, c, occluder_radius_m);
+      const double t = ray_disc(origin, d, c, occluder_radius_m);
       if (t <= spec.max_range_m && (range <= 0.0 || t < range)) range = t;
     }
     const bool dropped = rng.chance(spec.dropout);
@@ -133,18 +83,17 @@ inline vision::PseudoScan simulate_scan(const vision::WallMap& map, const vision
   return scan;
 }
 
-/// Runs the localisation experiment. Deterministic for a given spec and build.
-inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
+LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
   LocalizationRunResult out;
   const vision::WallMap map = vision::make_wall_map(spec.field);
-  Rng rng(spec.seed);
-  Rng scan_rng = rng.split();
+  sim::Rng rng(spec.seed);
+  sim::Rng scan_rng = rng.split();
 
   const double control_dt = spec.physics_dt_s * spec.physics_steps_per_control;
-  const firmware::ControllerConfig cc = at_control_period(firmware::ControllerConfig::match(), control_dt);
+  const firmware::ControllerConfig cc = sim::at_control_period(firmware::ControllerConfig::match(), control_dt);
   firmware::RobotController controller(cc);
-  RobotParams params;
-  const DriveModel drive = make_drive(cc.geometry, params);
+  sim::RobotParams params;
+  const sim::DriveModel drive = sim::make_drive(cc.geometry, params);
   // The odometry's kinematics believe in a slightly wrong wheel radius.
   control::WheelGeometry odo_geometry = cc.geometry;
   odo_geometry.wheel_radius_m = static_cast<float>(cc.geometry.wheel_radius_m * (1.0 + spec.wheel_radius_error));
@@ -156,9 +105,9 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
   const auto path = [&](double t) { return Vec2(ax * std::cos(w * t), ay * std::sin(w * t)); };
   const auto path_vel = [&](double t) { return Vec2(-ax * w * std::sin(w * t), ay * w * std::cos(w * t)); };
 
-  RobotBody body;
+  sim::RobotBody body;
   body.set_pose(path(0.0), 0.0);
-  Sensors sensors;
+  sim::Sensors sensors;
 
   // Other robots parked inside the playing area, away from the path's start.
   std::vector<Vec2> occluders;
@@ -175,7 +124,7 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
   // and start_heading_offset_rad.
   const double offset_dir = rng.uniform(0.0, 2.0 * std::numbers::pi);
   const vision::Pose2 believed{body.pos_m + spec.start_offset_m * Vec2(std::cos(offset_dir), std::sin(offset_dir)),
-                               detail::wrap_pi(body.theta_rad + spec.start_heading_offset_rad)};
+                               wrap_pi(body.theta_rad + spec.start_heading_offset_rad)};
   vision::ParticleFilterConfig fc = spec.filter;
   vision::ParticleFilter filter(map, fc);
   filter.init_around(believed, spec.init_sigma_xy_m, spec.init_sigma_theta_rad);
@@ -190,7 +139,7 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
   for (long step = 0; step <= steps; ++step) {
     const double t = static_cast<double>(step) * spec.physics_dt_s;
     if (step % spec.physics_steps_per_control == 0) {
-      const SensorReading r = sensors.read(body, params, cc.geometry.num_wheels, control_dt, rng);
+      const sim::SensorReading r = sensors.read(body, params, cc.geometry.num_wheels, control_dt, rng);
       if (control_tick > 0) {
         // Odometry over the control period just ended: body velocity from the encoders, heading from the gyro.
         const control::BodyVelocity v = odo_kinematics.body_velocity(r.wheel_speed_radps);
@@ -217,16 +166,16 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
       cmd.vx_mps = static_cast<float>(c * v_field.x() + s * v_field.y());
       cmd.vy_mps = static_cast<float>(-s * v_field.x() + c * v_field.y());
       cmd.omega_radps = static_cast<float>(spec.omega_radps);
-      const firmware::RobotSensors fs = firmware_sensors(r, t, true);
+      const firmware::RobotSensors fs = sim::firmware_sensors(r, t, true);
       setpoints = controller.tick(cmd, fs, static_cast<float>(control_dt)).wheel_speed_radps;
       ++control_tick;
     }
-    step_robot(body, drive, setpoints, spec.physics_dt_s);
+    sim::step_robot(body, drive, setpoints, spec.physics_dt_s);
   }
 
   const auto pos_err = [](const LocalizationSample& s) { return (s.estimate.pos_m - s.truth.pos_m).norm(); };
   const auto head_err = [](const LocalizationSample& s) {
-    return std::abs(detail::wrap_pi(s.estimate.theta_rad - s.truth.theta_rad));
+    return std::abs(wrap_pi(s.estimate.theta_rad - s.truth.theta_rad));
   };
   size_t first_good = out.samples.size();
   for (size_t i = out.samples.size(); i-- > 0;) {
@@ -267,4 +216,4 @@ inline LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
   return out;
 }
 
-}  // namespace kickscope::sim
+}  // namespace kickscope::evaluation
