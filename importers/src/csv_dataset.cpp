@@ -446,13 +446,11 @@ Result<DatasetSpec> load_dataset_spec(const std::string& path) {
   }
   if (Status s = text(j, "division", division, ""); !s) return s.error();
   if (!division.empty()) {
-    if (division == "ssl-div-a" || division == "A") {
-      spec.division = FieldKind::kSslDivisionA;
-    } else if (division == "ssl-div-b" || division == "B") {
-      spec.division = FieldKind::kSslDivisionB;
-    } else {
+    const auto kind = parse_field_name(division);
+    if (!kind || *kind == FieldKind::kRoboCupJunior) {
       return Error{path + ": 'division' must be \"ssl-div-a\" or \"ssl-div-b\", not \"" + division + "\""};
     }
+    spec.division = *kind;
   }
   return spec;
 }

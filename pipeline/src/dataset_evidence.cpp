@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "kickscope/core/text.h"
+
 namespace kickscope::pipeline {
 
 namespace {
@@ -62,9 +64,7 @@ double correlation(const std::vector<std::pair<double, double>>& xy) {
 }
 
 std::string fixed(double v, int digits) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.*f", digits, v);
-  return text;
+  return format_text("%.*f", digits, v);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "decoding_reader.h"
 #include "kickscope/analyzer/match_analyzer.h"
+#include "kickscope/core/text.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
 
@@ -22,9 +23,7 @@ namespace {
 /// Seconds for a message: one decimal, or three digits and an exponent for a time far off (a bad timestamp can
 /// lie 1e300 s away, and 300 digits would bury the message).
 std::string seconds_text(double s) {
-  char text[32];
-  std::snprintf(text, sizeof text, std::abs(s) < 1e9 ? "%.1f" : "%.3g", s);
-  return text;
+  return std::abs(s) < 1e9 ? format_text("%.1f", s) : format_text("%.3g", s);
 }
 
 /// The clock's problems of a finished analysis: what was skipped (a clock that went back, or single frames far
