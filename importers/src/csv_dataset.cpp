@@ -6,12 +6,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
-#include <set>
 #include <utility>
 
-#include <nlohmann/json.hpp>
-
+#include "kickscope/core/json_reader.h"
 #include "kickscope/importers/csv_stream.h"
 
 namespace kickscope::csv {
@@ -327,132 +326,96 @@ std::optional<DatasetSpec> detect_preset(const std::string& dir) {
 }
 
 Result<DatasetSpec> load_dataset_spec(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) return Error{path + ": cannot open the dataset file"};
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    return Error{path + ": not JSON: " + e.what()};
-  }
-  if (!j.is_object()) return Error{path + ": the dataset file must hold a JSON object"};
-  DatasetSpec spec;
-  spec.dir = fs::path(path).parent_path().string();
-  const auto text = [&](const nlohmann::json& obj, const char* key, std::string& out,
-                        const std::string& where) -> Status {
-    if (!obj.contains(key)) return Ok{};
-    if (!obj[key].is_string()) return Error{path + ": '" + where + key + "' must be a string"};
-    out = obj[key].get<std::string>();
-    return Ok{};
-  };
-  const auto number = [&](const char* key, double& out) -> Status {
-    if (!j.contains(key)) return Ok{};
-    if (!j[key].is_number() || !(j[key].get<double>() > 0.0))
-      return Error{path + ": '" + key + "' must be a positive number"};
-    out = j[key].get<double>();
-    return Ok{};
-  };
-  static const std::set<std::string> kKeys{"dir",           "name",        "files",       "columns",
-                                           "length_unit_m", "time_unit_s", "team_labels", "ally",
-                                           "command_frame", "division",    "names"};
-  for (const auto& [key, value] : j.items()) {
-    if (!kKeys.contains(key)) return Error{path + ": unknown key '" + key + "'"};
-  }
-  std::string dir;
-  if (Status s = text(j, "dir", dir, ""); !s) return s.error();
-  if (!dir.empty()) spec.dir = (fs::path(spec.dir) / dir).string();
-  if (spec.dir.empty()) spec.dir = ".";
-  spec.name = fs::path(spec.dir).lexically_normal().filename().string();
-  if (Status s = text(j, "name", spec.name, ""); !s) return s.error();
-  if (j.contains("files")) {
-    const auto& f = j["files"];
-    if (!f.is_object()) return Error{path + ": 'files' must be an object"};
-    spec.ball_files = spec.robot_files = spec.referee_files = spec.command_files = "";
-    for (const auto& [key, value] : f.items()) {
-      if (key != "ball" && key != "robots" && key != "referee" && key != "commands") {
-        return Error{path + ": unknown key 'files." + key + "'"};
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return json::read_document(text, path, "dataset file", [&](const json::Json& j) -> Result<DatasetSpec> {
+    if (!j.is_object()) throw json::ContentError{"", "expected an object"};
+    json::ObjectReader r(j, "");
+    DatasetSpec spec;
+    spec.dir = fs::path(path).parent_path().string();
+    std::string dir;
+    r.string("dir", dir);
+    if (!dir.empty()) spec.dir = (fs::path(spec.dir) / dir).string();
+    if (spec.dir.empty()) spec.dir = ".";
+    spec.name = fs::path(spec.dir).lexically_normal().filename().string();
+    r.string("name", spec.name);
+    if (const json::Json* f = r.find("files")) {
+      json::ObjectReader files(*f, "files");
+      spec.ball_files = spec.robot_files = spec.referee_files = spec.command_files = "";
+      for (auto [key, out] : {std::pair{"ball", &spec.ball_files},
+                              {"robots", &spec.robot_files},
+                              {"referee", &spec.referee_files},
+                              {"commands", &spec.command_files}}) {
+        files.string(key, *out);
+        if (std::count(out->begin(), out->end(), '*') > 1) files.fail(key, "may hold one '*' (the window), not more");
       }
+      files.finish();
+      if (spec.ball_files.empty() && spec.robot_files.empty()) r.fail("files", "names no ball or robots file");
     }
-    for (auto [key, out] : {std::pair{"ball", &spec.ball_files},
-                            {"robots", &spec.robot_files},
-                            {"referee", &spec.referee_files},
-                            {"commands", &spec.command_files}}) {
-      if (Status s = text(f, key, *out, "files."); !s) return s.error();
-      if (std::count(out->begin(), out->end(), '*') > 1) {
-        return Error{path + ": 'files." + key + "' may hold one '*' (the window), not more"};
+    if (const json::Json* c = r.find("columns")) {
+      json::ObjectReader cols(*c, "columns");
+      auto& k = spec.columns;
+      for (auto [key, out] : {std::pair{"time", &k.time},
+                              {"x", &k.x},
+                              {"y", &k.y},
+                              {"team", &k.team},
+                              {"robot_id", &k.robot_id},
+                              {"orientation", &k.orientation},
+                              {"state", &k.state},
+                              {"vx", &k.vx},
+                              {"vy", &k.vy},
+                              {"omega", &k.omega},
+                              {"kick_speed", &k.kick_speed},
+                              {"kick_front", &k.kick_front},
+                              {"kick_chip", &k.kick_chip},
+                              {"dribbler", &k.dribbler}}) {
+        cols.string(key, *out);
       }
+      cols.finish();
     }
-    if (spec.ball_files.empty() && spec.robot_files.empty())
-      return Error{path + ": 'files' names no ball or robots file"};
-  }
-  if (j.contains("columns")) {
-    const auto& c = j["columns"];
-    if (!c.is_object()) return Error{path + ": 'columns' must be an object"};
-    auto& k = spec.columns;
-    const std::vector<std::pair<const char*, std::string*>> names{{"time", &k.time},
-                                                                  {"x", &k.x},
-                                                                  {"y", &k.y},
-                                                                  {"team", &k.team},
-                                                                  {"robot_id", &k.robot_id},
-                                                                  {"orientation", &k.orientation},
-                                                                  {"state", &k.state},
-                                                                  {"vx", &k.vx},
-                                                                  {"vy", &k.vy},
-                                                                  {"omega", &k.omega},
-                                                                  {"kick_speed", &k.kick_speed},
-                                                                  {"kick_front", &k.kick_front},
-                                                                  {"kick_chip", &k.kick_chip},
-                                                                  {"dribbler", &k.dribbler}};
-    for (const auto& item : c.items()) {
-      const std::string key = item.key();  // (clang 14 does not capture structured bindings)
-      if (std::none_of(names.begin(), names.end(), [&](const auto& n) { return key == n.first; })) {
-        return Error{path + ": unknown key 'columns." + key + "'"};
+    for (auto [key, out] : {std::pair{"length_unit_m", &spec.length_to_m}, {"time_unit_s", &spec.time_to_s}}) {
+      r.number(key, *out);
+      if (!(*out > 0.0)) r.fail(key, "expected a positive number");
+    }
+    if (const json::Json* t = r.find("team_labels")) {
+      json::ObjectReader labels(*t, "team_labels");
+      labels.string("yellow", spec.yellow_label);
+      labels.string("blue", spec.blue_label);
+      labels.finish();
+    }
+    if (const json::Json* t = r.find("names")) {
+      json::ObjectReader names(*t, "names");
+      names.string("yellow", spec.yellow_name);
+      names.string("blue", spec.blue_name);
+      names.finish();
+    }
+    std::string ally, frame, division;
+    r.string("ally", ally);
+    if (!ally.empty() && ally != "auto") {
+      if (ally != "yellow" && ally != "blue") r.fail("ally", "expected yellow, blue or auto, got '" + ally + "'");
+      spec.ally = ally == "yellow" ? TeamColor::kYellow : TeamColor::kBlue;
+      spec.ally_from_data = false;
+    }
+    r.string("command_frame", frame);
+    if (!frame.empty() && frame != "auto") {
+      if (frame != "robot" && frame != "field") {
+        r.fail("command_frame", "expected robot, field or auto, got '" + frame + "'");
       }
+      spec.command_frame = frame == "robot" ? CommandFrame::kRobot : CommandFrame::kField;
+      spec.frame_from_data = false;
     }
-    for (auto [key, out] : names) {
-      if (Status s = text(c, key, *out, "columns."); !s) return s.error();
+    r.string("division", division);
+    if (!division.empty()) {
+      const auto kind = parse_field_name(division);
+      if (!kind) r.fail("division", kind.error().message);
+      if (*kind == FieldKind::kRoboCupJunior)
+        r.fail("division", "a dataset is an SSL match: expected ssl-div-a or ssl-div-b");
+      spec.division = *kind;
     }
-  }
-  if (Status s = number("length_unit_m", spec.length_to_m); !s) return s.error();
-  if (Status s = number("time_unit_s", spec.time_to_s); !s) return s.error();
-  if (j.contains("team_labels")) {
-    const auto& t = j["team_labels"];
-    if (!t.is_object()) return Error{path + ": 'team_labels' must be an object"};
-    if (Status s = text(t, "yellow", spec.yellow_label, "team_labels."); !s) return s.error();
-    if (Status s = text(t, "blue", spec.blue_label, "team_labels."); !s) return s.error();
-  }
-  if (j.contains("names")) {
-    const auto& t = j["names"];
-    if (!t.is_object()) return Error{path + ": 'names' must be an object"};
-    if (Status s = text(t, "yellow", spec.yellow_name, "names."); !s) return s.error();
-    if (Status s = text(t, "blue", spec.blue_name, "names."); !s) return s.error();
-  }
-  std::string ally, frame, division;
-  if (Status s = text(j, "ally", ally, ""); !s) return s.error();
-  if (!ally.empty() && ally != "auto") {
-    if (ally != "yellow" && ally != "blue") {
-      return Error{path + ": 'ally' must be \"yellow\", \"blue\" or \"auto\", not \"" + ally + "\""};
-    }
-    spec.ally = ally == "yellow" ? TeamColor::kYellow : TeamColor::kBlue;
-    spec.ally_from_data = false;
-  }
-  if (Status s = text(j, "command_frame", frame, ""); !s) return s.error();
-  if (!frame.empty() && frame != "auto") {
-    if (frame != "robot" && frame != "field") {
-      return Error{path + ": 'command_frame' must be \"robot\", \"field\" or \"auto\", not \"" + frame + "\""};
-    }
-    spec.command_frame = frame == "robot" ? CommandFrame::kRobot : CommandFrame::kField;
-    spec.frame_from_data = false;
-  }
-  if (Status s = text(j, "division", division, ""); !s) return s.error();
-  if (!division.empty()) {
-    const auto kind = parse_field_name(division);
-    if (!kind || *kind == FieldKind::kRoboCupJunior) {
-      return Error{path + ": 'division' must be \"ssl-div-a\" or \"ssl-div-b\", not \"" + division + "\""};
-    }
-    spec.division = *kind;
-  }
-  return spec;
+    r.finish();
+    return spec;
+  });
 }
 
 struct DatasetReader::Impl {

@@ -15,7 +15,9 @@
 namespace kickscope::csv {
 namespace {
 
-void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+void write(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
 
 void write_gz(const std::string& path, const std::string& text) {
   gzFile f = gzopen(path.c_str(), "wb");
@@ -56,8 +58,8 @@ DatasetSpec spec_for(const kickscope::testing::TempDir& dir) {
 
 TEST(csv_dataset, overlapping_windows_give_each_row_once_and_a_gap_where_they_do_not_overlap) {
   kickscope::testing::TempDir dir;
-  write(dir.file("kickEvent0_raw_ball.csv"), ball_rows(10, 30));  // 1.0 .. 3.0 s
-  write(dir.file("kickEvent1_raw_ball.csv"), ball_rows(20, 40));  // 2.0 .. 4.0 s: overlaps
+  write(dir.file("kickEvent0_raw_ball.csv"), ball_rows(10, 30));          // 1.0 .. 3.0 s
+  write(dir.file("kickEvent1_raw_ball.csv"), ball_rows(20, 40));          // 2.0 .. 4.0 s: overlaps
   write_gz(dir.file("kickEvent2_raw_ball.csv.gz"), ball_rows(100, 110));  // 10.0 .. 11.0 s: after a gap
   const Read r = read_all(spec_for(dir));
   EXPECT_TRUE(r.problems.empty()) << r.problems.front();
@@ -109,12 +111,11 @@ TEST(csv_dataset, bad_rows_and_missing_columns_are_named_and_the_rest_is_kept) {
   kickscope::testing::TempDir dir;
   write(dir.file("kickEvent0_raw_ball.csv"), "timestamp,position_x,position_y\n1.0,100,200\n1.1,abc,200\n1.2,5,5\n");
   write(dir.file("kickEvent0_raw_robots.csv"), "timestamp,team,robot_id,position_x\n1.0,robots_blue,3,0\n");
-  write(dir.file("kickEvent0_commands.csv"),
-        "timestamp,robot_id,move_x,move_y,move_w\n1.0,2,0.5,0,0\n1.1,2,0.5,0\n");
+  write(dir.file("kickEvent0_commands.csv"), "timestamp,robot_id,move_x,move_y,move_w\n1.0,2,0.5,0,0\n1.1,2,0.5,0\n");
   const Read r = read_all(spec_for(dir));
   ASSERT_EQ(r.problems.size(), 3u);
-  EXPECT_EQ(r.problems[0], dir.file("kickEvent0_raw_robots.csv") +
-                               ":1: no column 'position_y' (the robots file is left out)");
+  EXPECT_EQ(r.problems[0],
+            dir.file("kickEvent0_raw_robots.csv") + ":1: no column 'position_y' (the robots file is left out)");
   EXPECT_EQ(r.problems[1], dir.file("kickEvent0_raw_ball.csv") + ":3: column 'position_x': not a number: 'abc'");
   EXPECT_EQ(r.problems[2], dir.file("kickEvent0_commands.csv") + ":3: expected 5 fields, found 4");
   size_t frames = 0, commands = 0;
@@ -163,12 +164,12 @@ TEST(csv_dataset, a_dataset_file_describes_another_layout) {
 
   write(dir.file("bad.json"), R"({"files": {"ball": "a*b*.csv"}})");
   EXPECT_EQ(load_dataset_spec(dir.file("bad.json")).error().message,
-            dir.file("bad.json") + ": 'files.ball' may hold one '*' (the window), not more");
+            dir.file("bad.json") + ": files.ball: may hold one '*' (the window), not more");
   write(dir.file("bad2.json"), R"({"ally": "green"})");
   EXPECT_EQ(load_dataset_spec(dir.file("bad2.json")).error().message,
-            dir.file("bad2.json") + ": 'ally' must be \"yellow\", \"blue\" or \"auto\", not \"green\"");
+            dir.file("bad2.json") + ": ally: expected yellow, blue or auto, got 'green'");
   write(dir.file("bad3.json"), R"({"colums": {}})");
-  EXPECT_EQ(load_dataset_spec(dir.file("bad3.json")).error().message, dir.file("bad3.json") + ": unknown key 'colums'");
+  EXPECT_EQ(load_dataset_spec(dir.file("bad3.json")).error().message, dir.file("bad3.json") + ": colums: unknown key");
 }
 
 }  // namespace
