@@ -46,7 +46,7 @@ int cmd_analyze(const Args& args) {
       }
       referee[std::to_string(m.id)] = nlohmann::ordered_json::parse(*r);
     }
-    std::fputs((j.dump() + "\n").c_str(), stdout);
+    std::fputs((j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n").c_str(), stdout);
     return kExitOk;
   }
   auto text = analysis::summary_text(*db, *summary);

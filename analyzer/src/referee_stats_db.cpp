@@ -345,7 +345,8 @@ Result<std::string> referee_stats_json(MatchDatabase& db, int64_t id) {
                           {"events", col_text(s, 6)}});
       });
   if (!st) return st.error();
-  return j.dump();
+  // Team names are the file's bytes: invalid UTF-8 is replaced, not an exception.
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 }  // namespace kickscope::analysis

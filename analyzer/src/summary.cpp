@@ -187,7 +187,8 @@ std::string to_json(const MatchSummary& s) {
     o["average_line_x_m"] = r.average_line_x_m ? nlohmann::json(*r.average_line_x_m) : nlohmann::json(nullptr);
     j["offside"].push_back(o);
   }
-  return j.dump(2) + "\n";
+  // Team and file names are the database's bytes: invalid UTF-8 is replaced, not an exception.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 Result<std::string> summary_text(MatchDatabase& db, const MatchSummary& summary) {

@@ -70,7 +70,9 @@ void write_scan(const std::string& file, const vision::PseudoScan& scan, FrameFo
     nlohmann::json rays = nlohmann::json::array();
     for (const auto& r : scan.rays)
       rays.push_back({{"bearing_deg", r.bearing_rad * kDegPerRad}, {"range_m", r.range_m}});
-    out << nlohmann::json{{"file", file}, {"max_range_m", scan.max_range_m}, {"rays", rays}}.dump() << "\n";
+    out << nlohmann::json{{"file", file}, {"max_range_m", scan.max_range_m}, {"rays", rays}}.dump(
+               -1, ' ', false, nlohmann::json::error_handler_t::replace)  // a file name need not be UTF-8
+        << "\n";
   } else if (format == FrameFormat::kCsv) {
     for (size_t k = 0; k < scan.rays.size(); ++k) {
       out << format_text("%s,%zu,%.3f,%.4f\n", file.c_str(), k, scan.rays[k].bearing_rad * kDegPerRad,
@@ -95,7 +97,7 @@ void write_detection(const std::string& file, const vision::BlobDetection& d, Fr
       j["area"] = d.area_px;
       j["bearing_deg"] = bearing_deg;
     }
-    out << j.dump() << "\n";
+    out << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";  // (file names)
   } else if (format == FrameFormat::kCsv) {
     if (d.found) {
       out << format_text("%s,1,%.1f,%.1f,%.1f,%.3f\n", file.c_str(), d.cx_px, d.cy_px, d.area_px, bearing_deg);

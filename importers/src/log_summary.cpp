@@ -241,7 +241,8 @@ std::string to_json(const LogSummary& s) {
   j["end"] = to_string(s.end);
   j["problems"] = s.problems;
   j["problem_count"] = s.problem_count;
-  return j.dump();
+  // Names and messages carry the log's bytes: invalid UTF-8 is replaced, not an exception.
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 }  // namespace kickscope::ssl_log

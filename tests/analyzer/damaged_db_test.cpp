@@ -192,5 +192,15 @@ TEST_F(damaged_db_test, damaged_is_true_only_for_a_file_that_fails_the_read_chec
   EXPECT_EQ(opened.error().message, db + ": not a kickscope match database (its tables: t)");
 }
 
+// A fuzzer find: a referee phase whose text is not UTF-8 made `analyze --json` stop with nlohmann's exception
+// (exit 4). Text from a database is the file's bytes; JSON output replaces invalid UTF-8 (U+FFFD).
+TEST(damaged_db_text, text_that_is_not_utf8_is_replaced_in_json_output) {
+  const std::string db = std::string(KICKSCOPE_DATA_DIR) + "/fuzz/db/invalid_utf8_text.db";
+  const auto r = run_kickscope("analyze --json --db '" + db + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\xEF\xBF\xBD"), std::string::npos) << r.out.substr(0, 400);
+  EXPECT_EQ(r.out.find("json.exception"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace kickscope::analysis
