@@ -1,5 +1,6 @@
 // The streaming stage of the match analysis: tracking, then kick, touch, ball-out and third detectors over a
-// one-second window of estimates, referee bookkeeping, and running-play sampling; finish() classifies.
+// one-second window of estimates, referee bookkeeping, and running-play sampling; finish() hands the raw events
+// to analyze() (stages.h).
 #include "kickscope/analyzer/match_analyzer.h"
 
 #include <algorithm>
@@ -10,9 +11,9 @@
 #include <string_view>
 #include <utility>
 
+#include "kickscope/analyzer/stages.h"
 #include "kickscope/analyzer/tracking.h"
 #include "kickscope/core/units.h"
-#include "pipeline.h"
 
 namespace kickscope::analysis {
 
@@ -115,7 +116,7 @@ struct MatchAnalyzer::Impl {
   BallTracker balls;
   RobotTracker robots;
   MatchResult result;
-  detail::RawEvents raw;
+  RawEvents raw;
 
   // Which of tracker packets and raw detections drive the analysis, and the clock (gate.now_s(): the latest
   // vision or tracker time; referee messages take effect at it).
@@ -573,7 +574,7 @@ void MatchAnalyzer::Impl::update_ball_regions(const Sample& s) {
   const double r = field.ball_radius_m;
   const bool inside = std::abs(p.x()) <= hl + r && std::abs(p.y()) <= hw + r;
   if (ball_inside && !inside && last_ball_pos) {
-    detail::BallOut out;
+    BallOut out;
     out.t_s = s.ball.t_s;
     const Vec2 q = *last_ball_pos;
     if (std::abs(p.x()) > hl + r) {
@@ -594,7 +595,7 @@ void MatchAnalyzer::Impl::update_ball_regions(const Sample& s) {
   const double third = field.length_m / 6.0;
   const int side = p.x() > third ? 1 : p.x() < -third ? -1 : 0;
   if (side != third_side) {
-    if (third_side != 0) raw.visits.push_back(detail::ThirdVisit{third_side, third_enter_s, s.ball.t_s});
+    if (third_side != 0) raw.visits.push_back(ThirdVisit{third_side, third_enter_s, s.ball.t_s});
     third_side = side;
     third_enter_s = s.ball.t_s;
   }
@@ -753,7 +754,7 @@ bool MatchAnalyzer::add_referee(const RefereeMessage& msg) {
     if (prev && now != *prev) {
       const int delta = static_cast<int>(now) - static_cast<int>(*prev);
       const int step = delta > 0 ? 1 : -1;
-      for (int i = 0; i != delta; i += step) m.raw.scores.push_back(detail::ScoreChange{t, team, step});
+      for (int i = 0; i != delta; i += step) m.raw.scores.push_back(ScoreChange{t, team, step});
     }
     prev = now;
   };
@@ -762,13 +763,13 @@ bool MatchAnalyzer::add_referee(const RefereeMessage& msg) {
 
   if (msg.blue_team_on_positive_half && msg.blue_team_on_positive_half != m.blue_on_positive) {
     m.blue_on_positive = msg.blue_team_on_positive_half;
-    m.raw.sides.push_back(detail::SidesChange{t, *msg.blue_team_on_positive_half});
+    m.raw.sides.push_back(SidesChange{t, *msg.blue_team_on_positive_half});
   }
   if (!m.have_keepers || msg.yellow.goalkeeper != m.yellow_keeper) {
-    m.raw.goalkeepers.push_back(detail::GoalkeeperChange{t, TeamColor::kYellow, msg.yellow.goalkeeper});
+    m.raw.goalkeepers.push_back(GoalkeeperChange{t, TeamColor::kYellow, msg.yellow.goalkeeper});
   }
   if (!m.have_keepers || msg.blue.goalkeeper != m.blue_keeper) {
-    m.raw.goalkeepers.push_back(detail::GoalkeeperChange{t, TeamColor::kBlue, msg.blue.goalkeeper});
+    m.raw.goalkeepers.push_back(GoalkeeperChange{t, TeamColor::kBlue, msg.blue.goalkeeper});
   }
   m.have_keepers = true;
   m.yellow_keeper = msg.yellow.goalkeeper;
@@ -777,7 +778,7 @@ bool MatchAnalyzer::add_referee(const RefereeMessage& msg) {
   if (!m.command_counter || *m.command_counter != msg.command_counter) {
     m.command_counter = msg.command_counter;
     m.command = msg.command;
-    m.running = detail::is_running_command(msg.command);
+    m.running = is_running_command(msg.command);
     RefereeCommandEvent ev;
     ev.t_s = t;
     ev.command = msg.command;
@@ -809,13 +810,23 @@ MatchResult MatchAnalyzer::finish() {
     m.evaluate_kicks(true);
     m.finalize_contacts(m.window.back().ball.t_s, true);
     if (m.third_side != 0) {
-      m.raw.visits.push_back(detail::ThirdVisit{m.third_side, m.third_enter_s, m.window.back().ball.t_s});
+      m.raw.visits.push_back(ThirdVisit{m.third_side, m.third_enter_s, m.window.back().ball.t_s});
     }
   }
   m.raw.inferred_blue_on_positive_half = m.side_evidence > 0.0;
+  m.raw.t_last_s = m.result.info.t_last_s;
+  MatchEvents events = analyze(m.raw, m.config, m.field);
   MatchResult out = std::move(m.result);
   out.info.field_kind = m.field.kind;
-  detail::classify(m.config, m.field, m.raw, out);
+  out.kicks = std::move(events.kicks);
+  out.touches = std::move(m.raw.touches);
+  out.possessions = std::move(events.possessions);
+  out.passes = std::move(events.passes);
+  out.shots = std::move(events.shots);
+  out.goals = std::move(events.goals);
+  out.attack_starts = std::move(events.attack_starts);
+  out.commands = std::move(m.raw.commands);
+  out.game_events = std::move(m.raw.game_events);
   return out;
 }
 

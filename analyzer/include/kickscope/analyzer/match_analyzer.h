@@ -1,8 +1,10 @@
 // The streaming match analysis: feed it a log's packets in log order, then finish() gives the match events.
 //
 // Memory is bounded: the analyzer keeps about one second of ball and robot estimates, the small event
-// lists, and tracked samples at the configured reduced rate. The pipeline (see analyze_events in
-// match_analyzer.cpp): tracking -> touches/kicks -> possessions -> passes/shots/goals -> attack starts -> offside.
+// lists, and tracked samples at the configured reduced rate. The pipeline: the add_* calls track the objects and
+// detect kicks, touches, ball outs and third visits (match_analyzer.cpp); finish() hands them to analyze()
+// (stages.h): kick attack directions -> contacts -> goals -> shots and passes -> offside -> possessions -> attack
+// starts.
 #pragma once
 
 #include <algorithm>
@@ -83,7 +85,7 @@ class MatchAnalyzer {
   void set_tracked_sink(std::function<void(const TrackedSample&)> sink);
   /// The same for offside-line samples (MatchResult::offside_samples stays empty then).
   void set_offside_sink(std::function<void(const OffsideSample&)> sink);
-  /// Ends the match and classifies the events. Call once.
+  /// Ends the match and runs the event stages (analyze() in stages.h) on what was detected. Call once.
   MatchResult finish();
 
  private:
