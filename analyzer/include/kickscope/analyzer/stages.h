@@ -133,8 +133,9 @@ KickClassification classify_kicks(const std::vector<Kick>& kicks, const std::vec
 /// tracked at the kick (`kicks`: the kicks of classify_kicks, with attack directions).
 std::vector<Pass> decide_offside(const std::vector<Pass>& passes, const std::vector<Kick>& kicks);
 
-/// 6. Possession phases from the contacts and referee commands, with whether each reached the team's attacking
-/// third (raw.visits) or ended in one of its `shots`; the last open one ends at raw.t_last_s.
+/// 6. Possession phases from the contacts and referee commands, each with whether the ball visited its team's
+/// attacking third (raw.visits) and whether the team shot (`shots`) during it; the last open one ends at
+/// raw.t_last_s.
 std::vector<Possession> detect_possessions(const std::vector<Contact>& contacts, const std::vector<Shot>& shots,
                                            const RawEvents& raw);
 
