@@ -1,6 +1,6 @@
 // The event stages of the match analysis and analyze(), which composes them: from kicks, touches and referee
 // changes to goals, shots, passes, offside decisions, possession phases and attack starts (definitions:
-// docs/analysis.md, KIKS 2024 TDP section 4).
+// docs/analysis.md, KIKS 2024 TDP section 4); and the names and zones of events.h.
 #include "kickscope/analyzer/stages.h"
 
 #include <algorithm>
@@ -10,6 +10,74 @@
 #include <utility>
 
 namespace kickscope::analysis {
+
+Zone zone_of(const FieldGeometry& field, const Vec2& pos_m, int attack_dir) {
+  return Zone{field.third(pos_m, attack_dir), field.lane(pos_m, attack_dir), field.in_near_band(pos_m, attack_dir)};
+}
+
+std::string zone_name(const Zone& zone) {
+  std::string s(to_string(zone.third));
+  if (zone.near) s += "-Near";
+  s += "-";
+  s += to_string(zone.lane);
+  return s;
+}
+
+std::string_view to_string(StartCause cause) {
+  switch (cause) {
+    case StartCause::kWon:
+      return "won";
+    case StartCause::kKickOff:
+      return "kick_off";
+    case StartCause::kFreeKick:
+      return "free_kick";
+    case StartCause::kPenalty:
+      return "penalty";
+    case StartCause::kForceStart:
+      return "force_start";
+  }
+  return "?";
+}
+
+std::string_view to_string(EndCause cause) {
+  switch (cause) {
+    case EndCause::kLost:
+      return "lost";
+    case EndCause::kStoppage:
+      return "stoppage";
+    case EndCause::kMatchEnd:
+      return "match_end";
+  }
+  return "?";
+}
+
+std::string_view to_string(PassOutcome outcome) {
+  switch (outcome) {
+    case PassOutcome::kCompleted:
+      return "completed";
+    case PassOutcome::kIntercepted:
+      return "intercepted";
+    case PassOutcome::kUnreceived:
+      return "unreceived";
+    case PassOutcome::kRetouched:
+      return "retouched";
+  }
+  return "?";
+}
+
+std::string_view to_string(ShotOutcome outcome) {
+  switch (outcome) {
+    case ShotOutcome::kGoal:
+      return "goal";
+    case ShotOutcome::kSaved:
+      return "saved";
+    case ShotOutcome::kBlocked:
+      return "blocked";
+    case ShotOutcome::kMissed:
+      return "missed";
+  }
+  return "?";
+}
 
 bool is_running_command(Command command) {
   switch (command) {
