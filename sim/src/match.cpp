@@ -193,9 +193,8 @@ SimConfig demo_config(const std::string& out_path) {
   SimConfig c;
   c.division = 'B';
   c.players_per_team = 6;
-  c.seed = 7;
-  c.duration_s = 120.0;
-  c.half_time_break_s = 5.0;
+  c.seed = 10;
+  c.duration_s = 300.0;
   c.out_path = out_path;
   return c;
 }

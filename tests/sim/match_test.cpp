@@ -257,7 +257,9 @@ TEST(sim_match, demo_config_is_short_and_valid) {
   const SimConfig c = demo_config("out/demo.log");
   EXPECT_TRUE(validate(c).ok());
   EXPECT_EQ(c.division, 'B');
-  EXPECT_LE(c.duration_s, 180.0);
+  // A few minutes: goals and shots in every figure, and `kickscope demo` well under 30 s on 2 cores.
+  EXPECT_GE(c.duration_s, 180.0);
+  EXPECT_LE(c.duration_s, 360.0);
 }
 
 }  // namespace
