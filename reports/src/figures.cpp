@@ -448,10 +448,6 @@ cv::Mat possession_timeline(const MatchData& m) {
 namespace {
 
 // Phase colours by command group (BGR); the groups of kickscope::analysis::CommandGroup.
-struct PhaseStyle {
-  const char* label;
-  cv::Scalar color;
-};
 const PhaseStyle kPhaseStyles[] = {
     {"running", cv::Scalar(80, 175, 76)},        {"stop", cv::Scalar(0, 165, 255)},
     {"halt", cv::Scalar(60, 60, 200)},           {"halt (robot substitution)", cv::Scalar(160, 60, 140)},
@@ -475,6 +471,10 @@ size_t phase_style(const PhaseRow& p) {
 }
 
 }  // namespace
+
+const PhaseStyle& phase_group(const PhaseRow& phase) {
+  return kPhaseStyles[phase_style(phase)];
+}
 
 cv::Mat phase_timeline(const MatchData& m) {
   constexpr int kWidth = 1600, kHeight = 540;

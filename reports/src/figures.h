@@ -29,6 +29,14 @@ cv::Mat velocity_plot(const MatchData& m, const VelocityRobot& robot);
 /// The velocity analysis' metrics (velocity_tracking): RMSE bars per robot, comparison and axis, with the latency.
 cv::Mat velocity_metrics_chart(const MatchData& m);
 
+/// A referee phase's command group (the groups of kickscope::analysis::CommandGroup): its label and its colour
+/// (BGR), the same in the phase figure and in the replay's timeline.
+struct PhaseStyle {
+  const char* label;
+  cv::Scalar color;
+};
+const PhaseStyle& phase_group(const PhaseRow& phase);
+
 const char* team_label(TeamColor team);
 const std::string& team_name(const MatchMeta& meta, TeamColor team);
 

@@ -18,6 +18,8 @@
 
 #include "figures.h"
 #include "match_data.h"
+#include "replay.h"
+#include "replay_script.h"
 #include "sqlite_db.h"
 
 namespace kickscope::reports {
@@ -100,7 +102,13 @@ std::string team_cell(const detail::MatchMeta& meta, TeamColor t) {
          html_escape(detail::team_name(meta, t)) + "</td>";
 }
 
-/// The summary tables of one match, from the same rows as the figures.
+/// A table folded under a one-line summary.
+std::string folded(const std::string& title, const std::string& table) {
+  return "<details><summary>" + title + "</summary>\n" + table + "</details>\n";
+}
+
+/// The summary of one match (per team: the referee's figures; goals, shots, possession), from the same rows as
+/// the figures.
 std::string summary_html(const MatchData& m) {
   std::ostringstream h;
   const auto& meta = m.meta;
@@ -131,8 +139,16 @@ std::string summary_html(const MatchData& m) {
       << (meta.duration_s > 0 ? format_text("%.1f%%", 100.0 * held[t] / meta.duration_s) : "-") << "</td></tr>\n";
   }
   h << "</table>\n";
+  return h.str();
+}
 
-  h << "<table><caption>Shots per zone</caption><tr><th>team</th><th>zone</th><th>shots</th><th>share</th>"
+/// The other tables of one match, each folded (the figures show the same rows).
+std::string tables_html(const MatchData& m) {
+  std::ostringstream out;
+  std::ostringstream h;
+  const auto& meta = m.meta;
+  h << "<table class=\"sortable\"><caption>Shots per "
+       "zone</caption><tr><th>team</th><th>zone</th><th>shots</th><th>share</th>"
        "<th>goals</th><th>success</th></tr>\n";
   for (TeamColor t : kTeams) {
     std::map<std::string, std::pair<size_t, size_t>> zones;
@@ -152,8 +168,11 @@ std::string summary_html(const MatchData& m) {
   }
   if (m.shots.empty()) h << "<tr><td colspan=\"6\">no shots</td></tr>\n";
   h << "</table>\n";
+  out << folded("Shots per zone", h.str());
+  h.str("");
 
-  h << "<table><caption>Attack starts per zone</caption><tr><th>team</th><th>zone</th><th>starts</th><th>share</th>"
+  h << "<table class=\"sortable\"><caption>Attack starts per "
+       "zone</caption><tr><th>team</th><th>zone</th><th>starts</th><th>share</th>"
        "</tr>\n";
   for (TeamColor t : kTeams) {
     std::map<std::string, size_t> zones;
@@ -170,6 +189,8 @@ std::string summary_html(const MatchData& m) {
   }
   if (m.attack_starts.empty()) h << "<tr><td colspan=\"4\">no attack starts</td></tr>\n";
   h << "</table>\n";
+  out << folded("Attack starts per zone", h.str());
+  h.str("");
 
   h << "<table><caption>Offside (line in the attackers' frame, m from the centre line towards the defended goal)"
        "</caption><tr><th>passing team</th><th>completed passes judged</th><th>offside</th><th>average line at the "
@@ -197,8 +218,11 @@ std::string summary_html(const MatchData& m) {
       << "</td></tr>\n";
   }
   h << "</table>\n";
+  out << folded("Offside", h.str());
+  h.str("");
   if (!m.velocity_metrics.empty()) {
-    h << "<table><caption>Velocity tracking (m/s; rad/s for angular)</caption><tr><th>team</th><th>robot</th>"
+    h << "<table class=\"sortable\"><caption>Velocity tracking (m/s; rad/s for "
+         "angular)</caption><tr><th>team</th><th>robot</th>"
          "<th>signal</th><th>reference</th><th>axis</th><th>samples</th><th>RMSE</th><th>max |error|</th>"
          "<th>latency (ms)</th></tr>\n";
     auto num = [](double v, const char* f) { return std::isfinite(v) ? format_text(f, v) : std::string("-"); };
@@ -210,8 +234,9 @@ std::string summary_html(const MatchData& m) {
         << "</td></tr>\n";
     }
     h << "</table>\n";
+    out << folded("Velocity tracking (" + std::to_string(m.velocity_metrics.size()) + " rows)", h.str());
   }
-  return h.str();
+  return out.str();
 }
 
 constexpr const char* kStyle = R"css(
@@ -308,6 +333,9 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
          << format_text("%.2f", d.meta.field.length_m) << " x " << format_text("%.2f", d.meta.field.width_m) << " m"
          << (d.meta.field_from_log ? " (geometry from the log)" : "") << "</p>\n";
     body << summary_html(d);
+    auto replay = detail::replay_html(*db, d);
+    if (!replay) return replay.error();
+    body << *replay;
     for (const auto& f : figs) {
       const std::string path = (std::filesystem::path(options.out_dir) / f.file).string();
       const std::string temporary = staged.add(path);
@@ -321,6 +349,7 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
            << "</figcaption></figure>\n";
       if (progress) progress(++done, total);
     }
+    body << tables_html(d);
     for (const auto& n : d.notes) {
       const std::string note = "Match " + std::to_string(d.meta.id) + ": " + n;
       body << "<p class=\"note\">" << html_escape(note) << ".</p>\n";
@@ -338,7 +367,8 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>kickscope match "
           "report</title>\n"
-       << "<style>" << kStyle << "</style>\n<script>" << kScript << "</script>\n</head>\n<body>\n"
+       << "<style>" << kStyle << detail::kReplayStyle << "</style>\n<script>" << kScript
+       << "</script>\n</head>\n<body>\n"
        << "<h1>kickscope match report</h1>\n<p>"
        << html_escape(std::filesystem::path(options.db_path).filename().string()) << ", " << data.size()
        << (data.size() == 1 ? " match" : " matches") << ". Field frame: SSL, metres, origin at the centre spot.</p>\n";
@@ -352,7 +382,8 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
     html << "</ul>\n";
   }
   if (data.empty()) html << "<p class=\"note\">The database holds no matches.</p>\n";
-  html << body.str() << "</body>\n</html>\n";
+  html << body.str() << "<script>" << detail::kReplayScript << detail::kTableSortScript
+       << "</script>\n</body>\n</html>\n";
   files.index_html = (std::filesystem::path(options.out_dir) / "index.html").string();
   std::ofstream out(staged.add(files.index_html), std::ios::binary);
   out << html.str();

@@ -129,6 +129,64 @@ inline analysis::MatchResult sample_match() {
   return r;
 }
 
+/// A RoboCupJunior match for the replay: yellow robots 0 and 1, blue robot 0 and the ball, sampled at 60 Hz from 0
+/// to 10 s and from 20 to 30 s (nothing in between). Yellow 0 moves along y = 0.3 from x = -0.5 at 0.05 m/s, yellow
+/// 1 stands at (-0.6, 0.2), blue 0 at (0.4, -0.1 - 0.01 t) but unseen between 2 and 3 s, the ball along y = 0.1 from x
+/// = -0.3 at 0.02 m/s. Yellow attacks -x: a yellow kick at 5 s from (-0.2, 0.1), a pass completed to yellow 1 at 5.5 s
+/// at (-0.6, 0.2), judged offside (receiver 0.6 m, line 0.5 m, ball 0.2 m, in yellow's attack frame).
+inline analysis::MatchResult replay_match() {
+  using namespace analysis;
+  MatchResult r;
+  r.info.field_kind = FieldKind::kRoboCupJunior;
+  r.info.yellow_name = "Gamma";
+  r.info.blue_name = "Delta";
+  r.info.t_first_s = kT0_s;
+  r.info.t_last_s = kT0_s + 30.0;
+  for (int k = 0; k <= 1800; ++k) {
+    if (k > 600 && k < 1200) continue;
+    const double t = k / 60.0;
+    auto add = [&](TeamColor team, uint32_t id, Vec2 pos) {
+      TrackedSample s;
+      s.t_s = kT0_s + t;
+      s.team = team;
+      s.id = id;
+      s.pos_m = pos;
+      r.tracked.push_back(s);
+    };
+    add(TeamColor::kUnknown, 0, Vec2(-0.3 + 0.02 * t, 0.1));
+    add(TeamColor::kYellow, 0, Vec2(-0.5 + 0.05 * t, 0.3));
+    add(TeamColor::kYellow, 1, Vec2(-0.6, 0.2));
+    if (t <= 2.0 || t >= 3.0) add(TeamColor::kBlue, 0, Vec2(0.4, -0.1 - 0.01 * t));
+  }
+  Kick k;
+  k.t_s = kT0_s + 5.0;
+  k.pos_m = Vec2(-0.2, 0.1);
+  k.team = TeamColor::kYellow;
+  k.robot_id = 0;
+  k.speed_mps = 2.0;
+  k.dir = Vec2(-1.0, 0.0);
+  k.attack_dir = -1;
+  r.kicks.push_back(k);
+  Pass p;
+  p.kick = 0;
+  p.team = TeamColor::kYellow;
+  p.kicker_id = 0;
+  p.outcome = PassOutcome::kCompleted;
+  p.receiver_team = TeamColor::kYellow;
+  p.receiver_id = 1;
+  p.t_receive_s = kT0_s + 5.5;
+  p.receive_pos_m = Vec2(-0.6, 0.2);
+  OffsideDecision od;
+  od.line_x_m = 0.5;
+  od.receiver_x_m = 0.6;
+  od.ball_x_m = 0.2;
+  od.receiver_pos_m = Vec2(-0.6, 0.2);
+  od.offside = true;
+  p.offside = od;
+  r.passes.push_back(p);
+  return r;
+}
+
 /// Writes sample_match() into a fresh database at `path` (match id 1).
 inline void write_sample_db(const std::string& path) {
   std::filesystem::remove(path);
@@ -139,6 +197,16 @@ inline void write_sample_db(const std::string& path) {
   auto id = db->store(analysis::MatchSource{"sample.log.gz", "0123abcd", "test"}, sample_match());
   ASSERT_TRUE(id.ok()) << id.error().message;
   ASSERT_EQ(*id, 1);
+}
+
+/// Writes sample_match() (match 1) and replay_match() (match 2) into a fresh database at `path`.
+inline void write_replay_db(const std::string& path) {
+  write_sample_db(path);
+  auto db = analysis::MatchDatabase::open(path);
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  auto id = db->store(analysis::MatchSource{"replay.log", "4567cdef", "test"}, replay_match());
+  ASSERT_TRUE(id.ok()) << id.error().message;
+  ASSERT_EQ(*id, 2);
 }
 
 }  // namespace kickscope::reports::fixture
