@@ -568,6 +568,17 @@ class ReplayBuilder {
 
   std::string legend_html() const {
     std::ostringstream h;
+    if (!m_.phases.empty()) {
+      h << "<p class=\"rp-legend\">Referee:";
+      std::vector<std::string> seen;
+      for (const auto& p : m_.phases) {
+        const PhaseStyle& g = phase_group(p);
+        if (std::find(seen.begin(), seen.end(), g.label) != seen.end()) continue;
+        seen.push_back(g.label);
+        h << "<span class=\"rp-swatch\" style=\"background:" << css_color(g.color) << "\"></span>" << g.label;
+      }
+      h << ".</p>\n";
+    }
     h << "<p class=\"rp-legend\">Robots with their id";
     if (has_robots_) {
       h << "; the stroke from a robot's centre is its direction of travel (the match database stores no robot "
@@ -579,7 +590,9 @@ class ReplayBuilder {
          "direction for "
       << num("%.0f", kUnreceivedPassShown_s)
       << " s when nobody received them), offside lines dashed at each judged pass (red: receiver offside), shots "
-         "a ring at the kick with a line to where the ball ended, labelled with their outcome. Frames: "
+         "a ring at the kick with a line to where the ball ended, labelled with their outcome (on the timeline: fill "
+         "by "
+         "outcome, goal red, saved orange, blocked grey, missed white; ring by team). Frames: "
       << frames_.t_s.size() << ", at most " << num("%.0f", kReplayMaxHz)
       << " per second; nothing is drawn across a gap (hatched on the scrubber). Keys: space play/pause, "
          "left/right 5 s, , and . one frame, up/down speed. Click an entry of the timeline to see it.</p>\n";

@@ -35,7 +35,14 @@ const char* const kReplayStyle = R"css(
 .rp-ev.rp-pass.rp-o-intercepted, .rp-ev.rp-pass.rp-o-unreceived { opacity: .45; }
 .rp-ev.rp-shot, .rp-ev.rp-goal, .rp-ev.rp-attack, .rp-ev.rp-offside { top: 1px; bottom: auto; width: 12px;
   height: 12px; margin-left: -6px; border-radius: 50%; }
-.rp-ev.rp-shot.rp-o-goal { box-shadow: 0 0 0 2px #e62832; }
+.rp-ev.rp-shot { box-shadow: 0 0 0 2px #888888; }
+.rp-ev.rp-shot.rp-blue { box-shadow: 0 0 0 2px #146edc; }
+.rp-ev.rp-shot.rp-yellow { box-shadow: 0 0 0 2px #ffd700, 0 0 0 3px #282828; }
+.rp-ev.rp-shot.rp-o-goal { background: #e62832; }
+.rp-ev.rp-shot.rp-o-saved { background: #ff8c00; }
+.rp-ev.rp-shot.rp-o-blocked { background: #aaaaaa; }
+.rp-ev.rp-shot.rp-o-missed { background: #ffffff; }
+.rp-swatch { display: inline-block; width: 1.6em; height: .8em; margin: 0 .3em 0 .8em; vertical-align: middle; }
 .rp-ev.rp-goal { width: 14px; height: 14px; top: 0; margin-left: -7px; box-shadow: 0 0 0 2px #e62832; }
 .rp-ev.rp-goal.rp-revoked { box-shadow: 0 0 0 2px #aaaaaa; opacity: .6; }
 .rp-ev.rp-attack { border-radius: 0; clip-path: polygon(50% 0, 100% 100%, 0 100%); }
@@ -76,6 +83,9 @@ const char* const kReplayScript = R"js(
     this.playing = false;
     this.speed = 1;
     this.raf = 0;
+    this.timer = 0;
+    this.playFrom = 0;
+    this.playWall = 0;
     this.linkStored = 0;
     this.canvas = root.querySelector('canvas.rp-field');
     this.ctx = this.canvas.getContext('2d');
@@ -471,6 +481,8 @@ const char* const kReplayScript = R"js(
 
   Replay.prototype.seek = function (t) {
     this.t = Math.min(Math.max(0, t), this.duration);
+    this.playFrom = this.t;
+    this.playWall = performance.now();
     this.render();
     this.storeLink();
   };
@@ -485,33 +497,54 @@ const char* const kReplayScript = R"js(
     }
   };
 
+  // While playing, t follows the wall clock from where play (or the last speed change) began; drawn at every
+  // animation frame, and from a timer as well when animation frames do not come (a hidden tab, a headless browser).
+  Replay.prototype.advance = function () {
+    if (!this.playing) return;
+    this.t = Math.min(this.duration, this.playFrom + (performance.now() - this.playWall) / 1000 * this.speed);
+    if (this.t >= this.duration) this.stopTimers();
+  };
+
+  Replay.prototype.stopTimers = function () {
+    this.playing = false;
+    cancelAnimationFrame(this.raf);
+    clearInterval(this.timer);
+  };
+
   Replay.prototype.play = function () {
     if (this.playing) return;
     if (this.t >= this.duration) this.t = 0;
     this.playing = true;
-    var self = this, last = performance.now();
-    function tick(now) {
-      if (!self.playing) return;
-      self.t = Math.min(self.duration, self.t + Math.max(0, now - last) / 1000 * self.speed);
-      last = now;
-      if (self.t >= self.duration) self.playing = false;
+    this.playFrom = this.t;
+    this.playWall = performance.now();
+    var self = this, drawn = performance.now();
+    function frame() {
+      self.advance();
       self.render();
-      if (now - self.linkStored > 1000 || !self.playing) self.storeLink();
-      if (self.playing) self.raf = requestAnimationFrame(tick);
+      drawn = performance.now();
+      if (performance.now() - self.linkStored > 1000 || !self.playing) self.storeLink();
+      cancelAnimationFrame(self.raf);
+      if (self.playing) self.raf = requestAnimationFrame(frame);
     }
-    this.raf = requestAnimationFrame(tick);
+    this.raf = requestAnimationFrame(frame);
+    this.timer = setInterval(function () {
+      if (performance.now() - drawn > 150) frame();
+    }, 100);
     this.render();
   };
 
   Replay.prototype.pause = function () {
     if (!this.playing) return;
-    this.playing = false;
-    cancelAnimationFrame(this.raf);
+    this.advance();
+    this.stopTimers();
     this.render();
     this.storeLink();
   };
 
   Replay.prototype.setSpeed = function (x) {
+    this.advance();
+    this.playFrom = this.t;
+    this.playWall = performance.now();
     this.speed = x;
     this.speedSelect.value = String(x);
     this.render();

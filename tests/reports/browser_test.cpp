@@ -1,7 +1,10 @@
-// index.html in headless Chromium: every referenced image exists and loads (skipped where chromium is absent).
+// index.html in headless Chromium (skipped where chromium is absent): every referenced image exists and loads; the
+// replay loads with no console message and no network request, draws the ball where tracked_samples has it, plays,
+// and seeks from its timeline, its shots list, the keyboard and a permalink.
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,8 +12,11 @@
 #include <regex>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "fixture.h"
 #include "kickscope/reports/report.h"
+#include "support/sql_rows.h"
 
 namespace kickscope::reports {
 namespace {
@@ -79,6 +85,198 @@ TEST(browser_test, every_image_of_index_html_loads) {
   const std::string broken = dump(files->index_html);
   EXPECT_NE(broken.find("data-images-failed=\"1\""), std::string::npos);
   EXPECT_NE(broken.find("image missing: " + fs::path(files->images.front()).filename().string()), std::string::npos);
+}
+
+/// Put first into <head> of the probed page: records every error event (scripts, resources), unhandled
+/// rejection and console.error/warn call of the page.
+constexpr const char* kErrorHook = R"js(<script>
+window.probeErrors = [];
+window.addEventListener('error', function (e) {
+  window.probeErrors.push(e.message || ('resource failed: ' + (e.target && (e.target.src || e.target.href))));
+}, true);
+window.addEventListener('unhandledrejection', function (e) { window.probeErrors.push('rejection: ' + e.reason); });
+['error', 'warn'].forEach(function (k) {
+  var f = console[k];
+  console[k] = function () { window.probeErrors.push(k + ': ' + Array.prototype.join.call(arguments, ' ')); f.apply(console, arguments); };
+});
+</script>
+)js";
+
+/// Put last into <body> (after the replay's script): drives the replays as a user would and writes what it saw as
+/// JSON into <body data-probe>. The page is opened at #match=1&t=10.3.
+constexpr const char* kProbe = R"js(<script>
+window.addEventListener('load', function () {
+  var R = window.kickscopeReplay, out = {};
+  try {
+    out.matches = R.matches();
+    var s = R.state(1);
+    out.at_hash = { t: s.t, ball: s.ball, gap: s.gap };
+    if (s.ball) {
+      var p = R.toPx(1, s.ball.x_m, s.ball.y_m);
+      var px = document.querySelector('#replay1 canvas').getContext('2d')
+                   .getImageData(Math.round(p[0]), Math.round(p[1]), 1, 1).data;
+      out.ball_pixel = [px[0], px[1], px[2]];
+    }
+    document.getElementById('replay1').focus();
+    document.dispatchEvent(new KeyboardEvent('keydown', { key: '.', bubbles: true }));
+    out.after_frame_key = R.state(1).t;
+    var g = R.seek(1, 40);
+    out.in_gap = { gap: g.gap, ball: g.ball };
+    var goal = document.querySelector('#replay1 [data-event="goal"]');
+    out.goal_data_t = goal ? parseFloat(goal.getAttribute('data-t')) : null;
+    if (goal) goal.click();
+    out.after_goal_click = R.state(1).t;
+    var row = document.querySelectorAll('#replay1 tr.rp-seek')[1];
+    if (row) row.click();
+    out.after_row_click = R.state(1).t;
+    out.link = document.querySelector('#replay1 .rp-link').getAttribute('href');
+    out.robots_2 = R.seek(2, 5).robots;
+    out.robots_2_unseen = R.seek(2, 2.5).robots;
+    R.seek(1, 10);
+    R.play(1);
+    out.playing = R.state(1).playing;
+  } catch (e) {
+    window.probeErrors.push('probe: ' + e);
+  }
+  setTimeout(function () {
+    try {
+      R.pause(1);
+      out.after_play = R.state(1).t;
+    } catch (e) {
+      window.probeErrors.push('probe: ' + e);
+    }
+    out.errors = window.probeErrors;
+    out.resources = performance.getEntriesByType('resource').map(function (e) { return e.name; });
+    document.body.setAttribute('data-probe', JSON.stringify(out));
+  }, 2000);
+});
+</script>
+)js";
+
+std::string unescape_attribute(std::string s) {
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"&quot;", "\""}, {"&lt;", "<"}, {"&gt;", ">"}, {"&amp;", "&"}}) {
+    for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) {
+      s.replace(at, from.size(), to);
+    }
+  }
+  return s;
+}
+
+TEST(browser_test, the_replay_draws_the_tracked_samples_plays_and_seeks) {
+  const std::string chromium = find_chromium();
+  if (chromium.empty()) GTEST_SKIP() << "chromium is not installed (apt-get install chromium): browser check skipped";
+  const fs::path dir = fs::path(KICKSCOPE_BINARY_DIR) / "tests" / "reports_browser_replay";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string db_path = (dir / "matches.db").string();
+  fixture::write_replay_db(db_path);
+  auto files = write_report({db_path, std::nullopt, (dir / "out").string()});
+  ASSERT_TRUE(files.ok()) << files.error().message;
+
+  // The page with the probe, beside index.html so that its images load the same way.
+  std::ifstream in(files->index_html);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string page = text.str();
+  const size_t head = page.find("<head>\n");
+  ASSERT_NE(head, std::string::npos);
+  page.insert(head + 7, kErrorHook);
+  const size_t body_end = page.rfind("</body>");
+  ASSERT_NE(body_end, std::string::npos);
+  page.insert(body_end, kProbe);
+  const fs::path probe_html = dir / "out" / "probe.html";
+  std::ofstream(probe_html, std::ios::binary) << page;
+
+  const fs::path log = dir / "chromium.log", net = dir / "net.json";
+  const std::string dom = run_command(
+      chromium +
+      " --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
+      "--disable-component-update --disable-sync --allow-file-access-from-files --virtual-time-budget=20000 "
+      "--window-size=1100,900 --enable-logging=stderr --v=0 --log-net-log=" +
+      net.string() + " --user-data-dir=" + (dir / "profile").string() + " --dump-dom 'file://" +
+      fs::absolute(probe_html).string() + "#match=1&t=10.3' 2>" + log.string());
+  const size_t at = dom.find("data-probe=\"");
+  ASSERT_NE(at, std::string::npos) << "the probe did not finish:\n" << dom.substr(0, 800);
+  const size_t end = dom.find('"', at + 12);
+  const auto probe = nlohmann::json::parse(unescape_attribute(dom.substr(at + 12, end - at - 12)));
+
+  // No console message, no error, no network request (the page's own requests are the files beside it).
+  EXPECT_TRUE(probe["errors"].empty()) << probe["errors"].dump();
+  std::ifstream log_in(log);
+  for (std::string line; std::getline(log_in, line);) {
+    EXPECT_EQ(line.find(":CONSOLE"), std::string::npos) << line;
+  }
+  for (const auto& r : probe["resources"]) EXPECT_EQ(r.get<std::string>().rfind("file:", 0), 0u) << r;
+  std::ifstream net_in(net);
+  const auto net_log = nlohmann::json::parse(net_in, nullptr, false);
+  ASSERT_FALSE(net_log.is_discarded()) << "chromium wrote no network log";
+  const int start_job = net_log["constants"]["logEventTypes"]["URL_REQUEST_START_JOB"].get<int>();
+  for (const auto& e : net_log["events"]) {
+    if (e["type"] != start_job || !e.contains("params")) continue;
+    // Chromium's own requests (updates, time) have no page; the page's would carry its file:// origin.
+    EXPECT_EQ(e["params"].value("network_isolation_key", "").find("file://"), std::string::npos)
+        << "the page made a network request: " << e["params"].value("url", "");
+  }
+
+  // The ball at the permalink's time is where tracked_samples has it (mm), and the canvas draws it there.
+  auto db = analysis::MatchDatabase::open(db_path, analysis::DbAccess::kRead);
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  const auto ball = kickscope::testing::sql_rows(
+      db->handle(), "SELECT x_m, y_m FROM tracked_samples WHERE match_id = 1 AND object = 'ball' AND abs(t_s - " +
+                        std::to_string(fixture::kT0_s + 10.3) + ") < 1e-6");
+  ASSERT_EQ(ball.size(), 1u);
+  const double bx = std::stod(ball[0].substr(0, ball[0].find('|'))),
+               by = std::stod(ball[0].substr(ball[0].find('|') + 1));
+  EXPECT_EQ(probe["matches"], nlohmann::json::array({1, 2}));
+  EXPECT_NEAR(probe["at_hash"]["t"].get<double>(), 10.3, 1e-9);
+  ASSERT_TRUE(probe["at_hash"]["ball"].is_object()) << probe.dump();
+  EXPECT_NEAR(probe["at_hash"]["ball"]["x_m"].get<double>(), bx, 5e-4);
+  EXPECT_NEAR(probe["at_hash"]["ball"]["y_m"].get<double>(), by, 5e-4);
+  const auto& rgb = probe["ball_pixel"];
+  ASSERT_EQ(rgb.size(), 3u) << probe.dump();
+  EXPECT_GT(rgb[0].get<int>(), 230) << rgb;  // the ball's orange, #ff8c00
+  EXPECT_NEAR(rgb[1].get<int>(), 140, 25) << rgb;
+  EXPECT_LT(rgb[2].get<int>(), 40) << rgb;
+
+  // '.' steps one frame (10 Hz); in a gap nothing is drawn; the first goal and the second shot's row seek to them.
+  EXPECT_NEAR(probe["after_frame_key"].get<double>(), 10.4, 1e-9);
+  EXPECT_EQ(probe["in_gap"]["gap"], true);
+  EXPECT_TRUE(probe["in_gap"]["ball"].is_null());
+  const auto goal = kickscope::testing::sql_rows(db->handle(), "SELECT t_s FROM goals WHERE match_id = 1 ORDER BY t_s");
+  ASSERT_FALSE(goal.empty());
+  EXPECT_NEAR(probe["goal_data_t"].get<double>(), std::stod(goal[0]) - fixture::kT0_s, 1e-3);
+  EXPECT_NEAR(probe["after_goal_click"].get<double>(), std::stod(goal[0]) - fixture::kT0_s, 1e-3);
+  EXPECT_NEAR(probe["after_row_click"].get<double>(), 30.0, 1e-9);
+  EXPECT_EQ(probe["link"], "#match=1&t=30.0");
+
+  // Robots of match 2 where tracked_samples has them; blue 0, unseen at 2.5 s, is not drawn then.
+  const auto robots = kickscope::testing::sql_rows(
+      db->handle(),
+      "SELECT object, robot_id, x_m, y_m FROM tracked_samples WHERE match_id = 2 AND object != 'ball' "
+      "AND abs(t_s - " +
+          std::to_string(fixture::kT0_s + 5.0) + ") < 1e-6 ORDER BY object DESC, robot_id");
+  ASSERT_EQ(robots.size(), 3u);
+  ASSERT_EQ(probe["robots_2"].size(), 3u) << probe["robots_2"];
+  for (size_t i = 0; i < robots.size(); ++i) {
+    std::stringstream row(robots[i]);
+    std::string object, id, x, y;
+    std::getline(row, object, '|');
+    std::getline(row, id, '|');
+    std::getline(row, x, '|');
+    std::getline(row, y, '|');
+    const auto& r = probe["robots_2"][i];
+    EXPECT_EQ(r["team"], object);
+    EXPECT_EQ(r["id"], std::stoi(id));
+    EXPECT_NEAR(r["x_m"].get<double>(), std::stod(x), 5e-4) << robots[i];
+    EXPECT_NEAR(r["y_m"].get<double>(), std::stod(y), 5e-4) << robots[i];
+  }
+  EXPECT_EQ(probe["robots_2_unseen"].size(), 2u) << probe["robots_2_unseen"];
+
+  // It plays: 2 s of (virtual) time at 1x moves the replay on from 10 s.
+  EXPECT_EQ(probe["playing"], true);
+  EXPECT_GT(probe["after_play"].get<double>(), 10.5);
+  EXPECT_LT(probe["after_play"].get<double>(), 12.5);
 }
 
 }  // namespace
