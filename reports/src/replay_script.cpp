@@ -21,7 +21,8 @@ const char* const kReplayStyle = R"css(
 .rp-gap { position: absolute; top: 0; bottom: 0; pointer-events: none;
   background: repeating-linear-gradient(45deg, #b5b5b5 0 3px, #ececec 3px 7px); }
 .rp-tick { position: absolute; top: 0; bottom: 0; border-left: 1px solid #9a9a9a; padding-left: 2px; font-size: 10px;
-  line-height: 12px; color: #444; pointer-events: none; white-space: nowrap; }
+  line-height: 12px; color: #222; pointer-events: none; white-space: nowrap; z-index: 1;
+  text-shadow: 0 0 2px #ffffff, 0 0 2px #ffffff; }
 .rp-cursor { position: absolute; top: -2px; bottom: -2px; left: 0; width: 2px; margin-left: -1px; background: #d03030;
   pointer-events: none; z-index: 3; }
 .rp-ev { position: absolute; top: 2px; bottom: 2px; min-width: 3px; margin: 0; padding: 0; border: 0;

@@ -16,6 +16,7 @@
 
 #include "fixture.h"
 #include "kickscope/reports/report.h"
+#include "support/run.h"
 #include "support/sql_rows.h"
 
 namespace kickscope::reports {
@@ -163,6 +164,65 @@ std::string unescape_attribute(std::string s) {
   return s;
 }
 
+/// Opens a copy of `index_html` with kErrorHook and `probe` (which writes <body data-probe>) at `hash` in headless
+/// Chromium, checks that the page logged no console message, hit no error and made no network request, and returns
+/// what the probe wrote (null when it did not finish).
+nlohmann::json run_probe(const std::string& chromium, const std::string& index_html, const char* probe,
+                         const std::string& hash, const fs::path& dir) {
+  std::ifstream in(index_html);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string page = text.str();
+  const size_t head = page.find("<head>\n");
+  const size_t body_end = page.rfind("</body>");
+  if (head == std::string::npos || body_end == std::string::npos) {
+    ADD_FAILURE() << index_html << ": no <head> or </body>";
+    return nullptr;
+  }
+  page.insert(body_end, probe);
+  page.insert(head + 7, kErrorHook);
+  // Beside index.html, so that its images load the same way.
+  const fs::path probe_html = fs::path(index_html).parent_path() / "probe.html";
+  std::ofstream(probe_html, std::ios::binary) << page;
+
+  const fs::path log = dir / "chromium.log", net = dir / "net.json", profile = dir / "profile";
+  fs::remove_all(profile);
+  const std::string dom = run_command(
+      chromium +
+      " --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
+      "--disable-component-update --disable-sync --allow-file-access-from-files --virtual-time-budget=20000 "
+      "--window-size=1100,900 --enable-logging=stderr --v=0 --log-net-log=" +
+      net.string() + " --user-data-dir=" + profile.string() + " --dump-dom 'file://" +
+      fs::absolute(probe_html).string() + hash + "' 2>" + log.string());
+  const size_t at = dom.find("data-probe=\"");
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "the probe did not finish:\n" << dom.substr(0, 800);
+    return nullptr;
+  }
+  const size_t end = dom.find('"', at + 12);
+  auto result = nlohmann::json::parse(unescape_attribute(dom.substr(at + 12, end - at - 12)));
+
+  // No console message, no error, no network request (the page's own requests are the files beside it).
+  EXPECT_TRUE(result["errors"].empty()) << result["errors"].dump();
+  std::ifstream log_in(log);
+  for (std::string line; std::getline(log_in, line);) {
+    EXPECT_EQ(line.find(":CONSOLE"), std::string::npos) << line;
+  }
+  for (const auto& r : result["resources"]) EXPECT_EQ(r.get<std::string>().rfind("file:", 0), 0u) << r;
+  std::ifstream net_in(net);
+  const auto net_log = nlohmann::json::parse(net_in, nullptr, false);
+  EXPECT_FALSE(net_log.is_discarded()) << "chromium wrote no network log";
+  if (net_log.is_discarded()) return result;
+  const int start_job = net_log["constants"]["logEventTypes"]["URL_REQUEST_START_JOB"].get<int>();
+  for (const auto& e : net_log["events"]) {
+    if (e["type"] != start_job || !e.contains("params")) continue;
+    // Chromium's own requests (updates, time) have no page; the page's would carry its file:// origin.
+    EXPECT_EQ(e["params"].value("network_isolation_key", "").find("file://"), std::string::npos)
+        << "the page made a network request: " << e["params"].value("url", "");
+  }
+  return result;
+}
+
 TEST(browser_test, the_replay_draws_the_tracked_samples_plays_and_seeks) {
   const std::string chromium = find_chromium();
   if (chromium.empty()) GTEST_SKIP() << "chromium is not installed (apt-get install chromium): browser check skipped";
@@ -174,50 +234,8 @@ TEST(browser_test, the_replay_draws_the_tracked_samples_plays_and_seeks) {
   auto files = write_report({db_path, std::nullopt, (dir / "out").string()});
   ASSERT_TRUE(files.ok()) << files.error().message;
 
-  // The page with the probe, beside index.html so that its images load the same way.
-  std::ifstream in(files->index_html);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string page = text.str();
-  const size_t head = page.find("<head>\n");
-  ASSERT_NE(head, std::string::npos);
-  page.insert(head + 7, kErrorHook);
-  const size_t body_end = page.rfind("</body>");
-  ASSERT_NE(body_end, std::string::npos);
-  page.insert(body_end, kProbe);
-  const fs::path probe_html = dir / "out" / "probe.html";
-  std::ofstream(probe_html, std::ios::binary) << page;
-
-  const fs::path log = dir / "chromium.log", net = dir / "net.json";
-  const std::string dom = run_command(
-      chromium +
-      " --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
-      "--disable-component-update --disable-sync --allow-file-access-from-files --virtual-time-budget=20000 "
-      "--window-size=1100,900 --enable-logging=stderr --v=0 --log-net-log=" +
-      net.string() + " --user-data-dir=" + (dir / "profile").string() + " --dump-dom 'file://" +
-      fs::absolute(probe_html).string() + "#match=1&t=10.3' 2>" + log.string());
-  const size_t at = dom.find("data-probe=\"");
-  ASSERT_NE(at, std::string::npos) << "the probe did not finish:\n" << dom.substr(0, 800);
-  const size_t end = dom.find('"', at + 12);
-  const auto probe = nlohmann::json::parse(unescape_attribute(dom.substr(at + 12, end - at - 12)));
-
-  // No console message, no error, no network request (the page's own requests are the files beside it).
-  EXPECT_TRUE(probe["errors"].empty()) << probe["errors"].dump();
-  std::ifstream log_in(log);
-  for (std::string line; std::getline(log_in, line);) {
-    EXPECT_EQ(line.find(":CONSOLE"), std::string::npos) << line;
-  }
-  for (const auto& r : probe["resources"]) EXPECT_EQ(r.get<std::string>().rfind("file:", 0), 0u) << r;
-  std::ifstream net_in(net);
-  const auto net_log = nlohmann::json::parse(net_in, nullptr, false);
-  ASSERT_FALSE(net_log.is_discarded()) << "chromium wrote no network log";
-  const int start_job = net_log["constants"]["logEventTypes"]["URL_REQUEST_START_JOB"].get<int>();
-  for (const auto& e : net_log["events"]) {
-    if (e["type"] != start_job || !e.contains("params")) continue;
-    // Chromium's own requests (updates, time) have no page; the page's would carry its file:// origin.
-    EXPECT_EQ(e["params"].value("network_isolation_key", "").find("file://"), std::string::npos)
-        << "the page made a network request: " << e["params"].value("url", "");
-  }
+  const auto probe = run_probe(chromium, files->index_html, kProbe, "#match=1&t=10.3", dir);
+  ASSERT_TRUE(probe.is_object());
 
   // The ball at the permalink's time is where tracked_samples has it (mm), and the canvas draws it there.
   auto db = analysis::MatchDatabase::open(db_path, analysis::DbAccess::kRead);
@@ -277,6 +295,90 @@ TEST(browser_test, the_replay_draws_the_tracked_samples_plays_and_seeks) {
   EXPECT_EQ(probe["playing"], true);
   EXPECT_GT(probe["after_play"].get<double>(), 10.5);
   EXPECT_LT(probe["after_play"].get<double>(), 12.5);
+}
+
+}  // namespace
+}  // namespace kickscope::reports
+
+namespace kickscope::reports {
+namespace {
+
+/// Drives the replay of the real dataset's match: the state at the permalink, a click on the first shot of the
+/// timeline, the middle of the first gap, and playing from the shot.
+constexpr const char* kRealProbe = R"js(<script>
+window.addEventListener('load', function () {
+  var R = window.kickscopeReplay, out = {};
+  try {
+    var s = R.state(1);
+    out.at_hash = { t: s.t, ball: s.ball, robots: s.robots.length, gap: s.gap };
+    var shot = document.querySelector('#replay1 [data-event="shot"]');
+    out.shot_data_t = parseFloat(shot.getAttribute('data-t'));
+    shot.click();
+    out.after_shot_click = R.state(1).t;
+    var gap = document.querySelector('#replay1 .rp-gap');
+    out.gaps = document.querySelectorAll('#replay1 .rp-gap').length;
+    var mid = (parseFloat(gap.getAttribute('data-gap-start')) + parseFloat(gap.getAttribute('data-gap-end'))) / 2;
+    out.in_gap = R.seek(1, mid).gap;
+    R.seek(1, out.shot_data_t);
+    R.play(1);
+  } catch (e) {
+    window.probeErrors.push('probe: ' + e);
+  }
+  setTimeout(function () {
+    try {
+      R.pause(1);
+      out.after_play = R.state(1).t;
+    } catch (e) {
+      window.probeErrors.push('probe: ' + e);
+    }
+    out.errors = window.probeErrors;
+    out.resources = performance.getEntriesByType('resource').map(function (e) { return e.name; });
+    document.body.setAttribute('data-probe', JSON.stringify(out));
+  }, 2000);
+});
+</script>
+)js";
+
+TEST(browser_test, the_real_dataset_replays_and_seeks_from_its_timeline) {
+  const fs::path dataset = fs::path(KICKSCOPE_SHARED_DIR) / "data" / "real" / "robocin-div-a" / "robocin-vs-tigers";
+  if (!fs::exists(dataset)) GTEST_SKIP() << "real data not available: " << dataset;
+  const std::string chromium = find_chromium();
+  if (chromium.empty()) GTEST_SKIP() << "chromium is not installed (apt-get install chromium): browser check skipped";
+  const fs::path dir = fs::path(KICKSCOPE_BINARY_DIR) / "tests" / "reports_browser_real";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string db_path = (dir / "real.db").string();
+  const auto imported = kickscope::testing::run_kickscope("import '" + dataset.string() + "' --db '" + db_path + "'");
+  ASSERT_EQ(imported.exit_code, 0) << imported.err;
+  auto files = write_report({db_path, std::nullopt, (dir / "out").string()});
+  ASSERT_TRUE(files.ok()) << files.error().message;
+
+  // The ball of the 500th ball sample, in the replay at its time.
+  auto db = analysis::MatchDatabase::open(db_path, analysis::DbAccess::kRead);
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  const auto ball = kickscope::testing::sql_rows(
+      db->handle(),
+      "SELECT printf('%.6f', s.t_s - m.t_start_s), s.x_m, s.y_m FROM tracked_samples s JOIN matches m ON m.id = "
+      "s.match_id WHERE s.match_id = 1 AND s.object = 'ball' ORDER BY s.t_s LIMIT 1 OFFSET 500");
+  ASSERT_EQ(ball.size(), 1u);
+  std::stringstream row(ball[0]);
+  std::string t, x, y;
+  std::getline(row, t, '|');
+  std::getline(row, x, '|');
+  std::getline(row, y, '|');
+  const auto probe = run_probe(chromium, files->index_html, kRealProbe, "#match=1&t=" + t, dir);
+  ASSERT_TRUE(probe.is_object());
+  EXPECT_NEAR(probe["at_hash"]["t"].get<double>(), std::stod(t), 1e-6);
+  ASSERT_TRUE(probe["at_hash"]["ball"].is_object()) << probe.dump();
+  // Within 2 cm: the sample may lie a few ms from the replay's frames (second-camera rows are thinned out).
+  EXPECT_NEAR(probe["at_hash"]["ball"]["x_m"].get<double>(), std::stod(x), 0.02);
+  EXPECT_NEAR(probe["at_hash"]["ball"]["y_m"].get<double>(), std::stod(y), 0.02);
+  EXPECT_GT(probe["at_hash"]["robots"].get<int>(), 10);
+  // Windows around the kicks: the time between them is a gap, and nothing is drawn there.
+  EXPECT_GT(probe["gaps"].get<int>(), 100);
+  EXPECT_EQ(probe["in_gap"], true);
+  EXPECT_NEAR(probe["after_shot_click"].get<double>(), probe["shot_data_t"].get<double>(), 1e-9);
+  EXPECT_GT(probe["after_play"].get<double>(), probe["shot_data_t"].get<double>() + 0.5);
 }
 
 }  // namespace
