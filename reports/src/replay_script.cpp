@@ -599,6 +599,8 @@ const char* const kReplayScript = R"js(
     if (!active || e.altKey || e.ctrlKey || e.metaKey) return;
     var tag = e.target && e.target.tagName;
     if (tag === 'INPUT' || tag === 'TEXTAREA' || (tag === 'SELECT' && e.key !== ' ')) return;
+    // A focused button (play, a timeline entry) takes space and Enter itself, as a click.
+    if (tag === 'BUTTON' && (e.key === ' ' || e.key === 'Enter')) return;
     var box = active.root.getBoundingClientRect();
     if (box.bottom < 0 || box.top > window.innerHeight) return;
     var r = active, handled = true;
