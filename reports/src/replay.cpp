@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <optional>
@@ -66,12 +65,6 @@ struct Entry {
   std::string title;
 };
 
-std::string num(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 double to_ms(double v_s) {
   return std::round(v_s * 1000.0) / 1000.0;
 }
@@ -82,18 +75,13 @@ int64_t to_mm(double v_m) {
 
 /// "m:ss.s" of seconds from the match start.
 std::string clock_text(double t_s) {
-  const int64_t tenths = std::llround(std::max(0.0, t_s) * 10.0);
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%lld:%02lld.%lld", static_cast<long long>(tenths / 600),
-                static_cast<long long>(tenths % 600 / 10), static_cast<long long>(tenths % 10));
-  return buf;
+  const long long tenths = std::llround(std::max(0.0, t_s) * 10.0);
+  return format_text("%lld:%02lld.%lld", tenths / 600, tenths % 600 / 10, tenths % 10);
 }
 
 std::string css_color(const cv::Scalar& bgr) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(bgr[2]), static_cast<int>(bgr[1]),
-                static_cast<int>(bgr[0]));
-  return buf;
+  return format_text("#%02x%02x%02x", static_cast<unsigned>(bgr[2]), static_cast<unsigned>(bgr[1]),
+                     static_cast<unsigned>(bgr[0]));
 }
 
 std::string team_text(const MatchMeta& meta, TeamColor t) {
@@ -284,7 +272,7 @@ class ReplayBuilder {
         }
         out.push_back(std::move(k));
         entries_.push_back({"kick", t, std::numeric_limits<double>::quiet_NaN(), team_class(team), "",
-                            clock_text(t) + " kick, " + who + ", " + num("%.1f", q->real(5)) + " m/s" +
+                            clock_text(t) + " kick, " + who + ", " + format_text("%.1f", q->real(5)) + " m/s" +
                                 (q->integer(6) != 0 ? ", chipped" : "")});
       }
       if (Status s = q->status(); !s) return s;
@@ -381,7 +369,7 @@ class ReplayBuilder {
         entries_.push_back({"offside", t, std::numeric_limits<double>::quiet_NaN(),
                             team_class(team) + (offside ? " rp-offside-yes" : ""), "",
                             clock_text(t) + " pass of " + team_text(m_.meta, team) + ": offside line " +
-                                num("%.2f", q->real(1)) + " m from the centre line, receiver " +
+                                format_text("%.2f", q->real(1)) + " m from the centre line, receiver " +
                                 (offside ? "offside" : "onside")});
       }
       if (Status s = q->status(); !s) return s;
@@ -407,7 +395,7 @@ class ReplayBuilder {
                           team_class(s.team) + " rp-o-" + s.outcome, "",
                           clock_text(t) + " shot, " + team_text(m_.meta, s.team) +
                               (s.robot_id ? " robot " + std::to_string(*s.robot_id) : std::string()) + ": " +
-                              s.outcome + ", " + s.zone + ", " + num("%.1f", s.speed_mps) + " m/s"});
+                              s.outcome + ", " + s.zone + ", " + format_text("%.1f", s.speed_mps) + " m/s"});
     }
     data_["shots"] = std::move(out);
   }
@@ -484,7 +472,7 @@ class ReplayBuilder {
     return out;
   }
 
-  static std::string pct(double t, double duration) { return num("%.3f", 100.0 * t / duration) + "%"; }
+  static std::string pct(double t, double duration) { return format_text("%.3f", 100.0 * t / duration) + "%"; }
 
   std::string controls_html(double duration) const {
     std::ostringstream h;
@@ -522,7 +510,7 @@ class ReplayBuilder {
     h << "<div class=\"rp-timeline\">\n<div class=\"rp-row\"><span class=\"rp-label\">time</span><div "
          "class=\"rp-track rp-scrub\" role=\"slider\" tabindex=\"0\" aria-label=\"match time\" aria-valuemin=\"0\" "
          "aria-valuemax=\""
-      << num("%.1f", duration) << "\" aria-valuenow=\"0\">";
+      << format_text("%.1f", duration) << "\" aria-valuenow=\"0\">";
     for (double t : ticks(duration)) {
       const std::string label = clock_text(t);
       h << "<span class=\"rp-tick\" style=\"left:" << pct(t, duration) << "\">" << label.substr(0, label.size() - 2)
@@ -541,8 +529,9 @@ class ReplayBuilder {
       if (duration - f.back() > frames_.gap_s) gaps.emplace_back(f.back(), duration);
     }
     for (const auto& [a, b] : gaps) {
-      h << "<span class=\"rp-gap\" data-gap-start=\"" << num("%.3f", a) << "\" data-gap-end=\"" << num("%.3f", b)
-        << "\" style=\"left:" << pct(a, duration) << ";width:" << pct(b - a, duration) << "\" title=\"no tracked "
+      h << "<span class=\"rp-gap\" data-gap-start=\"" << format_text("%.3f", a) << "\" data-gap-end=\""
+        << format_text("%.3f", b) << "\" style=\"left:" << pct(a, duration) << ";width:" << pct(b - a, duration)
+        << "\" title=\"no tracked "
         << "samples " << clock_text(a) << "-" << clock_text(b) << "\"></span>";
     }
     h << "<span class=\"rp-cursor\"></span></div></div>\n";
@@ -555,7 +544,7 @@ class ReplayBuilder {
       for (const auto& e : entries_) {
         if (e.event != event) continue;
         h << "<button type=\"button\" class=\"rp-ev rp-" << e.event << e.classes << "\" data-event=\"" << e.event
-          << "\" data-t=\"" << num("%.3f", e.t_s) << "\" style=\"left:" << pct(e.t_s, duration);
+          << "\" data-t=\"" << format_text("%.3f", e.t_s) << "\" style=\"left:" << pct(e.t_s, duration);
         if (std::isfinite(e.t_end_s)) h << ";width:" << pct(std::max(e.t_end_s - e.t_s, 0.0), duration);
         if (!e.color.empty()) h << ";background:" << e.color;
         h << "\" title=\"" << escape_markup(e.title) << "\"></button>";
@@ -588,11 +577,11 @@ class ReplayBuilder {
     }
     h << ". Ball orange, with its last second as a trail. Passes are arrows while they travel (dashed in the kick's "
          "direction for "
-      << num("%.0f", kUnreceivedPassShown_s)
+      << format_text("%.0f", kUnreceivedPassShown_s)
       << " s when nobody received them), offside lines dashed at each judged pass (red: receiver offside), shots "
          "a ring at the kick with a line to where the ball ended, labelled with their outcome (on the timeline: "
          "fill by outcome, goal red, saved orange, blocked grey, missed white; ring by team). Frames: "
-      << frames_.t_s.size() << ", at most " << num("%.0f", kReplayMaxHz)
+      << frames_.t_s.size() << ", at most " << format_text("%.0f", kReplayMaxHz)
       << " per second; nothing is drawn across a gap (hatched on the scrubber). Keys: space play/pause, "
          "left/right 5 s, , and . one frame, up/down speed. Click an entry of the timeline to see it.</p>\n";
     return h.str();
@@ -607,11 +596,11 @@ class ReplayBuilder {
          "</th><th>zone</th><th>outcome</th><th>speed (m/s)</th></tr>\n";
     for (const auto& s : m_.shots) {
       const double t = s.t_s - m_.meta.t_start_s;
-      h << "<tr class=\"rp-seek\" data-t=\"" << num("%.3f", t) << "\"><td data-sort=\"" << num("%.3f", t) << "\">"
-        << clock_text(t) << "</td><td><span class=\"sw " << team_label(s.team) << "\"></span>"
-        << escape_markup(team_name(m_.meta, s.team)) << "</td><td class=\"n\">"
+      h << "<tr class=\"rp-seek\" data-t=\"" << format_text("%.3f", t) << "\"><td data-sort=\""
+        << format_text("%.3f", t) << "\">" << clock_text(t) << "</td><td><span class=\"sw " << team_label(s.team)
+        << "\"></span>" << escape_markup(team_name(m_.meta, s.team)) << "</td><td class=\"n\">"
         << (s.robot_id ? std::to_string(*s.robot_id) : std::string("-")) << "</td><td>" << escape_markup(s.zone)
-        << "</td><td>" << escape_markup(s.outcome) << "</td><td class=\"n\">" << num("%.1f", s.speed_mps)
+        << "</td><td>" << escape_markup(s.outcome) << "</td><td class=\"n\">" << format_text("%.1f", s.speed_mps)
         << "</td></tr>\n";
     }
     h << "</table></details>\n";
