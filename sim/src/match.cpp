@@ -199,31 +199,9 @@ SimConfig demo_config(const std::string& out_path) {
   return c;
 }
 
-Result<SimSummary> run_match(const SimConfig& cfg) {
-  if (Status s = validate(cfg); !s.ok()) return s.error();
-  const FieldGeometry field = cfg.division == 'A' ? ssl_2024::division_a() : ssl_2024::division_b();
-  auto writer_r = detail::create_match_log(cfg.out_path, cfg.gzip_level);
-  if (!writer_r.ok()) return writer_r.error();
-  ssl_log::LogWriter writer = std::move(writer_r).value();
+namespace {
 
-  Rng master(cfg.seed);
-  Rng vision_rng = master.split();
-  Rng sensor_rng = master.split();
-  Rng view_rng = master.split();
-
-  const double dt = 1.0 / cfg.physics_hz;
-  const double control_dt = dt * cfg.control_divider;
-  const control::WheelGeometry geometry = firmware::ControllerConfig::match().geometry;
-  const DriveModel drive = make_drive(geometry, cfg.robot);
-  const std::vector<WallSegment> walls = field_walls(field);
-  std::vector<WallSegment> goal_walls;
-  for (const WallSegment& w : walls) {
-    if (w.half_thickness_m > 0.0) goal_walls.push_back(w);
-  }
-  const double ball_r = cfg.ball.radius_m;
-  const double robot_r = cfg.robot.radius_m;
-  const double front = cfg.robot.center_to_dribbler_m;
-
+GameControllerConfig game_controller_config(const SimConfig& cfg, const FieldGeometry& field) {
   GameControllerConfig gcc;
   gcc.field = field;
   gcc.start_t_s = kSimEpochUnixS;
@@ -231,9 +209,20 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   gcc.half_time_break_s = cfg.half_time_break_s;
   gcc.yellow_name = cfg.yellow_name;
   gcc.blue_name = cfg.blue_name;
-  gcc.ball_radius_m = ball_r;
-  GameController gc(gcc);
+  gcc.ball_radius_m = cfg.ball.radius_m;
+  return gcc;
+}
 
+std::vector<WallSegment> goal_walls_of(const std::vector<WallSegment>& walls) {
+  std::vector<WallSegment> goal_walls;
+  for (const WallSegment& w : walls) {
+    if (w.half_thickness_m > 0.0) goal_walls.push_back(w);
+  }
+  return goal_walls;
+}
+
+/// Both teams in their formations, yellow first, each facing the other half.
+std::vector<SimRobot> starting_robots(const SimConfig& cfg, const FieldGeometry& field, const GameController& gc) {
   std::vector<SimRobot> robots;
   for (TeamColor team : {TeamColor::kYellow, TeamColor::kBlue}) {
     const int side = gc.defended_side(team);
@@ -246,24 +235,102 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
       robots.push_back(std::move(r));
     }
   }
-  auto make_ai = [&]() {
-    firmware::TeamAiConfig ac;
-    ac.seed = static_cast<uint32_t>(master.next_u64() >> 32) | 1u;
-    ac.robot_radius_m = static_cast<float>(robot_r);
-    ac.ball_radius_m = static_cast<float>(ball_r);
-    ac.dribbler_front_m = static_cast<float>(front);
-    ac.ball_decel_mps2 = static_cast<float>(cfg.ball.acc_roll_mps2);
-    return firmware::TeamAi(ac);
-  };
-  firmware::TeamAi yellow_ai = make_ai();
-  firmware::TeamAi blue_ai = make_ai();
+  return robots;
+}
 
-  std::vector<Camera> cameras = make_cameras(field, cfg.camera_overlap_m);
+/// A team AI seeded from `master` (one draw).
+firmware::TeamAi make_team_ai(const SimConfig& cfg, Rng& master) {
+  firmware::TeamAiConfig ac;
+  ac.seed = static_cast<uint32_t>(master.next_u64() >> 32) | 1u;
+  ac.robot_radius_m = static_cast<float>(cfg.robot.radius_m);
+  ac.ball_radius_m = static_cast<float>(cfg.ball.radius_m);
+  ac.dribbler_front_m = static_cast<float>(cfg.robot.center_to_dribbler_m);
+  ac.ball_decel_mps2 = static_cast<float>(cfg.ball.acc_roll_mps2);
+  return firmware::TeamAi(ac);
+}
+
+std::vector<double> first_frame_times(const std::vector<Camera>& cameras) {
   std::vector<double> next_frame_s(cameras.size());
   for (size_t i = 0; i < cameras.size(); ++i) next_frame_s[i] = cameras[i].offset_s;
-  const GeometryPacket geometry_msg = geometry_packet(field, cameras, cfg.ball);
+  return next_frame_s;
+}
 
-  TruthRecorder truth(field.half_length(), field.goal_width_m);
+/// The state of one simulated SSL match between physics steps. run_match calls the steps in the order of the
+/// members below: referee, team AIs, robots, ball, outputs. The random streams are drawn in a fixed order (the
+/// member order), so a seed gives the same match.
+struct SslMatch {
+  explicit SslMatch(const SimConfig& config)
+      : cfg(config),
+        field(cfg.division == 'A' ? ssl_2024::division_a() : ssl_2024::division_b()),
+        master(cfg.seed),
+        vision_rng(master.split()),
+        sensor_rng(master.split()),
+        view_rng(master.split()),
+        dt(1.0 / cfg.physics_hz),
+        control_dt(dt * cfg.control_divider),
+        geometry(firmware::ControllerConfig::match().geometry),
+        drive(make_drive(geometry, cfg.robot)),
+        walls(field_walls(field)),
+        goal_walls(goal_walls_of(walls)),
+        ball_r(cfg.ball.radius_m),
+        robot_r(cfg.robot.radius_m),
+        front(cfg.robot.center_to_dribbler_m),
+        gc(game_controller_config(cfg, field)),
+        robots(starting_robots(cfg, field, gc)),
+        yellow_ai(make_team_ai(cfg, master)),
+        blue_ai(make_team_ai(cfg, master)),
+        cameras(make_cameras(field, cfg.camera_overlap_m)),
+        next_frame_s(first_frame_times(cameras)),
+        geometry_msg(geometry_packet(field, cameras, cfg.ball)),
+        truth(field.half_length(), field.goal_width_m),
+        view_delay_ticks(static_cast<size_t>(std::max(0L, std::lround(cfg.ai_view_delay_s * cfg.ai_hz)))),
+        network_ns(s_to_ns(cfg.network_delay_s)),
+        max_sim_s(cfg.duration_s + cfg.half_time_break_s + 120.0),
+        views(robots.size()) {}
+
+  void referee(double t_unix);
+  void record_notes();
+  void run_team_ais(double sim_t);
+  const Snapshot& delayed_snapshot();
+  firmware::WorldView world_view(TeamColor team, double sim_t, const control::Vec2f& view_ball_pos,
+                                 const control::Vec2f& view_ball_vel) const;
+  void take_commands(TeamColor team, const firmware::TeamCommands& cmds);
+  void step_robots(int64_t step, double sim_t);
+  void separate_robots();
+  void step_ball(double sim_t, double t_unix);
+  void ball_meets_robot(size_t i, double sim_t, double t_unix);
+  void kick(SimRobot& r, double sim_t, double t_unix);
+  KickInfo kick_info(const SimRobot& r, const Vec2& vel, double vz, double t_unix) const;
+  void note_touch(SimRobot& r, double t_unix);
+  void write_outputs(double sim_t, double t_unix, int64_t now_ns);
+  void write_telemetry(double sim_t, double t_unix, int64_t now_ns);
+  void write_tracker(double t_unix, int64_t now_ns);
+  /// All robots drain alike over the longest possible match.
+  double battery_v(double sim_t) const { return 16.4 - 0.8 * sim_t / max_sim_s; }
+
+  const SimConfig& cfg;
+  const FieldGeometry field;
+  Rng master;
+  Rng vision_rng;
+  Rng sensor_rng;
+  Rng view_rng;
+  const double dt;
+  const double control_dt;
+  const control::WheelGeometry geometry;
+  const DriveModel drive;
+  const std::vector<WallSegment> walls;
+  const std::vector<WallSegment> goal_walls;
+  const double ball_r;
+  const double robot_r;
+  const double front;
+  GameController gc;
+  std::vector<SimRobot> robots;
+  firmware::TeamAi yellow_ai;
+  firmware::TeamAi blue_ai;
+  std::vector<Camera> cameras;
+  std::vector<double> next_frame_s;
+  const GeometryPacket geometry_msg;
+  TruthRecorder truth;
   RecordQueue queue;
   ssl_log::MessageEncoder encoder;
   BallState ball;
@@ -272,414 +339,474 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   bool kickoff_pending = false;
   TeamColor kickoff_team = TeamColor::kUnknown;
   std::deque<Snapshot> snapshots;
-  const size_t view_delay_ticks = static_cast<size_t>(std::max(0L, std::lround(cfg.ai_view_delay_s * cfg.ai_hz)));
+  const size_t view_delay_ticks;
   double next_ai_s = 0.0;
   double next_referee_s = 0.0;
   double next_geometry_s = 0.0;
   double next_telemetry_s = 0.0;
   double next_tracker_s = 0.0;
   uint32_t tracker_frame = 0;
-  const int64_t epoch_ns = static_cast<int64_t>(kSimEpochUnixS) * 1000000000LL;
-  const int64_t network_ns = s_to_ns(cfg.network_delay_s);
-  const double max_sim_s = cfg.duration_s + cfg.half_time_break_s + 120.0;
-
-  auto kick_info = [&](const SimRobot& r, const Vec2& vel, double vz, double t_unix) {
-    KickInfo k;
-    k.t_s = t_unix;
-    k.team = r.team;
-    k.robot = r.id;
-    k.pos_m = ball.pos_m;
-    k.vel_mps = vel;
-    k.vz_mps = vz;
-    k.intent = intent_of(r.intent.action);
-    if (k.intent == KickIntent::kPass && r.intent.target_robot_id >= 0) {
-      k.target_robot = static_cast<uint32_t>(r.intent.target_robot_id);
-    }
-    if (r.intent.action != firmware::Action::kNone) {
-      k.target_m = Vec2(r.intent.target_m.x(), r.intent.target_m.y());
-    }
-    k.attack_sign = -gc.defended_side(r.team);
-    k.opponent_keeper = gc.team(other(r.team)).goalkeeper;
-    for (const SimRobot& o : robots) k.robots.push_back(RobotSnapshot{o.team, o.id, o.body.pos_m});
-    return k;
-  };
-  auto note_touch = [&](SimRobot& r, double t_unix) {
-    truth.touch(t_unix, r.team, r.id, ball.pos_m);
-    gin.last_touch_team = r.team;
-    gin.last_touch_bot = r.id;
-  };
-
+  const int64_t network_ns;
+  const double max_sim_s;
   std::vector<VisionRobot> seen;
-  std::vector<firmware::RobotView> views(robots.size());
+  std::vector<firmware::RobotView> views;
   std::vector<RobotTelemetry> samples;
+};
+
+// Referee.
+void SslMatch::referee(double t_unix) {
+  gin.ball_pos_m = ball.pos_m;
+  gin.ball_vel_mps = ball.vel_mps;
+  gin.ball_z_m = ball.z_m;
+  gin.ball_held = held_by >= 0;
+  const GameAction action = gc.update(t_unix, gin);
+  if (action.teleport_ball_m) {
+    ball = BallState{};
+    ball.pos_m = *action.teleport_ball_m;
+    held_by = -1;
+  }
+  record_notes();
+  {
+    const Command c = gc.command();
+    truth.set_live(c == Command::kNormalStart || c == Command::kForceStart || c == Command::kDirectFreeYellow ||
+                   c == Command::kDirectFreeBlue || c == Command::kIndirectFreeYellow ||
+                   c == Command::kIndirectFreeBlue);
+  }
+  // The kick-off has been taken once the ball left the centre spot.
+  if (kickoff_pending && gc.command() == Command::kNormalStart && ball.pos_m.norm() > 0.05) {
+    kickoff_pending = false;
+  }
+}
+
+/// The game controller's notes into the truth; remembers which team a prepared kick-off is for.
+void SslMatch::record_notes() {
+  for (const GameNote& n : gc.take_notes()) {
+    if (n.stage) truth.stage(n.t_s, *n.stage);
+    if (n.event) {
+      const GameEvent& e = *n.event;
+      truth.game_event(n.t_s, e);
+      if (e.type == GameEventType::kGoal) {
+        truth.goal(n.t_s, e.by_team, e.kicking_team.value_or(TeamColor::kUnknown), e.by_bot,
+                   e.location_m.value_or(ball.pos_m), e.kick_location_m);
+      } else if (e.type == GameEventType::kBallLeftFieldGoalLine || e.type == GameEventType::kBallLeftFieldTouchLine) {
+        truth.ball_out(n.t_s, e.type == GameEventType::kBallLeftFieldGoalLine, e.by_team,
+                       e.location_m.value_or(ball.pos_m));
+      }
+    }
+    if (n.command) {
+      truth.referee_command(n.t_s, *n.command, gc.packet(n.t_s).command_counter, gc.stage());
+      const Command c = *n.command;
+      if (c == Command::kStop || c == Command::kHalt) truth.play_stopped(n.t_s, ball.pos_m);
+      if (c == Command::kPrepareKickoffYellow || c == Command::kPrepareKickoffBlue) {
+        kickoff_pending = true;
+        kickoff_team = command_team(c);
+      } else if (c != Command::kNormalStart) {
+        kickoff_pending = false;
+      }
+    }
+  }
+}
+
+// Team AIs on the delayed, noisy view.
+void SslMatch::run_team_ais(double sim_t) {
+  if (sim_t < next_ai_s) return;
+  next_ai_s += 1.0 / cfg.ai_hz;
+  const Snapshot& view = delayed_snapshot();
+  const double ps = cfg.noise.position_sigma_m;
+  // Both teams see the same vision (as in SSL): one noisy copy of the delayed state.
+  for (size_t i = 0; i < robots.size(); ++i) {
+    const RobotPose& p = view.robots[i];
+    firmware::RobotView& rv = views[i];
+    rv.id = static_cast<int>(robots[i].id);
+    rv.pos_m = to_f(Vec2(view_rng.normal(p.pos_m.x(), ps), view_rng.normal(p.pos_m.y(), ps)));
+    rv.orientation_rad = static_cast<float>(wrap_angle(view_rng.normal(p.theta_rad, cfg.noise.orientation_sigma_rad)));
+    rv.vel_mps = to_f(Vec2(view_rng.normal(p.vel_mps.x(), kViewVelocityNoiseMps),
+                           view_rng.normal(p.vel_mps.y(), kViewVelocityNoiseMps)));
+    rv.omega_radps = static_cast<float>(p.omega_radps);
+  }
+  const control::Vec2f view_ball_pos =
+      to_f(Vec2(view_rng.normal(view.ball_pos_m.x(), ps), view_rng.normal(view.ball_pos_m.y(), ps)));
+  const control::Vec2f view_ball_vel = to_f(Vec2(view_rng.normal(view.ball_vel_mps.x(), kViewVelocityNoiseMps),
+                                                 view_rng.normal(view.ball_vel_mps.y(), kViewVelocityNoiseMps)));
+  for (TeamColor team : {TeamColor::kYellow, TeamColor::kBlue}) {
+    const firmware::WorldView w = world_view(team, sim_t, view_ball_pos, view_ball_vel);
+    firmware::TeamAi& ai = team == TeamColor::kYellow ? yellow_ai : blue_ai;
+    take_commands(team, ai.tick(w));
+  }
+}
+
+/// Stores the state of now and returns the one the AIs see: view_delay_ticks AI frames old (the oldest kept).
+const Snapshot& SslMatch::delayed_snapshot() {
+  Snapshot now;
+  if (snapshots.size() > view_delay_ticks) {  // the oldest leaves now: its storage is reused
+    now = std::move(snapshots.front());
+    snapshots.pop_front();
+    now.robots.clear();
+  }
+  now.ball_pos_m = ball.pos_m;
+  now.ball_vel_mps = ball.vel_mps;
+  for (const SimRobot& r : robots) {
+    now.robots.push_back(RobotPose{r.body.pos_m, r.body.theta_rad, r.body.vel_mps, r.body.omega_radps});
+  }
+  snapshots.push_back(std::move(now));  // (at most view_delay_ticks + 1 are kept)
+  return snapshots.front();
+}
+
+/// What `team`'s AI is told this frame: the noisy robot views, the ball, the field and the referee situation.
+firmware::WorldView SslMatch::world_view(TeamColor team, double sim_t, const control::Vec2f& view_ball_pos,
+                                         const control::Vec2f& view_ball_vel) const {
+  firmware::WorldView w;
+  w.t_s = static_cast<float>(sim_t);
+  for (size_t i = 0; i < robots.size(); ++i) {
+    if (robots[i].team == team) {
+      w.own[static_cast<size_t>(w.num_own++)] = views[i];
+    } else {
+      w.opponents[static_cast<size_t>(w.num_opponents++)] = views[i];
+    }
+  }
+  w.ball_pos_m = view_ball_pos;
+  w.ball_vel_mps = view_ball_vel;
+  w.field_half_length_m = static_cast<float>(field.half_length());
+  w.field_half_width_m = static_cast<float>(field.half_width());
+  w.goal_width_m = static_cast<float>(field.goal_width_m);
+  w.defense_depth_m = static_cast<float>(field.defense_depth_m);
+  w.defense_width_m = static_cast<float>(field.defense_width_m);
+  w.attack_sign = -gc.defended_side(team);
+  bool normal_start = false;
+  w.situation = situation_for(gc.command(), team, gc.ball_in_play(), &normal_start);
+  if (kickoff_pending && gc.command() == Command::kNormalStart) {
+    // The kick-off is being taken: the prepare command named the team that kicks.
+    w.situation = kickoff_team == team ? firmware::GameSituation::kOurKickoff : firmware::GameSituation::kTheirKickoff;
+    normal_start = true;
+  }
+  w.normal_start = normal_start;
+  if (gc.designated_position()) w.placement_pos_m = to_f(*gc.designated_position());
+  w.goalkeeper_id = static_cast<int>(gc.team(team).goalkeeper);
+  return w;
+}
+
+/// The AI's intents to `team`'s robots, in the order the world view listed them (sent over the link).
+void SslMatch::take_commands(TeamColor team, const firmware::TeamCommands& cmds) {
+  int k = 0;
+  for (SimRobot& r : robots) {
+    if (r.team != team) continue;
+    if (k < cmds.count) {
+      r.intent = cmds.intents[static_cast<size_t>(k)];
+      r.command = r.intent.command;
+      r.new_command = true;
+    }
+    ++k;
+  }
+}
+
+// Firmware control ticks and robot dynamics.
+void SslMatch::step_robots(int64_t step, double sim_t) {
+  const bool control_tick = step % cfg.control_divider == 0;
+  const double battery = battery_v(sim_t);
+  for (SimRobot& r : robots) {
+    if (!control_tick) {
+      step_robot(r.body, drive, r.out.wheel_speed_radps, dt);
+      continue;
+    }
+    r.reading = r.sensors.read(r.body, cfg.robot, geometry.num_wheels, control_dt, sensor_rng);
+    firmware::RobotSensors s;
+    s.t_s = static_cast<float>(sim_t);
+    s.wheel_speed_radps = r.reading.wheel_speed_radps;
+    s.gyro_z_radps = r.reading.gyro_z_radps;
+    s.accel_x_mps2 = r.reading.accel_x_mps2;
+    s.accel_y_mps2 = r.reading.accel_y_mps2;
+    s.battery_v = static_cast<float>(battery);
+    s.link_ok = r.new_command;
+    r.new_command = false;
+    r.out = r.controller.tick(r.command, s, static_cast<float>(control_dt));
+    step_robot(r.body, drive, r.out.wheel_speed_radps, dt);
+  }
+}
+
+// Robot-robot and robot-wall contacts (inelastic).
+void SslMatch::separate_robots() {
+  const Rect inner = field.wall_area();
+  for (size_t i = 0; i < robots.size(); ++i) {
+    RobotBody& a = robots[i].body;
+    for (size_t j = i + 1; j < robots.size(); ++j) {
+      RobotBody& b = robots[j].body;
+      const std::optional<Vec2> contact = separate_discs(a.pos_m, b.pos_m, robot_r);
+      if (!contact) continue;
+      const Vec2& n = *contact;
+      const double vn = (b.vel_mps - a.vel_mps).dot(n);
+      if (vn < 0.0) {
+        a.vel_mps += 0.5 * vn * n;
+        b.vel_mps -= 0.5 * vn * n;
+      }
+    }
+    for (int axis = 0; axis < 2; ++axis) {
+      const double lo = inner.min_m[axis] + robot_r;
+      const double hi = inner.max_m[axis] - robot_r;
+      if (a.pos_m[axis] < lo) {
+        a.pos_m[axis] = lo;
+        a.vel_mps[axis] = std::max(0.0, a.vel_mps[axis]);
+      } else if (a.pos_m[axis] > hi) {
+        a.pos_m[axis] = hi;
+        a.vel_mps[axis] = std::min(0.0, a.vel_mps[axis]);
+      }
+    }
+    const double goal_zone_x = field.half_length() - robot_r - 0.05;
+    for (const WallSegment& w : goal_walls) {
+      if (std::abs(a.pos_m.x()) < goal_zone_x) break;
+      push_disc_out_of_wall(a.pos_m, a.vel_mps, robot_r, w);
+    }
+  }
+}
+
+// Ball: dribbler hold, free motion, kicks, robot contacts, walls.
+void SslMatch::step_ball(double sim_t, double t_unix) {
+  if (held_by >= 0) {
+    SimRobot& h = robots[static_cast<size_t>(held_by)];
+    if (h.out.dribbler_rpm <= 0.0f || std::abs(h.body.omega_radps) > kDribbleLoseOmegaRadps) {
+      held_by = -1;
+      restart_slide(ball);
+    } else {
+      ball.pos_m = dribbler_point(h.body, cfg.robot, ball_r);
+      const Vec2 arm = ball.pos_m - h.body.pos_m;
+      ball.vel_mps = h.body.vel_mps + h.body.omega_radps * Vec2(-arm.y(), arm.x());
+      ball.z_m = 0.0;
+      ball.vz_mps = 0.0;
+    }
+  }
+  if (held_by < 0) move_free_ball(ball, cfg.ball, walls, field.goal_height_m, dt, kMaxBallStepM);
+  for (size_t i = 0; i < robots.size(); ++i) ball_meets_robot(i, sim_t, t_unix);
+  collide_ball_with_walls(ball, cfg.ball, walls, field.goal_height_m);
+  if (held_by < 0 && ball.vel_mps.norm() < 0.05) truth.ball_stopped(t_unix, ball.pos_m);
+}
+
+/// Robot i and the ball: a kick, a capture by the dribbler, or a collision with the hull; touches into the truth
+/// and the referee's input.
+void SslMatch::ball_meets_robot(size_t i, double sim_t, double t_unix) {
+  SimRobot& r = robots[i];
+  const bool holder = held_by == static_cast<int>(i);
+  if (!holder && (ball.pos_m - r.body.pos_m).squaredNorm() > kNearSquaredM2) {
+    r.ball_contact = false;
+    r.truth_recontact = false;
+    return;
+  }
+  const Vec2 rel = ball.pos_m - r.body.pos_m;
+  const double cs = r.body.cos_theta;
+  const double sn = r.body.sin_theta;
+  const Vec2 local(cs * rel.x() + sn * rel.y(), -sn * rel.x() + cs * rel.y());
+  const bool at_dribbler =
+      holder || (!ball.airborne() && local.x() >= front + ball_r - 0.01 && local.x() <= front + ball_r + 0.02 &&
+                 std::abs(local.y()) < 0.5 * cfg.robot.dribbler_width_m - 0.005);
+  const Vec2 arm = ball.pos_m - r.body.pos_m;
+  const Vec2 contact_vel = r.body.vel_mps + r.body.omega_radps * Vec2(-arm.y(), arm.x());
+  if (at_dribbler && r.out.kick_speed_mps > 0.0f && sim_t >= r.kicker_ready_s) {
+    kick(r, sim_t, t_unix);
+    return;
+  }
+  if (holder) return;
+  if (held_by < 0 && at_dribbler && r.out.dribbler_rpm > 0.0f &&
+      (ball.vel_mps - contact_vel).norm() < kDribbleCaptureMps) {
+    held_by = static_cast<int>(i);
+    if (!r.ball_contact) note_touch(r, t_unix);
+    if (r.ball_contact && r.truth_recontact) truth.touch(t_unix, r.team, r.id, ball.pos_m);
+    r.truth_recontact = false;
+    r.ball_contact = true;
+    return;
+  }
+  if (ball.z_m > 0.15) {  // flies over the robot
+    r.ball_contact = false;
+    r.truth_recontact = false;
+    return;
+  }
+  Vec2 n_local;
+  const double dist = hull_distance(local, robot_r, front, &n_local);
+  const bool contact = dist < ball_r + kTouchMarginM;
+  if (dist < ball_r) {
+    if (held_by >= 0 && robots[static_cast<size_t>(held_by)].team != r.team) {
+      held_by = -1;  // an opponent knocks the ball off the dribbler
+    } else if (held_by >= 0) {
+      r.ball_contact = contact;
+      return;
+    }
+    const Vec2 n(cs * n_local.x() - sn * n_local.y(), sn * n_local.x() + cs * n_local.y());
+    ball.pos_m += (ball_r - dist) * n;
+    const double vn = (ball.vel_mps - contact_vel).dot(n);
+    if (vn < 0.0) {
+      // A spinning dribbler bar on the front face absorbs most of the impact.
+      const bool damped = n_local.x() > 0.99 && r.out.dribbler_rpm > 0.0f;
+      const double e = damped ? kDribblerRestitution : cfg.ball.robot_restitution;
+      ball.vel_mps -= (1.0 + e) * vn * n;
+      restart_slide(ball);
+    }
+  }
+  if (contact && !r.ball_contact) note_touch(r, t_unix);
+  if (contact && r.ball_contact && r.truth_recontact) truth.touch(t_unix, r.team, r.id, ball.pos_m);
+  r.truth_recontact = false;
+  r.ball_contact = contact;
+}
+
+/// Robot r kicks the ball at its dribbler (also when an opponent held it: the kick wins).
+void SslMatch::kick(SimRobot& r, double sim_t, double t_unix) {
+  double vz = 0.0;
+  const Vec2 vel = kick_velocity(r.body, r.out.kick_speed_mps, r.out.chip, &vz);
+  held_by = -1;
+  ball.pos_m = dribbler_point(r.body, cfg.robot, ball_r);
+  kick_ball(ball, vel, vz);
+  r.kicker_ready_s = sim_t + kKickerRechargeS;
+  r.ball_contact = true;
+  // A robot already touching the ball meets the kicked ball anew: its contact is a touch (truth).
+  for (SimRobot& o : robots) {
+    if (&o != &r && o.ball_contact) o.truth_recontact = true;
+  }
+  r.truth_recontact = false;
+  truth.kick(kick_info(r, vel, vz, t_unix));
+  gin.last_touch_team = r.team;
+  gin.last_touch_bot = r.id;
+  gin.last_kick_team = r.team;
+  gin.last_kick_bot = r.id;
+  gin.last_kick_pos_m = ball.pos_m;
+}
+
+KickInfo SslMatch::kick_info(const SimRobot& r, const Vec2& vel, double vz, double t_unix) const {
+  KickInfo k;
+  k.t_s = t_unix;
+  k.team = r.team;
+  k.robot = r.id;
+  k.pos_m = ball.pos_m;
+  k.vel_mps = vel;
+  k.vz_mps = vz;
+  k.intent = intent_of(r.intent.action);
+  if (k.intent == KickIntent::kPass && r.intent.target_robot_id >= 0) {
+    k.target_robot = static_cast<uint32_t>(r.intent.target_robot_id);
+  }
+  if (r.intent.action != firmware::Action::kNone) {
+    k.target_m = Vec2(r.intent.target_m.x(), r.intent.target_m.y());
+  }
+  k.attack_sign = -gc.defended_side(r.team);
+  k.opponent_keeper = gc.team(other(r.team)).goalkeeper;
+  for (const SimRobot& o : robots) k.robots.push_back(RobotSnapshot{o.team, o.id, o.body.pos_m});
+  return k;
+}
+
+void SslMatch::note_touch(SimRobot& r, double t_unix) {
+  truth.touch(t_unix, r.team, r.id, ball.pos_m);
+  gin.last_touch_team = r.team;
+  gin.last_touch_bot = r.id;
+}
+
+// Outputs: telemetry, camera frames, geometry, referee packets and the tracker, queued by receiver time.
+void SslMatch::write_outputs(double sim_t, double t_unix, int64_t now_ns) {
+  if (cfg.telemetry_hz > 0.0 && sim_t >= next_telemetry_s) write_telemetry(sim_t, t_unix, now_ns);
+  seen.clear();
+  for (size_t c = 0; c < cameras.size(); ++c) {
+    if (sim_t < next_frame_s[c]) continue;
+    next_frame_s[c] += 1.0 / cfg.vision_hz;
+    if (seen.empty()) {
+      for (const SimRobot& r : robots) seen.push_back(VisionRobot{r.team, r.id, r.body.pos_m, r.body.theta_rad});
+    }
+    VisionPacket p;
+    p.detection = detect(cameras[c], t_unix, cfg.vision_processing_s, ball, seen, cfg.noise, vision_rng);
+    queue.push(now_ns + s_to_ns(cfg.vision_processing_s) + network_ns, ssl_log::kVision2014, encoder.vision(p));
+  }
+  if (sim_t >= next_geometry_s) {
+    next_geometry_s += 1.0;
+    VisionPacket p;
+    p.geometry = geometry_msg;
+    queue.push(now_ns + network_ns, ssl_log::kVision2014, ssl_log::encode_vision(p));
+  }
+  if (sim_t >= next_referee_s) {
+    next_referee_s += 1.0 / cfg.referee_hz;
+    queue.push(now_ns + network_ns, ssl_log::kRefbox2013, ssl_log::encode_referee(gc.packet(t_unix)));
+  }
+  if (cfg.tracker && sim_t >= next_tracker_s) write_tracker(t_unix, now_ns);
+}
+
+void SslMatch::write_telemetry(double sim_t, double t_unix, int64_t now_ns) {
+  next_telemetry_s += 1.0 / cfg.telemetry_hz;
+  const double battery = battery_v(sim_t);
+  samples.clear();
+  for (const SimRobot& r : robots) {
+    RobotTelemetry s;
+    s.t_s = t_unix;
+    s.team = r.team;
+    s.id = r.id;
+    s.cmd_local_vel = Vec3(r.command.vx_mps, r.command.vy_mps, r.command.omega_radps);
+    s.cmd_kick_speed_mps = r.command.kick_speed_mps;
+    s.cmd_chip = r.command.chip;
+    s.cmd_dribbler_rpm = r.command.dribbler_rpm;
+    s.num_wheels = geometry.num_wheels;
+    for (int w = 0; w < geometry.num_wheels; ++w) s.wheel_speed_radps[w] = r.reading.wheel_speed_radps[w];
+    s.gyro_z_radps = r.reading.gyro_z_radps;
+    s.accel_local_mps2 = Vec2(r.reading.accel_x_mps2, r.reading.accel_y_mps2);
+    const firmware::ControllerTelemetry& ct = r.controller.telemetry();
+    s.est_local_vel = Vec3(ct.est_vx_mps, ct.est_vy_mps, ct.est_omega_radps);
+    s.battery_v = battery;
+    s.status = status_of(ct.status);
+    samples.push_back(s);
+  }
+  queue.push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, encoder.telemetry(samples));
+}
+
+void SslMatch::write_tracker(double t_unix, int64_t now_ns) {
+  next_tracker_s += 1.0 / cfg.vision_hz;
+  TrackedFrame f;
+  f.uuid = "kickscope-sim-" + std::to_string(cfg.seed);
+  f.source_name = "kickscope-sim";
+  f.frame_number = tracker_frame++;
+  f.t_s = t_unix;
+  TrackedBall tb;
+  tb.pos_m = Vec3(vision_rng.normal(ball.pos_m.x(), 0.001), vision_rng.normal(ball.pos_m.y(), 0.001), ball.z_m);
+  tb.vel_mps = Vec3(ball.vel_mps.x(), ball.vel_mps.y(), ball.vz_mps);
+  tb.visibility = 1.0;
+  f.balls.push_back(tb);
+  for (const SimRobot& r : robots) {
+    TrackedRobot tr;
+    tr.team = r.team;
+    tr.id = r.id;
+    tr.pos_m = Vec2(vision_rng.normal(r.body.pos_m.x(), 0.001), vision_rng.normal(r.body.pos_m.y(), 0.001));
+    tr.orientation_rad = r.body.theta_rad;
+    tr.vel_mps = r.body.vel_mps;
+    tr.vel_angular_radps = r.body.omega_radps;
+    tr.visibility = 1.0;
+    f.robots.push_back(tr);
+  }
+  queue.push(now_ns + s_to_ns(0.01), ssl_log::kTracker2020, ssl_log::encode_tracker(f));
+}
+
+}  // namespace
+
+Result<SimSummary> run_match(const SimConfig& cfg) {
+  if (Status s = validate(cfg); !s.ok()) return s.error();
+  auto writer_r = detail::create_match_log(cfg.out_path, cfg.gzip_level);
+  if (!writer_r.ok()) return writer_r.error();
+  ssl_log::LogWriter writer = std::move(writer_r).value();
+  SslMatch m(cfg);
+
+  const int64_t epoch_ns = static_cast<int64_t>(kSimEpochUnixS) * 1000000000LL;
   int64_t step = 0;
   double sim_t = 0.0;
   for (;; ++step) {
-    sim_t = static_cast<double>(step) * dt;
+    sim_t = static_cast<double>(step) * m.dt;
     const double t_unix = kSimEpochUnixS + sim_t;
     const int64_t now_ns = epoch_ns + s_to_ns(sim_t);
-    if (gc.finished() || sim_t > max_sim_s) break;
-
-    // Referee.
-    gin.ball_pos_m = ball.pos_m;
-    gin.ball_vel_mps = ball.vel_mps;
-    gin.ball_z_m = ball.z_m;
-    gin.ball_held = held_by >= 0;
-    const GameAction action = gc.update(t_unix, gin);
-    if (action.teleport_ball_m) {
-      ball = BallState{};
-      ball.pos_m = *action.teleport_ball_m;
-      held_by = -1;
-    }
-    for (const GameNote& n : gc.take_notes()) {
-      if (n.stage) truth.stage(n.t_s, *n.stage);
-      if (n.event) {
-        const GameEvent& e = *n.event;
-        truth.game_event(n.t_s, e);
-        if (e.type == GameEventType::kGoal) {
-          truth.goal(n.t_s, e.by_team, e.kicking_team.value_or(TeamColor::kUnknown), e.by_bot,
-                     e.location_m.value_or(ball.pos_m), e.kick_location_m);
-        } else if (e.type == GameEventType::kBallLeftFieldGoalLine ||
-                   e.type == GameEventType::kBallLeftFieldTouchLine) {
-          truth.ball_out(n.t_s, e.type == GameEventType::kBallLeftFieldGoalLine, e.by_team,
-                         e.location_m.value_or(ball.pos_m));
-        }
-      }
-      if (n.command) {
-        truth.referee_command(n.t_s, *n.command, gc.packet(n.t_s).command_counter, gc.stage());
-        const Command c = *n.command;
-        if (c == Command::kStop || c == Command::kHalt) truth.play_stopped(n.t_s, ball.pos_m);
-        if (c == Command::kPrepareKickoffYellow || c == Command::kPrepareKickoffBlue) {
-          kickoff_pending = true;
-          kickoff_team = command_team(c);
-        } else if (c != Command::kNormalStart) {
-          kickoff_pending = false;
-        }
-      }
-    }
-    {
-      const Command c = gc.command();
-      truth.set_live(c == Command::kNormalStart || c == Command::kForceStart || c == Command::kDirectFreeYellow ||
-                     c == Command::kDirectFreeBlue || c == Command::kIndirectFreeYellow ||
-                     c == Command::kIndirectFreeBlue);
-    }
-    // The kick-off has been taken once the ball left the centre spot.
-    if (kickoff_pending && gc.command() == Command::kNormalStart && ball.pos_m.norm() > 0.05) {
-      kickoff_pending = false;
-    }
-
-    // Team AIs on the delayed, noisy view.
-    if (sim_t >= next_ai_s) {
-      next_ai_s += 1.0 / cfg.ai_hz;
-      Snapshot now;
-      if (snapshots.size() > view_delay_ticks) {  // the oldest leaves now: its storage is reused
-        now = std::move(snapshots.front());
-        snapshots.pop_front();
-        now.robots.clear();
-      }
-      now.ball_pos_m = ball.pos_m;
-      now.ball_vel_mps = ball.vel_mps;
-      for (const SimRobot& r : robots) {
-        now.robots.push_back(RobotPose{r.body.pos_m, r.body.theta_rad, r.body.vel_mps, r.body.omega_radps});
-      }
-      snapshots.push_back(std::move(now));  // (at most view_delay_ticks + 1 are kept)
-      const Snapshot& view = snapshots.front();
-      const double ps = cfg.noise.position_sigma_m;
-      // Both teams see the same vision (as in SSL): one noisy copy of the delayed state.
-      for (size_t i = 0; i < robots.size(); ++i) {
-        const RobotPose& p = view.robots[i];
-        firmware::RobotView& rv = views[i];
-        rv.id = static_cast<int>(robots[i].id);
-        rv.pos_m = to_f(Vec2(view_rng.normal(p.pos_m.x(), ps), view_rng.normal(p.pos_m.y(), ps)));
-        rv.orientation_rad =
-            static_cast<float>(wrap_angle(view_rng.normal(p.theta_rad, cfg.noise.orientation_sigma_rad)));
-        rv.vel_mps = to_f(Vec2(view_rng.normal(p.vel_mps.x(), kViewVelocityNoiseMps),
-                               view_rng.normal(p.vel_mps.y(), kViewVelocityNoiseMps)));
-        rv.omega_radps = static_cast<float>(p.omega_radps);
-      }
-      const control::Vec2f view_ball_pos =
-          to_f(Vec2(view_rng.normal(view.ball_pos_m.x(), ps), view_rng.normal(view.ball_pos_m.y(), ps)));
-      const control::Vec2f view_ball_vel = to_f(Vec2(view_rng.normal(view.ball_vel_mps.x(), kViewVelocityNoiseMps),
-                                                     view_rng.normal(view.ball_vel_mps.y(), kViewVelocityNoiseMps)));
-      for (TeamColor team : {TeamColor::kYellow, TeamColor::kBlue}) {
-        firmware::WorldView w;
-        w.t_s = static_cast<float>(sim_t);
-        for (size_t i = 0; i < robots.size(); ++i) {
-          if (robots[i].team == team) {
-            w.own[static_cast<size_t>(w.num_own++)] = views[i];
-          } else {
-            w.opponents[static_cast<size_t>(w.num_opponents++)] = views[i];
-          }
-        }
-        w.ball_pos_m = view_ball_pos;
-        w.ball_vel_mps = view_ball_vel;
-        w.field_half_length_m = static_cast<float>(field.half_length());
-        w.field_half_width_m = static_cast<float>(field.half_width());
-        w.goal_width_m = static_cast<float>(field.goal_width_m);
-        w.defense_depth_m = static_cast<float>(field.defense_depth_m);
-        w.defense_width_m = static_cast<float>(field.defense_width_m);
-        w.attack_sign = -gc.defended_side(team);
-        bool normal_start = false;
-        w.situation = situation_for(gc.command(), team, gc.ball_in_play(), &normal_start);
-        if (kickoff_pending && gc.command() == Command::kNormalStart) {
-          // The kick-off is being taken: the prepare command named the team that kicks.
-          w.situation =
-              kickoff_team == team ? firmware::GameSituation::kOurKickoff : firmware::GameSituation::kTheirKickoff;
-          normal_start = true;
-        }
-        w.normal_start = normal_start;
-        if (gc.designated_position()) w.placement_pos_m = to_f(*gc.designated_position());
-        w.goalkeeper_id = static_cast<int>(gc.team(team).goalkeeper);
-        firmware::TeamAi& ai = team == TeamColor::kYellow ? yellow_ai : blue_ai;
-        const firmware::TeamCommands& cmds = ai.tick(w);
-        int k = 0;
-        for (SimRobot& r : robots) {
-          if (r.team != team) continue;
-          if (k < cmds.count) {
-            r.intent = cmds.intents[static_cast<size_t>(k)];
-            r.command = r.intent.command;
-            r.new_command = true;
-          }
-          ++k;
-        }
-      }
-    }
-
-    // Firmware control ticks and robot dynamics.
-    const bool control_tick = step % cfg.control_divider == 0;
-    const double battery_v = 16.4 - 0.8 * sim_t / max_sim_s;  // all robots drain alike
-    for (SimRobot& r : robots) {
-      if (!control_tick) {
-        step_robot(r.body, drive, r.out.wheel_speed_radps, dt);
-        continue;
-      }
-      r.reading = r.sensors.read(r.body, cfg.robot, geometry.num_wheels, control_dt, sensor_rng);
-      firmware::RobotSensors s;
-      s.t_s = static_cast<float>(sim_t);
-      s.wheel_speed_radps = r.reading.wheel_speed_radps;
-      s.gyro_z_radps = r.reading.gyro_z_radps;
-      s.accel_x_mps2 = r.reading.accel_x_mps2;
-      s.accel_y_mps2 = r.reading.accel_y_mps2;
-      s.battery_v = static_cast<float>(battery_v);
-      s.link_ok = r.new_command;
-      r.new_command = false;
-      r.out = r.controller.tick(r.command, s, static_cast<float>(control_dt));
-      step_robot(r.body, drive, r.out.wheel_speed_radps, dt);
-    }
-    // Robot-robot and robot-wall contacts (inelastic).
-    const Rect inner = field.wall_area();
-    for (size_t i = 0; i < robots.size(); ++i) {
-      RobotBody& a = robots[i].body;
-      for (size_t j = i + 1; j < robots.size(); ++j) {
-        RobotBody& b = robots[j].body;
-        const std::optional<Vec2> contact = separate_discs(a.pos_m, b.pos_m, robot_r);
-        if (!contact) continue;
-        const Vec2& n = *contact;
-        const double vn = (b.vel_mps - a.vel_mps).dot(n);
-        if (vn < 0.0) {
-          a.vel_mps += 0.5 * vn * n;
-          b.vel_mps -= 0.5 * vn * n;
-        }
-      }
-      for (int axis = 0; axis < 2; ++axis) {
-        const double lo = inner.min_m[axis] + robot_r;
-        const double hi = inner.max_m[axis] - robot_r;
-        if (a.pos_m[axis] < lo) {
-          a.pos_m[axis] = lo;
-          a.vel_mps[axis] = std::max(0.0, a.vel_mps[axis]);
-        } else if (a.pos_m[axis] > hi) {
-          a.pos_m[axis] = hi;
-          a.vel_mps[axis] = std::min(0.0, a.vel_mps[axis]);
-        }
-      }
-      const double goal_zone_x = field.half_length() - robot_r - 0.05;
-      for (const WallSegment& w : goal_walls) {
-        if (std::abs(a.pos_m.x()) < goal_zone_x) break;
-        push_disc_out_of_wall(a.pos_m, a.vel_mps, robot_r, w);
-      }
-    }
-
-    // Ball: dribbler hold, free motion, kicks, robot contacts, walls.
-    if (held_by >= 0) {
-      SimRobot& h = robots[static_cast<size_t>(held_by)];
-      if (h.out.dribbler_rpm <= 0.0f || std::abs(h.body.omega_radps) > kDribbleLoseOmegaRadps) {
-        held_by = -1;
-        restart_slide(ball);
-      } else {
-        ball.pos_m = dribbler_point(h.body, cfg.robot, ball_r);
-        const Vec2 arm = ball.pos_m - h.body.pos_m;
-        ball.vel_mps = h.body.vel_mps + h.body.omega_radps * Vec2(-arm.y(), arm.x());
-        ball.z_m = 0.0;
-        ball.vz_mps = 0.0;
-      }
-    }
-    if (held_by < 0) move_free_ball(ball, cfg.ball, walls, field.goal_height_m, dt, kMaxBallStepM);
-
-    for (size_t i = 0; i < robots.size(); ++i) {
-      SimRobot& r = robots[i];
-      const bool holder = held_by == static_cast<int>(i);
-      if (!holder && (ball.pos_m - r.body.pos_m).squaredNorm() > kNearSquaredM2) {
-        r.ball_contact = false;
-        r.truth_recontact = false;
-        continue;
-      }
-      const Vec2 rel = ball.pos_m - r.body.pos_m;
-      const double cs = r.body.cos_theta;
-      const double sn = r.body.sin_theta;
-      const Vec2 local(cs * rel.x() + sn * rel.y(), -sn * rel.x() + cs * rel.y());
-      const bool at_dribbler =
-          holder || (!ball.airborne() && local.x() >= front + ball_r - 0.01 && local.x() <= front + ball_r + 0.02 &&
-                     std::abs(local.y()) < 0.5 * cfg.robot.dribbler_width_m - 0.005);
-      const Vec2 arm = ball.pos_m - r.body.pos_m;
-      const Vec2 contact_vel = r.body.vel_mps + r.body.omega_radps * Vec2(-arm.y(), arm.x());
-      if (at_dribbler && r.out.kick_speed_mps > 0.0f && sim_t >= r.kicker_ready_s) {
-        double vz = 0.0;
-        const Vec2 vel = kick_velocity(r.body, r.out.kick_speed_mps, r.out.chip, &vz);
-        held_by = -1;  // also when an opponent held it: the kick wins
-        ball.pos_m = dribbler_point(r.body, cfg.robot, ball_r);
-        kick_ball(ball, vel, vz);
-        r.kicker_ready_s = sim_t + kKickerRechargeS;
-        r.ball_contact = true;
-        // A robot already touching the ball meets the kicked ball anew: its contact is a touch (truth).
-        for (SimRobot& o : robots) {
-          if (&o != &r && o.ball_contact) o.truth_recontact = true;
-        }
-        r.truth_recontact = false;
-        truth.kick(kick_info(r, vel, vz, t_unix));
-        gin.last_touch_team = r.team;
-        gin.last_touch_bot = r.id;
-        gin.last_kick_team = r.team;
-        gin.last_kick_bot = r.id;
-        gin.last_kick_pos_m = ball.pos_m;
-        continue;
-      }
-      if (holder) continue;
-      if (held_by < 0 && at_dribbler && r.out.dribbler_rpm > 0.0f &&
-          (ball.vel_mps - contact_vel).norm() < kDribbleCaptureMps) {
-        held_by = static_cast<int>(i);
-        if (!r.ball_contact) note_touch(r, t_unix);
-        if (r.ball_contact && r.truth_recontact) truth.touch(t_unix, r.team, r.id, ball.pos_m);
-        r.truth_recontact = false;
-        r.ball_contact = true;
-        continue;
-      }
-      if (ball.z_m > 0.15) {  // flies over the robot
-        r.ball_contact = false;
-        r.truth_recontact = false;
-        continue;
-      }
-      Vec2 n_local;
-      const double dist = hull_distance(local, robot_r, front, &n_local);
-      const bool contact = dist < ball_r + kTouchMarginM;
-      if (dist < ball_r) {
-        if (held_by >= 0 && robots[static_cast<size_t>(held_by)].team != r.team) {
-          held_by = -1;  // an opponent knocks the ball off the dribbler
-        } else if (held_by >= 0) {
-          r.ball_contact = contact;
-          continue;
-        }
-        const Vec2 n(cs * n_local.x() - sn * n_local.y(), sn * n_local.x() + cs * n_local.y());
-        ball.pos_m += (ball_r - dist) * n;
-        const double vn = (ball.vel_mps - contact_vel).dot(n);
-        if (vn < 0.0) {
-          // A spinning dribbler bar on the front face absorbs most of the impact.
-          const bool damped = n_local.x() > 0.99 && r.out.dribbler_rpm > 0.0f;
-          const double e = damped ? kDribblerRestitution : cfg.ball.robot_restitution;
-          ball.vel_mps -= (1.0 + e) * vn * n;
-          restart_slide(ball);
-        }
-      }
-      if (contact && !r.ball_contact) note_touch(r, t_unix);
-      if (contact && r.ball_contact && r.truth_recontact) truth.touch(t_unix, r.team, r.id, ball.pos_m);
-      r.truth_recontact = false;
-      r.ball_contact = contact;
-    }
-    collide_ball_with_walls(ball, cfg.ball, walls, field.goal_height_m);
-    if (held_by < 0 && ball.vel_mps.norm() < 0.05) truth.ball_stopped(t_unix, ball.pos_m);
-
-    // Outputs.
-    if (cfg.telemetry_hz > 0.0 && sim_t >= next_telemetry_s) {
-      next_telemetry_s += 1.0 / cfg.telemetry_hz;
-      samples.clear();
-      for (const SimRobot& r : robots) {
-        RobotTelemetry s;
-        s.t_s = t_unix;
-        s.team = r.team;
-        s.id = r.id;
-        s.cmd_local_vel = Vec3(r.command.vx_mps, r.command.vy_mps, r.command.omega_radps);
-        s.cmd_kick_speed_mps = r.command.kick_speed_mps;
-        s.cmd_chip = r.command.chip;
-        s.cmd_dribbler_rpm = r.command.dribbler_rpm;
-        s.num_wheels = geometry.num_wheels;
-        for (int w = 0; w < geometry.num_wheels; ++w) s.wheel_speed_radps[w] = r.reading.wheel_speed_radps[w];
-        s.gyro_z_radps = r.reading.gyro_z_radps;
-        s.accel_local_mps2 = Vec2(r.reading.accel_x_mps2, r.reading.accel_y_mps2);
-        const firmware::ControllerTelemetry& ct = r.controller.telemetry();
-        s.est_local_vel = Vec3(ct.est_vx_mps, ct.est_vy_mps, ct.est_omega_radps);
-        s.battery_v = battery_v;
-        s.status = status_of(ct.status);
-        samples.push_back(s);
-      }
-      queue.push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, encoder.telemetry(samples));
-    }
-    seen.clear();
-    for (size_t c = 0; c < cameras.size(); ++c) {
-      if (sim_t < next_frame_s[c]) continue;
-      next_frame_s[c] += 1.0 / cfg.vision_hz;
-      if (seen.empty()) {
-        for (const SimRobot& r : robots) seen.push_back(VisionRobot{r.team, r.id, r.body.pos_m, r.body.theta_rad});
-      }
-      VisionPacket p;
-      p.detection = detect(cameras[c], t_unix, cfg.vision_processing_s, ball, seen, cfg.noise, vision_rng);
-      queue.push(now_ns + s_to_ns(cfg.vision_processing_s) + network_ns, ssl_log::kVision2014, encoder.vision(p));
-    }
-    if (sim_t >= next_geometry_s) {
-      next_geometry_s += 1.0;
-      VisionPacket p;
-      p.geometry = geometry_msg;
-      queue.push(now_ns + network_ns, ssl_log::kVision2014, ssl_log::encode_vision(p));
-    }
-    if (sim_t >= next_referee_s) {
-      next_referee_s += 1.0 / cfg.referee_hz;
-      queue.push(now_ns + network_ns, ssl_log::kRefbox2013, ssl_log::encode_referee(gc.packet(t_unix)));
-    }
-    if (cfg.tracker && sim_t >= next_tracker_s) {
-      next_tracker_s += 1.0 / cfg.vision_hz;
-      TrackedFrame f;
-      f.uuid = "kickscope-sim-" + std::to_string(cfg.seed);
-      f.source_name = "kickscope-sim";
-      f.frame_number = tracker_frame++;
-      f.t_s = t_unix;
-      TrackedBall tb;
-      tb.pos_m = Vec3(vision_rng.normal(ball.pos_m.x(), 0.001), vision_rng.normal(ball.pos_m.y(), 0.001), ball.z_m);
-      tb.vel_mps = Vec3(ball.vel_mps.x(), ball.vel_mps.y(), ball.vz_mps);
-      tb.visibility = 1.0;
-      f.balls.push_back(tb);
-      for (const SimRobot& r : robots) {
-        TrackedRobot tr;
-        tr.team = r.team;
-        tr.id = r.id;
-        tr.pos_m = Vec2(vision_rng.normal(r.body.pos_m.x(), 0.001), vision_rng.normal(r.body.pos_m.y(), 0.001));
-        tr.orientation_rad = r.body.theta_rad;
-        tr.vel_mps = r.body.vel_mps;
-        tr.vel_angular_radps = r.body.omega_radps;
-        tr.visibility = 1.0;
-        f.robots.push_back(tr);
-      }
-      queue.push(now_ns + s_to_ns(0.01), ssl_log::kTracker2020, ssl_log::encode_tracker(f));
-    }
-    if (Status s = queue.flush_until(now_ns, writer); !s.ok()) return s.error();
+    if (m.gc.finished() || sim_t > m.max_sim_s) break;
+    m.referee(t_unix);
+    m.run_team_ais(sim_t);
+    m.step_robots(step, sim_t);
+    m.separate_robots();
+    m.step_ball(sim_t, t_unix);
+    m.write_outputs(sim_t, t_unix, now_ns);
+    if (Status s = m.queue.flush_until(now_ns, writer); !s.ok()) return s.error();
   }
-  if (Status s = queue.flush_until(std::numeric_limits<int64_t>::max(), writer); !s.ok()) return s.error();
+  if (Status s = m.queue.flush_until(std::numeric_limits<int64_t>::max(), writer); !s.ok()) return s.error();
 
   SimSummary summary;
   summary.records = writer.records_written();
   summary.log_bytes = writer.bytes_written();
   const std::string truth_path = truth_path_for(cfg.out_path);
-  if (Status s = detail::finish_log_and_truth(writer, truth_path, truth.to_jsonl()); !s.ok()) return s.error();
-  summary.yellow_score = gc.team(TeamColor::kYellow).score;
-  summary.blue_score = gc.team(TeamColor::kBlue).score;
-  summary.counts = truth.counts();
+  if (Status s = detail::finish_log_and_truth(writer, truth_path, m.truth.to_jsonl()); !s.ok()) return s.error();
+  summary.yellow_score = m.gc.team(TeamColor::kYellow).score;
+  summary.blue_score = m.gc.team(TeamColor::kBlue).score;
+  summary.counts = m.truth.counts();
   summary.simulated_s = sim_t;
   summary.log_path = cfg.out_path;
   summary.truth_path = truth_path;
