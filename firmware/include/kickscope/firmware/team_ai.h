@@ -111,6 +111,23 @@ class TeamAi {
   int ball_handler_id() const { return ball_handler_id_; }
 
  private:
+  struct Tick;  ///< one frame's geometry, roles and formation targets, shared by its behaviours (team_ai.cpp)
+
+  void assign_roles(Tick& f);
+  void redraw_runs(float t_s);
+  void plan_formation(Tick& f) const;
+  void keep_goal(const Tick& f, bool allow_intercept);
+  void handle_ball(const Tick& f, bool can_dribble, bool shoot_only);
+  void plan_ball_handler(const Tick& f, bool dribble_ok, bool shoot_only, bool is_keeper);
+  void execute_ball_plan(const Tick& f, bool is_keeper);
+  void formation_move(const Tick& f, int i, float max_speed, float ball_radius, bool stay_own_half);
+  void hold_off(const Tick& f);
+  void take_set_piece(const Tick& f);
+  void defend_penalty(const Tick& f);
+  void place_ball(const Tick& f);
+  void clear_placement(const Tick& f);
+  void play(const Tick& f);
+
   TeamAiConfig config_;
   Xorshift32 rng_;
   TeamCommands commands_;
