@@ -776,113 +776,156 @@ TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
   return track_velocity(series_of(reference), series_of(measured), options);
 }
 
-TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySeries& measured,
-                              const VelocityOptions& options) {
-  TrackingReport report;
-  const auto ref_first = first_time(reference), meas_first = first_time(measured);
-  if (!ref_first || !meas_first) return report;
-  const double t0 = std::max(*ref_first, *meas_first);
-  const double dt = options.grid_dt_s;
-  const auto max_lag = static_cast<long>(std::lround(options.max_lag_s / dt));
-  const auto m_lag = static_cast<size_t>(max_lag);
+namespace {
 
-  // Pass 0: both series onto the grid t0 + k dt, k < n, into the stores. The grid ends at t1, the end of the
-  // series that ends first: known when the grid passes it (the other has a sample beyond that point).
-  // Pass 1 in the same loop: the errors at zero lag, the reference's spread and its held levels. It takes a point
-  // once kHeld points have followed it, as the formula for n can end the grid a point before the point where a
-  // series was seen to end (rounding); if it ever ended it before a point taken, pass 1 reads the store again.
-  const auto scale = [](size_t a) { return axis_scale(static_cast<Axis>(a)); };
-  const auto min_len = std::max<size_t>(static_cast<size_t>(std::ceil(options.plateau_hold_s / dt)), 2);
-  struct ZeroLag {
-    double sum2 = 0, sr = 0, srr = 0, max_abs = 0;
-    int64_t samples = 0;
-  };
-  /// Pass 1's sums, taking points in order: per axis, `count` points of ref and meas at once.
-  struct ErrorsAndLevels {
-    std::array<ZeroLag, 3> zero{};
-    std::array<PlateauScan, 3> levels;
-    bool find_levels = true;
-    size_t points = 0;
-    void add(size_t a, const double* r, const double* m, size_t count) {
-      if (find_levels) levels[a].add(points, r, count);
-      ZeroLag z = zero[a];  // (a copy: the pointers might alias its sums, which would then live in memory)
-      for (size_t i = 0; i < count; ++i) {
-        const double rk = r[i], mk = m[i];
-        if (std::isnan(rk) || std::isnan(mk)) continue;
-        const double e = mk - rk;
-        z.sum2 += e * e;
-        z.max_abs = std::max(z.max_abs, std::abs(e));
-        z.sr += rk;
-        z.srr += rk * rk;
-        ++z.samples;
-      }
-      zero[a] = z;
+/// Pass 1's sums of one axis at zero lag.
+struct ZeroLag {
+  double sum2 = 0, sr = 0, srr = 0, max_abs = 0;
+  int64_t samples = 0;
+};
+
+/// Pass 1's sums, taking points in order: per axis, `count` points of ref and meas at once.
+struct ErrorsAndLevels {
+  std::array<ZeroLag, 3> zero{};
+  std::array<PlateauScan, 3> levels;
+  bool find_levels = true;
+  size_t points = 0;
+  void add(size_t a, const double* r, const double* m, size_t count) {
+    if (find_levels) levels[a].add(points, r, count);
+    ZeroLag z = zero[a];  // (a copy: the pointers might alias its sums, which would then live in memory)
+    for (size_t i = 0; i < count; ++i) {
+      const double rk = r[i], mk = m[i];
+      if (std::isnan(rk) || std::isnan(mk)) continue;
+      const double e = mk - rk;
+      z.sum2 += e * e;
+      z.max_abs = std::max(z.max_abs, std::abs(e));
+      z.sr += rk;
+      z.srr += rk * rk;
+      ++z.samples;
     }
-  };
-  const auto fresh = [&] {
-    return ErrorsAndLevels{
-        {},
-        {PlateauScan(options.plateau_tol * scale(0), min_len), PlateauScan(options.plateau_tol * scale(1), min_len),
-         PlateauScan(options.plateau_tol * scale(2), min_len)},
-        options.segments};
-  };
-  ErrorsAndLevels pass1 = fresh();
-  GridStore ref_grid(options.window_points), meas_grid(options.window_points);
+    zero[a] = z;
+  }
+};
+
+double scale_of(size_t a) {
+  return axis_scale(static_cast<Axis>(a));
+}
+
+/// What track_velocity's passes share: the grid t0 + k dt (k < n) both series are put on and stored, the block
+/// layout every pass reads it in, and per axis the results one pass hands to the next. track_velocity calls the
+/// passes in the order of the member functions below.
+class TrackingPasses {
+ public:
+  TrackingPasses(const VelocityOptions& options, double t0)
+      : options_(options),
+        t0_(t0),
+        dt_(options.grid_dt_s),
+        max_lag_(static_cast<long>(std::lround(options.max_lag_s / dt_))),
+        m_lag_(static_cast<size_t>(max_lag_)),
+        min_len_(std::max<size_t>(static_cast<size_t>(std::ceil(options.plateau_hold_s / dt_)), 2)),
+        pass1_(fresh_pass1()),
+        ref_grid_(options.window_points),
+        meas_grid_(options.window_points) {}
+
+  bool put_on_grid(const VelocitySeries& reference, const VelocitySeries& measured);
+  void zero_lag_metrics(TrackingReport& report);
+  void scan_lags_and_segments();
+  void refine_latency(TrackingReport& report);
+  void aligned_errors(TrackingReport& report);
+  void add_segments(TrackingReport& report) const;
+
+ private:
+  ErrorsAndLevels fresh_pass1() const {
+    return ErrorsAndLevels{{},
+                           {PlateauScan(options_.plateau_tol * scale_of(0), min_len_),
+                            PlateauScan(options_.plateau_tol * scale_of(1), min_len_),
+                            PlateauScan(options_.plateau_tol * scale_of(2), min_len_)},
+                           options_.segments};
+  }
+
+  const VelocityOptions& options_;
+  const double t0_;
+  const double dt_;
+  const long max_lag_;
+  const size_t m_lag_;
+  const size_t min_len_;
+  ErrorsAndLevels pass1_;
+  GridStore ref_grid_;
+  GridStore meas_grid_;
+  size_t n_ = 0;         ///< grid points
+  size_t block_ = 0;     ///< reference points per block (blocks_for)
+  size_t capacity_ = 0;  ///< points per window: the widest window is a block and max_lag + 2 on either side
+  std::array<std::optional<LagSums>, 3> lag_sums_;  ///< axes whose reference varies enough for a latency
+  std::array<std::vector<SegmentScan>, 3> segments_;
+  std::array<std::vector<long>, 3> candidates_, lags_;
+  std::array<std::optional<double>, 3> lag_samples_;  ///< the latency in grid points, fractional
+};
+
+// Pass 0: both series onto the grid t0 + k dt, k < n, into the stores. The grid ends at t1, the end of the
+// series that ends first: known when the grid passes it (the other has a sample beyond that point).
+// Pass 1 in the same loop: the errors at zero lag, the reference's spread and its held levels. It takes a point
+// once kHeld points have followed it, as the formula for n can end the grid a point before the point where a
+// series was seen to end (rounding); if it ever ended it before a point taken, pass 1 reads the store again.
+// False when the grid is empty (the series end before t0).
+bool TrackingPasses::put_on_grid(const VelocitySeries& reference, const VelocitySeries& measured) {
   {
     constexpr size_t kHeld = 4, kChunk = 4096;
     std::array<std::vector<double>, 3> rs, ms;  // the newest points, not yet taken by pass 1
     const auto take = [&](size_t count) {
       for (size_t a = 0; a < 3; ++a) {
-        pass1.add(a, rs[a].data(), ms[a].data(), count);
+        pass1_.add(a, rs[a].data(), ms[a].data(), count);
         rs[a].erase(rs[a].begin(), rs[a].begin() + static_cast<std::ptrdiff_t>(count));
         ms[a].erase(ms[a].begin(), ms[a].begin() + static_cast<std::ptrdiff_t>(count));
       }
-      pass1.points += count;
+      pass1_.points += count;
     };
-    GridCursor ref(reference, t0, dt, options.max_gap_s), meas(measured, t0, dt, options.max_gap_s);
+    GridCursor ref(reference, t0_, dt_, options_.max_gap_s), meas(measured, t0_, dt_, options_.max_gap_s);
     std::optional<size_t> grid_points;
     for (size_t k = 0; !grid_points || k < *grid_points; ++k) {  // (ends: every series ends)
       const Vec3 r = ref.next(), m = meas.next();
       if (!grid_points && (ref.last_time() || meas.last_time())) {
         constexpr double kInf = std::numeric_limits<double>::infinity();
         const double t1 = std::min(ref.last_time().value_or(kInf), meas.last_time().value_or(kInf));
-        if (t1 <= t0) return report;
-        grid_points = static_cast<size_t>(std::floor((t1 - t0) / dt)) + 1;
+        if (t1 <= t0_) return false;
+        grid_points = static_cast<size_t>(std::floor((t1 - t0_) / dt_)) + 1;
         if (k >= *grid_points) break;
       }
-      ref_grid.push(r);
-      meas_grid.push(m);
+      ref_grid_.push(r);
+      meas_grid_.push(m);
       for (size_t a = 0; a < 3; ++a) {
         rs[a].push_back(r(static_cast<Eigen::Index>(a)));
         ms[a].push_back(m(static_cast<Eigen::Index>(a)));
       }
       if (rs[0].size() == kChunk + kHeld) take(kChunk);
     }
-    ref_grid.truncate(*grid_points);
-    meas_grid.truncate(*grid_points);
-    if (pass1.points <= *grid_points) take(std::min(rs[0].size(), *grid_points - pass1.points));
+    ref_grid_.truncate(*grid_points);
+    meas_grid_.truncate(*grid_points);
+    if (pass1_.points <= *grid_points) take(std::min(rs[0].size(), *grid_points - pass1_.points));
   }
-  const size_t n = ref_grid.size();
-  const size_t block = blocks_for(n, max_lag).block;
-  // Every pass reads in blocks; the widest window is a block and max_lag + 2 on either side.
-  const size_t capacity = std::max(options.window_points, block + 2 * m_lag + 8);
-  if (pass1.points != n) {
-    pass1 = fresh();
-    const auto ref = ref_grid.window(capacity), meas = meas_grid.window(capacity);
-    for (size_t start = 0; start < n; start += block) {
-      const size_t end = std::min(n, start + block);
-      for (size_t a = 0; a < 3; ++a) pass1.add(a, ref->at(a, start, end), meas->at(a, start, end), end - start);
-      pass1.points = end;
+  n_ = ref_grid_.size();
+  block_ = blocks_for(n_, max_lag_).block;
+  capacity_ = std::max(options_.window_points, block_ + 2 * m_lag_ + 8);
+  if (pass1_.points != n_) {
+    pass1_ = fresh_pass1();
+    const auto ref = ref_grid_.window(capacity_), meas = meas_grid_.window(capacity_);
+    for (size_t start = 0; start < n_; start += block_) {
+      const size_t end = std::min(n_, start + block_);
+      for (size_t a = 0; a < 3; ++a) pass1_.add(a, ref->at(a, start, end), meas->at(a, start, end), end - start);
+      pass1_.points = end;
     }
   }
-  std::array<std::optional<LagSums>, 3> lag_sums;
-  std::array<std::vector<SegmentScan>, 3> segments;
+  return true;
+}
+
+// The metrics at zero lag from pass 1's sums; which axes get a latency search, and the segments between held
+// command levels.
+void TrackingPasses::zero_lag_metrics(TrackingReport& report) {
   for (size_t a = 0; a < 3; ++a) {
     AxisMetrics& m = report.axes[a];
-    const ZeroLag& z = pass1.zero[a];
+    const ZeroLag& z = pass1_.zero[a];
     m.max_abs_error = z.max_abs;
     m.samples = z.samples;
-    const std::vector<Plateau> plateaus = options.segments ? pass1.levels[a].finish() : std::vector<Plateau>();
+    const std::vector<Plateau> plateaus = options_.segments ? pass1_.levels[a].finish() : std::vector<Plateau>();
     if (m.samples == 0) continue;
     const auto c = static_cast<double>(m.samples);
     m.rmse = std::sqrt(z.sum2 / c);
@@ -890,30 +933,32 @@ TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySer
     m.latency_s = kNaN;
     m.peak_correlation = kNaN;
     m.rmse_aligned = m.rmse;
-    if (ref_sigma >= options.min_variation * scale(a)) lag_sums[a].emplace(n, max_lag);
+    if (ref_sigma >= options_.min_variation * scale_of(a)) lag_sums_[a].emplace(n_, max_lag_);
     // Segments between held command levels.
     for (size_t p = 0; p + 1 < plateaus.size(); ++p) {
       const double step = plateaus[p + 1].level - plateaus[p].level;
-      if (std::abs(step) < options.min_step * scale(a)) continue;
-      const double band = std::max(options.settle_fraction * std::abs(step), options.settle_min * scale(a));
-      segments[a].emplace_back(plateaus[p], plateaus[p + 1], band);
+      if (std::abs(step) < options_.min_step * scale_of(a)) continue;
+      const double band = std::max(options_.settle_fraction * std::abs(step), options_.settle_min * scale_of(a));
+      segments_[a].emplace_back(plateaus[p], plateaus[p + 1], band);
     }
   }
+}
 
-  // Pass 2: the frequency-domain sums of the latency search; the segments (in order of k0, overlapping by at most
-  // one point: active ones are [first, next)).
+// Pass 2: the frequency-domain sums of the latency search; the segments (in order of k0, overlapping by at most
+// one point: active ones are [first, next)). Then the lags the direct correlations must decide.
+void TrackingPasses::scan_lags_and_segments() {
   {
-    const auto ref = ref_grid.window(capacity), meas = meas_grid.window(capacity);
+    const auto ref = ref_grid_.window(capacity_), meas = meas_grid_.window(capacity_);
     std::array<size_t, 3> first{}, next{};
-    for (size_t start = 0; start < n; start += block) {
-      const size_t end = std::min(n, start + block);
-      const auto [mlo, mhi] = around(start, end, n, m_lag);
+    for (size_t start = 0; start < n_; start += block_) {
+      const size_t end = std::min(n_, start + block_);
+      const auto [mlo, mhi] = around(start, end, n_, m_lag_);
       for (size_t a = 0; a < 3; ++a) {
-        if (!lag_sums[a] && first[a] == segments[a].size()) continue;
+        if (!lag_sums_[a] && first[a] == segments_[a].size()) continue;
         const double* r = ref->at(a, start, end);
         const double* m = meas->at(a, mlo, mhi);
-        if (lag_sums[a]) lag_sums[a]->add(start, r, m);
-        std::vector<SegmentScan>& segs = segments[a];
+        if (lag_sums_[a]) lag_sums_[a]->add(start, r, m);
+        std::vector<SegmentScan>& segs = segments_[a];
         for (size_t k = start; k < end && first[a] < segs.size(); ++k) {
           while (next[a] < segs.size() && segs[next[a]].k0 == k) ++next[a];
           for (size_t s = first[a]; s < next[a]; ++s) segs[s].add(k, r[k - start], m[k - mlo]);
@@ -922,76 +967,95 @@ TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySer
       }
     }
   }
-  std::array<std::vector<long>, 3> candidates, lags;
   for (size_t a = 0; a < 3; ++a) {
-    if (!lag_sums[a]) continue;
-    candidates[a] = candidate_lags(lag_sums[a]->correlations(), max_lag);
-    lag_sums[a].reset();
-    lags[a] = lags_to_check(candidates[a], max_lag);
+    if (!lag_sums_[a]) continue;
+    candidates_[a] = candidate_lags(lag_sums_[a]->correlations(), max_lag_);
+    lag_sums_[a].reset();
+    lags_[a] = lags_to_check(candidates_[a], max_lag_);
   }
+}
 
-  // Pass 3: the direct correlations of the lags that decide each peak, with parabolic refinement through the peak
-  // and its neighbours.
-  std::array<std::optional<double>, 3> lag_samples;
-  if (std::any_of(lags.begin(), lags.end(), [](const auto& l) { return !l.empty(); })) {
-    const auto ref = ref_grid.window(capacity), meas = meas_grid.window(capacity);
-    const auto exact = direct_correlations(*ref, *meas, n, max_lag, block, lags);
+// Pass 3: the direct correlations of the lags that decide each peak, with parabolic refinement through the peak
+// and its neighbours.
+void TrackingPasses::refine_latency(TrackingReport& report) {
+  if (std::none_of(lags_.begin(), lags_.end(), [](const auto& l) { return !l.empty(); })) return;
+  const auto ref = ref_grid_.window(capacity_), meas = meas_grid_.window(capacity_);
+  const auto exact = direct_correlations(*ref, *meas, n_, max_lag_, block_, lags_);
+  for (size_t a = 0; a < 3; ++a) {
+    if (lags_[a].empty()) continue;
+    const auto peak = pick_peak(candidates_[a], exact[a], max_lag_);
+    if (!peak) continue;
+    double frac = 0.0;
+    const double y0 = peak->before, y1 = peak->at, y2 = peak->after;
+    const double den = y0 - 2.0 * y1 + y2;
+    if (!std::isnan(y0) && !std::isnan(y2) && den < 0.0) frac = std::clamp(0.5 * (y0 - y2) / den, -0.5, 0.5);
+    lag_samples_[a] = static_cast<double>(peak->lag) + frac;
+    report.axes[a].latency_s = *lag_samples_[a] * dt_;
+    report.axes[a].peak_correlation = peak->at;
+  }
+}
+
+// Pass 4: the error with the reference delayed by the (fractional) latency: ref(t - lag) against meas(t).
+void TrackingPasses::aligned_errors(TrackingReport& report) {
+  if (std::none_of(lag_samples_.begin(), lag_samples_.end(), [](const auto& l) { return l.has_value(); })) return;
+  const auto ref = ref_grid_.window(capacity_), meas = meas_grid_.window(capacity_);
+  std::array<double, 3> sum{};
+  std::array<long, 3> count{};
+  const long ln = static_cast<long>(n_);
+  for (size_t start = 0; start < n_; start += block_) {
+    const size_t end = std::min(n_, start + block_);
+    const auto [rlo, rhi] = around(start, end, n_, m_lag_ + 2);
     for (size_t a = 0; a < 3; ++a) {
-      if (lags[a].empty()) continue;
-      const auto peak = pick_peak(candidates[a], exact[a], max_lag);
-      if (!peak) continue;
-      double frac = 0.0;
-      const double y0 = peak->before, y1 = peak->at, y2 = peak->after;
-      const double den = y0 - 2.0 * y1 + y2;
-      if (!std::isnan(y0) && !std::isnan(y2) && den < 0.0) frac = std::clamp(0.5 * (y0 - y2) / den, -0.5, 0.5);
-      lag_samples[a] = static_cast<double>(peak->lag) + frac;
-      report.axes[a].latency_s = *lag_samples[a] * dt;
-      report.axes[a].peak_correlation = peak->at;
-    }
-  }
-
-  // Pass 4: the error with the reference delayed by the (fractional) latency: ref(t - lag) against meas(t).
-  if (std::any_of(lag_samples.begin(), lag_samples.end(), [](const auto& l) { return l.has_value(); })) {
-    const auto ref = ref_grid.window(capacity), meas = meas_grid.window(capacity);
-    std::array<double, 3> sum{};
-    std::array<long, 3> count{};
-    const long ln = static_cast<long>(n);
-    for (size_t start = 0; start < n; start += block) {
-      const size_t end = std::min(n, start + block);
-      const auto [rlo, rhi] = around(start, end, n, m_lag + 2);
-      for (size_t a = 0; a < 3; ++a) {
-        if (!lag_samples[a]) continue;
-        const long whole = static_cast<long>(std::floor(*lag_samples[a]));
-        const double frac = *lag_samples[a] - static_cast<double>(whole);
-        const double* r = ref->at(a, rlo, rhi);
-        const double* m = meas->at(a, start, end);
-        double sum_a = sum[a];
-        long count_a = count[a];
-        for (size_t k = start; k < end; ++k) {
-          const long i0 = static_cast<long>(k) - whole - 1, i1 = static_cast<long>(k) - whole;
-          if (i0 < 0 || i1 >= ln) continue;
-          const double r0 = r[static_cast<size_t>(i0) - rlo], r1 = r[static_cast<size_t>(i1) - rlo];
-          const double mk = m[k - start];
-          if (std::isnan(r0) || std::isnan(r1) || std::isnan(mk)) continue;
-          const double rv = r1 + frac * (r0 - r1);
-          sum_a += (mk - rv) * (mk - rv);
-          ++count_a;
-        }
-        sum[a] = sum_a;
-        count[a] = count_a;
+      if (!lag_samples_[a]) continue;
+      const long whole = static_cast<long>(std::floor(*lag_samples_[a]));
+      const double frac = *lag_samples_[a] - static_cast<double>(whole);
+      const double* r = ref->at(a, rlo, rhi);
+      const double* m = meas->at(a, start, end);
+      double sum_a = sum[a];
+      long count_a = count[a];
+      for (size_t k = start; k < end; ++k) {
+        const long i0 = static_cast<long>(k) - whole - 1, i1 = static_cast<long>(k) - whole;
+        if (i0 < 0 || i1 >= ln) continue;
+        const double r0 = r[static_cast<size_t>(i0) - rlo], r1 = r[static_cast<size_t>(i1) - rlo];
+        const double mk = m[k - start];
+        if (std::isnan(r0) || std::isnan(r1) || std::isnan(mk)) continue;
+        const double rv = r1 + frac * (r0 - r1);
+        sum_a += (mk - rv) * (mk - rv);
+        ++count_a;
       }
-    }
-    for (size_t a = 0; a < 3; ++a) {
-      if (lag_samples[a])
-        report.axes[a].rmse_aligned = count[a] > 0 ? std::sqrt(sum[a] / static_cast<double>(count[a])) : kNaN;
+      sum[a] = sum_a;
+      count[a] = count_a;
     }
   }
-
   for (size_t a = 0; a < 3; ++a) {
-    for (const SegmentScan& s : segments[a]) report.segments.push_back(s.result(static_cast<Axis>(a), t0, dt));
+    if (lag_samples_[a])
+      report.axes[a].rmse_aligned = count[a] > 0 ? std::sqrt(sum[a] / static_cast<double>(count[a])) : kNaN;
+  }
+}
+
+// The segments of all axes, by start time.
+void TrackingPasses::add_segments(TrackingReport& report) const {
+  for (size_t a = 0; a < 3; ++a) {
+    for (const SegmentScan& s : segments_[a]) report.segments.push_back(s.result(static_cast<Axis>(a), t0_, dt_));
   }
   std::sort(report.segments.begin(), report.segments.end(),
             [](const StepSegment& x, const StepSegment& y) { return x.t_start_s < y.t_start_s; });
+}
+
+}  // namespace
+
+TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySeries& measured,
+                              const VelocityOptions& options) {
+  TrackingReport report;
+  const auto ref_first = first_time(reference), meas_first = first_time(measured);
+  if (!ref_first || !meas_first) return report;
+  TrackingPasses passes(options, std::max(*ref_first, *meas_first));
+  if (!passes.put_on_grid(reference, measured)) return report;
+  passes.zero_lag_metrics(report);
+  passes.scan_lags_and_segments();
+  passes.refine_latency(report);
+  passes.aligned_errors(report);
+  passes.add_segments(report);
   return report;
 }
 
