@@ -117,25 +117,34 @@ std::vector<GameNote> GameController::take_notes() {
 GameAction GameController::update(double t_s, const GameInput& in) {
   t_s_ = t_s;
   GameAction action;
-  const FieldGeometry& f = config_.field;
-  const double r = config_.ball_radius_m;
+  if (end_of_half()) return action;
+  advance_phase(in, action);
+  if (phase_ != Phase::kRunning || !in_play_) return action;
+  if (judge_goal(in) || judge_ball_out(in)) return action;
+  judge_progress(in.ball_pos_m);
+  return action;
+}
+
+/// Half time or the end of the game once the running half's time is up; true when it ended now.
+bool GameController::end_of_half() {
   const bool half_running = state_.stage == Stage::kNormalFirstHalf || state_.stage == Stage::kNormalSecondHalf;
-
-  if (half_running && t_s_ >= stage_start_t_s_ + stage_length_s_ && phase_ != Phase::kPostGame) {
-    in_play_ = false;
-    if (state_.stage == Stage::kNormalFirstHalf) {
-      set_stage(Stage::kNormalHalfTime);
-      set_command(Command::kHalt);
-      enter(Phase::kHalfTime);
-    } else {
-      set_stage(Stage::kPostGame);
-      set_command(Command::kHalt);
-      post_game_end_t_s_ = t_s_ + 1.0;
-      enter(Phase::kPostGame);
-    }
-    return action;
+  if (!(half_running && t_s_ >= stage_start_t_s_ + stage_length_s_ && phase_ != Phase::kPostGame)) return false;
+  in_play_ = false;
+  if (state_.stage == Stage::kNormalFirstHalf) {
+    set_stage(Stage::kNormalHalfTime);
+    set_command(Command::kHalt);
+    enter(Phase::kHalfTime);
+  } else {
+    set_stage(Stage::kPostGame);
+    set_command(Command::kHalt);
+    post_game_end_t_s_ = t_s_ + 1.0;
+    enter(Phase::kPostGame);
   }
+  return true;
+}
 
+/// The phase's own timing: from one stop, preparation or placement to the next command.
+void GameController::advance_phase(const GameInput& in, GameAction& action) {
   switch (phase_) {
     case Phase::kPreGame:
       if (state_.command == Command::kHalt && in_phase_s() >= 1.0) {
@@ -158,54 +167,11 @@ GameAction GameController::update(double t_s, const GameInput& in) {
       }
       break;
     case Phase::kStopBeforePlacement:
-      if (in_phase_s() >= kStopBeforePlacementS) {
-        const bool can_place = state_.team(free_kick_team_).can_place_ball.value_or(false);
-        if (can_place) {
-          set_command(for_team(Command::kBallPlacementYellow, free_kick_team_),
-                      for_team(Command::kDirectFreeYellow, free_kick_team_));
-          state_.designated_position_m = free_kick_pos_m_;
-          placement_ok_since_s_ = -1.0;
-          enter(Phase::kPlacing);
-        } else {
-          action.teleport_ball_m = free_kick_pos_m_;
-          enter(Phase::kStopBeforeFreeKick);
-        }
-      }
+      if (in_phase_s() >= kStopBeforePlacementS) start_placement_or_free_kick(action);
       break;
-    case Phase::kPlacing: {
-      state_.current_action_time_remaining_s = std::max(0.0, config_.placement_timeout_s - in_phase_s());
-      const double error = (in.ball_pos_m - free_kick_pos_m_).norm();
-      const bool placed = error < kPlacementToleranceM && in.ball_vel_mps.norm() < 0.1 && !in.ball_held;
-      if (placed) {
-        if (placement_ok_since_s_ < 0.0) placement_ok_since_s_ = t_s_;
-      } else {
-        placement_ok_since_s_ = -1.0;
-      }
-      if (placed && t_s_ - placement_ok_since_s_ >= kPlacementHoldS) {
-        GameEvent e;
-        e.type = GameEventType::kPlacementSucceeded;
-        e.by_team = free_kick_team_;
-        e.duration_s = in_phase_s();
-        e.distance_m = error;
-        e.location_m = in.ball_pos_m;
-        add_event(e);
-        set_command(for_team(Command::kDirectFreeYellow, free_kick_team_));
-        free_kick_pos_m_ = in.ball_pos_m;
-        enter(Phase::kFreeKick);
-      } else if (in_phase_s() >= config_.placement_timeout_s) {
-        GameEvent e;
-        e.type = GameEventType::kPlacementFailed;
-        e.by_team = free_kick_team_;
-        e.distance_m = error;
-        add_event(e);
-        TeamInfo& info = free_kick_team_ == TeamColor::kBlue ? state_.blue : state_.yellow;
-        info.ball_placement_failures = info.ball_placement_failures.value_or(0) + 1;
-        action.teleport_ball_m = free_kick_pos_m_;
-        set_command(Command::kStop, for_team(Command::kDirectFreeYellow, free_kick_team_));
-        enter(Phase::kStopBeforeFreeKick);
-      }
+    case Phase::kPlacing:
+      judge_placement(in, action);
       break;
-    }
     case Phase::kStopBeforeFreeKick:
       if (in_phase_s() >= kStopBeforeFreeKickS) {
         set_command(for_team(Command::kDirectFreeYellow, free_kick_team_));
@@ -240,55 +206,120 @@ GameAction GameController::update(double t_s, const GameInput& in) {
     case Phase::kRunning:
       break;
   }
-  if (phase_ != Phase::kRunning || !in_play_) return action;
+}
 
+/// After the stop: the free-kick team places the ball when it can, else the ball is put at the spot.
+void GameController::start_placement_or_free_kick(GameAction& action) {
+  const bool can_place = state_.team(free_kick_team_).can_place_ball.value_or(false);
+  if (can_place) {
+    set_command(for_team(Command::kBallPlacementYellow, free_kick_team_),
+                for_team(Command::kDirectFreeYellow, free_kick_team_));
+    state_.designated_position_m = free_kick_pos_m_;
+    placement_ok_since_s_ = -1.0;
+    enter(Phase::kPlacing);
+  } else {
+    action.teleport_ball_m = free_kick_pos_m_;
+    enter(Phase::kStopBeforeFreeKick);
+  }
+}
+
+/// Ball placement succeeds once the ball rests within the tolerance for kPlacementHoldS; fails at the timeout.
+void GameController::judge_placement(const GameInput& in, GameAction& action) {
+  state_.current_action_time_remaining_s = std::max(0.0, config_.placement_timeout_s - in_phase_s());
+  const double error = (in.ball_pos_m - free_kick_pos_m_).norm();
+  const bool placed = error < kPlacementToleranceM && in.ball_vel_mps.norm() < 0.1 && !in.ball_held;
+  if (placed) {
+    if (placement_ok_since_s_ < 0.0) placement_ok_since_s_ = t_s_;
+  } else {
+    placement_ok_since_s_ = -1.0;
+  }
+  if (placed && t_s_ - placement_ok_since_s_ >= kPlacementHoldS) {
+    GameEvent e;
+    e.type = GameEventType::kPlacementSucceeded;
+    e.by_team = free_kick_team_;
+    e.duration_s = in_phase_s();
+    e.distance_m = error;
+    e.location_m = in.ball_pos_m;
+    add_event(e);
+    set_command(for_team(Command::kDirectFreeYellow, free_kick_team_));
+    free_kick_pos_m_ = in.ball_pos_m;
+    enter(Phase::kFreeKick);
+  } else if (in_phase_s() >= config_.placement_timeout_s) {
+    GameEvent e;
+    e.type = GameEventType::kPlacementFailed;
+    e.by_team = free_kick_team_;
+    e.distance_m = error;
+    add_event(e);
+    TeamInfo& info = free_kick_team_ == TeamColor::kBlue ? state_.blue : state_.yellow;
+    info.ball_placement_failures = info.ball_placement_failures.value_or(0) + 1;
+    action.teleport_ball_m = free_kick_pos_m_;
+    set_command(Command::kStop, for_team(Command::kDirectFreeYellow, free_kick_team_));
+    enter(Phase::kStopBeforeFreeKick);
+  }
+}
+
+/// A ball in play past the goal line inside the goal: a goal, then a stop before the defenders' kick-off.
+bool GameController::judge_goal(const GameInput& in) {
+  const FieldGeometry& f = config_.field;
+  const Vec2 p = in.ball_pos_m;
+  const bool past_goal_line = std::abs(p.x()) > f.half_length() + config_.ball_radius_m;
+  if (!(past_goal_line && std::abs(p.y()) < 0.5 * f.goal_width_m && in.ball_z_m < f.goal_height_m)) return false;
+  const int side = p.x() > 0 ? 1 : -1;
+  const TeamColor defending = defended_side(TeamColor::kBlue) == side ? TeamColor::kBlue : TeamColor::kYellow;
+  const TeamColor scoring = other(defending);
+  GameEvent e;
+  e.type = GameEventType::kGoal;
+  e.by_team = scoring;
+  e.kicking_team = in.last_kick_team != TeamColor::kUnknown ? in.last_kick_team : in.last_touch_team;
+  e.by_bot = in.last_kick_bot.has_value() ? in.last_kick_bot : in.last_touch_bot;
+  e.location_m = p;
+  e.kick_location_m = in.last_kick_pos_m;
+  add_event(e);
+  TeamInfo& info = scoring == TeamColor::kBlue ? state_.blue : state_.yellow;
+  info.score += 1;
+  in_play_ = false;
+  kickoff_team_ = defending;
+  set_command(Command::kStop, for_team(Command::kPrepareKickoffYellow, defending));
+  enter(Phase::kStopBeforeKickoff);
+  return true;
+}
+
+/// A ball in play past a touch line or (outside the goal) a goal line: a free kick for the other team of the last
+/// touch, from the throw-in, goal-kick or corner spot.
+bool GameController::judge_ball_out(const GameInput& in) {
+  const FieldGeometry& f = config_.field;
+  const double r = config_.ball_radius_m;
   const Vec2 p = in.ball_pos_m;
   const bool past_goal_line = std::abs(p.x()) > f.half_length() + r;
-  if (past_goal_line && std::abs(p.y()) < 0.5 * f.goal_width_m && in.ball_z_m < f.goal_height_m) {
-    const int side = p.x() > 0 ? 1 : -1;
-    const TeamColor defending = defended_side(TeamColor::kBlue) == side ? TeamColor::kBlue : TeamColor::kYellow;
-    const TeamColor scoring = other(defending);
-    GameEvent e;
-    e.type = GameEventType::kGoal;
-    e.by_team = scoring;
-    e.kicking_team = in.last_kick_team != TeamColor::kUnknown ? in.last_kick_team : in.last_touch_team;
-    e.by_bot = in.last_kick_bot.has_value() ? in.last_kick_bot : in.last_touch_bot;
-    e.location_m = p;
-    e.kick_location_m = in.last_kick_pos_m;
-    add_event(e);
-    TeamInfo& info = scoring == TeamColor::kBlue ? state_.blue : state_.yellow;
-    info.score += 1;
-    in_play_ = false;
-    kickoff_team_ = defending;
-    set_command(Command::kStop, for_team(Command::kPrepareKickoffYellow, defending));
-    enter(Phase::kStopBeforeKickoff);
-    return action;
-  }
   const bool past_touch_line = std::abs(p.y()) > f.half_width() + r;
-  if (past_goal_line || past_touch_line) {
-    GameEvent e;
-    e.type = past_touch_line ? GameEventType::kBallLeftFieldTouchLine : GameEventType::kBallLeftFieldGoalLine;
-    e.by_team = in.last_touch_team;
-    e.by_bot = in.last_touch_bot;
-    e.location_m = p;
-    add_event(e);
-    const TeamColor kicker = in.last_touch_team == TeamColor::kUnknown ? TeamColor::kYellow : other(in.last_touch_team);
-    const double sx = p.x() >= 0 ? 1.0 : -1.0;
-    const double sy = p.y() >= 0 ? 1.0 : -1.0;
-    Vec2 spot;
-    if (past_touch_line && !past_goal_line) {
-      // Touch line: 0.2 m inside the touch line where the ball left (and 0.2 m away from the goal lines).
-      spot = Vec2(std::clamp(p.x(), -f.half_length() + 0.2, f.half_length() - 0.2), sy * (f.half_width() - 0.2));
-    } else if (defended_side(kicker) == static_cast<int>(sx)) {
-      // Goal kick: the defending team restarts 1 m from its goal line, 0.2 m from the touch line.
-      spot = Vec2(sx * (f.half_length() - 1.0), sy * (f.half_width() - 0.2));
-    } else {
-      // Corner kick for the attacking team: 0.2 m from both lines.
-      spot = Vec2(sx * (f.half_length() - 0.2), sy * (f.half_width() - 0.2));
-    }
-    schedule_free_kick(kicker, spot);
-    return action;
+  if (!(past_goal_line || past_touch_line)) return false;
+  GameEvent e;
+  e.type = past_touch_line ? GameEventType::kBallLeftFieldTouchLine : GameEventType::kBallLeftFieldGoalLine;
+  e.by_team = in.last_touch_team;
+  e.by_bot = in.last_touch_bot;
+  e.location_m = p;
+  add_event(e);
+  const TeamColor kicker = in.last_touch_team == TeamColor::kUnknown ? TeamColor::kYellow : other(in.last_touch_team);
+  const double sx = p.x() >= 0 ? 1.0 : -1.0;
+  const double sy = p.y() >= 0 ? 1.0 : -1.0;
+  Vec2 spot;
+  if (past_touch_line && !past_goal_line) {
+    // Touch line: 0.2 m inside the touch line where the ball left (and 0.2 m away from the goal lines).
+    spot = Vec2(std::clamp(p.x(), -f.half_length() + 0.2, f.half_length() - 0.2), sy * (f.half_width() - 0.2));
+  } else if (defended_side(kicker) == static_cast<int>(sx)) {
+    // Goal kick: the defending team restarts 1 m from its goal line, 0.2 m from the touch line.
+    spot = Vec2(sx * (f.half_length() - 1.0), sy * (f.half_width() - 0.2));
+  } else {
+    // Corner kick for the attacking team: 0.2 m from both lines.
+    spot = Vec2(sx * (f.half_length() - 0.2), sy * (f.half_width() - 0.2));
   }
+  schedule_free_kick(kicker, spot);
+  return true;
+}
+
+/// No progress: the ball stayed within kProgressM for the timeout; a stop before a forced start.
+void GameController::judge_progress(const Vec2& ball_pos_m) {
+  const Vec2 p = ball_pos_m;
   if ((p - progress_anchor_m_).norm() > kProgressM) {
     progress_anchor_m_ = p;
     progress_t_s_ = t_s_;
@@ -302,7 +333,6 @@ GameAction GameController::update(double t_s, const GameInput& in) {
     set_command(Command::kStop, Command::kForceStart);
     enter(Phase::kStopBeforeForceStart);
   }
-  return action;
 }
 
 RefereeMessage GameController::packet(double t_s) const {

@@ -103,6 +103,13 @@ class GameController {
   double in_phase_s() const { return t_s_ - phase_t_s_; }
   void start_play(Command start_command);
   void schedule_free_kick(TeamColor team, const Vec2& position_m);
+  bool end_of_half();
+  void advance_phase(const GameInput& in, GameAction& action);
+  void start_placement_or_free_kick(GameAction& action);
+  void judge_placement(const GameInput& in, GameAction& action);
+  bool judge_goal(const GameInput& in);
+  bool judge_ball_out(const GameInput& in);
+  void judge_progress(const Vec2& ball_pos_m);
 
   GameControllerConfig config_;
   RefereeMessage state_;
