@@ -191,7 +191,38 @@ Actuators Brain::step(const Sensors& sensors, const GameState& game, float dt_s)
   const float heading = sensors.compass_rad;
   Actuators out;
 
-  // 1. Dead reckoning from the duties commanded last tick (wheel speed = duty * max wheel speed), then sonars.
+  const Vec2f pos = localize(sensors, game, heading, dt);
+  map_obstacles(sensors, pos, heading);
+
+  // 3. Teammate, ball, camera servo, role.
+  read_radio(sensors, game);
+  update_ball(sensors, pos, heading);
+  out.camera_tilt_cmd_rad = tilt_command(config_.geometry.camera, config_.tilt, sensors.camera_tilt_rad,
+                                         sensors.ball_seen, sensors.ball_y_px, dt);
+  const float ball_distance = (ball_m_ - pos).norm();
+  estimate_.role = roles_.update(t_s_, estimate_.ball_valid && own_ball_, ball_distance, game.robot_address, have_mate_,
+                                 mate_t_s_, mate_, game.teammate_address);
+
+  behave(sensors, game, pos, heading, dt, out);
+  out.motor_duty = duties_;
+
+  // 5. Tell the teammate.
+  TeamMessage msg;
+  msg.pos_valid = estimate_.pos_valid;
+  msg.x_m = pos.x();
+  msg.y_m = pos.y();
+  msg.ball_valid = estimate_.ball_valid && own_ball_;
+  msg.ball_x_m = ball_m_.x();
+  msg.ball_y_m = ball_m_.y();
+  msg.ball_distance_m = ball_distance;
+  msg.role = estimate_.role;
+  msg.ball_in_mouth = sensors.ball_in_mouth;
+  out.radio_tx_len = encode_team_message(game.robot_address, msg, out.radio_tx);
+  return out;
+}
+
+// 1. Dead reckoning from the duties commanded last tick (wheel speed = duty * max wheel speed), then sonars.
+Vec2f Brain::localize(const Sensors& sensors, const GameState& game, float heading, float dt) {
   {
     control::WheelSpeeds w{};
     for (size_t i = 0; i < kMotorCount; ++i) {
@@ -210,107 +241,90 @@ Actuators Brain::step(const Sensors& sensors, const GameState& game, float dt_s)
   estimate_.x_m = pos.x();
   estimate_.y_m = pos.y();
   estimate_.heading_rad = heading;
+  return pos;
+}
 
-  // 2. Obstacle map from every sonar cone (only once the position is known).
-  if (estimate_.pos_valid) {
-    for (int i = 0; i < kSonarCount; ++i) {
-      const float a = heading + kSonarSpacingRad * static_cast<float>(i);
-      const Vec2f sensor = pos + config_.geometry.sonar_mount_radius_m * Vec2f(std::cos(a), std::sin(a));
-      map_.update_from_sonar(sensor, a, config_.geometry.sonar_cone_rad, sensors.sonar_range_m[static_cast<size_t>(i)]);
-    }
+// 2. Obstacle map from every sonar cone (only once the position is known).
+void Brain::map_obstacles(const Sensors& sensors, const Vec2f& pos, float heading) {
+  if (!estimate_.pos_valid) return;
+  for (int i = 0; i < kSonarCount; ++i) {
+    const float a = heading + kSonarSpacingRad * static_cast<float>(i);
+    const Vec2f sensor = pos + config_.geometry.sonar_mount_radius_m * Vec2f(std::cos(a), std::sin(a));
+    map_.update_from_sonar(sensor, a, config_.geometry.sonar_cone_rad, sensors.sonar_range_m[static_cast<size_t>(i)]);
   }
+}
 
-  // 3. Teammate, ball, camera servo, role.
-  read_radio(sensors, game);
-  update_ball(sensors, pos, heading);
-  out.camera_tilt_cmd_rad = tilt_command(config_.geometry.camera, config_.tilt, sensors.camera_tilt_rad,
-                                         sensors.ball_seen, sensors.ball_y_px, dt);
-  const float ball_distance = (ball_m_ - pos).norm();
-  estimate_.role = roles_.update(t_s_, estimate_.ball_valid && own_ball_, ball_distance, game.robot_address, have_mate_,
-                                 mate_t_s_, mate_, game.teammate_address);
-
-  // 4. Behaviour.
+// 4. Behaviour: the role's motion, or away from the outer line; the duties, kick and dribbler into `out`.
+void Brain::behave(const Sensors& sensors, const GameState& game, const Vec2f& pos, float heading, float dt,
+                   Actuators& out) {
   if (!game.playing) {
     drive_.reset();
     path_.clear();
     line_.reset();
     duties_ = {};
-  } else {
-    const Motion m =
-        estimate_.role == Role::kAttacker ? attack(sensors, game, pos, heading) : defend(sensors, game, pos, heading);
-    float drive_rad = 0.0f;
-    float power = 0.0f;
-    bool escaping = false;
-    if (estimate_.pos_valid) {
-      // Only the outer line matters (penalty-area and centre lines are crossed freely): back into the field.
-      float escape_field = 0.0f;
-      const bool near = outer_line_escape(pos, field_.goal_line_x_m, field_.half_width_m - config_.outer_area_m,
-                                          config_.geometry.radius_m + 0.05f, &escape_field);
-      const bool seen = sensors.line[0] || sensors.line[1] || sensors.line[2];
-      escaping = line_.update_towards(seen && near, escape_field - heading, dt);
-    } else {
-      escaping = line_.update(sensors.line, dt);
-    }
-    if (escaping) {
-      drive_rad = heading + line_.escape_body_rad();
-      power = line_.power();
-    } else {
-      Vec2f next = m.target_m;
-      if (m.avoid && !m.spin) {
-        size_t n = map_.collect(pos, 0.6f, 2, obstacles_);
-        // The teammate is an obstacle the map may not have yet: its outline from its message.
-        if (have_mate_ && mate_.pos_valid && t_s_ - mate_t_s_ <= config_.roles.teammate_timeout_s) {
-          const Vec2f mate(mate_.x_m, mate_.y_m);
-          for (int k = 0; k < 8 && n < obstacles_.size(); ++k) {
-            const float a = 0.25f * control::kPiF * static_cast<float>(k);
-            obstacles_[n++] = mate + config_.geometry.radius_m * Vec2f(std::cos(a), std::sin(a));
-          }
-        }
-        const auto pts = std::span<const Vec2f>(obstacles_.data(), n);
-        Vec2f target = m.target_m;
-        // Waypoints on an obstacle cannot be reached: head for the next one (the final point is kept).
-        while (!m.stop_at && path_.size() > 1 && !point_clear(path_.top(), pts, config_.avoid.clearance_m)) {
-          path_.pop();
-          target = path_.top();
-        }
-        const AvoidResult r = avoid_obstacles_circles(pos, target, pts, config_.avoid, &field_, avoid_side_);
-        avoid_side_ = r.side;
-        next = r.next_m;
-      }
-      const Vec2f to_next = next - pos;
-      const float dist = (m.target_m - pos).norm();
-      drive_rad = angle_of(to_next);
-      if (m.spin) {
-        power = std::min(0.3f, dist);
-      } else if (m.stop_at) {
-        power = dist < 0.02f ? 0.0f : std::min(config_.max_power, 0.15f + 1.5f * dist);
-      } else {
-        power = config_.max_power;
-      }
-      if (!m.avoid || m.spin) avoid_side_ = AvoidSide::kStraight;
-      if (to_next.norm() < 1e-4f) power = 0.0f;
-    }
-    duties_ = drive_.update(drive_rad, power, m.heading_rad, heading, dt,
-                            sensors.ball_in_mouth ? config_.dribble_max_turn : 1.0f);
-    out.kick = should_kick(sensors.ball_in_mouth, pos, heading, game.attack_sign, field_.goal_line_x_m,
-                           field_.goal_half_width_m, config_.kick);
-    out.dribbler_duty = dribbler_duty(sensors.ball_in_mouth);
+    return;
   }
-  out.motor_duty = duties_;
+  const Motion m =
+      estimate_.role == Role::kAttacker ? attack(sensors, game, pos, heading) : defend(sensors, game, pos, heading);
+  float drive_rad = 0.0f;
+  float power = 0.0f;
+  bool escaping = false;
+  if (estimate_.pos_valid) {
+    // Only the outer line matters (penalty-area and centre lines are crossed freely): back into the field.
+    float escape_field = 0.0f;
+    const bool near = outer_line_escape(pos, field_.goal_line_x_m, field_.half_width_m - config_.outer_area_m,
+                                        config_.geometry.radius_m + 0.05f, &escape_field);
+    const bool seen = sensors.line[0] || sensors.line[1] || sensors.line[2];
+    escaping = line_.update_towards(seen && near, escape_field - heading, dt);
+  } else {
+    escaping = line_.update(sensors.line, dt);
+  }
+  if (escaping) {
+    drive_rad = heading + line_.escape_body_rad();
+    power = line_.power();
+  } else {
+    const Vec2f next = m.avoid && !m.spin ? around_obstacles(m, pos) : m.target_m;
+    const Vec2f to_next = next - pos;
+    const float dist = (m.target_m - pos).norm();
+    drive_rad = angle_of(to_next);
+    if (m.spin) {
+      power = std::min(0.3f, dist);
+    } else if (m.stop_at) {
+      power = dist < 0.02f ? 0.0f : std::min(config_.max_power, 0.15f + 1.5f * dist);
+    } else {
+      power = config_.max_power;
+    }
+    if (!m.avoid || m.spin) avoid_side_ = AvoidSide::kStraight;
+    if (to_next.norm() < 1e-4f) power = 0.0f;
+  }
+  duties_ = drive_.update(drive_rad, power, m.heading_rad, heading, dt,
+                          sensors.ball_in_mouth ? config_.dribble_max_turn : 1.0f);
+  out.kick = should_kick(sensors.ball_in_mouth, pos, heading, game.attack_sign, field_.goal_line_x_m,
+                         field_.goal_half_width_m, config_.kick);
+  out.dribbler_duty = dribbler_duty(sensors.ball_in_mouth);
+}
 
-  // 5. Tell the teammate.
-  TeamMessage msg;
-  msg.pos_valid = estimate_.pos_valid;
-  msg.x_m = pos.x();
-  msg.y_m = pos.y();
-  msg.ball_valid = estimate_.ball_valid && own_ball_;
-  msg.ball_x_m = ball_m_.x();
-  msg.ball_y_m = ball_m_.y();
-  msg.ball_distance_m = ball_distance;
-  msg.role = estimate_.role;
-  msg.ball_in_mouth = sensors.ball_in_mouth;
-  out.radio_tx_len = encode_team_message(game.robot_address, msg, out.radio_tx);
-  return out;
+/// The next point towards the motion's target around the mapped obstacles and the teammate.
+Vec2f Brain::around_obstacles(const Motion& m, const Vec2f& pos) {
+  size_t n = map_.collect(pos, 0.6f, 2, obstacles_);
+  // The teammate is an obstacle the map may not have yet: its outline from its message.
+  if (have_mate_ && mate_.pos_valid && t_s_ - mate_t_s_ <= config_.roles.teammate_timeout_s) {
+    const Vec2f mate(mate_.x_m, mate_.y_m);
+    for (int k = 0; k < 8 && n < obstacles_.size(); ++k) {
+      const float a = 0.25f * control::kPiF * static_cast<float>(k);
+      obstacles_[n++] = mate + config_.geometry.radius_m * Vec2f(std::cos(a), std::sin(a));
+    }
+  }
+  const auto pts = std::span<const Vec2f>(obstacles_.data(), n);
+  Vec2f target = m.target_m;
+  // Waypoints on an obstacle cannot be reached: head for the next one (the final point is kept).
+  while (!m.stop_at && path_.size() > 1 && !point_clear(path_.top(), pts, config_.avoid.clearance_m)) {
+    path_.pop();
+    target = path_.top();
+  }
+  const AvoidResult r = avoid_obstacles_circles(pos, target, pts, config_.avoid, &field_, avoid_side_);
+  avoid_side_ = r.side;
+  return r.next_m;
 }
 
 }  // namespace kickscope::firmware::rcj

@@ -93,6 +93,10 @@ class Brain {
   Motion attack(const Sensors& sensors, const GameState& game, const Vec2f& pos, float heading);
   Motion defend(const Sensors& sensors, const GameState& game, const Vec2f& pos, float heading);
   Motion approach_ball(const GameState& game, const Vec2f& pos);
+  Vec2f localize(const Sensors& sensors, const GameState& game, float heading, float dt);
+  void map_obstacles(const Sensors& sensors, const Vec2f& pos, float heading);
+  void behave(const Sensors& sensors, const GameState& game, const Vec2f& pos, float heading, float dt, Actuators& out);
+  Vec2f around_obstacles(const Motion& m, const Vec2f& pos);
 
   BrainConfig config_;
   Estimate estimate_;
