@@ -107,26 +107,12 @@ RcjRefereeAction RcjReferee::update(double t_s, const BallState& ball, const std
   t_s_ = t_s;
   RcjRefereeAction action;
   penalty_until_s_.resize(robots.size(), 0.0);
-  const FieldGeometry& f = config_.field;
   if (!started_) {
     started_ = true;
     start_kickoff(TeamColor::kYellow, action);
     return action;
   }
-  const bool clock_running =
-      half_started_ && (phase_ == Phase::kPlay || phase_ == Phase::kGoalPause || phase_ == Phase::kSetup);
-  if (clock_running && t_s_ >= half_start_t_s_ + config_.half_duration_s) {
-    half_started_ = false;
-    set_command(Command::kHalt);
-    if (half_ == 1) {
-      set_stage(Stage::kNormalHalfTime);
-      enter(Phase::kHalfTime);
-    } else {
-      set_stage(Stage::kPostGame);
-      enter(Phase::kPost);
-    }
-    return action;
-  }
+  if (end_of_half()) return action;
   switch (phase_) {
     case Phase::kSetup:
       if (t_s_ >= phase_t_s_ + config_.kickoff_setup_s) {
@@ -141,76 +127,9 @@ RcjRefereeAction RcjReferee::update(double t_s, const BallState& ball, const std
         enter(Phase::kPlay);
       }
       break;
-    case Phase::kPlay: {
-      const double hl = f.half_length();
-      const double x = ball.pos_m.x();
-      if (std::abs(x) > hl + config_.ball_radius_m && std::abs(ball.pos_m.y()) < 0.5 * f.goal_width_m) {
-        // The ball crossed the goal line entirely: a goal for the team attacking that goal.
-        const int side = x > 0.0 ? 1 : -1;
-        const TeamColor scoring = attack_sign(TeamColor::kYellow) == side ? TeamColor::kYellow : TeamColor::kBlue;
-        (scoring == TeamColor::kYellow ? state_.yellow : state_.blue).score += 1;
-        GameEvent e;
-        e.id = "rcj-goal-" + std::to_string(++event_counter_);
-        e.type = GameEventType::kGoal;
-        e.origin = {"kickscope-rcj-referee"};
-        e.created_t_s = t_s_;
-        e.by_team = scoring;
-        if (last_touch_team != TeamColor::kUnknown) e.kicking_team = last_touch_team;
-        e.location_m = ball.pos_m;
-        state_.game_events.push_back(e);
-        GameNote n;
-        n.t_s = t_s_;
-        n.event = e;
-        notes_.push_back(n);
-        set_command(Command::kStop);
-        kickoff_team_ = other_team(scoring);
-        enter(Phase::kGoalPause);
-        break;
-      }
-      if ((ball.pos_m - progress_anchor_m_).norm() > config_.progress_distance_m) {
-        progress_anchor_m_ = ball.pos_m;
-        progress_t_s_ = t_s_;
-      } else if (t_s_ >= progress_t_s_ + config_.lack_of_progress_s) {
-        std::vector<Vec2> pos;
-        for (const RcjRobot& r : robots) pos.push_back(r.pos_m);
-        const Vec2 spot = nearest_free_neutral_spot(ball.pos_m, pos, config_.robot_radius_m, config_.ball_radius_m);
-        action.ball_from_m = ball.pos_m;
-        action.ball_to_m = spot;
-        GameEvent e;
-        e.id = "rcj-no-progress-" + std::to_string(++event_counter_);
-        e.type = GameEventType::kNoProgressInGame;
-        e.origin = {"kickscope-rcj-referee"};
-        e.created_t_s = t_s_;
-        e.location_m = ball.pos_m;
-        e.duration_s = t_s_ - progress_t_s_;
-        state_.game_events.push_back(e);
-        GameNote n;
-        n.t_s = t_s_;
-        n.event = e;
-        notes_.push_back(n);
-        progress_anchor_m_ = spot;
-        progress_t_s_ = t_s_;
-      }
-      const Rect play = f.playing_area();
-      const double rr = config_.robot_radius_m;
-      for (size_t i = 0; i < robots.size(); ++i) {
-        if (!robots[i].on_wall || t_s_ < penalty_until_s_[i]) continue;
-        // Put back by hand, wholly inside the outer line, clear of the other robots.
-        Vec2 to(std::clamp(robots[i].pos_m.x(), play.min_m.x() + rr + 0.02, play.max_m.x() - rr - 0.02),
-                std::clamp(robots[i].pos_m.y(), play.min_m.y() + rr + 0.02, play.max_m.y() - rr - 0.02));
-        for (int tries = 0; tries < 20; ++tries) {
-          bool clear = true;
-          for (size_t j = 0; j < robots.size(); ++j) {
-            if (j != i && (robots[j].pos_m - to).norm() < 2.0 * rr + 0.01) clear = false;
-          }
-          if (clear) break;
-          to *= 0.9;  // towards the centre
-        }
-        action.out_of_bounds.push_back({i, robots[i].pos_m, to});
-        penalty_until_s_[i] = t_s_ + config_.out_of_bounds_penalty_s;
-      }
+    case Phase::kPlay:
+      judge_play(ball, robots, last_touch_team, action);
       break;
-    }
     case Phase::kGoalPause:
       if (t_s_ >= phase_t_s_ + config_.goal_pause_s) start_kickoff(kickoff_team_, action);
       break;
@@ -226,6 +145,110 @@ RcjRefereeAction RcjReferee::update(double t_s, const BallState& ball, const std
       break;
   }
   return action;
+}
+
+/// Half time or the end of the game once the half's clock is up; true when it ended now.
+bool RcjReferee::end_of_half() {
+  const bool clock_running =
+      half_started_ && (phase_ == Phase::kPlay || phase_ == Phase::kGoalPause || phase_ == Phase::kSetup);
+  if (!(clock_running && t_s_ >= half_start_t_s_ + config_.half_duration_s)) return false;
+  half_started_ = false;
+  set_command(Command::kHalt);
+  if (half_ == 1) {
+    set_stage(Stage::kNormalHalfTime);
+    enter(Phase::kHalfTime);
+  } else {
+    set_stage(Stage::kPostGame);
+    enter(Phase::kPost);
+  }
+  return true;
+}
+
+/// In play: a goal, or else lack of progress and robots out of bounds.
+void RcjReferee::judge_play(const BallState& ball, const std::vector<RcjRobot>& robots, TeamColor last_touch_team,
+                            RcjRefereeAction& action) {
+  if (judge_goal(ball, last_touch_team)) return;
+  judge_progress(ball, robots, action);
+  put_back_robots(robots, action);
+}
+
+/// The ball crossed the goal line entirely: a goal for the team attacking that goal, then a pause.
+bool RcjReferee::judge_goal(const BallState& ball, TeamColor last_touch_team) {
+  const FieldGeometry& f = config_.field;
+  const double hl = f.half_length();
+  const double x = ball.pos_m.x();
+  if (!(std::abs(x) > hl + config_.ball_radius_m && std::abs(ball.pos_m.y()) < 0.5 * f.goal_width_m)) return false;
+  const int side = x > 0.0 ? 1 : -1;
+  const TeamColor scoring = attack_sign(TeamColor::kYellow) == side ? TeamColor::kYellow : TeamColor::kBlue;
+  (scoring == TeamColor::kYellow ? state_.yellow : state_.blue).score += 1;
+  GameEvent e;
+  e.id = "rcj-goal-" + std::to_string(++event_counter_);
+  e.type = GameEventType::kGoal;
+  e.origin = {"kickscope-rcj-referee"};
+  e.created_t_s = t_s_;
+  e.by_team = scoring;
+  if (last_touch_team != TeamColor::kUnknown) e.kicking_team = last_touch_team;
+  e.location_m = ball.pos_m;
+  state_.game_events.push_back(e);
+  GameNote n;
+  n.t_s = t_s_;
+  n.event = e;
+  notes_.push_back(n);
+  set_command(Command::kStop);
+  kickoff_team_ = other_team(scoring);
+  enter(Phase::kGoalPause);
+  return true;
+}
+
+/// Lack of progress: the ball stayed within progress_distance_m for lack_of_progress_s; it goes to the nearest
+/// free neutral spot.
+void RcjReferee::judge_progress(const BallState& ball, const std::vector<RcjRobot>& robots, RcjRefereeAction& action) {
+  if ((ball.pos_m - progress_anchor_m_).norm() > config_.progress_distance_m) {
+    progress_anchor_m_ = ball.pos_m;
+    progress_t_s_ = t_s_;
+  } else if (t_s_ >= progress_t_s_ + config_.lack_of_progress_s) {
+    std::vector<Vec2> pos;
+    for (const RcjRobot& r : robots) pos.push_back(r.pos_m);
+    const Vec2 spot = nearest_free_neutral_spot(ball.pos_m, pos, config_.robot_radius_m, config_.ball_radius_m);
+    action.ball_from_m = ball.pos_m;
+    action.ball_to_m = spot;
+    GameEvent e;
+    e.id = "rcj-no-progress-" + std::to_string(++event_counter_);
+    e.type = GameEventType::kNoProgressInGame;
+    e.origin = {"kickscope-rcj-referee"};
+    e.created_t_s = t_s_;
+    e.location_m = ball.pos_m;
+    e.duration_s = t_s_ - progress_t_s_;
+    state_.game_events.push_back(e);
+    GameNote n;
+    n.t_s = t_s_;
+    n.event = e;
+    notes_.push_back(n);
+    progress_anchor_m_ = spot;
+    progress_t_s_ = t_s_;
+  }
+}
+
+/// Robots on the wall (out of bounds) and not serving a penalty: put back by hand, wholly inside the outer line,
+/// clear of the other robots.
+void RcjReferee::put_back_robots(const std::vector<RcjRobot>& robots, RcjRefereeAction& action) {
+  const Rect play = config_.field.playing_area();
+  const double rr = config_.robot_radius_m;
+  for (size_t i = 0; i < robots.size(); ++i) {
+    if (!robots[i].on_wall || t_s_ < penalty_until_s_[i]) continue;
+    Vec2 to(std::clamp(robots[i].pos_m.x(), play.min_m.x() + rr + 0.02, play.max_m.x() - rr - 0.02),
+            std::clamp(robots[i].pos_m.y(), play.min_m.y() + rr + 0.02, play.max_m.y() - rr - 0.02));
+    for (int tries = 0; tries < 20; ++tries) {
+      bool clear = true;
+      for (size_t j = 0; j < robots.size(); ++j) {
+        if (j != i && (robots[j].pos_m - to).norm() < 2.0 * rr + 0.01) clear = false;
+      }
+      if (clear) break;
+      to *= 0.9;  // towards the centre
+    }
+    action.out_of_bounds.push_back({i, robots[i].pos_m, to});
+    penalty_until_s_[i] = t_s_ + config_.out_of_bounds_penalty_s;
+  }
 }
 
 RefereeMessage RcjReferee::packet(double t_s) const {

@@ -89,6 +89,12 @@ class RcjReferee {
   void set_command(Command c);
   void set_stage(Stage s);
   void start_kickoff(TeamColor team, RcjRefereeAction& action);
+  bool end_of_half();
+  void judge_play(const BallState& ball, const std::vector<RcjRobot>& robots, TeamColor last_touch_team,
+                  RcjRefereeAction& action);
+  bool judge_goal(const BallState& ball, TeamColor last_touch_team);
+  void judge_progress(const BallState& ball, const std::vector<RcjRobot>& robots, RcjRefereeAction& action);
+  void put_back_robots(const std::vector<RcjRobot>& robots, RcjRefereeAction& action);
 
   RcjRefereeConfig config_;
   RefereeMessage state_;
