@@ -113,27 +113,111 @@ void parse_robot(const Json& j, RobotParams& p) {
   require_positive(p.inertia_kgm2, "scenario.robot.inertia_kgm2");
 }
 
+ScenarioKind parse_kind(const std::string& kind) {
+  if (kind == "commands") return ScenarioKind::kCommands;
+  if (kind == "heading_step") return ScenarioKind::kHeadingStep;
+  if (kind == "goto") return ScenarioKind::kGoTo;
+  if (kind == "intercept") return ScenarioKind::kIntercept;
+  if (kind == "pass") return ScenarioKind::kPass;
+  if (kind == "ball_follow") return ScenarioKind::kBallFollow;
+  throw ContentError{"scenario.kind", "expected commands, heading_step, goto, intercept, pass or ball_follow"};
+}
+
+/// scenario.commands: knots [t, vx, vy, omega] with increasing times.
+std::vector<CommandKnot> parse_commands(const Json& v) {
+  if (!v.is_array()) throw ContentError{"scenario.commands", "expected an array of [t, vx, vy, omega]"};
+  std::vector<CommandKnot> commands;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const std::string where = "scenario.commands[" + std::to_string(i) + "]";
+    const Json& k = v[i];
+    if (!k.is_array() || k.size() != 4) throw ContentError{where, "expected [t, vx, vy, omega]"};
+    CommandKnot knot{ObjectReader::as_number(k[0], where), ObjectReader::as_number(k[1], where),
+                     ObjectReader::as_number(k[2], where), ObjectReader::as_number(k[3], where)};
+    if (!commands.empty() && !(knot.t_s > commands.back().t_s)) throw ContentError{where, "times must increase"};
+    commands.push_back(knot);
+  }
+  return commands;
+}
+
+/// scenario.heading_steps: [t, heading] with increasing times.
+std::vector<HeadingStep> parse_heading_steps(const Json& v) {
+  if (!v.is_array()) throw ContentError{"scenario.heading_steps", "expected an array of [t, heading]"};
+  std::vector<HeadingStep> steps;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const std::string where = "scenario.heading_steps[" + std::to_string(i) + "]";
+    const Vec2 th = ObjectReader::as_vec2(v[i], where);
+    if (!steps.empty() && !(th.x() > steps.back().t_s)) throw ContentError{where, "times must increase"};
+    steps.push_back({th.x(), th.y()});
+  }
+  return steps;
+}
+
+/// An array of [x, y] at `where` (scenario.obstacles_m, scenario.pass_targets_m).
+std::vector<Vec2> parse_points(const Json& v, const std::string& where) {
+  if (!v.is_array()) throw ContentError{where, "expected an array of [x, y]"};
+  std::vector<Vec2> points;
+  for (size_t i = 0; i < v.size(); ++i)
+    points.push_back(ObjectReader::as_vec2(v[i], where + "[" + std::to_string(i) + "]"));
+  return points;
+}
+
+void parse_ball_follow(const Json& v, BallFollowSpec& spec) {
+  ObjectReader bf(v, "scenario.ball_follow");
+  bf.number("horizon_s", spec.horizon_s);
+  bf.number("ball_turn_radps", spec.ball_turn_radps);
+  bf.number("a21", spec.a21);
+  bf.finish();
+  require_positive(spec.horizon_s, "scenario.ball_follow.horizon_s");
+  if (spec.horizon_s > 10.0) throw ContentError{"scenario.ball_follow.horizon_s", "must be at most 10 s"};
+  if (spec.a21 < 0.0) throw ContentError{"scenario.ball_follow.a21", "must be >= 0"};
+}
+
+/// scenario.recorded: the real-log source of a commands scenario `s` (which has no knots of its own).
+RecordedSource parse_recorded(const Json& v, const ScenarioSpec& s) {
+  ObjectReader rec(v, "scenario.recorded");
+  RecordedSource src;
+  rec.string("commands_csv", src.commands_csv);
+  rec.string("poses_csv", src.poses_csv);
+  rec.integer("robot_id", src.robot_id, 0, 255);
+  rec.string("team", src.team);
+  rec.number("t_start_s", src.t_start_s);
+  rec.number("t_end_s", src.t_end_s);
+  rec.finish();
+  if (src.commands_csv.empty() || src.poses_csv.empty()) {
+    throw ContentError{"scenario.recorded", "needs commands_csv and poses_csv"};
+  }
+  if (s.kind != ScenarioKind::kCommands) throw ContentError{"scenario.recorded", "needs kind commands"};
+  if (!s.commands.empty()) throw ContentError{"scenario.recorded", "give either commands or recorded"};
+  if (src.t_end_s - src.t_start_s > 60.0) throw ContentError{"scenario.recorded", "window longer than 60 s"};
+  return src;
+}
+
+/// The checks of a whole scenario once every key is read.
+void check_scenario(const ScenarioSpec& s, bool recorded) {
+  require_positive(s.duration_s, "scenario.duration_s");
+  if (s.duration_s > 60.0) throw ContentError{"scenario.duration_s", "must be at most 60 s"};
+  require_positive(s.physics_dt_s, "scenario.physics_dt_s");
+  if (s.physics_dt_s > 0.01) throw ContentError{"scenario.physics_dt_s", "must be at most 0.01 s"};
+  require_positive(s.ai_rate_hz, "scenario.ai_rate_hz");
+  if (s.command_latency_s < 0.0) throw ContentError{"scenario.command_latency_s", "must be >= 0"};
+  if (s.kind == ScenarioKind::kCommands && s.commands.empty() && !recorded) {
+    throw ContentError{"scenario.commands", "a commands scenario needs at least one knot"};
+  }
+  if (s.kind == ScenarioKind::kPass && s.pass_targets_m.empty()) {
+    throw ContentError{"scenario.pass_targets_m", "a pass scenario needs at least one teammate"};
+  }
+  if (s.kind == ScenarioKind::kHeadingStep && s.heading_steps.empty()) {
+    throw ContentError{"scenario.heading_steps", "a heading_step scenario needs at least one step"};
+  }
+}
+
 /// `recorded` receives the real-log source when the scenario has one (loaded by parse_manifest afterwards).
 ScenarioSpec parse_scenario(const Json& j, std::optional<RecordedSource>& recorded) {
   ObjectReader r(j, "scenario");
   ScenarioSpec s;
   std::string kind;
   r.string("kind", kind);
-  if (kind == "commands") {
-    s.kind = ScenarioKind::kCommands;
-  } else if (kind == "heading_step") {
-    s.kind = ScenarioKind::kHeadingStep;
-  } else if (kind == "goto") {
-    s.kind = ScenarioKind::kGoTo;
-  } else if (kind == "intercept") {
-    s.kind = ScenarioKind::kIntercept;
-  } else if (kind == "pass") {
-    s.kind = ScenarioKind::kPass;
-  } else if (kind == "ball_follow") {
-    s.kind = ScenarioKind::kBallFollow;
-  } else {
-    throw ContentError{"scenario.kind", "expected commands, heading_step, goto, intercept, pass or ball_follow"};
-  }
+  s.kind = parse_kind(kind);
   if (const Json* v = r.find("seed")) {
     if (!v->is_number_unsigned()) throw ContentError{"scenario.seed", "expected a non-negative integer"};
     s.seed = v->get<uint64_t>();
@@ -150,100 +234,27 @@ ScenarioSpec parse_scenario(const Json& j, std::optional<RecordedSource>& record
                          ObjectReader::as_number((*v)[1], "scenario.start_pose[1]"));
     s.start_theta_rad = ObjectReader::as_number((*v)[2], "scenario.start_pose[2]");
   }
-  if (const Json* v = r.find("commands")) {
-    if (!v->is_array()) throw ContentError{"scenario.commands", "expected an array of [t, vx, vy, omega]"};
-    for (size_t i = 0; i < v->size(); ++i) {
-      const std::string where = "scenario.commands[" + std::to_string(i) + "]";
-      const Json& k = (*v)[i];
-      if (!k.is_array() || k.size() != 4) throw ContentError{where, "expected [t, vx, vy, omega]"};
-      CommandKnot knot{ObjectReader::as_number(k[0], where), ObjectReader::as_number(k[1], where),
-                       ObjectReader::as_number(k[2], where), ObjectReader::as_number(k[3], where)};
-      if (!s.commands.empty() && !(knot.t_s > s.commands.back().t_s)) {
-        throw ContentError{where, "times must increase"};
-      }
-      s.commands.push_back(knot);
-    }
-  }
+  if (const Json* v = r.find("commands")) s.commands = parse_commands(*v);
   r.boolean("hold", s.hold);
   r.vec2("field_vel_mps", s.field_vel_mps);
-  if (const Json* v = r.find("heading_steps")) {
-    if (!v->is_array()) throw ContentError{"scenario.heading_steps", "expected an array of [t, heading]"};
-    for (size_t i = 0; i < v->size(); ++i) {
-      const std::string where = "scenario.heading_steps[" + std::to_string(i) + "]";
-      const Vec2 th = ObjectReader::as_vec2((*v)[i], where);
-      if (!s.heading_steps.empty() && !(th.x() > s.heading_steps.back().t_s)) {
-        throw ContentError{where, "times must increase"};
-      }
-      s.heading_steps.push_back({th.x(), th.y()});
-    }
-  }
+  if (const Json* v = r.find("heading_steps")) s.heading_steps = parse_heading_steps(*v);
   r.number("heading_gain_per_s", s.heading_gain_per_s);
   r.number("heading_tol_rad", s.heading_tol_rad);
   if (const Json* v = r.find("ai_limits")) parse_limits(*v, "scenario.ai_limits", s.ai_limits);
   r.vec2("target_m", s.target_m);
-  if (const Json* v = r.find("obstacles_m")) {
-    if (!v->is_array()) throw ContentError{"scenario.obstacles_m", "expected an array of [x, y]"};
-    for (size_t i = 0; i < v->size(); ++i) {
-      s.obstacles_m.push_back(ObjectReader::as_vec2((*v)[i], "scenario.obstacles_m[" + std::to_string(i) + "]"));
-    }
-  }
+  if (const Json* v = r.find("obstacles_m")) s.obstacles_m = parse_points(*v, "scenario.obstacles_m");
   r.number("clearance_m", s.clearance_m);
   r.number("target_tol_m", s.target_tol_m);
   r.vec2("ball_pos_m", s.ball_pos_m);
   r.vec2("ball_vel_mps", s.ball_vel_mps);
   r.number("reach_m", s.reach_m);
-  if (const Json* v = r.find("pass_targets_m")) {
-    if (!v->is_array()) throw ContentError{"scenario.pass_targets_m", "expected an array of [x, y]"};
-    for (size_t i = 0; i < v->size(); ++i) {
-      s.pass_targets_m.push_back(ObjectReader::as_vec2((*v)[i], "scenario.pass_targets_m[" + std::to_string(i) + "]"));
-    }
-  }
+  if (const Json* v = r.find("pass_targets_m")) s.pass_targets_m = parse_points(*v, "scenario.pass_targets_m");
   r.number("pass_tol_m", s.pass_tol_m);
   r.number("aim_tol_rad", s.aim_tol_rad);
-  if (const Json* v = r.find("ball_follow")) {
-    ObjectReader bf(*v, "scenario.ball_follow");
-    bf.number("horizon_s", s.ball_follow.horizon_s);
-    bf.number("ball_turn_radps", s.ball_follow.ball_turn_radps);
-    bf.number("a21", s.ball_follow.a21);
-    bf.finish();
-    require_positive(s.ball_follow.horizon_s, "scenario.ball_follow.horizon_s");
-    if (s.ball_follow.horizon_s > 10.0) throw ContentError{"scenario.ball_follow.horizon_s", "must be at most 10 s"};
-    if (s.ball_follow.a21 < 0.0) throw ContentError{"scenario.ball_follow.a21", "must be >= 0"};
-  }
-  if (const Json* v = r.find("recorded")) {
-    ObjectReader rec(*v, "scenario.recorded");
-    RecordedSource src;
-    rec.string("commands_csv", src.commands_csv);
-    rec.string("poses_csv", src.poses_csv);
-    rec.integer("robot_id", src.robot_id, 0, 255);
-    rec.string("team", src.team);
-    rec.number("t_start_s", src.t_start_s);
-    rec.number("t_end_s", src.t_end_s);
-    rec.finish();
-    if (src.commands_csv.empty() || src.poses_csv.empty()) {
-      throw ContentError{"scenario.recorded", "needs commands_csv and poses_csv"};
-    }
-    if (s.kind != ScenarioKind::kCommands) throw ContentError{"scenario.recorded", "needs kind commands"};
-    if (!s.commands.empty()) throw ContentError{"scenario.recorded", "give either commands or recorded"};
-    if (src.t_end_s - src.t_start_s > 60.0) throw ContentError{"scenario.recorded", "window longer than 60 s"};
-    recorded = src;
-  }
+  if (const Json* v = r.find("ball_follow")) parse_ball_follow(*v, s.ball_follow);
+  if (const Json* v = r.find("recorded")) recorded = parse_recorded(*v, s);
   r.finish();
-  require_positive(s.duration_s, "scenario.duration_s");
-  if (s.duration_s > 60.0) throw ContentError{"scenario.duration_s", "must be at most 60 s"};
-  require_positive(s.physics_dt_s, "scenario.physics_dt_s");
-  if (s.physics_dt_s > 0.01) throw ContentError{"scenario.physics_dt_s", "must be at most 0.01 s"};
-  require_positive(s.ai_rate_hz, "scenario.ai_rate_hz");
-  if (s.command_latency_s < 0.0) throw ContentError{"scenario.command_latency_s", "must be >= 0"};
-  if (s.kind == ScenarioKind::kCommands && s.commands.empty() && !recorded) {
-    throw ContentError{"scenario.commands", "a commands scenario needs at least one knot"};
-  }
-  if (s.kind == ScenarioKind::kPass && s.pass_targets_m.empty()) {
-    throw ContentError{"scenario.pass_targets_m", "a pass scenario needs at least one teammate"};
-  }
-  if (s.kind == ScenarioKind::kHeadingStep && s.heading_steps.empty()) {
-    throw ContentError{"scenario.heading_steps", "a heading_step scenario needs at least one step"};
-  }
+  check_scenario(s, recorded.has_value());
   return s;
 }
 
