@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "byte_source.h"
+#include "gzip_sink.h"
 
 namespace kickscope::ssl_log {
 
@@ -396,7 +397,8 @@ Status LogReader::seek_to_time(int64_t t_ns) {
 
 struct LogWriter::Sink {
   std::FILE* file = nullptr;
-  gzFile gz = nullptr;
+  gzFile gz = nullptr;              // zlib, for levels 4-9
+  std::unique_ptr<GzipSink> igzip;  // ISA-L on its own thread, for levels 1-3
   ~Sink() {
     if (file != nullptr) std::fclose(file);
     if (gz != nullptr) gzclose(gz);
@@ -422,7 +424,11 @@ Result<LogWriter> LogWriter::create(const std::string& path, const WriterOptions
   if (p.filename().empty()) return Error{path + ": cannot create: not a file name"};
   w.temp_path_ = (p.parent_path() / ("." + p.filename().string() + ".partial-" + std::to_string(::getpid()))).string();
   w.sink_ = std::make_unique<Sink>();
-  if (options.gzip) {
+  if (options.gzip && options.gzip_level <= 3) {
+    auto sink = GzipSink::create(w.temp_path_, options.gzip_level);
+    if (!sink) return Error{path + ": cannot create: " + sink.error().message};
+    w.sink_->igzip = std::move(*sink);
+  } else if (options.gzip) {
     const std::string mode = "wb" + std::to_string(std::clamp(options.gzip_level, 1, 9));
     w.sink_->gz = gzopen(w.temp_path_.c_str(), mode.c_str());
     if (w.sink_->gz == nullptr) return Error{path + ": cannot create: " + std::strerror(errno)};
@@ -443,7 +449,10 @@ Result<LogWriter> LogWriter::create(const std::string& path, const WriterOptions
 Status LogWriter::put(const void* data, size_t n) {
   if (n == 0) return Ok{};
   bool ok = false;
-  if (sink_->gz != nullptr) {
+  if (sink_->igzip) {
+    ok = sink_->igzip->write(data, n);
+    if (!ok) return Error{path_ + ": write failed: " + sink_->igzip->error()};
+  } else if (sink_->gz != nullptr) {
     ok = gzwrite(sink_->gz, data, static_cast<unsigned>(n)) == static_cast<int>(n);
   } else {
     ok = std::fwrite(data, 1, n, sink_->file) == n;
@@ -482,7 +491,15 @@ Status LogWriter::finish() {
     if (auto s = put(rec.data(), rec.size()); !s) return s;
   }
   bool ok = true;
-  if (sink_->gz != nullptr) {
+  if (sink_->igzip) {
+    if (!sink_->igzip->finish()) {
+      const std::string err = sink_->igzip->error();
+      std::remove(temp_path_.c_str());
+      sink_.reset();
+      return Error{path_ + ": write failed: " + err};
+    }
+    sink_->igzip.reset();
+  } else if (sink_->gz != nullptr) {
     ok = gzclose(sink_->gz) == Z_OK;
     sink_->gz = nullptr;
   } else {

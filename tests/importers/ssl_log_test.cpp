@@ -160,14 +160,17 @@ TEST(ssl_log_test, records_across_chunk_boundaries_read_alike_from_file_thread_m
   EXPECT_EQ(m.error, want);
 }
 
-class RoundTrip : public ::testing::TestWithParam<std::tuple<bool, bool>> {};
+/// (gzip level, 0 for a plain log; index trailer). Levels 1-3 are written by ISA-L on a thread of its own, 4-9 by
+/// zlib.
+class RoundTrip : public ::testing::TestWithParam<std::tuple<int, bool>> {};
 
 TEST_P(RoundTrip, every_record_type_reads_back_identically) {
-  const auto [gzip, index] = GetParam();
+  const auto [level, index] = GetParam();
+  const bool gzip = level > 0;
   TempDir dir;
   const std::string path = dir.file(gzip ? "all.log.gz" : "all.log");
   const auto recs = all_types();
-  write_log(path, recs, WriterOptions{gzip, 6, index});
+  write_log(path, recs, WriterOptions{gzip, level, index});
   ReadEnd end{};
   std::string error;
   auto got = read_log(path, &end, &error);
@@ -180,9 +183,21 @@ TEST_P(RoundTrip, every_record_type_reads_back_identically) {
   EXPECT_EQ(got, recs);
   const auto bytes = read_bytes(path);
   EXPECT_EQ(bytes.size() >= 2 && bytes[0] == 0x1f && bytes[1] == 0x8b, gzip);
+  if (gzip) {
+    // A standard gzip stream: zlib inflates it to the bytes of the plain log.
+    write_log(dir.file("plain.log"), recs, WriterOptions{false, 0, index});
+    gzFile g = gzopen(path.c_str(), "rb");
+    ASSERT_NE(g, nullptr);
+    std::vector<uint8_t> inflated(read_bytes(dir.file("plain.log")).size() + 1);
+    const int n = gzread(g, inflated.data(), static_cast<unsigned>(inflated.size()));
+    EXPECT_EQ(gzclose(g), Z_OK);
+    inflated.resize(static_cast<size_t>(std::max(n, 0)));
+    EXPECT_EQ(inflated, read_bytes(dir.file("plain.log")));
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(plain_gzip_indexed, RoundTrip, ::testing::Combine(::testing::Bool(), ::testing::Bool()));
+INSTANTIATE_TEST_SUITE_P(plain_gzip_indexed, RoundTrip,
+                         ::testing::Combine(::testing::Values(0, 1, 3, 6), ::testing::Bool()));
 
 TEST(ssl_log_test, gzip_is_detected_by_magic_not_by_name) {
   TempDir dir;
