@@ -1,4 +1,4 @@
-// SQLite storage of analysed matches: schema, one transaction per match, replace by SHA-256.
+// SQLite storage of analysed matches: one transaction per match, replace by SHA-256 (tables: schema.h).
 #include "kickscope/analyzer/match_db.h"
 
 #include <fcntl.h>
@@ -21,97 +21,10 @@
 #include <thread>
 
 #include <openssl/evp.h>
-#include <sqlite3.h>
 
 namespace kickscope::analysis {
 
 namespace {
-
-constexpr const char* kSchema = R"sql(
-CREATE TABLE IF NOT EXISTS matches (
-  id INTEGER PRIMARY KEY,
-  file_name TEXT NOT NULL,
-  sha256 TEXT NOT NULL UNIQUE,
-  division TEXT NOT NULL,
-  yellow_team TEXT NOT NULL,
-  blue_team TEXT NOT NULL,
-  yellow_score INTEGER NOT NULL,
-  blue_score INTEGER NOT NULL,
-  t_start_s REAL NOT NULL,
-  duration_s REAL NOT NULL,
-  kickscope_version TEXT NOT NULL,
-  imported_at TEXT NOT NULL DEFAULT (datetime('now'))
-);
-CREATE TABLE IF NOT EXISTS kicks (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  kick_idx INTEGER NOT NULL, t_s REAL NOT NULL, x_m REAL NOT NULL, y_m REAL NOT NULL,
-  team TEXT NOT NULL, robot_id INTEGER, speed_mps REAL NOT NULL, dir_x REAL NOT NULL, dir_y REAL NOT NULL,
-  chipped INTEGER NOT NULL, PRIMARY KEY (match_id, kick_idx));
-CREATE TABLE IF NOT EXISTS touches (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  t_start_s REAL NOT NULL, t_end_s REAL NOT NULL, team TEXT NOT NULL, robot_id INTEGER NOT NULL,
-  x_m REAL NOT NULL, y_m REAL NOT NULL, controlled INTEGER NOT NULL);
-CREATE TABLE IF NOT EXISTS possessions (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  possession_idx INTEGER NOT NULL, team TEXT NOT NULL, t_start_s REAL NOT NULL, t_end_s REAL NOT NULL,
-  start_x_m REAL NOT NULL, start_y_m REAL NOT NULL, start_cause TEXT NOT NULL, end_cause TEXT NOT NULL,
-  reached_attacking_third INTEGER NOT NULL, ended_in_shot INTEGER NOT NULL,
-  PRIMARY KEY (match_id, possession_idx));
-CREATE TABLE IF NOT EXISTS passes (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  pass_idx INTEGER NOT NULL, kick_idx INTEGER NOT NULL, team TEXT NOT NULL, kicker_id INTEGER NOT NULL,
-  outcome TEXT NOT NULL, receiver_team TEXT, receiver_id INTEGER, t_receive_s REAL,
-  receive_x_m REAL, receive_y_m REAL, intended_receiver_id INTEGER, PRIMARY KEY (match_id, pass_idx));
-CREATE TABLE IF NOT EXISTS offside (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  pass_idx INTEGER NOT NULL, team TEXT NOT NULL, line_x_m REAL NOT NULL, receiver_x_m REAL NOT NULL,
-  ball_x_m REAL NOT NULL, receiver_field_x_m REAL NOT NULL, receiver_field_y_m REAL NOT NULL,
-  offside INTEGER NOT NULL, PRIMARY KEY (match_id, pass_idx));
-CREATE TABLE IF NOT EXISTS shots (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  shot_idx INTEGER NOT NULL, kick_idx INTEGER NOT NULL, team TEXT NOT NULL, robot_id INTEGER,
-  t_s REAL NOT NULL, x_m REAL NOT NULL, y_m REAL NOT NULL, speed_mps REAL NOT NULL, outcome TEXT NOT NULL,
-  third TEXT NOT NULL, lane TEXT NOT NULL, near INTEGER NOT NULL, zone TEXT NOT NULL,
-  PRIMARY KEY (match_id, shot_idx));
-CREATE TABLE IF NOT EXISTS goals (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  goal_idx INTEGER NOT NULL, t_s REAL NOT NULL, team TEXT NOT NULL, kick_idx INTEGER,
-  kick_x_m REAL, kick_y_m REAL, revoked INTEGER NOT NULL, PRIMARY KEY (match_id, goal_idx));
-CREATE TABLE IF NOT EXISTS attack_starts (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  possession_idx INTEGER NOT NULL, team TEXT NOT NULL, t_s REAL NOT NULL, x_m REAL NOT NULL, y_m REAL NOT NULL,
-  cause TEXT NOT NULL, third TEXT NOT NULL, lane TEXT NOT NULL, near INTEGER NOT NULL, zone TEXT NOT NULL,
-  PRIMARY KEY (match_id, possession_idx));
-CREATE TABLE IF NOT EXISTS offside_samples (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  t_s REAL NOT NULL, defending_team TEXT NOT NULL, line_x_m REAL NOT NULL);
-CREATE TABLE IF NOT EXISTS referee_commands (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  t_s REAL NOT NULL, command TEXT NOT NULL, team TEXT NOT NULL, stage TEXT NOT NULL,
-  ball_x_m REAL, ball_y_m REAL, designated_x_m REAL, designated_y_m REAL);
-CREATE TABLE IF NOT EXISTS game_events (
-  match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE CASCADE,
-  t_s REAL NOT NULL, type TEXT NOT NULL, by_team TEXT NOT NULL, by_bot INTEGER,
-  x_m REAL, y_m REAL, kick_x_m REAL, kick_y_m REAL, speed_mps REAL, message TEXT);
-CREATE TABLE IF NOT EXISTS tracked_samples (
-  match_id INTEGER NOT NULL,
-  t_s REAL NOT NULL, object TEXT NOT NULL, robot_id INTEGER, x_m REAL NOT NULL, y_m REAL NOT NULL,
-  vx_mps REAL NOT NULL, vy_mps REAL NOT NULL);
-CREATE TRIGGER IF NOT EXISTS matches_delete_tracked_samples AFTER DELETE ON matches
-BEGIN DELETE FROM tracked_samples WHERE match_id = old.id; END;
-CREATE INDEX IF NOT EXISTS touches_match ON touches(match_id, t_start_s);
-CREATE INDEX IF NOT EXISTS shots_team_zone ON shots(match_id, team, zone);
-CREATE INDEX IF NOT EXISTS goals_team ON goals(match_id, team);
-CREATE INDEX IF NOT EXISTS attack_starts_team_zone ON attack_starts(match_id, team, zone);
-CREATE INDEX IF NOT EXISTS offside_samples_team ON offside_samples(match_id, defending_team);
-CREATE INDEX IF NOT EXISTS referee_commands_match ON referee_commands(match_id, t_s);
-CREATE INDEX IF NOT EXISTS game_events_match ON game_events(match_id, type);
-CREATE INDEX IF NOT EXISTS tracked_samples_match ON tracked_samples(match_id, t_s);
-)sql";
-
-std::string team_text(TeamColor t) {
-  return std::string(to_string(t));
-}
 
 /// The page cache of a connection, 64 MiB: a 30-minute Division A match's rows (35 MB) fit, so its commit is the
 /// only time its pages are written (see MatchDatabase::open); a larger match spills into the file before.
@@ -121,38 +34,31 @@ constexpr const char* kCacheSize = "PRAGMA cache_size=-65536";
 /// (new ones wait for it), and an import for another process's import of a match to commit.
 constexpr int kBusyTimeoutMs = 60000;
 
-/// SQLite's message for the last error of `db`, and for a lock that did not come free in time what holds it: in
-/// rollback-journal mode a commit (or a page spill) waits for every connection that is reading.
-std::string error_text(sqlite3* db) {
-  std::string text = sqlite3_errmsg(db);
-  if ((sqlite3_extended_errcode(db) & 0xff) == SQLITE_BUSY) {
-    text +=
-        " (another connection holds it: a read transaction left open, e.g. after BEGIN in a sqlite3 shell, or "
-        "another import that is committing; kickscope waits up to " +
-        std::to_string(kBusyTimeoutMs / 1000) + " s)";
-  }
-  return text;
+/// What may hold a lock that did not come free in time (Connection::set_busy_note): in rollback-journal mode a
+/// commit (or a page spill) waits for every connection that is reading.
+std::string busy_note() {
+  return " (another connection holds it: a read transaction left open, e.g. after BEGIN in a sqlite3 shell, or "
+         "another import that is committing; kickscope waits up to " +
+         std::to_string(kBusyTimeoutMs / 1000) + " s)";
 }
 
 /// The error of a failed read while `path` is checked, naming what is wrong with the file when SQLite says so.
-Error check_error(sqlite3* db, const std::string& path) {
-  const int code = sqlite3_errcode(db) & 0xff;
-  if (code == SQLITE_NOTADB) return Error{path + ": not a SQLite database (" + sqlite3_errmsg(db) + ")"};
-  if (code == SQLITE_CORRUPT) return Error{path + ": the match database is damaged (" + sqlite3_errmsg(db) + ")"};
-  return Error{path + ": cannot read the database: " + error_text(db)};
+Error check_error(const Connection& db, const std::string& path) {
+  const SqlFailure failure = db.last_failure();
+  if (failure == SqlFailure::kNotADatabase)
+    return Error{path + ": not a SQLite database (" + db.sqlite_message() + ")"};
+  if (failure == SqlFailure::kCorrupt) {
+    return Error{path + ": the match database is damaged (" + db.sqlite_message() + ")"};
+  }
+  return Error{path + ": cannot read the database: " + db.message()};
 }
 
 /// Runs `sql` and appends the first column of each row, as text, to `out`; false on an error (see check_error).
-bool first_column(sqlite3* db, const char* sql, std::vector<std::string>& out) {
-  sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db, sql, -1, &raw, nullptr) != SQLITE_OK) return false;
-  const Statement stmt(raw);
-  int rc = 0;
-  while ((rc = sqlite3_step(raw)) == SQLITE_ROW) {
-    const unsigned char* t = sqlite3_column_text(raw, 0);
-    out.emplace_back(t != nullptr ? reinterpret_cast<const char*>(t) : "");
-  }
-  return rc == SQLITE_DONE;
+bool first_column(Connection& db, const char* sql, std::vector<std::string>& out) {
+  auto stmt = db.prepare(sql);
+  if (!stmt) return false;
+  while (stmt->next()) out.push_back(stmt->text(0));
+  return stmt->status().ok();
 }
 
 /// Big-endian unsigned integer of `n` bytes at `at`.
@@ -191,7 +97,7 @@ struct DbContents {
 /// Checks that the file open in `db` is SQLite, not cut short, either empty or kickscope's (a matches table with
 /// columns sha256 and kickscope_version) and of a version this code knows; with `quick_check` every page too (PRAGMA
 /// quick_check, time linear in the file's size). Only reads.
-Result<DbContents> inspect(sqlite3* db, const std::string& path, bool quick_check) {
+Result<DbContents> inspect(Connection& db, const std::string& path, bool quick_check) {
   std::vector<std::string> tables;
   constexpr const char* kTables =
       R"(SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite\_%' ESCAPE '\')"
@@ -271,126 +177,106 @@ std::string insert_tracked_sql(int rows) {
 }
 
 /// Binds one sample to the 8 parameters starting at `first` (1-based).
-void bind_tracked(sqlite3_stmt* stmt, int first, int64_t match_id, const TrackedSample& t) {
-  sqlite3_bind_int64(stmt, first, match_id);
-  sqlite3_bind_double(stmt, first + 1, t.t_s);
+void bind_tracked(Statement& stmt, int first, int64_t match_id, const TrackedSample& t) {
+  stmt.bind_int(first, match_id);
+  stmt.bind_real(first + 1, t.t_s);
   if (t.team == TeamColor::kUnknown) {
-    sqlite3_bind_text(stmt, first + 2, "ball", 4, SQLITE_STATIC);
-    sqlite3_bind_null(stmt, first + 3);
+    stmt.bind_static_text(first + 2, "ball");
+    stmt.bind_null(first + 3);
   } else {
-    sqlite3_bind_text(stmt, first + 2, t.team == TeamColor::kYellow ? "yellow" : "blue", -1, SQLITE_STATIC);
-    sqlite3_bind_int64(stmt, first + 3, t.id);
+    stmt.bind_static_text(first + 2, to_string(t.team));
+    stmt.bind_int(first + 3, t.id);
   }
-  sqlite3_bind_double(stmt, first + 4, t.pos_m.x());
-  sqlite3_bind_double(stmt, first + 5, t.pos_m.y());
-  sqlite3_bind_double(stmt, first + 6, t.vel_mps.x());
-  sqlite3_bind_double(stmt, first + 7, t.vel_mps.y());
+  stmt.bind_real(first + 4, t.pos_m.x());
+  stmt.bind_real(first + 5, t.pos_m.y());
+  stmt.bind_real(first + 6, t.vel_mps.x());
+  stmt.bind_real(first + 7, t.vel_mps.y());
 }
 
 /// Inserts samples, `kTrackedRowsPerInsert` at a time with `multi` (insert_tracked_sql of that many rows; may
-/// be null) and the rest with `single` (kInsertTracked); false on the first failing step (see sqlite3_errmsg).
-bool insert_tracked(sqlite3_stmt* single, sqlite3_stmt* multi, int64_t match_id,
-                    std::span<const TrackedSample> samples) {
+/// be empty) and the rest with `single` (kInsertTracked); false on the first failing step (see
+/// Connection::message).
+bool insert_tracked(Statement& single, Statement& multi, int64_t match_id, std::span<const TrackedSample> samples) {
   size_t i = 0;
-  if (multi != nullptr) {
+  if (multi) {
     for (; i + kTrackedRowsPerInsert <= samples.size(); i += kTrackedRowsPerInsert) {
-      sqlite3_reset(multi);
+      multi.reset();
       for (int r = 0; r < kTrackedRowsPerInsert; ++r) bind_tracked(multi, 1 + 8 * r, match_id, samples[i + r]);
-      if (sqlite3_step(multi) != SQLITE_DONE) return false;
+      if (multi.step() != StepResult::kDone) return false;
     }
-    sqlite3_reset(multi);
+    multi.reset();
   }
   for (; i < samples.size(); ++i) {
-    sqlite3_reset(single);
+    single.reset();
     bind_tracked(single, 1, match_id, samples[i]);
-    if (sqlite3_step(single) != SQLITE_DONE) return false;
+    if (single.step() != StepResult::kDone) return false;
   }
-  sqlite3_reset(single);
+  single.reset();
   return true;
 }
 
 constexpr const char* kInsertOffside = "INSERT INTO offside_samples VALUES (?,?,?,?)";
 
 /// Inserts offside samples with `stmt` (kInsertOffside); false on the first failing step.
-bool insert_offside(sqlite3_stmt* stmt, int64_t match_id, std::span<const OffsideSample> samples) {
+bool insert_offside(Statement& stmt, int64_t match_id, std::span<const OffsideSample> samples) {
   for (const auto& o : samples) {
-    sqlite3_reset(stmt);
-    sqlite3_bind_int64(stmt, 1, match_id);
-    sqlite3_bind_double(stmt, 2, o.t_s);
-    const std::string_view team = to_string(o.defending);  // static text
-    sqlite3_bind_text(stmt, 3, team.data(), static_cast<int>(team.size()), SQLITE_STATIC);
-    sqlite3_bind_double(stmt, 4, o.line_x_m);
-    if (sqlite3_step(stmt) != SQLITE_DONE) return false;
+    stmt.reset();
+    stmt.bind_int(1, match_id);
+    stmt.bind_real(2, o.t_s);
+    stmt.bind_static_text(3, to_string(o.defending));  // static text
+    stmt.bind_real(4, o.line_x_m);
+    if (stmt.step() != StepResult::kDone) return false;
   }
-  sqlite3_reset(stmt);
+  stmt.reset();
   return true;
 }
 
 /// Binds values by position and steps a prepared insert; resets it for reuse.
 class Inserter {
  public:
-  Inserter(sqlite3_stmt* stmt) : stmt_(stmt) {}  // NOLINT(google-explicit-constructor)
+  Inserter(Statement& stmt) : stmt_(stmt) {}  // NOLINT(google-explicit-constructor)
   Inserter& i(int64_t v) {
-    sqlite3_bind_int64(stmt_, ++n_, v);
+    stmt_.bind_int(++n_, v);
     return *this;
   }
   Inserter& d(double v) {
-    sqlite3_bind_double(stmt_, ++n_, v);
+    stmt_.bind_real(++n_, v);
     return *this;
   }
-  Inserter& s(const std::string& v) {
-    sqlite3_bind_text(stmt_, ++n_, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+  Inserter& s(std::string_view v) {
+    stmt_.bind_text(++n_, v);
     return *this;
   }
-  Inserter& s(std::string_view v) { return s(std::string(v)); }
   template <class T>
   Inserter& oi(const std::optional<T>& v) {
     if (v) return i(static_cast<int64_t>(*v));
-    sqlite3_bind_null(stmt_, ++n_);
-    return *this;
+    return null();
   }
   Inserter& od(const std::optional<double>& v) {
     if (v) return d(*v);
-    sqlite3_bind_null(stmt_, ++n_);
-    return *this;
+    return null();
+  }
+  /// An optional position as two columns, or two NULLs.
+  Inserter& pos(const std::optional<Vec2>& v) {
+    if (v) return d(v->x()).d(v->y());
+    return null().null();
   }
   Inserter& null() {
-    sqlite3_bind_null(stmt_, ++n_);
+    stmt_.bind_null(++n_);
     return *this;
   }
-  /// Steps; returns false on failure (the caller reads sqlite3_errmsg).
+  /// Steps; returns false on failure (the caller reads Connection::message).
   bool run() {
-    const int rc = sqlite3_step(stmt_);
-    sqlite3_reset(stmt_);
-    sqlite3_clear_bindings(stmt_);
     n_ = 0;
-    return rc == SQLITE_DONE;
+    return stmt_.run().ok();
   }
 
  private:
-  sqlite3_stmt* stmt_;
+  Statement& stmt_;
   int n_ = 0;
 };
 
 }  // namespace
-
-Statement& Statement::operator=(Statement&& o) noexcept {
-  if (this != &o) {
-    if (stmt_) sqlite3_finalize(stmt_);
-    stmt_ = std::exchange(o.stmt_, nullptr);
-  }
-  return *this;
-}
-
-Statement::~Statement() {
-  if (stmt_) sqlite3_finalize(stmt_);
-}
-
-void MatchDatabase::Closer::operator()(sqlite3* db) const {
-  sqlite3_close(db);
-}
-
-MatchDatabase::~MatchDatabase() = default;
 
 /// The background inserter of a MatchWriter's streamed tracked and offside samples. Batches of kBatch samples
 /// queue up to kMaxQueued deep (then add() waits), so memory stays bounded however long the match. Its thread
@@ -399,10 +285,8 @@ MatchDatabase::~MatchDatabase() = default;
 /// caller must not use it in between (MatchWriter::finish_events joins this thread first).
 class TrackedSampleWriter {
  public:
-  TrackedSampleWriter(std::string path, sqlite3* db, Statement single, Statement multi, Statement offside,
-                      int64_t match_id)
-      : path_(std::move(path)),
-        db_(db),
+  TrackedSampleWriter(Connection& db, Statement single, Statement multi, Statement offside, int64_t match_id)
+      : db_(db),
         single_(std::move(single)),
         multi_(std::move(multi)),
         offside_(std::move(offside)),
@@ -480,21 +364,20 @@ class TrackedSampleWriter {
       queue_.pop_front();
       lock.unlock();
       changed_.notify_all();
-      const bool tracked_ok = insert_tracked(single_.get(), multi_.get(), match_id_, batch.tracked);
-      const bool ok = tracked_ok && insert_offside(offside_.get(), match_id_, batch.offside);
-      const std::string message = ok ? std::string() : error_text(db_);
+      const bool tracked_ok = insert_tracked(single_, multi_, match_id_, batch.tracked);
+      const bool ok = tracked_ok && insert_offside(offside_, match_id_, batch.offside);
+      const std::string message = ok ? std::string() : db_.message();
       lock.lock();
       if (!ok) {
-        error_ = Error{path_ + ": cannot store the match (" + (tracked_ok ? "offside_samples" : "tracked_samples") +
-                       "): " + message};
+        error_ = Error{db_.path() + ": cannot store the match (" +
+                       (tracked_ok ? "offside_samples" : "tracked_samples") + "): " + message};
         changed_.notify_all();
         return;
       }
     }
   }
 
-  std::string path_;
-  sqlite3* db_;
+  Connection& db_;
   Statement single_;
   Statement multi_;
   Statement offside_;
@@ -509,39 +392,30 @@ class TrackedSampleWriter {
   std::thread thread_;
 };
 
-Error MatchDatabase::sqlite_error(const std::string& what) const {
-  return Error{path_ + ": " + what + ": " + (db_ ? error_text(db_.get()) : std::string("no database"))};
-}
-
 Result<MatchDatabase> MatchDatabase::open(const std::string& path, DbAccess access) {
   const bool writing = access == DbAccess::kWrite;
   std::error_code ec;
   if (!writing && !std::filesystem::is_regular_file(path, ec)) return Error{path + ": no such database"};
-  MatchDatabase db;
-  db.path_ = path;
-  sqlite3* raw = nullptr;
   // Multi-thread mode: a connection is used by one thread at a time (TrackedSampleWriter hands it over). A reader
   // opens read-write where the file allows it, so that it rolls back the journal of a killed import (a read-only
   // connection refuses such a file), and is query-only below.
-  const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX | (writing ? SQLITE_OPEN_CREATE : 0);
-  int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
-  if (rc != SQLITE_OK && !writing) {
-    sqlite3_close(raw);
-    raw = nullptr;
-    rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr);
-  }
-  db.db_.reset(raw);
-  if (rc != SQLITE_OK) return db.sqlite_error("cannot open the database");
-  sqlite3_busy_timeout(raw, kBusyTimeoutMs);
+  auto opened =
+      Connection::open(path, writing ? OpenMode::kReadWriteCreate : OpenMode::kReadWrite, Threading::kHandOver);
+  if (!opened && !writing) opened = Connection::open(path, OpenMode::kReadOnly, Threading::kHandOver);
+  if (!opened) return Error{path + ": cannot open the database: " + opened.error().message};
+  MatchDatabase db(std::move(*opened));
+  Connection& c = db.db_;
+  c.set_busy_timeout(kBusyTimeoutMs);
+  c.set_busy_note(busy_note());
   // Nothing is written before the file is known to be an empty or a kickscope database. A writer reads only the
   // schema and the header (the full check costs time linear in the file's size, on every import; a page that is
   // damaged fails the store that reads it, see damaged()).
-  auto contents = inspect(raw, path, /*quick_check=*/!writing);
+  auto contents = inspect(c, path, /*quick_check=*/!writing);
   if (!contents) return contents.error();
   if (!writing) {
     if (contents->empty) return Error{path + ": not a kickscope match database (an empty database)"};
     for (const char* sql : {kCacheSize, "PRAGMA query_only=1"}) {
-      if (sqlite3_exec(raw, sql, nullptr, nullptr, nullptr) != SQLITE_OK) return db.sqlite_error("cannot set up");
+      if (!c.exec(sql)) return c.error("cannot set up");
     }
     return db;
   }
@@ -553,14 +427,15 @@ Result<MatchDatabase> MatchDatabase::open(const std::string& path, DbAccess acce
   // here; while another connection has it open the conversion fails at once (no busy wait yet) and it stays WAL.
   // 16 KiB pages in a new file (an existing one keeps its size): a quarter of the page writes and b-tree
   // page splits of 4 KiB pages for the same rows.
-  (void)sqlite3_exec(raw, "PRAGMA page_size=16384", nullptr, nullptr, nullptr);
-  (void)sqlite3_exec(raw, "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr);
+  (void)c.exec("PRAGMA page_size=16384");
+  (void)c.exec("PRAGMA journal_mode=DELETE");
   // The schema of a new database gets its version; a version-0 one (kickscope's tables, written before versions
   // were kept) is the same schema and gets it too.
   const std::string set_version = "PRAGMA user_version=" + std::to_string(kSchemaVersion);
-  const char* version_sql = contents->version == kSchemaVersion ? "" : set_version.c_str();
-  for (const char* sql : {kCacheSize, "PRAGMA foreign_keys=ON", "BEGIN", kSchema, version_sql, "COMMIT"}) {
-    if (sqlite3_exec(raw, sql, nullptr, nullptr, nullptr) != SQLITE_OK) return db.sqlite_error("cannot set up");
+  const std::string version_sql = contents->version == kSchemaVersion ? "" : set_version;
+  for (const std::string& sql : {std::string(kCacheSize), std::string("PRAGMA foreign_keys=ON"), std::string("BEGIN"),
+                                 std::string(match_tables_sql()), version_sql, std::string("COMMIT")}) {
+    if (!c.exec(sql)) return c.error("cannot set up");
   }
   return db;
 }
@@ -570,23 +445,15 @@ bool MatchDatabase::damaged(const std::string& path) {
 }
 
 Status MatchDatabase::exec(const std::string& sql) {
-  if (sqlite3_exec(db_.get(), sql.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) return sqlite_error("sqlite");
-  return Ok{};
+  return db_.exec(sql);
 }
 
 Result<Statement> MatchDatabase::prepare(const std::string& sql) {
-  sqlite3_stmt* stmt = nullptr;
-  if (sqlite3_prepare_v2(db_.get(), sql.c_str(), -1, &stmt, nullptr) != SQLITE_OK) return sqlite_error("sqlite");
-  return Statement(stmt);
+  return db_.prepare(sql);
 }
 
 Result<int64_t> MatchDatabase::query_int(const std::string& sql) {
-  auto st = prepare(sql);
-  if (!st) return st.error();
-  const int rc = sqlite3_step(st->get());
-  if (rc == SQLITE_ROW) return static_cast<int64_t>(sqlite3_column_int64(st->get(), 0));
-  if (rc == SQLITE_DONE) return int64_t{0};
-  return sqlite_error("sqlite");
+  return db_.query_int(sql);
 }
 
 Result<int64_t> MatchDatabase::store(const MatchSource& source, const MatchResult& r) {
@@ -596,64 +463,60 @@ Result<int64_t> MatchDatabase::store(const MatchSource& source, const MatchResul
 }
 
 Result<MatchWriter> MatchDatabase::begin_match(const MatchSource& source) {
-  if (sqlite3_exec(db_.get(), "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) != SQLITE_OK) {
-    return sqlite_error("cannot begin a transaction");
-  }
-  auto fail = [&](const char* what) {
-    Error e = sqlite_error(std::string("cannot store the match (") + what + ")");
-    sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
-    return e;
-  };
+  auto transaction = Transaction::begin(db_, Transaction::Kind::kImmediate);
+  if (!transaction) return transaction.error();
+  // An error is read before the rollback (the destructor of `transaction`) can replace it.
+  auto fail = [&](const char* what) { return db_.error(std::string("cannot store the match (") + what + ")"); };
   {
     // Without a digest yet, the row gets a placeholder that MatchWriter::set_sha256 replaces before the commit.
     if (!source.sha256.empty()) {
       auto del = prepare("DELETE FROM matches WHERE sha256 = ?");
-      if (!del || !Inserter(del->get()).s(source.sha256).run()) return fail("replace");
+      if (!del || !Inserter(*del).s(source.sha256).run()) return fail("replace");
     }
     // The row is completed by MatchWriter::finish once the match has been analysed.
     auto m = prepare(
         "INSERT INTO matches (file_name, sha256, division, yellow_team, blue_team, yellow_score, blue_score, "
         "t_start_s, duration_s, kickscope_version) VALUES (?,?,'','','',0,0,0,0,?)");
     const std::string sha256 = source.sha256.empty() ? std::string(kPendingSha256) : source.sha256;
-    if (!m || !Inserter(m->get()).s(source.file_name).s(sha256).s(source.kickscope_version).run()) {
+    if (!m || !Inserter(*m).s(source.file_name).s(sha256).s(source.kickscope_version).run()) {
       return fail("matches");
     }
   }
-  const int64_t id = sqlite3_last_insert_rowid(db_.get());
+  const int64_t id = db_.last_insert_rowid();
   auto single = prepare(kInsertTracked);
   auto multi = prepare(insert_tracked_sql(kTrackedRowsPerInsert));
   if (!single || !multi) return fail("tracked_samples");
   auto offside = prepare(kInsertOffside);
   if (!offside) return fail("offside_samples");
-  return MatchWriter(this, id,
-                     std::make_unique<TrackedSampleWriter>(path_, handle(), std::move(*single), std::move(*multi),
-                                                           std::move(*offside), id));
+  return MatchWriter(
+      this, std::move(*transaction), id,
+      std::make_unique<TrackedSampleWriter>(db_, std::move(*single), std::move(*multi), std::move(*offside), id));
 }
 
-MatchWriter::MatchWriter(MatchDatabase* db, int64_t id, std::unique_ptr<TrackedSampleWriter> tracked)
-    : db_(db), id_(id), tracked_(std::move(tracked)) {}
+MatchWriter::MatchWriter(MatchDatabase* db, Transaction transaction, int64_t id,
+                         std::unique_ptr<TrackedSampleWriter> tracked)
+    : db_(db), transaction_(std::move(transaction)), id_(id), tracked_(std::move(tracked)) {}
 
 MatchWriter::MatchWriter(MatchWriter&& o) noexcept
     : db_(o.db_),
+      transaction_(std::move(o.transaction_)),
       id_(o.id_),
       tracked_(std::move(o.tracked_)),
-      pending_sha256_(std::move(o.pending_sha256_)),
-      open_(std::exchange(o.open_, false)) {}
+      pending_sha256_(std::move(o.pending_sha256_)) {}
 
 MatchWriter::~MatchWriter() {
   rollback();
 }
 
 void MatchWriter::rollback() {
-  if (!open_) return;
-  open_ = false;
+  if (!transaction_.active()) return;
   tracked_.reset();  // stops its thread before the connection is used here again
-  sqlite3_exec(db_->handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+  transaction_.rollback();
 }
 
 template <class Sample>
 Status MatchWriter::add_streamed(const Sample& sample) {
-  if (!open_ || !tracked_) return Error{db_->path() + ": cannot store the match (closed)"};
+  if (!transaction_.active() || !tracked_) return Error{db_->path() + ": cannot store the match (closed)"};
   if (Status st = tracked_->add(sample); !st) {
     rollback();
     return st;
@@ -670,92 +533,91 @@ Status MatchWriter::add_offside(const OffsideSample& o) {
 }
 
 Result<int64_t> MatchWriter::finish(const MatchResult& r, const BeforeCommit& before_commit) {
-  if (!open_) return Error{db_->path() + ": cannot store the match (closed)"};
+  if (!transaction_.active()) return Error{db_->path() + ": cannot store the match (closed)"};
   auto res = finish_events(r, before_commit);
-  if (!res) {
-    rollback();
-    return res;
-  }
-  open_ = false;
+  if (!res) rollback();
   return res;
 }
 
-Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCommit& before_commit) {
-  const int64_t id = id_;
-  // The streamed samples first: their thread ends here, before this thread uses the connection again (it is
-  // opened without SQLite's mutexes, so two threads must never use it at once).
-  if (tracked_) {
-    Status streamed = tracked_->finish();
-    tracked_.reset();
-    if (!streamed) return streamed.error();
-  }
-  std::vector<Statement> owned;
-  auto prep = [&](const char* sql) -> sqlite3_stmt* {
-    auto st = db_->prepare(sql);
-    if (!st) return nullptr;
-    owned.push_back(std::move(*st));
-    return owned.back().get();
-  };
-  auto fail = [&](const char* what) { return db_->sqlite_error(std::string("cannot store the match (") + what + ")"); };
-  sqlite3_stmt* m = prep(
+namespace {
+
+/// The error of a failed store of `table` ("path: cannot store the match (table): message").
+Error store_error(const Connection& db, const char* table) {
+  return db.error(std::string("cannot store the match (") + table + ")");
+}
+
+Status store_match_row(Connection& db, int64_t id, const MatchInfo& info) {
+  auto st = db.prepare(
       "UPDATE matches SET division = ?, yellow_team = ?, blue_team = ?, yellow_score = ?, blue_score = ?, "
       "t_start_s = ?, duration_s = ? WHERE id = ?");
-  if (!m || !Inserter(m)
-                 .s(to_string(r.info.field_kind))
-                 .s(r.info.yellow_name)
-                 .s(r.info.blue_name)
-                 .i(r.info.yellow_score)
-                 .i(r.info.blue_score)
-                 .d(r.info.t_first_s)
-                 .d(r.info.duration_s())
-                 .i(id)
-                 .run()) {
-    return fail("matches");
+  if (!st || !Inserter(*st)
+                  .s(to_string(info.field_kind))
+                  .s(info.yellow_name)
+                  .s(info.blue_name)
+                  .i(info.yellow_score)
+                  .i(info.blue_score)
+                  .d(info.t_first_s)
+                  .d(info.duration_s())
+                  .i(id)
+                  .run()) {
+    return store_error(db, "matches");
   }
-  sqlite3_stmt* st = prep("INSERT INTO kicks VALUES (?,?,?,?,?,?,?,?,?,?,?)");
-  if (!st) return fail("kicks");
-  for (size_t i = 0; i < r.kicks.size(); ++i) {
-    const Kick& k = r.kicks[i];
-    if (!Inserter(st)
+  return Ok{};
+}
+
+Status store_kicks(Connection& db, int64_t id, const std::vector<Kick>& kicks) {
+  auto st = db.prepare("INSERT INTO kicks VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return store_error(db, "kicks");
+  for (size_t i = 0; i < kicks.size(); ++i) {
+    const Kick& k = kicks[i];
+    if (!Inserter(*st)
              .i(id)
              .i(static_cast<int64_t>(i))
              .d(k.t_s)
              .d(k.pos_m.x())
              .d(k.pos_m.y())
-             .s(team_text(k.team))
+             .s(to_string(k.team))
              .oi(k.robot_id)
              .d(k.speed_mps)
              .d(k.dir.x())
              .d(k.dir.y())
              .i(k.chipped)
              .run()) {
-      return fail("kicks");
+      return store_error(db, "kicks");
     }
   }
-  st = prep("INSERT INTO touches VALUES (?,?,?,?,?,?,?,?)");
-  if (!st) return fail("touches");
-  for (const auto& t : r.touches) {
-    if (!Inserter(st)
+  return Ok{};
+}
+
+Status store_touches(Connection& db, int64_t id, const std::vector<Touch>& touches) {
+  auto st = db.prepare("INSERT INTO touches VALUES (?,?,?,?,?,?,?,?)");
+  if (!st) return store_error(db, "touches");
+  for (const auto& t : touches) {
+    if (!Inserter(*st)
              .i(id)
              .d(t.t_start_s)
              .d(t.t_end_s)
-             .s(team_text(t.team))
+             .s(to_string(t.team))
              .i(t.robot_id)
              .d(t.pos_m.x())
              .d(t.pos_m.y())
              .i(t.controlled)
              .run()) {
-      return fail("touches");
+      return store_error(db, "touches");
     }
   }
-  st = prep("INSERT INTO possessions VALUES (?,?,?,?,?,?,?,?,?,?,?)");
-  if (!st) return fail("possessions");
-  for (size_t i = 0; i < r.possessions.size(); ++i) {
-    const Possession& p = r.possessions[i];
-    if (!Inserter(st)
+  return Ok{};
+}
+
+Status store_possessions(Connection& db, int64_t id, const std::vector<Possession>& possessions) {
+  auto st = db.prepare("INSERT INTO possessions VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return store_error(db, "possessions");
+  for (size_t i = 0; i < possessions.size(); ++i) {
+    const Possession& p = possessions[i];
+    if (!Inserter(*st)
              .i(id)
              .i(static_cast<int64_t>(i))
-             .s(team_text(p.team))
+             .s(to_string(p.team))
              .d(p.t_start_s)
              .d(p.t_end_s)
              .d(p.start_pos_m.x())
@@ -765,20 +627,24 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCom
              .i(p.reached_attacking_third)
              .i(p.ended_in_shot)
              .run()) {
-      return fail("possessions");
+      return store_error(db, "possessions");
     }
   }
-  st = prep("INSERT INTO passes VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
-  sqlite3_stmt* off = prep("INSERT INTO offside VALUES (?,?,?,?,?,?,?,?,?)");
-  if (!st || !off) return fail("passes");
-  for (size_t i = 0; i < r.passes.size(); ++i) {
-    const Pass& p = r.passes[i];
-    const bool received = p.receiver_id.has_value();
-    Inserter ins(st);
-    ins.i(id).i(static_cast<int64_t>(i)).i(static_cast<int64_t>(p.kick)).s(team_text(p.team)).i(p.kicker_id);
+  return Ok{};
+}
+
+/// Passes, and the offside decision of each pass that has one (table offside, keyed by the pass).
+Status store_passes(Connection& db, int64_t id, const std::vector<Pass>& passes) {
+  auto st = db.prepare("INSERT INTO passes VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
+  auto off = db.prepare("INSERT INTO offside VALUES (?,?,?,?,?,?,?,?,?)");
+  if (!st || !off) return store_error(db, "passes");
+  for (size_t i = 0; i < passes.size(); ++i) {
+    const Pass& p = passes[i];
+    Inserter ins(*st);
+    ins.i(id).i(static_cast<int64_t>(i)).i(static_cast<int64_t>(p.kick)).s(to_string(p.team)).i(p.kicker_id);
     ins.s(to_string(p.outcome));
-    if (received) {
-      ins.s(team_text(p.receiver_team))
+    if (p.receiver_id.has_value()) {
+      ins.s(to_string(p.receiver_team))
           .oi(p.receiver_id)
           .d(p.t_receive_s)
           .d(p.receive_pos_m.x())
@@ -787,13 +653,13 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCom
       ins.null().null().null().null().null();
     }
     ins.oi(p.intended_receiver_id);
-    if (!ins.run()) return fail("passes");
+    if (!ins.run()) return store_error(db, "passes");
     if (p.offside) {
       const OffsideDecision& o = *p.offside;
-      if (!Inserter(off)
+      if (!Inserter(*off)
                .i(id)
                .i(static_cast<int64_t>(i))
-               .s(team_text(p.team))
+               .s(to_string(p.team))
                .d(o.line_x_m)
                .d(o.receiver_x_m)
                .d(o.ball_x_m)
@@ -801,19 +667,23 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCom
                .d(o.receiver_pos_m.y())
                .i(o.offside)
                .run()) {
-        return fail("offside");
+        return store_error(db, "offside");
       }
     }
   }
-  st = prep("INSERT INTO shots VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-  if (!st) return fail("shots");
-  for (size_t i = 0; i < r.shots.size(); ++i) {
-    const Shot& s = r.shots[i];
-    if (!Inserter(st)
+  return Ok{};
+}
+
+Status store_shots(Connection& db, int64_t id, const std::vector<Shot>& shots) {
+  auto st = db.prepare("INSERT INTO shots VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return store_error(db, "shots");
+  for (size_t i = 0; i < shots.size(); ++i) {
+    const Shot& s = shots[i];
+    if (!Inserter(*st)
              .i(id)
              .i(static_cast<int64_t>(i))
              .i(static_cast<int64_t>(s.kick))
-             .s(team_text(s.team))
+             .s(to_string(s.team))
              .oi(s.robot_id)
              .d(s.t_s)
              .d(s.pos_m.x())
@@ -825,29 +695,40 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCom
              .i(s.zone.near)
              .s(zone_name(s.zone))
              .run()) {
-      return fail("shots");
+      return store_error(db, "shots");
     }
   }
-  st = prep("INSERT INTO goals VALUES (?,?,?,?,?,?,?,?)");
-  if (!st) return fail("goals");
-  for (size_t i = 0; i < r.goals.size(); ++i) {
-    const Goal& g = r.goals[i];
-    Inserter ins(st);
-    ins.i(id).i(static_cast<int64_t>(i)).d(g.t_s).s(team_text(g.team)).oi(g.kick);
-    if (g.kick_pos_m) {
-      ins.d(g.kick_pos_m->x()).d(g.kick_pos_m->y());
-    } else {
-      ins.null().null();
+  return Ok{};
+}
+
+Status store_goals(Connection& db, int64_t id, const std::vector<Goal>& goals) {
+  auto st = db.prepare("INSERT INTO goals VALUES (?,?,?,?,?,?,?,?)");
+  if (!st) return store_error(db, "goals");
+  for (size_t i = 0; i < goals.size(); ++i) {
+    const Goal& g = goals[i];
+    if (!Inserter(*st)
+             .i(id)
+             .i(static_cast<int64_t>(i))
+             .d(g.t_s)
+             .s(to_string(g.team))
+             .oi(g.kick)
+             .pos(g.kick_pos_m)
+             .i(g.revoked)
+             .run()) {
+      return store_error(db, "goals");
     }
-    if (!ins.i(g.revoked).run()) return fail("goals");
   }
-  st = prep("INSERT INTO attack_starts VALUES (?,?,?,?,?,?,?,?,?,?,?)");
-  if (!st) return fail("attack_starts");
-  for (const auto& a : r.attack_starts) {
-    if (!Inserter(st)
+  return Ok{};
+}
+
+Status store_attack_starts(Connection& db, int64_t id, const std::vector<AttackStart>& attack_starts) {
+  auto st = db.prepare("INSERT INTO attack_starts VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return store_error(db, "attack_starts");
+  for (const auto& a : attack_starts) {
+    if (!Inserter(*st)
              .i(id)
              .i(static_cast<int64_t>(a.possession))
-             .s(team_text(a.team))
+             .s(to_string(a.team))
              .d(a.t_s)
              .d(a.pos_m.x())
              .d(a.pos_m.y())
@@ -857,98 +738,132 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCom
              .i(a.zone.near)
              .s(zone_name(a.zone))
              .run()) {
-      return fail("attack_starts");
+      return store_error(db, "attack_starts");
     }
   }
-  st = prep(kInsertOffside);
-  if (!st || !insert_offside(st, id, r.offside_samples)) return fail("offside_samples");
-  st = prep("INSERT INTO referee_commands VALUES (?,?,?,?,?,?,?,?,?)");
-  if (!st) return fail("referee_commands");
-  for (const auto& c : r.commands) {
-    Inserter ins(st);
-    ins.i(id).d(c.t_s).s(to_string(c.command)).s(team_text(c.team)).s(to_string(c.stage));
-    if (c.ball_pos_m) {
-      ins.d(c.ball_pos_m->x()).d(c.ball_pos_m->y());
-    } else {
-      ins.null().null();
+  return Ok{};
+}
+
+Status store_offside_samples(Connection& db, int64_t id, std::span<const OffsideSample> samples) {
+  auto st = db.prepare(kInsertOffside);
+  if (!st || !insert_offside(*st, id, samples)) return store_error(db, "offside_samples");
+  return Ok{};
+}
+
+Status store_referee_commands(Connection& db, int64_t id, const std::vector<RefereeCommandEvent>& commands) {
+  auto st = db.prepare("INSERT INTO referee_commands VALUES (?,?,?,?,?,?,?,?,?)");
+  if (!st) return store_error(db, "referee_commands");
+  for (const auto& c : commands) {
+    if (!Inserter(*st)
+             .i(id)
+             .d(c.t_s)
+             .s(to_string(c.command))
+             .s(to_string(c.team))
+             .s(to_string(c.stage))
+             .pos(c.ball_pos_m)
+             .pos(c.designated_pos_m)
+             .run()) {
+      return store_error(db, "referee_commands");
     }
-    if (c.designated_pos_m) {
-      ins.d(c.designated_pos_m->x()).d(c.designated_pos_m->y());
-    } else {
-      ins.null().null();
-    }
-    if (!ins.run()) return fail("referee_commands");
   }
-  st = prep("INSERT INTO game_events VALUES (?,?,?,?,?,?,?,?,?,?,?)");
-  if (!st) return fail("game_events");
-  for (const auto& g : r.game_events) {
+  return Ok{};
+}
+
+Status store_game_events(Connection& db, int64_t id, const std::vector<GameEventRecord>& game_events) {
+  auto st = db.prepare("INSERT INTO game_events VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return store_error(db, "game_events");
+  for (const auto& g : game_events) {
     const GameEvent& e = g.event;
-    Inserter ins(st);
-    ins.i(id).d(g.t_s).s(to_string(e.type)).s(team_text(e.by_team)).oi(e.by_bot);
-    if (e.location_m) {
-      ins.d(e.location_m->x()).d(e.location_m->y());
-    } else {
-      ins.null().null();
-    }
-    if (e.kick_location_m) {
-      ins.d(e.kick_location_m->x()).d(e.kick_location_m->y());
-    } else {
-      ins.null().null();
-    }
-    ins.od(e.speed_mps);
+    Inserter ins(*st);
+    ins.i(id).d(g.t_s).s(to_string(e.type)).s(to_string(e.by_team)).oi(e.by_bot);
+    ins.pos(e.location_m).pos(e.kick_location_m).od(e.speed_mps);
     if (e.message) {
       ins.s(*e.message);
     } else {
       ins.null();
     }
-    if (!ins.run()) return fail("game_events");
+    if (!ins.run()) return store_error(db, "game_events");
   }
-  if (pending_sha256_) {
-    sqlite3_stmt* del = prep("DELETE FROM matches WHERE sha256 = ? AND id != ?");
-    if (!del || !Inserter(del).s(*pending_sha256_).i(id).run()) return fail("replace");
-    sqlite3_stmt* upd = prep("UPDATE matches SET sha256 = ? WHERE id = ?");
-    if (!upd || !Inserter(upd).s(*pending_sha256_).i(id).run()) return fail("matches");
+  return Ok{};
+}
+
+/// Tracked samples of a result that holds them (instead of streaming them through add_tracked).
+Status store_tracked(Connection& db, int64_t id, std::span<const TrackedSample> tracked) {
+  auto single = db.prepare(kInsertTracked);
+  auto multi = db.prepare(insert_tracked_sql(kTrackedRowsPerInsert));
+  if (!single || !multi || !insert_tracked(*single, *multi, id, tracked)) return store_error(db, "tracked_samples");
+  return Ok{};
+}
+
+}  // namespace
+
+Status MatchWriter::store_pending_sha256() {
+  Connection& db = db_->db_;
+  auto del = db.prepare("DELETE FROM matches WHERE sha256 = ? AND id != ?");
+  if (!del || !Inserter(*del).s(*pending_sha256_).i(id_).run()) return store_error(db, "replace");
+  auto upd = db.prepare("UPDATE matches SET sha256 = ? WHERE id = ?");
+  if (!upd || !Inserter(*upd).s(*pending_sha256_).i(id_).run()) return store_error(db, "matches");
+  return Ok{};
+}
+
+Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCommit& before_commit) {
+  const int64_t id = id_;
+  // The streamed samples first: their thread ends here, before this thread uses the connection again (it is
+  // opened without SQLite's mutexes, so two threads must never use it at once).
+  if (tracked_) {
+    Status streamed = tracked_->finish();
+    tracked_.reset();
+    if (!streamed) return streamed.error();
   }
-  if (!r.tracked.empty()) {
-    sqlite3_stmt* single = prep(kInsertTracked);
-    const std::string multi_sql = insert_tracked_sql(kTrackedRowsPerInsert);
-    sqlite3_stmt* multi = prep(multi_sql.c_str());
-    if (!single || !multi || !insert_tracked(single, multi, id, r.tracked)) return fail("tracked_samples");
+  Connection& db = db_->db_;
+  // One table after the other, in this order; the first failure ends the match.
+  const std::function<Status()> tables[] = {
+      [&] { return store_match_row(db, id, r.info); },
+      [&] { return store_kicks(db, id, r.kicks); },
+      [&] { return store_touches(db, id, r.touches); },
+      [&] { return store_possessions(db, id, r.possessions); },
+      [&] { return store_passes(db, id, r.passes); },
+      [&] { return store_shots(db, id, r.shots); },
+      [&] { return store_goals(db, id, r.goals); },
+      [&] { return store_attack_starts(db, id, r.attack_starts); },
+      [&] { return store_offside_samples(db, id, r.offside_samples); },
+      [&] { return store_referee_commands(db, id, r.commands); },
+      [&] { return store_game_events(db, id, r.game_events); },
+      [&]() -> Status { return pending_sha256_ ? store_pending_sha256() : Status(Ok{}); },
+      [&]() -> Status { return r.tracked.empty() ? Status(Ok{}) : store_tracked(db, id, r.tracked); },
+  };
+  for (const auto& table : tables) {
+    if (Status st = table(); !st) return st.error();
   }
-  owned.clear();
   if (before_commit) {
     if (Status hook = before_commit(id); !hook) return hook.error();
   }
-  if (sqlite3_exec(db_->handle(), "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) return fail("commit");
+  if (Status st = transaction_.commit("cannot store the match (commit)"); !st) return st.error();
   return id;
 }
 
 Result<std::vector<MatchRow>> MatchDatabase::matches() {
   auto st = prepare(
-      "SELECT id, file_name, sha256, division, yellow_team, blue_team, yellow_score, blue_score, duration_s, "
-      "kickscope_version FROM matches ORDER BY id");
+      "SELECT id, file_name, sha256, division, yellow_team, blue_team, yellow_score, blue_score, t_start_s, "
+      "duration_s, kickscope_version FROM matches ORDER BY id");
   if (!st) return st.error();
   std::vector<MatchRow> rows;
-  auto text = [&](int col) {
-    const unsigned char* t = sqlite3_column_text(st->get(), col);
-    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
-  };
-  int rc = 0;
-  while ((rc = sqlite3_step(st->get())) == SQLITE_ROW) {
+  while (st->next()) {
     MatchRow r;
-    r.id = sqlite3_column_int64(st->get(), 0);
-    r.file_name = text(1);
-    r.sha256 = text(2);
-    r.division = text(3);
-    r.yellow_team = text(4);
-    r.blue_team = text(5);
-    r.yellow_score = sqlite3_column_int64(st->get(), 6);
-    r.blue_score = sqlite3_column_int64(st->get(), 7);
-    r.duration_s = sqlite3_column_double(st->get(), 8);
-    r.kickscope_version = text(9);
+    r.id = st->integer(0);
+    r.file_name = st->text(1);
+    r.sha256 = st->text(2);
+    r.division = st->text(3);
+    r.yellow_team = st->text(4);
+    r.blue_team = st->text(5);
+    r.yellow_score = st->integer(6);
+    r.blue_score = st->integer(7);
+    r.t_start_s = st->real(8);
+    r.duration_s = st->real(9);
+    r.kickscope_version = st->text(10);
     rows.push_back(std::move(r));
   }
-  if (rc != SQLITE_DONE) return sqlite_error("sqlite");
+  if (!st->status()) return db_.error("sqlite");
   return rows;
 }
 

@@ -1,8 +1,6 @@
 // Storing and printing referee statistics (see referee_stats_db.h).
 #include "kickscope/analyzer/referee_stats_db.h"
 
-#include <sqlite3.h>
-
 #include <cstdio>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -11,29 +9,6 @@
 namespace kickscope::analysis {
 
 namespace {
-
-constexpr const char* kRefereeSchema = R"sql(
-CREATE TABLE IF NOT EXISTS referee_match (
-  match_id INTEGER PRIMARY KEY, packets INTEGER, repeated_packets INTEGER, start_t_s REAL, duration_s REAL,
-  playing_time_s REAL, starts_mid_match INTEGER, extra_time INTEGER, shootout INTEGER, stages TEXT);
-CREATE TABLE IF NOT EXISTS referee_phases (
-  match_id INTEGER, idx INTEGER, stage TEXT, command TEXT, for_team TEXT, start_t_s REAL, duration_s REAL,
-  robot_substitution INTEGER, events TEXT, PRIMARY KEY (match_id, idx));
-CREATE TABLE IF NOT EXISTS referee_team_stats (
-  match_id INTEGER, team TEXT, name TEXT, goals INTEGER, goals_in_log INTEGER, goals_revoked INTEGER,
-  conceded_goals INTEGER, fouls INTEGER, foul_counter INTEGER, yellow_cards INTEGER, red_cards INTEGER,
-  max_active_yellow_cards INTEGER, timeouts_taken INTEGER, timeouts_left INTEGER, timeout_time_s REAL,
-  penalty_shots INTEGER, penalty_goals INTEGER, ball_placements INTEGER, ball_placements_failed INTEGER,
-  ball_placement_time_s REAL, PRIMARY KEY (match_id, team));
-CREATE TABLE IF NOT EXISTS referee_fouls (
-  match_id INTEGER, team TEXT, category TEXT, event_type TEXT, count INTEGER);
-CREATE INDEX IF NOT EXISTS referee_fouls_match ON referee_fouls (match_id);
-CREATE TABLE IF NOT EXISTS referee_time (
-  match_id INTEGER, command_group TEXT, playing_s REAL, total_s REAL, PRIMARY KEY (match_id, command_group));
-)sql";
-
-constexpr const char* kTables[] = {"referee_match", "referee_phases", "referee_team_stats", "referee_fouls",
-                                   "referee_time"};
 
 // Binds and steps one prepared statement per row.
 class RefereeInserter {
@@ -46,28 +21,25 @@ class RefereeInserter {
       error_ = st.error();
   }
   RefereeInserter& i(int64_t v) {
-    sqlite3_bind_int64(stmt_.get(), ++n_, v);
+    stmt_.bind_int(++n_, v);
     return *this;
   }
   RefereeInserter& d(double v) {
-    sqlite3_bind_double(stmt_.get(), ++n_, v);
+    stmt_.bind_real(++n_, v);
     return *this;
   }
   RefereeInserter& s(const std::string& v) {
-    sqlite3_bind_text(stmt_.get(), ++n_, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    stmt_.bind_text(++n_, v);
     return *this;
   }
   RefereeInserter& null() {
-    sqlite3_bind_null(stmt_.get(), ++n_);
+    stmt_.bind_null(++n_);
     return *this;
   }
   Status step() {
     if (error_) return *error_;
-    const int rc = sqlite3_step(stmt_.get());
-    sqlite3_reset(stmt_.get());
-    sqlite3_clear_bindings(stmt_.get());
     n_ = 0;
-    if (rc != SQLITE_DONE) return Error{std::string("referee statistics: ") + sqlite3_errmsg(db_.handle())};
+    if (!stmt_.run()) return Error{std::string("referee statistics: ") + db_.connection().sqlite_message()};
     return Ok{};
   }
 
@@ -83,7 +55,7 @@ std::string team_name(TeamColor c) {
 }
 
 Status store_all(MatchDatabase& db, int64_t id, const RefereeStats& s) {
-  for (const char* t : kTables) {
+  for (const char* t : referee_table_names()) {
     if (auto st = db.exec(std::string("DELETE FROM ") + t + " WHERE match_id = " + std::to_string(id)); !st) return st;
   }
   std::string stages;
@@ -140,21 +112,15 @@ template <class F>
 Status for_each_row(MatchDatabase& db, const std::string& sql, F row) {
   auto st = db.prepare(sql);
   if (!st) return st.error();
-  int rc = 0;
-  while ((rc = sqlite3_step(st->get())) == SQLITE_ROW) row(st->get());
-  if (rc != SQLITE_DONE) return Error{std::string("referee statistics: ") + sqlite3_errmsg(db.handle())};
+  while (st->next()) row(*st);
+  if (!st->status()) return Error{std::string("referee statistics: ") + st->message()};
   return Ok{};
-}
-
-std::string col_text(sqlite3_stmt* s, int i) {
-  const auto* t = sqlite3_column_text(s, i);
-  return t != nullptr ? reinterpret_cast<const char*>(t) : "";
 }
 
 }  // namespace
 
 Status ensure_referee_stats_tables(MatchDatabase& db) {
-  return db.exec(kRefereeSchema);
+  return db.exec(std::string(referee_tables_sql()));
 }
 
 namespace {
@@ -167,14 +133,14 @@ Result<bool> referee_tables_present(MatchDatabase& db) {
       "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN ('referee_match', 'referee_phases', "
       "'referee_team_stats', 'referee_fouls', 'referee_time')");
   if (!n) return n.error();
-  if (*n == static_cast<int64_t>(std::size(kTables))) return true;
+  if (*n == static_cast<int64_t>(referee_table_names().size())) return true;
   return ensure_referee_stats_tables(db).ok();
 }
 
 }  // namespace
 
 Status prune_referee_stats(MatchDatabase& db) {
-  for (const char* t : kTables) {
+  for (const char* t : referee_table_names()) {
     if (auto st = db.exec(std::string("DELETE FROM ") + t + " WHERE match_id NOT IN (SELECT id FROM matches)"); !st) {
       return st;
     }
@@ -184,13 +150,10 @@ Status prune_referee_stats(MatchDatabase& db) {
 
 Status store_referee_stats(MatchDatabase& db, int64_t match_id, const RefereeStats& stats) {
   if (auto st = ensure_referee_stats_tables(db); !st) return st;
-  if (auto st = db.exec("SAVEPOINT referee_stats"); !st) return st;
-  if (auto st = store_all(db, match_id, stats); !st) {
-    (void)db.exec("ROLLBACK TO referee_stats");
-    (void)db.exec("RELEASE referee_stats");
-    return st;
-  }
-  return db.exec("RELEASE referee_stats");
+  auto savepoint = Savepoint::begin(db.connection(), "referee_stats");
+  if (!savepoint) return savepoint.error();
+  if (auto st = store_all(db, match_id, stats); !st) return st;  // the savepoint rolls back
+  return savepoint->release();
 }
 
 Result<std::string> format_referee_stats(MatchDatabase& db, int64_t id) {
@@ -207,16 +170,15 @@ Result<std::string> format_referee_stats(MatchDatabase& db, int64_t id) {
       "SELECT duration_s, playing_time_s, starts_mid_match, extra_time, shootout, stages, "
       "packets FROM referee_match" +
           where,
-      [&](sqlite3_stmt* s) {
+      [&](const Statement& s) {
         have = true;
         std::snprintf(buf, sizeof buf,
                       "Referee: %.0f s of log, %.0f s in playing stages, %lld packets%s%s%s\n"
                       "  stages: %s\n",
-                      sqlite3_column_double(s, 0), sqlite3_column_double(s, 1),
-                      static_cast<long long>(sqlite3_column_int64(s, 6)),
-                      sqlite3_column_int(s, 2) ? ", starts mid-match" : "",
-                      sqlite3_column_int(s, 3) ? ", extra time" : "",
-                      sqlite3_column_int(s, 4) ? ", penalty shoot-out" : "", col_text(s, 5).c_str());
+                      s.real(0), s.real(1), static_cast<long long>(s.integer(6)),
+                      static_cast<int>(s.integer(2)) ? ", starts mid-match" : "",
+                      static_cast<int>(s.integer(3)) ? ", extra time" : "",
+                      static_cast<int>(s.integer(4)) ? ", penalty shoot-out" : "", s.text(5).c_str());
         out += buf;
       });
   if (!st) return st.error();
@@ -230,28 +192,28 @@ Result<std::string> format_referee_stats(MatchDatabase& db, int64_t id) {
       "max_active_yellow_cards, timeouts_taken, timeouts_left, timeout_time_s, penalty_goals, "
       "penalty_shots, ball_placements, ball_placement_time_s, goals_revoked FROM referee_team_stats" +
           where + " ORDER BY team DESC",
-      [&](sqlite3_stmt* s) {
-        const std::string name = col_text(s, 0).empty() ? col_text(s, 1) : col_text(s, 0);
+      [&](const Statement& s) {
+        const std::string name = s.text(0).empty() ? s.text(1) : s.text(0);
         char to[32], pen[32], pl[32];
-        std::snprintf(to, sizeof to, "%d/%d", sqlite3_column_int(s, 8),
-                      sqlite3_column_int(s, 8) + sqlite3_column_int(s, 9));
-        std::snprintf(pen, sizeof pen, "%d/%d", sqlite3_column_int(s, 11), sqlite3_column_int(s, 12));
-        std::snprintf(pl, sizeof pl, "%d %.0fs", sqlite3_column_int(s, 13), sqlite3_column_double(s, 14));
+        std::snprintf(to, sizeof to, "%d/%d", static_cast<int>(s.integer(8)),
+                      static_cast<int>(s.integer(8)) + static_cast<int>(s.integer(9)));
+        std::snprintf(pen, sizeof pen, "%d/%d", static_cast<int>(s.integer(11)), static_cast<int>(s.integer(12)));
+        std::snprintf(pl, sizeof pl, "%d %.0fs", static_cast<int>(s.integer(13)), s.real(14));
         std::snprintf(buf, sizeof buf, "  %-22.22s %5d %5d %5d %5d %5d %5d %9s %8.0fs %8s %9s%s\n", name.c_str(),
-                      sqlite3_column_int(s, 2), sqlite3_column_int(s, 3), sqlite3_column_int(s, 4),
-                      sqlite3_column_int(s, 5), sqlite3_column_int(s, 6), sqlite3_column_int(s, 7), to,
-                      sqlite3_column_double(s, 10), pen, pl, sqlite3_column_int(s, 15) > 0 ? "  (revoked goals)" : "");
+                      static_cast<int>(s.integer(2)), static_cast<int>(s.integer(3)), static_cast<int>(s.integer(4)),
+                      static_cast<int>(s.integer(5)), static_cast<int>(s.integer(6)), static_cast<int>(s.integer(7)),
+                      to, s.real(10), pen, pl, static_cast<int>(s.integer(15)) > 0 ? "  (revoked goals)" : "");
         out += buf;
       });
   if (!st) return st.error();
   bool any_foul = false;
   st = query_rows("SELECT team, category, event_type, count FROM referee_fouls" + where +
                       " ORDER BY team DESC, category, event_type",
-                  [&](sqlite3_stmt* s) {
+                  [&](const Statement& s) {
                     if (!any_foul) out += "\nFouls by category\n";
                     any_foul = true;
-                    std::snprintf(buf, sizeof buf, "  %-7s %-28s %-40s %3d\n", col_text(s, 0).c_str(),
-                                  col_text(s, 1).c_str(), col_text(s, 2).c_str(), sqlite3_column_int(s, 3));
+                    std::snprintf(buf, sizeof buf, "  %-7s %-28s %-40s %3d\n", s.text(0).c_str(), s.text(1).c_str(),
+                                  s.text(2).c_str(), static_cast<int>(s.integer(3)));
                     out += buf;
                   });
   if (!st) return st.error();
@@ -259,9 +221,9 @@ Result<std::string> format_referee_stats(MatchDatabase& db, int64_t id) {
   double playing_total = 0;
   std::vector<std::tuple<std::string, double, double>> rows;
   st = query_rows("SELECT command_group, playing_s, total_s FROM referee_time" + where + " ORDER BY rowid",
-                  [&](sqlite3_stmt* s) {
-                    rows.emplace_back(col_text(s, 0), sqlite3_column_double(s, 1), sqlite3_column_double(s, 2));
-                    playing_total += sqlite3_column_double(s, 1);
+                  [&](const Statement& s) {
+                    rows.emplace_back(s.text(0), s.real(1), s.real(2));
+                    playing_total += s.real(1);
                   });
   if (!st) return st.error();
   for (const auto& [group, playing, total] : rows) {
@@ -284,13 +246,13 @@ Result<std::string> referee_stats_json(MatchDatabase& db, int64_t id) {
       "SELECT duration_s, playing_time_s, starts_mid_match, extra_time, shootout, stages "
       "FROM referee_match" +
           where,
-      [&](sqlite3_stmt* s) {
-        j["duration_s"] = sqlite3_column_double(s, 0);
-        j["playing_time_s"] = sqlite3_column_double(s, 1);
-        j["starts_mid_match"] = sqlite3_column_int(s, 2) != 0;
-        j["extra_time"] = sqlite3_column_int(s, 3) != 0;
-        j["shootout"] = sqlite3_column_int(s, 4) != 0;
-        j["stages"] = col_text(s, 5);
+      [&](const Statement& s) {
+        j["duration_s"] = s.real(0);
+        j["playing_time_s"] = s.real(1);
+        j["starts_mid_match"] = static_cast<int>(s.integer(2)) != 0;
+        j["extra_time"] = static_cast<int>(s.integer(3)) != 0;
+        j["shootout"] = static_cast<int>(s.integer(4)) != 0;
+        j["stages"] = s.text(5);
       });
   if (!st) return st.error();
   auto& teams = j["teams"] = nlohmann::ordered_json::object();
@@ -300,49 +262,48 @@ Result<std::string> referee_stats_json(MatchDatabase& db, int64_t id) {
       "timeout_time_s, penalty_shots, penalty_goals, ball_placements, ball_placements_failed, "
       "ball_placement_time_s FROM referee_team_stats" +
           where,
-      [&](sqlite3_stmt* s) {
-        auto& t = teams[col_text(s, 0)];
-        t["name"] = col_text(s, 1);
+      [&](const Statement& s) {
+        auto& t = teams[s.text(0)];
+        t["name"] = s.text(1);
         const char* ints[] = {"goals", "goals_in_log", "goals_revoked", "conceded_goals", "fouls"};
-        for (int k = 0; k < 5; ++k) t[ints[k]] = sqlite3_column_int(s, 2 + k);
-        t["foul_counter"] = sqlite3_column_type(s, 7) == SQLITE_NULL ? nlohmann::ordered_json(nullptr)
-                                                                     : nlohmann::ordered_json(sqlite3_column_int(s, 7));
+        for (int k = 0; k < 5; ++k) t[ints[k]] = static_cast<int>(s.integer(2 + k));
+        t["foul_counter"] =
+            s.is_null(7) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(static_cast<int>(s.integer(7)));
         const char* more[] = {"yellow_cards", "red_cards", "max_active_yellow_cards", "timeouts_taken",
                               "timeouts_left"};
-        for (int k = 0; k < 5; ++k) t[more[k]] = sqlite3_column_int(s, 8 + k);
-        t["timeout_time_s"] = sqlite3_column_double(s, 13);
-        t["penalty_shots"] = sqlite3_column_int(s, 14);
-        t["penalty_goals"] = sqlite3_column_int(s, 15);
-        t["ball_placements"] = sqlite3_column_int(s, 16);
-        t["ball_placements_failed"] = sqlite3_column_int(s, 17);
-        t["ball_placement_time_s"] = sqlite3_column_double(s, 18);
+        for (int k = 0; k < 5; ++k) t[more[k]] = static_cast<int>(s.integer(8 + k));
+        t["timeout_time_s"] = s.real(13);
+        t["penalty_shots"] = static_cast<int>(s.integer(14));
+        t["penalty_goals"] = static_cast<int>(s.integer(15));
+        t["ball_placements"] = static_cast<int>(s.integer(16));
+        t["ball_placements_failed"] = static_cast<int>(s.integer(17));
+        t["ball_placement_time_s"] = s.real(18);
         t["fouls_by_type"] = nlohmann::ordered_json::object();
       });
   if (!st) return st.error();
-  st = query_rows("SELECT team, event_type, count FROM referee_fouls" + where, [&](sqlite3_stmt* s) {
-    teams[col_text(s, 0)]["fouls_by_type"][col_text(s, 1)] = sqlite3_column_int(s, 2);
+  st = query_rows("SELECT team, event_type, count FROM referee_fouls" + where, [&](const Statement& s) {
+    teams[s.text(0)]["fouls_by_type"][s.text(1)] = static_cast<int>(s.integer(2));
   });
   if (!st) return st.error();
   auto& time = j["time_per_command"] = nlohmann::ordered_json::object();
-  st = for_each_row(
-      db, "SELECT command_group, playing_s, total_s FROM referee_time" + where + " ORDER BY rowid",
-      [&](sqlite3_stmt* s) {
-        time[col_text(s, 0)] = {{"playing_s", sqlite3_column_double(s, 1)}, {"total_s", sqlite3_column_double(s, 2)}};
-      });
+  st = for_each_row(db, "SELECT command_group, playing_s, total_s FROM referee_time" + where + " ORDER BY rowid",
+                    [&](const Statement& s) {
+                      time[s.text(0)] = {{"playing_s", s.real(1)}, {"total_s", s.real(2)}};
+                    });
   if (!st) return st.error();
   auto& phases = j["phases"] = nlohmann::ordered_json::array();
   st = query_rows(
       "SELECT stage, command, for_team, start_t_s, duration_s, robot_substitution, events FROM "
       "referee_phases" +
           where + " ORDER BY idx",
-      [&](sqlite3_stmt* s) {
-        phases.push_back({{"stage", col_text(s, 0)},
-                          {"command", col_text(s, 1)},
-                          {"for_team", col_text(s, 2)},
-                          {"start_t_s", sqlite3_column_double(s, 3)},
-                          {"duration_s", sqlite3_column_double(s, 4)},
-                          {"robot_substitution", sqlite3_column_int(s, 5) != 0},
-                          {"events", col_text(s, 6)}});
+      [&](const Statement& s) {
+        phases.push_back({{"stage", s.text(0)},
+                          {"command", s.text(1)},
+                          {"for_team", s.text(2)},
+                          {"start_t_s", s.real(3)},
+                          {"duration_s", s.real(4)},
+                          {"robot_substitution", static_cast<int>(s.integer(5)) != 0},
+                          {"events", s.text(6)}});
       });
   if (!st) return st.error();
   // Team names are the file's bytes: invalid UTF-8 is replaced, not an exception.

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <map>
 
-#include <sqlite3.h>
 #include <nlohmann/json.hpp>
 
 #include "kickscope/analyzer/referee_stats_db.h"
@@ -19,11 +18,6 @@ std::string team_name_sql(const std::string& col) {
          " = 'yellow' THEN (CASE WHEN m.yellow_team = '' THEN 'yellow' ELSE m.yellow_team END) "
          "WHEN " +
          col + " = 'blue' THEN (CASE WHEN m.blue_team = '' THEN 'blue' ELSE m.blue_team END) ELSE " + col + " END";
-}
-
-std::string text_col(sqlite3_stmt* st, int col) {
-  const unsigned char* t = sqlite3_column_text(st, col);
-  return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
 }
 
 }  // namespace
@@ -41,10 +35,8 @@ Result<MatchSummary> summarize(MatchDatabase& db, std::optional<int64_t> match_i
   auto run = [&](const std::string& sql, auto&& on_row) -> Status {
     auto st = db.prepare(sql);
     if (!st) return st.error();
-    int rc = 0;
-    while ((rc = sqlite3_step(st->get())) == SQLITE_ROW) on_row(st->get());
-    if (rc != SQLITE_DONE) return Error{db.path() + ": sqlite: " + sqlite3_errmsg(db.handle())};
-    return Ok{};
+    while (st->next()) on_row(*st);
+    return st->status();
   };
 
   // Goals per team: from the matches' final scores, so that goals without a matched kick count too.
@@ -59,23 +51,22 @@ Result<MatchSummary> summarize(MatchDatabase& db, std::optional<int64_t> match_i
                      " AS t, s.zone, COUNT(*), SUM(s.outcome = 'goal') FROM shots s JOIN matches m ON m.id = "
                      "s.match_id WHERE 1" +
                      where + " GROUP BY t, s.zone ORDER BY t, s.zone",
-                 [&](sqlite3_stmt* st) {
+                 [&](const Statement& st) {
                    ShotZoneRow r;
-                   r.team = text_col(st, 0);
-                   r.zone = text_col(st, 1);
-                   r.shots = sqlite3_column_int64(st, 2);
-                   r.goals = sqlite3_column_int64(st, 3);
+                   r.team = st.text(0);
+                   r.zone = st.text(1);
+                   r.shots = st.integer(2);
+                   r.goals = st.integer(3);
                    r.success_rate = r.shots ? static_cast<double>(r.goals) / static_cast<double>(r.shots) : 0.0;
                    out.shots.push_back(r);
                  });
   if (!s) return s.error();
-  s = run(
-      "SELECT " + team_name_sql("a.team") +
-          " AS t, a.zone, COUNT(*) FROM attack_starts a JOIN matches m ON m.id = a.match_id WHERE 1" + where +
-          " GROUP BY t, a.zone ORDER BY t, a.zone",
-      [&](sqlite3_stmt* st) {
-        out.attack_starts.push_back(AttackZoneRow{text_col(st, 0), text_col(st, 1), sqlite3_column_int64(st, 2), 0});
-      });
+  s = run("SELECT " + team_name_sql("a.team") +
+              " AS t, a.zone, COUNT(*) FROM attack_starts a JOIN matches m ON m.id = a.match_id WHERE 1" + where +
+              " GROUP BY t, a.zone ORDER BY t, a.zone",
+          [&](const Statement& st) {
+            out.attack_starts.push_back(AttackZoneRow{st.text(0), st.text(1), st.integer(2), 0});
+          });
   if (!s) return s.error();
   // Percentages within each team.
   std::map<std::string, int64_t> shot_totals, start_totals;
@@ -90,21 +81,21 @@ Result<MatchSummary> summarize(MatchDatabase& db, std::optional<int64_t> match_i
   s = run("SELECT " + team_name_sql("o.team") +
               " AS t, COUNT(*), SUM(o.offside) FROM offside o JOIN matches m ON m.id = o.match_id WHERE 1" + where +
               " GROUP BY t",
-          [&](sqlite3_stmt* st) {
-            OffsideRow& r = offside[text_col(st, 0)];
-            r.team = text_col(st, 0);
-            r.passes = sqlite3_column_int64(st, 1);
-            r.offside = sqlite3_column_int64(st, 2);
+          [&](const Statement& st) {
+            OffsideRow& r = offside[st.text(0)];
+            r.team = st.text(0);
+            r.passes = st.integer(1);
+            r.offside = st.integer(2);
           });
   if (!s) return s.error();
   // The line a team faces is the one its opponent defends: samples of the other colour.
   s = run("SELECT " + team_name_sql("CASE o.defending_team WHEN 'yellow' THEN 'blue' ELSE 'yellow' END") +
               " AS t, AVG(o.line_x_m) FROM offside_samples o JOIN matches m ON m.id = o.match_id WHERE 1" + where +
               " GROUP BY t",
-          [&](sqlite3_stmt* st) {
-            OffsideRow& r = offside[text_col(st, 0)];
-            r.team = text_col(st, 0);
-            r.average_line_x_m = sqlite3_column_double(st, 1);
+          [&](const Statement& st) {
+            OffsideRow& r = offside[st.text(0)];
+            r.team = st.text(0);
+            r.average_line_x_m = st.real(1);
           });
   if (!s) return s.error();
   for (auto& [team, row] : offside) out.offside.push_back(row);

@@ -14,24 +14,11 @@
 #include <string>
 #include <thread>
 
-#include <sqlite3.h>
-
 #include "kickscope/analyzer/velocity_db.h"
 
 namespace kickscope::pipeline {
 
-namespace {
-
-constexpr const char* kSamplesSchema = R"sql(
-CREATE TABLE IF NOT EXISTS velocity_samples (
-  match_id INTEGER, team TEXT, robot_id INTEGER, t_s REAL,
-  cmd_vx_mps REAL, vision_vx_mps REAL, firmware_vx_mps REAL,
-  cmd_vy_mps REAL, vision_vy_mps REAL, firmware_vy_mps REAL,
-  cmd_omega_radps REAL, vision_omega_radps REAL, firmware_omega_radps REAL);
-CREATE INDEX IF NOT EXISTS velocity_samples_robot ON velocity_samples (match_id, team, robot_id, t_s);
-)sql";
-
-}  // namespace
+namespace {}  // namespace
 
 std::optional<uint64_t> VelocityCollector::SpoolFile::append(std::span<const Row> rows) {
   if (failure_) return std::nullopt;
@@ -285,42 +272,40 @@ Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t mat
   analysis::VelocityReader commands = velocity_series(r.command, command)();
   analysis::VelocityReader estimates;
   if (r.firmware.size() == r.command.size()) estimates = velocity_series(r.firmware, firmware)();
-  if (auto s = db.exec("SAVEPOINT velocity_samples"); !s) return s;
-  const auto fail = [&](std::string msg) -> Status {
-    (void)db.exec("ROLLBACK TO velocity_samples");
-    (void)db.exec("RELEASE velocity_samples");
-    return Error{std::move(msg)};
-  };
+  auto savepoint = analysis::Savepoint::begin(db.connection(), "velocity_samples");
+  if (!savepoint) return savepoint.error();
+  // Returning an error destroys the savepoint, which rolls back to where it began.
+  const auto fail = [](std::string msg) -> Status { return Error{std::move(msg)}; };
   std::optional<double> next_t;
   for (analysis::LocalVelocitySample c, f; commands(c);) {
     const bool has_firmware = estimates && estimates(f);
     if (next_t && c.t_s < *next_t) continue;
     next_t = c.t_s + kSampleDt_s;
     const std::optional<Vec3> seen = vision.at(c.t_s);
-    sqlite3_stmt* q = st->get();
-    sqlite3_bind_int64(q, 1, match_id);
-    sqlite3_bind_text(q, 2, a.team.c_str(), static_cast<int>(a.team.size()), SQLITE_TRANSIENT);
-    sqlite3_bind_int64(q, 3, a.id);
-    sqlite3_bind_double(q, 4, c.t_s);
+    analysis::Statement& q = *st;
+    q.bind_int(1, match_id);
+    q.bind_text(2, a.team);
+    q.bind_int(3, a.id);
+    q.bind_real(4, c.t_s);
     for (int axis = 0; axis < 3; ++axis) {
-      sqlite3_bind_double(q, 5 + 3 * axis, c.vel[axis]);
+      q.bind_real(5 + 3 * axis, c.vel[axis]);
       const std::optional<Vec3> fw = has_firmware ? std::optional(f.vel) : std::nullopt;
       for (const auto& [column, value] : {std::pair{6, &seen}, std::pair{7, &fw}}) {
         if (*value) {
-          sqlite3_bind_double(q, column + 3 * axis, (**value)[axis]);
+          q.bind_real(column + 3 * axis, (**value)[axis]);
         } else {
-          sqlite3_bind_null(q, column + 3 * axis);
+          q.bind_null(column + 3 * axis);
         }
       }
     }
-    const int rc = sqlite3_step(q);
-    sqlite3_reset(q);
-    if (rc != SQLITE_DONE) return fail("velocity samples: " + std::string(sqlite3_errmsg(db.handle())));
+    const analysis::StepResult rc = q.step();
+    q.reset();
+    if (rc != analysis::StepResult::kDone) return fail("velocity samples: " + db.connection().sqlite_message());
   }
   for (const ReadStatus* s : {&poses, &command, &firmware}) {
     if (s->error) return fail(read_error(*s->error));
   }
-  return db.exec("RELEASE velocity_samples");
+  return savepoint->release();
 }
 
 Result<VelocityCollector::Stored> VelocityCollector::store(analysis::MatchDatabase& db, int64_t match_id) {
@@ -333,7 +318,7 @@ Result<VelocityCollector::Stored> VelocityCollector::store(analysis::MatchDataba
       return s.error();
     }
   }
-  if (auto s = db.exec(kSamplesSchema); !s) return s.error();
+  if (auto s = analysis::ensure_velocity_samples_table(db); !s) return s.error();
   if (auto s = db.exec("DELETE FROM velocity_samples WHERE match_id NOT IN (SELECT id FROM matches) OR match_id = " +
                        std::to_string(match_id));
       !s) {

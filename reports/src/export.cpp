@@ -1,12 +1,10 @@
 // Exports one table of the match database as CSV or JSON (see export.h).
 #include "kickscope/reports/export.h"
 
-#include <sqlite3.h>
-
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include "sqlite_db.h"
+#include "match_data.h"
 
 namespace kickscope::reports {
 namespace {
@@ -30,7 +28,7 @@ std::string order_of(const std::vector<std::string>& cols) {
   return order.empty() ? "rowid" : order;
 }
 
-Result<std::string> velocity_table(const detail::Db& db) {
+Result<std::string> velocity_table(const analysis::Connection& db) {
   for (const char* preferred : {"velocity", "velocity_tracking"}) {
     if (db.has_table(preferred)) return std::string(preferred);
   }
@@ -62,7 +60,7 @@ Result<std::string> export_table(const std::string& db_path, std::string_view ta
     for (auto t : kExportTables) names += (names.empty() ? "" : ", ") + std::string(t);
     return Error{"table: unknown '" + std::string(table) + "' (" + names + ")"};
   }
-  auto db = detail::Db::open(db_path);
+  auto db = detail::open_database(db_path);
   if (!db) return db.error();
   std::string name(table);
   if (table == "velocity") {
@@ -76,7 +74,7 @@ Result<std::string> export_table(const std::string& db_path, std::string_view ta
   std::string sql = "SELECT * FROM " + name;
   if (match_id && has_match) sql += " WHERE match_id = " + std::to_string(*match_id);
   sql += " ORDER BY " + order_of(cols);
-  auto q = db->query(sql);
+  auto q = db->prepare(sql);
   if (!q) return q.error();
 
   std::string out;
@@ -86,12 +84,12 @@ Result<std::string> export_table(const std::string& db_path, std::string_view ta
     for (int i = 0; i < n; ++i) out += (i ? "," : "") + csv_field(q->column_name(i));
     out += "\n";
   }
-  while (q->step()) {
+  while (q->next()) {
     if (format == ExportFormat::kCsv) {
       for (int i = 0; i < n; ++i) {
         if (i) out += ",";
         if (q->is_null(i)) continue;
-        if (q->type(i) == SQLITE_FLOAT) {
+        if (q->type(i) == analysis::ColumnType::kReal) {
           out += nlohmann::json(q->real(i)).dump();  // shortest text that reads back to the same double
         } else {
           out += csv_field(q->text(i));
@@ -103,13 +101,13 @@ Result<std::string> export_table(const std::string& db_path, std::string_view ta
       for (int i = 0; i < n; ++i) {
         const std::string key = q->column_name(i);
         switch (q->type(i)) {
-          case SQLITE_NULL:
+          case analysis::ColumnType::kNull:
             row[key] = nullptr;
             break;
-          case SQLITE_INTEGER:
+          case analysis::ColumnType::kInteger:
             row[key] = q->integer(i);
             break;
-          case SQLITE_FLOAT:
+          case analysis::ColumnType::kReal:
             row[key] = q->real(i);
             break;
           default:

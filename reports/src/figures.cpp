@@ -22,10 +22,14 @@ std::string count_text(size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
-cv::Scalar outcome_color(const std::string& outcome) {
-  if (outcome == "goal") return kGoalRed;
-  if (outcome == "saved") return kOrange;
-  if (outcome == "blocked") return kGrey;
+bool is_goal(const std::optional<analysis::ShotOutcome>& outcome) {
+  return outcome == analysis::ShotOutcome::kGoal;
+}
+
+cv::Scalar outcome_color(const std::optional<analysis::ShotOutcome>& outcome) {
+  if (outcome == analysis::ShotOutcome::kGoal) return kGoalRed;
+  if (outcome == analysis::ShotOutcome::kSaved) return kOrange;
+  if (outcome == analysis::ShotOutcome::kBlocked) return kGrey;
   return kWhite;  // missed
 }
 
@@ -51,8 +55,8 @@ double quantile(std::vector<double> v, double q) {
 }
 
 /// A shot marker: team ring (yellow with a dark outline), outcome fill; goals as larger stars.
-void shot_marker(cv::Mat& img, cv::Point c, TeamColor team, const std::string& outcome) {
-  if (outcome == "goal") {
+void shot_marker(cv::Mat& img, cv::Point c, TeamColor team, const std::optional<analysis::ShotOutcome>& outcome) {
+  if (is_goal(outcome)) {
     draw_marker(img, c, Marker::kCircle, 20, team_color(team), team == TeamColor::kBlue ? kWhite : kInk, 2);
     draw_marker(img, c, Marker::kStar, 11, kGoalRed, kWhite, 1);
     return;
@@ -76,19 +80,19 @@ cv::Mat shot_map(const MatchData& m) {
   const FieldView v = make_field_view(m.meta.field);
   cv::Mat img = field_canvas(v, true);
   size_t goals = 0;
-  for (const auto& s : m.shots) goals += s.outcome == "goal";
+  for (const auto& s : m.shots) goals += is_goal(s.outcome);
   draw_title(img, "Shots: " + count_text(m.shots.size(), "shot", "shots") + ", " + count_text(goals, "goal", "goals"),
              match_subtitle(m.meta));
   // Paths first, then markers, goals last so they stay on top.
   for (const auto& s : m.shots) {
     if (s.end_m) {
       cv::line(img, to_cv(v.to_px(s.pos_m)), to_cv(v.to_px(*s.end_m)), outcome_color(s.outcome),
-               s.outcome == "goal" ? 3 : 2, cv::LINE_AA);
+               is_goal(s.outcome) ? 3 : 2, cv::LINE_AA);
     }
   }
   for (int pass = 0; pass < 2; ++pass) {
     for (const auto& s : m.shots) {
-      if ((s.outcome == "goal") != (pass == 1)) continue;
+      if (is_goal(s.outcome) != (pass == 1)) continue;
       shot_marker(img, to_cv(v.to_px(s.pos_m)), s.team, s.outcome);
     }
   }
@@ -96,16 +100,15 @@ cv::Mat shot_map(const MatchData& m) {
     put_text(img, "no shots in this match", to_cv(v.to_px({0.0, 0.6})), 1.0, kWhite, 2, Align::kCenter);
   }
   std::vector<LegendItem> items = {team_item(m.meta, TeamColor::kBlue), team_item(m.meta, TeamColor::kYellow)};
-  for (const char* o : {"goal", "saved", "blocked", "missed"}) {
-    const std::string outcome = o;
+  for (const analysis::ShotOutcome outcome : analysis::kShotOutcomes) {
     items.push_back({[outcome](cv::Mat& im, cv::Point c) {
-                       if (outcome == "goal") {
+                       if (outcome == analysis::ShotOutcome::kGoal) {
                          draw_marker(im, c, Marker::kStar, 11, kGoalRed, kInk, 1);
                        } else {
                          draw_marker(im, c, Marker::kCircle, 8, outcome_color(outcome), kInk, 1);
                        }
                      },
-                     outcome});
+                     std::string(to_string(outcome))});
   }
   items.push_back(
       {[](cv::Mat& im, cv::Point c) { cv::line(im, c - cv::Point(14, 0), c + cv::Point(14, 0), kInk, 2, cv::LINE_AA); },
@@ -118,9 +121,17 @@ cv::Mat shot_map(const MatchData& m) {
 }
 
 cv::Mat zone_chart(const MatchData& m) {
-  std::vector<std::string> zones = {"AT-Near-Left", "AT-Near-Center", "AT-Near-Right", "AT-Left",
-                                    "AT-Center",    "AT-Right",       "MT-Left",       "MT-Center",
-                                    "MT-Right",     "DT-Left",        "DT-Center",     "DT-Right"};
+  // Every zone a shot can have, attacking third first (its near zones before the others), then zones of other
+  // texts found in the database.
+  std::vector<std::string> zones;
+  for (const Third third : {Third::kAttacking, Third::kMiddle, Third::kDefensive}) {
+    for (const bool near : {true, false}) {
+      if (near && third != Third::kAttacking) continue;
+      for (const Lane lane : {Lane::kLeft, Lane::kCenter, Lane::kRight}) {
+        zones.push_back(analysis::zone_name(analysis::Zone{third, lane, near}));
+      }
+    }
+  }
   for (const auto& s : m.shots) {
     if (std::find(zones.begin(), zones.end(), s.zone) == zones.end()) zones.push_back(s.zone);
   }
@@ -135,7 +146,7 @@ cv::Mat zone_chart(const MatchData& m) {
     ++c.shots[s.team];
     ++c.total_shots;
     ++all_shots;
-    if (s.outcome == "goal") {
+    if (is_goal(s.outcome)) {
       ++c.goals[s.team];
       ++c.total_goals;
       ++all_goals;
@@ -206,18 +217,27 @@ cv::Mat zone_chart(const MatchData& m) {
 }
 
 namespace {
-std::string cause_label(const std::string& cause) {
-  if (cause == "won") return "ball won in play";
-  if (cause == "free_kick") return "free kick";
-  if (cause == "kick_off") return "kick-off";
-  if (cause == "force_start") return "force start";
-  return cause;
+std::string cause_label(analysis::StartCause cause) {
+  switch (cause) {
+    case analysis::StartCause::kWon:
+      return "ball won in play";
+    case analysis::StartCause::kFreeKick:
+      return "free kick";
+    case analysis::StartCause::kKickOff:
+      return "kick-off";
+    case analysis::StartCause::kForceStart:
+      return "force start";
+    case analysis::StartCause::kPenalty:
+      break;
+  }
+  return std::string(to_string(cause));
 }
-Marker cause_marker(const std::string& cause) {
-  if (cause == "free_kick") return Marker::kSquare;
-  if (cause == "kick_off") return Marker::kDiamond;
-  if (cause == "penalty") return Marker::kTriangle;
-  if (cause == "force_start") return Marker::kCross;
+/// Unknown causes are drawn as won balls.
+Marker cause_marker(const std::optional<analysis::StartCause>& cause) {
+  if (cause == analysis::StartCause::kFreeKick) return Marker::kSquare;
+  if (cause == analysis::StartCause::kKickOff) return Marker::kDiamond;
+  if (cause == analysis::StartCause::kPenalty) return Marker::kTriangle;
+  if (cause == analysis::StartCause::kForceStart) return Marker::kCross;
   return Marker::kCircle;  // won
 }
 }  // namespace
@@ -238,7 +258,10 @@ cv::Mat attack_start_map(const MatchData& m, TeamColor team) {
   if (n == 0)
     put_text(img, "no attack starts for this team", to_cv(v.to_px({0.0, 0.6})), 1.0, kWhite, 2, Align::kCenter);
   std::vector<LegendItem> items;
-  for (const char* c : {"won", "free_kick", "kick_off", "penalty", "force_start"}) {
+  // The legend's order (not the enum's): the open-play cause first, then restarts from the most frequent.
+  for (const analysis::StartCause c :
+       {analysis::StartCause::kWon, analysis::StartCause::kFreeKick, analysis::StartCause::kKickOff,
+        analysis::StartCause::kPenalty, analysis::StartCause::kForceStart}) {
     const Marker shape = cause_marker(c);
     items.push_back({[shape, team](cv::Mat& im, cv::Point p) { team_marker(im, p, shape, 11, team); }, cause_label(c)});
   }

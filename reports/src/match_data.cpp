@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <set>
@@ -19,7 +20,8 @@ bool has_columns(const std::vector<std::string>& have, std::initializer_list<con
                      [&](const char* w) { return std::find(have.begin(), have.end(), w) != have.end(); });
 }
 
-std::string missing_columns_error(const Db& db, const std::string& table, std::initializer_list<const char*> want) {
+std::string missing_columns_error(const analysis::Connection& db, const std::string& table,
+                                  std::initializer_list<const char*> want) {
   const auto have = db.columns(table);
   std::string missing;
   for (const char* w : want) {
@@ -31,7 +33,7 @@ std::string missing_columns_error(const Db& db, const std::string& table, std::i
 
 /// Runs `sql` over `table` after checking that the table has the `want` columns; calls `row` for each row.
 template <class F>
-Status each_row(const Db& db, const std::string& table, std::initializer_list<const char*> want,
+Status each_row(const analysis::Connection& db, const std::string& table, std::initializer_list<const char*> want,
                 const std::string& tail, F&& row) {
   if (!has_columns(db.columns(table), want)) return Error{missing_columns_error(db, table, want)};
   std::string sql = "SELECT ";
@@ -41,9 +43,9 @@ Status each_row(const Db& db, const std::string& table, std::initializer_list<co
     first = false;
   }
   sql += " FROM " + table + tail;
-  auto q = db.query(sql);
+  auto q = db.prepare(sql);
   if (!q) return q.error();
-  while (q->step()) row(*q);
+  while (q->next()) row(*q);
   return q->status();
 }
 
@@ -96,18 +98,32 @@ std::optional<Vec2> shot_end_from_track(const std::vector<BallSample>& ball, con
 }  // namespace
 
 TeamColor team_from_text(const std::string& s) {
-  if (s == "blue") return TeamColor::kBlue;
-  if (s == "yellow") return TeamColor::kYellow;
-  return TeamColor::kUnknown;
+  return analysis::from_text<TeamColor>(s).value_or(TeamColor::kUnknown);
 }
 
 FieldGeometry field_for_division(const std::string& division) {
-  if (division == "ssl-div-a") return ssl_2024::division_a();
-  if (division == "rcj") return rcj_2024::soccer_field();
+  const auto kind = analysis::from_text<FieldKind>(division);
+  if (kind == FieldKind::kSslDivisionA) return ssl_2024::division_a();
+  if (kind == FieldKind::kRoboCupJunior) return rcj_2024::soccer_field();
   return ssl_2024::division_b();
 }
 
-Result<std::vector<MatchMeta>> load_matches(const Db& db, std::optional<int64_t> only_id) {
+Result<analysis::Connection> open_database(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return Error{path + ": no such database"};
+  // Read-write but query-only where the file allows it: the last connection to a WAL database then removes the
+  // -wal and -shm files when it closes (a read-only one cannot), and nothing here can write.
+  auto db = analysis::Connection::open(path, analysis::OpenMode::kReadWrite);
+  if (!db) db = analysis::Connection::open(path, analysis::OpenMode::kReadOnly);
+  if (!db) return Error{path + ": sqlite: " + db.error().message};
+  db->set_busy_timeout(5000);
+  if (Status st = db->exec("PRAGMA query_only = 1"); !st) return st.error();
+  // A file that is not a database fails on its first read, not at open: read the schema now.
+  if (Status st = db->exec("SELECT count(*) FROM sqlite_master"); !st) return st.error();
+  return db;
+}
+
+Result<std::vector<MatchMeta>> load_matches(const analysis::Connection& db, std::optional<int64_t> only_id) {
   const auto cols = db.columns("matches");
   const std::initializer_list<const char*> want = {"id",          "file_name", "division",
                                                    "yellow_team", "blue_team", "yellow_score",
@@ -116,7 +132,7 @@ Result<std::vector<MatchMeta>> load_matches(const Db& db, std::optional<int64_t>
   // The log's own geometry, when the analyzer stores it (optional columns, metres).
   const bool geometry = has_columns(cols, {"field_length_m", "field_width_m", "goal_width_m"});
   std::vector<MatchMeta> out;
-  auto st = each_row(db, "matches", want, " ORDER BY id", [&](const Query& q) {
+  auto st = each_row(db, "matches", want, " ORDER BY id", [&](const analysis::Statement& q) {
     MatchMeta m;
     m.id = q.integer(0);
     m.file_name = q.text(1);
@@ -133,11 +149,11 @@ Result<std::vector<MatchMeta>> load_matches(const Db& db, std::optional<int64_t>
   if (!st) return st.error();
   if (geometry) {
     for (auto& m : out) {
-      auto q = db.query("SELECT * FROM matches WHERE id = " + std::to_string(m.id));
+      auto q = db.prepare("SELECT * FROM matches WHERE id = " + std::to_string(m.id));
       if (!q) return q.error();
-      if (!q->step()) continue;
+      if (!q->next()) continue;
       auto get = [&](const char* name, double& v) {
-        const int i = q->index(name);
+        const int i = q->column_index(name);
         if (i >= 0 && !q->is_null(i) && q->real(i) > 0.0) {
           v = q->real(i);
           m.field_from_log = true;
@@ -162,7 +178,7 @@ namespace {
 
 /// The first table named velocity* with match_id, robot_id, t_s and at least one cmd_<axis> column that has a
 /// partner <prefix>_<axis> column; the axes are read generically so the velocity analysis may name them freely.
-Status load_velocity(const Db& db, MatchData& m) {
+Status load_velocity(const analysis::Connection& db, MatchData& m) {
   const auto tables = db.tables_with_prefix("velocity");
   for (const auto& table : tables) {
     const auto cols = db.columns(table);
@@ -199,9 +215,9 @@ Status load_velocity(const Db& db, MatchData& m) {
       for (const auto& p : prefixes) sql += ", " + p + "_" + suffix;
     }
     sql += " FROM " + table + match_filter(m.meta.id) + " ORDER BY " + (has_team ? "team, " : "") + "robot_id, t_s";
-    auto q = db.query(sql);
+    auto q = db.prepare(sql);
     if (!q) return q.error();
-    while (q->step()) {
+    while (q->next()) {
       const TeamColor team = team_from_text(q->text(0));
       const int64_t id = q->integer(1);
       if (m.velocity.empty() || m.velocity.back().team != team || m.velocity.back().robot_id != id) {
@@ -249,7 +265,7 @@ Status load_velocity(const Db& db, MatchData& m) {
 
 }  // namespace
 
-Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
+Result<MatchData> load_match(const analysis::Connection& db, const MatchMeta& meta) {
   MatchData m;
   m.meta = meta;
   const std::string where = match_filter(meta.id);
@@ -267,7 +283,7 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
   // Referee statistics are optional (older databases): no table, no phase figure, no note.
   if (db.has_table("referee_phases")) {
     auto ph = each_row(db, "referee_phases", {"stage", "command", "start_t_s", "duration_s", "robot_substitution"},
-                       where + " ORDER BY idx", [&](const Query& q) {
+                       where + " ORDER BY idx", [&](const analysis::Statement& q) {
                          m.phases.push_back({q.text(0), q.text(1), q.real(2), q.real(3), q.integer(4) != 0});
                        });
     if (!ph) return ph.error();
@@ -276,7 +292,7 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
     auto tr = each_row(db, "referee_team_stats",
                        {"team", "goals", "conceded_goals", "fouls", "yellow_cards", "red_cards", "timeouts_taken",
                         "timeout_time_s", "penalty_shots", "penalty_goals", "ball_placements", "ball_placement_time_s"},
-                       where + " ORDER BY team DESC", [&](const Query& q) {
+                       where + " ORDER BY team DESC", [&](const analysis::Statement& q) {
                          RefereeTeamRow r;
                          r.team = team_from_text(q.text(0));
                          r.goals = q.integer(1);
@@ -296,7 +312,7 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
   }
 
   auto st = rows_of("tracked_samples", {"t_s", "x_m", "y_m"}, where + " AND object = 'ball' ORDER BY t_s",
-                    [&](const Query& q) {
+                    [&](const analysis::Statement& q) {
                       m.ball.push_back({q.real(0), Vec2(q.real(1), q.real(2))});
                     });
   if (!st) return st.error();
@@ -304,7 +320,7 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
   std::vector<TouchRow> touches;
   if (db.has_table("touches")) {
     st = each_row(db, "touches", {"t_start_s", "team", "robot_id", "x_m", "y_m"}, where + " ORDER BY t_start_s",
-                  [&](const Query& q) {
+                  [&](const analysis::Statement& q) {
                     touches.push_back({q.real(0), team_from_text(q.text(1)), q.integer(2), Vec2(q.real(3), q.real(4))});
                   });
     if (!st) return st.error();
@@ -313,21 +329,21 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
   const auto shot_cols = db.columns("shots");
   const bool stored_end = has_columns(shot_cols, {"end_x_m", "end_y_m"});
   st = rows_of("shots", {"team", "robot_id", "t_s", "x_m", "y_m", "speed_mps", "outcome", "zone"},
-               where + " ORDER BY shot_idx", [&](const Query& q) {
+               where + " ORDER BY shot_idx", [&](const analysis::Statement& q) {
                  ShotRow s;
                  s.team = team_from_text(q.text(0));
                  if (!q.is_null(1)) s.robot_id = q.integer(1);
                  s.t_s = q.real(2);
                  s.pos_m = Vec2(q.real(3), q.real(4));
                  s.speed_mps = q.real(5);
-                 s.outcome = q.text(6);
+                 s.outcome = analysis::from_text<analysis::ShotOutcome>(q.text(6));
                  s.zone = q.text(7);
                  m.shots.push_back(std::move(s));
                });
   if (!st) return st.error();
   if (stored_end) {
     size_t i = 0;
-    st = each_row(db, "shots", {"end_x_m", "end_y_m"}, where + " ORDER BY shot_idx", [&](const Query& q) {
+    st = each_row(db, "shots", {"end_x_m", "end_y_m"}, where + " ORDER BY shot_idx", [&](const analysis::Statement& q) {
       if (i < m.shots.size() && !q.is_null(0) && !q.is_null(1)) m.shots[i].end_m = Vec2(q.real(0), q.real(1));
       ++i;
     });
@@ -337,32 +353,32 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
     if (!s.end_m) s.end_m = shot_end_from_track(m.ball, touches, meta.field, s);
   }
 
-  st =
-      rows_of("possessions", {"team", "t_start_s", "t_end_s"}, where + " ORDER BY possession_idx", [&](const Query& q) {
-        m.possessions.push_back({team_from_text(q.text(0)), q.real(1), q.real(2)});
-      });
+  st = rows_of("possessions", {"team", "t_start_s", "t_end_s"}, where + " ORDER BY possession_idx",
+               [&](const analysis::Statement& q) {
+                 m.possessions.push_back({team_from_text(q.text(0)), q.real(1), q.real(2)});
+               });
   if (!st) return st.error();
 
   st = rows_of("attack_starts", {"team", "t_s", "x_m", "y_m", "cause", "zone"}, where + " ORDER BY possession_idx",
-               [&](const Query& q) {
-                 m.attack_starts.push_back(
-                     {team_from_text(q.text(0)), q.real(1), Vec2(q.real(2), q.real(3)), q.text(4), q.text(5)});
+               [&](const analysis::Statement& q) {
+                 m.attack_starts.push_back({team_from_text(q.text(0)), q.real(1), Vec2(q.real(2), q.real(3)),
+                                            analysis::from_text<analysis::StartCause>(q.text(4)), q.text(5)});
                });
   if (!st) return st.error();
 
   st = rows_of("offside_samples", {"defending_team", "line_x_m"}, where + " ORDER BY t_s, defending_team",
-               [&](const Query& q) {
+               [&](const analysis::Statement& q) {
                  m.offside_samples.push_back({team_from_text(q.text(0)), q.real(1)});
                });
   if (!st) return st.error();
 
   st = rows_of("offside", {"team", "line_x_m", "receiver_x_m", "offside"}, where + " ORDER BY pass_idx",
-               [&](const Query& q) {
+               [&](const analysis::Statement& q) {
                  m.offside_decisions.push_back({team_from_text(q.text(0)), q.real(1), q.real(2), q.integer(3) != 0});
                });
   if (!st) return st.error();
 
-  st = rows_of("goals", {"team", "t_s", "revoked"}, where + " ORDER BY goal_idx", [&](const Query& q) {
+  st = rows_of("goals", {"team", "t_s", "revoked"}, where + " ORDER BY goal_idx", [&](const analysis::Statement& q) {
     m.goals.push_back({team_from_text(q.text(0)), q.real(1), q.integer(2) != 0});
   });
   if (!st) return st.error();
@@ -374,7 +390,7 @@ Result<MatchData> load_match(const Db& db, const MatchMeta& meta) {
   if (db.has_table("velocity_tracking") && has_columns(db.columns("velocity_tracking"), metric_cols)) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     st = each_row(db, "velocity_tracking", metric_cols, where + " ORDER BY team, robot_id, reference, signal, axis",
-                  [&](const Query& q) {
+                  [&](const analysis::Statement& q) {
                     VelocityMetricRow r;
                     r.team = team_from_text(q.text(0));
                     r.robot_id = q.integer(1);

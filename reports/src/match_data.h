@@ -6,23 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "kickscope/analyzer/schema.h"
+#include "kickscope/analyzer/sqlite.h"
 #include "kickscope/core/field.h"
 #include "kickscope/core/result.h"
 #include "kickscope/core/world.h"
-#include "sqlite_db.h"
 
 namespace kickscope::reports::detail {
 
-struct MatchMeta {
-  int64_t id = 0;
-  std::string file_name;
-  std::string division;
-  std::string yellow_team;
-  std::string blue_team;
-  int64_t yellow_score = 0;
-  int64_t blue_score = 0;
-  double t_start_s = 0.0;  ///< match clock origin; figure times are relative to it
-  double duration_s = 0.0;
+/// A match as the report draws it: its row (t_start_s is the origin of figure times) and its field.
+struct MatchMeta : analysis::MatchRow {
   FieldGeometry field;
   bool field_from_log = false;  ///< geometry read from columns of the matches table
 };
@@ -34,7 +27,7 @@ struct ShotRow {
   Vec2 pos_m = Vec2::Zero();
   std::optional<Vec2> end_m;  ///< where the ball ended (stored column, else from the ball track)
   double speed_mps = 0.0;
-  std::string outcome;  ///< goal, saved, blocked, missed
+  std::optional<analysis::ShotOutcome> outcome;  ///< nullopt for a text this kickscope does not write
   std::string zone;
 };
 
@@ -48,7 +41,7 @@ struct AttackStartRow {
   TeamColor team = TeamColor::kUnknown;
   double t_s = 0.0;
   Vec2 pos_m = Vec2::Zero();
-  std::string cause;
+  std::optional<analysis::StartCause> cause;  ///< nullopt for a text this kickscope does not write
   std::string zone;
 };
 
@@ -138,12 +131,23 @@ struct MatchData {
   std::vector<std::string> notes;  ///< event tables absent from the database (their figures are drawn empty)
 };
 
+/// The text an enum read from the database is stored as ("" for a text this kickscope does not write).
+template <class Enum>
+std::string stored_text(const std::optional<Enum>& value) {
+  return value ? std::string(to_string(*value)) : std::string();
+}
+
+/// The colour of a team column; kUnknown for any other text.
 TeamColor team_from_text(const std::string& s);
 /// Geometry for a division text of the matches table ("ssl-div-a", "ssl-div-b", "rcj"); Division B otherwise.
 FieldGeometry field_for_division(const std::string& division);
 
+/// The match database at `path` opened for reading (query-only): "path: no such database" when the file is
+/// missing; "path: sqlite: ..." when it is not a database.
+Result<analysis::Connection> open_database(const std::string& path);
+
 /// The matches, in id order; only `only_id` when given ("path: no match N" when it is absent).
-Result<std::vector<MatchMeta>> load_matches(const Db& db, std::optional<int64_t> only_id);
-Result<MatchData> load_match(const Db& db, const MatchMeta& meta);
+Result<std::vector<MatchMeta>> load_matches(const analysis::Connection& db, std::optional<int64_t> only_id);
+Result<MatchData> load_match(const analysis::Connection& db, const MatchMeta& meta);
 
 }  // namespace kickscope::reports::detail

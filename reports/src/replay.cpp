@@ -92,7 +92,8 @@ std::string team_class(TeamColor t) {
   return std::string(" rp-") + team_label(t);
 }
 
-Status require_columns(const Db& db, const std::string& table, std::initializer_list<const char*> want) {
+Status require_columns(const analysis::Connection& db, const std::string& table,
+                       std::initializer_list<const char*> want) {
   const auto have = db.columns(table);
   std::string missing;
   for (const char* w : want) {
@@ -102,16 +103,16 @@ Status require_columns(const Db& db, const std::string& table, std::initializer_
   return Error{db.path() + ": table " + table + " has no column " + missing};
 }
 
-Result<Samples> load_samples(const Db& db, const MatchMeta& meta) {
+Result<Samples> load_samples(const analysis::Connection& db, const MatchMeta& meta) {
   Samples out;
   if (!db.has_table("tracked_samples")) return out;
   if (Status s = require_columns(db, "tracked_samples", {"match_id", "t_s", "object", "robot_id", "x_m", "y_m"}); !s) {
     return s.error();
   }
-  auto q = db.query("SELECT object, robot_id, t_s, x_m, y_m FROM tracked_samples WHERE match_id = " +
-                    std::to_string(meta.id) + " ORDER BY t_s, object, robot_id");
+  auto q = db.prepare("SELECT object, robot_id, t_s, x_m, y_m FROM tracked_samples WHERE match_id = " +
+                      std::to_string(meta.id) + " ORDER BY t_s, object, robot_id");
   if (!q) return q.error();
-  while (q->step()) {
+  while (q->next()) {
     ObjectKey k;
     k.object = q->text(0);
     k.rank = k.object == "ball" ? 0 : k.object == "yellow" ? 1 : k.object == "blue" ? 2 : 3;
@@ -216,7 +217,7 @@ Json colors_json() {
 /// The replay's data and timeline entries of one match, collected table by table.
 class ReplayBuilder {
  public:
-  ReplayBuilder(const Db& db, const MatchData& m) : db_(db), m_(m) {}
+  ReplayBuilder(const analysis::Connection& db, const MatchData& m) : db_(db), m_(m) {}
 
   Status add_tracks() {
     auto samples = load_samples(db_, m_.meta);
@@ -241,12 +242,12 @@ class ReplayBuilder {
       const double t = p.start_t_s - m_.meta.t_start_s;
       out.push_back({{"t", to_ms(t)},
                      {"end", to_ms(t + p.duration_s)},
-                     {"command", p.command},
+                     {"command", stored_text(p.command)},
                      {"stage", p.stage},
                      {"group", g.label}});
       entries_.push_back({"phase", t, t + p.duration_s, "", css_color(g.color),
-                          clock_text(t) + "-" + clock_text(t + p.duration_s) + " " + p.command + " (" + g.label + ", " +
-                              p.stage + ")"});
+                          clock_text(t) + "-" + clock_text(t + p.duration_s) + " " + stored_text(p.command) + " (" +
+                              g.label + ", " + p.stage + ")"});
     }
     data_["phases"] = std::move(out);
   }
@@ -256,10 +257,10 @@ class ReplayBuilder {
     if (db_.has_table("kicks")) {
       const auto cols = {"match_id", "kick_idx", "t_s", "x_m", "y_m", "team", "robot_id", "speed_mps", "chipped"};
       if (Status s = require_columns(db_, "kicks", cols); !s) return s;
-      auto q = db_.query("SELECT t_s, x_m, y_m, team, robot_id, speed_mps, chipped FROM kicks" + where() +
-                         " ORDER BY kick_idx");
+      auto q = db_.prepare("SELECT t_s, x_m, y_m, team, robot_id, speed_mps, chipped FROM kicks" + where() +
+                           " ORDER BY kick_idx");
       if (!q) return q.error();
-      while (q->step()) {
+      while (q->next()) {
         const double t = q->real(0) - m_.meta.t_start_s;
         const TeamColor team = team_from_text(q->text(3));
         Json k = {
@@ -291,13 +292,13 @@ class ReplayBuilder {
         return s;
       }
       if (Status s = require_columns(db_, "kicks", {"dir_x", "dir_y"}); !s) return s;
-      auto q = db_.query(
+      auto q = db_.prepare(
           "SELECT p.team, p.kicker_id, p.outcome, p.receiver_team, p.receiver_id, p.t_receive_s, p.receive_x_m, "
           "p.receive_y_m, k.t_s, k.x_m, k.y_m, k.dir_x, k.dir_y FROM passes p JOIN kicks k ON k.match_id = "
           "p.match_id AND k.kick_idx = p.kick_idx WHERE p.match_id = " +
           std::to_string(m_.meta.id) + " ORDER BY p.pass_idx");
       if (!q) return q.error();
-      while (q->step()) {
+      while (q->next()) {
         const TeamColor team = team_from_text(q->text(0));
         const double t = q->real(8) - m_.meta.t_start_s;
         const bool received = !q->is_null(5) && !q->is_null(6) && !q->is_null(7);
@@ -338,14 +339,14 @@ class ReplayBuilder {
           !s) {
         return s;
       }
-      auto q = db_.query(
+      auto q = db_.prepare(
           "SELECT o.team, o.line_x_m, o.receiver_x_m, o.ball_x_m, o.receiver_field_x_m, o.receiver_field_y_m, "
           "o.offside, k.t_s, k.x_m, p.t_receive_s FROM offside o JOIN passes p ON p.match_id = o.match_id AND "
           "p.pass_idx = o.pass_idx JOIN kicks k ON k.match_id = p.match_id AND k.kick_idx = p.kick_idx WHERE "
           "o.match_id = " +
           std::to_string(m_.meta.id) + " ORDER BY o.pass_idx");
       if (!q) return q.error();
-      while (q->step()) {
+      while (q->next()) {
         const TeamColor team = team_from_text(q->text(0));
         const double t = q->real(7) - m_.meta.t_start_s;
         const double t_end = q->is_null(9) ? t + kUnreceivedPassShown_s : q->real(9) - m_.meta.t_start_s;
@@ -383,7 +384,7 @@ class ReplayBuilder {
     for (const auto& s : m_.shots) {
       const double t = s.t_s - m_.meta.t_start_s;
       Json j = {{"t", to_ms(t)},           {"team", team_label(s.team)},     {"robot", nullptr},
-                {"x", to_ms(s.pos_m.x())}, {"y", to_ms(s.pos_m.y())},        {"outcome", s.outcome},
+                {"x", to_ms(s.pos_m.x())}, {"y", to_ms(s.pos_m.y())},        {"outcome", stored_text(s.outcome)},
                 {"zone", s.zone},          {"speed_mps", to_ms(s.speed_mps)}};
       if (s.robot_id) j["robot"] = *s.robot_id;
       if (s.end_m) {
@@ -392,10 +393,11 @@ class ReplayBuilder {
       }
       out.push_back(std::move(j));
       entries_.push_back({"shot", t, std::numeric_limits<double>::quiet_NaN(),
-                          team_class(s.team) + " rp-o-" + s.outcome, "",
+                          team_class(s.team) + " rp-o-" + stored_text(s.outcome), "",
                           clock_text(t) + " shot, " + team_text(m_.meta, s.team) +
                               (s.robot_id ? " robot " + std::to_string(*s.robot_id) : std::string()) + ": " +
-                              s.outcome + ", " + s.zone + ", " + format_text("%.1f", s.speed_mps) + " m/s"});
+                              stored_text(s.outcome) + ", " + s.zone + ", " + format_text("%.1f", s.speed_mps) +
+                              " m/s"});
     }
     data_["shots"] = std::move(out);
   }
@@ -420,11 +422,11 @@ class ReplayBuilder {
                      {"team", team_label(a.team)},
                      {"x", to_ms(a.pos_m.x())},
                      {"y", to_ms(a.pos_m.y())},
-                     {"cause", a.cause},
+                     {"cause", stored_text(a.cause)},
                      {"zone", a.zone}});
-      entries_.push_back(
-          {"attack", t, std::numeric_limits<double>::quiet_NaN(), team_class(a.team), "",
-           clock_text(t) + " attack start, " + team_text(m_.meta, a.team) + ": " + a.cause + ", " + a.zone});
+      entries_.push_back({"attack", t, std::numeric_limits<double>::quiet_NaN(), team_class(a.team), "",
+                          clock_text(t) + " attack start, " + team_text(m_.meta, a.team) + ": " + stored_text(a.cause) +
+                              ", " + a.zone});
     }
     data_["attack_starts"] = std::move(out);
   }
@@ -600,14 +602,14 @@ class ReplayBuilder {
         << format_text("%.3f", t) << "\">" << clock_text(t) << "</td><td><span class=\"sw " << team_label(s.team)
         << "\"></span>" << escape_markup(team_name(m_.meta, s.team)) << "</td><td class=\"n\">"
         << (s.robot_id ? std::to_string(*s.robot_id) : std::string("-")) << "</td><td>" << escape_markup(s.zone)
-        << "</td><td>" << escape_markup(s.outcome) << "</td><td class=\"n\">" << format_text("%.1f", s.speed_mps)
-        << "</td></tr>\n";
+        << "</td><td>" << escape_markup(stored_text(s.outcome)) << "</td><td class=\"n\">"
+        << format_text("%.1f", s.speed_mps) << "</td></tr>\n";
     }
     h << "</table></details>\n";
     return h.str();
   }
 
-  const Db& db_;
+  const analysis::Connection& db_;
   const MatchData& m_;
   Frames frames_;
   bool has_robots_ = false;
@@ -617,7 +619,7 @@ class ReplayBuilder {
 
 }  // namespace
 
-Result<std::string> replay_html(const Db& db, const MatchData& m) {
+Result<std::string> replay_html(const analysis::Connection& db, const MatchData& m) {
   ReplayBuilder b(db, m);
   if (Status s = b.add_tracks(); !s) return s.error();
   b.add_phases();

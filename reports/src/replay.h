@@ -5,9 +5,9 @@
 
 #include <string>
 
+#include "kickscope/analyzer/sqlite.h"
 #include "kickscope/core/result.h"
 #include "match_data.h"
-#include "sqlite_db.h"
 
 namespace kickscope::reports::detail {
 
@@ -22,6 +22,6 @@ inline constexpr double kReplayMaxHz = 10.0;
 /// of the events in m, field frame; no position is made up across a time without samples (a gap, shown on the
 /// scrubber). Reads tracked_samples, kicks, passes and offside from `db` (an absent table leaves its part empty)
 /// and the rest from `m`. Same rows, same bytes. Errors: "path: table T has no column C", "path: sqlite: ...".
-Result<std::string> replay_html(const Db& db, const MatchData& m);
+Result<std::string> replay_html(const analysis::Connection& db, const MatchData& m);
 
 }  // namespace kickscope::reports::detail

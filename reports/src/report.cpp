@@ -20,7 +20,6 @@
 #include "match_data.h"
 #include "replay.h"
 #include "replay_script.h"
-#include "sqlite_db.h"
 
 namespace kickscope::reports {
 namespace {
@@ -157,7 +156,7 @@ std::string tables_html(const MatchData& m) {
       if (s.team != t) continue;
       auto& z = zones[s.zone];
       ++z.first;
-      z.second += s.outcome == "goal";
+      z.second += s.outcome == analysis::ShotOutcome::kGoal;
       ++total;
     }
     for (const auto& [zone, c] : zones) {
@@ -274,7 +273,7 @@ window.addEventListener('load', function () {
 }  // namespace
 
 Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn& progress) {
-  auto db = detail::Db::open(options.db_path);
+  auto db = detail::open_database(options.db_path);
   if (!db) return db.error();
   auto matches = detail::load_matches(*db, options.match_id);
   if (!matches) return matches.error();

@@ -3,7 +3,6 @@
 // `path: what is wrong`, exit 3, and the file left as it was; a database of the current schema written before
 // versions were kept (user_version 0) is read as it is and given its version by an import (issue 29).
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <memory>
@@ -25,22 +24,17 @@ using testing::write_bytes;
 
 /// Runs `sql` on the database at `path` (a connection of this test, not kickscope's); false on an error.
 bool sql(const std::string& path, const std::string& statements) {
-  sqlite3* raw = nullptr;
-  const int rc = sqlite3_open(path.c_str(), &raw);
-  const std::unique_ptr<sqlite3, int (*)(sqlite3*)> db(raw, sqlite3_close);
-  return rc == SQLITE_OK && sqlite3_exec(raw, statements.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK;
+  auto db = Connection::open(path, OpenMode::kReadWriteCreate);
+  return db.ok() && db->exec(statements).ok();
 }
 
 /// The first column of the first row of `query` as an integer, or -1 on an error.
 int64_t sql_int(const std::string& path, const std::string& query) {
-  sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
-  const std::unique_ptr<sqlite3, int (*)(sqlite3*)> db(raw, sqlite3_close);
-  sqlite3_stmt* stmt = nullptr;
-  if (rc != SQLITE_OK || sqlite3_prepare_v2(raw, query.c_str(), -1, &stmt, nullptr) != SQLITE_OK) return -1;
-  const int64_t v = sqlite3_step(stmt) == SQLITE_ROW ? sqlite3_column_int64(stmt, 0) : -1;
-  sqlite3_finalize(stmt);
-  return v;
+  auto db = Connection::open(path, OpenMode::kReadOnly);
+  if (!db) return -1;
+  auto stmt = db->prepare(query);
+  if (!stmt) return -1;
+  return stmt->step() == StepResult::kRow ? stmt->integer(0) : -1;
 }
 
 /// A short simulated match and its match database, made once for all tests here.

@@ -1,7 +1,6 @@
 // Match database: round trip, re-import without duplicates, a failed import leaves nothing, summaries, the
 // journal mode.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <sys/inotify.h>
 #include <unistd.h>
@@ -10,8 +9,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <string>
 
 #include "kickscope/analyzer/match_db.h"
+#include "kickscope/analyzer/sqlite.h"
 #include "kickscope/analyzer/summary.h"
 #include "scenario.h"
 #include "support/sql_rows.h"
@@ -239,14 +241,10 @@ TEST_F(db_test, summary_tables) {
 }
 
 /// The first row of `sql` on `db` as text ("" without a row).
-std::string query_text(sqlite3* db, const char* sql) {
+std::string query_text(const Connection& db, const char* sql) {
   const auto rows = kickscope::testing::sql_rows(db, sql);
   return rows.empty() ? std::string() : rows.front();
 }
-
-struct SqliteCloser {
-  void operator()(sqlite3* db) const { sqlite3_close(db); }
-};
 
 /// The matches table of an earlier kickscope (what makes a file a kickscope match database).
 constexpr const char* kEarlierMatchesTable =
@@ -258,34 +256,31 @@ constexpr const char* kEarlierMatchesTable =
 
 /// A database as an earlier kickscope left it: in WAL mode, its matches table (no match yet) and one row in a
 /// table of its own.
-std::unique_ptr<sqlite3, SqliteCloser> open_wal_database(const std::string& path) {
-  sqlite3* raw = nullptr;
-  EXPECT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
-  std::unique_ptr<sqlite3, SqliteCloser> db(raw);
-  EXPECT_EQ(sqlite3_exec(raw,
-                         (std::string("PRAGMA journal_mode=WAL; ") + kEarlierMatchesTable +
-                          "CREATE TABLE IF NOT EXISTS note (x); INSERT INTO note VALUES (1)")
-                             .c_str(),
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  EXPECT_EQ(query_text(raw, "PRAGMA journal_mode"), "wal");
-  return db;
+std::optional<Connection> open_wal_database(const std::string& path) {
+  auto db = Connection::open(path, OpenMode::kReadWriteCreate);
+  EXPECT_TRUE(db.ok()) << db.error().message;
+  if (!db) return std::nullopt;
+  EXPECT_TRUE(db->exec(std::string("PRAGMA journal_mode=WAL; ") + kEarlierMatchesTable +
+                       "CREATE TABLE IF NOT EXISTS note (x); INSERT INTO note VALUES (1)")
+                  .ok());
+  EXPECT_EQ(query_text(*db, "PRAGMA journal_mode"), "wal");
+  return std::move(*db);
 }
 
 TEST_F(db_test, a_new_database_has_a_rollback_journal_and_16_kib_pages) {
   auto db = MatchDatabase::open(db_path());
   ASSERT_TRUE(db.ok()) << db.error().message;
-  EXPECT_EQ(query_text(db->handle(), "PRAGMA journal_mode"), "delete");
-  EXPECT_EQ(query_text(db->handle(), "PRAGMA page_size"), "16384");
-  EXPECT_EQ(query_text(db->handle(), "PRAGMA foreign_keys"), "1");
+  EXPECT_EQ(query_text(db->connection(), "PRAGMA journal_mode"), "delete");
+  EXPECT_EQ(query_text(db->connection(), "PRAGMA page_size"), "16384");
+  EXPECT_EQ(query_text(db->connection(), "PRAGMA foreign_keys"), "1");
 }
 
 TEST_F(db_test, a_database_left_in_wal_mode_gets_a_rollback_journal_and_keeps_its_content) {
   open_wal_database(db_path()).reset();
   auto db = MatchDatabase::open(db_path());
   ASSERT_TRUE(db.ok()) << db.error().message;
-  EXPECT_EQ(query_text(db->handle(), "PRAGMA journal_mode"), "delete");
-  EXPECT_EQ(query_text(db->handle(), "PRAGMA page_size"), "4096") << "an existing file keeps its page size";
+  EXPECT_EQ(query_text(db->connection(), "PRAGMA journal_mode"), "delete");
+  EXPECT_EQ(query_text(db->connection(), "PRAGMA page_size"), "4096") << "an existing file keeps its page size";
   ASSERT_TRUE(db->store(MatchSource{"a.log.gz", "abc123", "0.1.0"}, short_match()).ok());
   EXPECT_EQ(count(*db, "note"), 1);
   EXPECT_EQ(count(*db, "matches"), 1);
@@ -295,23 +290,24 @@ TEST_F(db_test, a_database_left_in_wal_mode_gets_a_rollback_journal_and_keeps_it
 
 TEST_F(db_test, a_wal_database_that_another_connection_reads_stays_wal_and_takes_matches) {
   auto other = open_wal_database(db_path());
-  ASSERT_EQ(sqlite3_exec(other.get(), "BEGIN; SELECT count(*) FROM note", nullptr, nullptr, nullptr), SQLITE_OK);
+  ASSERT_TRUE(other.has_value());
+  ASSERT_TRUE(other->exec("BEGIN; SELECT count(*) FROM note").ok());
   {
     auto db = MatchDatabase::open(db_path());
     ASSERT_TRUE(db.ok()) << db.error().message;
-    EXPECT_EQ(query_text(db->handle(), "PRAGMA journal_mode"), "wal");
+    EXPECT_EQ(query_text(db->connection(), "PRAGMA journal_mode"), "wal");
     ASSERT_TRUE(db->store(MatchSource{"a.log.gz", "abc123", "0.1.0"}, short_match()).ok());
     EXPECT_EQ(count(*db, "matches"), 1);
   }
-  EXPECT_EQ(query_text(other.get(), "SELECT count(*) FROM sqlite_master WHERE name = 'kicks'"), "0")
+  EXPECT_EQ(query_text(*other, "SELECT count(*) FROM sqlite_master WHERE name = 'kicks'"), "0")
       << "the reader keeps the snapshot it began with";
-  EXPECT_EQ(query_text(other.get(), "SELECT count(*) FROM matches"), "0");
-  ASSERT_EQ(sqlite3_exec(other.get(), "COMMIT", nullptr, nullptr, nullptr), SQLITE_OK);
-  EXPECT_EQ(query_text(other.get(), "SELECT count(*) FROM matches"), "1");
+  EXPECT_EQ(query_text(*other, "SELECT count(*) FROM matches"), "0");
+  ASSERT_TRUE(other->exec("COMMIT").ok());
+  EXPECT_EQ(query_text(*other, "SELECT count(*) FROM matches"), "1");
   other.reset();
   auto db = MatchDatabase::open(db_path());
   ASSERT_TRUE(db.ok()) << db.error().message;
-  EXPECT_EQ(query_text(db->handle(), "PRAGMA journal_mode"), "delete") << "converted once nobody else has it open";
+  EXPECT_EQ(query_text(db->connection(), "PRAGMA journal_mode"), "delete") << "converted once nobody else has it open";
   EXPECT_EQ(count(*db, "matches"), 1);
 }
 
@@ -348,15 +344,14 @@ Result<int64_t> store_streamed(MatchDatabase& db, const std::vector<TrackedSampl
 /// there (SQLite removes each right after opening it, so only inotify sees them).
 class TemporaryFileWatch {
  public:
-  explicit TemporaryFileWatch(const fs::path& dir) : saved_(sqlite3_temp_directory), fd_(inotify_init1(IN_NONBLOCK)) {
+  explicit TemporaryFileWatch(const fs::path& dir) : saved_(sqlite_temp_directory()), fd_(inotify_init1(IN_NONBLOCK)) {
     fs::create_directories(dir);
-    sqlite3_temp_directory = sqlite3_mprintf("%s", dir.c_str());
+    set_sqlite_temp_directory(dir.string());
     EXPECT_GE(fd_, 0);
     EXPECT_GE(inotify_add_watch(fd_, dir.c_str(), IN_CREATE), 0);
   }
   ~TemporaryFileWatch() {
-    sqlite3_free(sqlite3_temp_directory);
-    sqlite3_temp_directory = saved_;
+    set_sqlite_temp_directory(saved_);
     ::close(fd_);
   }
   TemporaryFileWatch(const TemporaryFileWatch&) = delete;
@@ -376,7 +371,7 @@ class TemporaryFileWatch {
   }
 
  private:
-  char* saved_;
+  std::string saved_;
   int fd_;
 };
 
@@ -399,21 +394,17 @@ TEST_F(db_test, streaming_a_matchs_samples_writes_no_temporary_file) {
 TEST_F(db_test, a_database_whose_samples_have_an_immediate_foreign_key_takes_matches_as_before) {
   // Databases created before session 7 tie tracked_samples to matches by a foreign key, not by a trigger.
   {
-    sqlite3* raw = nullptr;
-    ASSERT_EQ(sqlite3_open(db_path().c_str(), &raw), SQLITE_OK);
-    const std::unique_ptr<sqlite3, int (*)(sqlite3*)> old(raw, sqlite3_close);
-    ASSERT_EQ(
-        sqlite3_exec(raw,
-                     "CREATE TABLE matches (id INTEGER PRIMARY KEY, file_name TEXT NOT NULL, sha256 TEXT NOT NULL "
-                     "UNIQUE, division TEXT NOT NULL, yellow_team TEXT NOT NULL, blue_team TEXT NOT NULL, "
-                     "yellow_score INTEGER NOT NULL, blue_score INTEGER NOT NULL, t_start_s REAL NOT NULL, "
-                     "duration_s REAL NOT NULL, kickscope_version TEXT NOT NULL, imported_at TEXT NOT NULL "
-                     "DEFAULT (datetime('now')));"
-                     "CREATE TABLE tracked_samples (match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE "
-                     "CASCADE, t_s REAL NOT NULL, object TEXT NOT NULL, robot_id INTEGER, x_m REAL NOT NULL, "
-                     "y_m REAL NOT NULL, vx_mps REAL NOT NULL, vy_mps REAL NOT NULL);",
-                     nullptr, nullptr, nullptr),
-        SQLITE_OK);
+    auto old = Connection::open(db_path(), OpenMode::kReadWriteCreate);
+    ASSERT_TRUE(old.ok()) << old.error().message;
+    ASSERT_TRUE(old->exec("CREATE TABLE matches (id INTEGER PRIMARY KEY, file_name TEXT NOT NULL, sha256 TEXT NOT NULL "
+                          "UNIQUE, division TEXT NOT NULL, yellow_team TEXT NOT NULL, blue_team TEXT NOT NULL, "
+                          "yellow_score INTEGER NOT NULL, blue_score INTEGER NOT NULL, t_start_s REAL NOT NULL, "
+                          "duration_s REAL NOT NULL, kickscope_version TEXT NOT NULL, imported_at TEXT NOT NULL "
+                          "DEFAULT (datetime('now')));"
+                          "CREATE TABLE tracked_samples (match_id INTEGER NOT NULL REFERENCES matches(id) ON DELETE "
+                          "CASCADE, t_s REAL NOT NULL, object TEXT NOT NULL, robot_id INTEGER, x_m REAL NOT NULL, "
+                          "y_m REAL NOT NULL, vx_mps REAL NOT NULL, vy_mps REAL NOT NULL);")
+                    .ok());
   }
   const auto samples = many_samples(50000);
   auto db = MatchDatabase::open(db_path());
@@ -421,7 +412,7 @@ TEST_F(db_test, a_database_whose_samples_have_an_immediate_foreign_key_takes_mat
   auto id = store_streamed(*db, samples);
   ASSERT_TRUE(id.ok()) << id.error().message;
   EXPECT_EQ(count(*db, "tracked_samples"), 50000);
-  EXPECT_EQ(query_text(db->handle(),
+  EXPECT_EQ(query_text(db->connection(),
                        "SELECT object || ' ' || robot_id || ' ' || x_m FROM tracked_samples "
                        "WHERE rowid = 100"),
             "yellow 0 0.099");
@@ -449,18 +440,17 @@ TEST_F(db_test, a_commit_that_a_reader_blocks_fails_with_a_message_saying_what_h
   auto db = MatchDatabase::open(db_path());
   ASSERT_TRUE(db.ok()) << db.error().message;
   ASSERT_TRUE(db->store(MatchSource{"a.log", "aaa", "0.1.0"}, short_match()).ok());
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open_v2(db_path().c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  const std::unique_ptr<sqlite3, int (*)(sqlite3*)> reader(raw, sqlite3_close);
-  ASSERT_EQ(sqlite3_exec(raw, "BEGIN; SELECT count(*) FROM matches", nullptr, nullptr, nullptr), SQLITE_OK);
-  sqlite3_busy_timeout(db->handle(), 50);  // instead of 60 s
+  auto reader = Connection::open(db_path(), OpenMode::kReadOnly);
+  ASSERT_TRUE(reader.ok()) << reader.error().message;
+  ASSERT_TRUE(reader->exec("BEGIN; SELECT count(*) FROM matches").ok());
+  db->connection().set_busy_timeout(50);  // instead of 60 s
   auto id = db->store(MatchSource{"b.log", "bbb", "0.1.0"}, short_match());
   ASSERT_FALSE(id.ok());
   EXPECT_EQ(id.error().message, db_path() +
                                     ": cannot store the match (commit): database is locked (another connection holds "
                                     "it: a read transaction left open, e.g. after BEGIN in a sqlite3 shell, or another "
                                     "import that is committing; kickscope waits up to 60 s)");
-  ASSERT_EQ(sqlite3_exec(raw, "COMMIT", nullptr, nullptr, nullptr), SQLITE_OK);
+  ASSERT_TRUE(reader->exec("COMMIT").ok());
   EXPECT_EQ(count(*db, "matches"), 1) << "the failed match left nothing";
   ASSERT_TRUE(db->store(MatchSource{"b.log", "bbb", "0.1.0"}, short_match()).ok()) << "and the next one goes in";
   EXPECT_EQ(count(*db, "matches"), 2);

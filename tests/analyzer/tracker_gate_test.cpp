@@ -4,12 +4,11 @@
 // when the tracker packets it leaves to the analysis thread would have changed its gate's answer.
 #include <gtest/gtest.h>
 
-#include <sqlite3.h>
-
 #include <filesystem>
 #include <vector>
 
 #include "kickscope/analyzer/match_analyzer.h"
+#include "kickscope/analyzer/sqlite.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
 #include "kickscope/sim/match.h"
@@ -93,19 +92,19 @@ bool simulate(uint64_t seed, const std::string& path) {
 
 /// Kicks and tracked samples (x) of the match `kickscope import` stored in `db`.
 std::pair<std::vector<double>, std::vector<double>> stored_kicks_and_xs(const std::string& db) {
-  sqlite3* h = nullptr;
-  EXPECT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  auto h = analysis::Connection::open(db, analysis::OpenMode::kReadWriteCreate);
+  EXPECT_TRUE(h.ok()) << h.error().message;
+  if (!h) return {};
   auto column = [&](const char* sql) {
     std::vector<double> v;
-    sqlite3_stmt* st = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(h, sql, -1, &st, nullptr), SQLITE_OK) << sql;
-    while (sqlite3_step(st) == SQLITE_ROW) v.push_back(sqlite3_column_double(st, 0));
-    sqlite3_finalize(st);
+    auto st = h->prepare(sql);
+    EXPECT_TRUE(st.ok()) << sql;
+    if (!st) return v;
+    while (st->next()) v.push_back(st->real(0));
     return v;
   };
   auto kicks = column("SELECT t_s FROM kicks ORDER BY kick_idx");
   auto xs = column("SELECT x_m FROM tracked_samples ORDER BY rowid");
-  sqlite3_close(h);
   return {kicks, xs};
 }
 

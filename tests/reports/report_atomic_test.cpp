@@ -1,7 +1,6 @@
 // `kickscope report` into a folder that holds a previous report: a report that fails half-way leaves the previous
 // report's files byte for byte and no temporary file; one that succeeds replaces them (issue 29).
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <filesystem>
 #include <map>
@@ -10,6 +9,7 @@
 #include <vector>
 
 #include "fixture.h"
+#include "kickscope/analyzer/sqlite.h"
 #include "support/run.h"
 #include "support/temp_dir.h"
 
@@ -43,10 +43,9 @@ TEST(report_atomic_test, a_failed_report_leaves_the_previous_one_and_no_temporar
 
   // The match changed (its shots mirrored: another shot map), and a folder where a later figure goes.
   {
-    sqlite3* raw = nullptr;
-    ASSERT_EQ(sqlite3_open(db.c_str(), &raw), SQLITE_OK);
-    const std::unique_ptr<sqlite3, int (*)(sqlite3*)> conn(raw, sqlite3_close);
-    ASSERT_EQ(sqlite3_exec(raw, "UPDATE shots SET x_m = -x_m, y_m = -y_m", nullptr, nullptr, nullptr), SQLITE_OK);
+    auto conn = analysis::Connection::open(db, analysis::OpenMode::kReadWriteCreate);
+    ASSERT_TRUE(conn.ok()) << conn.error().message;
+    ASSERT_TRUE(conn->exec("UPDATE shots SET x_m = -x_m, y_m = -y_m").ok());
   }
   const fs::path blocked = out / "match1_possession.png";
   ASSERT_TRUE(fs::remove(blocked));

@@ -1,7 +1,6 @@
 // Report figures read back as pixels: markers where the shots were, field lines where the geometry says,
 // determinism, the velocity note, and the error texts.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <filesystem>
 #include <fstream>
@@ -9,6 +8,7 @@
 #include <sstream>
 
 #include "fixture.h"
+#include "kickscope/analyzer/sqlite.h"
 #include "kickscope/analyzer/velocity_db.h"
 #include "kickscope/reports/field_view.h"
 #include "kickscope/reports/image_io.h"
@@ -81,10 +81,9 @@ TEST(field_view_test, division_b_at_1600_px) {
 
 TEST_F(report_test, reading_leaves_the_database_file_as_it_was_and_no_wal_files_behind) {
   {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(db_.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "PRAGMA journal_mode=WAL", nullptr, nullptr, nullptr), SQLITE_OK);
-    sqlite3_close(db);
+    auto db = analysis::Connection::open(db_, analysis::OpenMode::kReadWriteCreate);
+    ASSERT_TRUE(db.ok()) << db.error().message;
+    ASSERT_TRUE(db->exec("PRAGMA journal_mode=WAL").ok());
   }
   auto bytes = [&] {
     std::ifstream in(db_, std::ios::binary);

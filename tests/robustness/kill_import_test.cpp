@@ -3,7 +3,6 @@
 // the committed matches; an import's pages reach the file only at its commit).
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +10,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -55,40 +55,28 @@ int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-struct SqliteCloser {
-  void operator()(sqlite3* db) const { sqlite3_close(db); }
-};
-using SqlitePtr = std::unique_ptr<sqlite3, SqliteCloser>;
-
 /// A reader of the database: read-only, or read-write and query-only as `kickscope report` opens it. Only the
 /// latter can roll back the journal that a killed import leaves (a read-only connection refuses such a file with
 /// "attempt to write a readonly database" until a read-write one has opened it).
 enum class Access { kReadOnly, kQueryOnly };
 
-SqlitePtr open_reader(const std::string& path, Access access = Access::kReadOnly) {
-  sqlite3* db = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &db,
-                                 access == Access::kReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE, nullptr);
-  SqlitePtr p(db);
-  if (rc != SQLITE_OK) return nullptr;
-  sqlite3_busy_timeout(db, 2000);
-  if (access == Access::kQueryOnly && sqlite3_exec(db, "PRAGMA query_only = 1", nullptr, nullptr, nullptr) != SQLITE_OK)
-    return nullptr;
-  return p;
+std::optional<analysis::Connection> open_reader(const std::string& path, Access access = Access::kReadOnly) {
+  auto db = analysis::Connection::open(
+      path, access == Access::kReadOnly ? analysis::OpenMode::kReadOnly : analysis::OpenMode::kReadWrite);
+  if (!db) return std::nullopt;
+  db->set_busy_timeout(2000);
+  if (access == Access::kQueryOnly && !db->exec("PRAGMA query_only = 1")) return std::nullopt;
+  return std::move(*db);
 }
 
 /// What the database holds per match file: the match row's analysis columns and the number of rows every table
 /// with a match_id column has for it. Equal fingerprints mean the same complete content.
 using Fingerprint = std::map<std::string, std::map<std::string, std::string>>;
 
-Fingerprint fingerprint(sqlite3* db) {
+Fingerprint fingerprint(analysis::Connection& db) {
   Fingerprint fp;
-  // One read transaction: a consistent snapshot even while an import commits.
-  sqlite3_exec(db, "BEGIN", nullptr, nullptr, nullptr);
-  struct EndRead {
-    sqlite3* db;
-    ~EndRead() { sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr); }
-  } end_read{db};
+  // One read transaction: a consistent snapshot even while an import commits (ended when `read` goes).
+  auto read = analysis::Transaction::begin(db);
   if (sql_rows(db, "SELECT count(*) FROM sqlite_master WHERE name = 'matches'").at(0) == "0")
     return fp;  // no schema yet
   const auto tables = sql_rows(db,
@@ -112,17 +100,17 @@ Fingerprint fingerprint(sqlite3* db) {
 /// Fingerprint of a database that must pass SQLite's integrity check and hold no row without its match.
 Fingerprint checked_fingerprint(const std::string& path) {
   auto db = open_reader(path, Access::kQueryOnly);
-  if (db == nullptr) return {};  // killed before the file was created
-  EXPECT_EQ(sql_rows(db.get(), "PRAGMA integrity_check"), std::vector<std::string>{"ok"}) << path;
-  const auto tables = sql_rows(db.get(),
+  if (!db) return {};  // killed before the file was created
+  EXPECT_EQ(sql_rows(*db, "PRAGMA integrity_check"), std::vector<std::string>{"ok"}) << path;
+  const auto tables = sql_rows(*db,
                                "SELECT m.name FROM sqlite_master m WHERE m.type = 'table' AND EXISTS (SELECT 1 FROM "
                                "pragma_table_info(m.name) WHERE name = 'match_id')");
   for (const auto& t : tables) {
-    EXPECT_EQ(sql_rows(db.get(), "SELECT count(*) FROM " + t + " WHERE match_id NOT IN (SELECT id FROM matches)"),
+    EXPECT_EQ(sql_rows(*db, "SELECT count(*) FROM " + t + " WHERE match_id NOT IN (SELECT id FROM matches)"),
               std::vector<std::string>{"0"})
         << t << " has rows of no match";
   }
-  return fingerprint(db.get());
+  return fingerprint(*db);
 }
 
 /// Two simulated logs (with telemetry, so velocity tracking is stored too) and a complete import of both, made
@@ -213,10 +201,10 @@ TEST_F(KillImportTest, readers_query_while_an_import_runs) {
       break;
     }
     auto reader = open_reader(db);
-    if (reader == nullptr) continue;
+    if (!reader) continue;
     // A reader sees complete matches only, and never waits for the writer's transaction.
     const auto t0 = Clock::now();
-    const Fingerprint seen = fingerprint(reader.get());
+    const Fingerprint seen = fingerprint(*reader);
     const double took_s = std::chrono::duration<double>(Clock::now() - t0).count();
     EXPECT_LT(took_s, 1.0) << "a reader was blocked by the import";
     for (const auto& [file, tables] : seen) EXPECT_EQ(tables, reference_.at(file)) << file;

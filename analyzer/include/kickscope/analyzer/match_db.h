@@ -14,10 +14,9 @@
 #include <vector>
 
 #include "kickscope/analyzer/events.h"
+#include "kickscope/analyzer/schema.h"
+#include "kickscope/analyzer/sqlite.h"
 #include "kickscope/core/result.h"
-
-struct sqlite3;
-struct sqlite3_stmt;
 
 namespace kickscope::analysis {
 
@@ -28,43 +27,8 @@ struct MatchSource {
   std::string kickscope_version;
 };
 
-/// A row of the matches table.
-struct MatchRow {
-  int64_t id = 0;
-  std::string file_name;
-  std::string sha256;
-  std::string division;
-  std::string yellow_team;
-  std::string blue_team;
-  int64_t yellow_score = 0;
-  int64_t blue_score = 0;
-  double duration_s = 0.0;
-  std::string kickscope_version;
-};
-
-/// Move-only owner of a prepared statement.
-class Statement {
- public:
-  Statement() = default;
-  explicit Statement(sqlite3_stmt* stmt) : stmt_(stmt) {}
-  Statement(Statement&& o) noexcept : stmt_(std::exchange(o.stmt_, nullptr)) {}
-  Statement& operator=(Statement&& o) noexcept;
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-  ~Statement();
-  sqlite3_stmt* get() const { return stmt_; }
-
- private:
-  sqlite3_stmt* stmt_ = nullptr;
-};
-
 class MatchDatabase;
 class TrackedSampleWriter;
-
-/// The version of the match database schema this code writes, kept in the file as `PRAGMA user_version`. A
-/// database written before versions were kept has 0 and kickscope's tables; it is read as it is and a writer
-/// sets its version. A higher version is refused (written by a newer kickscope).
-inline constexpr int kSchemaVersion = 1;
 
 /// How a command uses the match database (see MatchDatabase::open).
 enum class DbAccess {
@@ -101,17 +65,18 @@ class MatchWriter {
 
  private:
   friend class MatchDatabase;
-  MatchWriter(MatchDatabase* db, int64_t id, std::unique_ptr<TrackedSampleWriter> tracked);
+  MatchWriter(MatchDatabase* db, Transaction transaction, int64_t id, std::unique_ptr<TrackedSampleWriter> tracked);
   Result<int64_t> finish_events(const MatchResult& result, const BeforeCommit& before_commit);
+  Status store_pending_sha256();
   template <class Sample>
   Status add_streamed(const Sample& sample);
   void rollback();
 
   MatchDatabase* db_ = nullptr;
+  Transaction transaction_;  ///< active until finish() commits or the writer rolls back
   int64_t id_ = 0;
   std::unique_ptr<TrackedSampleWriter> tracked_;
   std::optional<std::string> pending_sha256_;
-  bool open_ = true;
 };
 
 class MatchDatabase {
@@ -130,7 +95,6 @@ class MatchDatabase {
 
   MatchDatabase(MatchDatabase&&) noexcept = default;
   MatchDatabase& operator=(MatchDatabase&&) noexcept = default;
-  ~MatchDatabase();
 
   /// Stores a match in one transaction, replacing any match with the same SHA-256; returns its id.
   Result<int64_t> store(const MatchSource& source, const MatchResult& result);
@@ -145,19 +109,15 @@ class MatchDatabase {
   /// The first column of the first row of a query, as an integer (counts in tests and summaries).
   Result<int64_t> query_int(const std::string& sql);
 
-  const std::string& path() const { return path_; }
-  sqlite3* handle() const { return db_.get(); }
+  const std::string& path() const { return db_.path(); }
+  /// The connection, for queries of other modules (velocity and referee tables, summaries, tests).
+  Connection& connection() { return db_; }
 
  private:
   friend class MatchWriter;
-  struct Closer {
-    void operator()(sqlite3* db) const;
-  };
-  MatchDatabase() = default;
-  Error sqlite_error(const std::string& what) const;
+  explicit MatchDatabase(Connection db) : db_(std::move(db)) {}
 
-  std::string path_;
-  std::unique_ptr<sqlite3, Closer> db_;
+  Connection db_;
 };
 
 /// SHA-256 fed piece by piece (OpenSSL), e.g. with a file's bytes as a reader reads them.

@@ -43,6 +43,8 @@ struct VelocityTables {
 
 /// Creates velocity_tracking and velocity_segments if they do not exist.
 Status ensure_velocity_tables(MatchDatabase& db);
+/// Creates velocity_samples (the time series the report plots, written by the import) if it does not exist.
+Status ensure_velocity_samples_table(MatchDatabase& db);
 
 /// Replaces the results of (match, team, robot, reference, signal) by `report` in one transaction. Segments are
 /// stored only when the reference is "command".
