@@ -188,5 +188,12 @@ template <>
 std::optional<Axis> from_text<Axis>(std::string_view text) {
   return find_text(text, kAxes);
 }
+template <>
+std::optional<Command> from_text<Command>(std::string_view text) {
+  for (int32_t v = 0; is_known(static_cast<Command>(v)); ++v) {
+    if (to_string(static_cast<Command>(v)) == text) return static_cast<Command>(v);
+  }
+  return std::nullopt;
+}
 
 }  // namespace kickscope::analysis

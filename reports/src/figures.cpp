@@ -479,17 +479,37 @@ const PhaseStyle kPhaseStyles[] = {
     {"timeout", cv::Scalar(150, 150, 150)},
 };
 
+/// Index into kPhaseStyles; a goal command and an unknown one are drawn as a stop.
 size_t phase_style(const PhaseRow& p) {
-  const std::string& c = p.command;
-  auto starts = [&](const char* prefix) { return c.rfind(prefix, 0) == 0; };
-  if (c == "NORMAL_START" || c == "FORCE_START") return 0;
-  if (c == "STOP") return 1;
-  if (c == "HALT") return p.robot_substitution ? 3 : 2;
-  if (starts("BALL_PLACEMENT")) return 4;
-  if (starts("DIRECT_FREE") || starts("INDIRECT_FREE")) return 5;
-  if (starts("PREPARE_KICKOFF")) return 6;
-  if (starts("PREPARE_PENALTY")) return 7;
-  if (starts("TIMEOUT")) return 8;
+  if (!p.command) return 1;
+  switch (*p.command) {
+    case Command::kNormalStart:
+    case Command::kForceStart:
+      return 0;
+    case Command::kHalt:
+      return p.robot_substitution ? 3 : 2;
+    case Command::kBallPlacementYellow:
+    case Command::kBallPlacementBlue:
+      return 4;
+    case Command::kDirectFreeYellow:
+    case Command::kDirectFreeBlue:
+    case Command::kIndirectFreeYellow:
+    case Command::kIndirectFreeBlue:
+      return 5;
+    case Command::kPrepareKickoffYellow:
+    case Command::kPrepareKickoffBlue:
+      return 6;
+    case Command::kPreparePenaltyYellow:
+    case Command::kPreparePenaltyBlue:
+      return 7;
+    case Command::kTimeoutYellow:
+    case Command::kTimeoutBlue:
+      return 8;
+    case Command::kStop:
+    case Command::kGoalYellow:
+    case Command::kGoalBlue:
+      break;
+  }
   return 1;
 }
 

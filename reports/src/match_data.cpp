@@ -284,7 +284,8 @@ Result<MatchData> load_match(const analysis::Connection& db, const MatchMeta& me
   if (db.has_table("referee_phases")) {
     auto ph = each_row(db, "referee_phases", {"stage", "command", "start_t_s", "duration_s", "robot_substitution"},
                        where + " ORDER BY idx", [&](const analysis::Statement& q) {
-                         m.phases.push_back({q.text(0), q.text(1), q.real(2), q.real(3), q.integer(4) != 0});
+                         m.phases.push_back({q.text(0), analysis::from_text<Command>(q.text(1)), q.real(2), q.real(3),
+                                             q.integer(4) != 0});
                        });
     if (!ph) return ph.error();
   }

@@ -98,7 +98,7 @@ struct VelocityMetricRow {
 /// One referee game phase (table referee_phases, written by the import's referee statistics).
 struct PhaseRow {
   std::string stage;
-  std::string command;
+  std::optional<Command> command;  ///< nullopt for a text this kickscope does not write
   double start_t_s = 0.0;
   double duration_s = 0.0;
   bool robot_substitution = false;

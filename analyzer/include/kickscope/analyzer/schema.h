@@ -12,6 +12,7 @@
 #include "kickscope/analyzer/events.h"
 #include "kickscope/analyzer/velocity.h"
 #include "kickscope/core/field.h"
+#include "kickscope/core/referee.h"
 #include "kickscope/core/world.h"
 
 namespace kickscope::analysis {
@@ -66,6 +67,8 @@ template <>
 std::optional<ShotOutcome> from_text<ShotOutcome>(std::string_view text);
 template <>
 std::optional<Axis> from_text<Axis>(std::string_view text);
+template <>
+std::optional<Command> from_text<Command>(std::string_view text);
 
 /// Every value of the enums above, in declaration order (legends list them in this order).
 inline constexpr std::array<ShotOutcome, 4> kShotOutcomes = {ShotOutcome::kGoal, ShotOutcome::kSaved,
