@@ -109,6 +109,13 @@ CREATE TABLE IF NOT EXISTS velocity_samples (
 CREATE INDEX IF NOT EXISTS velocity_samples_robot ON velocity_samples (match_id, team, robot_id, t_s);
 )sql";
 
+constexpr const char* kRobotCommands = R"sql(
+CREATE TABLE IF NOT EXISTS robot_commands (
+  match_id INTEGER, t_s REAL, team TEXT, robot_id INTEGER,
+  vx_mps REAL, vy_mps REAL, omega_radps REAL, kick_speed_mps REAL, chip INTEGER, dribbler INTEGER);
+CREATE INDEX IF NOT EXISTS robot_commands_robot ON robot_commands (match_id, team, robot_id, t_s);
+)sql";
+
 constexpr const char* kRefereeTables = R"sql(
 CREATE TABLE IF NOT EXISTS referee_match (
   match_id INTEGER PRIMARY KEY, packets INTEGER, repeated_packets INTEGER, start_t_s REAL, duration_s REAL,
@@ -151,6 +158,9 @@ std::string_view velocity_tables_sql() {
 }
 std::string_view velocity_samples_sql() {
   return kVelocitySamples;
+}
+std::string_view robot_commands_sql() {
+  return kRobotCommands;
 }
 std::string_view referee_tables_sql() {
   return kRefereeTables;

@@ -1,7 +1,6 @@
 // Two `kickscope import` processes into one database at the same moment: both finish, and each match is stored
 // once (the same log imported twice at once is one match), many times over.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <string>
 #include <thread>

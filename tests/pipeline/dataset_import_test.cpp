@@ -2,7 +2,6 @@
 // and reported; and the same windows with the team colours swapped give the same events with the teams swapped
 // (the commanding team is found from the data, not assumed).
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <filesystem>
 #include <fstream>

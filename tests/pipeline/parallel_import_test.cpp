@@ -1,7 +1,6 @@
 // `kickscope import -j N` keeps each finished analysis's samples in a temporary file until its match is stored:
 // the tracked and offside samples it stores are those of a sequential (streaming) import, row for row.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <string>
 #include <vector>

@@ -46,6 +46,8 @@ std::string_view match_tables_sql();
 std::string_view velocity_tables_sql();
 /// DDL of velocity_samples (the commanded, vision and firmware velocities the report plots).
 std::string_view velocity_samples_sql();
+/// DDL of robot_commands (the commands of a CSV dataset's commanding team).
+std::string_view robot_commands_sql();
 /// DDL of the referee statistics tables, named by referee_table_names().
 std::string_view referee_tables_sql();
 std::span<const char* const> referee_table_names();
