@@ -142,7 +142,8 @@ class Connection {
   std::string busy_note_;
 };
 
-/// A transaction from begin() until commit(); destroyed before, it rolls back.
+/// A transaction from begin() until commit(); destroyed before, it rolls back. The connection must outlive it
+/// and stay in place (as for a Savepoint).
 class Transaction {
  public:
   enum class Kind { kDeferred, kImmediate };
