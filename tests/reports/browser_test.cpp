@@ -241,7 +241,7 @@ TEST(browser_test, the_replay_draws_the_tracked_samples_plays_and_seeks) {
   auto db = analysis::MatchDatabase::open(db_path, analysis::DbAccess::kRead);
   ASSERT_TRUE(db.ok()) << db.error().message;
   const auto ball = kickscope::testing::sql_rows(
-      db->handle(), "SELECT x_m, y_m FROM tracked_samples WHERE match_id = 1 AND object = 'ball' AND abs(t_s - " +
+      db->connection(), "SELECT x_m, y_m FROM tracked_samples WHERE match_id = 1 AND object = 'ball' AND abs(t_s - " +
                         std::to_string(fixture::kT0_s + 10.3) + ") < 1e-6");
   ASSERT_EQ(ball.size(), 1u);
   const double bx = std::stod(ball[0].substr(0, ball[0].find('|'))),
@@ -261,7 +261,7 @@ TEST(browser_test, the_replay_draws_the_tracked_samples_plays_and_seeks) {
   EXPECT_NEAR(probe["after_frame_key"].get<double>(), 10.4, 1e-9);
   EXPECT_EQ(probe["in_gap"]["gap"], true);
   EXPECT_TRUE(probe["in_gap"]["ball"].is_null());
-  const auto goal = kickscope::testing::sql_rows(db->handle(), "SELECT t_s FROM goals WHERE match_id = 1 ORDER BY t_s");
+  const auto goal = kickscope::testing::sql_rows(db->connection(), "SELECT t_s FROM goals WHERE match_id = 1 ORDER BY t_s");
   ASSERT_FALSE(goal.empty());
   EXPECT_NEAR(probe["goal_data_t"].get<double>(), std::stod(goal[0]) - fixture::kT0_s, 1e-3);
   EXPECT_NEAR(probe["after_goal_click"].get<double>(), std::stod(goal[0]) - fixture::kT0_s, 1e-3);
@@ -270,7 +270,7 @@ TEST(browser_test, the_replay_draws_the_tracked_samples_plays_and_seeks) {
 
   // Robots of match 2 where tracked_samples has them; blue 0, unseen at 2.5 s, is not drawn then.
   const auto robots = kickscope::testing::sql_rows(
-      db->handle(),
+      db->connection(),
       "SELECT object, robot_id, x_m, y_m FROM tracked_samples WHERE match_id = 2 AND object != 'ball' "
       "AND abs(t_s - " +
           std::to_string(fixture::kT0_s + 5.0) + ") < 1e-6 ORDER BY object DESC, robot_id");
@@ -357,7 +357,7 @@ TEST(browser_test, the_real_dataset_replays_and_seeks_from_its_timeline) {
   auto db = analysis::MatchDatabase::open(db_path, analysis::DbAccess::kRead);
   ASSERT_TRUE(db.ok()) << db.error().message;
   const auto ball = kickscope::testing::sql_rows(
-      db->handle(),
+      db->connection(),
       "SELECT printf('%.6f', s.t_s - m.t_start_s), s.x_m, s.y_m FROM tracked_samples s JOIN matches m ON m.id = "
       "s.match_id WHERE s.match_id = 1 AND s.object = 'ball' ORDER BY s.t_s LIMIT 1 OFFSET 500");
   ASSERT_EQ(ball.size(), 1u);
