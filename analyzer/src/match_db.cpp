@@ -433,8 +433,12 @@ Result<MatchDatabase> MatchDatabase::open(const std::string& path, DbAccess acce
   // were kept) is the same schema and gets it too.
   const std::string set_version = "PRAGMA user_version=" + std::to_string(kSchemaVersion);
   const std::string version_sql = contents->version == kSchemaVersion ? "" : set_version;
-  for (const std::string& sql : {std::string(kCacheSize), std::string("PRAGMA foreign_keys=ON"), std::string("BEGIN"),
-                                 std::string(match_tables_sql()), version_sql, std::string("COMMIT")}) {
+  // BEGIN IMMEDIATE: the write lock is taken first. A deferred BEGIN would read (a shared lock) and then ask for
+  // the write lock while another import, holding it, waits for the shared lock to commit: SQLite then fails one of
+  // them at once with "database is locked" instead of letting it wait (two imports creating one database).
+  for (const std::string& sql :
+       {std::string(kCacheSize), std::string("PRAGMA foreign_keys=ON"), std::string("BEGIN IMMEDIATE"),
+        std::string(match_tables_sql()), version_sql, std::string("COMMIT")}) {
     if (!c.exec(sql)) return c.error("cannot set up");
   }
   return db;
