@@ -265,29 +265,16 @@ Status load_velocity(const analysis::Connection& db, MatchData& m) {
 
 }  // namespace
 
-Result<MatchData> load_match(const analysis::Connection& db, const MatchMeta& meta) {
-  MatchData m;
-  m.meta = meta;
-  const std::string where = match_filter(meta.id);
-  // An event table absent from an older database leaves its figures empty, with a note; a table that is present
-  // but lacks a column the report reads is an error.
-  auto rows_of = [&](const std::string& table, std::initializer_list<const char*> want, const std::string& tail,
-                     auto&& row) -> Status {
-    if (!db.has_table(table)) {
-      m.notes.push_back("the database has no table " + table);
-      return Ok{};
-    }
-    return each_row(db, table, want, tail, row);
-  };
-
-  // Referee statistics are optional (older databases): no table, no phase figure, no note.
+/// The referee phases and per-team statistics, when the database has them (older ones do not: no figure, no
+/// note).
+Status load_referee(const analysis::Connection& db, const std::string& where, MatchData& m) {
   if (db.has_table("referee_phases")) {
     auto ph = each_row(db, "referee_phases", {"stage", "command", "start_t_s", "duration_s", "robot_substitution"},
                        where + " ORDER BY idx", [&](const analysis::Statement& q) {
                          m.phases.push_back({q.text(0), analysis::from_text<Command>(q.text(1)), q.real(2), q.real(3),
                                              q.integer(4) != 0});
                        });
-    if (!ph) return ph.error();
+    if (!ph) return ph;
   }
   if (db.has_table("referee_team_stats")) {
     auto tr = each_row(db, "referee_team_stats",
@@ -309,8 +296,89 @@ Result<MatchData> load_match(const analysis::Connection& db, const MatchMeta& me
                          r.ball_placement_time_s = q.real(11);
                          m.referee_teams.push_back(r);
                        });
-    if (!tr) return tr.error();
+    if (!tr) return tr;
   }
+
+  return Ok{};
+}
+
+/// The velocity figure's series and the per-robot, per-axis metrics.
+Status load_velocity_figures(const analysis::Connection& db, const std::string& where, MatchData& m) {
+  Status st = load_velocity(db, m);
+  if (!st) return st;
+  const std::initializer_list<const char*> metric_cols = {"team",    "robot_id", "reference",     "signal",   "axis",
+                                                          "samples", "rmse",     "max_abs_error", "latency_s"};
+  if (db.has_table("velocity_tracking") && has_columns(db.columns("velocity_tracking"), metric_cols)) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    st = each_row(db, "velocity_tracking", metric_cols, where + " ORDER BY team, robot_id, reference, signal, axis",
+                  [&](const analysis::Statement& q) {
+                    VelocityMetricRow r;
+                    r.team = team_from_text(q.text(0));
+                    r.robot_id = q.integer(1);
+                    r.reference = q.text(2);
+                    r.signal = q.text(3);
+                    r.axis = q.text(4);
+                    r.samples = q.integer(5);
+                    r.rmse = q.is_null(6) ? nan : q.real(6);
+                    r.max_abs_error = q.is_null(7) ? nan : q.real(7);
+                    r.latency_s = q.is_null(8) ? nan : q.real(8);
+                    m.velocity_metrics.push_back(std::move(r));
+                  });
+    if (!st) return st;
+  }
+  return Ok{};
+}
+
+/// The shots, each with where the ball ended: stored, or found from the ball's track and the touches.
+template <class RowsOf>
+Status load_shots(const analysis::Connection& db, const std::string& where, const MatchMeta& meta,
+                  const std::vector<TouchRow>& touches, RowsOf&& rows_of, MatchData& m) {
+  const auto shot_cols = db.columns("shots");
+  const bool stored_end = has_columns(shot_cols, {"end_x_m", "end_y_m"});
+  Status st = rows_of("shots", {"team", "robot_id", "t_s", "x_m", "y_m", "speed_mps", "outcome", "zone"},
+                      where + " ORDER BY shot_idx", [&](const analysis::Statement& q) {
+                        ShotRow s;
+                        s.team = team_from_text(q.text(0));
+                        if (!q.is_null(1)) s.robot_id = q.integer(1);
+                        s.t_s = q.real(2);
+                        s.pos_m = Vec2(q.real(3), q.real(4));
+                        s.speed_mps = q.real(5);
+                        s.outcome = analysis::from_text<analysis::ShotOutcome>(q.text(6));
+                        s.zone = q.text(7);
+                        m.shots.push_back(std::move(s));
+                      });
+  if (!st) return st;
+  if (stored_end) {
+    size_t i = 0;
+    st = each_row(db, "shots", {"end_x_m", "end_y_m"}, where + " ORDER BY shot_idx", [&](const analysis::Statement& q) {
+      if (i < m.shots.size() && !q.is_null(0) && !q.is_null(1)) m.shots[i].end_m = Vec2(q.real(0), q.real(1));
+      ++i;
+    });
+    if (!st) return st;
+  }
+  for (auto& s : m.shots) {
+    if (!s.end_m) s.end_m = shot_end_from_track(m.ball, touches, meta.field, s);
+  }
+
+  return Ok{};
+}
+
+Result<MatchData> load_match(const analysis::Connection& db, const MatchMeta& meta) {
+  MatchData m;
+  m.meta = meta;
+  const std::string where = match_filter(meta.id);
+  // An event table absent from an older database leaves its figures empty, with a note; a table that is present
+  // but lacks a column the report reads is an error.
+  auto rows_of = [&](const std::string& table, std::initializer_list<const char*> want, const std::string& tail,
+                     auto&& row) -> Status {
+    if (!db.has_table(table)) {
+      m.notes.push_back("the database has no table " + table);
+      return Ok{};
+    }
+    return each_row(db, table, want, tail, row);
+  };
+
+  if (Status s = load_referee(db, where, m); !s) return s.error();
 
   auto st = rows_of("tracked_samples", {"t_s", "x_m", "y_m"}, where + " AND object = 'ball' ORDER BY t_s",
                     [&](const analysis::Statement& q) {
@@ -327,32 +395,8 @@ Result<MatchData> load_match(const analysis::Connection& db, const MatchMeta& me
     if (!st) return st.error();
   }
 
-  const auto shot_cols = db.columns("shots");
-  const bool stored_end = has_columns(shot_cols, {"end_x_m", "end_y_m"});
-  st = rows_of("shots", {"team", "robot_id", "t_s", "x_m", "y_m", "speed_mps", "outcome", "zone"},
-               where + " ORDER BY shot_idx", [&](const analysis::Statement& q) {
-                 ShotRow s;
-                 s.team = team_from_text(q.text(0));
-                 if (!q.is_null(1)) s.robot_id = q.integer(1);
-                 s.t_s = q.real(2);
-                 s.pos_m = Vec2(q.real(3), q.real(4));
-                 s.speed_mps = q.real(5);
-                 s.outcome = analysis::from_text<analysis::ShotOutcome>(q.text(6));
-                 s.zone = q.text(7);
-                 m.shots.push_back(std::move(s));
-               });
+  st = load_shots(db, where, meta, touches, rows_of, m);
   if (!st) return st.error();
-  if (stored_end) {
-    size_t i = 0;
-    st = each_row(db, "shots", {"end_x_m", "end_y_m"}, where + " ORDER BY shot_idx", [&](const analysis::Statement& q) {
-      if (i < m.shots.size() && !q.is_null(0) && !q.is_null(1)) m.shots[i].end_m = Vec2(q.real(0), q.real(1));
-      ++i;
-    });
-    if (!st) return st.error();
-  }
-  for (auto& s : m.shots) {
-    if (!s.end_m) s.end_m = shot_end_from_track(m.ball, touches, meta.field, s);
-  }
 
   st = rows_of("possessions", {"team", "t_start_s", "t_end_s"}, where + " ORDER BY possession_idx",
                [&](const analysis::Statement& q) {
@@ -384,28 +428,7 @@ Result<MatchData> load_match(const analysis::Connection& db, const MatchMeta& me
   });
   if (!st) return st.error();
 
-  st = load_velocity(db, m);
-  if (!st) return st.error();
-  const std::initializer_list<const char*> metric_cols = {"team",    "robot_id", "reference",     "signal",   "axis",
-                                                          "samples", "rmse",     "max_abs_error", "latency_s"};
-  if (db.has_table("velocity_tracking") && has_columns(db.columns("velocity_tracking"), metric_cols)) {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    st = each_row(db, "velocity_tracking", metric_cols, where + " ORDER BY team, robot_id, reference, signal, axis",
-                  [&](const analysis::Statement& q) {
-                    VelocityMetricRow r;
-                    r.team = team_from_text(q.text(0));
-                    r.robot_id = q.integer(1);
-                    r.reference = q.text(2);
-                    r.signal = q.text(3);
-                    r.axis = q.text(4);
-                    r.samples = q.integer(5);
-                    r.rmse = q.is_null(6) ? nan : q.real(6);
-                    r.max_abs_error = q.is_null(7) ? nan : q.real(7);
-                    r.latency_s = q.is_null(8) ? nan : q.real(8);
-                    m.velocity_metrics.push_back(std::move(r));
-                  });
-    if (!st) return st.error();
-  }
+  if (Status s = load_velocity_figures(db, where, m); !s) return s.error();
   return m;
 }
 
