@@ -83,6 +83,55 @@ vision::PseudoScan simulate_scan(const vision::WallMap& map, const vision::Pose2
   return scan;
 }
 
+namespace {
+
+/// The run's figures from its samples: convergence (the first sample from which the estimate stays within the
+/// spec's bounds to the end), mean absolute deviations after it and over the whole run, and the final errors.
+void summarise(const LocalizationRunSpec& spec, LocalizationRunResult& out) {
+  const auto pos_err = [](const LocalizationSample& s) { return (s.estimate.pos_m - s.truth.pos_m).norm(); };
+  const auto head_err = [](const LocalizationSample& s) {
+    return std::abs(wrap_pi(s.estimate.theta_rad - s.truth.theta_rad));
+  };
+  size_t first_good = out.samples.size();
+  for (size_t i = out.samples.size(); i-- > 0;) {
+    if (pos_err(out.samples[i]) >= spec.converged_pos_m || head_err(out.samples[i]) >= spec.converged_heading_rad) {
+      break;
+    }
+    first_good = i;
+  }
+  double sx = 0.0, sy = 0.0, sx_all = 0.0, sy_all = 0.0, sth = 0.0;
+  for (size_t i = 0; i < out.samples.size(); ++i) {
+    const LocalizationSample& s = out.samples[i];
+    const Vec2 err = (s.estimate.pos_m - s.truth.pos_m).cwiseAbs();
+    const double ex = err.x(), ey = err.y();
+    sx_all += ex;
+    sy_all += ey;
+    if (i >= first_good) {
+      sx += ex;
+      sy += ey;
+      sth += head_err(s);
+    }
+  }
+  if (!out.samples.empty()) {
+    const auto n_all = static_cast<double>(out.samples.size());
+    out.mad_x_all_m = sx_all / n_all;
+    out.mad_y_all_m = sy_all / n_all;
+    const LocalizationSample& last = out.samples.back();
+    out.final_pos_error_m = pos_err(last);
+    out.final_heading_error_rad = head_err(last);
+    out.odometry_final_pos_error_m = (last.odometry.pos_m - last.truth.pos_m).norm();
+  }
+  if (first_good < out.samples.size()) {
+    const auto n = static_cast<double>(out.samples.size() - first_good);
+    out.convergence_time_s = out.samples[first_good].t_s;
+    out.mad_x_m = sx / n;
+    out.mad_y_m = sy / n;
+    out.mad_theta_rad = sth / n;
+  }
+}
+
+}  // namespace
+
 LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
   LocalizationRunResult out;
   const vision::WallMap map = vision::make_wall_map(spec.field);
@@ -173,46 +222,7 @@ LocalizationRunResult run_localization(const LocalizationRunSpec& spec) {
     sim::step_robot(body, drive, setpoints, spec.physics_dt_s);
   }
 
-  const auto pos_err = [](const LocalizationSample& s) { return (s.estimate.pos_m - s.truth.pos_m).norm(); };
-  const auto head_err = [](const LocalizationSample& s) {
-    return std::abs(wrap_pi(s.estimate.theta_rad - s.truth.theta_rad));
-  };
-  size_t first_good = out.samples.size();
-  for (size_t i = out.samples.size(); i-- > 0;) {
-    if (pos_err(out.samples[i]) >= spec.converged_pos_m || head_err(out.samples[i]) >= spec.converged_heading_rad) {
-      break;
-    }
-    first_good = i;
-  }
-  double sx = 0.0, sy = 0.0, sx_all = 0.0, sy_all = 0.0, sth = 0.0;
-  for (size_t i = 0; i < out.samples.size(); ++i) {
-    const LocalizationSample& s = out.samples[i];
-    const Vec2 err = (s.estimate.pos_m - s.truth.pos_m).cwiseAbs();
-    const double ex = err.x(), ey = err.y();
-    sx_all += ex;
-    sy_all += ey;
-    if (i >= first_good) {
-      sx += ex;
-      sy += ey;
-      sth += head_err(s);
-    }
-  }
-  if (!out.samples.empty()) {
-    const auto n_all = static_cast<double>(out.samples.size());
-    out.mad_x_all_m = sx_all / n_all;
-    out.mad_y_all_m = sy_all / n_all;
-    const LocalizationSample& last = out.samples.back();
-    out.final_pos_error_m = pos_err(last);
-    out.final_heading_error_rad = head_err(last);
-    out.odometry_final_pos_error_m = (last.odometry.pos_m - last.truth.pos_m).norm();
-  }
-  if (first_good < out.samples.size()) {
-    const auto n = static_cast<double>(out.samples.size() - first_good);
-    out.convergence_time_s = out.samples[first_good].t_s;
-    out.mad_x_m = sx / n;
-    out.mad_y_m = sy / n;
-    out.mad_theta_rad = sth / n;
-  }
+  summarise(spec, out);
   return out;
 }
 
