@@ -1,0 +1,347 @@
+// Kicks and kickers on the shared real recording (RobôCIn vs TIGERs), measured against a truth built from the
+// recording's own files: RobôCIn's kick commands for its kicks, a geometric heuristic for the opponents'. Prints
+// the figures of the kick-detection goals and asserts today's levels as floors, so a regression fails.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "kickscope/importers/csv_dataset.h"
+#include "support/run.h"
+#include "support/sql_rows.h"
+#include "support/temp_dir.h"
+
+namespace kickscope::pipeline::real_kicks {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kDataset = fs::path(KICKSCOPE_SHARED_DIR) / "data" / "real" / "robocin-div-a" / "robocin-vs-tigers";
+
+// Truth thresholds, as the kick-detection issue defines them.
+constexpr double kMinGainMps = 1.0;      // ball speed gained at the kick
+constexpr double kMinLeaveMps = 1.0;     // ball speed after the kick
+constexpr double kNearRobotM = 0.2;      // ball to the kicker's centre at the onset
+constexpr double kCommandBeforeS = 0.5;  // a kick command in [t - 0.5 s, t + 0.02 s]
+constexpr double kCommandAfterS = 0.02;
+constexpr double kHeadingConeRad = 60.0 * M_PI / 180.0;  // ball leaving within 60 degrees of the heading
+// Opponents' heuristic: ball at the robot's front, leaving along its heading, >= 0.3 m away 0.15-0.3 s later.
+constexpr double kFrontConeRad = 45.0 * M_PI / 180.0;
+constexpr double kAwayM = 0.3;
+// Velocity fits over this span on each side of a candidate onset; samples needed per fit.
+constexpr double kFitSpanS = 0.1;
+constexpr size_t kMinFitSamples = 3;
+// Candidates closer than this in time are one kick (the windows of the recording overlap).
+constexpr double kSameKickS = 0.3;
+// A reported kick matches a truth kick within this time.
+constexpr double kMatchS = 0.15;
+
+struct BallSample {
+  double t_s;
+  Vec2 pos_m;
+};
+
+struct RobotSample {
+  double t_s;
+  Vec2 pos_m;
+  double heading_rad;
+};
+
+struct TruthKick {
+  double t_s;
+  TeamColor team;
+  uint32_t robot_id;
+  double gain_mps;
+};
+
+struct Recording {
+  std::vector<BallSample> ball;
+  std::map<std::pair<TeamColor, uint32_t>, std::vector<RobotSample>> robots;
+  std::map<uint32_t, std::vector<double>> kick_commands;  // times of commands asking for a kick, per robot id
+  std::vector<std::pair<double, Command>> referee;        // (time, command)
+};
+
+double angle_between(const Vec2& a, const Vec2& b) {
+  const double n = a.norm() * b.norm();
+  if (n <= 0.0) return M_PI;
+  return std::acos(std::clamp(a.dot(b) / n, -1.0, 1.0));
+}
+
+// The ball as one path: of several detections at a time (cameras, ghosts), the one nearest the previous sample;
+// a detection farther than a ball can travel is left out until the path has been lost for 0.2 s.
+std::vector<BallSample> ball_path(const std::vector<BallSample>& detections) {
+  std::vector<BallSample> path;
+  for (size_t i = 0; i < detections.size();) {
+    size_t j = i;
+    while (j < detections.size() && detections[j].t_s == detections[i].t_s) ++j;
+    std::optional<BallSample> best;
+    double best_d = 0.0;
+    for (size_t k = i; k < j; ++k) {
+      const double d = path.empty() ? 0.0 : (detections[k].pos_m - path.back().pos_m).norm();
+      if (!best || d < best_d) best = detections[k], best_d = d;
+    }
+    const double dt = path.empty() ? 1.0 : detections[i].t_s - path.back().t_s;
+    if (path.empty() || dt > 0.2 || best_d <= 0.05 + 10.0 * dt) path.push_back(*best);
+    i = j;
+  }
+  return path;
+}
+
+// Least-squares velocity of the path's samples in [t0, t1]; none with too few samples.
+std::optional<Vec2> fit_velocity(const std::vector<BallSample>& path, double t0, double t1) {
+  auto lo = std::lower_bound(path.begin(), path.end(), t0, [](const BallSample& s, double t) { return s.t_s < t; });
+  auto hi = std::upper_bound(path.begin(), path.end(), t1, [](double t, const BallSample& s) { return t < s.t_s; });
+  if (static_cast<size_t>(hi - lo) < kMinFitSamples) return std::nullopt;
+  double mt = 0.0;
+  Vec2 mp = Vec2::Zero();
+  for (auto it = lo; it != hi; ++it) mt += it->t_s, mp += it->pos_m;
+  const double n = static_cast<double>(hi - lo);
+  mt /= n, mp /= n;
+  double stt = 0.0;
+  Vec2 stp = Vec2::Zero();
+  for (auto it = lo; it != hi; ++it) stt += (it->t_s - mt) * (it->t_s - mt), stp += (it->t_s - mt) * (it->pos_m - mp);
+  if (stt <= 0.0) return std::nullopt;
+  return Vec2(stp / stt);
+}
+
+// The robot's sample nearest `t` within 50 ms.
+std::optional<RobotSample> robot_at(const std::vector<RobotSample>& samples, double t) {
+  auto it =
+      std::lower_bound(samples.begin(), samples.end(), t, [](const RobotSample& s, double x) { return s.t_s < x; });
+  std::optional<RobotSample> best;
+  for (auto c : {it, it == samples.begin() ? it : it - 1}) {
+    if (c == samples.end()) continue;
+    if (std::abs(c->t_s - t) <= 0.05 && (!best || std::abs(c->t_s - t) < std::abs(best->t_s - t))) best = *c;
+  }
+  return best;
+}
+
+bool commanded_kick(const Recording& rec, uint32_t robot_id, double t) {
+  auto it = rec.kick_commands.find(robot_id);
+  if (it == rec.kick_commands.end()) return false;
+  auto c = std::lower_bound(it->second.begin(), it->second.end(), t - kCommandBeforeS);
+  return c != it->second.end() && *c <= t + kCommandAfterS;
+}
+
+// Candidate onsets that pass `accept`, merged by time: of candidates less than kSameKickS apart, the one with the
+// largest gain stands for the kick.
+template <typename Accept>
+std::vector<TruthKick> find_kicks(const Recording& rec, const std::vector<BallSample>& path, Accept accept) {
+  std::vector<TruthKick> kicks;
+  for (const auto& s : path) {
+    const auto before = fit_velocity(path, s.t_s - kFitSpanS, s.t_s);
+    const auto after = fit_velocity(path, s.t_s, s.t_s + kFitSpanS);
+    if (!before || !after) continue;
+    const double gain = after->norm() - before->norm();
+    if (gain <= kMinGainMps || after->norm() <= kMinLeaveMps) continue;
+    for (const auto& [key, samples] : rec.robots) {
+      const auto r = robot_at(samples, s.t_s);
+      if (!r || (s.pos_m - r->pos_m).norm() > kNearRobotM) continue;
+      if (!accept(key.first, key.second, *r, s, *after)) continue;
+      if (!kicks.empty() && s.t_s - kicks.back().t_s < kSameKickS) {
+        if (gain > kicks.back().gain_mps) kicks.back() = {s.t_s, key.first, key.second, gain};
+      } else {
+        kicks.push_back({s.t_s, key.first, key.second, gain});
+      }
+    }
+  }
+  return kicks;
+}
+
+Recording read_recording() {
+  auto spec = csv::detect_preset(kDataset.string());
+  EXPECT_TRUE(spec.has_value());
+  auto reader = csv::DatasetReader::open(*spec);
+  EXPECT_TRUE(reader.ok()) << reader.error().message;
+  Recording rec;
+  std::vector<BallSample> detections;
+  csv::DatasetRecord r;
+  while (reader->next(r)) {
+    switch (r.kind) {
+      case csv::DatasetRecord::Kind::kDetection:
+        for (const auto& b : r.frame.balls) detections.push_back({r.t_s, b.pos_m});
+        for (const auto& robot : r.frame.robots) {
+          if (!robot.id || !robot.orientation_rad) continue;
+          rec.robots[{robot.team, *robot.id}].push_back({r.t_s, robot.pos_m, *robot.orientation_rad});
+        }
+        break;
+      case csv::DatasetRecord::Kind::kReferee:
+        rec.referee.emplace_back(r.t_s, r.referee.command);
+        break;
+      case csv::DatasetRecord::Kind::kCommand:
+        if (r.command.kick_speed_mps > 0.0) rec.kick_commands[r.command.robot_id].push_back(r.t_s);
+        break;
+      case csv::DatasetRecord::Kind::kGap:
+        break;
+    }
+  }
+  rec.ball = ball_path(detections);
+  return rec;
+}
+
+struct ReportedKick {
+  double t_s;
+  std::string team;
+  std::optional<uint32_t> robot_id;
+};
+
+std::vector<ReportedKick> reported_kicks(const std::string& db) {
+  std::vector<ReportedKick> kicks;
+  for (const auto& row : kickscope::testing::sql_rows(db, "SELECT t_s, team, robot_id FROM kicks ORDER BY t_s")) {
+    const auto a = row.find('|'), b = row.find('|', a + 1);
+    const std::string id = row.substr(b + 1);
+    kicks.push_back({std::stod(row.substr(0, a)), row.substr(a + 1, b - a - 1),
+                     id == "NULL" ? std::nullopt : std::optional<uint32_t>(std::stoul(id))});
+  }
+  return kicks;
+}
+
+std::optional<Command> command_at(const Recording& rec, double t) {
+  std::optional<Command> c;
+  for (const auto& [ts, cmd] : rec.referee) {
+    if (ts > t) break;
+    c = cmd;
+  }
+  return c;
+}
+
+bool stopped_by_hand(Command c) {
+  return c == Command::kHalt || c == Command::kTimeoutYellow || c == Command::kTimeoutBlue ||
+         c == Command::kBallPlacementYellow || c == Command::kBallPlacementBlue;
+}
+
+struct Found {
+  int right_robot = 0, other_robot = 0, missed = 0;
+  std::vector<double> time_errors_s;
+  std::vector<std::string> wrong;  // the truth kicks not found with the right robot, for the log
+};
+
+Found match(const std::vector<TruthKick>& truth, const std::vector<ReportedKick>& reported) {
+  Found f;
+  const char* yellow = "yellow";
+  for (const auto& k : truth) {
+    const std::string team = k.team == TeamColor::kYellow ? yellow : "blue";
+    const ReportedKick* right = nullptr;
+    const ReportedKick* any = nullptr;
+    for (const auto& r : reported) {
+      if (std::abs(r.t_s - k.t_s) > kMatchS) continue;
+      if (!any || std::abs(r.t_s - k.t_s) < std::abs(any->t_s - k.t_s)) any = &r;
+      if (r.team == team && r.robot_id == k.robot_id &&
+          (!right || std::abs(r.t_s - k.t_s) < std::abs(right->t_s - k.t_s))) {
+        right = &r;
+      }
+    }
+    if (right) {
+      ++f.right_robot;
+      f.time_errors_s.push_back(std::abs(right->t_s - k.t_s));
+      continue;
+    }
+    char line[160];
+    if (any) {
+      ++f.other_robot;
+      std::snprintf(line, sizeof line, "%.2f s %s %u: credited to %s %s at %.2f s", k.t_s, team.c_str(), k.robot_id,
+                    any->team.c_str(), any->robot_id ? std::to_string(*any->robot_id).c_str() : "-", any->t_s);
+    } else {
+      ++f.missed;
+      std::snprintf(line, sizeof line, "%.2f s %s %u: missed", k.t_s, team.c_str(), k.robot_id);
+    }
+    f.wrong.emplace_back(line);
+  }
+  return f;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
+  if (!fs::exists(kDataset)) GTEST_SKIP() << "real data not available: " << kDataset;
+  kickscope::testing::TempDir dir;
+  const std::string db = dir.file("real.db");
+  const auto imported = kickscope::testing::run_kickscope("import '" + kDataset.string() + "' --db '" + db + "'");
+  ASSERT_EQ(imported.exit_code, 0) << imported.err;
+  const auto reported = reported_kicks(db);
+  const Recording rec = read_recording();
+  ASSERT_GT(rec.ball.size(), 1000u);
+
+  // RobôCIn (yellow, the commanding team): commanded to kick, ball leaving within 60 degrees of the heading.
+  const auto robocin = find_kicks(
+      rec, rec.ball, [&](TeamColor team, uint32_t id, const RobotSample& r, const BallSample&, const Vec2& v) {
+        const Vec2 heading(std::cos(r.heading_rad), std::sin(r.heading_rad));
+        return team == TeamColor::kYellow && commanded_kick(rec, id, r.t_s) &&
+               angle_between(v, heading) <= kHeadingConeRad;
+      });
+  // Opponents (blue): ball at the robot's front, leaving along its heading, >= 0.3 m away 0.15-0.3 s later.
+  const auto opponents = find_kicks(
+      rec, rec.ball, [&](TeamColor team, uint32_t id, const RobotSample& r, const BallSample& s, const Vec2& v) {
+        if (team != TeamColor::kBlue) return false;
+        const Vec2 heading(std::cos(r.heading_rad), std::sin(r.heading_rad));
+        if (angle_between(s.pos_m - r.pos_m, heading) > kFrontConeRad || angle_between(v, heading) > kFrontConeRad) {
+          return false;
+        }
+        const auto& samples = rec.robots.at({team, id});
+        int checked = 0;
+        for (const auto& b : rec.ball) {
+          if (b.t_s < s.t_s + 0.15) continue;
+          if (b.t_s > s.t_s + 0.3) break;
+          const auto later = robot_at(samples, b.t_s);
+          if (later && (b.pos_m - later->pos_m).norm() < kAwayM) return false;
+          ++checked;
+        }
+        return checked > 0;
+      });
+
+  const Found yellow = match(robocin, reported);
+  const Found blue = match(opponents, reported);
+  int in_stoppage = 0, near_no_truth = 0, in_play = 0;
+  for (const auto& r : reported) {
+    const auto c = command_at(rec, r.t_s);
+    if (c && stopped_by_hand(*c)) {
+      ++in_stoppage;
+      std::printf("real kicks: %.2f s %s during referee command %d\n", r.t_s, r.team.c_str(), static_cast<int>(*c));
+      continue;
+    }
+    ++in_play;
+    const auto near = [&](const std::vector<TruthKick>& truth) {
+      return std::any_of(truth.begin(), truth.end(),
+                         [&](const TruthKick& k) { return std::abs(k.t_s - r.t_s) <= kMatchS; });
+    };
+    if (!near(robocin) && !near(opponents)) {
+      ++near_no_truth;
+      std::printf("real kicks: %.2f s %s %s near no truth kick\n", r.t_s, r.team.c_str(),
+                  r.robot_id ? std::to_string(*r.robot_id).c_str() : "-");
+    }
+  }
+  for (const auto* f : {&yellow, &blue}) {
+    for (const auto& w : f->wrong) std::printf("real kicks: truth %s\n", w.c_str());
+  }
+  std::printf("real kicks: %zu reported (%d during play)\n", reported.size(), in_play);
+  std::printf("real kicks: RobôCIn truth %zu: right robot %d, another robot %d, missed %d; median time error %.0f ms\n",
+              robocin.size(), yellow.right_robot, yellow.other_robot, yellow.missed,
+              1000.0 * median(yellow.time_errors_s));
+  std::printf("real kicks: opponents' truth %zu: found %d (right robot %d), missed %d\n", opponents.size(),
+              blue.right_robot + blue.other_robot, blue.right_robot, blue.missed);
+  std::printf("real kicks: during Halt/Timeout/placement %d; during play near no truth kick %d (%.1f %%)\n",
+              in_stoppage, near_no_truth, in_play > 0 ? 100.0 * near_no_truth / in_play : 0.0);
+
+  // Today's levels as floors (see docs/analysis.md, "Real data").
+  EXPECT_GE(robocin.size(), 25u);
+  EXPECT_GE(opponents.size(), 60u);
+  EXPECT_GE(yellow.right_robot, 26);
+  EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
+  EXPECT_GE(blue.right_robot + blue.other_robot, 109);
+  EXPECT_LE(in_stoppage, 27);
+  EXPECT_LE(near_no_truth, 17);
+}
+
+}  // namespace
+}  // namespace kickscope::pipeline::real_kicks
