@@ -98,6 +98,10 @@ struct DbContents {
 /// columns sha256 and kickscope_version) and of a version this code knows; with `quick_check` every page too (PRAGMA
 /// quick_check, time linear in the file's size). Only reads.
 Result<DbContents> inspect(Connection& db, const std::string& path, bool quick_check) {
+  // One read transaction: the schema and the version are read from the same state of the file (read one after the
+  // other in autocommit, another import's commit in between showed "no tables, user_version 1").
+  auto snapshot = Transaction::begin(db);
+  if (!snapshot) return snapshot.error();
   std::vector<std::string> tables;
   constexpr const char* kTables =
       R"(SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite\_%' ESCAPE '\')"
