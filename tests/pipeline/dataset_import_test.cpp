@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "support/run.h"
+#include "support/sanitized.h"
 #include "support/sql_rows.h"
 #include "support/temp_dir.h"
 
@@ -82,6 +83,8 @@ void copy_windows(const fs::path& to, int windows, bool swap) {
 
 TEST(dataset_import, swapping_the_colours_swaps_the_teams_of_every_event) {
   if (!fs::exists(kDataset)) GTEST_SKIP() << "real data not available: " << kDataset;
+  // A property of the analysis; under the sanitizers the other test runs the same import path on the whole set.
+  if (kickscope::testing::kSanitized) GTEST_SKIP() << "a property of the analysis: the normal build runs it";
   kickscope::testing::TempDir dir;
   copy_windows(dir.file("as_recorded"), 30, false);
   copy_windows(dir.file("swapped"), 30, true);

@@ -15,6 +15,7 @@
 
 #include "kickscope/importers/csv_dataset.h"
 #include "support/run.h"
+#include "support/sanitized.h"
 #include "support/sql_rows.h"
 #include "support/temp_dir.h"
 
@@ -265,6 +266,9 @@ double median(std::vector<double> v) {
 
 TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   if (!fs::exists(kDataset)) GTEST_SKIP() << "real data not available: " << kDataset;
+  // A measurement of the analysis, not of input handling: the sanitizer pass covers the dataset reader through
+  // csv_dataset_test, the fuzz replay and dataset_import.
+  if (kickscope::testing::kSanitized) GTEST_SKIP() << "an accuracy measurement: the normal build runs it";
   kickscope::testing::TempDir dir;
   const std::string db = dir.file("real.db");
   const auto imported = kickscope::testing::run_kickscope("import '" + kDataset.string() + "' --db '" + db + "'");
