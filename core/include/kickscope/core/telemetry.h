@@ -11,7 +11,7 @@ namespace kickscope {
 
 inline constexpr int kMaxWheels = 4;
 
-/// Robot status flags, after the KIKS 2024 status-LED table (paper section 3.1).
+/// Robot status flags, after the KIKS 2024 TDP status-LED table (section 2.2, docs/sources.md).
 enum class RobotStatus : uint8_t { kOk = 0, kLowBattery = 1, kInternalCommError = 2, kNoAiLink = 3 };
 
 /// One control-rate sample of one robot. Local frame: x forward (towards the dribbler), y left, CCW positive.
