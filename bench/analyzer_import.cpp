@@ -1,4 +1,4 @@
-// `kickscope import` throughput on the full-match benchmark log (issue 4): read + decode + analyse + store,
+// `kickscope import` throughput on the full-match benchmark log: read + decode + analyse + store,
 // next to `zcat` of the same .gz, and the peak memory of an import in a child process for two log lengths
 // (bounded memory: the peak must not grow with the log); and the import of a simulated match with telemetry.
 //
@@ -119,7 +119,7 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-/// The issue-11 figures in one run: median wall time of `zcat` and of `kickscope import` on the same .gz (their
+/// The import speed figures in one run: median wall time of `zcat` and of `kickscope import` on the same .gz (their
 /// ratio; target <= 0.6), and of `kickscope import` on the plain .log (MB/s; target >= 400).
 void report_ratios(int runs) {
   const std::string plain = plain_log(g_long);

@@ -1,4 +1,4 @@
-// Log reading throughput on a realistic full-match log (issue 2): container only, container + protobuf decode of
+// Log reading throughput on a realistic full-match log: container only, container + protobuf decode of
 // every vision and referee record (plain and gzip), next to `zcat` on the same file, and peak memory of
 // `kickscope info` (a full decode) measured on a child process.
 //

@@ -1,4 +1,5 @@
-// Switch cases type <-> oneof field, written from the table in shared/specs/ssl-log-format.md section 4.
+// Switch cases type <-> oneof field (ssl-game-controller's ssl_gc_game_event.proto; the field numbers that differ
+// from the type values are listed in docs/formats.md, Game events).
 case ::GameEvent::kBallLeftFieldTouchLine:
   e.type = GameEventType::kBallLeftFieldTouchLine;
   from_pb(ev.ball_left_field_touch_line(), e);

@@ -1,4 +1,5 @@
-// Switch cases type <-> oneof field, written from the table in shared/specs/ssl-log-format.md section 4.
+// Switch cases type <-> oneof field (ssl-game-controller's ssl_gc_game_event.proto; the field numbers that differ
+// from the type values are listed in docs/formats.md, Game events).
 case GameEventType::kBallLeftFieldTouchLine:
   to_pb(e, ev->mutable_ball_left_field_touch_line());
   break;

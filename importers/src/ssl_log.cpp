@@ -1,4 +1,4 @@
-// SSL_LOG_FILE reader and writer (container layout: shared/specs/ssl-log-format.md sections 1.2-1.6).
+// SSL_LOG_FILE reader and writer (container layout, index trailer and legacy version 0: docs/formats.md).
 #include "kickscope/importers/ssl_log.h"
 
 #include <unistd.h>

@@ -52,12 +52,13 @@ std::string_view to_string(KickIntent intent) {
   return "other";
 }
 
-// Issue 4 defines a shot as a kick whose path would cross the opponent's goal line between the posts "plus a
-// margin"; the margin is the analyzer's documented default (analysis config events.shot_goal_margin_m).
+// A shot is a kick whose path would cross the opponent's goal line between the posts plus a margin
+// (docs/analysis.md, Ground truth); the margin is the analyzer's default (analysis config events.shot_goal_margin_m).
 constexpr double kShotGoalMarginM = 0.3;
 // A kick whose ball touches another robot before it has travelled this far never left the kicker's front
-// (kicked into a robot standing at the ball): no change of ball velocity anyone can see (issue 4: a kick is a
-// change of ball velocity next to a robot). Two ball diameters; a kicked ball moves 2-4 cm in one 5 ms physics step.
+// (kicked into a robot standing at the ball): no change of ball velocity anyone can see (a kick is a change of
+// ball velocity next to a robot; docs/analysis.md, Ground truth). Two ball diameters; a kicked ball moves 2-4 cm
+// in one 5 ms physics step.
 constexpr double kSmotheredKickM = 0.05;
 
 TruthRecorder::TruthRecorder(double half_length_m, double goal_width_m)
@@ -169,7 +170,7 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
       j["by_team"] = team_name(toucher->team);
       j["by_robot"] = toucher->id;
     }
-    // Issue 4's geometric definition on the true kick velocity: the straight path crosses the attacked goal
+    // The shot definition applied to the true kick velocity: the straight path crosses the attacked goal
     // line between the posts plus kShotGoalMarginM (shots are fast enough to reach it).
     const double goal_x = k.attack_sign * half_length_m_;
     bool aimed = false;

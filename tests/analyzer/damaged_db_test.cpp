@@ -1,7 +1,7 @@
 // Every command that opens a match database, run as the real executable on files that are not a usable match
 // database (cut short, damaged pages, another program's SQLite file, not SQLite, a newer schema): one line
 // `path: what is wrong`, exit 3, and the file left as it was; a database of the current schema written before
-// versions were kept (user_version 0) is read as it is and given its version by an import (issue 29).
+// versions were kept (user_version 0) is read as it is and given its version by an import.
 #include <gtest/gtest.h>
 
 #include <algorithm>

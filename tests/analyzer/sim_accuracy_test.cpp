@@ -63,7 +63,7 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
     EXPECT_FALSE(a.team == b.team && a.robot_id == b.robot_id && b.t_s - a.t_s < 0.05)
         << "kick " << i << " repeats kick " << i - 1 << " at t " << a.t_s;
   }
-  // Shots and passes as issue 4 defines them (docs/analysis.md, "Ground truth"): a shot is a kick with shot
+  // Shots and passes as docs/analysis.md, "Ground truth", defines them: a shot is a kick with shot
   // intent whose true path crosses the goal line between the posts plus the margin ("aimed"), or that scored;
   // kicks smothered by a robot at the kicker's front (no visible velocity change) are no kicks.
   std::vector<const Json*> t_goals, t_shots, t_passes, t_possessions;
@@ -204,8 +204,9 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   EXPECT_EQ(goal_precision, 1.0);
   EXPECT_EQ(goal_recall, 1.0);
   if (kickscope::testing::kSanitized) return;
-  // Issue 4: shots and passes F1 >= 0.95. Measured (docs/analysis.md): shots 0.976, passes 0.965 on these
-  // seeds; on the 16 seeds 11-14, 21-24, 31-34, 41-44: shots 0.964, passes 0.955.
+  // The accuracy target (docs/analysis.md, Ground truth): shots and passes F1 >= 0.95. Measured
+  // (docs/analysis.md): shots 0.976, passes 0.965 on these seeds; on the 16 seeds 11-14, 21-24, 31-34, 41-44:
+  // shots 0.964, passes 0.955.
   EXPECT_GE(f1(f.shots_matched, f.shots_truth, f.shots_found), 0.95);
   EXPECT_GE(f1(f.passes_matched, f.passes_truth, f.passes_found), 0.95);
   EXPECT_LE(median, 0.15);

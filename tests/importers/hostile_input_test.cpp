@@ -1,4 +1,4 @@
-// Hostile sizes (issue 8): a gzip bomb, a million unknown records, a record claiming 2 GB. Reading stays in
+// Hostile sizes: a gzip bomb, a million unknown records, a record claiming 2 GB. Reading stays in
 // bounded memory and time and ends with a clean result.
 #include <gtest/gtest.h>
 #include <zlib.h>

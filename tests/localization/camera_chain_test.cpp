@@ -1,4 +1,4 @@
-// The whole local-vision chain (issue 10): frames rendered from the robot's camera (vision/render.h), the KIKS
+// The whole local-vision chain: frames rendered from the robot's camera (vision/render.h), the KIKS
 // wall detector turning each into a pseudo scan (vision/wall_scan.h), and the particle filter localising against
 // the wall map from a belief 0.5 m and 30 degrees off while the robot turns on the spot.
 #include <cmath>

@@ -155,7 +155,7 @@ TEST(RcjMatch, EndToEndIntoTheDatabaseAndTheReport) {
   ASSERT_EQ(l["robots"].size(), 4u);
   const Json& all = l["overall"]["all"];
   EXPECT_GT(all["samples"].get<int>(), 7000);
-  // Sane figures: the localiser works for most robots (MAD of a few cm; the seed's thesis reports 1 and 4.6 cm),
+  // Sane figures: the localiser works for most robots (MAD of a few cm; the thesis reports 1 and 4.6 cm),
   // while one robot wedged into a goal may lose itself for a while, so the overall bound is looser (a robot that
   // knew nothing but its kick-off spot would be off by about 50 cm).
   int good = 0;

@@ -1,5 +1,5 @@
 // `kickscope report` into a folder that holds a previous report: a report that fails half-way leaves the previous
-// report's files byte for byte and no temporary file; one that succeeds replaces them (issue 29).
+// report's files byte for byte and no temporary file; one that succeeds replaces them.
 #include <gtest/gtest.h>
 
 #include <filesystem>

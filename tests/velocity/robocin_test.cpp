@@ -1,4 +1,5 @@
-// Real data: RobôCIn's commands against its robots' vision tracks (shared/data/real/robocin-div-a, windows 0, 1
+// Real data: RobôCIn's commands against its robots' vision tracks (the real-data folder ../shared/data/real,
+// README; robocin-div-a, windows 0, 1
 // and 3). The command frame is not documented; it is decided here by which frame fits the tracks.
 #include <gtest/gtest.h>
 

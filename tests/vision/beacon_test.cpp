@@ -15,7 +15,7 @@
 namespace kickscope::vision {
 namespace {
 
-/// The thesis's violet LED beacon bounds (seeds/001 eq. 3.5).
+/// The violet LED beacon bounds of the indoor-navigation thesis (equation 3.5; docs/sources.md).
 const HsvRange kViolet{{144, 60, 70}, {150, 255, 255}};
 
 Scene beacon_scene() {

@@ -1,4 +1,4 @@
-// The thesis's HSV beacon tracker (seeds/001 section 3.2) with OpenCV imgproc.
+// The indoor-navigation thesis's HSV beacon tracker (section 3.2; docs/sources.md) with OpenCV imgproc.
 #include "kickscope/vision/beacon.h"
 
 #include <opencv2/imgproc.hpp>
@@ -48,7 +48,7 @@ BlobDetection find_beacon(const cv::Mat& bgr, const HsvRange& range, const BlobO
   }
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  // seeds/001 section 3.2.2: max_area starts at the minimum; a contour wins when its area is strictly larger.
+  // As in the thesis (section 3.2.2): max_area starts at the minimum; a contour wins when its area is strictly larger.
   double max_area = options.min_area_px;
   const std::vector<cv::Point>* largest = nullptr;
   for (const auto& c : contours) {

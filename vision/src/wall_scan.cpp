@@ -1,4 +1,4 @@
-// Floor/wall edge per image column, projected to the floor: the KIKS pseudo laser scan (seeds/002 3.2).
+// Floor/wall edge per image column, projected to the floor: the KIKS pseudo laser scan (KIKS 2024 TDP 3.2).
 #include "kickscope/vision/wall_scan.h"
 
 #include <algorithm>

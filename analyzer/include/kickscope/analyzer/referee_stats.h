@@ -1,6 +1,7 @@
 // Referee-level match statistics from the referee stream alone: game phases cut at every new command, and per
-// team and per match the figures of the league's ssl-match-stats tool (shared/specs/ssl-log-format.md section 7),
-// plus time per command type with HALT for robot substitution on its own line (KIKS 2024 paper, section 4).
+// team and per match the figures of the league's ssl-match-stats tool (docs/formats.md, Referee statistics),
+// plus time per command type with HALT for robot substitution on its own line (KIKS 2024 TDP section 4,
+// docs/sources.md).
 #pragma once
 
 #include <array>

@@ -2,7 +2,7 @@
 //
 // Frame: the SSL field frame. Origin at the centre spot, x along the field length (towards a goal line),
 // y along the width, metres. Dimensions: SSL rules (ssl-rules playingenvironment.adoc) and RoboCupJunior
-// soccer-rules field_specification.adoc, as summarised in shared/specs/sim-field-control.md section 5.
+// soccer-rules field_specification.adoc, as summarised in docs/fields.md.
 #pragma once
 
 #include <array>

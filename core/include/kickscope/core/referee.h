@@ -1,6 +1,6 @@
 // Referee state as the SSL game controller sends it (Referee message, type 3), in SI units.
 //
-// Enum values equal the protobuf enum values (shared/specs/ssl-log-format.md sections 3 and 4).
+// Enum values equal the protobuf enum values (docs/formats.md, Referee and Game events).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// Ball following by consensus control (KIKS 2024 TDP, seeds/002 section 3.3): the closed-form consensus input g_c,
+// Ball following by consensus control (KIKS 2024 TDP 3.3, docs/sources.md): the closed-form consensus input g_c,
 // the optimal input g_o and the cost J, as a firmware behaviour evaluated every control tick.
 //
 // The paper's model, per field axis (its Eq. 1): ball x1' = f(t), robot x2' = a21 (x1 - x2) + g(t), where f is

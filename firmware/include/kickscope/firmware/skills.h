@@ -44,7 +44,8 @@ inline bool lane_free(const Vec2f& from, const Vec2f& to, std::span<const Vec2f>
 
 /// The next point to head for on the way from `from` to `to`: `to` itself when the straight path keeps
 /// `clearance_m` from every obstacle, otherwise a detour point beside the first blocking obstacle, on the side
-/// that deviates less (left/right circle propagation as in shared/seeds/000, one level deep).
+/// that deviates less (left/right circle propagation as in the RoboCupJunior robot, docs/sources.md; one level
+/// deep).
 Vec2f avoid_obstacles(const Vec2f& from, const Vec2f& to, std::span<const Vec2f> obstacles, float clearance_m);
 
 /// Global velocity that brings a robot at `pos_m` to rest at `target_m`: towards the target at

@@ -1,4 +1,4 @@
-// The SSL_LOG_FILE container (shared/specs/ssl-log-format.md section 1): a streaming reader for plain and
+// The SSL_LOG_FILE container (docs/formats.md, Container): a streaming reader for plain and
 // gzip-compressed logs, and a writer with optional gzip and index trailer.
 #pragma once
 
@@ -15,7 +15,7 @@
 
 namespace kickscope::ssl_log {
 
-/// Record types (spec table 1.4) and kickscope's private telemetry record.
+/// Record types (docs/formats.md, Message types) and kickscope's private telemetry record.
 enum MessageType : int32_t {
   kBlank = 0,
   kUnknown = 1,
@@ -28,7 +28,7 @@ enum MessageType : int32_t {
   kKickscopeTelemetry = 10100,
 };
 
-/// Name of a record type ("vision-2014", ...; "unknown-1002" for types the spec does not define).
+/// Name of a record type ("vision-2014", ...; "unknown-1002" for types the log format does not define).
 std::string type_name(int32_t type);
 bool is_standard_type(int32_t type);
 
@@ -111,7 +111,8 @@ class LogReader {
 
   /// For plain files: whether the file ends in an index trailer (last 7 bytes "INDEXED").
   bool has_index_trailer() const;
-  /// For plain indexed files: the record offsets of the index (spec 1.5), validated against the file size.
+  /// For plain indexed files: the record offsets of the index (docs/formats.md, Index trailer), validated
+  /// against the file size.
   Result<std::vector<int64_t>> read_index() const;
   /// For plain indexed files: positions the reader on the first record with receiver_ns >= t_ns (binary
   /// search over the index; receiver timestamps are assumed non-decreasing).

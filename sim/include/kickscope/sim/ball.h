@@ -13,7 +13,7 @@ namespace kickscope::sim {
 /// Ball model parameters. Decelerations are positive magnitudes in m/s^2.
 ///
 /// Defaults: the ER-Force tracker's figures for a real field (robotics-erlangen/framework
-/// config/field-properties, summarised in shared/specs/sim-field-control.md 1.2): sliding 2.79 m/s^2,
+/// config/field-properties; docs/sources.md, Public code): sliding 2.79 m/s^2,
 /// rolling 0.33 m/s^2, switch at 0.7 of the initial speed (a solid sphere starts rolling without slip at 5/7
 /// of its initial speed; 0.7 is the measured value, close to 5/7 = 0.714).
 struct BallParams {

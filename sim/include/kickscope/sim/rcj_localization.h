@@ -1,6 +1,7 @@
 // Localisation accuracy of the robots' own pose estimates (telemetry record 10100, est_x/est_y) against the
 // simulator's true poses (truth file "robot_poses" lines) or, without a truth file, the log's vision detections:
-// mean absolute deviation in x and in y (the metric of shared/seeds/001), split by whether another robot is near.
+// mean absolute deviation in x and in y (the indoor-navigation thesis's metric, docs/sources.md), split by whether
+// another robot is near.
 #pragma once
 
 #include <cstdint>

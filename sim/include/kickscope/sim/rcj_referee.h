@@ -1,5 +1,5 @@
-// The RoboCupJunior referee of the simulator (robocup-junior/soccer-rules rules.adoc as summarised in
-// shared/specs/sim-field-control.md): kick-offs, goals, lack of progress, out of bounds, two halves; it also
+// The RoboCupJunior referee of the simulator (robocup-junior/soccer-rules rules.adoc, summarised in
+// docs/fields.md): kick-offs, goals, lack of progress, out of bounds, two halves; it also
 // produces the SSL-style Referee message state (stage, command, score) for the log.
 #pragma once
 

@@ -16,7 +16,8 @@
 namespace kickscope::sim {
 
 /// Noise and timing of the simulated sensors (defaults: URM37-class sonars, a CMPS11-class compass near
-/// motors, a Pixy CMUcam5 at 50 frames/s; shared/seeds/000 names the parts, the figures are typical values).
+/// motors, a Pixy CMUcam5 at 50 frames/s; the RoboCupJunior robot (docs/sources.md) names the parts, the figures
+/// are typical values).
 struct RcjSensorNoise {
   double sonar_period_s = 0.05;  ///< all 12 sonars fire together, a new set of readings every period
   double sonar_sigma_m = 0.005;  ///< range noise: sigma = sonar_sigma_m + sonar_sigma_rel * range

@@ -1,4 +1,4 @@
-// Controller regression runs (kickscope issue 7): the stored-run manifest (scenario, controller parameters,
+// Controller regression runs (`kickscope regress`): the stored-run manifest (scenario, controller parameters,
 // metrics with baselines and tolerances), the comparison of fresh metrics with the baseline, the text table,
 // JUnit XML and the explicit baseline update. Format: docs/regress.md.
 #pragma once

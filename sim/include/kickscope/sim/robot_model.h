@@ -11,9 +11,9 @@
 
 namespace kickscope::sim {
 
-/// Physical robot parameters. Defaults: an SSL robot of the TIGERs v2020 size (shared/specs/
-/// sim-field-control.md 2.2: 2.78 kg) in an 0.09 m radius hull; wheel+motor inertia and encoder resolution from
-/// the phoenix firmware (same file, 2.1: 3.6e-5 kg m^2, 4096 pulses per revolution).
+/// Physical robot parameters. Defaults: an SSL robot of the TIGERs v2020 size (TIGERs-Mannheim/Firmware: 2.78 kg)
+/// in an 0.09 m radius hull; wheel+motor inertia and encoder resolution from Nkyoku/phoenix-firmware (3.6e-5 kg m^2,
+/// 4096 pulses per revolution). Sources: docs/sources.md, Public code.
 struct RobotParams {
   double radius_m = 0.09;
   double mass_kg = 2.8;

@@ -1,4 +1,4 @@
-// The colour-beacon pipeline of the thesis (seeds/001, sections 3.2.1-3.2.2): BGR -> HSV, in-range mask,
+// The colour-beacon pipeline of the thesis (docs/sources.md, sections 3.2.1-3.2.2): BGR -> HSV, in-range mask,
 // optional morphology, external contours, the largest contour area above a minimum, its bounding-box centre,
 // and the bearing of that centre from the camera model.
 #pragma once

@@ -1,4 +1,4 @@
-// The beacon method of the thesis (seeds/001, sections 3.1-3.2): position from the distance to a wall and the
+// The beacon method of the thesis (docs/sources.md, sections 3.1-3.2): position from the distance to a wall and the
 // bearing to a beacon of known position on that wall, heading from a compass; plus the two-rangefinder wall
 // reading and a two-wall fix. Closed forms, no state.
 #pragma once

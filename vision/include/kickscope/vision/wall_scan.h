@@ -1,4 +1,4 @@
-// Wall detection on a robot's camera image into a pseudo laser scan (KIKS 2024 TDP, seeds/002 section 3.2):
+// Wall detection on a robot's camera image into a pseudo laser scan (KIKS 2024 TDP section 3.2, docs/sources.md):
 // the SSL floor is green and the boundary wall black, so the floor/wall edge in each image column, projected
 // onto the floor with the camera model, is the wall's distance along that column's bearing.
 #pragma once

@@ -1,6 +1,6 @@
 // Heading hold while translating (a PID on the wrapped heading error giving omega), and the RoboCupJunior
-// diagonal-pair drive with "speed up one side, slow the other" rotation mixing (shared/seeds/000, robot
-// movement section).
+// diagonal-pair drive with "speed up one side, slow the other" rotation mixing (the RoboCupJunior robot,
+// "Robot movement"; docs/sources.md).
 #pragma once
 
 #include <array>

@@ -18,7 +18,7 @@ struct WheelGeometry {
   float robot_radius_m = 0.079f;  ///< centre to wheel contact
 };
 
-/// The TIGERs Mannheim v2020 robot (shared/specs/sim-field-control.md section 2.2): r = 0.032 m, R = 0.079 m,
+/// The TIGERs Mannheim v2020 robot (TIGERs-Mannheim/Firmware; docs/sources.md): r = 0.032 m, R = 0.079 m,
 /// wheels at -59, +59, +135, -135 degrees from forward (front right, front left, rear left, rear right; the
 /// firmware's 31/149/225/315 degrees from the lateral axis).
 WheelGeometry default_ssl_robot();

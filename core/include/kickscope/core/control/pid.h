@@ -2,8 +2,8 @@
 // setpoint weighting and bumpless reset; plus Ziegler-Nichols starting gains.
 //
 // u = Kp * (b * r - y) + I - Kd * d/dt LowPass(y) + feed-forward, I += Ki * (r - y) * dt (backward Euler),
-// then u is clamped to [output_min, output_max]. Anti-windup strategies after shared/specs/sim-field-control.md
-// section 2.4 (ros2_control NONE / CONDITIONAL_INTEGRATION / BACK_CALCULATION, TIGERs integrator clamping).
+// then u is clamped to [output_min, output_max]. Anti-windup strategies after ros2_control's control_toolbox
+// (NONE / CONDITIONAL_INTEGRATION / BACK_CALCULATION) and TIGERs' integrator clamping (docs/sources.md).
 #pragma once
 
 #include <algorithm>
@@ -42,7 +42,8 @@ struct PidConfig {
 enum class ZieglerNicholsRule : uint8_t { kP, kPI, kPID };
 
 /// Ziegler-Nichols starting gains from the ultimate gain `ku` and oscillation period `tu_s` (Kp = 0.6 Ku,
-/// Ti = Tu / 2, Td = Tu / 8 for PID as in shared/seeds/001 table 1; P: 0.5 Ku; PI: 0.45 Ku, Ti = Tu / 1.2).
+/// Ti = Tu / 2, Td = Tu / 8 for PID as in the indoor-navigation thesis, table 1; P: 0.5 Ku; PI: 0.45 Ku,
+/// Ti = Tu / 1.2).
 PidGains ziegler_nichols(float ku, float tu_s, ZieglerNicholsRule rule = ZieglerNicholsRule::kPID);
 
 class Pid {

@@ -1,7 +1,7 @@
 // Trapezoidal motion profiles: rest-to-rest 1D position moves (with the triangular case), velocity ramps at
 // bounded acceleration, and a 2D move whose axes start and finish together.
 //
-// Limits after the KIKS 2024 team description paper section 3.1 (shared/seeds/002): e.g. 2 m/s^2, 2 m/s.
+// Limits after the KIKS 2024 team description paper section 3.1 (docs/sources.md): e.g. 2 m/s^2, 2 m/s.
 // Closed form (distance d, acceleration a, velocity v): trapezoid if d >= v^2 / a with duration d / v + v / a,
 // otherwise a triangle with peak sqrt(a d) and duration 2 sqrt(d / a).
 #pragma once

@@ -11,7 +11,7 @@
 //   * A delimiter on both sides: garbage before a frame ends at the frame's leading 0x00, and a lost or
 //     corrupted delimiter is covered by the other one, so one corruption costs at most the frame it hits.
 //
-// Legacy frame (RoboCupJunior robot, shared/seeds/000, "Communication"): 0x00 start byte, address byte,
+// Legacy frame (the RoboCupJunior robot, "Communication"; docs/sources.md): 0x00 start byte, address byte,
 // value bytes with 0 sent as 1, and a checksum byte. Ambiguities of that description, and what we chose:
 //   1. The frame length is not on the wire: the receiver must know the number of values per address
 //      (LegacyLayout). An unknown address is a corrupt frame.

@@ -1,4 +1,4 @@
-// Obstacle avoidance by propagating circles (shared/seeds/000): from the robot towards the target, each new
+// Obstacle avoidance by propagating circles (docs/sources.md): from the robot towards the target, each new
 // circle's centre sits on the previous circle and is turned away from the target direction (clockwise for the
 // right-hand trajectory, counter-clockwise for the left) until no obstacle point lies inside it; both
 // trajectories are built and the one whose last centre ends nearer the target is taken.

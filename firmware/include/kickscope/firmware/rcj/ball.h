@@ -1,4 +1,4 @@
-// Ball location from the camera on its tilting servo (shared/seeds/000, "Ball Location"), into field
+// Ball location from the camera on its tilting servo (docs/sources.md, "Ball Location"), into field
 // coordinates with the compass and the position estimate, and the servo control that keeps the ball centred.
 //
 // Seed: D_t = D_bcY + D_c + D_cr with D_bcY = sin(theta_c) * D_cb (the camera-to-ball distance D_cb from the

@@ -1,4 +1,4 @@
-// The RoboCupJunior robot's main loop (shared/seeds/000): sensors in, actuators out, one call per control tick,
+// The RoboCupJunior robot's main loop (docs/sources.md): sensors in, actuators out, one call per control tick,
 // with every algorithm of the seed behind it; no heap, no exceptions, deterministic.
 //
 // Per tick: dead reckoning from the last duties, sonar localisation (localize.h), obstacle map update

@@ -1,4 +1,4 @@
-// The RoboCupJunior drive (shared/seeds/000, "Robot movement"): the two diagonal motor pairs from the desired
+// The RoboCupJunior drive (docs/sources.md, "Robot movement"): the two diagonal motor pairs from the desired
 // field direction and the compass (control::rcj_diagonal_drive), mapped onto the real motors of robot_io.h, and
 // PID rotation while moving by "one side sped up by a factor, the other slowed by its inverse"
 // (control::rcj_rotation_mix), completed by an additive turn where that mixing cannot turn the robot.

@@ -1,4 +1,4 @@
-// Line sensors, kicker and dribbler (shared/seeds/000, bottom layer and devices): back off a white line so the
+// Line sensors, kicker and dribbler (docs/sources.md, RCJ robot: bottom layer, devices): back off a white line so the
 // robot stays in the field, kick when the ball is in the mouth and the goal is ahead, run the dribbler while
 // the ball is in the mouth.
 #pragma once

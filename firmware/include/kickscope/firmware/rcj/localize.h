@@ -1,4 +1,4 @@
-// Localisation from the 12 sonar ranges and the compass (shared/seeds/000, "Determine location"): per field
+// Localisation from the 12 sonar ranges and the compass (docs/sources.md, "Determine location"): per field
 // axis, one candidate coordinate from each sonar whose cone ends on a wall perpendicular to that axis,
 // consensus voting, the mean of the survivors, and rejection of jumps with a tolerance that grows while
 // nothing is accepted.

@@ -1,4 +1,4 @@
-// The obstacle map (shared/seeds/000, "Matrix of obstacles"): one bit per square centimetre of the 182 x 243 cm
+// The obstacle map (docs/sources.md, "Matrix of obstacles"): one bit per square centimetre of the 182 x 243 cm
 // field inside the walls, set where a sonar cone's echo is not explained by the known walls and cleared along
 // the cone when the echo comes from farther away.
 #pragma once

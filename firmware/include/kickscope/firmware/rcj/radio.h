@@ -1,4 +1,4 @@
-// The two robots' radio (shared/seeds/000, "Communication"): one message per tick in the legacy RoboCupJunior
+// The two robots' radio (docs/sources.md, "Communication"): one message per tick in the legacy RoboCupJunior
 // framing of core/control/wire.h (start byte 0, address byte, value bytes never 0, checksum), carrying the own
 // position, the ball estimate and the role; and the attacker/defender assignment built on it.
 //

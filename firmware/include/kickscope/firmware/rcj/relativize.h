@@ -1,4 +1,4 @@
-// "Relativization" of motors and sonars (shared/seeds/000): which real component plays a fixed field role
+// "Relativization" of motors and sonars (docs/sources.md): which real component plays a fixed field role
 // ("the sonar that looks field-forward", "the front-right motor") at the current compass heading.
 //
 // Seed: i_r = i - [(theta_cmp + theta_i / n' - theta_i0) / theta_i], with theta_i = 360 / n the zone arc and

@@ -1,5 +1,5 @@
 // The RoboCupJunior robot's hardware boundary: what its sensors report and what its actuators are told, one
-// struct each per control tick, shared by the firmware (shared/seeds/000) and the simulator that runs it.
+// struct each per control tick, shared by the firmware (docs/sources.md) and the simulator that runs it.
 //
 // Frames and units. Field: the SSL field frame (origin at the centre spot, x along the 2.43 m length, y along
 // the 1.82 m width, metres). Robot body frame: x forward (the kicker side), y to the left. Angles CCW, radians.

@@ -1,4 +1,4 @@
-// Coordinate-based movement (shared/seeds/000): a stack of waypoints whose top is the next point to reach,
+// Coordinate-based movement (docs/sources.md): a stack of waypoints whose top is the next point to reach,
 // popped within an arrival tolerance (7 cm in the seed), and the path to the ball: a straight line to the
 // tangent of a circle around the ball, then along that circle until the robot faces the goal behind the ball.
 #pragma once
