@@ -5,9 +5,9 @@
 #include <utility>
 #include <vector>
 
+#include "dataset_evidence.h"
 #include "kickscope/analyzer/match_analyzer.h"
 #include "kickscope/core/field.h"
-#include "dataset_evidence.h"
 #include "log_analysis.h"
 
 namespace kickscope::pipeline {

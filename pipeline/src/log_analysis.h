@@ -36,7 +36,7 @@ struct ImportJob {
   std::string path;                         ///< the log, or the dataset's folder or file
   std::optional<csv::DatasetSpec> dataset;  ///< a CSV dataset instead of a log
   std::vector<std::string> problems;        ///< "path:offset: message", in log order
-  std::vector<std::string> notes;  ///< what was decided from the data (a dataset's command frame, ...)
+  std::vector<std::string> notes;           ///< what was decided from the data (a dataset's command frame, ...)
   Result<analysis::MatchResult> result = Error{"not analysed"};
   Result<std::string> digest = Error{"no digest"};  ///< SHA-256 of the file, hex
   /// The referee statistics and velocity tracking; without them the pass feeds the match analysis alone.

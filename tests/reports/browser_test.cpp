@@ -242,7 +242,7 @@ TEST(browser_test, the_replay_draws_the_tracked_samples_plays_and_seeks) {
   ASSERT_TRUE(db.ok()) << db.error().message;
   const auto ball = kickscope::testing::sql_rows(
       db->connection(), "SELECT x_m, y_m FROM tracked_samples WHERE match_id = 1 AND object = 'ball' AND abs(t_s - " +
-                        std::to_string(fixture::kT0_s + 10.3) + ") < 1e-6");
+                            std::to_string(fixture::kT0_s + 10.3) + ") < 1e-6");
   ASSERT_EQ(ball.size(), 1u);
   const double bx = std::stod(ball[0].substr(0, ball[0].find('|'))),
                by = std::stod(ball[0].substr(ball[0].find('|') + 1));
@@ -261,7 +261,8 @@ TEST(browser_test, the_replay_draws_the_tracked_samples_plays_and_seeks) {
   EXPECT_NEAR(probe["after_frame_key"].get<double>(), 10.4, 1e-9);
   EXPECT_EQ(probe["in_gap"]["gap"], true);
   EXPECT_TRUE(probe["in_gap"]["ball"].is_null());
-  const auto goal = kickscope::testing::sql_rows(db->connection(), "SELECT t_s FROM goals WHERE match_id = 1 ORDER BY t_s");
+  const auto goal =
+      kickscope::testing::sql_rows(db->connection(), "SELECT t_s FROM goals WHERE match_id = 1 ORDER BY t_s");
   ASSERT_FALSE(goal.empty());
   EXPECT_NEAR(probe["goal_data_t"].get<double>(), std::stod(goal[0]) - fixture::kT0_s, 1e-3);
   EXPECT_NEAR(probe["after_goal_click"].get<double>(), std::stod(goal[0]) - fixture::kT0_s, 1e-3);

@@ -63,9 +63,9 @@ struct DatasetSpec {
 std::optional<DatasetSpec> detect_preset(const std::string& dir);
 /// A dataset file (JSON): {"dir": ..., "files": {"ball": ..., "robots": ..., "referee": ..., "commands": ...},
 /// "columns": {...}, "length_unit_m": ..., "time_unit_s": ..., "team_labels": {"yellow": ..., "blue": ...},
-/// "ally": "yellow"|"blue"|"auto", "command_frame": "robot"|"field"|"auto" (auto: found from the data), "division": "ssl-div-a"|"ssl-div-b",
-/// "names": {"yellow": ..., "blue": ...}}; "dir" is relative to the file's folder (default: that folder).
-/// Errors name the file and the key.
+/// "ally": "yellow"|"blue"|"auto", "command_frame": "robot"|"field"|"auto" (auto: found from the data), "division":
+/// "ssl-div-a"|"ssl-div-b", "names": {"yellow": ..., "blue": ...}}; "dir" is relative to the file's folder (default:
+/// that folder). Errors name the file and the key.
 Result<DatasetSpec> load_dataset_spec(const std::string& path);
 
 /// The referee command a RobôCIn game state stands for, the ally being `ally`: GameRunning, Stop, Halt,

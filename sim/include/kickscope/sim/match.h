@@ -21,7 +21,7 @@ struct SimConfig {
   uint64_t seed = 1;
   double duration_s = 600.0;  ///< playing time of both halves together (breaks and kick-off set-up extra)
   std::string out_path;       ///< <name>.log or <name>.log.gz (gzip from the name); truth: <name>.truth.jsonl
-  int gzip_level = 1;  ///< gzip level for .gz output (1-3: ISA-L on a thread of its own; 4-9: zlib)
+  int gzip_level = 1;         ///< gzip level for .gz output (1-3: ISA-L on a thread of its own; 4-9: zlib)
   bool tracker = false;       ///< also write tracker packets (type 5) from the true state
   VisionNoise noise;
   double camera_overlap_m = 0.4;
