@@ -13,6 +13,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -339,8 +340,10 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
       const std::string path = (std::filesystem::path(options.out_dir) / f.file).string();
       const std::string temporary = staged.add(path);
       if (Status s = write_png(temporary, f.image); !s) {
+        // The folder exists and nothing is in the way: a disk that is full or fails is an environment failure
+        // (exit 4 from main), and the staged files go with the unwinding.
         const std::string& m = s.error().message;  // "temporary: cannot write the image: ..."
-        return Error{path + (m.rfind(temporary, 0) == 0 ? m.substr(temporary.size()) : ": " + m)};
+        throw std::runtime_error(path + (m.rfind(temporary, 0) == 0 ? m.substr(temporary.size()) : ": " + m));
       }
       files.images.push_back(path);
       body << "<figure><img src=\"" << html_escape(f.file) << "\" alt=\"" << html_escape(f.caption) << "\" width=\""
@@ -387,7 +390,7 @@ Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn&
   std::ofstream out(staged.add(files.index_html), std::ios::binary);
   out << html.str();
   out.close();
-  if (!out) return Error{files.index_html + ": cannot write"};
+  if (!out) throw std::runtime_error(files.index_html + ": cannot write (the disk is full or failed)");
   if (Status s = staged.commit(); !s) return s.error();
   return files;
 }

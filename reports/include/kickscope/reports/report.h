@@ -29,9 +29,11 @@ using ProgressFn = std::function<void(size_t done, size_t total)>;
 
 /// Reads the database (read-only, by SQL) and writes the figures of every selected match and index.html.
 /// Same database, same bytes. Errors: "path: no such database", "path: no match N", "path: sqlite: ...",
-/// "out_dir: cannot create: ...", "file: cannot write...". Every file is written under a temporary name in out_dir
-/// and renamed to its own once all are written, so a report that fails leaves the previous report's files as they
-/// were (and no temporary file).
+/// "out_dir: cannot create: ...", "file: cannot write: a folder of that name is in the way". A file that cannot be
+/// written into the folder (disk full, I/O error) is an environment failure: std::runtime_error "file: cannot
+/// write ...". Every file is written under a temporary name in out_dir and renamed to its own once all are
+/// written, so a report that fails, either way, leaves the previous report's files as they were (and no temporary
+/// file).
 Result<ReportFiles> write_report(const ReportOptions& options, const ProgressFn& progress = {});
 
 }  // namespace kickscope::reports

@@ -1,0 +1,84 @@
+// A full disk during an import and a report: the import fails with a clear message (exit 4), the matches stored
+// before stay stored and readable; the report fails the same way and leaves no file behind. The disk is a small
+// tmpfs, so the test needs root and the mount system call (it skips with a message where it has neither).
+#include <sys/mount.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "support/run.h"
+#include "support/temp_dir.h"
+
+namespace kickscope::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A tmpfs of `size` mounted at a folder of its own for the test's lifetime.
+class SmallDisk {
+ public:
+  SmallDisk(const fs::path& at, const std::string& size) : at_(at) {
+    fs::create_directories(at_);
+    mounted_ = ::mount("tmpfs", at_.c_str(), "tmpfs", 0, ("size=" + size).c_str()) == 0;
+  }
+  ~SmallDisk() {
+    if (mounted_) ::umount(at_.c_str());
+  }
+  SmallDisk(const SmallDisk&) = delete;
+  SmallDisk& operator=(const SmallDisk&) = delete;
+  bool mounted() const { return mounted_; }
+  std::string file(const std::string& name) const { return (at_ / name).string(); }
+
+ private:
+  fs::path at_;
+  bool mounted_ = false;
+};
+
+/// Fills what is left of the disk.
+void fill(const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  const std::vector<char> block(1 << 16, 'x');
+  while (out.write(block.data(), static_cast<std::streamsize>(block.size()))) {
+  }
+}
+
+TEST(disk_full, an_import_and_a_report_fail_cleanly_and_keep_what_was_stored) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to mount a small tmpfs";
+  kickscope::testing::TempDir dir;
+  SmallDisk disk(dir.path() / "disk", "3m");
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here";
+  const std::string small = dir.file("small.log"), large = dir.file("large.log"), db = disk.file("m.db");
+  for (const auto& [log, args] : {std::pair{small, "--division B --players 1 --duration 2 --seed 4"},
+                                  std::pair{large, "--division B --players 6 --duration 60 --seed 3"}}) {
+    const auto r = kickscope::testing::run_kickscope(std::string("sim ") + args + " --out '" + log + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const auto first = kickscope::testing::run_kickscope("import '" + small + "' --db '" + db + "'");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+
+  const auto full = kickscope::testing::run_kickscope("import '" + large + "' --db '" + db + "'");
+  EXPECT_EQ(full.exit_code, 4) << full.err;
+  EXPECT_NE(full.err.find(db + ": cannot store the match (commit): database or disk is full"), std::string::npos)
+      << full.err;
+  // The first match is still there, and the file passes the readers' check.
+  const auto after = kickscope::testing::run_kickscope("analyze --db '" + db + "'");
+  EXPECT_EQ(after.exit_code, 0) << after.err;
+  EXPECT_NE(after.out.find("small.log"), std::string::npos) << after.out;
+  EXPECT_EQ(after.out.find("large.log"), std::string::npos) << after.out;
+
+  fill(disk.file("filler"));
+  const std::string out = disk.file("report");
+  const auto report = kickscope::testing::run_kickscope("report --db '" + db + "' --out '" + out + "'");
+  EXPECT_EQ(report.exit_code, 4) << report.err;
+  EXPECT_NE(report.err.find("cannot write"), std::string::npos) << report.err;
+  ASSERT_TRUE(fs::is_directory(out));
+  EXPECT_TRUE(fs::is_empty(out)) << "a failed report left files behind";
+}
+
+}  // namespace
+}  // namespace kickscope::pipeline
