@@ -39,7 +39,7 @@ class RefereeInserter {
   Status step() {
     if (error_) return *error_;
     n_ = 0;
-    if (!stmt_.run()) return Error{std::string("referee statistics: ") + db_.connection().sqlite_message()};
+    if (!stmt_.run()) return Error{db_.connection().sqlite_message()};
     return Ok{};
   }
 
@@ -113,7 +113,7 @@ Status for_each_row(MatchDatabase& db, const std::string& sql, F row) {
   auto st = db.prepare(sql);
   if (!st) return st.error();
   while (st->next()) row(*st);
-  if (!st->status()) return Error{std::string("referee statistics: ") + st->message()};
+  if (!st->status()) return Error{st->message()};
   return Ok{};
 }
 

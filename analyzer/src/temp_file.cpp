@@ -3,8 +3,12 @@
 
 #include <unistd.h>
 
+#include <stdlib.h>
+
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 namespace kickscope::analysis {
@@ -17,9 +21,29 @@ std::string reason(const char* what, ssize_t done) {
 
 }  // namespace
 
+std::FILE* open_temporary(std::string& error) {
+  std::error_code ec;
+  std::filesystem::path dir = std::filesystem::temp_directory_path(ec);  // $TMPDIR, else /tmp
+  if (ec) dir = "/tmp";
+  std::string name = (dir / "kickscope-XXXXXX").string();
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) {
+    error = "no temporary file in " + dir.string() + ": " + std::strerror(errno);
+    return nullptr;
+  }
+  ::unlink(name.c_str());
+  std::FILE* f = ::fdopen(fd, "w+b");
+  if (f == nullptr) {
+    error = "no temporary file in " + dir.string() + ": " + std::strerror(errno);
+    ::close(fd);
+  }
+  return f;
+}
+
 Result<TempFile> TempFile::create() {
-  std::FILE* f = std::tmpfile();
-  if (f == nullptr) return Error{std::string("no temporary file: ") + std::strerror(errno)};
+  std::string error;
+  std::FILE* f = open_temporary(error);
+  if (f == nullptr) return Error{error};
   return TempFile(f);
 }
 

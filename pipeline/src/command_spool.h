@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "kickscope/analyzer/temp_file.h"
 #include "kickscope/core/result.h"
 #include "kickscope/core/telemetry.h"
 
@@ -21,7 +22,14 @@ class CommandSpool {
   /// Adding never fails; a failure of the file is reported by replay().
   void add(const RobotCommand& c) {
     if (failure_) return;
-    if (!file_) file_.reset(std::tmpfile());
+    if (!file_) {
+      std::string error;
+      file_.reset(analysis::open_temporary(error));
+      if (!file_) {
+        failure_ = error;
+        return;
+      }
+    }
     const Row row{c.t_s,
                   c.vel_local.x(),
                   c.vel_local.y(),

@@ -13,6 +13,7 @@
 
 #include "kickscope/analyzer/events.h"
 #include "kickscope/analyzer/match_db.h"
+#include "kickscope/analyzer/temp_file.h"
 #include "kickscope/core/result.h"
 
 namespace kickscope::pipeline {
@@ -65,8 +66,15 @@ class SampleSpool {
   template <class Row>
   void put(File& f, const Row& row) {
     if (failure_) return;
-    if (!f.file) f.file.reset(std::tmpfile());
-    if (!f.file || std::fwrite(&row, sizeof row, 1, f.file.get()) != 1) {
+    if (!f.file) {
+      std::string error;
+      f.file.reset(analysis::open_temporary(error));
+      if (!f.file) {
+        failure_ = error;
+        return;
+      }
+    }
+    if (std::fwrite(&row, sizeof row, 1, f.file.get()) != 1) {
       failure_ = std::strerror(errno);
       return;
     }

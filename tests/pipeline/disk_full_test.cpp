@@ -80,5 +80,37 @@ TEST(disk_full, an_import_and_a_report_fail_cleanly_and_keep_what_was_stored) {
   EXPECT_TRUE(fs::is_empty(out)) << "a failed report left files behind";
 }
 
+TEST(disk_full, a_full_temporary_folder_fails_the_import_with_its_reason_and_stores_nothing) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to mount a small tmpfs";
+  kickscope::testing::TempDir dir;
+  SmallDisk tmp(dir.path() / "tmp", "1m");
+  if (!tmp.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here";
+  std::vector<std::string> logs;
+  for (int i = 0; i < 2; ++i) {
+    logs.push_back(dir.file("m" + std::to_string(i) + ".log"));
+    const auto r = kickscope::testing::run_kickscope("sim --division B --players 3 --duration 20 --seed " +
+                                                     std::to_string(30 + i) + " --out '" + logs.back() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  fill(tmp.file("filler"));
+  const std::string env = "env TMPDIR='" + tmp.file("") + "' ";
+  // In parallel the finished analyses keep their samples in temporary files; in sequence the velocity tracking
+  // keeps the telemetry there.
+  for (const char* jobs : {" -j 2", ""}) {
+    SCOPED_TRACE(*jobs ? "parallel" : "sequential");
+    const std::string db = dir.file(*jobs ? "par.db" : "seq.db");
+    const auto r = kickscope::testing::run_kickscope(
+        "import" + std::string(jobs) + " '" + logs[0] + "' '" + logs[1] + "' --db '" + db + "'", env);
+    EXPECT_EQ(r.exit_code, 4) << r.err;
+    // The kickscope spool's reason, or SQLite's own (its statement journals live in TMPDIR too).
+    const bool named =
+        r.err.find("temporary file") != std::string::npos && r.err.find("No space left on device") != std::string::npos;
+    EXPECT_TRUE(named || r.err.find("database or disk is full") != std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(logs[0] + ": "), std::string::npos) << r.err;
+    const auto rows = kickscope::testing::run_kickscope("analyze --db '" + db + "'");
+    EXPECT_EQ(rows.out.find(".log"), std::string::npos) << "a match was stored: " << rows.out;
+  }
+}
+
 }  // namespace
 }  // namespace kickscope::pipeline

@@ -18,12 +18,13 @@ struct RunResult {
   std::string err;
 };
 
-/// Runs `KICKSCOPE_EXE args` through the shell (args are passed verbatim: quote them yourself).
-inline RunResult run_kickscope(const std::string& args) {
+/// Runs `KICKSCOPE_EXE args` through the shell (args are passed verbatim: quote them yourself); `prefix` goes
+/// before the program, e.g. "env TMPDIR=/x ".
+inline RunResult run_kickscope(const std::string& args, const std::string& prefix = "") {
   TempDir dir;
   const std::string out = dir.file("stdout");
   const std::string err = dir.file("stderr");
-  const std::string cmd = std::string("'") + KICKSCOPE_EXE + "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
+  const std::string cmd = prefix + "'" + KICKSCOPE_EXE + "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

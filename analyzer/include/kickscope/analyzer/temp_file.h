@@ -5,10 +5,16 @@
 #include <cstdio>
 #include <memory>
 #include <span>
+#include <string>
 
 #include "kickscope/core/result.h"
 
 namespace kickscope::analysis {
+
+/// An unnamed temporary file (unlinked at once) in the temporary folder: $TMPDIR, else /tmp (so a user whose /tmp
+/// is small points TMPDIR elsewhere); nullptr with `error` set ("no temporary file in DIR: reason") when there is
+/// none. The caller owns the FILE.
+std::FILE* open_temporary(std::string& error);
 
 class TempFile {
  public:
