@@ -20,5 +20,5 @@ awk -F'\t' '{
     s[folder " " kind] += t; c[folder " " kind]++
   } END { for (k in s) printf "%8.1f  %4d  %s\n", s[k], c[k], k }' "$dir/.ninja_log.steps" | sort -rn
 echo "== the $n slowest steps (seconds)"
-awk -F'\t' '{ printf "%8.1f  %s\n", ($2 - $1) / 1000, $4 }' "$dir/.ninja_log.steps" | sort -rn | head -"$n"
+awk -F'\t' '{ printf "%8.1f  %s\n", ($2 - $1) / 1000, $4 }' "$dir/.ninja_log.steps" | sort -rn | awk -v n="$n" 'NR <= n'
 rm -f "$dir/.ninja_log.steps"

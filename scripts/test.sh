@@ -27,8 +27,9 @@ fi
 # Prints the ten slowest tests of a run from the JUnit file ctest wrote (`ctest --output-junit`).
 slowest() {
   echo "== the ten slowest tests of $1 (seconds)"
-  sed -n 's/.*<testcase name="\([^"]*\)".* time="\([0-9.e+-]*\)".*/\2 \1/p' "$2" | sort -rn | head -10 |
-    awk '{ printf "%8.2f  %s\n", $1, $2 }'
+  # awk reads to the end (head would close the pipe early, and with pipefail sort's SIGPIPE ended the script).
+  sed -n 's/.*<testcase name="\([^"]*\)".* time="\([0-9.e+-]*\)".*/\2 \1/p' "$2" | sort -rn |
+    awk 'NR <= 10 { printf "%8.2f  %s\n", $1, $2 }'
 }
 
 run_ctest() {
