@@ -105,6 +105,26 @@ window.addEventListener('unhandledrejection', function (e) { window.probeErrors.
 
 /// Put last into <body> (after the replay's script): drives the replays as a user would and writes what it saw as
 /// JSON into <body data-probe>. The page is opened at #match=1&t=10.3.
+/// The end of every probe: after 2 s of play the replay is paused and the results, the errors and every resource
+/// the page loaded go into the body's data-probe attribute.
+constexpr const char* kProbeEnd = R"js(  } catch (e) {
+    window.probeErrors.push('probe: ' + e);
+  }
+  setTimeout(function () {
+    try {
+      R.pause(1);
+      out.after_play = R.state(1).t;
+    } catch (e) {
+      window.probeErrors.push('probe: ' + e);
+    }
+    out.errors = window.probeErrors;
+    out.resources = performance.getEntriesByType('resource').map(function (e) { return e.name; });
+    document.body.setAttribute('data-probe', JSON.stringify(out));
+  }, 2000);
+});
+</script>
+)js";
+
 constexpr const char* kProbe = R"js(<script>
 window.addEventListener('load', function () {
   var R = window.kickscopeReplay, out = {};
@@ -136,22 +156,6 @@ window.addEventListener('load', function () {
     R.seek(1, 10);
     R.play(1);
     out.playing = R.state(1).playing;
-  } catch (e) {
-    window.probeErrors.push('probe: ' + e);
-  }
-  setTimeout(function () {
-    try {
-      R.pause(1);
-      out.after_play = R.state(1).t;
-    } catch (e) {
-      window.probeErrors.push('probe: ' + e);
-    }
-    out.errors = window.probeErrors;
-    out.resources = performance.getEntriesByType('resource').map(function (e) { return e.name; });
-    document.body.setAttribute('data-probe', JSON.stringify(out));
-  }, 2000);
-});
-</script>
 )js";
 
 std::string unescape_attribute(std::string s) {
@@ -167,7 +171,7 @@ std::string unescape_attribute(std::string s) {
 /// Opens a copy of `index_html` with kErrorHook and `probe` (which writes <body data-probe>) at `hash` in headless
 /// Chromium, checks that the page logged no console message, hit no error and made no network request, and returns
 /// what the probe wrote (null when it did not finish).
-nlohmann::json run_probe(const std::string& chromium, const std::string& index_html, const char* probe,
+nlohmann::json run_probe(const std::string& chromium, const std::string& index_html, const std::string& probe,
                          const std::string& hash, const fs::path& dir) {
   std::ifstream in(index_html);
   std::stringstream text;
@@ -234,7 +238,7 @@ TEST(browser_test, the_replay_draws_the_tracked_samples_plays_and_seeks) {
   auto files = write_report({db_path, std::nullopt, (dir / "out").string()});
   ASSERT_TRUE(files.ok()) << files.error().message;
 
-  const auto probe = run_probe(chromium, files->index_html, kProbe, "#match=1&t=10.3", dir);
+  const auto probe = run_probe(chromium, files->index_html, std::string(kProbe) + kProbeEnd, "#match=1&t=10.3", dir);
   ASSERT_TRUE(probe.is_object());
 
   // The ball at the permalink's time is where tracked_samples has it (mm), and the canvas draws it there.
@@ -322,22 +326,6 @@ window.addEventListener('load', function () {
     out.in_gap = R.seek(1, mid).gap;
     R.seek(1, out.shot_data_t);
     R.play(1);
-  } catch (e) {
-    window.probeErrors.push('probe: ' + e);
-  }
-  setTimeout(function () {
-    try {
-      R.pause(1);
-      out.after_play = R.state(1).t;
-    } catch (e) {
-      window.probeErrors.push('probe: ' + e);
-    }
-    out.errors = window.probeErrors;
-    out.resources = performance.getEntriesByType('resource').map(function (e) { return e.name; });
-    document.body.setAttribute('data-probe', JSON.stringify(out));
-  }, 2000);
-});
-</script>
 )js";
 
 TEST(browser_test, the_real_dataset_replays_and_seeks_from_its_timeline) {
@@ -367,7 +355,8 @@ TEST(browser_test, the_real_dataset_replays_and_seeks_from_its_timeline) {
   std::getline(row, t, '|');
   std::getline(row, x, '|');
   std::getline(row, y, '|');
-  const auto probe = run_probe(chromium, files->index_html, kRealProbe, "#match=1&t=" + t, dir);
+  const auto probe =
+      run_probe(chromium, files->index_html, std::string(kRealProbe) + kProbeEnd, "#match=1&t=" + t, dir);
   ASSERT_TRUE(probe.is_object());
   EXPECT_NEAR(probe["at_hash"]["t"].get<double>(), std::stod(t), 1e-6);
   ASSERT_TRUE(probe["at_hash"]["ball"].is_object()) << probe.dump();
