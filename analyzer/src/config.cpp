@@ -65,6 +65,7 @@ void read_events(const Json& j, EventConfig& e) {
   non_negative(r, "control_min_s", e.control_min_s);
   non_negative(r, "possession_gain_s", e.possession_gain_s);
   non_negative(r, "shot_goal_margin_m", e.shot_goal_margin_m);
+  non_negative(r, "shot_wide_margin_m", e.shot_wide_margin_m);
   non_negative(r, "shot_min_arrival_mps", e.shot_min_arrival_mps);
   positive(r, "pass_lane_m", e.pass_lane_m);
   non_negative(r, "pass_lead_max_s", e.pass_lead_max_s);
@@ -72,6 +73,9 @@ void read_events(const Json& j, EventConfig& e) {
   positive(r, "pass_max_s", e.pass_max_s);
   r.finish();
   if (e.release_distance_m < e.touch_distance_m) r.fail("release_distance_m", "must not be less than touch_distance_m");
+  if (e.shot_wide_margin_m < e.shot_goal_margin_m) {
+    r.fail("shot_wide_margin_m", "must not be less than shot_goal_margin_m");
+  }
 }
 
 void read_sampling(const Json& j, SamplingConfig& s) {

@@ -75,6 +75,8 @@ std::string_view to_string(ShotOutcome outcome) {
       return "blocked";
     case ShotOutcome::kMissed:
       return "missed";
+    case ShotOutcome::kWide:
+      return "wide";
   }
   return "?";
 }
@@ -182,22 +184,21 @@ double speed_after_m(double v0_mps, double s_m, const BallModel& model) {
   return std::sqrt(std::max(0.0, v_switch * v_switch - 2.0 * std::abs(model.acc_roll_mps2) * (s_m - slide_m)));
 }
 
-/// Would the ball cross the goal line at `attack_dir` within the posts plus `margin_m`, still faster than
-/// `min_arrival_mps` (a shot must beat the goalkeeper; a ball rolling slowly towards the goal is a pass)?
-/// Chips: the height hides the ground path, so only the direction is checked; kicks blocked at once: the
-/// direction, and a lower bound of the speed of at least `min_arrival_mps`.
-bool heads_into_goal(const FieldGeometry& field, const Kick& kick, int attack_dir, double margin_m,
-                     double min_arrival_mps, const BallModel& model) {
+/// Where the kick's straight path would cross the goal line at `attack_dir` (its y, field frame), if it gets
+/// there still faster than `min_arrival_mps` (a shot must beat the goalkeeper; a ball rolling slowly towards the
+/// goal is a pass). Chips: the height hides the ground path, so only the direction is checked; kicks blocked at
+/// once: the direction, and a lower bound of the speed of at least `min_arrival_mps`.
+std::optional<double> goal_line_crossing_y(const FieldGeometry& field, const Kick& kick, int attack_dir,
+                                           double min_arrival_mps, const BallModel& model) {
   const double goal_x = attack_dir * field.half_length();
-  if (kick.dir.x() * attack_dir <= 1e-6) return false;
+  if (kick.dir.x() * attack_dir <= 1e-6) return std::nullopt;
   const double s = (goal_x - kick.pos_m.x()) / kick.dir.x();
-  if (s < 0) return false;
+  if (s < 0) return std::nullopt;
   const double y = kick.pos_m.y() + s * kick.dir.y();
-  if (std::abs(y) > 0.5 * field.goal_width_m + margin_m) return false;
-  if (kick.chipped) return true;
+  if (kick.chipped) return y;
   // Blocked at once: the measured speed is a lower bound; fast enough to arrive is enough.
-  if (kick.blocked) return kick.speed_mps >= min_arrival_mps;
-  return speed_after_m(kick.speed_mps, s, model) >= min_arrival_mps;
+  if (kick.blocked) return kick.speed_mps >= min_arrival_mps ? std::optional<double>(y) : std::nullopt;
+  return speed_after_m(kick.speed_mps, s, model) >= min_arrival_mps ? std::optional<double>(y) : std::nullopt;
 }
 
 /// The teammate a kick was aimed at: ahead along the path within the ball's reach, at most `lane_m` beside
@@ -278,13 +279,22 @@ std::vector<bool> scoring_kicks(const std::vector<Goal>& goals, const std::vecto
   return scored;
 }
 
-/// A shot's outcome from its kick's fate: saved by the defending goalkeeper (without goalkeeper data: a defender
-/// inside its defense area), blocked by another defender, else missed.
+/// The outcome of a shot on target (its path within the posts plus the margin) from its kick's fate: saved by
+/// the defending goalkeeper (without goalkeeper data: a defender inside its defense area), blocked by another
+/// defender, wide when the ball left over the attacked goal line outside the posts untouched, else missed.
 ShotOutcome unscored_outcome(const Kick& k, const Fate& fate, const RawEvents& raw, const FieldGeometry& field) {
-  if (!fate.contact || fate.contact->team != other(k.team)) return ShotOutcome::kMissed;
+  if (!fate.contact || fate.contact->team != other(k.team)) {
+    const bool out_beside = !fate.contact && fate.out && fate.out->side == k.attack_dir && !fate.out->between_posts;
+    return out_beside ? ShotOutcome::kWide : ShotOutcome::kMissed;
+  }
   const auto keeper = goalkeeper_at(raw, fate.contact->team, fate.contact->t_s);
   const bool in_own_area = field.inside_defense_area(fate.contact->pos_m, k.attack_dir, 0.1);
   return (keeper ? *keeper == fate.contact->id : in_own_area) ? ShotOutcome::kSaved : ShotOutcome::kBlocked;
+}
+
+/// Whether the first contact after the kick is by another robot of the kicking team (a reception).
+bool teammate_received(const Kick& k, const Fate& fate) {
+  return fate.contact && fate.contact->team == k.team && !(k.robot_id && fate.contact->id == *k.robot_id);
 }
 
 Shot shot_of(size_t i, const Kick& k, ShotOutcome outcome, const FieldGeometry& field) {
@@ -502,9 +512,17 @@ KickClassification classify_kicks(const std::vector<Kick>& kicks, const std::vec
     const Kick& k = kicks[i];
     if (k.team == TeamColor::kUnknown || !running_at(raw, k.t_s)) continue;
     const Fate fate = fate_of(k, contacts, raw, config);
-    if (scored[i] ||
-        heads_into_goal(field, k, k.attack_dir, config.shot_goal_margin_m, config.shot_min_arrival_mps, ball_model)) {
-      const ShotOutcome outcome = scored[i] ? ShotOutcome::kGoal : unscored_outcome(k, fate, raw, field);
+    // Shots: scored; or the path crosses the goal line within the posts plus shot_goal_margin_m (at the goal); or
+    // beyond that up to shot_wide_margin_m past a post and no teammate received it first (wide).
+    const std::optional<double> y =
+        goal_line_crossing_y(field, k, k.attack_dir, config.shot_min_arrival_mps, ball_model);
+    const double off_post_m = y ? std::abs(*y) - 0.5 * field.goal_width_m : 0.0;
+    const bool at_goal = y && off_post_m <= config.shot_goal_margin_m;
+    const bool wide = y && !at_goal && off_post_m <= config.shot_wide_margin_m && !teammate_received(k, fate);
+    if (scored[i] || at_goal || wide) {
+      const ShotOutcome outcome = scored[i] ? ShotOutcome::kGoal
+                                  : wide    ? ShotOutcome::kWide
+                                            : unscored_outcome(k, fate, raw, field);
       out.shots.push_back(shot_of(i, k, outcome, field));
     } else if (std::optional<Pass> p = pass_of(i, k, fate, config, ball_model)) {
       out.passes.push_back(*p);

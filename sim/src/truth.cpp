@@ -52,9 +52,12 @@ std::string_view to_string(KickIntent intent) {
   return "other";
 }
 
-// A shot is a kick whose path would cross the opponent's goal line between the posts plus a margin
-// (docs/analysis.md, Ground truth); the margin is the analyzer's default (analysis config events.shot_goal_margin_m).
+// A shot is a kick whose path would cross the opponent's goal line between the posts plus a margin, or beyond
+// that up to a wider margin past a post when no teammate receives it first (outcome wide) (docs/analysis.md,
+// Ground truth); the margins are the analyzer's defaults (analysis config events.shot_goal_margin_m and
+// events.shot_wide_margin_m).
 constexpr double kShotGoalMarginM = 0.3;
+constexpr double kShotWideMarginM = 1.5;
 // A kick whose ball touches another robot before it has travelled this far never left the kicker's front
 // (kicked into a robot standing at the ball): no change of ball velocity anyone can see (a kick is a change of
 // ball velocity next to a robot; docs/analysis.md, Ground truth). Two ball diameters; a kicked ball moves 2-4 cm
@@ -156,6 +159,20 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
   if (toucher && !same_team) counts_.interceptions += 1;
   const bool smothered = toucher && !same_robot && (pos_m - k.pos_m).norm() < kSmotheredKickM;
   if (k.intent == KickIntent::kShot) {
+    // The shot definition applied to the true kick velocity: the straight path crosses the attacked goal
+    // line between the posts plus kShotGoalMarginM ("aimed"), or beyond that up to kShotWideMarginM past a post
+    // with no teammate receiving it first ("aimed_wide", outcome wide unless it scored); shots are fast enough
+    // to reach the line.
+    const double goal_x = k.attack_sign * half_length_m_;
+    bool aimed = false, aimed_wide = false;
+    std::optional<double> goal_line_y;
+    if (k.vel_mps.x() * k.attack_sign > 1e-9) {
+      goal_line_y = k.pos_m.y() + (goal_x - k.pos_m.x()) / k.vel_mps.x() * k.vel_mps.y();
+      const double off_post_m = std::abs(*goal_line_y) - 0.5 * goal_width_m_;
+      aimed = off_post_m <= kShotGoalMarginM;
+      aimed_wide = !aimed && off_post_m <= kShotWideMarginM && !(same_team && !same_robot);
+    }
+    if (aimed_wide && outcome != "goal") outcome = "wide";
     if (outcome == "goal" || outcome == "saved") counts_.shots_on_target += 1;
     Json j = header(k.t_s, "shot");
     j["team"] = team_name(k.team);
@@ -170,16 +187,9 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
       j["by_team"] = team_name(toucher->team);
       j["by_robot"] = toucher->id;
     }
-    // The shot definition applied to the true kick velocity: the straight path crosses the attacked goal
-    // line between the posts plus kShotGoalMarginM (shots are fast enough to reach it).
-    const double goal_x = k.attack_sign * half_length_m_;
-    bool aimed = false;
-    if (k.vel_mps.x() * k.attack_sign > 1e-9) {
-      const double y = k.pos_m.y() + (goal_x - k.pos_m.x()) / k.vel_mps.x() * k.vel_mps.y();
-      aimed = std::abs(y) <= 0.5 * goal_width_m_ + kShotGoalMarginM;
-      j["goal_line_y"] = round_to(y, 1e4);
-    }
+    if (goal_line_y) j["goal_line_y"] = round_to(*goal_line_y, 1e4);
     j["aimed"] = aimed;
+    if (aimed_wide) j["aimed_wide"] = true;
     if (smothered) j["smothered"] = true;
     push(k.t_s, j.dump());
     return;
@@ -253,7 +263,13 @@ void TruthRecorder::goal(double t_s, TeamColor scoring, TeamColor kicking, std::
 }
 
 void TruthRecorder::ball_out(double t_s, bool goal_line, TeamColor last_touch, const Vec2& pos_m) {
-  if (pending_) resolve_kick(t_s, pending_->intent == KickIntent::kShot ? "missed" : "out", std::nullopt, pos_m);
+  if (pending_) {
+    // A shot out over the attacked goal line beside the goal went wide.
+    const bool beside_goal =
+        goal_line && pos_m.x() * pending_->attack_sign > 0.0 && std::abs(pos_m.y()) > 0.5 * goal_width_m_;
+    const char* shot_outcome = beside_goal ? "wide" : "missed";
+    resolve_kick(t_s, pending_->intent == KickIntent::kShot ? shot_outcome : "out", std::nullopt, pos_m);
+  }
   counts_.ball_outs += 1;
   Json j = header(t_s, "ball_out");
   j["line"] = goal_line ? "goal" : "touch";

@@ -45,8 +45,9 @@ struct Figures {
   int shots_truth = 0, shots_found = 0, shots_matched = 0;
   int passes_truth = 0, passes_found = 0, passes_matched = 0;
   int offside_compared = 0, offside_agree = 0;
-  int shot_attempts = 0;  ///< every kick with shot intent, wide ones included
-  int smothered = 0;      ///< shots and passes kicked into a robot at the kicker's front
+  int shot_attempts = 0;  ///< every kick with shot intent, also those aimed beyond the wide margin
+  int wide_truth = 0, wide_found = 0, wide_matched = 0;  ///< shots with outcome wide; matched: wide on both sides
+  int smothered = 0;                                     ///< shots and passes kicked into a robot at the kicker's front
   std::vector<double> attack_errors;
 };
 
@@ -64,7 +65,8 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
         << "kick " << i << " repeats kick " << i - 1 << " at t " << a.t_s;
   }
   // Shots and passes as docs/analysis.md, "Ground truth", defines them: a shot is a kick with shot
-  // intent whose true path crosses the goal line between the posts plus the margin ("aimed"), or that scored;
+  // intent whose true path crosses the goal line between the posts plus the margin ("aimed"), or beyond it up to
+  // the wide margin past a post with no teammate receiving it first ("aimed_wide", outcome wide), or that scored;
   // kicks smothered by a robot at the kicker's front (no visible velocity change) are no kicks.
   std::vector<const Json*> t_goals, t_shots, t_passes, t_possessions;
   for (const auto& j : truth) {
@@ -72,7 +74,8 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
     const bool smothered = j.value("smothered", false);
     if (type == "goal") t_goals.push_back(&j);
     if (type == "shot") ++f.shot_attempts;
-    if (type == "shot" && !smothered && (j.value("aimed", false) || j.value("outcome", "") == "goal")) {
+    if (type == "shot" && !smothered &&
+        (j.value("aimed", false) || j.value("aimed_wide", false) || j.value("outcome", "") == "goal")) {
       t_shots.push_back(&j);
     }
     if ((type == "shot" || type == "pass") && smothered) ++f.smothered;
@@ -133,7 +136,15 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
   for (const auto& p : r.passes) pass_kicks.push_back(p.kick);
   f.shots_truth += static_cast<int>(t_shots.size());
   f.shots_found += static_cast<int>(shot_kicks.size());
-  match_kicks(t_shots, shot_kicks, f.shots_matched, "shot");
+  const auto shot_pairs = match_kicks(t_shots, shot_kicks, f.shots_matched, "shot");
+  // Wide shots: the outcome wide on either side, and on both for a matched shot.
+  for (const Json* t : t_shots) f.wide_truth += t->value("outcome", "") == "wide";
+  for (size_t k = 0; k < r.shots.size(); ++k) {
+    const bool wide = r.shots[k].outcome == ShotOutcome::kWide;
+    f.wide_found += wide;
+    if (wide && shot_pairs[k] >= 0)
+      f.wide_matched += t_shots[static_cast<size_t>(shot_pairs[k])]->value("outcome", "") == "wide";
+  }
   f.passes_truth += static_cast<int>(t_passes.size());
   f.passes_found += static_cast<int>(pass_kicks.size());
   const auto pass_pairs = match_kicks(t_passes, pass_kicks, f.passes_matched, "pass");
@@ -194,12 +205,13 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   const double offside_agreement = f.offside_compared ? f.offside_agree / static_cast<double>(f.offside_compared) : 1.0;
   std::printf(
       "goals truth %d found %d matched %d; shots truth %d (of %d attempts; %d shots/passes smothered) found %d "
-      "matched %d (F1 %.3f); passes truth %d found %d matched %d (F1 %.3f); attack starts %zu, median error "
-      "%.3f m; offside %d/%d agree (%.3f)\n",
+      "matched %d (F1 %.3f; wide truth %d found %d matched %d, F1 %.3f); passes truth %d found %d matched %d (F1 "
+      "%.3f); attack starts %zu, median error %.3f m; offside %d/%d agree (%.3f)\n",
       f.goals_truth, f.goals_found, f.goals_matched, f.shots_truth, f.shot_attempts, f.smothered, f.shots_found,
-      f.shots_matched, f1(f.shots_matched, f.shots_truth, f.shots_found), f.passes_truth, f.passes_found,
-      f.passes_matched, f1(f.passes_matched, f.passes_truth, f.passes_found), f.attack_errors.size(), median,
-      f.offside_agree, f.offside_compared, offside_agreement);
+      f.shots_matched, f1(f.shots_matched, f.shots_truth, f.shots_found), f.wide_truth, f.wide_found, f.wide_matched,
+      f1(f.wide_matched, f.wide_truth, f.wide_found), f.passes_truth, f.passes_found, f.passes_matched,
+      f1(f.passes_matched, f.passes_truth, f.passes_found), f.attack_errors.size(), median, f.offside_agree,
+      f.offside_compared, offside_agreement);
   EXPECT_GT(f.goals_truth, 0);
   EXPECT_EQ(goal_precision, 1.0);
   EXPECT_EQ(goal_recall, 1.0);

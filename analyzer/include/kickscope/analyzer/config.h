@@ -47,6 +47,7 @@ struct EventConfig {
   double control_min_s = 0.05;              ///< ... for at least this long
   double possession_gain_s = 0.15;          ///< opponent control needed to take possession without a kick
   double shot_goal_margin_m = 0.3;          ///< beyond the posts, along the goal line (mis-hit shots at a post)
+  double shot_wide_margin_m = 1.5;          ///< beyond the posts: farther out is no shot, from the margin on wide
   double shot_min_arrival_mps = 3.0;        ///< the ball must still be this fast at the goal line to be a shot
   double pass_lane_m = 0.5;                 ///< a teammate this close beside a kick's path is its target
   double pass_lead_max_s = 0.5;             ///< longest look-ahead of a receiver's motion for the target

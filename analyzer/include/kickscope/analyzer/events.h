@@ -123,7 +123,9 @@ struct Pass {
   bool operator==(const Pass&) const = default;
 };
 
-enum class ShotOutcome : uint8_t { kGoal, kSaved, kBlocked, kMissed };
+/// kWide: the path missed the goal (docs/analysis.md, "Shots and passes"); kMissed: on target, neither scored
+/// nor touched by a defender, nor out beside the goal (a stoppage, a teammate, the ball stopped short).
+enum class ShotOutcome : uint8_t { kGoal, kSaved, kBlocked, kMissed, kWide };
 std::string_view to_string(ShotOutcome outcome);
 
 struct Shot {

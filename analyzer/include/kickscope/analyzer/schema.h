@@ -73,8 +73,8 @@ template <>
 std::optional<Command> from_text<Command>(std::string_view text);
 
 /// Every value of the enums above, in declaration order (legends list them in this order).
-inline constexpr std::array<ShotOutcome, 4> kShotOutcomes = {ShotOutcome::kGoal, ShotOutcome::kSaved,
-                                                             ShotOutcome::kBlocked, ShotOutcome::kMissed};
+inline constexpr std::array<ShotOutcome, 5> kShotOutcomes = {
+    ShotOutcome::kGoal, ShotOutcome::kSaved, ShotOutcome::kBlocked, ShotOutcome::kMissed, ShotOutcome::kWide};
 inline constexpr std::array<StartCause, 5> kStartCauses = {
     StartCause::kWon, StartCause::kKickOff, StartCause::kFreeKick, StartCause::kPenalty, StartCause::kForceStart};
 inline constexpr std::array<EndCause, 3> kEndCauses = {EndCause::kLost, EndCause::kStoppage, EndCause::kMatchEnd};

@@ -51,7 +51,7 @@ struct TruthCounts {
   uint32_t steals = 0;         ///< possession taken without a kick in between
   uint32_t possession_changes = 0;
   uint32_t shots = 0;
-  uint32_t shots_on_target = 0;  ///< goal or saved
+  uint32_t shots_on_target = 0;  ///< goal or saved (a wide shot the keeper touched is wide)
   uint32_t goals = 0;
   uint32_t ball_outs = 0;
   uint32_t offside_passes = 0;  ///< completed passes whose receiver was offside at the kick
