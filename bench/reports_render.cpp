@@ -50,7 +50,7 @@ analysis::MatchResult synthetic_match() {
     s.team = k.team;
     s.t_s = k.t_s;
     s.pos_m = k.pos_m;
-    s.outcome = static_cast<analysis::ShotOutcome>(i % 4);
+    s.outcome = analysis::kShotOutcomes[static_cast<size_t>(i) % analysis::kShotOutcomes.size()];
     s.zone = analysis::zone_of(field, s.pos_m, dir);
     r.shots.push_back(s);
   }

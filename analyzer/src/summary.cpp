@@ -48,7 +48,8 @@ Result<MatchSummary> summarize(MatchDatabase& db, std::optional<int64_t> match_i
   for (const auto& [team, n] : goals) out.goals.push_back(TeamCount{team, n});
 
   Status s = run("SELECT " + team_name_sql("s.team") +
-                     " AS t, s.zone, COUNT(*), SUM(s.outcome = 'goal') FROM shots s JOIN matches m ON m.id = "
+                     " AS t, s.zone, COUNT(*), SUM(s.outcome = 'goal'), SUM(s.outcome = 'wide') FROM shots s JOIN "
+                     "matches m ON m.id = "
                      "s.match_id WHERE 1" +
                      where + " GROUP BY t, s.zone ORDER BY t, s.zone",
                  [&](const Statement& st) {
@@ -57,6 +58,7 @@ Result<MatchSummary> summarize(MatchDatabase& db, std::optional<int64_t> match_i
                    r.zone = st.text(1);
                    r.shots = st.integer(2);
                    r.goals = st.integer(3);
+                   r.wide = st.integer(4);
                    r.success_rate = r.shots ? static_cast<double>(r.goals) / static_cast<double>(r.shots) : 0.0;
                    out.shots.push_back(r);
                  });
@@ -118,10 +120,11 @@ std::string to_text(const MatchSummary& s) {
   out += "\nGoals per team\n";
   for (const auto& g : s.goals) add("  %-24s %lld\n", g.team.c_str(), static_cast<long long>(g.count));
   out += "\nShots per zone\n";
-  add("  %-24s %-16s %6s %7s %6s %8s\n", "team", "zone", "shots", "share", "goals", "success");
+  add("  %-24s %-16s %6s %7s %6s %6s %8s\n", "team", "zone", "shots", "share", "goals", "wide", "success");
   for (const auto& r : s.shots) {
-    add("  %-24s %-16s %6lld %6.1f%% %6lld %7.1f%%\n", r.team.c_str(), r.zone.c_str(), static_cast<long long>(r.shots),
-        r.percent, static_cast<long long>(r.goals), 100.0 * r.success_rate);
+    add("  %-24s %-16s %6lld %6.1f%% %6lld %6lld %7.1f%%\n", r.team.c_str(), r.zone.c_str(),
+        static_cast<long long>(r.shots), r.percent, static_cast<long long>(r.goals), static_cast<long long>(r.wide),
+        100.0 * r.success_rate);
   }
   out += "\nAttack starts per team and zone\n";
   add("  %-24s %-16s %6s %7s\n", "team", "zone", "starts", "share");
@@ -166,6 +169,7 @@ std::string to_json(const MatchSummary& s) {
                           {"shots", r.shots},
                           {"percent", r.percent},
                           {"goals", r.goals},
+                          {"wide", r.wide},
                           {"success_rate", r.success_rate}});
   }
   j["attack_starts"] = nlohmann::json::array();

@@ -24,6 +24,7 @@ inline const cv::Scalar kYellowTeam(0, 215, 255);  ///< yellow team (always draw
 inline const cv::Scalar kGoalRed(50, 40, 230);     ///< goals, offside
 inline const cv::Scalar kOrange(0, 140, 255);
 inline const cv::Scalar kGrey(170, 170, 170);
+inline const cv::Scalar kWidePurple(200, 80, 160);  ///< shots wide of the goal
 
 cv::Scalar team_color(TeamColor team);
 

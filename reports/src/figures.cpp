@@ -26,10 +26,15 @@ bool is_goal(const std::optional<analysis::ShotOutcome>& outcome) {
   return outcome == analysis::ShotOutcome::kGoal;
 }
 
+bool is_wide(const std::optional<analysis::ShotOutcome>& outcome) {
+  return outcome == analysis::ShotOutcome::kWide;
+}
+
 cv::Scalar outcome_color(const std::optional<analysis::ShotOutcome>& outcome) {
   if (outcome == analysis::ShotOutcome::kGoal) return kGoalRed;
   if (outcome == analysis::ShotOutcome::kSaved) return kOrange;
   if (outcome == analysis::ShotOutcome::kBlocked) return kGrey;
+  if (outcome == analysis::ShotOutcome::kWide) return kWidePurple;
   return kWhite;  // missed
 }
 
@@ -54,7 +59,8 @@ double quantile(std::vector<double> v, double q) {
   return v[i] + (v[j] - v[i]) * (pos - static_cast<double>(i));
 }
 
-/// A shot marker: team ring (yellow with a dark outline), outcome fill; goals as larger stars.
+/// A shot marker: team ring (yellow with a dark outline), outcome fill; goals as larger stars, wide shots as a
+/// cross (distinct by shape, not only by colour).
 void shot_marker(cv::Mat& img, cv::Point c, TeamColor team, const std::optional<analysis::ShotOutcome>& outcome) {
   if (is_goal(outcome)) {
     draw_marker(img, c, Marker::kCircle, 20, team_color(team), team == TeamColor::kBlue ? kWhite : kInk, 2);
@@ -62,6 +68,10 @@ void shot_marker(cv::Mat& img, cv::Point c, TeamColor team, const std::optional<
     return;
   }
   draw_marker(img, c, Marker::kCircle, 13, team_color(team), team == TeamColor::kBlue ? kWhite : kInk, 2);
+  if (is_wide(outcome)) {
+    draw_marker(img, c, Marker::kCross, 9, outcome_color(outcome), kWhite, 1);
+    return;
+  }
   draw_marker(img, c, Marker::kCircle, 7, outcome_color(outcome), kInk, 1);
 }
 
@@ -79,9 +89,11 @@ const std::string& team_name(const MatchMeta& meta, TeamColor team) {
 cv::Mat shot_map(const MatchData& m) {
   const FieldView v = make_field_view(m.meta.field);
   cv::Mat img = field_canvas(v, true);
-  size_t goals = 0;
-  for (const auto& s : m.shots) goals += is_goal(s.outcome);
-  draw_title(img, "Shots: " + count_text(m.shots.size(), "shot", "shots") + ", " + count_text(goals, "goal", "goals"),
+  size_t goals = 0, wide = 0;
+  for (const auto& s : m.shots) goals += is_goal(s.outcome), wide += is_wide(s.outcome);
+  draw_title(img,
+             "Shots: " + count_text(m.shots.size(), "shot", "shots") + " (" + std::to_string(wide) + " wide), " +
+                 count_text(goals, "goal", "goals"),
              match_subtitle(m.meta));
   // Paths first, then markers, goals last so they stay on top.
   for (const auto& s : m.shots) {
@@ -104,6 +116,8 @@ cv::Mat shot_map(const MatchData& m) {
     items.push_back({[outcome](cv::Mat& im, cv::Point c) {
                        if (outcome == analysis::ShotOutcome::kGoal) {
                          draw_marker(im, c, Marker::kStar, 11, kGoalRed, kInk, 1);
+                       } else if (outcome == analysis::ShotOutcome::kWide) {
+                         draw_marker(im, c, Marker::kCross, 9, outcome_color(outcome), kInk, 1);
                        } else {
                          draw_marker(im, c, Marker::kCircle, 8, outcome_color(outcome), kInk, 1);
                        }

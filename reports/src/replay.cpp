@@ -582,7 +582,7 @@ class ReplayBuilder {
       << format_text("%.0f", kUnreceivedPassShown_s)
       << " s when nobody received them), offside lines dashed at each judged pass (red: receiver offside), shots "
          "a ring at the kick with a line to where the ball ended, labelled with their outcome (on the timeline: "
-         "fill by outcome, goal red, saved orange, blocked grey, missed white; ring by team). Frames: "
+         "fill by outcome, goal red, saved orange, blocked grey, missed white, wide purple; ring by team). Frames: "
       << frames_.t_s.size() << ", at most " << format_text("%.0f", kReplayMaxHz)
       << " per second; nothing is drawn across a gap (hatched on the scrubber). Keys: space play/pause, "
          "left/right 5 s, , and . one frame, up/down speed. Click an entry of the timeline to see it.</p>\n";

@@ -43,6 +43,7 @@ const char* const kReplayStyle = R"css(
 .rp-ev.rp-shot.rp-o-saved { background: #ff8c00; }
 .rp-ev.rp-shot.rp-o-blocked { background: #aaaaaa; }
 .rp-ev.rp-shot.rp-o-missed { background: #ffffff; }
+.rp-ev.rp-shot.rp-o-wide { background: #a050c8; }
 .rp-swatch { display: inline-block; width: 1.6em; height: .8em; margin: 0 .3em 0 .8em; vertical-align: middle; }
 .rp-ev.rp-goal { width: 14px; height: 14px; top: 0; margin-left: -7px; box-shadow: 0 0 0 2px #e62832; }
 .rp-ev.rp-goal.rp-revoked { box-shadow: 0 0 0 2px #aaaaaa; opacity: .6; }

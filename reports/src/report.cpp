@@ -149,24 +149,28 @@ std::string tables_html(const MatchData& m) {
   const auto& meta = m.meta;
   h << "<table class=\"sortable\"><caption>Shots per "
        "zone</caption><tr><th>team</th><th>zone</th><th>shots</th><th>share</th>"
-       "<th>goals</th><th>success</th></tr>\n";
+       "<th>goals</th><th>wide</th><th>success</th></tr>\n";
   for (TeamColor t : kTeams) {
-    std::map<std::string, std::pair<size_t, size_t>> zones;
+    struct ZoneCounts {
+      size_t shots = 0, goals = 0, wide = 0;
+    };
+    std::map<std::string, ZoneCounts> zones;
     size_t total = 0;
     for (const auto& s : m.shots) {
       if (s.team != t) continue;
       auto& z = zones[s.zone];
-      ++z.first;
-      z.second += s.outcome == analysis::ShotOutcome::kGoal;
+      ++z.shots;
+      z.goals += s.outcome == analysis::ShotOutcome::kGoal;
+      z.wide += s.outcome == analysis::ShotOutcome::kWide;
       ++total;
     }
     for (const auto& [zone, c] : zones) {
-      h << "<tr>" << team_cell(meta, t) << "<td>" << html_escape(zone) << "</td><td class=\"n\">" << c.first
-        << "</td><td class=\"n\">" << pct(c.first, total) << "</td><td class=\"n\">" << c.second
-        << "</td><td class=\"n\">" << pct(c.second, c.first) << "</td></tr>\n";
+      h << "<tr>" << team_cell(meta, t) << "<td>" << html_escape(zone) << "</td><td class=\"n\">" << c.shots
+        << "</td><td class=\"n\">" << pct(c.shots, total) << "</td><td class=\"n\">" << c.goals
+        << "</td><td class=\"n\">" << c.wide << "</td><td class=\"n\">" << pct(c.goals, c.shots) << "</td></tr>\n";
     }
   }
-  if (m.shots.empty()) h << "<tr><td colspan=\"6\">no shots</td></tr>\n";
+  if (m.shots.empty()) h << "<tr><td colspan=\"7\">no shots</td></tr>\n";
   h << "</table>\n";
   out << folded("Shots per zone", h.str());
   h.str("");

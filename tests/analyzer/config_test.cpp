@@ -54,6 +54,8 @@ TEST(config_test, errors) {
             "cfg.json: tracking.use_tracker_packets: expected true or false");
   EXPECT_EQ(e(R"({"events": {"touch_distance_m": 0.3}})"),
             "cfg.json: events.release_distance_m: must not be less than touch_distance_m");
+  EXPECT_EQ(e(R"({"events": {"shot_wide_margin_m": 0.2}})"),
+            "cfg.json: events.shot_wide_margin_m: must not be less than shot_goal_margin_m");
   EXPECT_EQ(e(R"({"sampling": {"offside_sample_hz": -2}})"),
             "cfg.json: sampling.offside_sample_hz: must not be negative");
   auto missing = load_config("/nonexistent/cfg.json");

@@ -166,6 +166,44 @@ TEST(stages_test, classify_kicks_makes_shots_with_outcomes_and_passes_and_drops_
   EXPECT_EQ(out.passes, passes);
 }
 
+TEST(stages_test, classify_kicks_a_kick_past_a_post_by_up_to_the_wide_margin_is_a_wide_shot_unless_a_teammate_gets_it) {
+  RawEvents raw = yellow_attacks_positive();
+  raw.goalkeepers = {GoalkeeperChange{0.0, TeamColor::kBlue, 0}};
+  // From (2.5, 0) the goal line x = 4.5 is 2 m ahead; direction (1, 0.5) crosses it at y = 1.0, 0.5 m past the
+  // post (beyond shot_goal_margin_m 0.3, within shot_wide_margin_m 1.5); (1, 1.2) at y = 2.4, 1.9 m past it.
+  const std::vector<Kick> kicks = {
+      kick_at(10.0, TeamColor::kYellow, 1, Vec2(2.5, 0), Vec2(1, 0.5), 5.0),   // wide, nobody touches it
+      kick_at(20.0, TeamColor::kYellow, 1, Vec2(2.5, 0), Vec2(1, 0.5), 5.0),   // wide, the keeper touches it
+      kick_at(30.0, TeamColor::kYellow, 1, Vec2(2.5, 0), Vec2(1, 0.5), 5.0),   // a teammate receives it: a pass
+      kick_at(40.0, TeamColor::kYellow, 1, Vec2(2.5, 0), Vec2(1, 1.2), 5.0),   // beyond the wide margin: nothing
+      kick_at(50.0, TeamColor::kYellow, 1, Vec2(2.5, 0), Vec2(1, 0.2), 5.0),   // at the goal, out beside the post
+      kick_at(60.0, TeamColor::kYellow, 1, Vec2(2.5, 0), Vec2(1, 0.2), 5.0)};  // at the goal, play stopped
+  const std::vector<Contact> contacts = {contact_at(20.4, TeamColor::kBlue, 0, Vec2(4.3, 0.9)),
+                                         contact_at(30.4, TeamColor::kYellow, 2, Vec2(3.5, 0.5))};
+  raw.outs = {BallOut{50.5, Vec2(4.5, 0.6), 1, false}};
+  raw.commands = {command_at(0.0, Command::kForceStart), command_at(61.0, Command::kStop)};
+  const KickClassification out = classify_kicks(kicks, contacts, {}, raw, kField, EventConfig{});
+
+  const Zone at_center{Third::kAttacking, Lane::kCenter, false};
+  const std::vector<Shot> shots = {
+      Shot{0, TeamColor::kYellow, 1, 10.0, Vec2(2.5, 0), 5.0, ShotOutcome::kWide, at_center},
+      Shot{1, TeamColor::kYellow, 1, 20.0, Vec2(2.5, 0), 5.0, ShotOutcome::kWide, at_center},
+      Shot{4, TeamColor::kYellow, 1, 50.0, Vec2(2.5, 0), 5.0, ShotOutcome::kWide, at_center},
+      Shot{5, TeamColor::kYellow, 1, 60.0, Vec2(2.5, 0), 5.0, ShotOutcome::kMissed, at_center}};
+  EXPECT_EQ(out.shots, shots);
+  const std::vector<Pass> passes = {Pass{2, TeamColor::kYellow, 1, PassOutcome::kCompleted, TeamColor::kYellow, 2,
+                                         std::nullopt, 30.4, Vec2(3.5, 0.5), std::nullopt}};
+  EXPECT_EQ(out.passes, passes);
+  EXPECT_EQ(to_string(ShotOutcome::kWide), "wide");
+
+  // A narrower wide margin (0.4 m past the post) leaves the kicks 0.5 m past it out.
+  EventConfig narrow;
+  narrow.shot_wide_margin_m = 0.4;
+  const KickClassification narrowed = classify_kicks(kicks, contacts, {}, raw, kField, narrow);
+  ASSERT_EQ(narrowed.shots.size(), 2u);
+  EXPECT_EQ(narrowed.shots[0].kick, 4u);
+}
+
 TEST(stages_test, classify_kicks_a_slow_kick_towards_the_goal_is_no_shot) {
   RawEvents raw = yellow_attacks_positive();
   // 2 m/s from 2.5 m out: the ball stops before the goal line (or arrives below shot_min_arrival_mps).

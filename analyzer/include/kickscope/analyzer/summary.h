@@ -22,7 +22,8 @@ struct ShotZoneRow {
   int64_t shots = 0;
   double percent = 0.0;  ///< of the team's shots
   int64_t goals = 0;
-  double success_rate = 0.0;  ///< goals / shots
+  int64_t wide = 0;           ///< shots with outcome wide (their path missed the goal)
+  double success_rate = 0.0;  ///< goals / shots: every shot not scored, wide ones included, is unsuccessful
 };
 
 struct AttackZoneRow {
