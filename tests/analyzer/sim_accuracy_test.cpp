@@ -142,8 +142,14 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
   for (size_t k = 0; k < r.shots.size(); ++k) {
     const bool wide = r.shots[k].outcome == ShotOutcome::kWide;
     f.wide_found += wide;
-    if (wide && shot_pairs[k] >= 0)
-      f.wide_matched += t_shots[static_cast<size_t>(shot_pairs[k])]->value("outcome", "") == "wide";
+    if (shot_pairs[k] < 0) continue;
+    const Json& t = *t_shots[static_cast<size_t>(shot_pairs[k])];
+    const bool truth_wide = t.value("outcome", "") == "wide";
+    f.wide_matched += wide && truth_wide;
+    if (wide != truth_wide) {
+      std::printf("  wide on one side: t %.3f analyzer %s, truth %s\n", r.shots[k].t_s,
+                  std::string(to_string(r.shots[k].outcome)).c_str(), t.dump().substr(0, 200).c_str());
+    }
   }
   f.passes_truth += static_cast<int>(t_passes.size());
   f.passes_found += static_cast<int>(pass_kicks.size());
@@ -216,10 +222,12 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   EXPECT_EQ(goal_precision, 1.0);
   EXPECT_EQ(goal_recall, 1.0);
   if (kickscope::testing::kSanitized) return;
-  // The accuracy target (docs/analysis.md, Ground truth): shots and passes F1 >= 0.95. Measured
-  // (docs/analysis.md): shots 0.976, passes 0.965 on these seeds; on the 16 seeds 11-14, 21-24, 31-34, 41-44:
-  // shots 0.964, passes 0.955.
+  // The accuracy target (docs/analysis.md, Ground truth): shots (wide ones included) and passes F1 >= 0.95.
+  // Measured (docs/analysis.md, Measured): shots 0.970, passes 0.954 on these seeds. Wide shots as an outcome:
+  // 0.857 (15 in the truth, so one shot moves it by about 0.07); the bound says the analyzer finds them at all.
   EXPECT_GE(f1(f.shots_matched, f.shots_truth, f.shots_found), 0.95);
+  EXPECT_GT(f.wide_truth, 0);
+  EXPECT_GE(f1(f.wide_matched, f.wide_truth, f.wide_found), 0.7);
   EXPECT_GE(f1(f.passes_matched, f.passes_truth, f.passes_found), 0.95);
   EXPECT_LE(median, 0.15);
   EXPECT_GE(offside_agreement, 0.97);
