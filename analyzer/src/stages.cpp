@@ -136,6 +136,9 @@ std::optional<uint32_t> goalkeeper_at(const RawEvents& raw, TeamColor team, doub
   return id;
 }
 
+/// How long after a stoppage a ball out still counts as the kick's fate (six frames at 60 Hz).
+constexpr double kOutAfterStoppageS = 0.1;
+
 /// What first happened to the ball after a kick.
 struct Fate {
   std::optional<Contact> contact;
@@ -147,11 +150,15 @@ Fate fate_of(const Kick& kick, const std::vector<Contact>& contacts, const RawEv
   Fate f;
   const double horizon = kick.t_s + ec.pass_max_s;
   double end = horizon;
-  if (auto st = next_stoppage(raw, kick.t_s)) end = std::min(end, *st);
+  const std::optional<double> stoppage = next_stoppage(raw, kick.t_s);
+  if (stoppage) end = std::min(end, *stoppage);
+  // The ball out that stopped play may be seen after the stoppage: it is the first ball position beyond the line
+  // plus the ball radius, up to a few frames after a game controller that stops play as the ball crosses.
+  const double out_end = stoppage ? std::min(horizon, *stoppage + kOutAfterStoppageS) : horizon;
   for (const auto& o : raw.outs) {
-    if (o.t_s > kick.t_s && o.t_s < end) {
+    if (o.t_s > kick.t_s && o.t_s < out_end) {
       f.out = o;
-      end = o.t_s;
+      end = std::min(end, o.t_s);
       break;
     }
   }
