@@ -200,7 +200,13 @@ TEST(sim_match, ten_minute_division_b_match_looks_like_football) {
     if (type == "shot") {
       ++shots_in_truth;
       const std::string outcome = j.at("outcome");
-      EXPECT_TRUE(outcome == "goal" || outcome == "saved" || outcome == "blocked" || outcome == "missed") << line;
+      EXPECT_TRUE(outcome == "goal" || outcome == "saved" || outcome == "blocked" || outcome == "missed" ||
+                  outcome == "wide")
+          << line;
+      // A shot aimed past a post (beyond the margin) is wide unless it scored.
+      if (j.value("aimed_wide", false)) {
+        EXPECT_TRUE(outcome == "wide" || outcome == "goal") << line;
+      }
     }
     if (type == "pass") {
       EXPECT_TRUE(j.contains("offside_line_x")) << line;

@@ -1,0 +1,77 @@
+// The ground-truth recorder's shot lines: the shot definition of docs/analysis.md ("Ground truth") applied to
+// hand-made kicks, with the outcome wide for shots past a post and out beside the goal.
+#include "kickscope/sim/truth.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace kickscope::sim {
+namespace {
+
+using Json = nlohmann::json;
+
+/// A yellow shot from (2.5, 0) towards the goal at x = +4.5 (posts at y = +-0.5) with velocity `vel_mps`.
+KickInfo shot_at(double t_s, const Vec2& vel_mps) {
+  KickInfo k;
+  k.t_s = t_s;
+  k.team = TeamColor::kYellow;
+  k.robot = 1;
+  k.pos_m = Vec2(2.5, 0.0);
+  k.vel_mps = vel_mps;
+  k.intent = KickIntent::kShot;
+  k.attack_sign = 1;
+  k.opponent_keeper = 0;
+  return k;
+}
+
+std::vector<Json> shot_lines(const TruthRecorder& truth) {
+  std::vector<Json> shots;
+  std::istringstream in(truth.to_jsonl());
+  for (std::string line; std::getline(in, line);) {
+    Json j = Json::parse(line);
+    if (j.at("type") == "shot") shots.push_back(std::move(j));
+  }
+  return shots;
+}
+
+TEST(truth_test, a_shot_past_a_post_by_up_to_1_5_m_is_wide_unless_a_teammate_receives_it) {
+  TruthRecorder truth(4.5, 1.0);
+  truth.set_live(true);
+  // Over 2 m to the goal line: (5, 2.5) crosses it at y = 1.0, 0.5 m past the post.
+  truth.kick(shot_at(10.0, Vec2(5.0, 2.5)));
+  truth.ball_stopped(11.0, Vec2(4.0, 0.8));
+  truth.kick(shot_at(20.0, Vec2(5.0, 2.5)));
+  truth.touch(20.4, TeamColor::kBlue, 0, Vec2(4.3, 0.9));  // the keeper reaches it: still wide
+  truth.kick(shot_at(30.0, Vec2(5.0, 2.5)));
+  truth.touch(30.3, TeamColor::kYellow, 2, Vec2(3.5, 0.5));  // a teammate receives it: no shot
+  // (5, 6) crosses at y = 2.4, 1.9 m past the post: no shot.
+  truth.kick(shot_at(40.0, Vec2(5.0, 6.0)));
+  truth.ball_stopped(41.0, Vec2(4.0, 2.0));
+  // (5, 0.5) crosses at y = 0.2, between the posts; out over the goal line beside the goal, or over a touch line.
+  truth.kick(shot_at(50.0, Vec2(5.0, 0.5)));
+  truth.ball_out(50.5, true, TeamColor::kYellow, Vec2(4.5, 0.6));
+  truth.kick(shot_at(60.0, Vec2(5.0, 0.5)));
+  truth.ball_out(60.5, false, TeamColor::kYellow, Vec2(4.0, 3.0));
+
+  const std::vector<Json> shots = shot_lines(truth);
+  ASSERT_EQ(shots.size(), 6u);
+  const char* outcomes[] = {"wide", "wide", "missed", "missed", "wide", "missed"};
+  const bool aimed[] = {false, false, false, false, true, true};
+  const bool aimed_wide[] = {true, true, false, false, false, false};
+  for (size_t i = 0; i < shots.size(); ++i) {
+    EXPECT_EQ(shots[i].at("outcome"), outcomes[i]) << shots[i].dump();
+    EXPECT_EQ(shots[i].at("aimed"), aimed[i]) << shots[i].dump();
+    EXPECT_EQ(shots[i].value("aimed_wide", false), aimed_wide[i]) << shots[i].dump();
+  }
+  EXPECT_DOUBLE_EQ(shots[0].at("goal_line_y").get<double>(), 1.0);
+  EXPECT_EQ(truth.counts().shots, 6u);
+  EXPECT_EQ(truth.counts().shots_on_target, 0u);  // the keeper's touch of a wide shot is no save
+}
+
+}  // namespace
+}  // namespace kickscope::sim
