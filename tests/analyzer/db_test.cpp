@@ -235,6 +235,23 @@ TEST_F(db_test, summary_tables) {
   EXPECT_NE(to_text(*s).find("AT-Near-Right"), std::string::npos);
   EXPECT_NE(to_json(*s).find("\"success_rate\": 1.0"), std::string::npos);
 
+  // A wide shot counts as a shot and in the wide column, and is an unsuccessful one.
+  MatchResult wide = short_match();
+  for (Shot& shot : wide.shots) {
+    if (shot.outcome != ShotOutcome::kGoal) shot.outcome = ShotOutcome::kWide;
+  }
+  auto wide_id = db->store(MatchSource{"b.log.gz", "bbb", "0.1.0"}, wide);
+  ASSERT_TRUE(wide_id.ok());
+  auto w = summarize(*db, *wide_id);
+  ASSERT_TRUE(w.ok()) << w.error().message;
+  ASSERT_EQ(w->shots.size(), 2u);
+  EXPECT_EQ(w->shots[0].wide, 1);
+  EXPECT_EQ(w->shots[0].shots, 1);
+  EXPECT_DOUBLE_EQ(w->shots[0].success_rate, 0.0);
+  EXPECT_EQ(w->shots[1].wide, 0);
+  EXPECT_NE(to_text(*w).find("goals   wide  success"), std::string::npos) << to_text(*w);
+  EXPECT_NE(to_json(*w).find("\"wide\": 1"), std::string::npos);
+
   auto missing = summarize(*db, 99);
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error().message, db_path() + ": no match with id 99");
