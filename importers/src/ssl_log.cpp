@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include "byte_source.h"
-#include "gzip_sink.h"
+#include "file_sink.h"
 
 namespace kickscope::ssl_log {
 
@@ -396,11 +396,9 @@ Status LogReader::seek_to_time(int64_t t_ns) {
 // Writer
 
 struct LogWriter::Sink {
-  std::FILE* file = nullptr;
-  gzFile gz = nullptr;              // zlib, for levels 4-9
-  std::unique_ptr<GzipSink> igzip;  // ISA-L on its own thread, for levels 1-3
+  gzFile gz = nullptr;                 // zlib, for levels 4-9
+  std::unique_ptr<FileSink> threaded;  // on a thread of its own: plain, or ISA-L for levels 1-3
   ~Sink() {
-    if (file != nullptr) std::fclose(file);
     if (gz != nullptr) gzclose(gz);
   }
 };
@@ -424,20 +422,17 @@ Result<LogWriter> LogWriter::create(const std::string& path, const WriterOptions
   if (p.filename().empty()) return Error{path + ": cannot create: not a file name"};
   w.temp_path_ = (p.parent_path() / ("." + p.filename().string() + ".partial-" + std::to_string(::getpid()))).string();
   w.sink_ = std::make_unique<Sink>();
-  if (options.gzip && options.gzip_level <= 3) {
-    auto sink = GzipSink::create(w.temp_path_, options.gzip_level);
-    if (!sink) return Error{path + ": cannot create: " + sink.error().message};
-    w.sink_->igzip = std::move(*sink);
-  } else if (options.gzip) {
-    const std::string mode = "wb" + std::to_string(std::clamp(options.gzip_level, 1, 9));
+  if (options.gzip && options.gzip_level > 3) {
+    const std::string mode = "wb" + std::to_string(std::min(options.gzip_level, 9));
     w.sink_->gz = gzopen(w.temp_path_.c_str(), mode.c_str());
     if (w.sink_->gz == nullptr) return Error{path + ": cannot create: " + std::strerror(errno)};
     gzbuffer(w.sink_->gz, 1u << 18);
   } else {
-    w.sink_->file = std::fopen(w.temp_path_.c_str(), "wb");
-    if (w.sink_->file == nullptr) return Error{path + ": cannot create: " + std::strerror(errno)};
-    // Large writes: with stdio's 4 KiB buffer the write calls took about a tenth of a simulation's CPU time.
-    std::setvbuf(w.sink_->file, nullptr, _IOFBF, 1u << 20);
+    // The bytes are written (and compressed) on a thread of their own: on the caller's thread the write calls
+    // took about a seventh of a simulation's time.
+    auto sink = FileSink::create(w.temp_path_, options.gzip ? std::max(options.gzip_level, 1) : 0);
+    if (!sink) return Error{path + ": cannot create: " + sink.error().message};
+    w.sink_->threaded = std::move(*sink);
   }
   uint8_t header[kHeaderSize];
   std::memcpy(header, kMagic.data(), kMagic.size());
@@ -448,16 +443,11 @@ Result<LogWriter> LogWriter::create(const std::string& path, const WriterOptions
 
 Status LogWriter::put(const void* data, size_t n) {
   if (n == 0) return Ok{};
-  bool ok = false;
-  if (sink_->igzip) {
-    ok = sink_->igzip->write(data, n);
-    if (!ok) return Error{path_ + ": write failed: " + sink_->igzip->error()};
-  } else if (sink_->gz != nullptr) {
-    ok = gzwrite(sink_->gz, data, static_cast<unsigned>(n)) == static_cast<int>(n);
-  } else {
-    ok = std::fwrite(data, 1, n, sink_->file) == n;
+  if (sink_->threaded) {
+    if (!sink_->threaded->write(data, n)) return Error{path_ + ": write failed: " + sink_->threaded->error()};
+  } else if (gzwrite(sink_->gz, data, static_cast<unsigned>(n)) != static_cast<int>(n)) {
+    return Error{path_ + ": write failed: " + std::strerror(errno)};
   }
-  if (!ok) return Error{path_ + ": write failed: " + std::strerror(errno)};
   offset_ += n;
   return Ok{};
 }
@@ -490,23 +480,20 @@ Status LogWriter::finish() {
     std::memcpy(rec.data() + kRecordHeaderSize + 8 * k + 8, kIndexMarker.data(), kIndexMarker.size());
     if (auto s = put(rec.data(), rec.size()); !s) return s;
   }
+  // No fsync: the writer's files (simulated matches, synthetic logs) are made again from their seed, and waiting
+  // for the device took about a tenth of a simulation's wall time.
   bool ok = true;
-  if (sink_->igzip) {
-    if (!sink_->igzip->finish()) {
-      const std::string err = sink_->igzip->error();
+  if (sink_->threaded) {
+    if (!sink_->threaded->finish()) {
+      const std::string err = sink_->threaded->error();
       std::remove(temp_path_.c_str());
       sink_.reset();
       return Error{path_ + ": write failed: " + err};
     }
-    sink_->igzip.reset();
-  } else if (sink_->gz != nullptr) {
+    sink_->threaded.reset();
+  } else {
     ok = gzclose(sink_->gz) == Z_OK;
     sink_->gz = nullptr;
-  } else {
-    // No fsync, as for .gz: the writer's files (simulated matches, synthetic logs) are made again from their
-    // seed, and waiting for the device took about a tenth of a simulation's wall time.
-    ok = std::fclose(sink_->file) == 0;
-    sink_->file = nullptr;
   }
   if (!ok) {
     const std::string err = std::strerror(errno);
