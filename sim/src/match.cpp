@@ -6,8 +6,6 @@
 #include <cstdio>
 #include <deque>
 #include <filesystem>
-#include <limits>
-#include <queue>
 #include <string_view>
 
 #include "kickscope/core/units.h"
@@ -18,6 +16,7 @@
 #include "kickscope/sim/firmware_io.h"
 #include "kickscope/sim/game_controller.h"
 #include "log_output.h"
+#include "record_thread.h"
 
 namespace kickscope::sim {
 
@@ -66,7 +65,6 @@ struct Snapshot {
 };
 
 using detail::ends_with;
-using detail::RecordQueue;
 
 firmware::GameSituation situation_for(Command c, TeamColor team, bool in_play, bool* normal_start) {
   using firmware::GameSituation;
@@ -259,7 +257,7 @@ std::vector<double> first_frame_times(const std::vector<Camera>& cameras) {
 /// members below: referee, team AIs, robots, ball, outputs. The random streams are drawn in a fixed order (the
 /// member order), so a seed gives the same match.
 struct SslMatch {
-  explicit SslMatch(const SimConfig& config)
+  SslMatch(const SimConfig& config, detail::RecordThread& out)
       : cfg(config),
         field(cfg.division == 'A' ? ssl_2024::division_a() : ssl_2024::division_b()),
         master(cfg.seed),
@@ -286,6 +284,7 @@ struct SslMatch {
         view_delay_ticks(static_cast<size_t>(std::max(0L, std::lround(cfg.ai_view_delay_s * cfg.ai_hz)))),
         network_ns(s_to_ns(cfg.network_delay_s)),
         max_sim_s(cfg.duration_s + cfg.half_time_break_s + 120.0),
+        records(out),
         views(robots.size()) {}
 
   void referee(double t_unix);
@@ -331,8 +330,6 @@ struct SslMatch {
   std::vector<double> next_frame_s;
   const GeometryPacket geometry_msg;
   TruthRecorder truth;
-  RecordQueue queue;
-  ssl_log::MessageEncoder encoder;
   BallState ball;
   int held_by = -1;
   GameInput gin;
@@ -349,8 +346,8 @@ struct SslMatch {
   const int64_t network_ns;
   const double max_sim_s;
   std::vector<VisionRobot> seen;
+  detail::RecordThread& records;  ///< encodes, orders and writes the log on a thread of its own
   std::vector<firmware::RobotView> views;
-  std::vector<RobotTelemetry> samples;
 };
 
 // Referee.
@@ -705,17 +702,17 @@ void SslMatch::write_outputs(double sim_t, double t_unix, int64_t now_ns) {
     }
     VisionPacket p;
     p.detection = detect(cameras[c], t_unix, cfg.vision_processing_s, ball, seen, cfg.noise, vision_rng);
-    queue.push(now_ns + s_to_ns(cfg.vision_processing_s) + network_ns, ssl_log::kVision2014, encoder.vision(p));
+    records.push(now_ns + s_to_ns(cfg.vision_processing_s) + network_ns, ssl_log::kVision2014, std::move(p));
   }
   if (sim_t >= next_geometry_s) {
     next_geometry_s += 1.0;
     VisionPacket p;
     p.geometry = geometry_msg;
-    queue.push(now_ns + network_ns, ssl_log::kVision2014, ssl_log::encode_vision(p));
+    records.push(now_ns + network_ns, ssl_log::kVision2014, ssl_log::encode_vision(p));
   }
   if (sim_t >= next_referee_s) {
     next_referee_s += 1.0 / cfg.referee_hz;
-    queue.push(now_ns + network_ns, ssl_log::kRefbox2013, ssl_log::encode_referee(gc.packet(t_unix)));
+    records.push(now_ns + network_ns, ssl_log::kRefbox2013, gc.packet(t_unix));
   }
   if (cfg.tracker && sim_t >= next_tracker_s) write_tracker(t_unix, now_ns);
 }
@@ -723,7 +720,8 @@ void SslMatch::write_outputs(double sim_t, double t_unix, int64_t now_ns) {
 void SslMatch::write_telemetry(double sim_t, double t_unix, int64_t now_ns) {
   next_telemetry_s += 1.0 / cfg.telemetry_hz;
   const double battery = battery_v(sim_t);
-  samples.clear();
+  std::vector<RobotTelemetry> samples;
+  samples.reserve(robots.size());
   for (const SimRobot& r : robots) {
     RobotTelemetry s;
     s.t_s = t_unix;
@@ -743,7 +741,7 @@ void SslMatch::write_telemetry(double sim_t, double t_unix, int64_t now_ns) {
     s.status = status_of(ct.status);
     samples.push_back(s);
   }
-  queue.push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, encoder.telemetry(samples));
+  records.push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, std::move(samples));
 }
 
 void SslMatch::write_tracker(double t_unix, int64_t now_ns) {
@@ -769,7 +767,7 @@ void SslMatch::write_tracker(double t_unix, int64_t now_ns) {
     tr.visibility = 1.0;
     f.robots.push_back(tr);
   }
-  queue.push(now_ns + s_to_ns(0.01), ssl_log::kTracker2020, ssl_log::encode_tracker(f));
+  records.push(now_ns + s_to_ns(0.01), ssl_log::kTracker2020, std::move(f));
 }
 
 }  // namespace
@@ -779,7 +777,8 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   auto writer_r = detail::create_match_log(cfg.out_path, cfg.gzip_level);
   if (!writer_r.ok()) return writer_r.error();
   ssl_log::LogWriter writer = std::move(writer_r).value();
-  SslMatch m(cfg);
+  detail::RecordThread records(writer);
+  SslMatch m(cfg, records);
 
   const int64_t epoch_ns = static_cast<int64_t>(kSimEpochUnixS) * 1000000000LL;
   int64_t step = 0;
@@ -795,9 +794,9 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
     m.separate_robots();
     m.step_ball(sim_t, t_unix);
     m.write_outputs(sim_t, t_unix, now_ns);
-    if (Status s = m.queue.flush_until(now_ns, writer); !s.ok()) return s.error();
+    if (Status s = records.flush_until(now_ns); !s.ok()) return s.error();
   }
-  if (Status s = m.queue.flush_until(std::numeric_limits<int64_t>::max(), writer); !s.ok()) return s.error();
+  if (Status s = records.finish(); !s.ok()) return s.error();
 
   SimSummary summary;
   summary.records = writer.records_written();
