@@ -34,20 +34,34 @@ struct BallPath {
   }
 };
 
+/// The segment from a to b with what every distance to it needs computed once (the same operations as
+/// distance_to_segment, so the same bits).
+struct Segment {
+  Vec2f a;
+  Vec2f ab;
+  float len2;
+  Segment(const Vec2f& from, const Vec2f& to) : a(from), ab(to - from), len2(ab.squaredNorm()) {}
+  /// Squared distance of p; its square root is distance_to_segment's result (norm() is sqrt(squaredNorm())).
+  float squared_distance(const Vec2f& p) const {
+    if (len2 <= 0.0f) return (p - a).squaredNorm();
+    const float t = std::clamp((p - a).dot(ab) / len2, 0.0f, 1.0f);
+    return (p - (a + t * ab)).squaredNorm();
+  }
+};
+
 }  // namespace
 
 float distance_to_segment(const Vec2f& p, const Vec2f& a, const Vec2f& b) {
-  const Vec2f ab = b - a;
-  const float len2 = ab.squaredNorm();
-  if (len2 <= 0.0f) return (p - a).norm();
-  const float t = std::clamp((p - a).dot(ab) / len2, 0.0f, 1.0f);
-  return (p - (a + t * ab)).norm();
+  return std::sqrt(Segment(a, b).squared_distance(p));
 }
 
 float lane_clearance(const Vec2f& from, const Vec2f& to, std::span<const Vec2f> obstacles) {
+  // The square root of the smallest squared distance: sqrt is correctly rounded, hence monotonic, so this is
+  // the smallest of the distances.
+  const Segment lane(from, to);
   float best = std::numeric_limits<float>::infinity();
-  for (const Vec2f& o : obstacles) best = std::min(best, distance_to_segment(o, from, to));
-  return best;
+  for (const Vec2f& o : obstacles) best = std::min(best, lane.squared_distance(o));
+  return std::sqrt(best);
 }
 
 Vec2f avoid_obstacles(const Vec2f& from, const Vec2f& to, std::span<const Vec2f> obstacles, float clearance_m) {
@@ -55,6 +69,7 @@ Vec2f avoid_obstacles(const Vec2f& from, const Vec2f& to, std::span<const Vec2f>
   const float len = path.norm();
   if (len <= 1e-4f) return to;
   const Vec2f dir = path / len;
+  const Segment lane(from, to);
   // First obstacle along the path that comes too close, ignoring ones at the start or at the goal itself.
   int blocking = -1;
   float blocking_s = std::numeric_limits<float>::infinity();
@@ -63,7 +78,7 @@ Vec2f avoid_obstacles(const Vec2f& from, const Vec2f& to, std::span<const Vec2f>
     const float s = (o - from).dot(dir);
     if (s <= 0.0f || s >= len + clearance_m) continue;
     if ((o - to).norm() < clearance_m) continue;
-    if (distance_to_segment(o, from, to) >= clearance_m) continue;
+    if (std::sqrt(lane.squared_distance(o)) >= clearance_m) continue;
     if (s < blocking_s) {
       blocking_s = s;
       blocking = static_cast<int>(i);
@@ -110,12 +125,20 @@ Vec2f intercept_point(const Vec2f& robot_pos_m, float robot_speed_mps, const Vec
   if (v < 0.1f || robot_speed_mps <= 0.0f) return ball_pos_m;
   const float t_stop = ball_decel_mps2 > 0.0f ? v / ball_decel_mps2 : 5.0f;
   constexpr int kSteps = 60;
+  constexpr float kMargin = 1.0f + 1.0f / 65536.0f;
   const float horizon_s = std::min(t_stop, 5.0f);
   const BallPath path(ball_pos_m, ball_vel_mps, v, ball_decel_mps2);
   for (int i = 0; i <= kSteps; ++i) {
     const float t = horizon_s * static_cast<float>(i) / static_cast<float>(kSteps);
     const Vec2f p = path.at(t);
-    if ((p - robot_pos_m).norm() / robot_speed_mps <= t) return p;
+    const float d2 = (p - robot_pos_m).squaredNorm();
+    // A squared distance this far above (t v)^2 means sqrt(d2) / v > t after rounding too (five roundings of
+    // at most 2^-24 each against a margin of 2^-17), so the test below would fail: skipped without its square
+    // root and division. Only where (t v)^2 is a normal float, for which that error bound holds.
+    const float tv = t * robot_speed_mps;
+    const float tv2 = tv * tv;
+    if (tv2 >= std::numeric_limits<float>::min() && d2 > tv2 * kMargin) continue;
+    if (std::sqrt(d2) / robot_speed_mps <= t) return p;
   }
   return path.at(horizon_s);
 }
