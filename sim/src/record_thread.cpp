@@ -64,15 +64,18 @@ void RecordThread::hand_over(bool last) {
   changed_.wait(lock, [&] { return full_.size() < kBatchesQueued || stopped_; });
   if (!stopped_) full_.push_back(std::move(filling_));
   ending_ = last;
+  std::vector<Job> reused;
   if (!spare_.empty()) {
-    filling_ = std::move(spare_.back());
+    reused = std::move(spare_.back());
     spare_.pop_back();
-  } else {
-    filling_ = {};
-    filling_.reserve(kBatchJobs + 1);
   }
   lock.unlock();
   changed_.notify_all();
+  // The payloads are destroyed here, on the thread that allocated them: freed on the other thread, their memory
+  // went to that thread's cache, and every new frame and telemetry vector took fresh pages.
+  reused.clear();
+  if (reused.capacity() == 0) reused.reserve(kBatchJobs + 1);
+  filling_ = std::move(reused);
 }
 
 void RecordThread::run() {
@@ -132,9 +135,8 @@ void RecordThread::run() {
       changed_.notify_all();
       return;
     }
-    batch.clear();
     std::lock_guard lock(mutex_);
-    spare_.push_back(std::move(batch));
+    spare_.push_back(std::move(batch));  // with its payloads, which the caller's thread destroys
   }
 }
 
