@@ -1,66 +1,68 @@
-// Simulated seconds per wall-clock second of whole matches with vision output and logging (target: >= 1000x
-// real time for Division B 6 v 6 on one core).
+// Simulated seconds per wall-clock second of the whole `kickscope sim` command (process start to exit, log and
+// truth written) for 600 s of play: Division B 6 v 6 to a plain log (target >= 1000x real time) and to .log.gz
+// (>= 800x), Division A 11 v 11 to a plain log (>= 500x).
 #include <benchmark/benchmark.h>
 
-#include <ctime>
+#include <algorithm>
 #include <filesystem>
 #include <string>
+#include <vector>
 
-#include "kickscope/sim/match.h"
+#include "run_kickscope.h"
 
 namespace {
 
-void run(benchmark::State& state, char division, int players, const char* ext) {
+constexpr double kPlayS = 600.0;
+
+/// Runs `kickscope sim --division D --players N --duration 600 --seed S --out <tmp>/bench<ext>`; the files of
+/// the run before are removed outside the timing, so each run writes new files (a run over existing ones also
+/// pays for the kernel's handling of the replaced file, a few tens of milliseconds for 185 MB).
+void run(benchmark::State& state, const char* division, const char* players, const char* ext) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "kickscope_bench_sim";
   std::filesystem::create_directories(dir);
-  kickscope::sim::SimConfig c;
-  c.division = division;
-  c.players_per_team = players;
-  c.duration_s = static_cast<double>(state.range(0));
-  c.half_time_break_s = 2.0;
-  c.out_path = (dir / (std::string("bench") + ext)).string();
-  double simulated = 0.0;
-  uint64_t bytes = 0;
+  const std::string out = (dir / (std::string("bench") + ext)).string();
   double cpu_s = 0.0;
+  double wall_s = 0.0;
+  double peak_mb = 0.0;
+  int seed = 20;
   for (auto _ : state) {
-    c.seed += 1;
-    const std::clock_t cpu0 = std::clock();
-    auto r = kickscope::sim::run_match(c);
-    cpu_s += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-    if (!r.ok()) {
-      state.SkipWithError(r.error().message.c_str());
-      return;
-    }
-    simulated += r->simulated_s;
-    bytes += r->log_bytes;
-    // Deleting the previous run's files (the kernel drops their cached pages) is not part of simulating.
     state.PauseTiming();
-    std::filesystem::remove(r->log_path);
-    std::filesystem::remove(r->truth_path);
+    std::filesystem::remove(out);
+    std::filesystem::remove(dir / "bench.truth.jsonl");
     state.ResumeTiming();
+    const auto r = kickscope::bench::run_kickscope({"sim", "--division", division, "--players", players, "--duration",
+                                                    "600", "--seed", std::to_string(seed++), "--out", out});
+    if (r.exit_code != 0) {
+      state.SkipWithError("kickscope sim failed");
+      break;
+    }
+    cpu_s += r.cpu_seconds;
+    wall_s += r.seconds;
+    peak_mb = std::max(peak_mb, r.peak_mb);
   }
-  // Wall-clock rate (kIsRate with UseRealTime) and the rate per CPU second of this process, which is the
-  // meaningful figure on a shared machine.
-  state.counters["sim_s_per_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
-  state.counters["sim_s_per_cpu_s"] = benchmark::Counter(cpu_s > 0.0 ? simulated / cpu_s : 0.0);
-  state.counters["log_MB_per_sim_min"] = benchmark::Counter(60.0 * 1e-6 * static_cast<double>(bytes) / simulated);
+  // x_real_time: simulated play per wall second (kIsIterationInvariantRate with UseRealTime); cpu_per_wall: the
+  // CPU time of all the command's threads over its wall time (above 1: the second core carries part of the work).
+  state.counters["x_real_time"] = benchmark::Counter(kPlayS, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["cpu_s"] = benchmark::Counter(cpu_s, benchmark::Counter::kAvgIterations);
+  state.counters["cpu_per_wall"] = benchmark::Counter(wall_s > 0.0 ? cpu_s / wall_s : 0.0);
+  state.counters["peak_MB"] = peak_mb;
   std::filesystem::remove_all(dir);
 }
 
 void div_b_6v6(benchmark::State& s) {
-  run(s, 'B', 6, ".log");
+  run(s, "B", "6", ".log");
 }
 void div_b_6v6_gzip(benchmark::State& s) {
-  run(s, 'B', 6, ".log.gz");
+  run(s, "B", "6", ".log.gz");
 }
 void div_a_11v11(benchmark::State& s) {
-  run(s, 'A', 11, ".log");
+  run(s, "A", "11", ".log");
 }
 
 }  // namespace
 
-BENCHMARK(div_b_6v6)->Arg(120)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(div_b_6v6_gzip)->Arg(120)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(div_a_11v11)->Arg(120)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(div_b_6v6)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(div_b_6v6_gzip)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(div_a_11v11)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
