@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <memory>
 #include <string_view>
 
 #include "kickscope/core/units.h"
@@ -257,7 +258,7 @@ std::vector<double> first_frame_times(const std::vector<Camera>& cameras) {
 /// members below: referee, team AIs, robots, ball, outputs. The random streams are drawn in a fixed order (the
 /// member order), so a seed gives the same match.
 struct SslMatch {
-  SslMatch(const SimConfig& config, detail::RecordThread& out)
+  explicit SslMatch(const SimConfig& config)
       : cfg(config),
         field(cfg.division == 'A' ? ssl_2024::division_a() : ssl_2024::division_b()),
         master(cfg.seed),
@@ -284,7 +285,6 @@ struct SslMatch {
         view_delay_ticks(static_cast<size_t>(std::max(0L, std::lround(cfg.ai_view_delay_s * cfg.ai_hz)))),
         network_ns(s_to_ns(cfg.network_delay_s)),
         max_sim_s(cfg.duration_s + cfg.half_time_break_s + 120.0),
-        records(out),
         views(robots.size()) {}
 
   void referee(double t_unix);
@@ -326,6 +326,8 @@ struct SslMatch {
   std::vector<SimRobot> robots;
   firmware::TeamAi yellow_ai;
   firmware::TeamAi blue_ai;
+  /// The cameras and vision_rng are the record thread's once the match runs: the camera frames and the tracker
+  /// noise are made there, in the order they were pushed (the order of the draws).
   std::vector<Camera> cameras;
   std::vector<double> next_frame_s;
   const GeometryPacket geometry_msg;
@@ -345,8 +347,7 @@ struct SslMatch {
   uint32_t tracker_frame = 0;
   const int64_t network_ns;
   const double max_sim_s;
-  std::vector<VisionRobot> seen;
-  detail::RecordThread& records;  ///< encodes, orders and writes the log on a thread of its own
+  detail::RecordThread* records = nullptr;  ///< makes, encodes, orders and writes the log on a thread of its own
   std::vector<firmware::RobotView> views;
 };
 
@@ -693,26 +694,32 @@ void SslMatch::note_touch(SimRobot& r, double t_unix) {
 // Outputs: telemetry, camera frames, geometry, referee packets and the tracker, queued by receiver time.
 void SslMatch::write_outputs(double sim_t, double t_unix, int64_t now_ns) {
   if (cfg.telemetry_hz > 0.0 && sim_t >= next_telemetry_s) write_telemetry(sim_t, t_unix, now_ns);
-  seen.clear();
+  std::shared_ptr<const std::vector<VisionRobot>> seen;  // this step's, for every camera that captures now
   for (size_t c = 0; c < cameras.size(); ++c) {
     if (sim_t < next_frame_s[c]) continue;
     next_frame_s[c] += 1.0 / cfg.vision_hz;
-    if (seen.empty()) {
-      for (const SimRobot& r : robots) seen.push_back(VisionRobot{r.team, r.id, r.body.pos_m, r.body.theta_rad});
+    if (!seen) {
+      auto now = std::make_shared<std::vector<VisionRobot>>();
+      now->reserve(robots.size());
+      for (const SimRobot& r : robots) now->push_back(VisionRobot{r.team, r.id, r.body.pos_m, r.body.theta_rad});
+      seen = std::move(now);
     }
-    VisionPacket p;
-    p.detection = detect(cameras[c], t_unix, cfg.vision_processing_s, ball, seen, cfg.noise, vision_rng);
-    records.push(now_ns + s_to_ns(cfg.vision_processing_s) + network_ns, ssl_log::kVision2014, std::move(p));
+    records->push(now_ns + s_to_ns(cfg.vision_processing_s) + network_ns, ssl_log::kVision2014,
+                  detail::MakeVision([this, c, t_unix, at = ball, seen] {
+                    VisionPacket p;
+                    p.detection = detect(cameras[c], t_unix, cfg.vision_processing_s, at, *seen, cfg.noise, vision_rng);
+                    return p;
+                  }));
   }
   if (sim_t >= next_geometry_s) {
     next_geometry_s += 1.0;
     VisionPacket p;
     p.geometry = geometry_msg;
-    records.push(now_ns + network_ns, ssl_log::kVision2014, ssl_log::encode_vision(p));
+    records->push(now_ns + network_ns, ssl_log::kVision2014, ssl_log::encode_vision(p));
   }
   if (sim_t >= next_referee_s) {
     next_referee_s += 1.0 / cfg.referee_hz;
-    records.push(now_ns + network_ns, ssl_log::kRefbox2013, gc.packet(t_unix));
+    records->push(now_ns + network_ns, ssl_log::kRefbox2013, gc.packet(t_unix));
   }
   if (cfg.tracker && sim_t >= next_tracker_s) write_tracker(t_unix, now_ns);
 }
@@ -741,33 +748,52 @@ void SslMatch::write_telemetry(double sim_t, double t_unix, int64_t now_ns) {
     s.status = status_of(ct.status);
     samples.push_back(s);
   }
-  records.push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, std::move(samples));
+  records->push(now_ns + network_ns, ssl_log::kKickscopeTelemetry, std::move(samples));
 }
 
 void SslMatch::write_tracker(double t_unix, int64_t now_ns) {
   next_tracker_s += 1.0 / cfg.vision_hz;
-  TrackedFrame f;
-  f.uuid = "kickscope-sim-" + std::to_string(cfg.seed);
-  f.source_name = "kickscope-sim";
-  f.frame_number = tracker_frame++;
-  f.t_s = t_unix;
-  TrackedBall tb;
-  tb.pos_m = Vec3(vision_rng.normal(ball.pos_m.x(), 0.001), vision_rng.normal(ball.pos_m.y(), 0.001), ball.z_m);
-  tb.vel_mps = Vec3(ball.vel_mps.x(), ball.vel_mps.y(), ball.vz_mps);
-  tb.visibility = 1.0;
-  f.balls.push_back(tb);
+  struct Truth {
+    TeamColor team;
+    uint32_t id;
+    Vec2 pos_m;
+    double theta_rad;
+    Vec2 vel_mps;
+    double omega_radps;
+  };
+  std::vector<Truth> now;
+  now.reserve(robots.size());
   for (const SimRobot& r : robots) {
-    TrackedRobot tr;
-    tr.team = r.team;
-    tr.id = r.id;
-    tr.pos_m = Vec2(vision_rng.normal(r.body.pos_m.x(), 0.001), vision_rng.normal(r.body.pos_m.y(), 0.001));
-    tr.orientation_rad = r.body.theta_rad;
-    tr.vel_mps = r.body.vel_mps;
-    tr.vel_angular_radps = r.body.omega_radps;
-    tr.visibility = 1.0;
-    f.robots.push_back(tr);
+    now.push_back(Truth{r.team, r.id, r.body.pos_m, r.body.theta_rad, r.body.vel_mps, r.body.omega_radps});
   }
-  records.push(now_ns + s_to_ns(0.01), ssl_log::kTracker2020, std::move(f));
+  const uint32_t frame = tracker_frame++;
+  // The tracker's noise is drawn from vision_rng on the record thread, after the camera frames pushed before.
+  records->push(now_ns + s_to_ns(0.01), ssl_log::kTracker2020,
+                detail::MakeTracked([this, frame, t_unix, at = ball, now = std::move(now)] {
+                  TrackedFrame f;
+                  f.uuid = "kickscope-sim-" + std::to_string(cfg.seed);
+                  f.source_name = "kickscope-sim";
+                  f.frame_number = frame;
+                  f.t_s = t_unix;
+                  TrackedBall tb;
+                  tb.pos_m =
+                      Vec3(vision_rng.normal(at.pos_m.x(), 0.001), vision_rng.normal(at.pos_m.y(), 0.001), at.z_m);
+                  tb.vel_mps = Vec3(at.vel_mps.x(), at.vel_mps.y(), at.vz_mps);
+                  tb.visibility = 1.0;
+                  f.balls.push_back(tb);
+                  for (const Truth& r : now) {
+                    TrackedRobot tr;
+                    tr.team = r.team;
+                    tr.id = r.id;
+                    tr.pos_m = Vec2(vision_rng.normal(r.pos_m.x(), 0.001), vision_rng.normal(r.pos_m.y(), 0.001));
+                    tr.orientation_rad = r.theta_rad;
+                    tr.vel_mps = r.vel_mps;
+                    tr.vel_angular_radps = r.omega_radps;
+                    tr.visibility = 1.0;
+                    f.robots.push_back(tr);
+                  }
+                  return f;
+                }));
 }
 
 }  // namespace
@@ -777,8 +803,9 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   auto writer_r = detail::create_match_log(cfg.out_path, cfg.gzip_level);
   if (!writer_r.ok()) return writer_r.error();
   ssl_log::LogWriter writer = std::move(writer_r).value();
-  detail::RecordThread records(writer);
-  SslMatch m(cfg, records);
+  SslMatch m(cfg);
+  detail::RecordThread records(writer);  // (joined before m, whose cameras and vision_rng it uses, is destroyed)
+  m.records = &records;
 
   const int64_t epoch_ns = static_cast<int64_t>(kSimEpochUnixS) * 1000000000LL;
   int64_t step = 0;

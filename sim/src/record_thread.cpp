@@ -89,6 +89,8 @@ void RecordThread::run() {
       std::string operator()(const RefereeMessage& r) const { return ssl_log::encode_referee(r); }
       std::string operator()(const std::vector<RobotTelemetry>& t) const { return encoder.telemetry(t); }
       std::string operator()(const TrackedFrame& f) const { return ssl_log::encode_tracker(f); }
+      std::string operator()(const MakeVision& make) const { return encoder.vision(make()); }
+      std::string operator()(const MakeTracked& make) const { return ssl_log::encode_tracker(make()); }
     };
     return std::visit(Encode{encoder}, p);
   };

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -22,10 +23,15 @@
 
 namespace kickscope::sim::detail {
 
+/// A payload the thread makes before encoding it, from inputs fixed when it was pushed (a simulated camera frame
+/// with its noise): the thread calls these in push order.
+using MakeVision = std::function<VisionPacket()>;
+using MakeTracked = std::function<TrackedFrame()>;
+
 /// A record's payload: already encoded, or the value that the thread encodes (VisionPacket with the current
-/// layout through a reused encoder, as the telemetry).
-using RecordPayload =
-    std::variant<std::string, VisionPacket, RefereeMessage, std::vector<RobotTelemetry>, TrackedFrame>;
+/// layout through a reused encoder, as the telemetry), or makes and encodes.
+using RecordPayload = std::variant<std::string, VisionPacket, RefereeMessage, std::vector<RobotTelemetry>, TrackedFrame,
+                                   MakeVision, MakeTracked>;
 
 /// Writes what it is handed, in the order a RecordQueue that received the same push and flush_until calls on
 /// the caller's thread would write it (so the file is the same byte for byte).

@@ -1,5 +1,6 @@
-// A full disk during an import and a report: the import fails with a clear message (exit 4), the matches stored
-// before stay stored and readable; the report fails the same way and leaves no file behind. The disk is a small
+// A full disk during an import, a report and a simulated match: the import fails with a clear message (exit 4),
+// the matches stored before stay stored and readable; the report and the simulator fail the same way and leave
+// no file behind. The disk is a small
 // tmpfs, so the test needs root and the mount system call (it skips with a message where it has neither).
 #include <sys/mount.h>
 #include <unistd.h>
@@ -109,6 +110,23 @@ TEST(disk_full, a_full_temporary_folder_fails_the_import_with_its_reason_and_sto
     EXPECT_NE(r.err.find(logs[0] + ": "), std::string::npos) << r.err;
     const auto rows = kickscope::testing::run_kickscope("analyze --db '" + db + "'");
     EXPECT_EQ(rows.out.find(".log"), std::string::npos) << "a match was stored: " << rows.out;
+  }
+}
+
+TEST(disk_full, a_simulated_match_fails_with_the_reason_and_leaves_no_file) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to mount a small tmpfs";
+  kickscope::testing::TempDir dir;
+  SmallDisk disk(dir.path() / "disk", "2m");
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here";
+  // The log is written (and compressed) on threads of their own: their failure still ends the command.
+  for (const char* name : {"m.log", "m.log.gz"}) {
+    SCOPED_TRACE(name);
+    const std::string log = disk.file(name);
+    const auto r =
+        kickscope::testing::run_kickscope("sim --division B --players 6 --duration 60 --seed 3 --out '" + log + "'");
+    EXPECT_EQ(r.exit_code, 4) << r.err;
+    EXPECT_NE(r.err.find(log + ": write failed: No space left on device"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(disk.file(""))) << "a failed simulation left files behind";
   }
 }
 
