@@ -1,6 +1,7 @@
 // RecordThread (see record_thread.h): batches of records and flush points handed over through a queue of four.
 #include "record_thread.h"
 
+#include <algorithm>
 #include <limits>
 #include <utility>
 
@@ -40,7 +41,7 @@ void RecordThread::push(int64_t ns, int32_t type, RecordPayload payload) {
 
 Status RecordThread::flush_until(int64_t ns) {
   if (!filling_.empty() && filling_.back().type == kFlush) {
-    filling_.back().ns = ns;  // nothing was pushed since the last flush: that one reaches further
+    filling_.back().ns = std::max(filling_.back().ns, ns);  // nothing pushed since the last flush: one is enough
   } else {
     filling_.push_back(Job{ns, kFlush, std::string()});
   }

@@ -9,6 +9,9 @@
 #include <numeric>
 #include <set>
 #include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
@@ -50,6 +53,38 @@ TEST(sim_match, same_seed_same_bytes_other_seed_differs) {
     EXPECT_EQ(ta, read_all(truth_path_for(b.out_path))) << ext;
     EXPECT_NE(ta, read_all(truth_path_for(c.out_path))) << ext;
   }
+}
+
+/// Every record of a log as (receiver time, type, payload), read with the importers.
+std::vector<std::tuple<int64_t, int32_t, std::string>> records_of(const std::string& path) {
+  std::vector<std::tuple<int64_t, int32_t, std::string>> out;
+  auto reader = ssl_log::LogReader::open(path);
+  EXPECT_TRUE(reader.ok()) << (reader.ok() ? "" : reader.error().message);
+  if (!reader.ok()) return out;
+  ssl_log::Record rec;
+  while (reader->next(rec)) {
+    out.emplace_back(rec.receiver_ns, rec.type, std::string(rec.payload.begin(), rec.payload.end()));
+  }
+  EXPECT_EQ(reader->end(), ssl_log::ReadEnd::kEndOfFile);
+  return out;
+}
+
+// Both outputs go through the record thread and a writer thread (compressing for .gz): they hold the same
+// records, in receiver-time order.
+TEST(sim_match, plain_and_gzip_logs_of_a_seed_hold_the_same_records_in_time_order) {
+  const auto dir = scratch_dir();
+  SimConfig plain = short_config(dir, "p.log", 5);
+  SimConfig gz = short_config(dir, "p.log.gz", 5);
+  plain.division = gz.division = 'A';
+  plain.players_per_team = gz.players_per_team = 11;
+  plain.tracker = gz.tracker = true;
+  ASSERT_TRUE(run_match(plain).ok());
+  ASSERT_TRUE(run_match(gz).ok());
+  ASSERT_TRUE(ssl_log::is_gzip_file(gz.out_path));
+  const auto a = records_of(plain.out_path);
+  ASSERT_GT(a.size(), 10000u);
+  EXPECT_TRUE(a == records_of(gz.out_path));
+  for (size_t i = 1; i < a.size(); ++i) ASSERT_LE(std::get<0>(a[i - 1]), std::get<0>(a[i])) << "record " << i;
 }
 
 TEST(sim_match, truth_path_next_to_the_log) {
