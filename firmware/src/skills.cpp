@@ -125,20 +125,20 @@ Vec2f intercept_point(const Vec2f& robot_pos_m, float robot_speed_mps, const Vec
   if (v < 0.1f || robot_speed_mps <= 0.0f) return ball_pos_m;
   const float t_stop = ball_decel_mps2 > 0.0f ? v / ball_decel_mps2 : 5.0f;
   constexpr int kSteps = 60;
-  constexpr float kMargin = 1.0f + 1.0f / 65536.0f;
   const float horizon_s = std::min(t_stop, 5.0f);
   const BallPath path(ball_pos_m, ball_vel_mps, v, ball_decel_mps2);
+  float fails_before_s = -std::numeric_limits<float>::infinity();  // steps before it fail the test for certain
   for (int i = 0; i <= kSteps; ++i) {
     const float t = horizon_s * static_cast<float>(i) / static_cast<float>(kSteps);
+    if (t < fails_before_s) continue;
     const Vec2f p = path.at(t);
-    const float d2 = (p - robot_pos_m).squaredNorm();
-    // A squared distance this far above (t v)^2 means sqrt(d2) / v > t after rounding too (five roundings of
-    // at most 2^-24 each against a margin of 2^-17), so the test below would fail: skipped without its square
-    // root and division. Only where (t v)^2 is a normal float, for which that error bound holds.
-    const float tv = t * robot_speed_mps;
-    const float tv2 = tv * tv;
-    if (tv2 >= std::numeric_limits<float>::min() && d2 > tv2 * kMargin) continue;
-    if (std::sqrt(d2) / robot_speed_mps <= t) return p;
+    const float d = (p - robot_pos_m).norm();
+    if (d / robot_speed_mps <= t) return p;
+    // The ball moves at most v_ball per second along its path, so at a later t' its distance is at least
+    // d - v_ball (t' - t), which stays above the robot's reach v t' (by 1 mm and 0.1 %, far above the float
+    // roundings of about 1e-5 m in positions within a few tens of metres) for t' < (d - 1 mm + v_ball t) /
+    // (v_ball + 1.001 v): those steps are skipped, with the same result.
+    fails_before_s = (d - 1e-3f + path.speed_mps * t) / (path.speed_mps + 1.001f * robot_speed_mps);
   }
   return path.at(horizon_s);
 }

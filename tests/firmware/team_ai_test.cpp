@@ -1,7 +1,11 @@
 // Tests of the team AI on a kinematic harness: keeper, shots, passes, referee situations, match statistics.
 #include "kickscope/firmware/team_ai.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -310,6 +314,71 @@ TEST(team_ai_test, intercept_point_is_on_the_ball_path) {
   EXPECT_EQ(ball_position_after({0.0f, 0.0f}, {1.0f, 0.0f}, -0.5f, 10.0f), Vec2f(1.0f, 0.0f));
   EXPECT_FLOAT_EQ(pass_speed_mps(0.5f), 2.2f);
   EXPECT_FLOAT_EQ(pass_speed_mps(10.0f), 4.0f);
+}
+
+// The skills as first written (one distance per obstacle, every intercept step evaluated in full): the faster
+// versions must give the same floats on random scenes, near-misses included.
+Vec2f plain_intercept_point(const Vec2f& robot, float robot_speed, const Vec2f& ball, const Vec2f& ball_vel,
+                            float decel) {
+  decel = std::abs(decel);
+  const float v = ball_vel.norm();
+  if (v < 0.1f || robot_speed <= 0.0f) return ball;
+  const float t_stop = decel > 0.0f ? v / decel : 5.0f;
+  const float horizon = std::min(t_stop, 5.0f);
+  const Vec2f dir = ball_vel / v;
+  const float t_rest = decel > 0.0f ? v / decel : std::numeric_limits<float>::infinity();
+  auto at = [&](float t_s) -> Vec2f {
+    if (t_s <= 0.0f) return ball;
+    const float t = std::min(t_s, t_rest);
+    return ball + dir * (v * t - 0.5f * decel * t * t);
+  };
+  for (int i = 0; i <= 60; ++i) {
+    const float t = horizon * static_cast<float>(i) / static_cast<float>(60);
+    const Vec2f p = at(t);
+    if ((p - robot).norm() / robot_speed <= t) return p;
+  }
+  return at(horizon);
+}
+
+float plain_distance_to_segment(const Vec2f& p, const Vec2f& a, const Vec2f& b) {
+  const Vec2f ab = b - a;
+  const float len2 = ab.squaredNorm();
+  if (len2 <= 0.0f) return (p - a).norm();
+  const float t = std::clamp((p - a).dot(ab) / len2, 0.0f, 1.0f);
+  return (p - (a + t * ab)).norm();
+}
+
+TEST(team_ai_test, intercept_point_and_lane_clearance_equal_their_plain_definitions_bit_for_bit) {
+  std::mt19937 gen(2027);
+  std::uniform_real_distribution<float> field(-6.0f, 6.0f), speed(0.0f, 7.0f), unit(0.0f, 1.0f);
+  int met = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const Vec2f ball(field(gen), field(gen));
+    const float heading = 6.2831853f * unit(gen);
+    const Vec2f vel = speed(gen) * Vec2f(std::cos(heading), std::sin(heading));
+    const float decel = k % 7 == 0 ? 0.0f : unit(gen);
+    const float robot_speed = 0.2f + 3.0f * unit(gen);
+    Vec2f robot(field(gen), field(gen));
+    if (k % 3 == 0) {
+      // On the ball's path at about the time the robot needs to get there: the test's boundary.
+      const float t = 5.0f * unit(gen);
+      robot = ball_position_after(ball, vel, decel, t) + Vec2f(robot_speed * t * 0.999f, 0.0f);
+    }
+    const Vec2f got = intercept_point(robot, robot_speed, ball, vel, decel);
+    const Vec2f want = plain_intercept_point(robot, robot_speed, ball, vel, decel);
+    ASSERT_EQ(got, want) << "case " << k;
+    met += got != ball_position_after(ball, vel, decel, 5.0f) ? 1 : 0;
+  }
+  EXPECT_GT(met, 50000);  // most scenes have an intercept before the horizon
+  for (int k = 0; k < 20000; ++k) {
+    const Vec2f from(field(gen), field(gen)), to(field(gen), field(gen));
+    std::vector<Vec2f> obstacles(1 + k % 22);
+    for (Vec2f& o : obstacles) o = Vec2f(field(gen), field(gen));
+    float want = std::numeric_limits<float>::infinity();
+    for (const Vec2f& o : obstacles) want = std::min(want, plain_distance_to_segment(o, from, to));
+    ASSERT_EQ(lane_clearance(from, to, obstacles), want) << "case " << k;
+    ASSERT_EQ(distance_to_segment(obstacles[0], from, to), plain_distance_to_segment(obstacles[0], from, to));
+  }
 }
 
 }  // namespace
