@@ -348,7 +348,43 @@ float plain_distance_to_segment(const Vec2f& p, const Vec2f& a, const Vec2f& b) 
   return (p - (a + t * ab)).norm();
 }
 
-TEST(team_ai_test, intercept_point_and_lane_clearance_equal_their_plain_definitions_bit_for_bit) {
+float plain_lane_clearance(const Vec2f& from, const Vec2f& to, const std::vector<Vec2f>& obstacles) {
+  float best = std::numeric_limits<float>::infinity();
+  for (const Vec2f& o : obstacles) best = std::min(best, plain_distance_to_segment(o, from, to));
+  return best;
+}
+
+Vec2f plain_avoid_obstacles(const Vec2f& from, const Vec2f& to, const std::vector<Vec2f>& obstacles, float c) {
+  const Vec2f path = to - from;
+  const float len = path.norm();
+  if (len <= 1e-4f) return to;
+  const Vec2f dir = path / len;
+  int blocking = -1;
+  float blocking_s = std::numeric_limits<float>::infinity();
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const Vec2f& o = obstacles[i];
+    const float s = (o - from).dot(dir);
+    if (s <= 0.0f || s >= len + c) continue;
+    if ((o - to).norm() < c) continue;
+    if (plain_distance_to_segment(o, from, to) >= c) continue;
+    if (s < blocking_s) {
+      blocking_s = s;
+      blocking = static_cast<int>(i);
+    }
+  }
+  if (blocking < 0) return to;
+  const Vec2f o = obstacles[static_cast<size_t>(blocking)];
+  const Vec2f normal(-dir.y(), dir.x());
+  const Vec2f rel = o - from;
+  const float side = dir.x() * rel.y() - dir.y() * rel.x() > 0.0f ? -1.0f : 1.0f;
+  const Vec2f first = o + side * (1.3f * c) * normal;
+  const Vec2f second = o - side * (1.3f * c) * normal;
+  if (plain_lane_clearance(from, first, obstacles) >= 0.8f * c) return first;
+  if (plain_lane_clearance(from, second, obstacles) >= 0.8f * c) return second;
+  return first;
+}
+
+TEST(team_ai_test, intercept_point_lane_clearance_and_avoid_obstacles_equal_their_plain_definitions_bit_for_bit) {
   std::mt19937 gen(2027);
   std::uniform_real_distribution<float> field(-6.0f, 6.0f), speed(0.0f, 7.0f), unit(0.0f, 1.0f);
   int met = 0;
@@ -377,6 +413,8 @@ TEST(team_ai_test, intercept_point_and_lane_clearance_equal_their_plain_definiti
     float want = std::numeric_limits<float>::infinity();
     for (const Vec2f& o : obstacles) want = std::min(want, plain_distance_to_segment(o, from, to));
     ASSERT_EQ(lane_clearance(from, to, obstacles), want) << "case " << k;
+    ASSERT_EQ(avoid_obstacles(from, to, obstacles, 0.23f), plain_avoid_obstacles(from, to, obstacles, 0.23f))
+        << "case " << k;
     ASSERT_EQ(distance_to_segment(obstacles[0], from, to), plain_distance_to_segment(obstacles[0], from, to));
   }
 }
