@@ -12,7 +12,7 @@ namespace kickscope::sim::detail {
 
 namespace {
 
-constexpr size_t kBatchJobs = 256;  ///< records and flush points per hand-over, about a simulated second's
+constexpr size_t kBatchJobs = 256;  ///< records and flush points per hand-over (half a simulated second or so)
 constexpr size_t kBatchesQueued = 4;
 
 }  // namespace
