@@ -1,5 +1,5 @@
 // Accuracy against the simulator's ground truth (default noise and missed detections, several seeds):
-// goals, shots, passes, attack-start positions and offside decisions.
+// goals, kicks (with their kicker), shots, passes, attack-start positions and offside decisions.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -44,6 +44,7 @@ struct Figures {
   int goals_truth = 0, goals_found = 0, goals_matched = 0;
   int shots_truth = 0, shots_found = 0, shots_matched = 0;
   int passes_truth = 0, passes_found = 0, passes_matched = 0;
+  int kicks_truth = 0, kicks_found = 0, kicks_matched = 0;  ///< every kick, kicker included (team and id)
   int offside_compared = 0, offside_agree = 0;
   int shot_attempts = 0;  ///< every kick with shot intent, also those aimed beyond the wide margin
   int wide_truth = 0, wide_found = 0, wide_matched = 0;  ///< shots with outcome wide; matched: wide on both sides
@@ -82,6 +83,29 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
     if (type == "pass" && !smothered) t_passes.push_back(&j);
     if (type == "possession") t_possessions.push_back(&j);
   }
+  // Kicks: the same robot within 0.1 s; a kick smothered by a robot at the kicker's front is none.
+  std::vector<const Json*> t_kicks;
+  for (const auto& j : truth) {
+    if (j.at("type") != "kick") continue;
+    const bool smothered = std::any_of(truth.begin(), truth.end(), [&](const Json& e) {
+      return e.value("smothered", false) && e.at("t") == j.at("t") && e.value("robot", -1) == j.value("robot", -2);
+    });
+    if (!smothered) t_kicks.push_back(&j);
+  }
+  std::vector<bool> kick_taken(t_kicks.size(), false);
+  for (const Kick& kick : r.kicks) {
+    for (size_t i = 0; i < t_kicks.size(); ++i) {
+      if (!kick_taken[i] && team_of(*t_kicks[i], "team") == kick.team &&
+          kick.robot_id == t_kicks[i]->value("robot", 99u) &&
+          std::abs(t_kicks[i]->at("t").get<double>() - kick.t_s) < 0.1) {
+        kick_taken[i] = true;
+        ++f.kicks_matched;
+        break;
+      }
+    }
+  }
+  f.kicks_truth += static_cast<int>(t_kicks.size());
+  f.kicks_found += static_cast<int>(r.kicks.size());
   // Goals: same team, within 2 s.
   std::vector<bool> used(t_goals.size(), false);
   for (const auto& g : r.goals) {
@@ -218,6 +242,8 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
       f1(f.wide_matched, f.wide_truth, f.wide_found), f.passes_truth, f.passes_found, f.passes_matched,
       f1(f.passes_matched, f.passes_truth, f.passes_found), f.attack_errors.size(), median, f.offside_agree,
       f.offside_compared, offside_agreement);
+  std::printf("kicks truth %d found %d matched %d (F1 %.3f)\n", f.kicks_truth, f.kicks_found, f.kicks_matched,
+              f1(f.kicks_matched, f.kicks_truth, f.kicks_found));
   EXPECT_GT(f.goals_truth, 0);
   EXPECT_EQ(goal_precision, 1.0);
   EXPECT_EQ(goal_recall, 1.0);
@@ -229,6 +255,8 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   EXPECT_GT(f.wide_truth, 0);
   EXPECT_GE(f1(f.wide_matched, f.wide_truth, f.wide_found), 0.7);
   EXPECT_GE(f1(f.passes_matched, f.passes_truth, f.passes_found), 0.95);
+  // Kicks with the right kicker: 0.962 on the 16 seeds (docs/analysis.md, "Real data"); the goal is 0.99.
+  EXPECT_GE(f1(f.kicks_matched, f.kicks_truth, f.kicks_found), 0.96);
   EXPECT_LE(median, 0.15);
   EXPECT_GE(offside_agreement, 0.97);
 }

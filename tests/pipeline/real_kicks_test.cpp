@@ -306,19 +306,25 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
 
   const Found yellow = match(robocin, reported);
   const Found blue = match(opponents, reported);
-  int in_stoppage = 0, near_no_truth = 0, in_play = 0;
+  int in_stoppage = 0, near_no_truth = 0, in_play = 0, placement_truth = 0;
   for (const auto& r : reported) {
+    const auto near = [&](const std::vector<TruthKick>& truth) {
+      return std::any_of(truth.begin(), truth.end(),
+                         [&](const TruthKick& k) { return std::abs(k.t_s - r.t_s) <= kMatchS; });
+    };
     const auto c = command_at(rec, r.t_s);
+    // Both teams place the ball by robot, which may pass it: a kick of the truth during a placement is one.
+    const bool placement = c && (*c == Command::kBallPlacementYellow || *c == Command::kBallPlacementBlue);
+    if (placement && (near(robocin) || near(opponents))) {
+      ++placement_truth;
+      continue;
+    }
     if (c && stopped_by_hand(*c)) {
       ++in_stoppage;
       std::printf("real kicks: %.2f s %s during referee command %d\n", r.t_s, r.team.c_str(), static_cast<int>(*c));
       continue;
     }
     ++in_play;
-    const auto near = [&](const std::vector<TruthKick>& truth) {
-      return std::any_of(truth.begin(), truth.end(),
-                         [&](const TruthKick& k) { return std::abs(k.t_s - r.t_s) <= kMatchS; });
-    };
     if (!near(robocin) && !near(opponents)) {
       ++near_no_truth;
       std::printf("real kicks: %.2f s %s %s near no truth kick\n", r.t_s, r.team.c_str(),
@@ -334,8 +340,10 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
               1000.0 * median(yellow.time_errors_s));
   std::printf("real kicks: opponents' truth %zu: found %d (right robot %d), missed %d\n", opponents.size(),
               blue.right_robot + blue.other_robot, blue.right_robot, blue.missed);
-  std::printf("real kicks: during Halt/Timeout/placement %d; during play near no truth kick %d (%.1f %%)\n",
-              in_stoppage, near_no_truth, in_play > 0 ? 100.0 * near_no_truth / in_play : 0.0);
+  std::printf(
+      "real kicks: during Halt/Timeout/placement %d (and %d truth kicks during placements); during play near no "
+      "truth kick %d (%.1f %%)\n",
+      in_stoppage, placement_truth, near_no_truth, in_play > 0 ? 100.0 * near_no_truth / in_play : 0.0);
 
   // Today's levels as floors (see docs/analysis.md, "Real data").
   EXPECT_GE(robocin.size(), 25u);
@@ -343,7 +351,7 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(yellow.right_robot, 26);
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
   EXPECT_GE(blue.right_robot + blue.other_robot, 109);
-  EXPECT_LE(in_stoppage, 27);
+  EXPECT_LE(in_stoppage, 11);
   EXPECT_LE(near_no_truth, 17);
 }
 
