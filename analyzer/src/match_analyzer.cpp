@@ -442,6 +442,18 @@ bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
           d = dp;
         }
       }
+      if (onset > *idx && d > ec.kick_robot_distance_m) {
+        // The refined onset (where the after-fit is fastest) may lie a few frames into the kick, the ball
+        // already out of the kicker's reach (up to 50 ms and 0.45 m on real vision, a fit of three detections
+        // being noisy): the kick started no later than the candidate onset, where the velocity change began.
+        const Vec2 p = window[*idx].ball.measured_m;
+        const double dp = (p - r->pos_m).norm();
+        if (dp < d) {
+          pos = p;
+          t_s = window[*idx].ball.t_s;
+          d = dp;
+        }
+      }
       if (d > ec.kick_robot_distance_m) continue;  // a bounce off a wall or a post
       // In the robot's frame a bounce leaves the ball slower than it came (restitution below
       // kick_max_restitution); a kicker adds speed. This separates receptions that rebound off a moving robot
