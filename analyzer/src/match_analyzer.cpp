@@ -237,6 +237,15 @@ struct MatchAnalyzer::Impl {
     return true;
   }
   void evaluate_kicks(bool flush);
+  /// Whether the ball of `s` lies within kick_robot_distance_m of a robot, the nearest such one not the robot of
+  /// the last kick emitted (false without such a kick).
+  bool at_other_robot_than_last_kicker(const Sample& s) const {
+    if (raw.kicks.empty() || !raw.kicks.back().robot_id) return false;
+    double d = 0.0;
+    const RobotEstimate* r = nearest_robot(s.robots, s.ball.measured_m, &d);
+    return r && d <= config.events.kick_robot_distance_m &&
+           !(r->team == raw.kicks.back().team && r->id == *raw.kicks.back().robot_id);
+  }
   /// False when the candidate is no kick (a bounce, a push, no kicker).
   bool emit_kick(const KickCandidate& cand);
   void update_contact(const Sample& s, bool flush);
@@ -316,10 +325,13 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
     // The velocity gained along the new direction: a kick or a deflection, never a ball being stopped.
     const double after_speed = after.vel_mps.norm();
     const double score = after_speed > 1e-9 ? (after.vel_mps - before.vel_mps).dot(after.vel_mps / after_speed) : 0.0;
-    // Onsets within the refractory time of the last candidate are the same kick seen by straddling windows.
-    const bool is_candidate = after.n >= 3 && score >= ec.kick_min_dv_mps &&
-                              after.vel_mps.norm() >= ec.kick_min_speed_mps &&
-                              (kick_candidate || t0 - last_candidate_s >= ec.kick_refractory_s);
+    // Onsets within the refractory time of the last candidate are the same kick seen by straddling windows,
+    // unless the ball is then at another robot than the last kicker: a one-touch kick (or a block) right after
+    // a kick is that robot's kick. The hold-off is per robot: a kicker recharges, the next robot need not.
+    const bool held_off = !kick_candidate && t0 - last_candidate_s < ec.kick_refractory_s &&
+                          !at_other_robot_than_last_kicker(window[*idx]);
+    const bool is_candidate =
+        after.n >= 3 && score >= ec.kick_min_dv_mps && after.vel_mps.norm() >= ec.kick_min_speed_mps && !held_off;
     const Vec2 dir = after_speed > 1e-9 ? Vec2(after.vel_mps / after_speed) : Vec2::UnitX();
     // A second change of direction while a candidate grows (a shot blocked right after the kick) is a second
     // event: the first is emitted, not swallowed by the larger one.
@@ -495,11 +507,11 @@ bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
     k.robot_id = kicker->id;
   }
   // Candidates split from one motion (a kick blocked at once turns the ball twice) can refine to the onset of
-  // the kick already emitted, or to one a frame later: by the same robot within half a fit window it is that
-  // kick, counted once (no kicker recharges that fast; a blocker is another robot).
+  // the kick already emitted, or to one a frame later: by the same robot within kick_refractory_s it is that
+  // kick, counted once (no kicker recharges that fast; a blocker or a one-touch kicker is another robot).
   if (!raw.kicks.empty()) {
     const Kick& prev = raw.kicks.back();
-    if (k.t_s - prev.t_s < 0.5 * ec.fit_window_s && prev.team == k.team && prev.robot_id == k.robot_id) {
+    if (k.t_s - prev.t_s < ec.kick_refractory_s && prev.team == k.team && prev.robot_id == k.robot_id) {
       last_kick_s = cand.t_s;
       return true;
     }

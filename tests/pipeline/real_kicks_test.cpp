@@ -348,7 +348,7 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   // Today's levels as floors (see docs/analysis.md, "Real data").
   EXPECT_GE(robocin.size(), 25u);
   EXPECT_GE(opponents.size(), 60u);
-  EXPECT_GE(yellow.right_robot, 27);
+  EXPECT_GE(yellow.right_robot, 28);
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
   EXPECT_GE(blue.right_robot + blue.other_robot, 110);
   EXPECT_LE(in_stoppage, 11);

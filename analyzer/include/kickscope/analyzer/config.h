@@ -38,7 +38,7 @@ struct EventConfig {
   double kick_robot_distance_m = 0.25;      ///< kicker centre to ball at the onset
   double kick_max_heading_error_rad = 0.6;  ///< kick direction to the kicker's heading (robots with orientation)
   double kick_max_restitution = 0.8;        ///< rebounds off robots keep at most this share of the relative speed
-  double kick_refractory_s = 0.25;          ///< no second kick onset sooner than this (> 2 fit windows)
+  double kick_refractory_s = 0.25;          ///< no second kick onset of one robot sooner than this (> 2 fit windows)
   double chip_min_height_m = 0.05;          ///< visible (z) height that makes a kick a chip
   double touch_distance_m = 0.13;           ///< robot centre to ball: contact starts
   double release_distance_m = 0.2;          ///< robot centre to ball: contact ends (hysteresis)
