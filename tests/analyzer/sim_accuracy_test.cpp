@@ -94,15 +94,23 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
   }
   std::vector<bool> kick_taken(t_kicks.size(), false);
   for (const Kick& kick : r.kicks) {
-    for (size_t i = 0; i < t_kicks.size(); ++i) {
+    bool matched = false;
+    for (size_t i = 0; i < t_kicks.size() && !matched; ++i) {
       if (!kick_taken[i] && team_of(*t_kicks[i], "team") == kick.team &&
           kick.robot_id == t_kicks[i]->value("robot", 99u) &&
           std::abs(t_kicks[i]->at("t").get<double>() - kick.t_s) < 0.1) {
-        kick_taken[i] = true;
+        kick_taken[i] = matched = true;
         ++f.kicks_matched;
-        break;
       }
     }
+    if (!matched) {
+      std::printf("  extra kick: t %.3f %s/%u at (%.2f, %.2f) %.2f m/s\n", kick.t_s,
+                  std::string(to_string(kick.team)).c_str(), kick.robot_id.value_or(99), kick.pos_m.x(), kick.pos_m.y(),
+                  kick.speed_mps);
+    }
+  }
+  for (size_t i = 0; i < t_kicks.size(); ++i) {
+    if (!kick_taken[i]) std::printf("  missed kick: %s\n", t_kicks[i]->dump().substr(0, 200).c_str());
   }
   f.kicks_truth += static_cast<int>(t_kicks.size());
   f.kicks_found += static_cast<int>(r.kicks.size());
