@@ -246,8 +246,46 @@ struct MatchAnalyzer::Impl {
     return r && d <= config.events.kick_robot_distance_m &&
            !(r->team == raw.kicks.back().team && r->id == *raw.kicks.back().robot_id);
   }
-  /// False when the candidate is no kick (a bounce, a push, no kicker).
+  /// Emits the kick of a candidate onset, in four steps below; false when the candidate is no kick (a bounce, a
+  /// push, no kicker, faster than a ball can be kicked). A kick repeating the last one is not emitted again but
+  /// returns true (it holds off the next onsets as a kick does).
   bool emit_kick(const KickCandidate& cand);
+  /// Where the kick starts, and the fit after it.
+  struct Onset {
+    size_t index;   ///< into the window
+    LineFit after;  ///< over span_s from the onset
+    double span_s;
+  };
+  /// A ball received and kicked again within one fit window, or a kick blocked within one: the after-fit of the
+  /// candidate onset `idx` mixes two motions. The kick starts where the after-fit is clearly fastest (by 10 %)
+  /// within half a window after the candidate onset, over a full or a half window (at least three detections).
+  Onset refine_onset(size_t idx) const;
+  /// The initial speed of a kick from the after-fit over `span_s`: the window-average speed lags it by the
+  /// sliding deceleration over half the span.
+  double kick_speed(const LineFit& f, double span_s) const {
+    return f.vel_mps.norm() + std::abs(ball_model.acc_slide_mps2) * 0.5 * span_s;
+  }
+  /// One step between two detections (at most 45 ms apart) at least shot_min_arrival_mps fast, then a turn of
+  /// over 0.5 rad or a stop, from the detection before the candidate onset `idx` to half a window after it.
+  struct BlockedStep {
+    Vec2 vel_mps;  ///< of the step (a lower bound: the ball may have met the robot before its second detection)
+    size_t index;  ///< of the step's first detection
+  };
+  /// A kick blocked within two camera frames (the ball meets a robot just in front of the kicker): the after-fit
+  /// mixes the kick and the rebound, but the raw detections still show the kick as one fast step (BlockedStep)
+  /// at least 1.2 times the after-fit's kick speed. Nothing when there is none.
+  std::optional<BlockedStep> find_blocked_step(size_t idx, const Onset& o) const;
+  /// The kicker of the kick `k` (time, place, direction and speed from onset `o` of candidate `idx`): the
+  /// nearest robot within kick_robot_distance_m (of the ball, or of where it touched the kicker's front when it
+  /// was hidden, or of the ball at the candidate onset when the refined onset lies beyond reach) that adds speed
+  /// (restitution check) and, when oriented, kicks along its heading; a farther one also needs the ball at its
+  /// front. Sets k's team and robot, and its time and place where the kicker moves them (`blocked`: the step is
+  /// the kick). False when no robot kicked.
+  bool choose_kicker(size_t idx, const Onset& o, const std::optional<BlockedStep>& blocked, Kick& k) const;
+  /// Candidates split from one motion (a kick blocked at once turns the ball twice) can refine to the onset of
+  /// the kick already emitted, or to one a frame later: by the same robot within kick_refractory_s it is that
+  /// kick, counted once (no kicker recharges that fast; a blocker or a one-touch kicker is another robot).
+  bool repeats_last_kick(const Kick& k) const;
   void update_contact(const Sample& s, bool flush);
   void finalize_contacts(double t_now, bool flush);
   void update_ball_regions(const Sample& s);
@@ -353,171 +391,159 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
   }
 }
 
+MatchAnalyzer::Impl::Onset MatchAnalyzer::Impl::refine_onset(size_t idx) const {
+  const EventConfig& ec = config.events;
+  Onset o{idx, fit_after(idx), ec.fit_window_s};
+  for (size_t j = idx; j < window.size() && window[j].ball.t_s - window[idx].ball.t_s <= 0.5 * ec.fit_window_s; ++j) {
+    for (const double span_s : {ec.fit_window_s, 0.5 * ec.fit_window_s}) {
+      const LineFit f = fit_after(j, span_s);
+      if (f.n >= 3 && kick_speed(f, span_s) > 1.1 * kick_speed(o.after, o.span_s)) o = Onset{j, f, span_s};
+    }
+  }
+  return o;
+}
+
+std::optional<MatchAnalyzer::Impl::BlockedStep> MatchAnalyzer::Impl::find_blocked_step(size_t idx,
+                                                                                       const Onset& o) const {
+  const EventConfig& ec = config.events;
+  // From the detection before the candidate onset to half a window after it (the refined onset may lie after
+  // the fast step).
+  const size_t first = idx > 0 ? idx - 1 : 0;
+  size_t best_j = first;
+  double best_v = 0.0;
+  for (size_t j = first; j + 1 < window.size() && window[j].ball.t_s - window[idx].ball.t_s <= 0.5 * ec.fit_window_s;
+       ++j) {
+    const double dt = window[j + 1].ball.t_s - window[j].ball.t_s;
+    if (dt <= 1e-4 || dt > 0.045) continue;
+    const double v = (window[j + 1].ball.measured_m - window[j].ball.measured_m).norm() / dt;
+    if (v > best_v) best_v = v, best_j = j;
+  }
+  if (best_v < ec.shot_min_arrival_mps || best_j + 2 >= window.size()) return std::nullopt;
+  const double dt1 = window[best_j + 1].ball.t_s - window[best_j].ball.t_s;
+  const double dt2 = window[best_j + 2].ball.t_s - window[best_j + 1].ball.t_s;
+  const Vec2 v1 = (window[best_j + 1].ball.measured_m - window[best_j].ball.measured_m) / dt1;
+  const Vec2 v2 =
+      dt2 > 1e-4 ? Vec2((window[best_j + 2].ball.measured_m - window[best_j + 1].ball.measured_m) / dt2) : v1;
+  const bool turned = v2.norm() < 0.5 * v1.norm() || v2.dot(v1) < std::cos(0.5) * v2.norm() * v1.norm();
+  if (turned && dt2 <= 0.045 && v1.norm() >= 1.2 * kick_speed(o.after, o.span_s)) return BlockedStep{v1, best_j};
+  return std::nullopt;
+}
+
+bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::optional<BlockedStep>& blocked,
+                                        Kick& k) const {
+  const EventConfig& ec = config.events;
+  const Sample& s = window[o.index];
+  const LineFit before = fit_before(idx);
+  // The ball just before the kick, from the last detections up to the onset (at most one third of a fit window,
+  // three detections): a ball received and kicked again within one fit window moved with the receiver there,
+  // which the full before-fit (still the incoming ball) does not show.
+  std::optional<LineFit> before_short;
+  if (o.index >= 2 && k.t_s - window[o.index - 2].ball.t_s <= ec.fit_window_s / 3.0 + 1e-6) {
+    before_short = fit_line(window, o.index - 2, o.index, k.t_s);
+  }
+  // The kicker is the robot at the ball whose kick explains the motion; a second robot next to the ball (an
+  // opponent contesting it, a teammate) may be nearer. Candidates in order of distance.
+  std::vector<std::pair<double, const RobotEstimate*>> near;
+  for (const auto& r : s.robots) near.emplace_back((r.pos_m - k.pos_m).norm(), &r);
+  std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t ri = 0; ri < near.size() && (ri == 0 || near[ri].first <= ec.kick_robot_distance_m); ++ri) {
+    const RobotEstimate* r = near[ri].second;
+    double d = near[ri].first;
+    Vec2 pos = k.pos_m;
+    double t_s = k.t_s;
+    // The ball may have been hidden by the kicker: move the onset back along the path to the kicker.
+    const bool hidden_before = o.index == 0 || k.t_s - window[o.index - 1].ball.t_s > 0.05;
+    if (hidden_before && ri == 0) {
+      // Back to where the ball touched the kicker's front: robot radius plus ball radius from its centre.
+      const double along = (k.pos_m - r->pos_m).dot(k.dir) - field.max_robot_radius_m - field.ball_radius_m;
+      const double s_back = std::clamp(along, 0.0, 1.0);
+      const Vec2 p = k.pos_m - k.dir * s_back;
+      const double dp = (p - r->pos_m).norm();
+      if (dp < d) {
+        pos = p;
+        t_s -= s_back / std::max(k.speed_mps, 0.1);
+        d = dp;
+      }
+    }
+    if (o.index > idx && d > ec.kick_robot_distance_m) {
+      // The refined onset (where the after-fit is fastest) may lie a few frames into the kick, the ball
+      // already out of the kicker's reach (up to 50 ms and 0.45 m on real vision, a fit of three detections
+      // being noisy): the kick started no later than the candidate onset, where the velocity change began.
+      const Vec2 p = window[idx].ball.measured_m;
+      const double dp = (p - r->pos_m).norm();
+      if (dp < d) {
+        pos = p;
+        t_s = window[idx].ball.t_s;
+        d = dp;
+      }
+    }
+    if (d > ec.kick_robot_distance_m) continue;  // a bounce off a wall or a post
+    // In the robot's frame a bounce leaves the ball slower than it came (restitution below
+    // kick_max_restitution); a kicker adds speed. This separates receptions that rebound off a moving robot
+    // from kicks, one-touch kicks of a fast incoming ball included.
+    double w_in = (before.vel_mps - r->vel_mps).norm();
+    if (before_short) w_in = std::min(w_in, (before_short->vel_mps - r->vel_mps).norm());
+    // Blocked at once: only when the fast step leaves along the heading of an oriented kicker.
+    const Vec2 heading(std::cos(r->orientation_rad), std::sin(r->orientation_rad));
+    const bool use_blocked =
+        blocked && r->oriented && blocked->vel_mps.norm() <= config.tracking.ball_max_speed_mps &&
+        heading.dot(blocked->vel_mps.normalized()) >= std::cos(0.5 * ec.kick_max_heading_error_rad);
+    const Vec2 vel_out = use_blocked ? blocked->vel_mps : o.after.vel_mps;
+    const Vec2 dir = use_blocked ? heading : k.dir;
+    const double w_out = (vel_out - r->vel_mps).norm();
+    if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) continue;
+    if (r->oriented) {
+      // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
+      if (heading.dot(dir) < std::cos(ec.kick_max_heading_error_rad)) continue;
+      // A robot other than the nearest kicked only with the ball at its front (not squeezed at its side).
+      if (ri > 0 && heading.dot((pos - r->pos_m).normalized()) < std::cos(ec.kick_max_heading_error_rad)) continue;
+    } else if (ri > 0) {
+      continue;  // without orientations, nothing says that the second robot kicked
+    }
+    k.team = r->team;
+    k.robot_id = r->id;
+    k.pos_m = pos;
+    k.t_s = t_s;
+    if (use_blocked) {
+      // The one step is short and noisy: the kicker kicks along its heading; the speed is a lower bound.
+      k.blocked = true;
+      k.dir = dir;
+      k.speed_mps = blocked->vel_mps.norm();
+      k.t_s = window[blocked->index].ball.t_s;
+      k.pos_m = window[blocked->index].ball.measured_m;
+    }
+    return true;
+  }
+  return false;
+}
+
+bool MatchAnalyzer::Impl::repeats_last_kick(const Kick& k) const {
+  if (raw.kicks.empty()) return false;
+  const Kick& prev = raw.kicks.back();
+  return k.t_s - prev.t_s < config.events.kick_refractory_s && prev.team == k.team && prev.robot_id == k.robot_id;
+}
+
 bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   const EventConfig& ec = config.events;
   const auto idx = index_of(cand.seq);
   if (!idx) return false;
-  const LineFit before = fit_before(*idx);
-  // A ball received and kicked again within one fit window, or a kick blocked within one: the after-fit mixes
-  // two motions. The kick starts where the after-fit is clearly fastest within half a window after the
-  // candidate onset, over a full or a half window (at least three detections), speeds corrected for the
-  // sliding deceleration over half the span.
-  const double slide = std::abs(ball_model.acc_slide_mps2);
-  size_t onset = *idx;
-  LineFit after = fit_after(*idx);
-  double span = ec.fit_window_s;
-  auto speed_of = [&](const LineFit& f, double span_s) { return f.vel_mps.norm() + slide * 0.5 * span_s; };
-  for (size_t j = *idx; j < window.size() && window[j].ball.t_s - window[*idx].ball.t_s <= 0.5 * ec.fit_window_s; ++j) {
-    for (const double span_s : {ec.fit_window_s, 0.5 * ec.fit_window_s}) {
-      const LineFit f = fit_after(j, span_s);
-      if (f.n >= 3 && speed_of(f, span_s) > 1.1 * speed_of(after, span)) {
-        after = f;
-        onset = j;
-        span = span_s;
-      }
-    }
-  }
-  // A kick blocked within two camera frames (the ball meets a robot just in front of the kicker): the after-fit
-  // mixes the kick and the rebound. The raw detections still show the kick: one step between two detections
-  // at least shot_min_arrival_mps fast, then a turn of over 0.5 rad (or a stop). The kick is that step; its
-  // speed is a lower bound (the ball may have met the robot before the second detection).
-  std::optional<Vec2> blocked_vel;
-  size_t blocked_j = *idx;
-  {
-    // From the detection before the candidate onset to half a window after it (the refined onset may lie
-    // after the fast step).
-    const size_t first = *idx > 0 ? *idx - 1 : 0;
-    size_t best_j = first;
-    double best_v = 0.0;
-    for (size_t j = first; j + 1 < window.size() && window[j].ball.t_s - window[*idx].ball.t_s <= 0.5 * ec.fit_window_s;
-         ++j) {
-      const double dt = window[j + 1].ball.t_s - window[j].ball.t_s;
-      if (dt <= 1e-4 || dt > 0.045) continue;
-      const double v = (window[j + 1].ball.measured_m - window[j].ball.measured_m).norm() / dt;
-      if (v > best_v) best_v = v, best_j = j;
-    }
-    if (best_v >= ec.shot_min_arrival_mps && best_j + 2 < window.size()) {
-      const double dt1 = window[best_j + 1].ball.t_s - window[best_j].ball.t_s;
-      const double dt2 = window[best_j + 2].ball.t_s - window[best_j + 1].ball.t_s;
-      const Vec2 v1 = (window[best_j + 1].ball.measured_m - window[best_j].ball.measured_m) / dt1;
-      const Vec2 v2 =
-          dt2 > 1e-4 ? Vec2((window[best_j + 2].ball.measured_m - window[best_j + 1].ball.measured_m) / dt2) : v1;
-      const bool turned = v2.norm() < 0.5 * v1.norm() || v2.dot(v1) < std::cos(0.5) * v2.norm() * v1.norm();
-      if (turned && dt2 <= 0.045 && v1.norm() >= 1.2 * speed_of(after, span)) {
-        blocked_vel = v1;
-        blocked_j = best_j;
-      }
-    }
-  }
-  const Sample& s = window[onset];
+  const Onset o = refine_onset(*idx);
+  const std::optional<BlockedStep> blocked = find_blocked_step(*idx, o);
+  const Sample& s = window[o.index];
   Kick k;
   k.t_s = s.ball.t_s;
-  k.pos_m = after.pos_m;
-  k.dir = after.vel_mps.normalized();
-  // The window-average speed lags the initial speed by the sliding deceleration over half the window.
-  k.speed_mps = speed_of(after, span);
+  k.pos_m = o.after.pos_m;
+  k.dir = o.after.vel_mps.normalized();
+  k.speed_mps = kick_speed(o.after, o.span_s);
   // Faster than any ball can be kicked (SSL limit 6.5 m/s): a jump between two candidates, not a kick.
   if (k.speed_mps > config.tracking.ball_max_speed_mps) return false;
-  for (size_t i = onset; i < window.size() && window[i].ball.t_s - k.t_s <= 3 * ec.fit_window_s; ++i) {
+  for (size_t i = o.index; i < window.size() && window[i].ball.t_s - k.t_s <= 3 * ec.fit_window_s; ++i) {
     if (window[i].ball.z_m && *window[i].ball.z_m >= ec.chip_min_height_m) k.chipped = true;
   }
-  if (!s.robots.empty()) {
-    // The ball just before the kick, from the last detections up to the onset (at most one third of a fit
-    // window, three detections): a ball received and kicked again within one fit window moved with the
-    // receiver there, which the full before-fit (still the incoming ball) does not show.
-    std::optional<LineFit> before_short;
-    if (onset >= 2 && k.t_s - window[onset - 2].ball.t_s <= ec.fit_window_s / 3.0 + 1e-6) {
-      before_short = fit_line(window, onset - 2, onset, k.t_s);
-    }
-    // The kicker is the robot at the ball whose kick explains the motion; a second robot next to the ball (an
-    // opponent contesting it, a teammate) may be nearer. Candidates in order of distance.
-    std::vector<std::pair<double, const RobotEstimate*>> near;
-    for (const auto& r : s.robots) near.emplace_back((r.pos_m - k.pos_m).norm(), &r);
-    std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    const RobotEstimate* kicker = nullptr;
-    for (size_t ri = 0; ri < near.size() && (ri == 0 || near[ri].first <= ec.kick_robot_distance_m); ++ri) {
-      const RobotEstimate* r = near[ri].second;
-      double d = near[ri].first;
-      Vec2 pos = k.pos_m;
-      double t_s = k.t_s;
-      // The ball may have been hidden by the kicker: move the onset back along the path to the kicker.
-      const bool hidden_before = onset == 0 || k.t_s - window[onset - 1].ball.t_s > 0.05;
-      if (hidden_before && ri == 0) {
-        // Back to where the ball touched the kicker's front: robot radius plus ball radius from its centre.
-        const double along = (k.pos_m - r->pos_m).dot(k.dir) - field.max_robot_radius_m - field.ball_radius_m;
-        const double s_back = std::clamp(along, 0.0, 1.0);
-        const Vec2 p = k.pos_m - k.dir * s_back;
-        const double dp = (p - r->pos_m).norm();
-        if (dp < d) {
-          pos = p;
-          t_s -= s_back / std::max(k.speed_mps, 0.1);
-          d = dp;
-        }
-      }
-      if (onset > *idx && d > ec.kick_robot_distance_m) {
-        // The refined onset (where the after-fit is fastest) may lie a few frames into the kick, the ball
-        // already out of the kicker's reach (up to 50 ms and 0.45 m on real vision, a fit of three detections
-        // being noisy): the kick started no later than the candidate onset, where the velocity change began.
-        const Vec2 p = window[*idx].ball.measured_m;
-        const double dp = (p - r->pos_m).norm();
-        if (dp < d) {
-          pos = p;
-          t_s = window[*idx].ball.t_s;
-          d = dp;
-        }
-      }
-      if (d > ec.kick_robot_distance_m) continue;  // a bounce off a wall or a post
-      // In the robot's frame a bounce leaves the ball slower than it came (restitution below
-      // kick_max_restitution); a kicker adds speed. This separates receptions that rebound off a moving robot
-      // from kicks, one-touch kicks of a fast incoming ball included.
-      double w_in = (before.vel_mps - r->vel_mps).norm();
-      if (before_short) w_in = std::min(w_in, (before_short->vel_mps - r->vel_mps).norm());
-      // Blocked at once: only when the fast step leaves along the heading of an oriented kicker.
-      const Vec2 heading(std::cos(r->orientation_rad), std::sin(r->orientation_rad));
-      const bool use_blocked = blocked_vel && r->oriented &&
-                               blocked_vel->norm() <= config.tracking.ball_max_speed_mps &&
-                               heading.dot(blocked_vel->normalized()) >= std::cos(0.5 * ec.kick_max_heading_error_rad);
-      const Vec2 vel_out = use_blocked ? *blocked_vel : after.vel_mps;
-      const Vec2 dir = use_blocked ? heading : k.dir;
-      const double w_out = (vel_out - r->vel_mps).norm();
-      if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) continue;
-      if (r->oriented) {
-        // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
-        if (heading.dot(dir) < std::cos(ec.kick_max_heading_error_rad)) continue;
-        // A robot other than the nearest kicked only with the ball at its front (not squeezed at its side).
-        if (ri > 0 && heading.dot((pos - r->pos_m).normalized()) < std::cos(ec.kick_max_heading_error_rad)) continue;
-      } else if (ri > 0) {
-        continue;  // without orientations, nothing says that the second robot kicked
-      }
-      kicker = r;
-      k.pos_m = pos;
-      k.t_s = t_s;
-      if (use_blocked) {
-        // The one step is short and noisy: the kicker kicks along its heading; the speed is a lower bound.
-        k.blocked = true;
-        k.dir = dir;
-        k.speed_mps = blocked_vel->norm();
-        k.t_s = window[blocked_j].ball.t_s;
-        k.pos_m = window[blocked_j].ball.measured_m;
-      }
-      break;
-    }
-    if (kicker == nullptr) return false;
-    k.team = kicker->team;
-    k.robot_id = kicker->id;
-  }
-  // Candidates split from one motion (a kick blocked at once turns the ball twice) can refine to the onset of
-  // the kick already emitted, or to one a frame later: by the same robot within kick_refractory_s it is that
-  // kick, counted once (no kicker recharges that fast; a blocker or a one-touch kicker is another robot).
-  if (!raw.kicks.empty()) {
-    const Kick& prev = raw.kicks.back();
-    if (k.t_s - prev.t_s < ec.kick_refractory_s && prev.team == k.team && prev.robot_id == k.robot_id) {
-      last_kick_s = cand.t_s;
-      return true;
-    }
-  }
-  for (const auto& r : s.robots) k.robots.push_back(RobotSnapshot{r.team, r.id, r.pos_m, r.vel_mps});
+  if (!s.robots.empty() && !choose_kicker(*idx, o, blocked, k)) return false;
   last_kick_s = cand.t_s;
+  if (repeats_last_kick(k)) return true;
+  for (const auto& r : s.robots) k.robots.push_back(RobotSnapshot{r.team, r.id, r.pos_m, r.vel_mps});
   raw.kicks.push_back(std::move(k));
   return true;
 }
