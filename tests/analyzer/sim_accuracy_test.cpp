@@ -107,6 +107,10 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
       std::printf("  extra kick: t %.3f %s/%u at (%.2f, %.2f) %.2f m/s\n", kick.t_s,
                   std::string(to_string(kick.team)).c_str(), kick.robot_id.value_or(99), kick.pos_m.x(), kick.pos_m.y(),
                   kick.speed_mps);
+      for (const auto& e : truth) {
+        if (std::abs(e.at("t").get<double>() - kick.t_s) < 0.3 && e.at("type") != "possession")
+          std::printf("      near: %s\n", e.dump().substr(0, 230).c_str());
+      }
     }
   }
   for (size_t i = 0; i < t_kicks.size(); ++i) {

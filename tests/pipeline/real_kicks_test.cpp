@@ -345,6 +345,30 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
       "truth kick %d (%.1f %%)\n",
       in_stoppage, placement_truth, near_no_truth, in_play > 0 ? 100.0 * near_no_truth / in_play : 0.0);
 
+  // Ball-only windows: the same recording without its robot files (links to the other files), where no kicker
+  // is known; a truth kick counts as found by time when a reported kick lies within kMatchS of it.
+  const fs::path ball_only = dir.file("ball-only");
+  fs::create_directories(ball_only);
+  for (const auto& e : fs::directory_iterator(kDataset)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() < 10 || name.substr(name.size() - 10) != "robots.csv")
+      fs::create_symlink(e.path(), ball_only / name);
+  }
+  const std::string ball_only_db = dir.file("ball-only.db");
+  const auto imported_ball_only =
+      kickscope::testing::run_kickscope("import '" + ball_only.string() + "' --db '" + ball_only_db + "'");
+  ASSERT_EQ(imported_ball_only.exit_code, 0) << imported_ball_only.err;
+  const auto reported_ball_only = reported_kicks(ball_only_db);
+  const auto found_by_time = [&](const std::vector<TruthKick>& truth) {
+    return std::count_if(truth.begin(), truth.end(), [&](const TruthKick& k) {
+      return std::any_of(reported_ball_only.begin(), reported_ball_only.end(),
+                         [&](const ReportedKick& r) { return std::abs(r.t_s - k.t_s) <= kMatchS; });
+    });
+  };
+  const auto robocin_by_time = found_by_time(robocin);
+  std::printf("real kicks: ball only: %zu reported; RobôCIn truth found by time %td of %zu, opponents' %td of %zu\n",
+              reported_ball_only.size(), robocin_by_time, robocin.size(), found_by_time(opponents), opponents.size());
+
   // Today's levels as floors (see docs/analysis.md, "Real data").
   EXPECT_GE(robocin.size(), 25u);
   EXPECT_GE(opponents.size(), 60u);
@@ -353,6 +377,7 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(blue.right_robot + blue.other_robot, 110);
   EXPECT_LE(in_stoppage, 11);
   EXPECT_LE(near_no_truth, 17);
+  EXPECT_GE(robocin_by_time, 30);  // ball only; the goal is 90 % of the RobôCIn truth
 }
 
 }  // namespace
