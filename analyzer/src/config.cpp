@@ -55,6 +55,7 @@ void read_events(const Json& j, EventConfig& e) {
   positive(r, "kick_min_speed_mps", e.kick_min_speed_mps);
   positive(r, "kick_robot_distance_m", e.kick_robot_distance_m);
   positive(r, "kick_max_heading_error_rad", e.kick_max_heading_error_rad);
+  positive(r, "kick_front_max_heading_error_rad", e.kick_front_max_heading_error_rad);
   positive(r, "kick_max_restitution", e.kick_max_restitution);
   non_negative(r, "kick_refractory_s", e.kick_refractory_s);
   positive(r, "chip_min_height_m", e.chip_min_height_m);

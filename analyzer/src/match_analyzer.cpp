@@ -23,6 +23,13 @@ namespace {
 /// cameras are a frame period or two apart (16-33 ms at 60 Hz).
 constexpr double kMaxStepBackS = 0.25;
 
+/// Vision noise of a robot's and the ball's positions (about 1 cm each) plus the dribbler's give: a ball this
+/// much farther than robot radius plus ball radius from a robot's centre still sits at its front.
+constexpr double kFrontSlackM = 0.04;
+/// How long a ball must have sat at a robot's front before a kick to count as kicked from its dribbler: two
+/// nominal 60 Hz camera periods and more (a ball bouncing off the front touches it for one or two frames).
+constexpr double kHeldS = 0.05;
+
 /// How far `t_s` lies before `latest_s` when that is more than kMaxStepBackS (the clock went back: skip it);
 /// otherwise nothing, and `latest_s` moves on to `t_s` if that is later.
 std::optional<double> step_back(std::optional<double>& latest_s, double t_s) {
@@ -494,7 +501,33 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
     if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) continue;
     if (r->oriented) {
       // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
-      if (heading.dot(dir) < std::cos(ec.kick_max_heading_error_rad)) continue;
+      // A ball that sat at the front of a robot alone at the ball before the onset (in the dribbler: robot
+      // radius plus ball radius from the centre, plus kFrontSlackM of vision noise, moving with the robot for
+      // every detection of the last kHeldS, at least three, or hidden in the dribbler) was kicked from there
+      // even when it leaves up to kick_front_max_heading_error_rad off the heading (off-centre on the kicker
+      // plate, at the field boundary, a chip seen by two cameras), as long as it leaves away from the robot. A
+      // ball meeting the front at speed and deflected off it did not sit there; a ball between two robots (a
+      // contest, a reception next to an opponent) may leave in any direction without a kick.
+      auto at_front_of = [&](const Vec2& ball, const Vec2& robot) {
+        const Vec2 rel = ball - robot;
+        return rel.norm() <= field.max_robot_radius_m + field.ball_radius_m + kFrontSlackM && rel.norm() > 1e-6 &&
+               heading.dot(rel.normalized()) >= std::cos(ec.kick_max_heading_error_rad) && dir.dot(rel) > 0.0;
+      };
+      const bool alone = ri == 0 && (near.size() < 2 || near[1].first > ec.kick_robot_distance_m);
+      bool at_front = alone && w_in <= ec.control_max_speed_mps;
+      if (at_front && hidden_before) {
+        at_front = at_front_of(pos, r->pos_m);
+      } else if (at_front) {
+        int held = 0;
+        for (size_t i = o.index; i-- > 0 && k.t_s - window[i].ball.t_s <= kHeldS;) {
+          const Vec2 robot_then = r->pos_m - r->vel_mps * (k.t_s - window[i].ball.t_s);  // back along its velocity
+          if (!at_front_of(window[i].ball.measured_m, robot_then)) at_front = false;
+          ++held;
+        }
+        at_front = at_front && held >= 3;
+      }
+      const double max_error = at_front ? ec.kick_front_max_heading_error_rad : ec.kick_max_heading_error_rad;
+      if (heading.dot(dir) < std::cos(max_error)) continue;
       // A robot other than the nearest kicked only with the ball at its front (not squeezed at its side).
       if (ri > 0 && heading.dot((pos - r->pos_m).normalized()) < std::cos(ec.kick_max_heading_error_rad)) continue;
     } else if (ri > 0) {

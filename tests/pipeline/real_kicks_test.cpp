@@ -374,9 +374,9 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(opponents.size(), 60u);
   EXPECT_GE(yellow.right_robot, 28);
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
-  EXPECT_GE(blue.right_robot + blue.other_robot, 110);
+  EXPECT_GE(blue.right_robot + blue.other_robot, 111);
   EXPECT_LE(in_stoppage, 11);
-  EXPECT_LE(near_no_truth, 17);
+  EXPECT_LE(near_no_truth, 19);    // 17 before the wide cone found two corner free kicks the command truth misses
   EXPECT_GE(robocin_by_time, 30);  // ball only; the goal is 90 % of the RobôCIn truth
 }
 

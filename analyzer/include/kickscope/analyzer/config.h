@@ -53,6 +53,9 @@ struct EventConfig {
   double pass_lead_max_s = 0.5;             ///< longest look-ahead of a receiver's motion for the target
   double goal_match_window_s = 15.0;        ///< a goal is matched to a kick at most this long before it
   double pass_max_s = 6.0;                  ///< reception later than this after the kick: no pass
+  /// Kick direction to the heading of a kicker that had the ball at its front just before the onset (on real
+  /// vision, off-centre kicks, kicks at the boundary and chips seen by two cameras leave up to 52 degrees off).
+  double kick_front_max_heading_error_rad = 1.0;
   bool operator==(const EventConfig&) const = default;
 };
 
