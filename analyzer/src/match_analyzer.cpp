@@ -47,6 +47,10 @@ struct AheadGuard {
   double held_s = 0.0;
 };
 
+/// Longest time between a detection and the next one for the detection to be a kick onset: two missed
+/// frames at 60 Hz (emit_kick takes the ball as hidden before an onset after such a gap, too).
+constexpr double kMaxOnsetGapS = 0.05;
+
 /// One moment of the world: the ball estimate and the robots predicted to its time.
 struct Sample {
   uint64_t seq = 0;
@@ -311,13 +315,19 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
   while (auto idx = index_of(next_eval_seq)) {
     const double t0 = window[*idx].ball.t_s;
     if (!flush && window.back().ball.t_s - t0 < ec.fit_window_s) break;
-    const LineFit before = fit_before(*idx);
+    // After a gap the onset's own detection belongs to the motion after it: the motion before is that of the
+    // detections before the gap (a fit spanning the gap would see the change as motion before it).
+    const bool gap_before = *idx > 0 && t0 - window[*idx - 1].ball.t_s > kMaxOnsetGapS;
+    const LineFit before = gap_before ? fit_before(*idx - 1) : fit_before(*idx);
     const LineFit after = fit_after(*idx);
     // The velocity gained along the new direction: a kick or a deflection, never a ball being stopped.
     const double after_speed = after.vel_mps.norm();
     const double score = after_speed > 1e-9 ? (after.vel_mps - before.vel_mps).dot(after.vel_mps / after_speed) : 0.0;
     // Onsets within the refractory time of the last candidate are the same kick seen by straddling windows.
-    const bool is_candidate = after.n >= 3 && score >= ec.kick_min_dv_mps &&
+    // A detection followed by a gap (the ball hidden, or not seen) is no onset: the motion changed somewhere in
+    // the gap, and the first detection after it stands for the change (emit_kick moves it back to the kicker).
+    const bool gap_after = *idx + 1 < window.size() && window[*idx + 1].ball.t_s - t0 > kMaxOnsetGapS;
+    const bool is_candidate = !gap_after && after.n >= 3 && score >= ec.kick_min_dv_mps &&
                               after.vel_mps.norm() >= ec.kick_min_speed_mps &&
                               (kick_candidate || t0 - last_candidate_s >= ec.kick_refractory_s);
     const Vec2 dir = after_speed > 1e-9 ? Vec2(after.vel_mps / after_speed) : Vec2::UnitX();
@@ -671,12 +681,14 @@ void MatchAnalyzer::Impl::analyse_detection(const DetectionFrame& frame) {
   // of a log with a tracker); after the fallback they pick the objects up from the next detections.
   if (tracker_drives || m.skip_step_back(t, m.latest_detection_s)) return;
   m.robots.add_frame(t, frame.robots);
-  auto ball = m.balls.add_frame(t, frame.balls);
+  // The robots say where the ball may have been kicked (the ball tracker opens its gates there).
+  std::vector<RobotEstimate> robots_now = m.robots.robots_at(t);
+  auto ball = m.balls.add_frame(t, frame.balls, robots_now, frame.camera_id);
   m.result.stats.ball_candidates_rejected = m.balls.rejected();
   if (!ball) return;
   Sample s;
   s.ball = *ball;
-  s.robots = m.robots.robots_at(t);
+  s.robots = std::move(robots_now);
   m.on_sample(std::move(s));
 }
 

@@ -66,19 +66,61 @@ double KalmanCv::pos_sigma_m() const {
   return std::sqrt(0.5 * (p_(0, 0) + p_(1, 1)));
 }
 
-double BallTracker::gate_m(const Track& track, double t_s) const {
-  // The gate covers one frame of motion; beyond a nominal frame interval (50 ms) it grows with the
-  // fastest plausible ball so that a ball re-appearing after a gap is picked up again.
-  const double silent_s = std::max(0.0, t_s - track.last_update_s - 0.05);
-  return std::min(config_.ball_max_gate_m, config_.ball_gate_m + config_.ball_max_speed_mps * silent_s);
+namespace {
+
+/// Ball centre to robot centre within which a robot can touch or kick the ball: robot radius (0.09 m) plus
+/// ball radius (0.0215 m) plus the dribbler's reach and a frame of relative motion.
+constexpr double kKickReachM = 0.25;
+/// One camera frame at 60 Hz and a little more: within it, ball_gate_m covers a ball kicked from rest at the
+/// fastest plausible speed (8 m/s for 17 ms: 0.14 m); the kick gate is for the frames missed after a kick.
+constexpr double kFrameS = 0.02;
+/// A detection this close to a robot's centre and within kFrontConeRad of its heading lies at its front.
+constexpr double kFrontM = 0.3;
+constexpr double kFrontConeRad = 1.0;
+/// Detections of a track more than this apart do not count towards its confirmation: a ball seen by a camera
+/// is seen in consecutive frames (16 ms at 60 Hz, missed ones bridged), an object flickering in and out of
+/// view (a reflection, a second ball-like object) is not.
+constexpr double kConfirmGapS = 0.05;
+
+/// Distance from p to the segment [a, b].
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 1e-12 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + u * ab)).norm();
 }
 
-std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector<BallDetection>& balls) {
+}  // namespace
+
+bool BallTracker::in_gate(const Track& track, double t_s, const Vec2& pos_m,
+                          const std::vector<RobotEstimate>& robots) const {
+  // The gate covers one frame of motion; beyond a nominal frame interval (50 ms) it grows with the
+  // fastest plausible ball so that a ball re-appearing after a gap is picked up again.
+  const double since_s = std::max(0.0, t_s - track.last_update_s);
+  const double silent_s = std::max(0.0, since_s - 0.05);
+  const double gate = std::min(config_.ball_max_gate_m, config_.ball_gate_m + config_.ball_max_speed_mps * silent_s);
+  if ((pos_m - track.kf.pos_m()).norm() <= gate) return true;
+  // Kicked on the way: the path from the last detection to the prediction passed a robot, and the ball left
+  // that path at most at the fastest plausible speed since the last update.
+  const Vec2 from = track.last_meas_m, to = track.kf.pos_m();
+  const bool passed_robot = std::any_of(robots.begin(), robots.end(), [&](const RobotEstimate& r) {
+    return segment_distance(r.pos_m, from, to) <= kKickReachM;
+  });
+  if (!passed_robot || since_s <= kFrameS) return false;
+  const double kick_gate =
+      std::min(config_.ball_max_gate_m, config_.ball_gate_m + config_.ball_max_speed_mps * since_s);
+  return segment_distance(pos_m, from, to) <= kick_gate;
+}
+
+std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector<BallDetection>& balls,
+                                                   const std::vector<RobotEstimate>& robots, uint32_t camera_id) {
   // Tracks silent for too long are dropped.
   std::erase_if(tracks_, [&](const Track& tr) { return t_s - tr.last_update_s > config_.ball_track_timeout_s; });
-  if (primary_ && std::none_of(tracks_.begin(), tracks_.end(), [&](const Track& tr) { return tr.id == *primary_; })) {
-    primary_.reset();
-  }
+  const auto alive = [&](const std::optional<uint64_t>& id) {
+    return id && std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& tr) { return tr.id == *id; });
+  };
+  if (!alive(primary_)) primary_.reset();
+  if (!alive(before_kick_)) before_kick_.reset();
   for (auto& tr : tracks_) tr.kf.predict(t_s);
 
   // Greedy nearest-neighbour association, one detection per track per frame.
@@ -96,8 +138,9 @@ std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector
     }
     candidates.push_back(i);
     for (size_t j = 0; j < tracks_.size(); ++j) {
-      const double d = (balls[i].pos_m - tracks_[j].kf.pos_m()).norm();
-      if (d <= gate_m(tracks_[j], t_s)) pairs.push_back({d, i, j});
+      if (in_gate(tracks_[j], t_s, balls[i].pos_m, robots)) {
+        pairs.push_back({(balls[i].pos_m - tracks_[j].kf.pos_m()).norm(), i, j});
+      }
     }
   }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
@@ -109,30 +152,81 @@ std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector
     det_used[p.det] = true;
     track_det[p.track] = p.det;
     Track& tr = tracks_[p.track];
-    // A large innovation means the constant-velocity model broke (kick, bounce): re-open the velocity.
-    if (tr.kf.nis(balls[p.det].pos_m) > 16.0) tr.kf.inflate_velocity(3.0);
+    // A large innovation means the constant-velocity model broke (kick, bounce): re-open the velocity. Not
+    // between detections less than half a frame apart: those are two cameras seeing the ball at once, whose
+    // calibrations disagree by a centimetre or so (more for a ball in the air), and their difference over a
+    // few milliseconds would read as a speed of metres per second.
+    if (t_s - tr.last_update_s > 0.5 * kFrameS && tr.kf.nis(balls[p.det].pos_m) > 16.0) tr.kf.inflate_velocity(3.0);
     tr.kf.update(balls[p.det].pos_m);
-    ++tr.hits;
+    // Confirmation counts detections in consecutive frames only.
+    tr.hits = t_s - tr.last_update_s <= kConfirmGapS ? tr.hits + 1 : std::max(tr.hits, 1);
     tr.last_update_s = t_s;
+    tr.last_meas_m = balls[p.det].pos_m;
   }
+
+  // The primary track as it stands, and whether it is stale (silent for longer than ball_switch_s).
+  const auto index_of = [&](const std::optional<uint64_t>& id) -> std::optional<size_t> {
+    for (size_t j = 0; id && j < tracks_.size(); ++j) {
+      if (tracks_[j].id == *id) return j;
+    }
+    return std::nullopt;
+  };
+  const std::optional<size_t> old_primary = index_of(primary_);
+  const bool primary_updated = old_primary && track_det[*old_primary];
+  // A confirmed track updated in this frame follows an object seen all along: when the primary is stale it
+  // takes over as before, and no new track does.
+  const bool confirmed_seen = std::any_of(track_det.begin(), track_det.end(), [&](const auto& det) {
+    return det && tracks_[static_cast<size_t>(&det - track_det.data())].hits >= config_.ball_confirm_hits;
+  });
+  const bool primary_stale =
+      (!old_primary || t_s - tracks_[*old_primary].last_update_s > config_.ball_switch_s) && !confirmed_seen;
+  std::optional<size_t> kicked_birth;
   for (size_t i : candidates) {
     if (det_used[i]) continue;
     Track tr;
     tr.kf = KalmanCv(t_s, balls[i].pos_m, config_.ball_meas_noise_m, config_.ball_accel_noise_mps2);
     tr.hits = 1;
     tr.last_update_s = t_s;
+    tr.last_meas_m = balls[i].pos_m;
     tr.id = next_id_++;
+    // A ball appearing at a robot's front while the ball is lost (hidden by the robot, or gone from where it
+    // was) is the ball leaving that robot: it is the ball at once, without waiting for confirmation.
+    if (primary_stale && !kicked_birth) {
+      for (const auto& r : robots) {
+        const Vec2 rel = balls[i].pos_m - r.pos_m;
+        if (rel.norm() > kFrontM) continue;
+        if (r.oriented && rel.dot(Vec2(std::cos(r.orientation_rad), std::sin(r.orientation_rad))) <
+                              std::cos(kFrontConeRad) * rel.norm()) {
+          continue;
+        }
+        tr.kicked = true;
+        kicked_birth = tracks_.size();
+        break;
+      }
+    }
     tracks_.push_back(tr);
     track_det.push_back(i);
   }
 
-  // The primary track: kept while alive and recent; otherwise the confirmed track updated most recently
-  // (ties: the one with more detections).
-  std::optional<size_t> primary;
-  for (size_t j = 0; j < tracks_.size(); ++j) {
-    if (primary_ && tracks_[j].id == *primary_) primary = j;
+  // The primary track: kept while alive and recent; otherwise a track born at a robot's front in this frame,
+  // or the confirmed track updated most recently (ties: the one with more detections).
+  std::optional<size_t> primary = old_primary;
+  if (kicked_birth) {
+    if (old_primary) before_kick_ = tracks_[*old_primary].id;
+    primary = kicked_birth;
+    primary_ = tracks_[*primary].id;
+  } else if (primary && tracks_[*primary].kicked && tracks_[*primary].hits < config_.ball_confirm_hits &&
+             !primary_updated) {
+    // A track that took over from a robot's front but is not seen again while the old ball is: the old one
+    // was the ball.
+    const auto back = index_of(before_kick_);
+    if (back && track_det[*back]) {
+      primary = back;
+      primary_ = tracks_[*back].id;
+      before_kick_.reset();
+    }
   }
-  if (!primary || t_s - tracks_[*primary].last_update_s > config_.ball_switch_s) {
+  if (!primary || (!kicked_birth && t_s - tracks_[*primary].last_update_s > config_.ball_switch_s)) {
     for (size_t j = 0; j < tracks_.size(); ++j) {
       const Track& tr = tracks_[j];
       if (tr.hits < config_.ball_confirm_hits) continue;
@@ -144,10 +238,11 @@ std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector
     if (primary) primary_ = tracks_[*primary].id;
   }
   std::optional<BallEstimate> out;
-  if (primary && track_det[*primary] && tracks_[*primary].hits >= config_.ball_confirm_hits) {
+  if (primary && track_det[*primary] &&
+      (tracks_[*primary].hits >= config_.ball_confirm_hits || tracks_[*primary].kicked)) {
     const Track& tr = tracks_[*primary];
     const BallDetection& det = balls[*track_det[*primary]];
-    out = BallEstimate{t_s, tr.kf.pos_m(), tr.kf.vel_mps(), det.pos_m, det.z_m};
+    out = BallEstimate{t_s, tr.kf.pos_m(), tr.kf.vel_mps(), det.pos_m, det.z_m, camera_id};
   }
   // Candidates that did not update the ball: false balls, second balls, candidates below the confidence.
   rejected_ += candidates.size() - (out ? 1 : 0);

@@ -307,10 +307,12 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   const Found yellow = match(robocin, reported);
   const Found blue = match(opponents, reported);
   int in_stoppage = 0, near_no_truth = 0, in_play = 0;
+  int in_halt_or_timeout = 0;  // the goal: none (a placement is by robots, which may pass the ball)
   for (const auto& r : reported) {
     const auto c = command_at(rec, r.t_s);
     if (c && stopped_by_hand(*c)) {
       ++in_stoppage;
+      if (*c != Command::kBallPlacementYellow && *c != Command::kBallPlacementBlue) ++in_halt_or_timeout;
       std::printf("real kicks: %.2f s %s during referee command %d\n", r.t_s, r.team.c_str(), static_cast<int>(*c));
       continue;
     }
@@ -342,9 +344,10 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(opponents.size(), 60u);
   EXPECT_GE(yellow.right_robot, 26);
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
-  EXPECT_GE(blue.right_robot + blue.other_robot, 109);
-  EXPECT_LE(in_stoppage, 27);
-  EXPECT_LE(near_no_truth, 17);
+  EXPECT_GE(blue.right_robot + blue.other_robot, 115);
+  EXPECT_EQ(in_halt_or_timeout, 0);
+  EXPECT_LE(in_stoppage, 31);
+  EXPECT_LE(near_no_truth, 18);
 }
 
 }  // namespace

@@ -5,6 +5,12 @@
 // tracks; only a track confirmed by several detections can be the ball, so isolated false candidates never
 // are. Tracks survive missed detections up to a timeout (gaps are bridged by prediction), and the same
 // object seen by two overlapping cameras updates one track.
+//
+// Kicks break the constant-velocity model: a ball at a robot may leave it at up to the fastest plausible ball
+// speed at any moment, so the gate of a track last seen at a robot grows with that speed times the time since
+// its last update (CMDragons and TIGERs open their gates the same way after a kick), and a detection at a
+// robot's front that the ball could have reached since its last update starts a track that takes over at once
+// (the kicked ball), falling back to the old track when the new one is not seen again while the old one is.
 #pragma once
 
 #include <cstdint>
@@ -54,8 +60,10 @@ struct BallEstimate {
   Vec2 vel_mps = Vec2::Zero();
   Vec2 measured_m = Vec2::Zero();  ///< the raw detection that produced this estimate
   std::optional<double> z_m;       ///< height when the source reports it
+  uint32_t camera_id = 0;          ///< the camera of that detection (0 for sources that name none)
 };
 
+/// A robot as the trackers see it: position, velocity and orientation at the time it was predicted to.
 struct RobotEstimate {
   TeamColor team = TeamColor::kUnknown;
   uint32_t id = 0;
@@ -72,8 +80,9 @@ class BallTracker {
   explicit BallTracker(const TrackingConfig& config) : config_(config) {}
 
   /// Processes one camera frame's ball candidates; returns the ball estimate when the primary track was
-  /// updated by one of them.
-  std::optional<BallEstimate> add_frame(double t_s, const std::vector<BallDetection>& balls);
+  /// updated by one of them. `robots` (predicted to t_s) say where a ball may have been kicked.
+  std::optional<BallEstimate> add_frame(double t_s, const std::vector<BallDetection>& balls,
+                                        const std::vector<RobotEstimate>& robots = {}, uint32_t camera_id = 0);
 
   /// Number of candidate detections that were not used for the ball (false or secondary candidates).
   uint64_t rejected() const { return rejected_; }
@@ -85,12 +94,17 @@ class BallTracker {
     int hits = 0;
     double last_update_s = 0.0;
     uint64_t id = 0;
+    Vec2 last_meas_m = Vec2::Zero();
+    bool kicked = false;  ///< born at a robot's front as the ball leaving it: the ball before confirmation
   };
-  double gate_m(const Track& track, double t_s) const;
+  /// Whether `pos_m` may be the detection of `track` at t_s: near its prediction, or, when its path since the
+  /// last update passed a robot, within reach of a kick from that path.
+  bool in_gate(const Track& track, double t_s, const Vec2& pos_m, const std::vector<RobotEstimate>& robots) const;
 
   TrackingConfig config_;
   std::vector<Track> tracks_;
   std::optional<uint64_t> primary_;
+  std::optional<uint64_t> before_kick_;  ///< the primary track before a kicked track took over
   uint64_t next_id_ = 0;
   uint64_t rejected_ = 0;
 };
