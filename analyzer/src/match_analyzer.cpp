@@ -51,6 +51,11 @@ struct AheadGuard {
 /// frames at 60 Hz (emit_kick takes the ball as hidden before an onset after such a gap, too).
 constexpr double kMaxOnsetGapS = 0.05;
 
+/// Shortest time over which a single step between two detections measures the ball's velocity: half a frame
+/// at 60 Hz. Cameras seeing the ball a few ms apart (3-5 % of the rows of real recordings, 4 ms apart in the
+/// simulator's four-camera fields) differ by a centimetre of calibration, which over 2 ms reads as 5 m/s.
+constexpr double kMinStepS = 0.008;
+
 /// One moment of the world: the ball estimate and the robots predicted to its time.
 struct Sample {
   uint64_t seq = 0;
@@ -385,23 +390,35 @@ bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
     // From the detection before the candidate onset to half a window after it (the refined onset may lie
     // after the fast step).
     const size_t first = *idx > 0 ? *idx - 1 : 0;
-    size_t best_j = first;
+    // A step ends at the next detection of the same camera at least kMinStepS later (at most 45 ms: one or
+    // two frames): two cameras a few ms apart disagree by their calibrations, not by the ball's motion.
+    const auto step_end = [&](size_t j) -> std::optional<size_t> {
+      for (size_t e = j + 1; e < window.size() && window[e].ball.t_s - window[j].ball.t_s <= 0.045; ++e) {
+        if (window[e].ball.camera_id == window[j].ball.camera_id &&
+            window[e].ball.t_s - window[j].ball.t_s >= kMinStepS) {
+          return e;
+        }
+      }
+      return std::nullopt;
+    };
+    const auto step_vel = [&](size_t j, size_t e) {
+      return Vec2((window[e].ball.measured_m - window[j].ball.measured_m) / (window[e].ball.t_s - window[j].ball.t_s));
+    };
+    size_t best_j = first, best_e = first;
     double best_v = 0.0;
     for (size_t j = first; j + 1 < window.size() && window[j].ball.t_s - window[*idx].ball.t_s <= 0.5 * ec.fit_window_s;
          ++j) {
-      const double dt = window[j + 1].ball.t_s - window[j].ball.t_s;
-      if (dt <= 1e-4 || dt > 0.045) continue;
-      const double v = (window[j + 1].ball.measured_m - window[j].ball.measured_m).norm() / dt;
-      if (v > best_v) best_v = v, best_j = j;
+      const auto e = step_end(j);
+      if (!e) continue;
+      const double v = step_vel(j, *e).norm();
+      if (v > best_v) best_v = v, best_j = j, best_e = *e;
     }
-    if (best_v >= ec.shot_min_arrival_mps && best_j + 2 < window.size()) {
-      const double dt1 = window[best_j + 1].ball.t_s - window[best_j].ball.t_s;
-      const double dt2 = window[best_j + 2].ball.t_s - window[best_j + 1].ball.t_s;
-      const Vec2 v1 = (window[best_j + 1].ball.measured_m - window[best_j].ball.measured_m) / dt1;
-      const Vec2 v2 =
-          dt2 > 1e-4 ? Vec2((window[best_j + 2].ball.measured_m - window[best_j + 1].ball.measured_m) / dt2) : v1;
+    const auto next_e = best_v >= ec.shot_min_arrival_mps ? step_end(best_e) : std::nullopt;
+    if (next_e) {
+      const Vec2 v1 = step_vel(best_j, best_e);
+      const Vec2 v2 = step_vel(best_e, *next_e);
       const bool turned = v2.norm() < 0.5 * v1.norm() || v2.dot(v1) < std::cos(0.5) * v2.norm() * v1.norm();
-      if (turned && dt2 <= 0.045 && v1.norm() >= 1.2 * speed_of(after, span)) {
+      if (turned && v1.norm() >= 1.2 * speed_of(after, span)) {
         blocked_vel = v1;
         blocked_j = best_j;
       }
