@@ -1,4 +1,5 @@
-// Tracking: noise reduction, false candidates, bridged gaps, camera overlap, robot orientation unwrapping.
+// Tracking: noise reduction, false candidates, bridged gaps, camera overlap, kicks after a missed frame,
+// robot orientation unwrapping.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -121,6 +122,32 @@ TEST(tracking_test, overlapping_cameras_update_one_track) {
         EXPECT_LT((e->pos_m - ball.at(t)).norm(), 0.03);
       }
     }
+  }
+  EXPECT_EQ(tracker.track_count(), 1u);
+}
+
+TEST(tracking_test, a_kick_after_a_missed_frame_stays_on_the_ball) {
+  TrackingConfig cfg;
+  BallTracker tracker(cfg);
+  // A robot at the origin facing +x with the ball at its front; kicked at 6 m/s along +x at t = 0.5 s, the
+  // first frame after the kick missed: the next detection lies 0.2 m beyond the prediction (ball_gate_m 0.15).
+  const std::vector<RobotEstimate> robots{
+      RobotEstimate{TeamColor::kBlue, 1, 0.0, Vec2::Zero(), Vec2::Zero(), 0.0, true}};
+  const auto at = [](double t) { return Vec2(0.1 + (t > 0.5 ? 6.0 * (t - 0.5) : 0.0), 0.0); };
+  for (int i = 0; i <= 30; ++i) {
+    BallDetection d;
+    d.confidence = 0.9;
+    d.pos_m = at(i / 60.0);
+    tracker.add_frame(i / 60.0, {d}, robots);
+  }
+  for (int i = 32; i < 40; ++i) {
+    const double t = i / 60.0;
+    BallDetection d;
+    d.confidence = 0.9;
+    d.pos_m = at(t);
+    const auto e = tracker.add_frame(t, {d}, robots);
+    ASSERT_TRUE(e) << "frame " << i;
+    EXPECT_EQ(e->measured_m, d.pos_m);
   }
   EXPECT_EQ(tracker.track_count(), 1u);
 }
