@@ -54,6 +54,15 @@ struct AheadGuard {
   double held_s = 0.0;
 };
 
+/// Longest time between a detection and the next one for the detection to be a kick onset: two missed
+/// frames at 60 Hz (emit_kick takes the ball as hidden before an onset after such a gap, too).
+constexpr double kMaxOnsetGapS = 0.05;
+
+/// Shortest time over which a single step between two detections measures the ball's velocity: half a frame
+/// at 60 Hz. Cameras seeing the ball a few ms apart (3-5 % of the rows of real recordings, 4 ms apart in the
+/// simulator's four-camera fields) differ by a centimetre of calibration, which over 2 ms reads as 5 m/s.
+constexpr double kMinStepS = 0.008;
+
 /// One moment of the world: the ball estimate and the robots predicted to its time.
 struct Sample {
   uint64_t seq = 0;
@@ -365,7 +374,10 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
   while (auto idx = index_of(next_eval_seq)) {
     const double t0 = window[*idx].ball.t_s;
     if (!flush && window.back().ball.t_s - t0 < ec.fit_window_s) break;
-    const LineFit before = fit_before(*idx);
+    // After a gap the onset's own detection belongs to the motion after it: the motion before is that of the
+    // detections before the gap (a fit spanning the gap would see the change as motion before it).
+    const bool gap_before = *idx > 0 && t0 - window[*idx - 1].ball.t_s > kMaxOnsetGapS;
+    const LineFit before = gap_before ? fit_before(*idx - 1) : fit_before(*idx);
     const LineFit after = fit_after(*idx);
     // The velocity gained along the new direction: a kick or a deflection, never a ball being stopped.
     const double after_speed = after.vel_mps.norm();
@@ -375,8 +387,11 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
     // a kick is that robot's kick. The hold-off is per robot: a kicker recharges, the next robot need not.
     const bool held_off = !kick_candidate && t0 - last_candidate_s < ec.kick_refractory_s &&
                           !at_other_robot_than_last_kicker(window[*idx]);
-    const bool is_candidate =
-        after.n >= 3 && score >= ec.kick_min_dv_mps && after.vel_mps.norm() >= ec.kick_min_speed_mps && !held_off;
+    // A detection followed by a gap (the ball hidden, or not seen) is no onset: the motion changed somewhere in
+    // the gap, and the first detection after it stands for the change (emit_kick moves it back to the kicker).
+    const bool gap_after = *idx + 1 < window.size() && window[*idx + 1].ball.t_s - t0 > kMaxOnsetGapS;
+    const bool is_candidate = !gap_after && after.n >= 3 && score >= ec.kick_min_dv_mps &&
+                              after.vel_mps.norm() >= ec.kick_min_speed_mps && !held_off;
     const Vec2 dir = after_speed > 1e-9 ? Vec2(after.vel_mps / after_speed) : Vec2::UnitX();
     // A second change of direction while a candidate grows (a shot blocked right after the kick) is a second
     // event: the first is emitted, not swallowed by the larger one.
@@ -416,23 +431,35 @@ std::optional<MatchAnalyzer::Impl::BlockedStep> MatchAnalyzer::Impl::find_blocke
   // From the detection before the candidate onset to half a window after it (the refined onset may lie after
   // the fast step).
   const size_t first = idx > 0 ? idx - 1 : 0;
-  size_t best_j = first;
+  // A step ends at the next detection of the same camera at least kMinStepS later (at most 45 ms: one or two
+  // frames): two cameras a few ms apart disagree by their calibrations, not by the ball's motion.
+  const auto step_end = [&](size_t j) -> std::optional<size_t> {
+    for (size_t e = j + 1; e < window.size() && window[e].ball.t_s - window[j].ball.t_s <= 0.045; ++e) {
+      if (window[e].ball.camera_id == window[j].ball.camera_id &&
+          window[e].ball.t_s - window[j].ball.t_s >= kMinStepS) {
+        return e;
+      }
+    }
+    return std::nullopt;
+  };
+  const auto step_vel = [&](size_t j, size_t e) {
+    return Vec2((window[e].ball.measured_m - window[j].ball.measured_m) / (window[e].ball.t_s - window[j].ball.t_s));
+  };
+  size_t best_j = first, best_e = first;
   double best_v = 0.0;
   for (size_t j = first; j + 1 < window.size() && window[j].ball.t_s - window[idx].ball.t_s <= 0.5 * ec.fit_window_s;
        ++j) {
-    const double dt = window[j + 1].ball.t_s - window[j].ball.t_s;
-    if (dt <= 1e-4 || dt > 0.045) continue;
-    const double v = (window[j + 1].ball.measured_m - window[j].ball.measured_m).norm() / dt;
-    if (v > best_v) best_v = v, best_j = j;
+    const auto e = step_end(j);
+    if (!e) continue;
+    const double v = step_vel(j, *e).norm();
+    if (v > best_v) best_v = v, best_j = j, best_e = *e;
   }
-  if (best_v < ec.shot_min_arrival_mps || best_j + 2 >= window.size()) return std::nullopt;
-  const double dt1 = window[best_j + 1].ball.t_s - window[best_j].ball.t_s;
-  const double dt2 = window[best_j + 2].ball.t_s - window[best_j + 1].ball.t_s;
-  const Vec2 v1 = (window[best_j + 1].ball.measured_m - window[best_j].ball.measured_m) / dt1;
-  const Vec2 v2 =
-      dt2 > 1e-4 ? Vec2((window[best_j + 2].ball.measured_m - window[best_j + 1].ball.measured_m) / dt2) : v1;
+  const auto next_e = best_v >= ec.shot_min_arrival_mps ? step_end(best_e) : std::nullopt;
+  if (!next_e) return std::nullopt;
+  const Vec2 v1 = step_vel(best_j, best_e);
+  const Vec2 v2 = step_vel(best_e, *next_e);
   const bool turned = v2.norm() < 0.5 * v1.norm() || v2.dot(v1) < std::cos(0.5) * v2.norm() * v1.norm();
-  if (turned && dt2 <= 0.045 && v1.norm() >= 1.2 * kick_speed(o.after, o.span_s)) return BlockedStep{v1, best_j};
+  if (turned && v1.norm() >= 1.2 * kick_speed(o.after, o.span_s)) return BlockedStep{v1, best_j};
   return std::nullopt;
 }
 
@@ -754,12 +781,14 @@ void MatchAnalyzer::Impl::analyse_detection(const DetectionFrame& frame) {
   // of a log with a tracker); after the fallback they pick the objects up from the next detections.
   if (tracker_drives || m.skip_step_back(t, m.latest_detection_s)) return;
   m.robots.add_frame(t, frame.robots);
-  auto ball = m.balls.add_frame(t, frame.balls);
+  // The robots say where the ball may have been kicked (the ball tracker opens its gates there).
+  std::vector<RobotEstimate> robots_now = m.robots.robots_at(t);
+  auto ball = m.balls.add_frame(t, frame.balls, robots_now, frame.camera_id);
   m.result.stats.ball_candidates_rejected = m.balls.rejected();
   if (!ball) return;
   Sample s;
   s.ball = *ball;
-  s.robots = m.robots.robots_at(t);
+  s.robots = std::move(robots_now);
   m.on_sample(std::move(s));
 }
 

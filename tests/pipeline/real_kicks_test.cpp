@@ -307,6 +307,7 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   const Found yellow = match(robocin, reported);
   const Found blue = match(opponents, reported);
   int in_stoppage = 0, near_no_truth = 0, in_play = 0, placement_truth = 0;
+  int in_halt_or_timeout = 0;  // the goal: none (a placement is by robots, which may pass the ball)
   for (const auto& r : reported) {
     const auto near = [&](const std::vector<TruthKick>& truth) {
       return std::any_of(truth.begin(), truth.end(),
@@ -321,6 +322,7 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
     }
     if (c && stopped_by_hand(*c)) {
       ++in_stoppage;
+      if (*c != Command::kBallPlacementYellow && *c != Command::kBallPlacementBlue) ++in_halt_or_timeout;
       std::printf("real kicks: %.2f s %s during referee command %d\n", r.t_s, r.team.c_str(), static_cast<int>(*c));
       continue;
     }
@@ -374,10 +376,12 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(opponents.size(), 60u);
   EXPECT_GE(yellow.right_robot, 28);
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
-  EXPECT_GE(blue.right_robot + blue.other_robot, 111);
-  EXPECT_LE(in_stoppage, 11);
-  EXPECT_LE(near_no_truth, 19);    // 17 before the wide cone found two corner free kicks the command truth misses
+  EXPECT_GE(blue.right_robot + blue.other_robot, 117);
+  EXPECT_LE(in_stoppage, 12);  // all in robot ball placements (see in_halt_or_timeout)
+  EXPECT_LE(near_no_truth, 20);  // 17 before the wide cone found two corner free kicks and the tracker a chip (1380.35 s)
+                                 // that the command truth misses
   EXPECT_GE(robocin_by_time, 30);  // ball only; the goal is 90 % of the RobôCIn truth
+  EXPECT_EQ(in_halt_or_timeout, 0);
 }
 
 }  // namespace
