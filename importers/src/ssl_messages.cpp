@@ -1,7 +1,10 @@
 // Conversion between SSL protobuf payloads and core types; mm -> m and us -> s happen here and only here.
 #include "kickscope/importers/ssl_messages.h"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include "google/protobuf/arena.h"
 #include "google/protobuf/descriptor.h"
@@ -998,7 +1001,234 @@ Status MessageDecoder::decode_referee(std::span<const uint8_t> payload, RefereeM
   return Ok{};
 }
 
+namespace {
+
+/// A scan of a tracker packet's wire format straight into a TrackedFrame, for the packets a tracker sends: every
+/// field at most once (a repeated one in order), with the wire type of the schema, and nothing the scan does not
+/// know. On such a packet it gives exactly what the generated parser and tracker_from_pb give; on anything else
+/// (a field twice, an unknown field, a kicked ball, packed capabilities, an enum or uint32 value outside the
+/// schema's range, a string that is not plain ASCII, a missing required field, a truncated message) it says
+/// false, having perhaps written part of `out`, and the caller decodes the packet with the generated parser
+/// instead, which also gives the errors. (Unlike that parser it builds no nested message objects: the tracker's
+/// 24 nested messages per robot-and-ball frame were most of its cost.)
+class TrackerScan {
+ public:
+  explicit TrackerScan(std::span<const uint8_t> payload) : p_(payload.data()), end_(payload.data() + payload.size()) {}
+
+  bool frame(TrackedFrame& out) {
+    bool uuid = false, source = false, frame = false;
+    while (p_ != end_) {
+      uint32_t tag = 0;
+      if (!read_tag(tag)) return false;
+      if (tag == Tag(1, kLen) && !uuid) {
+        if (!ascii(out.uuid)) return false;
+        uuid = true;
+      } else if (tag == Tag(2, kLen) && !source) {
+        if (!out.source_name) out.source_name.emplace();
+        if (!ascii(*out.source_name)) return false;
+        source = true;
+      } else if (tag == Tag(3, kLen) && !frame) {
+        if (!nested([&] { return tracked_frame(out); })) return false;
+        frame = true;
+      } else {
+        return false;
+      }
+    }
+    if (!source) out.source_name.reset();
+    return uuid && frame;
+  }
+
+ private:
+  enum Wire : uint32_t { kVarint = 0, kFixed64 = 1, kLen = 2, kFixed32 = 5 };
+  static constexpr uint32_t Tag(uint32_t field, Wire wire) { return (field << 3) | wire; }
+
+  bool varint(uint64_t& v) {
+    v = 0;
+    for (int shift = 0; shift < 64 && p_ != end_; shift += 7) {
+      const uint8_t byte = *p_++;
+      v |= static_cast<uint64_t>(byte & 0x7fu) << shift;
+      if (byte < 0x80u) return true;
+    }
+    return false;  // truncated, or longer than ten bytes
+  }
+  /// The tag of a field numbered 1-15 (one byte, as every encoder writes it); any other is left to the parser.
+  bool read_tag(uint32_t& tag) {
+    if (p_ == end_ || *p_ >= 0x80u) return false;
+    tag = *p_++;
+    return true;
+  }
+  bool uint32(uint32_t& out) {
+    uint64_t v = 0;
+    if (!varint(v) || v > UINT32_MAX) return false;
+    out = static_cast<uint32_t>(v);
+    return true;
+  }
+  bool length(size_t& len) {
+    uint64_t v = 0;
+    if (!varint(v) || v > static_cast<uint64_t>(end_ - p_)) return false;
+    len = static_cast<size_t>(v);
+    return true;
+  }
+  /// A length-delimited message read by `body` up to its end (body reads while p_ != end_).
+  template <class Body>
+  bool nested(Body&& body) {
+    size_t len = 0;
+    if (!length(len)) return false;
+    const uint8_t* const outer_end = end_;
+    end_ = p_ + len;
+    if (!body()) return false;
+    end_ = outer_end;
+    return true;
+  }
+  bool ascii(std::string& out) {
+    size_t len = 0;
+    if (!length(len)) return false;
+    out.assign(reinterpret_cast<const char*>(p_), len);
+    p_ += len;
+    return std::all_of(out.begin(), out.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80u; });
+  }
+  bool read_float(double& out) {
+    if (end_ - p_ < 4) return false;
+    float f = 0.0f;
+    std::memcpy(&f, p_, 4);  // little-endian, as the wire format
+    p_ += 4;
+    out = static_cast<double>(f);
+    return true;
+  }
+  /// Vector2 (n = 2) or Vector3 (n = 3): every coordinate once.
+  template <int n>
+  bool vector(Eigen::Matrix<double, n, 1>& out) {
+    return nested([&] {
+      unsigned seen = 0;
+      while (p_ != end_) {
+        uint32_t tag = 0;
+        if (!read_tag(tag) || (tag & 7u) != kFixed32) return false;
+        const uint32_t field = tag >> 3;
+        if (field < 1 || field > n || (seen >> field & 1u)) return false;
+        seen |= 1u << field;
+        if (!read_float(out(static_cast<Eigen::Index>(field) - 1))) return false;
+      }
+      return seen == (2u << n) - 2u;
+    });
+  }
+  bool ball(TrackedBall& b) {
+    b.vel_mps.reset();
+    b.visibility.reset();
+    bool pos = false;
+    while (p_ != end_) {
+      uint32_t tag = 0;
+      if (!read_tag(tag)) return false;
+      if (tag == Tag(1, kLen) && !pos) {
+        if (!vector<3>(b.pos_m)) return false;
+        pos = true;
+      } else if (tag == Tag(2, kLen) && !b.vel_mps) {
+        if (!vector<3>(b.vel_mps.emplace())) return false;
+      } else if (tag == Tag(3, kFixed32) && !b.visibility) {
+        if (!read_float(b.visibility.emplace())) return false;
+      } else {
+        return false;
+      }
+    }
+    return pos;
+  }
+  bool robot_id(TrackedRobot& r) {
+    return nested([&] {
+      bool id = false, team = false;
+      r.id = 0;
+      r.team = TeamColor::kUnknown;
+      while (p_ != end_) {
+        uint32_t tag = 0;
+        if (!read_tag(tag)) return false;
+        if (tag == Tag(1, kVarint) && !id) {
+          if (!uint32(r.id)) return false;
+          id = true;
+        } else if (tag == Tag(2, kVarint) && !team) {
+          uint64_t v = 0;
+          if (!varint(v) || v > 2) return false;  // Team: UNKNOWN 0, YELLOW 1, BLUE 2
+          r.team = team_from_pb(static_cast<int>(v));
+          team = true;
+        } else {
+          return false;
+        }
+      }
+      return true;
+    });
+  }
+  bool robot(TrackedRobot& r) {
+    r.vel_mps.reset();
+    r.vel_angular_radps.reset();
+    r.visibility.reset();
+    bool id = false, pos = false, orientation = false;
+    while (p_ != end_) {
+      uint32_t tag = 0;
+      if (!read_tag(tag)) return false;
+      if (tag == Tag(1, kLen) && !id) {
+        if (!robot_id(r)) return false;
+        id = true;
+      } else if (tag == Tag(2, kLen) && !pos) {
+        if (!vector<2>(r.pos_m)) return false;
+        pos = true;
+      } else if (tag == Tag(3, kFixed32) && !orientation) {
+        if (!read_float(r.orientation_rad)) return false;
+        orientation = true;
+      } else if (tag == Tag(4, kLen) && !r.vel_mps) {
+        if (!vector<2>(r.vel_mps.emplace())) return false;
+      } else if (tag == Tag(5, kFixed32) && !r.vel_angular_radps) {
+        if (!read_float(r.vel_angular_radps.emplace())) return false;
+      } else if (tag == Tag(6, kFixed32) && !r.visibility) {
+        if (!read_float(r.visibility.emplace())) return false;
+      } else {
+        return false;
+      }
+    }
+    return id && pos && orientation;
+  }
+  bool tracked_frame(TrackedFrame& f) {
+    bool number = false, timestamp = false;
+    size_t balls = 0, robots = 0;  // (repeated fields in the order of their own elements, as protobuf appends)
+    f.capabilities.clear();
+    while (p_ != end_) {
+      uint32_t tag = 0;
+      if (!read_tag(tag)) return false;
+      if (tag == Tag(1, kVarint) && !number) {
+        if (!uint32(f.frame_number)) return false;
+        number = true;
+      } else if (tag == Tag(2, kFixed64) && !timestamp) {
+        if (end_ - p_ < 8) return false;
+        std::memcpy(&f.t_s, p_, 8);  // little-endian, as the wire format
+        p_ += 8;
+        timestamp = true;
+      } else if (tag == Tag(3, kLen)) {
+        if (balls == f.balls.size()) f.balls.emplace_back();
+        if (!nested([&] { return ball(f.balls[balls]); })) return false;
+        ++balls;
+      } else if (tag == Tag(4, kLen)) {
+        if (robots == f.robots.size()) f.robots.emplace_back();
+        if (!nested([&] { return robot(f.robots[robots]); })) return false;
+        ++robots;
+      } else if (tag == Tag(6, kVarint)) {
+        uint64_t v = 0;
+        if (!varint(v) || v > 3) return false;  // Capability: 0..3
+        f.capabilities.push_back(static_cast<int>(v));
+      } else {
+        return false;
+      }
+    }
+    f.balls.resize(balls);
+    f.robots.resize(robots);
+    f.kicked_ball.reset();
+    return number && timestamp;
+  }
+
+  const uint8_t* p_;
+  const uint8_t* end_;
+};
+
+}  // namespace
+
 Status MessageDecoder::decode_tracker(std::span<const uint8_t> payload, TrackedFrame& out) {
+  static_assert(std::endian::native == std::endian::little, "TrackerScan reads the wire's floats in place");
+  if (payload.size() <= static_cast<size_t>(INT32_MAX) && TrackerScan(payload).frame(out)) return check_finite(out);
   if (auto s = parse(impl_->tracker, payload, "TrackerWrapperPacket"); !s) return s;
   tracker_from_pb(impl_->tracker, out);
   return check_finite(out);

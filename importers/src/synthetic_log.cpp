@@ -105,6 +105,7 @@ class SyntheticLog {
         ball_{TeamColor::kUnknown, 0, Vec2::Zero(), Vec2(0.8 * hl_, 0.8 * hw_), Vec2(0.37, 0.23), 0.5},
         geometry_(synthetic_geometry(field_, o.cameras)),
         next_tracker_(o.tracker_hz > 0 ? 0.0 : 1e300),
+        next_telemetry_(o.telemetry_hz > 0 ? 0.0 : 1e300),
         frame_numbers_(static_cast<size_t>(o.cameras), 1000) {
     ref_.yellow.name = "Synthetic Yellow";
     ref_.blue.name = "Synthetic Blue";
@@ -119,12 +120,13 @@ class SyntheticLog {
   /// Writes every record before the end of the log, in time order.
   Status write_all() {
     for (;;) {
-      const double t = std::min({next_cam_, next_tracker_, next_referee_, next_geometry_});
+      const double t = std::min({next_cam_, next_tracker_, next_referee_, next_geometry_, next_telemetry_});
       if (t >= o_.duration_s) return Ok{};
       Status s = t == next_geometry_  ? write_geometry(t)
                  : t == next_cam_     ? write_cameras(t)
                  : t == next_tracker_ ? write_tracker(t)
-                                      : write_referee(t);
+                 : t == next_referee_ ? write_referee(t)
+                                      : write_telemetry(t);
       if (!s) return s;
     }
   }
@@ -224,6 +226,35 @@ class SyntheticLog {
     return Ok{};
   }
 
+  /// Every robot's telemetry at t: its true velocity in its own frame as command, with 2 % of it and 0.02 m/s of
+  /// noise as the firmware's estimate (the noise from a generator of its own, so the other records do not change
+  /// with the rate).
+  Status write_telemetry(double t) {
+    samples_.clear();
+    for (const auto& r : robots_) {
+      const Vec2 v = r.vel(t);
+      const double heading = std::atan2(v.y(), v.x());
+      const double c = std::cos(heading), s = std::sin(heading);
+      const Vec2 local(c * v.x() + s * v.y(), -s * v.x() + c * v.y());
+      RobotTelemetry m;
+      m.t_s = o_.start_unix_s + t;
+      m.team = r.team;
+      m.id = r.id;
+      m.cmd_local_vel = Vec3(local.x(), local.y(), 0.0);
+      m.num_wheels = 4;
+      for (size_t w = 0; w < 4; ++w) m.wheel_speed_radps[w] = local.x() / 0.027 + 0.1 * telemetry_rng_.normal();
+      m.gyro_z_radps = 0.01 * telemetry_rng_.normal();
+      m.accel_local_mps2 = Vec2(0.05 * telemetry_rng_.normal(), 0.05 * telemetry_rng_.normal());
+      m.est_local_vel = Vec3(0.98 * local.x() + 0.02 * telemetry_rng_.normal(),
+                             0.98 * local.y() + 0.02 * telemetry_rng_.normal(), 0.01 * telemetry_rng_.normal());
+      m.battery_v = 16.0 - 1e-4 * t;
+      samples_.push_back(m);
+    }
+    if (auto s = write(t, kKickscopeTelemetry, encoder_.telemetry(samples_)); !s) return s;
+    next_telemetry_ = static_cast<double>(++n_telemetry_) / o_.telemetry_hz;
+    return Ok{};
+  }
+
   // Referee: HALT, STOP, kick-off, running; a goal for alternating teams every 20 s, with a GOAL event.
   Status write_referee(double t) {
     Command want = t < 1.0   ? Command::kHalt
@@ -283,9 +314,10 @@ class SyntheticLog {
   const std::vector<Body> robots_;
   const Body ball_;
   const GeometryPacket geometry_;
-  uint64_t n_cam_ = 0, n_tracker_ = 0, n_referee_ = 0, n_geometry_ = 0;
+  uint64_t n_cam_ = 0, n_tracker_ = 0, n_referee_ = 0, n_geometry_ = 0, n_telemetry_ = 0;
   double next_cam_ = 0.0;
   double next_tracker_;
+  double next_telemetry_;
   double next_referee_ = 0.0;
   double next_geometry_ = 0.0;
   double next_legacy_ = 0.5;
@@ -299,12 +331,16 @@ class SyntheticLog {
   uint64_t event_id_ = 0;
   VisionPacket vp_;
   TrackedFrame tf_;
+  Rng telemetry_rng_{0x7e1e};
+  std::vector<RobotTelemetry> samples_;
+  MessageEncoder encoder_;
 };
 
 }  // namespace
 
 Result<SyntheticLogStats> write_synthetic_log(const std::string& path, const SyntheticLogOptions& o) {
-  if (o.duration_s <= 0 || o.cameras < 1 || o.camera_hz <= 0 || o.robots_per_team < 0 || o.robots_per_team > 16) {
+  if (o.duration_s <= 0 || o.cameras < 1 || o.camera_hz <= 0 || o.robots_per_team < 0 || o.robots_per_team > 16 ||
+      o.telemetry_hz < 0) {
     return Error{path + ": invalid synthetic log options"};
   }
   auto writer = LogWriter::create(path, o.writer);

@@ -18,6 +18,9 @@ struct SyntheticLogOptions {
   int robots_per_team = 11;
   double tracker_hz = 150.0;  ///< 0: no tracker packets
   double referee_hz = 60.0;
+  /// 0: none; else kickscope telemetry records (type 10100) of every robot at this rate, as the simulator writes
+  /// them: commanded velocity (the true one in the robot's frame), four wheel speeds, the firmware's estimate
+  double telemetry_hz = 0.0;
   double geometry_period_s = 1.0;
   bool legacy_vision = false;    ///< also write type-2 packets (one per second)
   bool unknown_records = false;  ///< also write TIGERs-style private records (types 1002/1003)
