@@ -1229,6 +1229,10 @@ class TrackerScan {
 Status MessageDecoder::decode_tracker(std::span<const uint8_t> payload, TrackedFrame& out) {
   static_assert(std::endian::native == std::endian::little, "TrackerScan reads the wire's floats in place");
   if (payload.size() <= static_cast<size_t>(INT32_MAX) && TrackerScan(payload).frame(out)) return check_finite(out);
+  return decode_tracker_parsed(payload, out);
+}
+
+Status MessageDecoder::decode_tracker_parsed(std::span<const uint8_t> payload, TrackedFrame& out) {
   if (auto s = parse(impl_->tracker, payload, "TrackerWrapperPacket"); !s) return s;
   tracker_from_pb(impl_->tracker, out);
   return check_finite(out);

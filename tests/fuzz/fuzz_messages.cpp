@@ -1,7 +1,7 @@
 // Fuzz target: every protobuf payload decoder (vision current and legacy, referee, tracker, telemetry) on
 // arbitrary bytes, and a re-encode of whatever decoded. The frame-only vision decoder must agree with the full
-// one (same error, or the same frame without its objects), and the reusing MessageEncoder must give the bytes of
-// the free encoders: a difference traps.
+// one (same error, or the same frame without its objects), so must the tracker's wire scan and protobuf's
+// parser, and the reusing MessageEncoder must give the bytes of the free encoders: a difference traps.
 #include <bit>
 #include <cstdint>
 #include <span>
@@ -46,7 +46,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   RefereeMessage referee;
   if (decoder.decode_referee(bytes, referee)) (void)encode_referee(referee);
   TrackedFrame tracked;
-  if (decoder.decode_tracker(bytes, tracked)) (void)encode_tracker(tracked);
+  const Status tracker = decoder.decode_tracker(bytes, tracked);
+  if (tracker) (void)encode_tracker(tracked);
+  // The tracker's wire scan must give what protobuf's parser gives: the same frame or the same error.
+  TrackedFrame parsed;
+  const Status tracker_parsed = decoder.decode_tracker_parsed(bytes, parsed);
+  if (tracker.ok() != tracker_parsed.ok()) __builtin_trap();
+  if (!tracker.ok() && tracker.error().message != tracker_parsed.error().message) __builtin_trap();
+  if (tracker.ok() && encode_tracker(tracked) != encode_tracker(parsed)) __builtin_trap();
   std::vector<RobotTelemetry> telemetry;
   if (decoder.decode_telemetry(bytes, telemetry)) {
     static MessageEncoder encoder;

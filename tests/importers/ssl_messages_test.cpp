@@ -2,6 +2,7 @@
 // oneof numbers that differ from the type values, and the legacy geometry layout.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 #include <cstring>
@@ -333,6 +334,67 @@ TEST(ssl_messages_test, tracker_round_trips) {
   TrackedFrame back;
   ASSERT_TRUE(dec.decode_tracker(bytes(encode_tracker(t)), back));
   EXPECT_EQ(back, t);
+}
+
+// decode_tracker's wire scan against protobuf's parser: the same frame (compared by its encoding, so NaN
+// visibilities count as equal) or the same error, on packets with and without every optional field, and on every
+// truncation and many single-byte changes of them.
+TEST(ssl_messages_test, the_tracker_scan_decodes_what_the_parser_decodes) {
+  TrackedFrame full;
+  full.uuid = "tracker-uuid";
+  full.source_name = "TIGERs AutoRef";
+  full.frame_number = 4000000000u;
+  full.t_s = 1782900000.125;
+  full.balls.push_back({Vec3(1.0, 2.0, 0.25), Vec3(3.0, -1.0, 0.5), 0.75});
+  full.balls.push_back({Vec3(-1.0, 0.5, 0.0), std::nullopt, std::nullopt});
+  full.robots.push_back({TeamColor::kBlue, 7, Vec2(-1.0, 0.5), 1.5, Vec2(0.25, 0.5), 2.0, 1.0});
+  full.robots.push_back({TeamColor::kYellow, 0, Vec2(2.0, -0.5), -0.5, std::nullopt, std::nullopt, std::nullopt});
+  full.robots.push_back({TeamColor::kUnknown, 15, Vec2(0.0, 0.0), 0.0, Vec2(0, 0), std::nullopt, 0.5});
+  full.capabilities = {1, 3, 0};
+  TrackedFrame bare;
+  bare.uuid = "u";
+  bare.frame_number = 1;
+  bare.t_s = 2.0;
+  TrackedFrame kicked = full;
+  kicked.kicked_ball = KickedBall{Vec2(1, 2), Vec3(4, 0, 0), 1782900000.25, std::nullopt, std::nullopt, {}, {}};
+  std::vector<std::string> packets;
+  for (const TrackedFrame* t : {&full, &bare, &kicked}) packets.push_back(encode_tracker(*t));
+  TrackedFrame reversed = full;
+  std::reverse(reversed.robots.begin(), reversed.robots.end());
+  std::reverse(reversed.balls.begin(), reversed.balls.end());
+  packets.push_back(encode_tracker(reversed));
+  MessageDecoder scan_decoder, parse_decoder;
+  TrackedFrame q;  // reused, as the import reuses its frames: nothing of an earlier packet may stay in it
+  const auto compare = [&](const std::string& b) {
+    TrackedFrame a;
+    const Status parsed = parse_decoder.decode_tracker_parsed(bytes(b), a);
+    const Status scanned = scan_decoder.decode_tracker(bytes(b), q);
+    ASSERT_EQ(parsed.ok(), scanned.ok()) << ::testing::PrintToString(b);
+    if (!parsed.ok()) {
+      EXPECT_EQ(scanned.error().message, parsed.error().message);
+    } else {
+      EXPECT_EQ(encode_tracker(q), encode_tracker(a)) << ::testing::PrintToString(b);
+    }
+  };
+  size_t variants = 0;
+  for (const std::string& p : packets) {
+    compare(p);
+    for (size_t n = 0; n < p.size(); ++n) compare(p.substr(0, n));
+    for (size_t i = 0; i < p.size(); ++i) {
+      for (const int v : {0x00, 0x01, 0x02, 0x05, 0x08, 0x0a, 0x12, 0x7f, 0x80, 0xff}) {
+        std::string m = p;
+        m[i] = static_cast<char>(v);
+        compare(m);
+        ++variants;
+      }
+    }
+    compare(p + p);  // every field twice: scalars take the last value, messages merge, repeated fields append
+  }
+  EXPECT_GT(variants, 1000u);
+  for (const TrackedFrame* t : {&full, &reversed, &bare, &full}) {
+    ASSERT_TRUE(scan_decoder.decode_tracker(bytes(encode_tracker(*t)), q));
+    EXPECT_EQ(q, *t);
+  }
 }
 
 TEST(ssl_messages_test, telemetry_round_trips) {

@@ -34,8 +34,12 @@ class MessageDecoder {
   Status decode_vision_frame_only(std::span<const uint8_t> payload, VisionPacket& out);
   /// Type 3.
   Status decode_referee(std::span<const uint8_t> payload, RefereeMessage& out);
-  /// Type 5.
+  /// Type 5. The packets a tracker sends are read by a scan of their wire format; anything that scan does not
+  /// take (a kicked ball, a field twice, unknown fields, damage) goes through protobuf's parser, so the frame and
+  /// the errors are always those of decode_tracker_parsed. After an error `out` is unspecified.
   Status decode_tracker(std::span<const uint8_t> payload, TrackedFrame& out);
+  /// Type 5 through protobuf's generated parser only: what decode_tracker must give (tests and the fuzzer).
+  Status decode_tracker_parsed(std::span<const uint8_t> payload, TrackedFrame& out);
   /// kickscope's private type 10100.
   Status decode_telemetry(std::span<const uint8_t> payload, std::vector<RobotTelemetry>& out);
 
