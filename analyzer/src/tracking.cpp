@@ -23,18 +23,34 @@ KalmanCv::KalmanCv(double t_s, const Vec2& pos_m, double meas_noise_m, double ac
 void KalmanCv::predict(double t_s) {
   const double dt = t_s - t_s_;
   if (dt <= 0.0) return;
-  Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
-  f(0, 2) = f(1, 3) = dt;
   // Discretised white-acceleration model, per axis q * [dt^3/3 dt^2/2; dt^2/2 dt].
   const double q11 = q_ * dt * dt * dt / 3.0;
   const double q12 = q_ * dt * dt / 2.0;
   const double q22 = q_ * dt;
-  Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
-  q(0, 0) = q(1, 1) = q11;
-  q(0, 2) = q(2, 0) = q(1, 3) = q(3, 1) = q12;
-  q(2, 2) = q(3, 3) = q22;
-  x_ = f * x_;
-  p_ = f * p_ * f.transpose() + q;
+  // x = F x and P = F P F^T + Q with F = [I dt I; 0 I], written out: every element of F's products has at most
+  // two terms that are not a product with 0 (each element of F is 0, 1 or dt), so these are the values the
+  // matrix products give, rounding included (up to the sign of an exact zero).
+  x_(0) += dt * x_(2);
+  x_(1) += dt * x_(3);
+  Eigen::Matrix4d a = p_;  // F P
+  for (int j = 0; j < 4; ++j) {
+    a(0, j) = p_(0, j) + dt * p_(2, j);
+    a(1, j) = p_(1, j) + dt * p_(3, j);
+  }
+  for (int i = 0; i < 4; ++i) {  // (F P) F^T
+    p_(i, 0) = a(i, 0) + dt * a(i, 2);
+    p_(i, 1) = a(i, 1) + dt * a(i, 3);
+    p_(i, 2) = a(i, 2);
+    p_(i, 3) = a(i, 3);
+  }
+  p_(0, 0) += q11;
+  p_(1, 1) += q11;
+  p_(0, 2) += q12;
+  p_(2, 0) += q12;
+  p_(1, 3) += q12;
+  p_(3, 1) += q12;
+  p_(2, 2) += q22;
+  p_(3, 3) += q22;
   t_s_ = t_s;
 }
 
@@ -50,9 +66,17 @@ double KalmanCv::update(const Vec2& pos_m) {
   const Eigen::Matrix<double, 4, 2> k = p_.leftCols<2>() * s.inverse();
   const double nis_value = innovation.dot(s.ldlt().solve(innovation));
   x_ += k * innovation;
-  Eigen::Matrix<double, 2, 4> h = Eigen::Matrix<double, 2, 4>::Zero();
-  h(0, 0) = h(1, 1) = 1.0;
-  p_ = (Eigen::Matrix4d::Identity() - k * h) * p_;
+  // P = (I - K H) P with H = [I 0], written out as predict() writes its products: row i of I - K H is
+  // (e_i - [k_i0 k_i1 0 0]), so each element has the two terms of K and, in rows 2 and 3, P's own element.
+  const Eigen::Matrix4d p = p_;
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 0; i < 4; ++i) {
+      const double m0 = (i == 0 ? 1.0 : 0.0) - k(i, 0);
+      const double m1 = (i == 1 ? 1.0 : 0.0) - k(i, 1);
+      const double two = m0 * p(0, j) + m1 * p(1, j);
+      p_(i, j) = i < 2 ? two : two + p(i, j);
+    }
+  }
   p_ = 0.5 * (p_ + p_.transpose());
   return nis_value;
 }
