@@ -988,13 +988,96 @@ bool all_fields_finite(const google::protobuf::Message& m) {
   return true;
 }
 
+/// What wire_values_finite found in a run of bytes.
+enum class WireScan : uint8_t {
+  kFinite,      ///< a message whose every 32- and 64-bit value (at any depth) is a finite float and double
+  kMaybe,       ///< a message with a value that is not, or with something the scan does not follow (groups)
+  kNotMessage,  ///< bytes that no protobuf parser reads as a message (a string, or a packed array)
+};
+
+/// Whether every float and double anywhere in a message that parsed is finite, read from its wire format: every
+/// fixed32 and fixed64 value (the wire types of float and double; of fixed-size integers too, which makes the
+/// answer cautious, never wrong) whose bits are not those of a finite number, and every length-delimited field's
+/// bytes read as a packed array of either (a packed float field is such a field), give kMaybe; a
+/// length-delimited field is also scanned as a message unless it cannot be one. The scan accepts at least what
+/// protobuf's parser accepts (tags and varints up to ten bytes), so a sub-message is never taken for a string.
+WireScan wire_values_finite(const uint8_t* p, const uint8_t* end, int depth) {
+  const auto varint = [&](uint64_t& v) {
+    v = 0;
+    for (int shift = 0; shift < 70; shift += 7) {
+      if (p == end) return false;
+      const uint8_t byte = *p++;
+      if (shift < 64) v |= static_cast<uint64_t>(byte & 0x7fu) << shift;
+      if (byte < 0x80u) return true;
+    }
+    return false;
+  };
+  const auto finite32 = [](const uint8_t* q) {
+    uint32_t bits = 0;
+    std::memcpy(&bits, q, 4);
+    return (bits & 0x7f800000u) != 0x7f800000u;
+  };
+  const auto finite64 = [](const uint8_t* q) {
+    uint64_t bits = 0;
+    std::memcpy(&bits, q, 8);
+    return (bits & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
+  };
+  if (depth > 100) return WireScan::kMaybe;  // (protobuf's own recursion limit)
+  bool maybe = false;
+  while (p != end) {
+    uint64_t tag = 0;
+    if (!varint(tag)) return WireScan::kNotMessage;
+    switch (tag & 7u) {
+      case 0: {
+        uint64_t v = 0;
+        if (!varint(v)) return WireScan::kNotMessage;
+        break;
+      }
+      case 1:
+        if (end - p < 8) return WireScan::kNotMessage;
+        maybe = maybe || !finite64(p);
+        p += 8;
+        break;
+      case 5:
+        if (end - p < 4) return WireScan::kNotMessage;
+        maybe = maybe || !finite32(p);
+        p += 4;
+        break;
+      case 2: {
+        uint64_t len = 0;
+        if (!varint(len) || len > static_cast<uint64_t>(end - p)) return WireScan::kNotMessage;
+        const uint8_t* const body = p;
+        const uint8_t* const body_end = p + len;
+        p = body_end;
+        if (len % 4 == 0) {
+          for (const uint8_t* q = body; q != body_end; q += 4) maybe = maybe || !finite32(q);
+        }
+        if (len % 8 == 0) {
+          for (const uint8_t* q = body; q != body_end; q += 8) maybe = maybe || !finite64(q);
+        }
+        if (maybe) break;
+        if (wire_values_finite(body, body_end, depth + 1) == WireScan::kMaybe) maybe = true;
+        break;
+      }
+      case 3:
+      case 4:
+        return WireScan::kMaybe;  // a group: not followed
+      default:
+        return WireScan::kNotMessage;
+    }
+  }
+  return maybe ? WireScan::kMaybe : WireScan::kFinite;
+}
+
 }  // namespace
 
 Status MessageDecoder::decode_referee(std::span<const uint8_t> payload, RefereeMessage& out) {
   if (auto s = parse(impl_->referee, payload, "Referee"); !s) return s;
   // A ball placement position, a game event's location or any other float that is not a number would reach the
-  // statistics and the stored rows as a camera packet's would: such a packet is rejected whole, like those.
-  if (!all_fields_finite(impl_->referee)) {
+  // statistics and the stored rows as a camera packet's would: such a packet is rejected whole, like those. The
+  // wire scan answers for almost every packet; reflection decides when it cannot.
+  if (wire_values_finite(payload.data(), payload.data() + payload.size(), 0) != WireScan::kFinite &&
+      !all_fields_finite(impl_->referee)) {
     if (Status st = check_finite_fields(impl_->referee, ""); !st) return st;
   }
   referee_from_pb(impl_->referee, out);
