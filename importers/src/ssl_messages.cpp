@@ -991,7 +991,7 @@ bool all_fields_finite(const google::protobuf::Message& m) {
 /// What wire_values_finite found in a run of bytes.
 enum class WireScan : uint8_t {
   kFinite,      ///< a message whose every 32- and 64-bit value (at any depth) is a finite float and double
-  kMaybe,       ///< a message with a value that is not, or with something the scan does not follow (groups)
+  kMaybe,       ///< a message with a value that is not (or perhaps is not)
   kNotMessage,  ///< bytes that no protobuf parser reads as a message (a string, or a packed array)
 };
 
@@ -1000,7 +1000,8 @@ enum class WireScan : uint8_t {
 /// answer cautious, never wrong) whose bits are not those of a finite number, and every length-delimited field's
 /// bytes read as a packed array of either (a packed float field is such a field), give kMaybe; a
 /// length-delimited field is also scanned as a message unless it cannot be one. The scan accepts at least what
-/// protobuf's parser accepts (tags and varints up to ten bytes), so a sub-message is never taken for a string.
+/// protobuf's parser accepts (tags and varints up to ten bytes, groups whether they balance or not), so a
+/// sub-message is never taken for a string.
 WireScan wire_values_finite(const uint8_t* p, const uint8_t* end, int depth) {
   const auto varint = [&](uint64_t& v) {
     v = 0;
@@ -1061,7 +1062,7 @@ WireScan wire_values_finite(const uint8_t* p, const uint8_t* end, int depth) {
       }
       case 3:
       case 4:
-        return WireScan::kMaybe;  // a group: not followed
+        break;  // a group's start and end: its fields are scanned as if they were the message's
       default:
         return WireScan::kNotMessage;
     }
