@@ -98,12 +98,49 @@ class SpanWindow final : public GridWindow {
   std::array<std::span<const double>, 3> axes_;
 };
 
+/// Buffers of grid values that a thread keeps from one GridStore to the next (every robot's two comparisons need
+/// the same few megabytes; fresh ones cost zeroing and a page fault per 4 KiB). A buffer taken keeps its old
+/// contents: a store reads only what it wrote.
+class SpareBuffers {
+ public:
+  static std::vector<double> take() {
+    auto& spare = list();
+    if (spare.empty()) return {};
+    std::vector<double> v = std::move(spare.back());
+    spare.pop_back();
+    return v;
+  }
+  static void give_back(std::vector<double>& v) {
+    auto& spare = list();
+    if (v.capacity() > 0 && spare.size() < kKept) spare.push_back(std::move(v));
+  }
+
+ private:
+  static constexpr size_t kKept = 12;  // two stores of 3 axes, in memory and windows
+  static std::vector<std::vector<double>>& list() {
+    thread_local std::vector<std::vector<double>> spare;
+    return spare;
+  }
+};
+
 /// The grid values of one series (3 axes), written once in order and read back through windows: in memory up to
 /// `memory_points`, beyond that (all of them) in a temporary file. A file that cannot be written or read is an
 /// environment failure (std::runtime_error).
 class GridStore {
  public:
-  explicit GridStore(size_t memory_points) : memory_points_(memory_points) {}
+  explicit GridStore(size_t memory_points) : memory_points_(memory_points) {
+    for (auto& m : memory_) {
+      m = SpareBuffers::take();
+      m.clear();
+    }
+    for (auto& w : window_values_) w = SpareBuffers::take();
+  }
+  ~GridStore() {
+    for (auto& m : memory_) SpareBuffers::give_back(m);
+    for (auto& w : window_values_) SpareBuffers::give_back(w);
+  }
+  GridStore(const GridStore&) = delete;
+  GridStore& operator=(const GridStore&) = delete;
 
   void push(const Vec3& v) {
     if (!file_ && size_ == memory_points_) spill();
@@ -144,6 +181,7 @@ class GridStore {
       for (size_t a = 0; a < 3; ++a) chunk_[a * kFileChunk + k % kFileChunk] = memory_[a][k];
       if ((k + 1) % kFileChunk == 0) write_chunk();
     }
+    for (auto& m : memory_) SpareBuffers::give_back(m);
     memory_ = {};
   }
   /// Writes chunk_ as chunk number chunks_written_ (full, or the last one partly filled).
