@@ -8,9 +8,7 @@
 
 #include "google/protobuf/arena.h"
 #include "google/protobuf/descriptor.h"
-#include "google/protobuf/io/coded_stream.h"
 #include "google/protobuf/message.h"
-#include "google/protobuf/wire_format_lite.h"
 #include "kickscope/core/units.h"
 #include "kickscope_telemetry.pb.h"
 #include "ssl_gc_referee_message.pb.h"
@@ -797,67 +795,111 @@ Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool lega
 
 namespace {
 
-/// One ball or robot of a detection frame checked as the full parser would judge it, without building it: the
-/// wire structure, and the required fields confidence, x, y, pixel_x and pixel_y (1, 3, 4, 6, 7, floats), which
-/// SSL_DetectionBall and SSL_DetectionRobot share.
-bool detection_object_is_valid(google::protobuf::io::CodedInputStream& in, uint32_t len) {
-  using google::protobuf::internal::WireFormatLite;
+/// A reader of protobuf's wire format over bytes in memory, for the quick scans: it reads only one-byte tags
+/// (fields 1-15, as every encoder writes them) and says false on anything it does not take, or that runs past
+/// the end; the caller then leaves the packet to the generated parser.
+struct WireReader {
+  const uint8_t* p;
+  const uint8_t* end;
+
+  bool tag(uint32_t& field, uint32_t& wire) {
+    if (p == end || *p >= 0x80u || *p < 8u) return false;
+    field = *p >> 3;
+    wire = *p & 7u;
+    ++p;
+    return true;
+  }
+  bool varint(uint64_t& v) {
+    v = 0;
+    for (int shift = 0; shift < 64 && p != end; shift += 7) {
+      const uint8_t byte = *p++;
+      v |= static_cast<uint64_t>(byte & 0x7fu) << shift;
+      if (byte < 0x80u) return true;
+    }
+    return false;
+  }
+  bool uint32(uint32_t& out) {
+    uint64_t v = 0;
+    if (!varint(v) || v > UINT32_MAX) return false;
+    out = static_cast<uint32_t>(v);
+    return true;
+  }
+  bool length(size_t& len) {
+    uint64_t v = 0;
+    if (!varint(v) || v > static_cast<uint64_t>(end - p)) return false;
+    len = static_cast<size_t>(v);
+    return true;
+  }
+  bool fixed32(uint32_t& bits) {
+    if (end - p < 4) return false;
+    std::memcpy(&bits, p, 4);  // little-endian, as the wire format
+    p += 4;
+    return true;
+  }
+  bool fixed64(uint64_t& bits) {
+    if (end - p < 8) return false;
+    std::memcpy(&bits, p, 8);
+    p += 8;
+    return true;
+  }
+};
+
+/// One ball or robot of a detection frame (the `len` bytes at r.p) checked as the full parser would judge it,
+/// without building it: the wire structure, and the required fields confidence, x, y, pixel_x and pixel_y
+/// (1, 3, 4, 6, 7, floats), which SSL_DetectionBall and SSL_DetectionRobot share. False also for what the
+/// reader does not take (the full decoder judges those).
+bool detection_object_is_valid(WireReader& r, size_t len) {
   constexpr unsigned kRequired = (1u << 1) | (1u << 3) | (1u << 4) | (1u << 6) | (1u << 7);
-  // PushLimit clamps to the enclosing limit: a length beyond it (a truncated object) must be caught here.
-  if (static_cast<int64_t>(len) > in.BytesUntilLimit()) return false;
-  const auto limit = in.PushLimit(static_cast<int>(len));
+  WireReader in{r.p, r.p + len};
+  r.p += len;
   unsigned seen = 0;
-  for (uint32_t tag = in.ReadTag(); tag != 0; tag = in.ReadTag()) {
-    const int field = WireFormatLite::GetTagFieldNumber(tag);
-    const auto wire = WireFormatLite::GetTagWireType(tag);
-    // The fields of a ball or robot are floats and varints: those are skipped here, anything else by SkipField.
-    if (wire == WireFormatLite::WIRETYPE_FIXED32) {
+  while (in.p != in.end) {
+    uint32_t field = 0, wire = 0;
+    if (!in.tag(field, wire)) return false;
+    // The fields of a ball or robot are floats and varints: anything else goes to the full decoder.
+    if (wire == 5) {
       if (field < 8) seen |= 1u << field;
       uint32_t bits = 0;
-      if (!in.ReadLittleEndian32(&bits)) return false;
+      if (!in.fixed32(bits)) return false;
       if ((bits & 0x7f800000u) == 0x7f800000u) return false;  // NaN or infinite: the full decoder judges it
-    } else if (wire == WireFormatLite::WIRETYPE_VARINT) {
+    } else if (wire == 0) {
       uint64_t v = 0;
-      if (!in.ReadVarint64(&v)) return false;
-    } else if (!WireFormatLite::SkipField(&in, tag)) {
+      if (!in.varint(v)) return false;
+    } else {
       return false;
     }
   }
-  if (!in.ConsumedEntireMessage()) return false;
-  in.PopLimit(limit);
   return (seen & kRequired) == kRequired;
 }
 
 }  // namespace
 
 Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload, VisionPacket& out) {
-  using google::protobuf::internal::WireFormatLite;
+  static_assert(std::endian::native == std::endian::little, "WireReader reads the wire's numbers in place");
   if (payload.size() > static_cast<size_t>(INT32_MAX)) return decode_vision(payload, false, out);
-  google::protobuf::io::CodedInputStream in(payload.data(), static_cast<int>(payload.size()));
+  WireReader in{payload.data(), payload.data() + payload.size()};
   DetectionFrame f;
   bool have_detection = false;
   unsigned seen = 0;  // bits: frame_number, t_capture, t_sent, camera_id (the required fields)
   std::optional<int> source;
-  for (uint32_t tag = in.ReadTag(); tag != 0; tag = in.ReadTag()) {
-    const int field = WireFormatLite::GetTagFieldNumber(tag);
-    const auto wire = WireFormatLite::GetTagWireType(tag);
-    if (field == 1 && wire == WireFormatLite::WIRETYPE_LENGTH_DELIMITED && !have_detection) {
-      uint32_t len = 0;
-      if (!in.ReadVarint32(&len) || static_cast<int64_t>(len) > in.BytesUntilLimit()) {
-        return decode_vision(payload, false, out);  // (a length beyond the payload: truncated)
-      }
-      const auto limit = in.PushLimit(static_cast<int>(len));
-      for (uint32_t t2 = in.ReadTag(); t2 != 0; t2 = in.ReadTag()) {
-        const int f2 = WireFormatLite::GetTagFieldNumber(t2);
-        const auto w2 = WireFormatLite::GetTagWireType(t2);
-        bool ok = true;
-        if (f2 == 1 && w2 == WireFormatLite::WIRETYPE_VARINT) {
-          ok = in.ReadVarint32(&f.frame_number);
+  while (in.p != in.end) {
+    uint32_t field = 0, wire = 0;
+    if (!in.tag(field, wire)) return decode_vision(payload, false, out);
+    if (field == 1 && wire == 2 && !have_detection) {
+      size_t len = 0;
+      if (!in.length(len)) return decode_vision(payload, false, out);  // (a length beyond the payload: truncated)
+      WireReader d{in.p, in.p + len};
+      in.p += len;
+      while (d.p != d.end) {
+        uint32_t f2 = 0, w2 = 0;
+        bool ok = d.tag(f2, w2);
+        if (ok && f2 == 1 && w2 == 0) {
+          ok = d.uint32(f.frame_number);
           seen |= 1u;
-        } else if ((f2 == 2 || f2 == 3 || f2 == 8) && w2 == WireFormatLite::WIRETYPE_FIXED64) {
+        } else if (ok && (f2 == 2 || f2 == 3 || f2 == 8) && w2 == 1) {
           uint64_t bits = 0;
-          ok = in.ReadLittleEndian64(&bits);
-          const double v = WireFormatLite::DecodeDouble(bits);
+          ok = d.fixed64(bits);
+          const double v = std::bit_cast<double>(bits);
           ok = ok && std::isfinite(v);  // NaN or infinite: the full decoder judges it
           if (f2 == 2) {
             f.t_capture_s = v;
@@ -868,30 +910,27 @@ Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload
           } else {
             f.t_capture_camera_s = v;
           }
-        } else if (f2 == 4 && w2 == WireFormatLite::WIRETYPE_VARINT) {
-          ok = in.ReadVarint32(&f.camera_id);
+        } else if (ok && f2 == 4 && w2 == 0) {
+          ok = d.uint32(f.camera_id);
           seen |= 8u;
-        } else if (f2 >= 5 && f2 <= 7 && w2 == WireFormatLite::WIRETYPE_LENGTH_DELIMITED) {
-          uint32_t object_len = 0;
-          ok = in.ReadVarint32(&object_len) && detection_object_is_valid(in, object_len);
+        } else if (ok && f2 >= 5 && f2 <= 7 && w2 == 2) {
+          size_t object_len = 0;
+          ok = d.length(object_len) && detection_object_is_valid(d, object_len);
         } else {
           ok = false;  // an unknown field or a wire type we do not expect: let the full parser judge
         }
         if (!ok) return decode_vision(payload, false, out);
       }
-      if (!in.ConsumedEntireMessage()) return decode_vision(payload, false, out);
-      in.PopLimit(limit);
       have_detection = true;
-    } else if (field == 3 && wire == WireFormatLite::WIRETYPE_VARINT) {
+    } else if (field == 3 && wire == 0) {
       uint32_t v = 0;
-      if (!in.ReadVarint32(&v)) return decode_vision(payload, false, out);
+      if (!in.uint32(v)) return decode_vision(payload, false, out);
       source = static_cast<int>(v);
     } else {
       return decode_vision(payload, false, out);  // geometry (or something unexpected): the full decode
     }
   }
-  if (!in.ConsumedEntireMessage() || in.CurrentPosition() != static_cast<int>(payload.size()) ||
-      (have_detection && seen != 15u) || (source && !::SSL_Source_IsValid(*source))) {
+  if ((have_detection && seen != 15u) || (source && !::SSL_Source_IsValid(*source))) {
     return decode_vision(payload, false, out);
   }
   out.geometry.reset();
