@@ -742,12 +742,13 @@ Status check_finite(const TrackedFrame& f) {
 /// value that is not finite rejects its packet, as a bad camera or tracker packet does.
 Status check_finite(const std::vector<RobotTelemetry>& samples) {
   for (const auto& o : samples) {
+    if (std::isfinite(o.t_s) && o.cmd_local_vel.allFinite() && (!o.est_local_vel || o.est_local_vel->allFinite()) &&
+        (!o.est_pose || o.est_pose->allFinite())) {
+      continue;  // (the robot's name is built only for a message)
+    }
     const std::string robot = "telemetry of " + std::string(to_string(o.team)) + " robot " + std::to_string(o.id);
     if (Status st = finite(o.t_s, (robot + ": t").c_str()); !st) return st;
-    if (!o.cmd_local_vel.allFinite() || (o.est_local_vel && !o.est_local_vel->allFinite()) ||
-        (o.est_pose && !o.est_pose->allFinite())) {
-      return Error{robot + " has a velocity or pose that is not a finite number"};
-    }
+    return Error{robot + " has a velocity or pose that is not a finite number"};
   }
   return Ok{};
 }
