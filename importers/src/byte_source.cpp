@@ -13,8 +13,10 @@
 #include <condition_variable>
 #include <cstring>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace kickscope::ssl_log {
@@ -331,7 +333,30 @@ class IsalGzipSource final : public ByteSource {
 };
 
 // Producer/consumer over a bounded queue: the producer thread owns `inner_` until it stops.
+/// An allocator whose default construction leaves bytes as they are: a read buffer grown by resize() is written
+/// by the read that follows, so zeroing it first (megabytes per buffer, at every start) would be wasted.
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <class U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
 class ThreadedSource final : public ByteSource {
+  using Buffer = std::vector<uint8_t, UninitializedAllocator<uint8_t>>;
+
  public:
   ThreadedSource(std::unique_ptr<ByteSource> inner, size_t buffers, size_t buffer_size,
                  std::function<void(std::span<const uint8_t>)> on_bytes)
@@ -394,7 +419,7 @@ class ThreadedSource final : public ByteSource {
 
   void produce() {
     for (;;) {
-      std::vector<uint8_t> buf;
+      Buffer buf;
       {
         std::unique_lock<std::mutex> lock(mu_);
         cv_.wait(lock, [this] { return stop_ || queue_.size() < max_buffers_; });
@@ -432,13 +457,13 @@ class ThreadedSource final : public ByteSource {
   const std::function<void(std::span<const uint8_t>)> on_bytes_;
   std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<std::vector<uint8_t>> queue_;
-  std::vector<std::vector<uint8_t>> spare_;
+  std::deque<Buffer> queue_;
+  std::vector<Buffer> spare_;
   std::optional<SourceFault> inner_fault_;
   bool finished_ = false;
   bool stop_ = false;
   std::atomic<uint64_t> file_offset_{0};
-  std::vector<uint8_t> current_;
+  Buffer current_;
   size_t current_pos_ = 0;
   std::thread producer_;
 };
