@@ -5,6 +5,8 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <string>
+#include <utility>
 
 #include "google/protobuf/arena.h"
 #include "google/protobuf/descriptor.h"
@@ -15,6 +17,7 @@
 #include "ssl_vision_legacy.pb.h"
 #include "ssl_vision_tracked.pb.h"
 #include "ssl_vision_wrapper.pb.h"
+#include "wire_reader.h"
 
 namespace kickscope::ssl_log {
 
@@ -796,74 +799,24 @@ Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool lega
 
 namespace {
 
-/// A reader of protobuf's wire format over bytes in memory, for the quick scans: it reads only one-byte tags
-/// (fields 1-15, as every encoder writes them) and says false on anything it does not take, or that runs past
-/// the end; the caller then leaves the packet to the generated parser.
-struct WireReader {
-  const uint8_t* p;
-  const uint8_t* end;
-
-  bool tag(uint32_t& field, uint32_t& wire) {
-    if (p == end || *p >= 0x80u || *p < 8u) return false;
-    field = *p >> 3;
-    wire = *p & 7u;
-    ++p;
-    return true;
-  }
-  bool varint(uint64_t& v) {
-    v = 0;
-    for (int shift = 0; shift < 64 && p != end; shift += 7) {
-      const uint8_t byte = *p++;
-      v |= static_cast<uint64_t>(byte & 0x7fu) << shift;
-      if (byte < 0x80u) return true;
-    }
-    return false;
-  }
-  bool uint32(uint32_t& out) {
-    uint64_t v = 0;
-    if (!varint(v) || v > UINT32_MAX) return false;
-    out = static_cast<uint32_t>(v);
-    return true;
-  }
-  bool length(size_t& len) {
-    uint64_t v = 0;
-    if (!varint(v) || v > static_cast<uint64_t>(end - p)) return false;
-    len = static_cast<size_t>(v);
-    return true;
-  }
-  bool fixed32(uint32_t& bits) {
-    if (end - p < 4) return false;
-    std::memcpy(&bits, p, 4);  // little-endian, as the wire format
-    p += 4;
-    return true;
-  }
-  bool fixed64(uint64_t& bits) {
-    if (end - p < 8) return false;
-    std::memcpy(&bits, p, 8);
-    p += 8;
-    return true;
-  }
-};
-
-/// One ball or robot of a detection frame (the `len` bytes at r.p) checked as the full parser would judge it,
+/// One ball or robot of a detection frame (the message `in` is in) checked as the full parser would judge it,
 /// without building it: the wire structure, and the required fields confidence, x, y, pixel_x and pixel_y
 /// (1, 3, 4, 6, 7, floats), which SSL_DetectionBall and SSL_DetectionRobot share. False also for what the
-/// reader does not take (the full decoder judges those).
-bool detection_object_is_valid(WireReader& r, size_t len) {
+/// scan does not take (the full decoder judges those).
+bool detection_object_is_valid(WireReader& in) {
   constexpr unsigned kRequired = (1u << 1) | (1u << 3) | (1u << 4) | (1u << 6) | (1u << 7);
-  WireReader in{r.p, r.p + len};
-  r.p += len;
   unsigned seen = 0;
-  while (in.p != in.end) {
-    uint32_t field = 0, wire = 0;
-    if (!in.tag(field, wire)) return false;
+  while (!in.at_end()) {
+    uint32_t tag = 0;
+    if (!in.tag(tag)) return false;
+    const uint32_t field = tag >> 3;
     // The fields of a ball or robot are floats and varints: anything else goes to the full decoder.
-    if (wire == 5) {
+    if ((tag & 7u) == 5u) {
       if (field < 8) seen |= 1u << field;
       uint32_t bits = 0;
       if (!in.fixed32(bits)) return false;
       if ((bits & 0x7f800000u) == 0x7f800000u) return false;  // NaN or infinite: the full decoder judges it
-    } else if (wire == 0) {
+    } else if ((tag & 7u) == 0u) {
       uint64_t v = 0;
       if (!in.varint(v)) return false;
     } else {
@@ -873,57 +826,60 @@ bool detection_object_is_valid(WireReader& r, size_t len) {
   return (seen & kRequired) == kRequired;
 }
 
+/// The fields of a detection frame except its balls and robots, which are only checked: false for anything the
+/// scan does not take. `seen` gets the bits frame_number, t_capture, t_sent, camera_id (the required fields).
+bool detection_frame_fields(WireReader& in, DetectionFrame& f, unsigned& seen) {
+  while (!in.at_end()) {
+    uint32_t tag = 0;
+    if (!in.tag(tag)) return false;
+    const uint32_t field = tag >> 3, wire = tag & 7u;
+    bool ok = true;
+    if (field == 1 && wire == 0) {
+      ok = in.uint32(f.frame_number);
+      seen |= 1u;
+    } else if ((field == 2 || field == 3 || field == 8) && wire == 1) {
+      uint64_t bits = 0;
+      ok = in.fixed64(bits);
+      const double v = std::bit_cast<double>(bits);
+      ok = ok && std::isfinite(v);  // NaN or infinite: the full decoder judges it
+      if (field == 2) {
+        f.t_capture_s = v;
+        seen |= 2u;
+      } else if (field == 3) {
+        f.t_sent_s = v;
+        seen |= 4u;
+      } else {
+        f.t_capture_camera_s = v;
+      }
+    } else if (field == 4 && wire == 0) {
+      ok = in.uint32(f.camera_id);
+      seen |= 8u;
+    } else if (field >= 5 && field <= 7 && wire == 2) {
+      ok = in.nested([&] { return detection_object_is_valid(in); });
+    } else {
+      ok = false;  // an unknown field or a wire type we do not expect: let the full parser judge
+    }
+    if (!ok) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload, VisionPacket& out) {
-  static_assert(std::endian::native == std::endian::little, "WireReader reads the wire's numbers in place");
   if (payload.size() > static_cast<size_t>(INT32_MAX)) return decode_vision(payload, false, out);
-  WireReader in{payload.data(), payload.data() + payload.size()};
+  WireReader in(payload);
   DetectionFrame f;
   bool have_detection = false;
-  unsigned seen = 0;  // bits: frame_number, t_capture, t_sent, camera_id (the required fields)
+  unsigned seen = 0;
   std::optional<int> source;
-  while (in.p != in.end) {
-    uint32_t field = 0, wire = 0;
-    if (!in.tag(field, wire)) return decode_vision(payload, false, out);
-    if (field == 1 && wire == 2 && !have_detection) {
-      size_t len = 0;
-      if (!in.length(len)) return decode_vision(payload, false, out);  // (a length beyond the payload: truncated)
-      WireReader d{in.p, in.p + len};
-      in.p += len;
-      while (d.p != d.end) {
-        uint32_t f2 = 0, w2 = 0;
-        bool ok = d.tag(f2, w2);
-        if (ok && f2 == 1 && w2 == 0) {
-          ok = d.uint32(f.frame_number);
-          seen |= 1u;
-        } else if (ok && (f2 == 2 || f2 == 3 || f2 == 8) && w2 == 1) {
-          uint64_t bits = 0;
-          ok = d.fixed64(bits);
-          const double v = std::bit_cast<double>(bits);
-          ok = ok && std::isfinite(v);  // NaN or infinite: the full decoder judges it
-          if (f2 == 2) {
-            f.t_capture_s = v;
-            seen |= 2u;
-          } else if (f2 == 3) {
-            f.t_sent_s = v;
-            seen |= 4u;
-          } else {
-            f.t_capture_camera_s = v;
-          }
-        } else if (ok && f2 == 4 && w2 == 0) {
-          ok = d.uint32(f.camera_id);
-          seen |= 8u;
-        } else if (ok && f2 >= 5 && f2 <= 7 && w2 == 2) {
-          size_t object_len = 0;
-          ok = d.length(object_len) && detection_object_is_valid(d, object_len);
-        } else {
-          ok = false;  // an unknown field or a wire type we do not expect: let the full parser judge
-        }
-        if (!ok) return decode_vision(payload, false, out);
-      }
+  while (!in.at_end()) {
+    uint32_t tag = 0;
+    if (!in.tag(tag)) return decode_vision(payload, false, out);
+    if (tag == ((1u << 3) | 2u) && !have_detection) {
+      if (!in.nested([&] { return detection_frame_fields(in, f, seen); })) return decode_vision(payload, false, out);
       have_detection = true;
-    } else if (field == 3 && wire == 0) {
+    } else if (tag == (3u << 3)) {
       uint32_t v = 0;
       if (!in.uint32(v)) return decode_vision(payload, false, out);
       source = static_cast<int>(v);
@@ -1042,62 +998,53 @@ enum class WireScan : uint8_t {
 /// length-delimited field is also scanned as a message unless it cannot be one. The scan accepts at least what
 /// protobuf's parser accepts (tags and varints up to ten bytes, groups whether they balance or not), so a
 /// sub-message is never taken for a string.
-WireScan wire_values_finite(const uint8_t* p, const uint8_t* end, int depth) {
-  const auto varint = [&](uint64_t& v) {
-    v = 0;
-    for (int shift = 0; shift < 70; shift += 7) {
-      if (p == end) return false;
-      const uint8_t byte = *p++;
-      if (shift < 64) v |= static_cast<uint64_t>(byte & 0x7fu) << shift;
-      if (byte < 0x80u) return true;
-    }
-    return false;
-  };
-  const auto finite32 = [](const uint8_t* q) {
+WireScan wire_values_finite(std::span<const uint8_t> bytes, int depth) {
+  const auto finite32 = [](const char* q) {
     uint32_t bits = 0;
     std::memcpy(&bits, q, 4);
     return (bits & 0x7f800000u) != 0x7f800000u;
   };
-  const auto finite64 = [](const uint8_t* q) {
+  const auto finite64 = [](const char* q) {
     uint64_t bits = 0;
     std::memcpy(&bits, q, 8);
     return (bits & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
   };
   if (depth > 100) return WireScan::kMaybe;  // (protobuf's own recursion limit)
+  WireReader in(bytes);
   bool maybe = false;
-  while (p != end) {
-    uint64_t tag = 0;
-    if (!varint(tag)) return WireScan::kNotMessage;
+  std::string body;
+  while (!in.at_end()) {
+    uint32_t tag = 0;
+    if (!in.tag(tag)) return WireScan::kNotMessage;
     switch (tag & 7u) {
       case 0: {
         uint64_t v = 0;
-        if (!varint(v)) return WireScan::kNotMessage;
+        if (!in.varint(v)) return WireScan::kNotMessage;
         break;
       }
-      case 1:
-        if (end - p < 8) return WireScan::kNotMessage;
-        maybe = maybe || !finite64(p);
-        p += 8;
+      case 1: {
+        uint64_t bits = 0;
+        if (!in.fixed64(bits)) return WireScan::kNotMessage;
+        maybe = maybe || (bits & 0x7ff0000000000000ull) == 0x7ff0000000000000ull;
         break;
-      case 5:
-        if (end - p < 4) return WireScan::kNotMessage;
-        maybe = maybe || !finite32(p);
-        p += 4;
+      }
+      case 5: {
+        uint32_t bits = 0;
+        if (!in.fixed32(bits)) return WireScan::kNotMessage;
+        maybe = maybe || (bits & 0x7f800000u) == 0x7f800000u;
         break;
+      }
       case 2: {
-        uint64_t len = 0;
-        if (!varint(len) || len > static_cast<uint64_t>(end - p)) return WireScan::kNotMessage;
-        const uint8_t* const body = p;
-        const uint8_t* const body_end = p + len;
-        p = body_end;
-        if (len % 4 == 0) {
-          for (const uint8_t* q = body; q != body_end; q += 4) maybe = maybe || !finite32(q);
+        if (!in.bytes(body)) return WireScan::kNotMessage;
+        if (body.size() % 4 == 0) {
+          for (size_t q = 0; q < body.size(); q += 4) maybe = maybe || !finite32(body.data() + q);
         }
-        if (len % 8 == 0) {
-          for (const uint8_t* q = body; q != body_end; q += 8) maybe = maybe || !finite64(q);
+        if (body.size() % 8 == 0) {
+          for (size_t q = 0; q < body.size(); q += 8) maybe = maybe || !finite64(body.data() + q);
         }
         if (maybe) break;
-        if (wire_values_finite(body, body_end, depth + 1) == WireScan::kMaybe) maybe = true;
+        const std::span<const uint8_t> sub(reinterpret_cast<const uint8_t*>(body.data()), body.size());
+        if (wire_values_finite(sub, depth + 1) == WireScan::kMaybe) maybe = true;
         break;
       }
       case 3:
@@ -1117,8 +1064,9 @@ Status MessageDecoder::decode_referee(std::span<const uint8_t> payload, RefereeM
   // A ball placement position, a game event's location or any other float that is not a number would reach the
   // statistics and the stored rows as a camera packet's would: such a packet is rejected whole, like those. The
   // wire scan answers for almost every packet; reflection decides when it cannot.
-  if (wire_values_finite(payload.data(), payload.data() + payload.size(), 0) != WireScan::kFinite &&
-      !all_fields_finite(impl_->referee)) {
+  const bool scan_finite =
+      payload.size() <= static_cast<size_t>(INT32_MAX) && wire_values_finite(payload, 0) == WireScan::kFinite;
+  if (!scan_finite && !all_fields_finite(impl_->referee)) {
     if (Status st = check_finite_fields(impl_->referee, ""); !st) return st;
   }
   referee_from_pb(impl_->referee, out);
@@ -1137,11 +1085,11 @@ namespace {
 /// 24 nested messages per robot-and-ball frame were most of its cost.)
 class TrackerScan {
  public:
-  explicit TrackerScan(std::span<const uint8_t> payload) : p_(payload.data()), end_(payload.data() + payload.size()) {}
+  explicit TrackerScan(std::span<const uint8_t> payload) : in_(payload) {}
 
   bool frame(TrackedFrame& out) {
     bool uuid = false, source = false, frame = false;
-    while (p_ != end_) {
+    while (!in_.at_end()) {
       uint32_t tag = 0;
       if (!read_tag(tag)) return false;
       if (tag == Tag(1, kLen) && !uuid) {
@@ -1166,57 +1114,21 @@ class TrackerScan {
   enum Wire : uint32_t { kVarint = 0, kFixed64 = 1, kLen = 2, kFixed32 = 5 };
   static constexpr uint32_t Tag(uint32_t field, Wire wire) { return (field << 3) | wire; }
 
-  bool varint(uint64_t& v) {
-    v = 0;
-    for (int shift = 0; shift < 64 && p_ != end_; shift += 7) {
-      const uint8_t byte = *p_++;
-      v |= static_cast<uint64_t>(byte & 0x7fu) << shift;
-      if (byte < 0x80u) return true;
-    }
-    return false;  // truncated, or longer than ten bytes
-  }
-  /// The tag of a field numbered 1-15 (one byte, as every encoder writes it); any other is left to the parser.
-  bool read_tag(uint32_t& tag) {
-    if (p_ == end_ || *p_ >= 0x80u) return false;
-    tag = *p_++;
-    return true;
-  }
-  bool uint32(uint32_t& out) {
-    uint64_t v = 0;
-    if (!varint(v) || v > UINT32_MAX) return false;
-    out = static_cast<uint32_t>(v);
-    return true;
-  }
-  bool length(size_t& len) {
-    uint64_t v = 0;
-    if (!varint(v) || v > static_cast<uint64_t>(end_ - p_)) return false;
-    len = static_cast<size_t>(v);
-    return true;
-  }
-  /// A length-delimited message read by `body` up to its end (body reads while p_ != end_).
+  bool read_tag(uint32_t& tag) { return in_.tag(tag); }
+  bool varint(uint64_t& v) { return in_.varint(v); }
+  bool uint32(uint32_t& out) { return in_.uint32(out); }
   template <class Body>
   bool nested(Body&& body) {
-    size_t len = 0;
-    if (!length(len)) return false;
-    const uint8_t* const outer_end = end_;
-    end_ = p_ + len;
-    if (!body()) return false;
-    end_ = outer_end;
-    return true;
+    return in_.nested(std::forward<Body>(body));
   }
   bool ascii(std::string& out) {
-    size_t len = 0;
-    if (!length(len)) return false;
-    out.assign(reinterpret_cast<const char*>(p_), len);
-    p_ += len;
-    return std::all_of(out.begin(), out.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80u; });
+    return in_.bytes(out) &&
+           std::all_of(out.begin(), out.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80u; });
   }
   bool read_float(double& out) {
-    if (end_ - p_ < 4) return false;
-    float f = 0.0f;
-    std::memcpy(&f, p_, 4);  // little-endian, as the wire format
-    p_ += 4;
-    out = static_cast<double>(f);
+    uint32_t bits = 0;
+    if (!in_.fixed32(bits)) return false;
+    out = static_cast<double>(std::bit_cast<float>(bits));
     return true;
   }
   /// Vector2 (n = 2) or Vector3 (n = 3): every coordinate once.
@@ -1224,7 +1136,7 @@ class TrackerScan {
   bool vector(Eigen::Matrix<double, n, 1>& out) {
     return nested([&] {
       unsigned seen = 0;
-      while (p_ != end_) {
+      while (!in_.at_end()) {
         uint32_t tag = 0;
         if (!read_tag(tag) || (tag & 7u) != kFixed32) return false;
         const uint32_t field = tag >> 3;
@@ -1239,7 +1151,7 @@ class TrackerScan {
     b.vel_mps.reset();
     b.visibility.reset();
     bool pos = false;
-    while (p_ != end_) {
+    while (!in_.at_end()) {
       uint32_t tag = 0;
       if (!read_tag(tag)) return false;
       if (tag == Tag(1, kLen) && !pos) {
@@ -1260,7 +1172,7 @@ class TrackerScan {
       bool id = false, team = false;
       r.id = 0;
       r.team = TeamColor::kUnknown;
-      while (p_ != end_) {
+      while (!in_.at_end()) {
         uint32_t tag = 0;
         if (!read_tag(tag)) return false;
         if (tag == Tag(1, kVarint) && !id) {
@@ -1283,7 +1195,7 @@ class TrackerScan {
     r.vel_angular_radps.reset();
     r.visibility.reset();
     bool id = false, pos = false, orientation = false;
-    while (p_ != end_) {
+    while (!in_.at_end()) {
       uint32_t tag = 0;
       if (!read_tag(tag)) return false;
       if (tag == Tag(1, kLen) && !id) {
@@ -1311,16 +1223,16 @@ class TrackerScan {
     bool number = false, timestamp = false;
     size_t balls = 0, robots = 0;  // (repeated fields in the order of their own elements, as protobuf appends)
     f.capabilities.clear();
-    while (p_ != end_) {
+    while (!in_.at_end()) {
       uint32_t tag = 0;
       if (!read_tag(tag)) return false;
       if (tag == Tag(1, kVarint) && !number) {
         if (!uint32(f.frame_number)) return false;
         number = true;
       } else if (tag == Tag(2, kFixed64) && !timestamp) {
-        if (end_ - p_ < 8) return false;
-        std::memcpy(&f.t_s, p_, 8);  // little-endian, as the wire format
-        p_ += 8;
+        uint64_t bits = 0;
+        if (!in_.fixed64(bits)) return false;
+        f.t_s = std::bit_cast<double>(bits);
         timestamp = true;
       } else if (tag == Tag(3, kLen)) {
         if (balls == f.balls.size()) f.balls.emplace_back();
@@ -1344,14 +1256,12 @@ class TrackerScan {
     return number && timestamp;
   }
 
-  const uint8_t* p_;
-  const uint8_t* end_;
+  WireReader in_;
 };
 
 }  // namespace
 
 Status MessageDecoder::decode_tracker(std::span<const uint8_t> payload, TrackedFrame& out) {
-  static_assert(std::endian::native == std::endian::little, "TrackerScan reads the wire's floats in place");
   if (payload.size() <= static_cast<size_t>(INT32_MAX) && TrackerScan(payload).frame(out)) return check_finite(out);
   return decode_tracker_parsed(payload, out);
 }
