@@ -153,6 +153,8 @@ struct MatchAnalyzer::Impl {
     Vec2 dir;  ///< of the ball after the onset
   };
   std::optional<KickCandidate> kick_candidate;
+  /// Every candidate onset since kick_candidate began (one run of onsets, in time order).
+  std::vector<KickCandidate> run;
   double last_kick_s = -1e18;
   double last_candidate_s = -1e18;
 
@@ -253,6 +255,10 @@ struct MatchAnalyzer::Impl {
     return true;
   }
   void evaluate_kicks(bool flush);
+  /// Emits the kick of the run of candidate onsets ending now: its best candidate, or, when that is no kick (a
+  /// reception, the ball then carried by the receiver until it kicks), the best onset more than a fit window
+  /// after it, and so on. Resets the run; false when no kick was emitted.
+  bool emit_run();
   /// Whether the ball of `s` lies within kick_robot_distance_m of a robot, the nearest such one not the robot of
   /// the last kick emitted (false without such a kick).
   bool at_other_robot_than_last_kicker(const Sample& s) const {
@@ -398,19 +404,32 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
     const bool new_event = kick_candidate && is_candidate && dir.dot(kick_candidate->dir) < std::cos(0.5);
     if (kick_candidate && (!is_candidate || new_event)) {
       // A rejected candidate (a rebound) does not hold off the kick that may follow it at once.
-      if (!emit_kick(*kick_candidate)) last_candidate_s = -1e18;
-      kick_candidate.reset();
+      if (!emit_run()) last_candidate_s = -1e18;
     }
     if (is_candidate && (!kick_candidate || score > kick_candidate->score)) {
       kick_candidate = KickCandidate{window[*idx].seq, score, t0, dir};
     }
+    if (is_candidate) run.push_back(KickCandidate{window[*idx].seq, score, t0, dir});
     if (is_candidate) last_candidate_s = t0;
     ++next_eval_seq;
   }
-  if (flush && kick_candidate) {
-    emit_kick(*kick_candidate);
-    kick_candidate.reset();
+  if (flush && kick_candidate) emit_run();
+}
+
+bool MatchAnalyzer::Impl::emit_run() {
+  bool emitted = emit_kick(*kick_candidate);
+  for (double tried_s = kick_candidate->t_s; !emitted;) {
+    const KickCandidate* next = nullptr;
+    for (const KickCandidate& c : run) {
+      if (c.t_s > tried_s + config.events.fit_window_s && (!next || c.score > next->score)) next = &c;
+    }
+    if (!next) break;
+    tried_s = next->t_s;
+    emitted = emit_kick(*next);
   }
+  kick_candidate.reset();
+  run.clear();
+  return emitted;
 }
 
 MatchAnalyzer::Impl::Onset MatchAnalyzer::Impl::refine_onset(size_t idx) const {
