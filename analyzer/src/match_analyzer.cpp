@@ -494,6 +494,14 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
   if (o.index >= 2 && k.t_s - window[o.index - 2].ball.t_s <= ec.fit_window_s / 3.0 + 1e-6) {
     before_short = fit_line(window, o.index - 2, o.index, k.t_s);
   }
+  // The step between the last two detections up to the onset, when one camera saw both within that third.
+  std::optional<Vec2> rest_step;
+  if (o.index >= 1 && window[o.index - 1].ball.camera_id == s.ball.camera_id &&
+      k.t_s - window[o.index - 1].ball.t_s <= ec.fit_window_s / 3.0 + 1e-6 &&
+      k.t_s - window[o.index - 1].ball.t_s >= kMinStepS) {
+    rest_step =
+        Vec2((s.ball.measured_m - window[o.index - 1].ball.measured_m) / (k.t_s - window[o.index - 1].ball.t_s));
+  }
   // The kicker is the robot at the ball whose kick explains the motion; a second robot next to the ball (an
   // opponent contesting it, a teammate) may be nearer. Candidates in order of distance.
   std::vector<std::pair<double, const RobotEstimate*>> near;
@@ -536,6 +544,17 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
     // from kicks, one-touch kicks of a fast incoming ball included.
     double w_in = (before.vel_mps - r->vel_mps).norm();
     if (before_short) w_in = std::min(w_in, (before_short->vel_mps - r->vel_mps).norm());
+    // A ball received and kicked within two frames: too few detections after the reception for the short fit,
+    // but one camera's step between the last two shows it at rest at the robot (no faster than a controlled
+    // ball). Leaving faster than a controlled ball plus a kick's gain, it was kicked from rest: the incoming
+    // ball, stopped in between, is not what the kicker's restitution acts on.
+    if (!before_short && rest_step) {
+      const double w_rest = (*rest_step - r->vel_mps).norm();
+      const double w_out_now = (o.after.vel_mps - r->vel_mps).norm();
+      if (w_rest <= ec.control_max_speed_mps && w_out_now > ec.control_max_speed_mps + ec.kick_min_dv_mps) {
+        w_in = std::min(w_in, w_rest);
+      }
+    }
     // Blocked at once: only when the fast step leaves along the heading of an oriented kicker.
     const Vec2 heading(std::cos(r->orientation_rad), std::sin(r->orientation_rad));
     const bool use_blocked =
