@@ -51,6 +51,7 @@ int cmd_sim(const Args& args) {
   std::string division = "B";
   double noise_mm = 1e3 * c.noise.position_sigma_m;
   double noise_deg = kDegPerRad * c.noise.orientation_sigma_rad;
+  double link_latency_ms = 0.0, link_jitter_ms = 0.0;
   po::options_description opts("kickscope sim --out FILE.log[.gz] [options]");
   opts.add_options()("help,h", "show this help")(
       "field", po::value<std::string>(&field)->default_value("ssl"),
@@ -72,7 +73,13 @@ int cmd_sim(const Args& args) {
       "miss-rate", po::value<double>(&c.noise.miss_rate)->default_value(c.noise.miss_rate, "0.03"),
       "probability that a camera misses an object in a frame")(
       "yellow-name", po::value<std::string>(&c.yellow_name)->default_value(c.yellow_name), "yellow team name")(
-      "blue-name", po::value<std::string>(&c.blue_name)->default_value(c.blue_name), "blue team name");
+      "blue-name", po::value<std::string>(&c.blue_name)->default_value(c.blue_name), "blue team name")(
+      "link-latency-ms", po::value<double>(&link_latency_ms)->default_value(0.0, "0"),
+      "command link delay from the team AI to its robots (ms; telemetry records the command as sent)")(
+      "link-jitter-ms", po::value<double>(&link_jitter_ms)->default_value(0.0, "0"),
+      "extra link delay, uniform between 0 and this (ms)")("link-loss",
+                                                           po::value<double>(&c.link_loss)->default_value(0.0, "0"),
+                                                           "probability that a command is lost on the link");
   po::variables_map vm;
   if (auto rc = parse_options("sim", args, opts, vm)) return *rc;
   if (*named) {
@@ -92,6 +99,8 @@ int cmd_sim(const Args& args) {
   // Only options given on the command line replace the library defaults (keeps runs identical to run_match).
   if (!vm["noise-mm"].defaulted()) c.noise.position_sigma_m = 1e-3 * noise_mm;
   if (!vm["noise-deg"].defaulted()) c.noise.orientation_sigma_rad = deg_to_rad(noise_deg);
+  c.link_latency_s = 1e-3 * link_latency_ms;
+  c.link_jitter_s = 1e-3 * link_jitter_ms;
   if (Status s = sim::validate(c); !s.ok()) {
     std::fprintf(stderr, "kickscope sim: %s\n", s.error().message.c_str());
     return kExitUsage;

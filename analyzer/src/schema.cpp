@@ -91,7 +91,8 @@ CREATE TABLE IF NOT EXISTS velocity_tracking (
   match_id INTEGER NOT NULL, team TEXT NOT NULL, robot_id INTEGER NOT NULL,
   reference TEXT NOT NULL, signal TEXT NOT NULL, axis TEXT NOT NULL,
   samples INTEGER NOT NULL, rmse REAL, max_abs_error REAL, latency_s REAL, peak_correlation REAL,
-  rmse_aligned REAL,
+  rmse_aligned REAL, latency_reason TEXT, dead_time_s REAL, dead_time_spread_s REAL, dead_time_events INTEGER,
+  response_s REAL, rmse_dead_time REAL, dead_time_basis TEXT, dead_time_reason TEXT,
   PRIMARY KEY (match_id, team, robot_id, reference, signal, axis));
 CREATE TABLE IF NOT EXISTS velocity_segments (
   match_id INTEGER NOT NULL, team TEXT NOT NULL, robot_id INTEGER NOT NULL, signal TEXT NOT NULL,

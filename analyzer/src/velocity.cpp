@@ -1023,6 +1023,11 @@ void TrackingPasses::refine_latency(TrackingReport& report) {
     if (lags_[a].empty()) continue;
     const auto peak = pick_peak(candidates_[a], exact[a], max_lag_);
     if (!peak) continue;
+    // A peak at a bound of the search is no measurement: the correlation may still rise beyond it.
+    if (std::abs(peak->lag) >= max_lag_) {
+      report.axes[a].latency_at_bound = true;
+      continue;
+    }
     double frac = 0.0;
     const double y0 = peak->before, y1 = peak->at, y2 = peak->after;
     const double den = y0 - 2.0 * y1 + y2;

@@ -1,6 +1,8 @@
 // Storage and text tables of velocity-tracking results (see velocity_db.h).
 #include "kickscope/analyzer/velocity_db.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -18,6 +20,17 @@ void bind_real(Statement& st, int col, double v) {
     st.bind_null(col);
   } else {
     st.bind_real(col, v);
+  }
+}
+
+constexpr const char* kAtSearchBound = "at the search bound";
+
+/// Binds "" as NULL.
+void bind_text_or_null(Statement& st, int col, std::string_view v) {
+  if (v.empty()) {
+    st.bind_null(col);
+  } else {
+    st.bind_text(col, v);
   }
 }
 
@@ -40,8 +53,36 @@ std::string num(double v, const char* format) {
 
 }  // namespace
 
+namespace {
+
+/// The columns of velocity_tracking after rmse_aligned (a table made by an earlier kickscope has none of them),
+/// with their types.
+constexpr std::array<std::pair<const char*, const char*>, 8> kDeadTimeColumns = {{{"latency_reason", "TEXT"},
+                                                                                  {"dead_time_s", "REAL"},
+                                                                                  {"dead_time_spread_s", "REAL"},
+                                                                                  {"dead_time_events", "INTEGER"},
+                                                                                  {"response_s", "REAL"},
+                                                                                  {"rmse_dead_time", "REAL"},
+                                                                                  {"dead_time_basis", "TEXT"},
+                                                                                  {"dead_time_reason", "TEXT"}}};
+
+Result<bool> has_dead_time_columns(MatchDatabase& db) {
+  auto n = db.query_int("SELECT count(*) FROM pragma_table_info('velocity_tracking') WHERE name = 'dead_time_s'");
+  if (!n) return n.error();
+  return *n > 0;
+}
+
+}  // namespace
+
 Status ensure_velocity_tables(MatchDatabase& db) {
-  return db.exec(std::string(velocity_tables_sql()));
+  if (Status s = db.exec(std::string(velocity_tables_sql())); !s) return s;
+  auto have = has_dead_time_columns(db);
+  if (!have) return have.error();
+  if (*have) return Ok{};
+  for (const auto& [name, type] : kDeadTimeColumns) {
+    if (Status s = db.exec(std::string("ALTER TABLE velocity_tracking ADD COLUMN ") + name + " " + type); !s) return s;
+  }
+  return Ok{};
 }
 
 Status ensure_velocity_samples_table(MatchDatabase& db) {
@@ -69,7 +110,9 @@ Status store_velocity(MatchDatabase& db, int64_t match_id, std::string_view team
     if (del->step() != StepResult::kDone) return fail(del->error());
   }
   {
-    auto ins = db.prepare("INSERT INTO velocity_tracking VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12)");
+    auto ins = db.prepare(
+        "INSERT INTO velocity_tracking VALUES "
+        "(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,?17,?18,?19,?20)");
     if (!ins) return fail(ins.error());
     for (Axis axis : kAxes) {
       const AxisMetrics& m = report.axes[static_cast<size_t>(axis)];
@@ -87,6 +130,15 @@ Status store_velocity(MatchDatabase& db, int64_t match_id, std::string_view team
       bind_real(st, 10, m.latency_s);
       bind_real(st, 11, m.peak_correlation);
       bind_real(st, 12, m.rmse_aligned);
+      const DeadTime& d = m.dead_time;
+      bind_text_or_null(st, 13, m.latency_at_bound ? kAtSearchBound : "");
+      bind_real(st, 14, d.dead_time_s);
+      bind_real(st, 15, d.spread_s);
+      st.bind_int(16, d.events);
+      bind_real(st, 17, d.response_s);
+      bind_real(st, 18, d.rmse);
+      bind_text_or_null(st, 19, d.basis);
+      bind_text_or_null(st, 20, d.reason);
       if (st.step() != StepResult::kDone) return fail(st.error());
     }
   }
@@ -131,6 +183,9 @@ Result<VelocityTables> load_velocity(MatchDatabase& db, std::optional<int64_t> m
       "'velocity_segments')");
   if (!present) return present.error();
   if (*present != 2 && !ensure_velocity_tables(db)) return VelocityTables{};
+  // A table of an earlier kickscope that a reader cannot extend reads with no dead times.
+  auto dead_time_columns = has_dead_time_columns(db);
+  if (!dead_time_columns) return dead_time_columns.error();
   VelocityTables out;
   const std::string where = " WHERE (?1 IS NULL OR match_id=?1) AND (?2 IS NULL OR robot_id=?2)";
   auto bind_filters = [&](Statement& st) {
@@ -140,8 +195,11 @@ Result<VelocityTables> load_velocity(MatchDatabase& db, std::optional<int64_t> m
   {
     auto q = db.prepare(
         "SELECT match_id, team, robot_id, reference, signal, axis, samples, rmse, max_abs_error, latency_s, "
-        "peak_correlation, rmse_aligned FROM velocity_tracking" +
-        where +
+        "peak_correlation, rmse_aligned, " +
+        std::string(*dead_time_columns ? "latency_reason, dead_time_s, dead_time_spread_s, dead_time_events, "
+                                         "response_s, rmse_dead_time, dead_time_basis, dead_time_reason"
+                                       : "NULL, NULL, NULL, 0, NULL, NULL, NULL, NULL") +
+        " FROM velocity_tracking" + where +
         " ORDER BY match_id, team, robot_id, reference DESC, signal, CASE axis WHEN 'forward' THEN 0 WHEN 'left' "
         "THEN 1 ELSE 2 END");
     if (!q) return q.error();
@@ -161,6 +219,15 @@ Result<VelocityTables> load_velocity(MatchDatabase& db, std::optional<int64_t> m
       r.metrics.latency_s = real_col(st, 9);
       r.metrics.peak_correlation = real_col(st, 10);
       r.metrics.rmse_aligned = real_col(st, 11);
+      r.metrics.latency_at_bound = !st.is_null(12) && st.text(12) == kAtSearchBound;
+      DeadTime& d = r.metrics.dead_time;
+      d.dead_time_s = real_col(st, 13);
+      d.spread_s = real_col(st, 14);
+      d.events = st.is_null(15) ? 0 : st.integer(15);
+      d.response_s = real_col(st, 16);
+      d.rmse = real_col(st, 17);
+      d.basis = st.is_null(18) ? "" : st.text(18);
+      d.reason = st.is_null(19) ? "" : st.text(19);
       out.rows.push_back(std::move(r));
     }
     if (!st.status()) return st.status().error();
@@ -197,20 +264,37 @@ Result<VelocityTables> load_velocity(MatchDatabase& db, std::optional<int64_t> m
 
 std::string format_velocity_tables(const VelocityTables& tables) {
   std::string out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-6s %-8s %-5s %-9s %-9s %-8s %7s %8s %8s %9s %6s %9s\n", "match", "team", "robot",
-                "reference", "signal", "axis", "samples", "rmse", "max_abs", "latency", "corr", "rmse_lag");
+  char line[512];
+  std::snprintf(line, sizeof line, "%-6s %-8s %-5s %-9s %-9s %-8s %7s %8s %8s %9s %6s %9s %9s %8s %6s %9s %8s  %s\n",
+                "match", "team", "robot", "reference", "signal", "axis", "samples", "rmse", "max_abs", "latency",
+                "corr", "rmse_lag", "dead_time", "spread", "events", "response", "rmse_dt", "not identified");
   out += line;
+  std::vector<std::string> bases;
   for (const VelocityRow& r : tables.rows) {
     const AxisMetrics& m = r.metrics;
-    std::snprintf(line, sizeof line, "%-6lld %-8s %-5lld %-9s %-9s %-8s %7lld %8s %8s %9s %6s %9s\n",
-                  static_cast<long long>(r.match_id), r.team.c_str(), static_cast<long long>(r.robot_id),
-                  r.reference.c_str(), r.signal.c_str(), std::string(to_string(r.axis)).c_str(),
-                  static_cast<long long>(m.samples), num(m.rmse, "%.3f").c_str(), num(m.max_abs_error, "%.3f").c_str(),
-                  (ms(m.latency_s) + (std::isnan(m.latency_s) ? "" : "ms")).c_str(),
-                  num(m.peak_correlation, "%.2f").c_str(), num(m.rmse_aligned, "%.3f").c_str());
+    const DeadTime& d = m.dead_time;
+    std::string why;
+    if (m.latency_at_bound) why = "latency: " + std::string(kAtSearchBound);
+    if (!d.reason.empty()) why += (why.empty() ? "" : "; ") + std::string("dead time: ") + d.reason;
+    if (!d.basis.empty() &&
+        std::find(bases.begin(), bases.end(), r.reference + " " + r.signal + ": " + d.basis) == bases.end()) {
+      bases.push_back(r.reference + " " + r.signal + ": " + d.basis);
+    }
+    const auto with_ms = [](double s) { return ms(s) + (std::isnan(s) ? "" : "ms"); };
+    std::snprintf(
+        line, sizeof line, "%-6lld %-8s %-5lld %-9s %-9s %-8s %7lld %8s %8s %9s %6s %9s %9s %8s %6lld %9s %8s  %s\n",
+        static_cast<long long>(r.match_id), r.team.c_str(), static_cast<long long>(r.robot_id), r.reference.c_str(),
+        r.signal.c_str(), std::string(to_string(r.axis)).c_str(), static_cast<long long>(m.samples),
+        num(m.rmse, "%.3f").c_str(), num(m.max_abs_error, "%.3f").c_str(), with_ms(m.latency_s).c_str(),
+        num(m.peak_correlation, "%.2f").c_str(), num(m.rmse_aligned, "%.3f").c_str(), with_ms(d.dead_time_s).c_str(),
+        with_ms(d.spread_s).c_str(), static_cast<long long>(d.events), with_ms(d.response_s).c_str(),
+        num(d.rmse, "%.3f").c_str(), why.c_str());
     out += line;
   }
+  out +=
+      "(speeds and errors in m/s, rad/s for angular; dead_time: median over `events` onsets, spread their "
+      "interquartile range, response the first-order time constant, rmse_dt the error with both removed)\n";
+  for (const std::string& b : bases) out += "dead time of " + b + "\n";
   if (!tables.segments.empty()) {
     out += "\n";
     std::snprintf(line, sizeof line, "%-6s %-8s %-5s %-9s %-8s %9s %7s %7s %9s %9s %9s %9s\n", "match", "team", "robot",

@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "kickscope/analyzer/dead_time.h"
 #include "kickscope/analyzer/velocity_db.h"
 
 namespace kickscope::pipeline {
@@ -182,6 +183,8 @@ void VelocityCollector::add_detection(const DetectionFrame& frame) {
 
 namespace {
 
+constexpr const char* kShapedCommand = "limiter-shaped command";
+constexpr const char* kVisionDelay = "vision behind firmware estimate";
 constexpr double kVelocityWindow_s = 0.1;  // least-squares slope over +-50 ms of 60 Hz vision (about 6 frames)
 
 /// A time-sorted series interpolated at increasing times: nullopt at or before its first sample, after its last,
@@ -238,12 +241,26 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   if (poses.error) return Error{read_error(*poses.error)};
   if (!any) return a;
   a.followed = analysis::track_velocity(velocity_series(r.command, command), measured);
+  // Dead time and response: on the command's onsets as the firmware's limiter shapes them.
+  const auto followed = analysis::estimate_dead_time(velocity_series(r.command, command), measured);
+  for (size_t axis = 0; axis < 3; ++axis) {
+    a.followed.axes[axis].dead_time = followed[axis];
+    a.followed.axes[axis].dead_time.basis = kShapedCommand;
+  }
   // A firmware without a velocity estimate (no sample carries one) has nothing to compare.
   // (Segments are of commands: store_velocity keeps none of this comparison.)
   analysis::VelocityOptions estimate;
   estimate.segments = false;
   if (!r.firmware.empty()) {
     a.estimate = analysis::track_velocity(measured, velocity_series(r.firmware, firmware), estimate);
+    // The vision delay: vision behind the firmware's estimate, on the estimate's onsets.
+    analysis::DeadTimeOptions delay;
+    delay.reference_is_command = false;
+    const auto vision = analysis::estimate_dead_time(velocity_series(r.firmware, firmware), measured, delay);
+    for (size_t axis = 0; axis < 3; ++axis) {
+      a.estimate->axes[axis].dead_time = vision[axis];
+      a.estimate->axes[axis].dead_time.basis = kVisionDelay;
+    }
   }
   for (const auto& [what, status] : {std::pair{"vision poses", &poses}, std::pair{"commands", &command},
                                      std::pair{"firmware estimates", &firmware}}) {

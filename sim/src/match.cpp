@@ -33,6 +33,7 @@ constexpr double kNearSquaredM2 = 0.2 * 0.2;  // beyond this the ball cannot tou
 // Longest free-ball move per wall check (move_free_ball): a kicked ball (6.5 m/s plus the robot's speed) moves
 // up to 4 cm in a 5 ms step, enough to cross a 2 cm goal frame.
 constexpr double kMaxBallStepM = 0.02;
+constexpr uint64_t kLinkStreamSalt = 0x6c696e6b2d726e67ULL;  // "link-rng": the link's stream from the seed
 
 struct SimRobot {
   TeamColor team = TeamColor::kUnknown;
@@ -40,7 +41,10 @@ struct SimRobot {
   RobotBody body;
   Sensors sensors;
   firmware::RobotController controller{firmware::ControllerConfig::match()};
-  firmware::MotionCommand command;
+  firmware::MotionCommand command;   ///< the latest the team AI sent (what telemetry records)
+  firmware::MotionCommand received;  ///< the latest that arrived over the link (what the controller follows)
+  /// Commands on the link, by arrival time (sim seconds); empty without a link model.
+  std::deque<std::pair<double, firmware::MotionCommand>> in_flight;
   firmware::RobotIntent intent;
   firmware::ActuatorOutputs out;
   SensorReading reading;
@@ -178,6 +182,11 @@ Status validate(const SimConfig& c) {
     return Error{"telemetry-hz: must be between 0 (none) and the physics rate"};
   }
   if (c.control_divider < 1 || c.control_divider > 4) return Error{"control-divider: must be between 1 and 4"};
+  if (!(c.link_latency_s >= 0.0 && c.link_latency_s <= 1.0)) {
+    return Error{"link-latency-ms: must be between 0 and 1000"};
+  }
+  if (!(c.link_jitter_s >= 0.0 && c.link_jitter_s <= 1.0)) return Error{"link-jitter-ms: must be between 0 and 1000"};
+  if (!(c.link_loss >= 0.0 && c.link_loss < 1.0)) return Error{"link-loss: must be at least 0 and less than 1"};
   return Ok{};
 }
 
@@ -265,6 +274,8 @@ struct SslMatch {
         vision_rng(master.split()),
         sensor_rng(master.split()),
         view_rng(master.split()),
+        link_rng(cfg.seed ^ kLinkStreamSalt),
+        link_model(cfg.link_latency_s > 0.0 || cfg.link_jitter_s > 0.0 || cfg.link_loss > 0.0),
         dt(1.0 / cfg.physics_hz),
         control_dt(dt * cfg.control_divider),
         geometry(firmware::ControllerConfig::match().geometry),
@@ -293,7 +304,8 @@ struct SslMatch {
   const Snapshot& delayed_snapshot();
   firmware::WorldView world_view(TeamColor team, double sim_t, const control::Vec2f& view_ball_pos,
                                  const control::Vec2f& view_ball_vel) const;
-  void take_commands(TeamColor team, const firmware::TeamCommands& cmds);
+  void take_commands(double sim_t, TeamColor team, const firmware::TeamCommands& cmds);
+  void deliver_commands(double sim_t);
   void step_robots(int64_t step, double sim_t);
   void separate_robots();
   void step_ball(double sim_t, double t_unix);
@@ -313,6 +325,8 @@ struct SslMatch {
   Rng vision_rng;
   Rng sensor_rng;
   Rng view_rng;
+  Rng link_rng;  ///< the link's delays and losses: not split from master, which would move the other streams
+  const bool link_model;
   const double dt;
   const double control_dt;
   const control::WheelGeometry geometry;
@@ -429,7 +443,7 @@ void SslMatch::run_team_ais(double sim_t) {
   for (TeamColor team : {TeamColor::kYellow, TeamColor::kBlue}) {
     const firmware::WorldView w = world_view(team, sim_t, view_ball_pos, view_ball_vel);
     firmware::TeamAi& ai = team == TeamColor::kYellow ? yellow_ai : blue_ai;
-    take_commands(team, ai.tick(w));
+    take_commands(sim_t, team, ai.tick(w));
   }
 }
 
@@ -484,16 +498,35 @@ firmware::WorldView SslMatch::world_view(TeamColor team, double sim_t, const con
 }
 
 /// The AI's intents to `team`'s robots, in the order the world view listed them (sent over the link).
-void SslMatch::take_commands(TeamColor team, const firmware::TeamCommands& cmds) {
+void SslMatch::take_commands(double sim_t, TeamColor team, const firmware::TeamCommands& cmds) {
   int k = 0;
   for (SimRobot& r : robots) {
     if (r.team != team) continue;
     if (k < cmds.count) {
       r.intent = cmds.intents[static_cast<size_t>(k)];
       r.command = r.intent.command;
-      r.new_command = true;
+      if (!link_model) {
+        r.received = r.command;
+        r.new_command = true;
+      } else if (!(link_rng.uniform() < cfg.link_loss)) {
+        const double arrival = sim_t + cfg.link_latency_s + cfg.link_jitter_s * link_rng.uniform();
+        const auto at = std::upper_bound(r.in_flight.begin(), r.in_flight.end(), arrival,
+                                         [](double t, const auto& c) { return t < c.first; });
+        r.in_flight.insert(at, {arrival, r.command});
+      }
     }
     ++k;
+  }
+}
+
+/// The commands that have arrived by sim_t (within rounding of the step), in order of arrival.
+void SslMatch::deliver_commands(double sim_t) {
+  for (SimRobot& r : robots) {
+    while (!r.in_flight.empty() && r.in_flight.front().first <= sim_t + 1e-9) {
+      r.received = r.in_flight.front().second;
+      r.new_command = true;
+      r.in_flight.pop_front();
+    }
   }
 }
 
@@ -501,6 +534,7 @@ void SslMatch::take_commands(TeamColor team, const firmware::TeamCommands& cmds)
 void SslMatch::step_robots(int64_t step, double sim_t) {
   const bool control_tick = step % cfg.control_divider == 0;
   const double battery = battery_v(sim_t);
+  if (link_model) deliver_commands(sim_t);
   for (SimRobot& r : robots) {
     if (!control_tick) {
       step_robot(r.body, drive, r.out.wheel_speed_radps, dt);
@@ -516,7 +550,7 @@ void SslMatch::step_robots(int64_t step, double sim_t) {
     s.battery_v = static_cast<float>(battery);
     s.link_ok = r.new_command;
     r.new_command = false;
-    r.out = r.controller.tick(r.command, s, static_cast<float>(control_dt));
+    r.out = r.controller.tick(r.received, s, static_cast<float>(control_dt));
     step_robot(r.body, drive, r.out.wheel_speed_radps, dt);
   }
 }
@@ -806,6 +840,8 @@ Result<SimSummary> run_match(const SimConfig& cfg) {
   SslMatch m(cfg);
   detail::RecordThread records(writer);  // (joined before m, whose cameras and vision_rng it uses, is destroyed)
   m.records = &records;
+  // Detections show the state after the physics step of their capture time: one step newer than the stamp.
+  if (m.link_model) m.truth.timing(kSimEpochUnixS, cfg.link_latency_s, cfg.link_jitter_s, cfg.link_loss, -m.dt);
 
   const int64_t epoch_ns = static_cast<int64_t>(kSimEpochUnixS) * 1000000000LL;
   int64_t step = 0;

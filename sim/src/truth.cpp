@@ -312,6 +312,16 @@ void TruthRecorder::game_event(double t_s, const GameEvent& e) {
   push(t_s, j.dump());
 }
 
+void TruthRecorder::timing(double t_s, double link_latency_s, double link_jitter_s, double link_loss,
+                           double camera_delay_s) {
+  Json j = header(t_s, "timing");
+  j["link_latency_s"] = link_latency_s;
+  j["link_jitter_s"] = link_jitter_s;
+  j["link_loss"] = link_loss;
+  j["camera_delay_s"] = camera_delay_s;
+  push(t_s, j.dump());
+}
+
 std::string TruthRecorder::to_jsonl() const {
   std::vector<const Event*> order;
   order.reserve(events_.size());

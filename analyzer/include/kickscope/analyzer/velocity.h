@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -71,14 +72,31 @@ struct VelocityOptions {
   bool segments = true;  ///< false: no segments (finding the reference's levels is a good part of the work)
 };
 
+/// Dead time and response on one axis (dead_time.h: estimate_dead_time). Times NaN where not identified, and then
+/// `reason` says why: "too little excitation" (fewer than min_events onsets), "commands saturated" (most onsets ask for
+/// more than the limiter allows), "at the search bound" (the events' dead times lie at a bound of the search range).
+struct DeadTime {
+  double dead_time_s = std::numeric_limits<double>::quiet_NaN();  ///< median over the identified events
+  double spread_s = std::numeric_limits<double>::quiet_NaN();     ///< their interquartile range
+  int64_t events = 0;                                             ///< identified events
+  double response_s = std::numeric_limits<double>::quiet_NaN();   ///< first-order time constant
+  /// RMSE (m/s, rad/s) of the measured signal against the model (the reference delayed by the dead time, through
+  /// the first-order response) over the events' windows.
+  double rmse = std::numeric_limits<double>::quiet_NaN();
+  std::string reason;  ///< empty when identified
+  std::string basis;   ///< which comparison, e.g. "limiter-shaped command" (empty: none was made)
+};
+
 struct AxisMetrics {
   int64_t samples = 0;            ///< grid points where both series exist
   double rmse = 0.0;              ///< of measured - reference at zero lag
   double max_abs_error = 0.0;     ///< at zero lag
   double latency_s = 0.0;         ///< lag of measured behind reference maximising the cross-correlation; NaN if
-                                  ///< the reference does not vary enough
+                                  ///< the reference does not vary enough or the peak lies at +-max_lag_s
+  bool latency_at_bound = false;  ///< latency_s is NaN because the peak lies at a bound of the search
   double peak_correlation = 0.0;  ///< normalised cross-correlation at that lag
   double rmse_aligned = 0.0;      ///< RMSE with the reference delayed by latency_s (= rmse when NaN)
+  DeadTime dead_time;             ///< filled by the caller of estimate_dead_time (not by track_velocity)
 };
 
 /// One command transition between two held levels (a step, or the ramp of a trapezoid). Times from

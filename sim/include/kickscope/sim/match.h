@@ -40,6 +40,14 @@ struct SimConfig {
   double vision_processing_s = 0.005;  ///< capture -> sent
   double network_delay_s = 0.001;      ///< sent -> received (the log's receiver time)
   double ai_view_delay_s = 0.03;       ///< age of the world view the team AI acts on
+  /// The command link from the team AI to its robots: each command arrives link_latency_s + U(0, link_jitter_s)
+  /// after it was sent (at the first control tick from then on; a later command that overtakes an earlier one
+  /// replaces it) or is lost with probability link_loss. All zero: every command arrives in the step it is sent
+  /// (the default). Telemetry records the command as sent; the truth file records the link when it is not the
+  /// default. Drawn from a stream of its own (from the seed), so the other streams stay as they are.
+  double link_latency_s = 0.0;
+  double link_jitter_s = 0.0;
+  double link_loss = 0.0;
   BallParams ball;
   RobotParams robot;
 };

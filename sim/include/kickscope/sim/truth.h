@@ -81,6 +81,9 @@ class TruthRecorder {
   void game_event(double t_s, const GameEvent& event);
   /// Play stops (STOP/HALT): unresolved kicks end as stopped, possession is reset.
   void play_stopped(double t_s, const Vec2& ball_pos_m);
+  /// The timing of the command link (seconds; loss a probability) and of the cameras: `camera_delay_s` is the
+  /// age of the state a detection shows at its capture time (negative: the state is newer than its stamp).
+  void timing(double t_s, double link_latency_s, double link_jitter_s, double link_loss, double camera_delay_s);
 
   const TruthCounts& counts() const { return counts_; }
   /// The events as JSON lines sorted by "t" (stable), one event per line.
