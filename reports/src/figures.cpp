@@ -756,7 +756,7 @@ cv::Mat velocity_metrics_chart(const MatchData& m) {
   const int top = kTitleBandPx + 50;
   const int height = top + static_cast<int>(rows.size()) * kRowPx + 30 + kLegendBandPx;
   cv::Mat img(height, kWidth, CV_8UC3, kWhite);
-  draw_title(img, "Velocity tracking: RMSE and latency per robot and axis",
+  draw_title(img, "Velocity tracking: RMSE, dead time and response per robot and axis",
              match_subtitle(m.meta) + "; from the velocity analysis (velocity_tracking)");
   for (size_t a = 0; a < axes.size(); ++a) {
     const int x = kLabelPx + static_cast<int>(a) * col_px;
@@ -782,13 +782,18 @@ cv::Mat velocity_metrics_chart(const MatchData& m) {
       }
       const VelocityMetricRow& r = *it->second;
       const double full = max_rmse[axes[a]] > 0.0 ? max_rmse[axes[a]] : 1.0;
-      const int w = static_cast<int>(std::lround((col_px - 230) * r.rmse / full));
+      const int w = static_cast<int>(std::lround((col_px - 260) * r.rmse / full));
       cv::rectangle(img, {x + 1, y + 8}, {x + 1 + std::max(w, 1), y + kRowPx - 8}, team_color(key.team), cv::FILLED);
       if (key.team == TeamColor::kYellow)
         cv::rectangle(img, {x + 1, y + 8}, {x + 1 + std::max(w, 1), y + kRowPx - 8}, kInk, 1);
-      const std::string label =
-          format_text("%.3f", r.rmse) +
-          (std::isfinite(r.latency_s) ? ", lag " + format_text("%.0f", 1000.0 * r.latency_s) + " ms" : "");
+      std::string label = format_text("%.3f", r.rmse);
+      if (std::isfinite(r.dead_time_s)) {
+        label += ", dead " + format_text("%.0f", 1000.0 * r.dead_time_s);
+        if (std::isfinite(r.response_s)) label += " + " + format_text("%.0f", 1000.0 * r.response_s);
+        label += " ms";
+      } else if (!r.dead_time_reason.empty()) {
+        label += ", dead n/a";
+      }
       put_text(img, label, {x + 8 + std::max(w, 1), y + kRowPx / 2 + 7}, 0.55, kInk);
     }
     ++i;
@@ -798,7 +803,8 @@ cv::Mat velocity_metrics_chart(const MatchData& m) {
                                    {[](cv::Mat& im, cv::Point c) {
                                       cv::rectangle(im, c - cv::Point(14, 8), c + cv::Point(14, 8), kGrey, cv::FILLED);
                                     },
-                                    "bar: RMSE (scaled per axis); lag: latency maximising the cross-correlation"}};
+                                    "bar: RMSE (scaled per axis); dead D + R ms: dead time + response; n/a: not "
+                                    "identified (why: in the report's table)"}};
   draw_legend(img, items, height - kLegendBandPx);
   return img;
 }

@@ -325,6 +325,28 @@ Status load_velocity_figures(const analysis::Connection& db, const std::string& 
                     m.velocity_metrics.push_back(std::move(r));
                   });
     if (!st) return st;
+    // The dead-time columns, where the table has them (rows in the same order).
+    const std::initializer_list<const char*> dead_cols = {"latency_reason",   "dead_time_s",     "dead_time_spread_s",
+                                                          "dead_time_events", "response_s",      "rmse_dead_time",
+                                                          "dead_time_basis",  "dead_time_reason"};
+    if (has_columns(db.columns("velocity_tracking"), dead_cols)) {
+      size_t k = 0;
+      const auto text = [](const analysis::Statement& q, int c) { return q.is_null(c) ? std::string() : q.text(c); };
+      st = each_row(db, "velocity_tracking", dead_cols, where + " ORDER BY team, robot_id, reference, signal, axis",
+                    [&](const analysis::Statement& q) {
+                      if (k >= m.velocity_metrics.size()) return;
+                      VelocityMetricRow& r = m.velocity_metrics[k++];
+                      r.latency_reason = text(q, 0);
+                      r.dead_time_s = q.is_null(1) ? nan : q.real(1);
+                      r.dead_time_spread_s = q.is_null(2) ? nan : q.real(2);
+                      r.dead_time_events = q.is_null(3) ? 0 : q.integer(3);
+                      r.response_s = q.is_null(4) ? nan : q.real(4);
+                      r.rmse_dead_time = q.is_null(5) ? nan : q.real(5);
+                      r.dead_time_basis = text(q, 6);
+                      r.dead_time_reason = text(q, 7);
+                    });
+      if (!st) return st;
+    }
   }
   return Ok{};
 }

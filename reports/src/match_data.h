@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,7 +93,17 @@ struct VelocityMetricRow {
   int64_t samples = 0;
   double rmse = 0.0;           ///< m/s (rad/s for angular); NaN when NULL
   double max_abs_error = 0.0;  ///< same unit; NaN when NULL
-  double latency_s = 0.0;      ///< NaN when NULL (reference too steady)
+  double latency_s = 0.0;      ///< NaN when NULL (reference too steady, or at the search bound)
+  std::string latency_reason;  ///< why latency_s is NULL, when the analysis said ("at the search bound")
+  /// Dead time, its spread (interquartile range), the onsets it rests on, the response (time constant) and the
+  /// error with both removed; NaN / 0 where not identified (or the table predates them), then dead_time_reason.
+  double dead_time_s = std::numeric_limits<double>::quiet_NaN();
+  double dead_time_spread_s = std::numeric_limits<double>::quiet_NaN();
+  int64_t dead_time_events = 0;
+  double response_s = std::numeric_limits<double>::quiet_NaN();
+  double rmse_dead_time = std::numeric_limits<double>::quiet_NaN();
+  std::string dead_time_basis;   ///< which comparison, e.g. "limiter-shaped command"
+  std::string dead_time_reason;  ///< "too little excitation", "commands saturated", "at the search bound"
 };
 
 /// One referee game phase (table referee_phases, written by the import's referee statistics).

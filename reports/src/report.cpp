@@ -225,17 +225,28 @@ std::string tables_html(const MatchData& m) {
   out << folded("Offside", h.str());
   h.str("");
   if (!m.velocity_metrics.empty()) {
-    h << "<table class=\"sortable\"><caption>Velocity tracking (m/s; rad/s for "
-         "angular)</caption><tr><th>team</th><th>robot</th>"
-         "<th>signal</th><th>reference</th><th>axis</th><th>samples</th><th>RMSE</th><th>max |error|</th>"
-         "<th>latency (ms)</th></tr>\n";
+    h << "<table class=\"sortable\"><caption>Velocity tracking (m/s; rad/s for angular; times in ms). Dead time: "
+         "median delay from a command onset to the first response (events: the onsets it rests on; spread: their "
+         "interquartile range); response: the extra delay of the half-step crossing; error: RMSE with the dead "
+         "time removed. &ldquo;not identified&rdquo; says why a value is missing.</caption><tr><th>team</th>"
+         "<th>robot</th><th>signal</th><th>reference</th><th>axis</th><th>samples</th><th>RMSE</th>"
+         "<th>max |error|</th><th>latency (ms)</th><th>dead time (ms)</th><th>spread (ms)</th><th>events</th>"
+         "<th>response (ms)</th><th>error after dead time</th><th>compared with</th><th>not identified</th></tr>\n";
     auto num = [](double v, const char* f) { return std::isfinite(v) ? format_text(f, v) : std::string("-"); };
     for (const auto& r : m.velocity_metrics) {
+      std::string why;
+      if (!r.latency_reason.empty()) why = "latency: " + r.latency_reason;
+      if (!r.dead_time_reason.empty())
+        why += (why.empty() ? "" : "; ") + std::string("dead time: ") + r.dead_time_reason;
       h << "<tr>" << team_cell(meta, r.team) << "<td class=\"n\">" << r.robot_id << "</td><td>" << html_escape(r.signal)
         << "</td><td>" << html_escape(r.reference) << "</td><td>" << html_escape(r.axis) << "</td><td class=\"n\">"
         << r.samples << "</td><td class=\"n\">" << num(r.rmse, "%.3f") << "</td><td class=\"n\">"
         << num(r.max_abs_error, "%.3f") << "</td><td class=\"n\">" << num(1000.0 * r.latency_s, "%.0f")
-        << "</td></tr>\n";
+        << "</td><td class=\"n\">" << num(1000.0 * r.dead_time_s, "%.1f") << "</td><td class=\"n\">"
+        << num(1000.0 * r.dead_time_spread_s, "%.1f") << "</td><td class=\"n\">" << r.dead_time_events
+        << "</td><td class=\"n\">" << num(1000.0 * r.response_s, "%.1f") << "</td><td class=\"n\">"
+        << num(r.rmse_dead_time, "%.3f") << "</td><td>" << html_escape(r.dead_time_basis) << "</td><td>"
+        << html_escape(why) << "</td></tr>\n";
     }
     h << "</table>\n";
     out << folded("Velocity tracking (" + std::to_string(m.velocity_metrics.size()) + " rows)", h.str());
