@@ -431,8 +431,8 @@ DeadTime fit_axis(size_t axis, const AxisEvents& a, const DeadTimeOptions& o, co
     out.events = 0;
     return unidentified(at_bound > static_cast<int64_t>(dead.size()) ? "at the search bound" : "too little excitation");
   }
-  // The most common dead time: the centre of the densest cluster of the events' dead times (most of them within
-  // +-cluster_s); events outside it were not followed cleanly (blocked, pushed, an earlier motion).
+  // The most common dead time: the centre of the densest 2 cluster_s wide stretch of the events' dead times, and
+  // the events within +-cluster_s of it; the others were not followed cleanly (blocked, pushed, an earlier motion).
   std::sort(dead.begin(), dead.end());
   size_t best_lo = 0, best_hi = 0;
   for (size_t i = 0, j = 0; i < dead.size(); ++i) {
@@ -444,19 +444,19 @@ DeadTime fit_axis(size_t axis, const AxisEvents& a, const DeadTimeOptions& o, co
                                  0.5);
   std::vector<double> cluster;
   for (double d : dead) {
-    if (std::abs(d - centre) <= 2.0 * o.cluster_s) cluster.push_back(d);
+    if (std::abs(d - centre) <= o.cluster_s) cluster.push_back(d);
   }
   const double median = quantile(cluster, 0.5);
   if (median <= o.min_dead_time_s + o.grid_dt_s || median >= o.max_dead_time_s - o.grid_dt_s) {
     out.events = 0;
     return unidentified("at the search bound");
   }
-  out.dead_time_s = median;
   out.events = static_cast<int64_t>(cluster.size());
   if (out.events < o.min_events) {
     out.events = 0;
     return unidentified("too little excitation");
   }
+  out.dead_time_s = median;
   out.spread_s = quantile(cluster, 0.75) - quantile(cluster, 0.25);
   if (!response.empty()) out.response_s = quantile(response, 0.5);
   if (points > 0) out.rmse = std::sqrt(sse / static_cast<double>(points));

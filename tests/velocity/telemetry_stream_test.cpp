@@ -109,8 +109,8 @@ TEST(velocity_db_test, store_replace_load_and_format) {
   auto db = analysis::MatchDatabase::open(dir.file("m.db"));
   ASSERT_TRUE(db.ok()) << db.error().message;
   analysis::TrackingReport r;
-  r.axes[0] = {100, 0.05, 0.2, 0.04, 0.99, 0.02};
-  r.axes[1] = {100, 0.01, 0.03, std::nan(""), std::nan(""), 0.01};
+  r.axes[0] = {100, 0.05, 0.2, 0.04, 0.99, 0.02, {}, false};
+  r.axes[1] = {100, 0.01, 0.03, std::nan(""), std::nan(""), 0.01, {}, false};
   analysis::StepSegment seg;
   seg.t_start_s = 1.0;
   seg.to = 2.0;

@@ -50,19 +50,20 @@ struct DeadTimeOptions {
   /// (the robot was blocked, pushed or slipping) and does not count.
   double max_error_fraction = 0.35;
   double kink_window_s = 0.06;  ///< the kink of the response is fitted over this long either side of it
-  /// The dead time is the median of the densest cluster of the events' dead times: those within +-cluster_s of
-  /// each other around its centre.
-  double cluster_s = 0.01;
+  /// The dead time is the median of the densest cluster of the events' dead times: the events within +-cluster_s
+  /// of the centre of the densest stretch 2 cluster_s wide. Its events are the ones counted.
+  double cluster_s = 0.015;
   int min_events = 6;  ///< fewer identified events: no value
   /// The measured signal is a least-squares slope of positions over this window (local_velocity_series): the
   /// model is smoothed alike (a parabolic kernel of this width) before it is compared. 0: not smoothed.
   double measured_window_s = 0.1;
 };
 
-/// Dead time and response of `measured` following `reference` (both sorted by time), per axis (forward, left,
-/// angular). Each onset of the reference is fitted on its own for its dead time, over a shared time constant
-/// that minimises the total squared error; an event whose dead time lies at a bound of the search range does not
-/// count. Reads each series once and holds about 2 s of the grid plus 2 x 1 KB per event.
+/// Dead time and response of `measured` (a velocity from local_velocity_series) following `reference` (both sorted
+/// by time), per axis (forward, left, angular). Each sharp onset of the reference from a held level, with the robot
+/// steady before it, is fitted on its own: the kink of the response (a line, then a change of slope like the
+/// limiter's ramp) after the reference's kink; an event whose kink lies at a bound of the search does not count.
+/// Reads each series once and holds about 2 s of the grid plus about 3 KB per event.
 std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, const VelocitySeries& measured,
                                            const DeadTimeOptions& options = {});
 

@@ -93,10 +93,10 @@ struct AxisMetrics {
   double max_abs_error = 0.0;     ///< at zero lag
   double latency_s = 0.0;         ///< lag of measured behind reference maximising the cross-correlation; NaN if
                                   ///< the reference does not vary enough or the peak lies at +-max_lag_s
-  bool latency_at_bound = false;  ///< latency_s is NaN because the peak lies at a bound of the search
   double peak_correlation = 0.0;  ///< normalised cross-correlation at that lag
   double rmse_aligned = 0.0;      ///< RMSE with the reference delayed by latency_s (= rmse when NaN)
   DeadTime dead_time;             ///< filled by the caller of estimate_dead_time (not by track_velocity)
+  bool latency_at_bound = false;  ///< latency_s is NaN because the peak lies at a bound of the search
 };
 
 /// One command transition between two held levels (a step, or the ramp of a trapezoid). Times from
