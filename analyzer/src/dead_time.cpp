@@ -203,6 +203,15 @@ std::optional<Kink> best_kink(const float* y, long y_lo, long y_hi, long lo, lon
                               const std::vector<double>& kernel, double sign, double min_change, double max_change,
                               double max_before) {
   const long h = static_cast<long>(kernel.size() / 2);
+  // The smoothed hinge depends on j - t1 only: bend[j - t1 + reach].
+  const long reach = half_window + h;
+  std::vector<double> bends(static_cast<size_t>(2 * reach + 1), 0.0);
+  for (long d = -reach; d <= reach; ++d) {
+    double bend = 0.0;
+    for (long u = -h; u <= h; ++u)
+      bend += kernel[static_cast<size_t>(u + h)] * std::max(0.0, static_cast<double>(d + u));
+    bends[static_cast<size_t>(d + reach)] = bend;
+  }
   std::vector<double> sse;
   for (long t1 = lo; t1 <= hi; ++t1) {
     const long j0 = std::max(y_lo, t1 - half_window - h), j1 = std::min(y_hi, t1 + half_window + h);
@@ -210,11 +219,7 @@ std::optional<Kink> best_kink(const float* y, long y_lo, long y_hi, long lo, lon
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     double yy = 0.0;
     for (long j = j0; j <= j1; ++j) {
-      double bend = 0.0;
-      for (long u = -h; u <= h; ++u) {
-        bend += kernel[static_cast<size_t>(u + h)] * std::max(0.0, static_cast<double>(j + u - t1));
-      }
-      const Eigen::Vector3d x(1.0, static_cast<double>(j - t1), bend);
+      const Eigen::Vector3d x(1.0, static_cast<double>(j - t1), bends[static_cast<size_t>(j - t1 + reach)]);
       a += x * x.transpose();
       b += x * static_cast<double>(y[j]);
       yy += static_cast<double>(y[j]) * y[j];
