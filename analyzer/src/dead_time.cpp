@@ -7,8 +7,6 @@
 #include <optional>
 #include <vector>
 
-#include <Eigen/Cholesky>
-
 #include "kickscope/core/units.h"
 
 namespace kickscope::analysis {
@@ -168,146 +166,6 @@ std::vector<double> slope_kernel(double window_s, double dt) {
   return w;
 }
 
-/// The first point (from `from`, before `to`) where sign * (x - base) reaches `level`, interpolated linearly.
-std::optional<double> crossing(const double* x, long from, long to, double base, double sign, double level) {
-  for (long i = from + 1; i < to; ++i) {
-    const double a = sign * (x[i - 1] - base), b = sign * (x[i] - base);
-    if (b >= level && a < level) return static_cast<double>(i - 1) + (level - a) / (b - a);
-  }
-  return std::nullopt;
-}
-
-/// One event's figures in grid points: the dead time (the measured signal's kink after the reference's), the
-/// response (the extra delay of the half-step crossing beyond it; NaN if not reached), and the squared error of
-/// the measured signal against the reference delayed by the dead time.
-struct EventFit {
-  double dead = kNaN;
-  double response = kNaN;
-  double sse = 0.0;
-  long count = 0;
-  bool at_bound = false;
-  bool followed = false;
-};
-
-/// A kink search: for each candidate point t1 in [lo, hi], a line before it and a change of slope from it on
-/// (smoothed by `kernel` as the signal was), fitted by least squares over half_window points either side plus the
-/// kernel's half width. The change must have the step's sign and lie within [min_change, max_change] per point,
-/// the slope before it within max_before. The best t1 (fractional, by a parabola through its neighbours),
-/// or nullopt with at_bound when it lies at lo or hi.
-struct Kink {
-  double at = kNaN;
-  bool at_bound = false;
-};
-
-std::optional<Kink> best_kink(const float* y, long y_lo, long y_hi, long lo, long hi, long half_window,
-                              const std::vector<double>& kernel, double sign, double min_change, double max_change,
-                              double max_before) {
-  const long h = static_cast<long>(kernel.size() / 2);
-  // The smoothed hinge depends on j - t1 only: bend[j - t1 + reach].
-  const long reach = half_window + h;
-  std::vector<double> bends(static_cast<size_t>(2 * reach + 1), 0.0);
-  for (long d = -reach; d <= reach; ++d) {
-    double bend = 0.0;
-    for (long u = -h; u <= h; ++u)
-      bend += kernel[static_cast<size_t>(u + h)] * std::max(0.0, static_cast<double>(d + u));
-    bends[static_cast<size_t>(d + reach)] = bend;
-  }
-  std::vector<double> sse;
-  for (long t1 = lo; t1 <= hi; ++t1) {
-    const long j0 = std::max(y_lo, t1 - half_window - h), j1 = std::min(y_hi, t1 + half_window + h);
-    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d b = Eigen::Vector3d::Zero();
-    double yy = 0.0;
-    for (long j = j0; j <= j1; ++j) {
-      const Eigen::Vector3d x(1.0, static_cast<double>(j - t1), bends[static_cast<size_t>(j - t1 + reach)]);
-      a += x * x.transpose();
-      b += x * static_cast<double>(y[j]);
-      yy += static_cast<double>(y[j]) * y[j];
-    }
-    const Eigen::Vector3d c = a.ldlt().solve(b);
-    const double err = yy - 2.0 * c.dot(b) + c.dot(a * c);
-    const bool ok = sign * c(2) >= min_change && sign * c(2) <= max_change && std::abs(c(1)) <= max_before;
-    sse.push_back(ok ? err : std::numeric_limits<double>::infinity());
-  }
-  const auto it = std::min_element(sse.begin(), sse.end());
-  if (!std::isfinite(*it)) return std::nullopt;
-  const auto i = static_cast<size_t>(it - sse.begin());
-  Kink k;
-  if (i == 0 || i + 1 >= sse.size()) {
-    k.at_bound = true;
-    return k;
-  }
-  double frac = 0.0;
-  if (std::isfinite(sse[i - 1]) && std::isfinite(sse[i + 1])) {
-    const double den = sse[i - 1] - 2.0 * sse[i] + sse[i + 1];
-    if (den > 0.0) frac = std::clamp(0.5 * (sse[i - 1] - sse[i + 1]) / den, -0.5, 0.5);
-  }
-  k.at = static_cast<double>(lo + static_cast<long>(i)) + frac;
-  return k;
-}
-
-/// One event: the reference's kink (a command's: where the limiter's ramp starts; a measured reference's: fitted
-/// as the response is), then the response's kink within the dead-time search after it. A response like the
-/// limiter's ramp counts: a change between 0.4 and 1.3 times its slope (`ramp_slope` per point), from a slope
-/// below 0.3 times it; anything else (blocked, pushed, already moving) is no response to this onset.
-EventFit fit_event(const Event& e, const std::vector<double>& kernel, const Layout& l, long half_window,
-                   double ramp_slope, bool reference_is_command) {
-  EventFit fit;
-  const float* ref = e.ref.data() + l.ref_before;
-  const float* meas = e.meas.data() + l.base_before;
-  const double sign = e.step > 0.0 ? 1.0 : -1.0;
-  double kink = 0.0;
-  if (reference_is_command) {
-    long k = 0;
-    while (k > -l.base_end && std::abs(ref[k] - ref[k - 1]) > 1e-6) --k;
-    kink = static_cast<double>(k);
-  } else {
-    const std::vector<double> none{1.0};
-    const auto k = best_kink(ref, -l.ref_before, l.ref_after, -l.base_end, l.step_window / 2, half_window, none, sign,
-                             0.4 * ramp_slope, 1.3 * ramp_slope, 0.3 * ramp_slope);
-    if (!k || k->at_bound) return fit;
-    kink = k->at;
-  }
-  const long k0 = std::lround(kink);
-  const auto m = best_kink(meas, -l.base_before, l.meas_after, k0 + l.d_min, k0 + l.d_max, half_window, kernel, sign,
-                           0.4 * ramp_slope, 1.3 * ramp_slope, 0.3 * ramp_slope);
-  if (!m) return fit;
-  fit.followed = true;
-  if (m->at_bound) {
-    fit.at_bound = true;
-    return fit;
-  }
-  fit.dead = m->at - kink;
-  // The response and the error after removing the dead time, from the levels before the onset.
-  const std::vector<double> v(e.meas.begin(), e.meas.end());
-  const double* mp = v.data() + l.base_before;
-  std::vector<double> r(e.ref.begin(), e.ref.end());
-  const double* rp = r.data() + l.ref_before;
-  const long d = std::lround(fit.dead);
-  double m0 = 0.0, r0 = 0.0;
-  long count = 0;
-  for (long j = k0 - l.base_end; j <= k0; ++j) {
-    m0 += mp[j];
-    r0 += rp[j];
-    ++count;
-  }
-  m0 /= static_cast<double>(count);
-  r0 /= static_cast<double>(count);
-  const double half = 0.5 * std::abs(e.step);
-  const auto ref_half = crossing(rp, k0, l.meas_after, r0, sign, half);
-  if (ref_half) {
-    if (const auto meas_half = crossing(mp, k0 + d, l.meas_after, m0, sign, half)) {
-      fit.response = std::max(0.0, *meas_half - *ref_half - fit.dead);
-    }
-  }
-  for (long j = k0; j <= std::min(l.meas_after, k0 + d + 2 * half_window); ++j) {
-    const double err = (mp[j] - m0) - (rp[j - d] - r0);
-    fit.sse += err * err;
-    ++fit.count;
-  }
-  return fit;
-}
-
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const double pos = q * static_cast<double>(v.size() - 1);
@@ -407,67 +265,142 @@ class AxisEvents {
   std::deque<Pending> pending_;
 };
 
-DeadTime fit_axis(size_t axis, const AxisEvents& a, const DeadTimeOptions& o, const Layout& l) {
+DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l) {
   DeadTime out;
   const auto unidentified = [&](const char* reason) {
     out.reason = reason;
     return out;
   };
   if (a.onsets > 0 && 2 * a.saturated > a.onsets) return unidentified("commands saturated");
+  const size_t n_events = a.events.size();
+  const auto keep = static_cast<size_t>(std::ceil((1.0 - o.trim_fraction) * static_cast<double>(n_events)));
+  if (keep < static_cast<size_t>(std::max(1, o.min_events))) return unidentified("too little excitation");
   const std::vector<double> kernel = slope_kernel(o.measured_window_s, o.grid_dt_s);
-  const long half_window = std::max(4L, std::lround(o.kink_window_s / o.grid_dt_s));
-  // The limiter's ramp per grid point (for a measured reference: as steep as the threshold allows).
-  const double ramp_slope = (axis == 2 ? o.limiter.max_alpha_radps2 : o.limiter.max_acc_mps2) * o.grid_dt_s;
-  std::vector<double> dead, response;
-  double sse = 0.0;
-  long points = 0;
-  int64_t at_bound = 0;
-  for (const Event& e : a.events) {
-    const EventFit f = fit_event(e, kernel, l, half_window, ramp_slope, o.reference_is_command);
-    if (f.at_bound) ++at_bound;
-    if (f.at_bound || !f.followed) continue;
-    dead.push_back(f.dead * o.grid_dt_s);
-    if (!std::isnan(f.response)) response.push_back(f.response * o.grid_dt_s);
-    sse += f.sse;
-    points += f.count;
+  const long h = static_cast<long>(kernel.size() / 2);
+  const long n_tau = o.fit_response ? std::max(0L, std::lround(o.max_response_s / o.response_step_s)) + 1 : 1;
+  // The measured window of every event, fixed for every candidate so that their costs compare: from just before
+  // the onset to the end of the event.
+  const long j0 = -l.base_end, j1 = l.meas_after;
+  const double n = static_cast<double>(j1 - j0 + 1);
+  // models[e][t]: the reference deviation of event e through the lag of candidate t, smoothed as the measured
+  // signal was; index i + ref_before for reference point i.
+  std::vector<std::vector<std::vector<double>>> models(n_events);
+  std::vector<double> weight(n_events);
+  const auto ref_len = static_cast<size_t>(l.ref_before + l.ref_after + 1);
+  std::vector<double> lagged(ref_len);
+  for (size_t e = 0; e < n_events; ++e) {
+    const Event& ev = a.events[e];
+    weight[e] = 1.0 / (ev.step * ev.step);
+    models[e].resize(static_cast<size_t>(n_tau));
+    for (long t = 0; t < n_tau; ++t) {
+      const double tau = static_cast<double>(t) * o.response_step_s;
+      const double alpha = t == 0 ? 1.0 : 1.0 - std::exp(-o.grid_dt_s / tau);
+      double y = ev.ref[0] - ev.level;
+      for (size_t i = 0; i < ref_len; ++i) {
+        y += alpha * ((ev.ref[i] - ev.level) - y);
+        lagged[i] = y;
+      }
+      std::vector<double>& m = models[e][static_cast<size_t>(t)];
+      m.assign(ref_len, 0.0);
+      for (auto i = static_cast<size_t>(h); i + static_cast<size_t>(h) < ref_len; ++i) {
+        double s = 0.0;
+        for (long u = -h; u <= h; ++u) s += kernel[static_cast<size_t>(u + h)] * lagged[i + static_cast<size_t>(u)];
+        m[i] = s;
+      }
+    }
   }
-  out.events = static_cast<int64_t>(dead.size());
-  if (out.events < o.min_events) {
-    out.events = 0;
-    return unidentified(at_bound > static_cast<int64_t>(dead.size()) ? "at the search bound" : "too little excitation");
+  // Squared error of event e's measured signal against its model t delayed by d points, its offset removed.
+  const auto sse = [&](size_t e, long t, long d) {
+    const float* meas = a.events[e].meas.data() + l.base_before;
+    const double* m = models[e][static_cast<size_t>(t)].data() + l.ref_before - d;
+    double s = 0.0, s2 = 0.0;
+    for (long j = j0; j <= j1; ++j) {
+      const double r = static_cast<double>(meas[j]) - m[j];
+      s += r;
+      s2 += r * r;
+    }
+    return s2 - s * s / n;
+  };
+  std::vector<double> costs(n_events);
+  // The trimmed cost of a candidate: the sum of the `keep` best events' weighted errors.
+  const auto trimmed = [&](long t, long d) {
+    for (size_t e = 0; e < n_events; ++e) costs[e] = weight[e] * sse(e, t, d);
+    std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(keep - 1), costs.end());
+    double sum = 0.0;
+    for (size_t e = 0; e < keep; ++e) sum += costs[e];
+    return sum;
+  };
+  // Coarse grid of delays (every coarse points, both bounds included), then every point around the best.
+  const long coarse = std::max(1L, std::lround(o.coarse_step_s / o.grid_dt_s));
+  double best = std::numeric_limits<double>::infinity();
+  long best_t = 0, best_d = l.d_min;
+  for (long t = 0; t < n_tau; ++t) {
+    for (long d = l.d_min;; d = std::min(l.d_max, d + coarse)) {
+      const double c = trimmed(t, d);
+      if (c < best) best = c, best_t = t, best_d = d;
+      if (d == l.d_max) break;
+    }
   }
-  // The most common dead time: the centre of the densest 2 cluster_s wide stretch of the events' dead times, and
-  // the events within +-cluster_s of it; the others were not followed cleanly (blocked, pushed, an earlier motion).
-  std::sort(dead.begin(), dead.end());
-  size_t best_lo = 0, best_hi = 0;
-  for (size_t i = 0, j = 0; i < dead.size(); ++i) {
-    while (dead[j] < dead[i] - 2.0 * o.cluster_s) ++j;
-    if (i + 1 - j > best_hi - best_lo) best_lo = j, best_hi = i + 1;
+  const long coarse_t = best_t, coarse_d = best_d;
+  for (long t = std::max(0L, coarse_t - 1); t <= std::min(n_tau - 1, coarse_t + 1); ++t) {
+    for (long d = std::max(l.d_min, coarse_d - coarse); d <= std::min(l.d_max, coarse_d + coarse); ++d) {
+      const double c = trimmed(t, d);
+      if (c < best) best = c, best_t = t, best_d = d;
+    }
   }
-  const double centre = quantile(std::vector<double>(dead.begin() + static_cast<std::ptrdiff_t>(best_lo),
-                                                     dead.begin() + static_cast<std::ptrdiff_t>(best_hi)),
-                                 0.5);
-  std::vector<double> cluster;
-  for (double d : dead) {
-    if (std::abs(d - centre) <= o.cluster_s) cluster.push_back(d);
+  if (best_d <= l.d_min || best_d >= l.d_max) return unidentified("at the search bound");
+  // The events kept at the best fit, and the cost of each of them over the delays near it (for the parabola and
+  // the bootstrap).
+  std::vector<size_t> order(n_events);
+  for (size_t e = 0; e < n_events; ++e) order[e] = e, costs[e] = weight[e] * sse(e, best_t, best_d);
+  std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(keep - 1), order.end(),
+                   [&](size_t x, size_t y) { return costs[x] < costs[y]; });
+  order.resize(keep);
+  const long reach = std::max(2L, std::lround(o.spread_reach_s / o.grid_dt_s));
+  const long d_lo = std::max(l.d_min, best_d - reach), d_hi = std::min(l.d_max, best_d + reach);
+  std::vector<std::vector<double>> curve(keep, std::vector<double>(static_cast<size_t>(d_hi - d_lo + 1)));
+  double sq = 0.0;
+  for (size_t k = 0; k < keep; ++k) {
+    for (long d = d_lo; d <= d_hi; ++d) curve[k][static_cast<size_t>(d - d_lo)] = sse(order[k], best_t, d);
+    sq += curve[k][static_cast<size_t>(best_d - d_lo)];
+    for (double& c : curve[k]) c *= weight[order[k]];
   }
-  const double median = quantile(cluster, 0.5);
-  if (median <= o.min_dead_time_s + o.grid_dt_s || median >= o.max_dead_time_s - o.grid_dt_s) {
-    out.events = 0;
-    return unidentified("at the search bound");
+  // The minimum of a summed curve, refined by a parabola through its neighbours (points from d_lo).
+  std::vector<double> sum(curve.front().size());
+  const auto minimum = [&](const auto& pick) {
+    std::fill(sum.begin(), sum.end(), 0.0);
+    for (size_t k = 0; k < keep; ++k) {
+      const std::vector<double>& c = curve[pick(k)];
+      for (size_t i = 0; i < sum.size(); ++i) sum[i] += c[i];
+    }
+    const auto i = static_cast<size_t>(std::min_element(sum.begin(), sum.end()) - sum.begin());
+    double frac = 0.0;
+    if (i > 0 && i + 1 < sum.size()) {
+      const double den = sum[i - 1] - 2.0 * sum[i] + sum[i + 1];
+      if (den > 0.0) frac = std::clamp(0.5 * (sum[i - 1] - sum[i + 1]) / den, -0.5, 0.5);
+    }
+    return static_cast<double>(d_lo) + static_cast<double>(i) + frac;
+  };
+  const double dead = minimum([](size_t k) { return k; });
+  // The spread: the interquartile range of the minimum over bootstrap resamples of the kept events (a fixed
+  // linear congruential sequence, so the figures repeat).
+  std::vector<double> resampled;
+  uint64_t state = 0x9E3779B97F4A7C15ULL;
+  std::vector<size_t> pick(keep);
+  for (int b = 0; b < o.bootstrap; ++b) {
+    for (size_t& p : pick) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      p = static_cast<size_t>((state >> 33) % keep);
+    }
+    resampled.push_back(minimum([&](size_t k) { return pick[k]; }) * o.grid_dt_s);
   }
-  out.events = static_cast<int64_t>(cluster.size());
-  if (out.events < o.min_events) {
-    out.events = 0;
-    return unidentified("too little excitation");
-  }
-  out.dead_time_s = median;
-  out.spread_s = quantile(cluster, 0.75) - quantile(cluster, 0.25);
-  if (!response.empty()) out.response_s = quantile(response, 0.5);
-  if (points > 0) out.rmse = std::sqrt(sse / static_cast<double>(points));
+  out.events = static_cast<int64_t>(keep);
+  out.dead_time_s = dead * o.grid_dt_s;
+  out.spread_s = resampled.empty() ? 0.0 : quantile(resampled, 0.75) - quantile(resampled, 0.25);
+  out.response_s = static_cast<double>(best_t) * o.response_step_s;
+  out.rmse = std::sqrt(sq / (n * static_cast<double>(keep)));
   return out;
 }
-
 }  // namespace
 
 std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, const VelocitySeries& measured,
@@ -503,7 +436,7 @@ std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, cons
     }
     for (size_t a = 0; a < 3; ++a) axes[a].add(k, p.ref(static_cast<Eigen::Index>(a)), at);
   }
-  for (size_t a = 0; a < 3; ++a) out[a] = fit_axis(a, axes[a], options, l);
+  for (size_t a = 0; a < 3; ++a) out[a] = fit_axis(axes[a], options, l);
   return out;
 }
 

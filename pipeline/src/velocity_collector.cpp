@@ -184,6 +184,7 @@ void VelocityCollector::add_detection(const DetectionFrame& frame) {
 namespace {
 
 constexpr const char* kShapedCommand = "limiter-shaped command";
+constexpr const char* kShapedCommandFirmware = "limiter-shaped command, firmware estimate";
 constexpr const char* kVisionDelay = "vision behind firmware estimate";
 constexpr double kVelocityWindow_s = 0.1;  // least-squares slope over +-50 ms of 60 Hz vision (about 6 frames)
 
@@ -241,11 +242,17 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   if (poses.error) return Error{read_error(*poses.error)};
   if (!any) return a;
   a.followed = analysis::track_velocity(velocity_series(r.command, command), measured);
-  // Dead time and response: on the command's onsets as the firmware's limiter shapes them.
-  const auto followed = analysis::estimate_dead_time(velocity_series(r.command, command), measured);
+  // Dead time and response: on the command's onsets as the firmware's limiter shapes them, against the firmware's
+  // own estimate where the telemetry carries it (no vision delay, no smoothing window), else against vision.
+  analysis::DeadTimeOptions response;
+  if (!r.firmware.empty()) response.measured_window_s = 0.0;
+  const auto followed = r.firmware.empty()
+                            ? analysis::estimate_dead_time(velocity_series(r.command, command), measured, response)
+                            : analysis::estimate_dead_time(velocity_series(r.command, command),
+                                                           velocity_series(r.firmware, firmware), response);
   for (size_t axis = 0; axis < 3; ++axis) {
     a.followed.axes[axis].dead_time = followed[axis];
-    a.followed.axes[axis].dead_time.basis = kShapedCommand;
+    a.followed.axes[axis].dead_time.basis = r.firmware.empty() ? kShapedCommand : kShapedCommandFirmware;
   }
   // A firmware without a velocity estimate (no sample carries one) has nothing to compare.
   // (Segments are of commands: store_velocity keeps none of this comparison.)
@@ -256,6 +263,9 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
     // The vision delay: vision behind the firmware's estimate, on the estimate's onsets.
     analysis::DeadTimeOptions delay;
     delay.reference_is_command = false;
+    delay.fit_response = false;
+    delay.min_dead_time_s = -0.1;
+    delay.max_dead_time_s = 0.15;
     const auto vision = analysis::estimate_dead_time(velocity_series(r.firmware, firmware), measured, delay);
     for (size_t axis = 0; axis < 3; ++axis) {
       a.estimate->axes[axis].dead_time = vision[axis];

@@ -41,18 +41,22 @@ struct DeadTimeOptions {
   /// ...and the measured signal stays within still_tol (m/s, rad/s for angular: times 5) over still_s before it.
   double still_s = 0.1;
   double still_tol = 0.15;
-  /// An event's dead time: when the measured signal has moved by `threshold` (m/s, rad/s for angular: times 5; at
-  /// most half the step) from its level before the onset, less when the reference, smoothed as the measured
-  /// signal is, has. Its response: the same at half the step, less the dead time.
-  double threshold = 0.1;
-  double error_window_s = 0.2;  ///< the error after removing the dead time: until this long after the response
-  /// An event whose error after removing the dead time exceeds this fraction of its step (RMS) was not followed
-  /// (the robot was blocked, pushed or slipping) and does not count.
-  double max_error_fraction = 0.35;
-  double kink_window_s = 0.06;  ///< the kink of the response is fitted over this long either side of it
-  /// The dead time is the median of the densest cluster of the events' dead times: the events within +-cluster_s
-  /// of the centre of the densest stretch 2 cluster_s wide. Its events are the ones counted.
-  double cluster_s = 0.015;
+  double error_window_s = 0.2;  ///< every event's window ends this long after the latest dead time searched
+  double kink_window_s = 0.06;  ///< margin of the windows around an onset beyond the search and the smoothing
+  /// The events of an axis are fitted together: for every candidate dead time d and time constant tau, the
+  /// measured signal of each event against the reference delayed by d through a first-order lag tau (smoothed as
+  /// the measured signal is), its offset removed, the squared error divided by the step squared; summed over the
+  /// best (1 - trim_fraction) of the events (the others were blocked, pushed or slipping). The minimum is searched
+  /// every coarse_step_s, then every grid point around it, and refined by a parabola.
+  double trim_fraction = 0.3;
+  bool fit_response = true;      ///< false: tau = 0 (the measured signal is the reference's quantity, later)
+  double max_response_s = 0.08;  ///< tau candidates 0, response_step_s, ..., max_response_s
+  double response_step_s = 0.01;
+  double coarse_step_s = 0.01;
+  /// The spread: the interquartile range of the dead time over `bootstrap` resamples of the kept events, each
+  /// searched within +-spread_reach_s of the fit.
+  double spread_reach_s = 0.05;
+  int bootstrap = 50;
   int min_events = 6;  ///< fewer identified events: no value
   /// The measured signal is a least-squares slope of positions over this window (local_velocity_series): the
   /// model is smoothed alike (a parabolic kernel of this width) before it is compared. 0: not smoothed.
@@ -60,10 +64,9 @@ struct DeadTimeOptions {
 };
 
 /// Dead time and response of `measured` (a velocity from local_velocity_series) following `reference` (both sorted
-/// by time), per axis (forward, left, angular). Each sharp onset of the reference from a held level, with the robot
-/// steady before it, is fitted on its own: the kink of the response (a line, then a change of slope like the
-/// limiter's ramp) after the reference's kink; an event whose kink lies at a bound of the search does not count.
-/// Reads each series once and holds about 2 s of the grid plus about 3 KB per event.
+/// by time), per axis (forward, left, angular), on the sharp onsets of the reference from a held level with the
+/// robot steady before them, all fitted together (DeadTimeOptions::trim_fraction). Reads each series once and holds
+/// about 2 s of the grid plus about 3 KB per event.
 std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, const VelocitySeries& measured,
                                            const DeadTimeOptions& options = {});
 
