@@ -108,14 +108,15 @@ class Limiter {
 
 /// One onset: the reference and the measured signal around it.
 struct Event {
-  std::vector<float> ref;   // points [onset - ref_before, onset + ref_after]
-  std::vector<float> meas;  // points [onset - base_before, onset + meas_after]
-  double level = 0.0;       // the reference's level before the onset
-  double step = 0.0;        // its largest move from there within the step window (signed)
+  std::vector<float> ref;    // points [onset - ref_before, onset + ref_after]
+  std::vector<float> meas;   // points [onset - base_before, onset + meas_after]
+  std::vector<float> model;  // the compared signal where it is not the reference: points as `ref`
+  double level = 0.0;        // the reference's level before the onset
+  double step = 0.0;         // its largest move from there within the step window (signed)
 };
 
 struct Point {
-  Vec3 ref, meas, raw;
+  Vec3 ref, meas, raw, model;
   bool saturated = false;
 };
 
@@ -177,8 +178,9 @@ double quantile(std::vector<double> v, double q) {
 /// Onsets of one axis of the reference as the points arrive, and the events taken from them.
 class AxisEvents {
  public:
-  AxisEvents(size_t axis, const DeadTimeOptions& o, const Layout& l)
+  AxisEvents(size_t axis, const DeadTimeOptions& o, const Layout& l, bool model)
       : axis_(axis),
+        model_(model),
         tol_(o.quiet_tol * axis_scale(axis)),
         min_step_(o.min_step * axis_scale(axis)),
         still_tol_(o.still_tol * axis_scale(axis)),
@@ -238,6 +240,10 @@ class AxisEvents {
       if (std::isnan(q.ref(axis_))) return;
       if (i >= o - l_.base_before && i <= o + l_.step_window) sat = sat || q.saturated;
       e.ref.push_back(static_cast<float>(q.ref(axis_)));
+      if (model_) {
+        if (std::isnan(q.model(axis_))) return;
+        e.model.push_back(static_cast<float>(q.model(axis_)));
+      }
     }
     if (sat) {
       ++saturated;
@@ -257,6 +263,7 @@ class AxisEvents {
   }
 
   size_t axis_;
+  bool model_;
   double tol_, min_step_, still_tol_;
   bool command_;
   const Layout& l_;
@@ -271,10 +278,12 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
     out.reason = reason;
     return out;
   };
-  if (a.onsets > 0 && 2 * a.saturated > a.onsets) return unidentified("commands saturated");
   const size_t n_events = a.events.size();
   const auto keep = static_cast<size_t>(std::ceil((1.0 - o.trim_fraction) * static_cast<double>(n_events)));
-  if (keep < static_cast<size_t>(std::max(1, o.min_events))) return unidentified("too little excitation");
+  if (keep < static_cast<size_t>(std::max(1, o.min_events))) {
+    if (a.onsets > 0 && 2 * a.saturated > a.onsets) return unidentified("commands saturated");
+    return unidentified("too little excitation");
+  }
   const std::vector<double> kernel = slope_kernel(o.measured_window_s, o.grid_dt_s);
   const long h = static_cast<long>(kernel.size() / 2);
   const long n_tau = o.fit_response ? std::max(0L, std::lround(o.max_response_s / o.response_step_s)) + 1 : 1;
@@ -295,9 +304,10 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
     for (long t = 0; t < n_tau; ++t) {
       const double tau = static_cast<double>(t) * o.response_step_s;
       const double alpha = t == 0 ? 1.0 : 1.0 - std::exp(-o.grid_dt_s / tau);
-      double y = ev.ref[0] - ev.level;
+      const std::vector<float>& src = ev.model.empty() ? ev.ref : ev.model;
+      double y = src[0] - ev.level;
       for (size_t i = 0; i < ref_len; ++i) {
-        y += alpha * ((ev.ref[i] - ev.level) - y);
+        y += alpha * ((src[i] - ev.level) - y);
         lagged[i] = y;
       }
       std::vector<double>& m = models[e][static_cast<size_t>(t)];
@@ -404,7 +414,7 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
 }  // namespace
 
 std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, const VelocitySeries& measured,
-                                           const DeadTimeOptions& options) {
+                                           const DeadTimeOptions& options, const VelocitySeries* model) {
   std::array<DeadTime, 3> out;
   for (DeadTime& d : out) d.reason = "too little excitation";
   const double t0 = std::max(first_time(reference), first_time(measured));
@@ -412,21 +422,28 @@ std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, cons
   const Layout l = layout_of(options);
   Cursor ref(reference, t0, options.grid_dt_s, options.max_gap_s, options.reference_is_command);
   Cursor meas(measured, t0, options.grid_dt_s, options.max_gap_s, false);
+  std::optional<Cursor> other;
+  if (model) other.emplace(*model, t0, options.grid_dt_s, options.max_gap_s, false);
   Limiter limiter(options.limiter, options.grid_dt_s);
   const bool shape = options.reference_is_command && options.shape;
-  std::array<AxisEvents, 3> axes{AxisEvents(0, options, l), AxisEvents(1, options, l), AxisEvents(2, options, l)};
+  const bool m = model != nullptr;
+  std::array<AxisEvents, 3> axes{AxisEvents(0, options, l, m), AxisEvents(1, options, l, m),
+                                 AxisEvents(2, options, l, m)};
   // The history the events read: the points since `base` (enough for the widest event window).
   std::deque<Point> history;
   long base = 0;
   const auto keep = static_cast<size_t>(l.ref_before + l.ref_after + l.quiet + l.step_window + 8);
   const auto at = [&](long i) -> const Point& {
-    static const Point kNone{Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN), false};
+    static const Point kNone{Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN),
+                             false};
     return i < base ? kNone : history[static_cast<size_t>(i - base)];
   };
   for (long k = 0;; ++k) {
     Point p;
     const bool more_ref = ref.next(p.ref), more_meas = meas.next(p.meas);
     if (!more_ref || !more_meas) break;
+    p.model = Vec3::Constant(kNaN);
+    if (other && !other->next(p.model)) break;
     p.raw = p.ref;
     if (shape) p.ref = limiter.shape(p.ref, p.saturated);
     history.push_back(p);

@@ -158,6 +158,7 @@ void VelocityCollector::add_telemetry(std::span<const RobotTelemetry> samples) {
     r.command.push_back({s.t_s, s.cmd_local_vel.x(), s.cmd_local_vel.y(), s.cmd_local_vel.z()}, *file_);
     if (s.est_local_vel) {
       r.firmware.push_back({s.t_s, s.est_local_vel->x(), s.est_local_vel->y(), s.est_local_vel->z()}, *file_);
+      r.imu.push_back({s.t_s, s.accel_local_mps2.x(), s.accel_local_mps2.y(), s.gyro_z_radps}, *file_);
     }
   }
 }
@@ -185,7 +186,7 @@ namespace {
 
 constexpr const char* kShapedCommand = "limiter-shaped command";
 constexpr const char* kShapedCommandFirmware = "limiter-shaped command, firmware estimate";
-constexpr const char* kVisionDelay = "vision behind firmware estimate";
+constexpr const char* kVisionDelay = "vision behind IMU";
 constexpr double kVelocityWindow_s = 0.1;  // least-squares slope over +-50 ms of 60 Hz vision (about 6 frames)
 
 /// A time-sorted series interpolated at increasing times: nullopt at or before its first sample, after its last,
@@ -213,6 +214,43 @@ class Interpolator {
   bool have_a_ = false, have_b_ = false;
 };
 
+/// The body's velocity from the IMU, pulled slowly towards the wheels' estimate: dv/dt = a - omega x v + (w - v) /
+/// time_constant_s, with a the local acceleration, omega the gyro's rate and w the firmware's estimate (a
+/// complementary filter: the IMU above 1 / time_constant_s, the wheels below). Restarts from w after a gap longer
+/// than max_gap_s. Unlike the wheels' estimate it does not run ahead of the body while the wheels slip. The series
+/// are read in step (their rows come from the same telemetry samples).
+analysis::VelocitySeries imu_velocity(analysis::VelocitySeries imu, analysis::VelocitySeries wheels, double max_gap_s,
+                                      double time_constant_s) {
+  return [imu = std::move(imu), wheels = std::move(wheels), max_gap_s, time_constant_s]() -> analysis::VelocityReader {
+    struct State {
+      analysis::VelocityReader imu, wheels;
+      analysis::LocalVelocitySample last;
+      Vec2 vel = Vec2::Zero();
+      bool have = false;
+    };
+    auto st = std::make_shared<State>();
+    st->imu = imu();
+    st->wheels = wheels();
+    return [st, max_gap_s, time_constant_s](analysis::LocalVelocitySample& out) {
+      analysis::LocalVelocitySample s, w;
+      if (!st->imu(s) || !st->wheels(w)) return false;
+      const double dt = s.t_s - st->last.t_s;
+      if (!st->have || dt > max_gap_s || dt < 0.0) {
+        st->vel = w.vel.head<2>();
+      } else {
+        const double omega = s.vel.z();
+        const Vec2 a = s.vel.head<2>() + omega * Vec2(st->vel.y(), -st->vel.x());
+        st->vel += dt * (a + (w.vel.head<2>() - st->vel) / time_constant_s);
+      }
+      st->last = s;
+      st->have = true;
+      out.t_s = s.t_s;
+      out.vel = Vec3(st->vel.x(), st->vel.y(), s.vel.z());
+      return true;
+    };
+  };
+}
+
 std::string read_error(const std::string& what) {
   return "reading back the samples: " + what;
 }
@@ -235,7 +273,7 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   a.team = std::string(to_string(static_cast<TeamColor>(key.first)));
   a.id = static_cast<int64_t>(key.second);
   if (r.command.empty() || r.poses.size() < 10) return a;
-  ReadStatus poses, command, firmware;
+  ReadStatus poses, command, firmware, imu;
   const auto measured = analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s);
   analysis::LocalVelocitySample first;
   const bool any = measured()(first);
@@ -264,16 +302,19 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
     analysis::DeadTimeOptions delay;
     delay.reference_is_command = false;
     delay.fit_response = false;
-    delay.min_dead_time_s = -0.1;
-    delay.max_dead_time_s = 0.15;
-    const auto vision = analysis::estimate_dead_time(velocity_series(r.firmware, firmware), measured, delay);
+    delay.min_dead_time_s = -0.05;
+    delay.max_dead_time_s = 0.05;
+    delay.error_window_s = 0.0;
+    const analysis::VelocitySeries body =
+        imu_velocity(velocity_series(r.imu, imu), velocity_series(r.firmware, firmware), delay.max_gap_s, 1.0);
+    const auto vision = analysis::estimate_dead_time(velocity_series(r.firmware, firmware), measured, delay, &body);
     for (size_t axis = 0; axis < 3; ++axis) {
       a.estimate->axes[axis].dead_time = vision[axis];
       a.estimate->axes[axis].dead_time.basis = kVisionDelay;
     }
   }
   for (const auto& [what, status] : {std::pair{"vision poses", &poses}, std::pair{"commands", &command},
-                                     std::pair{"firmware estimates", &firmware}}) {
+                                     std::pair{"firmware estimates", &firmware}, std::pair{"IMU samples", &imu}}) {
     if (status->error) return Error{read_error(*status->error)};
     if (status->left_out > 0) {
       a.notes.push_back(a.team + " " + std::to_string(a.id) + ": " + what + ": " + std::to_string(status->left_out) +

@@ -84,6 +84,7 @@ class VelocityCollector {
     Series poses;     // t, x, y, theta
     Series command;   // t, vx, vy, omega
     Series firmware;  // t, vx, vy, omega
+    Series imu;       // t, local acceleration x, y, gyro z (with every firmware row)
   };
   /// How reading one series back went: what failed, the rows left out of time order.
   struct ReadStatus {

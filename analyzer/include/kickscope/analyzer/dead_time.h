@@ -66,8 +66,9 @@ struct DeadTimeOptions {
 /// Dead time and response of `measured` (a velocity from local_velocity_series) following `reference` (both sorted
 /// by time), per axis (forward, left, angular), on the sharp onsets of the reference from a held level with the
 /// robot steady before them, all fitted together (DeadTimeOptions::trim_fraction). Reads each series once and holds
-/// about 2 s of the grid plus about 3 KB per event.
+/// about 2 s of the grid plus about 3 KB per event. With `model`, the events are the reference's onsets but the
+/// signal compared with `measured` is `model` (e.g. another measurement of the same quantity; sorted by time).
 std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, const VelocitySeries& measured,
-                                           const DeadTimeOptions& options = {});
+                                           const DeadTimeOptions& options = {}, const VelocitySeries* model = nullptr);
 
 }  // namespace kickscope::analysis
