@@ -320,21 +320,22 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
     }
   }
   // Squared error of event e's measured signal against its model t delayed by d points, its offset removed.
-  const auto sse = [&](size_t e, long t, long d) {
+  const auto sse = [&](size_t e, long t, long d, long stride = 1) {
     const float* meas = a.events[e].meas.data() + l.base_before;
     const double* m = models[e][static_cast<size_t>(t)].data() + l.ref_before - d;
-    double s = 0.0, s2 = 0.0;
-    for (long j = j0; j <= j1; ++j) {
+    double s = 0.0, s2 = 0.0, count = 0.0;
+    for (long j = j0; j <= j1; j += stride) {
       const double r = static_cast<double>(meas[j]) - m[j];
       s += r;
       s2 += r * r;
+      count += 1.0;
     }
-    return s2 - s * s / n;
+    return (s2 - s * s / count) * static_cast<double>(stride);
   };
   std::vector<double> costs(n_events);
   // The trimmed cost of a candidate: the sum of the `keep` best events' weighted errors.
-  const auto trimmed = [&](long t, long d) {
-    for (size_t e = 0; e < n_events; ++e) costs[e] = weight[e] * sse(e, t, d);
+  const auto trimmed = [&](long t, long d, long stride) {
+    for (size_t e = 0; e < n_events; ++e) costs[e] = weight[e] * sse(e, t, d, stride);
     std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(keep - 1), costs.end());
     double sum = 0.0;
     for (size_t e = 0; e < keep; ++e) sum += costs[e];
@@ -344,17 +345,20 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
   const long coarse = std::max(1L, std::lround(o.coarse_step_s / o.grid_dt_s));
   double best = std::numeric_limits<double>::infinity();
   long best_t = 0, best_d = l.d_min;
-  for (long t = 0; t < n_tau; ++t) {
+  // (The coarse search takes every other time constant and every other point of the windows.)
+  for (long t = 0;; t = std::min(n_tau - 1, t + 2)) {
     for (long d = l.d_min;; d = std::min(l.d_max, d + coarse)) {
-      const double c = trimmed(t, d);
+      const double c = trimmed(t, d, 2);
       if (c < best) best = c, best_t = t, best_d = d;
       if (d == l.d_max) break;
     }
+    if (t == n_tau - 1) break;
   }
   const long coarse_t = best_t, coarse_d = best_d;
+  best = std::numeric_limits<double>::infinity();
   for (long t = std::max(0L, coarse_t - 1); t <= std::min(n_tau - 1, coarse_t + 1); ++t) {
     for (long d = std::max(l.d_min, coarse_d - coarse); d <= std::min(l.d_max, coarse_d + coarse); ++d) {
-      const double c = trimmed(t, d);
+      const double c = trimmed(t, d, 1);
       if (c < best) best = c, best_t = t, best_d = d;
     }
   }
