@@ -20,7 +20,7 @@ struct LimiterModel {
 };
 
 struct DeadTimeOptions {
-  double grid_dt_s = 0.0025;  ///< common time grid
+  double grid_dt_s = 0.005;  ///< common time grid
   double max_gap_s = 0.1;     ///< no interpolation across larger gaps between samples
   /// The reference is a command (held between its samples, then shaped by `limiter` when `shape`); otherwise a
   /// measured signal (interpolated linearly, used as it is).
