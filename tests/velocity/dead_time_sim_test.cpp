@@ -122,20 +122,31 @@ TEST(dead_time_sim_test, no_value_at_a_search_bound_and_every_missing_value_has_
   }
 }
 
-// The goals. Not met yet (docs/velocity.md, "Dead time in match play"): the per-onset dead times of the
-// simulated robots spread over +-50 ms and more (collisions, wheel slip, the 100 ms vision velocity window), so
-// the densest cluster often misses L. Run with --gtest_also_run_disabled_tests to see the figures.
-TEST(dead_time_sim_test, DISABLED_dead_time_within_10_ms_of_the_link_delay) {
+// The goals for the dead time: a value for 80 % of the robot-axes (forward, left), within 10 ms of L for 90 %
+// of them. The command rows compare the limiter-shaped command with the firmware's estimate (dead_time_basis).
+TEST(dead_time_sim_test, dead_time_within_10_ms_of_the_link_delay) {
   kickscope::testing::TempDir dir;
   for (double latency_s : {0.0, 0.02, 0.05, 0.1}) {
     const Imported m = simulate_and_import(dir, latency_s);
     const Figures f = figures(m.tables, latency_s, -0.005);
-    std::printf(
-        "L %3.0f ms: %d of %d robot-axes with a dead time, %d within 10 ms; vision delay within 5 ms for %d "
-        "of %d robots\n",
-        latency_s * 1e3, f.with_value, f.axes, f.within, f.delay_within, f.robots);
+    std::printf("L %3.0f ms: %d of %d robot-axes with a dead time, %d within 10 ms\n", latency_s * 1e3, f.with_value,
+                f.axes, f.within);
+    ASSERT_EQ(f.axes, 24) << latency_s;
     EXPECT_GE(f.with_value, (8 * f.axes + 9) / 10) << latency_s;
     EXPECT_GE(f.within, (9 * f.with_value + 9) / 10) << latency_s;
+  }
+}
+
+// The goal for the vision delay (vision behind the IMU's velocity within 5 ms of the simulated camera delay
+// for 90 % of the robots). Not met yet (docs/velocity.md, "Dead time in match play"): the robots' figures spread
+// over about -10..+30 ms. Run with --gtest_also_run_disabled_tests to see them.
+TEST(dead_time_sim_test, DISABLED_vision_delay_within_5_ms_of_the_camera_delay) {
+  kickscope::testing::TempDir dir;
+  for (double latency_s : {0.0, 0.02, 0.05, 0.1}) {
+    const Imported m = simulate_and_import(dir, latency_s);
+    const Figures f = figures(m.tables, latency_s, -0.005);
+    std::printf("L %3.0f ms: vision delay within 5 ms for %d of %d robots\n", latency_s * 1e3, f.delay_within,
+                f.robots);
     EXPECT_GE(f.delay_within, (9 * f.robots + 9) / 10) << latency_s;
   }
 }
