@@ -286,7 +286,12 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
   }
   const std::vector<double> kernel = slope_kernel(o.measured_window_s, o.grid_dt_s);
   const long h = static_cast<long>(kernel.size() / 2);
-  const long n_tau = o.fit_response ? std::max(0L, std::lround(o.max_response_s / o.response_step_s)) + 1 : 1;
+  // The time constants: 0, then response_step_s doubling up to max_response_s.
+  std::vector<double> taus{0.0};
+  for (double tau = o.response_step_s; o.fit_response && tau > 0.0 && tau <= o.max_response_s + 1e-12; tau *= 2.0) {
+    taus.push_back(tau);
+  }
+  const auto n_tau = static_cast<long>(taus.size());
   // The measured window of every event, fixed for every candidate so that their costs compare: from just before
   // the onset to the end of the event.
   const long j0 = -l.base_end, j1 = l.meas_after;
@@ -302,7 +307,7 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
     weight[e] = 1.0 / (ev.step * ev.step);
     models[e].resize(static_cast<size_t>(n_tau));
     for (long t = 0; t < n_tau; ++t) {
-      const double tau = static_cast<double>(t) * o.response_step_s;
+      const double tau = taus[static_cast<size_t>(t)];
       const double alpha = t == 0 ? 1.0 : 1.0 - std::exp(-o.grid_dt_s / tau);
       const std::vector<float>& src = ev.model.empty() ? ev.ref : ev.model;
       double y = src[0] - ev.level;
@@ -411,7 +416,8 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
   out.events = static_cast<int64_t>(keep);
   out.dead_time_s = dead * o.grid_dt_s;
   out.spread_s = resampled.empty() ? 0.0 : quantile(resampled, 0.75) - quantile(resampled, 0.25);
-  out.response_s = static_cast<double>(best_t) * o.response_step_s;
+  // (A time constant at the largest candidate is no measurement: NaN.)
+  if (n_tau == 1 || best_t + 1 < n_tau) out.response_s = taus[static_cast<size_t>(best_t)];
   out.rmse = std::sqrt(sq / (n * static_cast<double>(keep)));
   return out;
 }

@@ -21,7 +21,7 @@ struct LimiterModel {
 
 struct DeadTimeOptions {
   double grid_dt_s = 0.005;  ///< common time grid
-  double max_gap_s = 0.1;     ///< no interpolation across larger gaps between samples
+  double max_gap_s = 0.1;    ///< no interpolation across larger gaps between samples
   /// The reference is a command (held between its samples, then shaped by `limiter` when `shape`); otherwise a
   /// measured signal (interpolated linearly, used as it is).
   bool reference_is_command = true;
@@ -49,9 +49,11 @@ struct DeadTimeOptions {
   /// best (1 - trim_fraction) of the events (the others were blocked, pushed or slipping). The minimum is searched
   /// every coarse_step_s, then every grid point around it, and refined by a parabola.
   double trim_fraction = 0.3;
-  bool fit_response = true;      ///< false: tau = 0 (the measured signal is the reference's quantity, later)
-  double max_response_s = 0.08;  ///< tau candidates 0, response_step_s, ..., max_response_s
-  double response_step_s = 0.01;
+  bool fit_response = true;  ///< false: tau = 0 (the measured signal is the reference's quantity, later)
+  /// tau candidates: 0, then response_step_s doubling up to max_response_s (the coarse search takes every
+  /// other one and the largest). A tau at the largest is reported as NaN.
+  double max_response_s = 0.32;
+  double response_step_s = 0.005;
   double coarse_step_s = 0.01;
   /// The spread: the interquartile range of the dead time over `bootstrap` resamples of the kept events, each
   /// searched within +-spread_reach_s of the fit.
