@@ -439,28 +439,25 @@ std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, cons
   const bool m = model != nullptr;
   std::array<AxisEvents, 3> axes{AxisEvents(0, options, l, m), AxisEvents(1, options, l, m),
                                  AxisEvents(2, options, l, m)};
-  // The history the events read: the points since `base` (enough for the widest event window).
-  std::deque<Point> history;
-  long base = 0;
-  const auto keep = static_cast<size_t>(l.ref_before + l.ref_after + l.quiet + l.step_window + 8);
+  // The history the events read: the last `keep` points (enough for the widest event window), in a ring.
+  const auto keep = static_cast<long>(l.ref_before + l.ref_after + l.quiet + l.step_window + 8);
+  std::vector<Point> history(static_cast<size_t>(keep));
+  long last = -1;  // the grid index of the newest point
   const auto at = [&](long i) -> const Point& {
     static const Point kNone{Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN),
                              false};
-    return i < base ? kNone : history[static_cast<size_t>(i - base)];
+    return i <= last - keep ? kNone : history[static_cast<size_t>(i % keep)];
   };
   for (long k = 0;; ++k) {
-    Point p;
+    Point& p = history[static_cast<size_t>(k % keep)];
     const bool more_ref = ref.next(p.ref), more_meas = meas.next(p.meas);
     if (!more_ref || !more_meas) break;
     p.model = Vec3::Constant(kNaN);
     if (other && !other->next(p.model)) break;
     p.raw = p.ref;
+    p.saturated = false;
     if (shape) p.ref = limiter.shape(p.ref, p.saturated);
-    history.push_back(p);
-    if (history.size() > keep) {
-      history.pop_front();
-      ++base;
-    }
+    last = k;
     for (size_t a = 0; a < 3; ++a) axes[a].add(k, p.ref(static_cast<Eigen::Index>(a)), at);
   }
   for (size_t a = 0; a < 3; ++a) out[a] = fit_axis(axes[a], options, l);
