@@ -26,6 +26,19 @@ class Cursor {
     have_a_ = read_(a_);
     have_b_ = have_a_ && read_(b_);
   }
+  /// Where the series resumes when the grid point just read lies in a gap of it (before its first sample or
+  /// between two samples further apart than max_gap_s): its next sample's time; otherwise -infinity.
+  double resumes_at() const {
+    const double t = t0_ + dt_ * static_cast<double>(k_ - 1);
+    if (!have_a_ || !have_b_) return -std::numeric_limits<double>::infinity();
+    if (t < a_.t_s) return a_.t_s;
+    return b_.t_s - a_.t_s > max_gap_s_ ? b_.t_s : -std::numeric_limits<double>::infinity();
+  }
+  /// The grid starts again at t0 (the series is not read back: t0 must not lie before the last grid point).
+  void restart(double t0) {
+    t0_ = t0;
+    k_ = 0;
+  }
   /// False once the grid is beyond the series' last sample.
   bool next(Vec3& out) {
     const double t = t0_ + dt_ * static_cast<double>(k_++);
@@ -448,12 +461,34 @@ std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, cons
                              false};
     return i <= last - keep ? kNone : history[static_cast<size_t>(i % keep)];
   };
+  double grid_t0 = t0;  // the grid's time at point grid_k0
+  long grid_k0 = 0;
+  double last_t = -std::numeric_limits<double>::infinity();
   for (long k = 0;; ++k) {
     Point& p = history[static_cast<size_t>(k % keep)];
     const bool more_ref = ref.next(p.ref), more_meas = meas.next(p.meas);
     if (!more_ref || !more_meas) break;
     p.model = Vec3::Constant(kNaN);
     if (other && !other->next(p.model)) break;
+    // Across a gap longer than the history (a sample far from the others), the grid starts again where every
+    // series has resumed: the history is emptied and the onsets' levels are reset.
+    const double t = grid_t0 + options.grid_dt_s * static_cast<double>(k - grid_k0);
+    if (!(t > last_t)) break;  // times so large that the grid no longer advances
+    last_t = t;
+    double resume = std::max(ref.resumes_at(), meas.resumes_at());
+    if (other) resume = std::max(resume, other->resumes_at());
+    if (resume - t > static_cast<double>(keep) * options.grid_dt_s) {
+      const Point none{Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN), false};
+      std::fill(history.begin(), history.end(), none);
+      last = k;
+      for (size_t a = 0; a < 3; ++a) axes[a].add(k, kNaN, at);
+      grid_t0 = resume;
+      grid_k0 = k + 1;
+      ref.restart(resume);
+      meas.restart(resume);
+      if (other) other->restart(resume);
+      continue;
+    }
     p.raw = p.ref;
     p.saturated = false;
     if (shape) p.ref = limiter.shape(p.ref, p.saturated);
