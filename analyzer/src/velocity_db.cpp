@@ -292,8 +292,9 @@ std::string format_velocity_tables(const VelocityTables& tables) {
     out += line;
   }
   out +=
-      "(speeds and errors in m/s, rad/s for angular; dead_time: median over `events` onsets, spread their "
-      "interquartile range, response the first-order time constant, rmse_dt the error with both removed)\n";
+      "(speeds and errors in m/s, rad/s for angular; dead_time: one fit over `events` onsets, spread its "
+      "bootstrap interquartile range, response the first-order time constant, rmse_dt the error with both "
+      "removed)\n";
   for (const std::string& b : bases) out += "dead time of " + b + "\n";
   if (!tables.segments.empty()) {
     out += "\n";

@@ -76,10 +76,10 @@ struct VelocityOptions {
 /// `reason` says why: "too little excitation" (fewer than min_events onsets), "commands saturated" (most onsets ask for
 /// more than the limiter allows), "at the search bound" (the events' dead times lie at a bound of the search range).
 struct DeadTime {
-  double dead_time_s = std::numeric_limits<double>::quiet_NaN();  ///< median over the identified events
-  double spread_s = std::numeric_limits<double>::quiet_NaN();     ///< their interquartile range
-  int64_t events = 0;                                             ///< identified events
-  double response_s = std::numeric_limits<double>::quiet_NaN();   ///< first-order time constant
+  double dead_time_s = std::numeric_limits<double>::quiet_NaN();  ///< of the fit over the kept onsets
+  double spread_s = std::numeric_limits<double>::quiet_NaN();     ///< its bootstrap interquartile range
+  int64_t events = 0;                                             ///< onsets kept by the fit
+  double response_s = std::numeric_limits<double>::quiet_NaN();   ///< first-order time constant (NaN at its bound)
   /// RMSE (m/s, rad/s) of the measured signal against the model (the reference delayed by the dead time, through
   /// the first-order response) over the events' windows.
   double rmse = std::numeric_limits<double>::quiet_NaN();
