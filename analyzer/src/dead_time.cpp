@@ -414,6 +414,7 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
     return static_cast<double>(d_lo) + static_cast<double>(i) + frac;
   };
   const double dead = minimum([](size_t k) { return k; });
+  if (o.reference_is_command && dead * o.grid_dt_s < -o.max_lead_s) return unidentified("response leads the command");
   // The spread: the interquartile range of the minimum over bootstrap resamples of the kept events (a fixed
   // linear congruential sequence, so the figures repeat).
   std::vector<double> resampled;

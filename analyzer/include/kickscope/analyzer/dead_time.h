@@ -29,6 +29,11 @@ struct DeadTimeOptions {
   LimiterModel limiter;
   double min_dead_time_s = -0.05;  ///< search range of every event's dead time: [min, max]
   double max_dead_time_s = 0.35;
+  /// A command's fitted dead time below -max_lead_s has the response before its cause: the model does not fit
+  /// the robot (another limiter, a clock offset between the streams), and no value is stored ("response leads
+  /// the command"). Two grid steps: the fit's resolution with noise. (A measured reference, such as the IMU
+  /// against vision, may lead: that is the clock offset being measured.)
+  double max_lead_s = 0.01;
   /// An onset: the (shaped) reference leaves a level it held within quiet_tol for quiet_s, and moves by at least
   /// min_step within step_window_s. m/s (rad/s for angular: times 5).
   double quiet_s = 0.1;
