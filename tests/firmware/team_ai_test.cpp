@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "firmware/kinematic_match.h"
+#include "support/sanitized.h"
 
 namespace kickscope::firmware {
 namespace {
@@ -387,8 +388,10 @@ Vec2f plain_avoid_obstacles(const Vec2f& from, const Vec2f& to, const std::vecto
 TEST(team_ai_test, intercept_point_lane_clearance_and_avoid_obstacles_equal_their_plain_definitions_bit_for_bit) {
   std::mt19937 gen(2027);
   std::uniform_real_distribution<float> field(-6.0f, 6.0f), speed(0.0f, 7.0f), unit(0.0f, 1.0f);
+  // A tenth of the scenes under the sanitizers (their float loops run about a hundred times slower).
+  const int scenes = kickscope::testing::kSanitized ? 20000 : 200000;
   int met = 0;
-  for (int k = 0; k < 200000; ++k) {
+  for (int k = 0; k < scenes; ++k) {
     const Vec2f ball(field(gen), field(gen));
     const float heading = 6.2831853f * unit(gen);
     const Vec2f vel = speed(gen) * Vec2f(std::cos(heading), std::sin(heading));
@@ -405,8 +408,8 @@ TEST(team_ai_test, intercept_point_lane_clearance_and_avoid_obstacles_equal_thei
     ASSERT_EQ(got, want) << "case " << k;
     met += got != ball_position_after(ball, vel, decel, 5.0f) ? 1 : 0;
   }
-  EXPECT_GT(met, 50000);  // most scenes have an intercept before the horizon
-  for (int k = 0; k < 20000; ++k) {
+  EXPECT_GT(met, scenes / 4);  // most scenes have an intercept before the horizon
+  for (int k = 0; k < scenes / 10; ++k) {
     const Vec2f from(field(gen), field(gen)), to(field(gen), field(gen));
     std::vector<Vec2f> obstacles(1 + k % 22);
     for (Vec2f& o : obstacles) o = Vec2f(field(gen), field(gen));
