@@ -14,6 +14,7 @@
 #include "kickscope/analyzer/velocity_db.h"
 #include "kickscope/pipeline/import.h"
 #include "kickscope/sim/match.h"
+#include "support/sanitized.h"
 #include "support/temp_dir.h"
 
 namespace kickscope::analysis {
@@ -79,6 +80,13 @@ Figures figures(const VelocityTables& t, double latency_s, double camera_delay_s
   }
   return f;
 }
+/// The link delays simulated: all four, or under the sanitizers (about seven times slower) the largest only, where
+/// the memory checks are what is tested.
+std::vector<double> latencies() {
+  if (kickscope::testing::kSanitized) return {0.1};
+  return {0.0, 0.02, 0.05, 0.1};
+}
+
 
 // What holds of every row: no latency or dead time at a bound of its search, a reason wherever a value is
 // missing, an event count wherever there is one; and the truth file records the link it was simulated with.
@@ -86,7 +94,7 @@ TEST(dead_time_sim_test, no_value_at_a_search_bound_and_every_missing_value_has_
   kickscope::testing::TempDir dir;
   const VelocityOptions latency;
   const DeadTimeOptions dead;
-  for (double latency_s : {0.0, 0.02, 0.05, 0.1}) {
+  for (double latency_s : latencies()) {
     const Imported m = simulate_and_import(dir, latency_s);
     ASSERT_EQ(m.tables.rows.size(), 12u * 2u * 3u) << latency_s;
     if (latency_s > 0.0) {
@@ -126,7 +134,7 @@ TEST(dead_time_sim_test, no_value_at_a_search_bound_and_every_missing_value_has_
 // of them. The command rows compare the limiter-shaped command with the firmware's estimate (dead_time_basis).
 TEST(dead_time_sim_test, dead_time_within_10_ms_of_the_link_delay) {
   kickscope::testing::TempDir dir;
-  for (double latency_s : {0.0, 0.02, 0.05, 0.1}) {
+  for (double latency_s : latencies()) {
     const Imported m = simulate_and_import(dir, latency_s);
     const Figures f = figures(m.tables, latency_s, -0.005);
     std::printf("L %3.0f ms: %d of %d robot-axes with a dead time, %d within 10 ms\n", latency_s * 1e3, f.with_value,
@@ -142,7 +150,7 @@ TEST(dead_time_sim_test, dead_time_within_10_ms_of_the_link_delay) {
 // over about -10..+30 ms. Run with --gtest_also_run_disabled_tests to see them.
 TEST(dead_time_sim_test, DISABLED_vision_delay_within_5_ms_of_the_camera_delay) {
   kickscope::testing::TempDir dir;
-  for (double latency_s : {0.0, 0.02, 0.05, 0.1}) {
+  for (double latency_s : latencies()) {
     const Imported m = simulate_and_import(dir, latency_s);
     const Figures f = figures(m.tables, latency_s, -0.005);
     std::printf("L %3.0f ms: vision delay within 5 ms for %d of %d robots\n", latency_s * 1e3, f.delay_within,
