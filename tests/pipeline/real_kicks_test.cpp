@@ -377,9 +377,9 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(yellow.right_robot, 28);
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
   EXPECT_GE(blue.right_robot + blue.other_robot, 117);
-  EXPECT_LE(in_stoppage, 12);  // all in robot ball placements (see in_halt_or_timeout)
-  EXPECT_LE(near_no_truth, 20);  // 17 before the wide cone found two corner free kicks and the tracker a chip (1380.35 s)
-                                 // that the command truth misses
+  EXPECT_LE(in_stoppage, 12);    // all in robot ball placements (see in_halt_or_timeout)
+  EXPECT_LE(near_no_truth, 20);  // 17 before the wide cone found two corner free kicks and the tracker a chip (1380.35
+                                 // s) that the command truth misses
   EXPECT_GE(robocin_by_time, 30);  // ball only; the goal is 90 % of the RobôCIn truth
   EXPECT_EQ(in_halt_or_timeout, 0);
 }

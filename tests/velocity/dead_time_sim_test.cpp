@@ -87,7 +87,6 @@ std::vector<double> latencies() {
   return {0.0, 0.02, 0.05, 0.1};
 }
 
-
 // What holds of every row: no latency or dead time at a bound of its search, a reason wherever a value is
 // missing, an event count wherever there is one; and the truth file records the link it was simulated with.
 TEST(dead_time_sim_test, no_value_at_a_search_bound_and_every_missing_value_has_a_reason) {
