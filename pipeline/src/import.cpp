@@ -39,18 +39,20 @@ Result<std::string> sha256_files(const std::vector<std::string>& files) {
   return digest.hex();
 }
 
-ImportJob job_of(const ImportSource& source) {
+ImportJob job_of(const ImportSource& source, std::optional<size_t> velocity_rows_held) {
   ImportJob job;
   job.path = source.path;
   job.dataset = source.dataset;
   job.extras = std::make_unique<LogExtras>();
+  if (velocity_rows_held) job.extras->velocity.set_rows_held(*velocity_rows_held);
   return job;
 }
 
 /// Analyses one log or dataset without a database (its samples wait in a spool): the work of one thread of a
 /// parallel import.
-std::unique_ptr<ImportJob> analyse_job(const ImportSource& source, const analysis::AnalysisConfig& config) {
-  auto job = std::make_unique<ImportJob>(job_of(source));
+std::unique_ptr<ImportJob> analyse_job(const ImportSource& source, const analysis::AnalysisConfig& config,
+                                       std::optional<size_t> velocity_rows_held) {
+  auto job = std::make_unique<ImportJob>(job_of(source, velocity_rows_held));
   job->samples = std::make_unique<SampleSpool>();
   if (job->dataset) {
     analyze_dataset(*job, config, job->samples.get());
@@ -174,7 +176,7 @@ Result<std::vector<ImportedLog>> import_logs(analysis::MatchDatabase& db, std::s
   if (jobs == 1 || paths.size() == 1) {
     // Streaming: tracked samples go to the database as they are taken (memory independent of the log length).
     for (const auto& f : paths) {
-      ImportJob job = job_of(f);
+      ImportJob job = job_of(f, options.velocity_rows_held);
       auto log = store_job(db, job, &options.config, progress);
       if (!log) return log.error();
       logs.push_back(std::move(*log));
@@ -185,7 +187,8 @@ Result<std::vector<ImportedLog>> import_logs(analysis::MatchDatabase& db, std::s
   // has one writer), so at most `jobs` + 1 analyses are held; their samples wait in temporary files.
   std::vector<std::future<std::unique_ptr<ImportJob>>> pending(paths.size());
   const auto launch = [&](size_t i) {
-    if (i < paths.size()) pending[i] = std::async(std::launch::async, analyse_job, paths[i], options.config);
+    if (i < paths.size())
+      pending[i] = std::async(std::launch::async, analyse_job, paths[i], options.config, options.velocity_rows_held);
   };
   for (size_t i = 0; i < jobs; ++i) launch(i);
   for (size_t i = 0; i < paths.size(); ++i) {

@@ -265,7 +265,19 @@ struct VelocityCollector::Analysed {
   analysis::TrackingReport followed;
   std::optional<analysis::TrackingReport> estimate;
   std::vector<std::string> notes;
+  /// The rows of velocity_samples, where the robot's series were held in memory (else they are read back from
+  /// the file while they are stored).
+  std::optional<std::vector<SampleRow>> rows;
 };
+
+template <class Sample, class FromRow>
+std::vector<Sample> VelocityCollector::read_all(const Series& s, ReadStatus& status, FromRow from_row) const {
+  std::vector<Sample> out;
+  out.reserve(s.size());
+  SortedReader reader(s, *file_, status);
+  for (Row w; reader.next(w);) out.push_back(from_row(w));
+  return out;
+}
 
 Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<int, uint32_t>& key,
                                                                const RobotSeries& r) const {
@@ -274,20 +286,44 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   a.id = static_cast<int64_t>(key.second);
   if (r.command.empty() || r.poses.size() < 10) return a;
   ReadStatus poses, command, firmware, imu;
-  const auto measured = analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s);
+  // Held: every series read back once, the vision velocity computed once; else every pass reads the file.
+  const bool held = r.poses.size() + r.command.size() + r.firmware.size() + r.imu.size() <= rows_held_;
+  struct Held {
+    std::vector<analysis::LocalVelocitySample> measured, command, firmware, imu;
+  } h;
+  analysis::VelocitySeries measured, commands, estimates, imu_samples;
+  if (held) {
+    const auto as_velocity = [](const Row& w) { return analysis::LocalVelocitySample{w.t_s, Vec3(w.a, w.b, w.c)}; };
+    h.measured = analysis::local_velocity_from_poses(
+        read_all<analysis::PoseSample>(r.poses, poses,
+                                       [](const Row& w) {
+                                         return analysis::PoseSample{w.t_s, Vec2(w.a, w.b), w.c};
+                                       }),
+        kVelocityWindow_s);
+    h.command = read_all<analysis::LocalVelocitySample>(r.command, command, as_velocity);
+    h.firmware = read_all<analysis::LocalVelocitySample>(r.firmware, firmware, as_velocity);
+    h.imu = read_all<analysis::LocalVelocitySample>(r.imu, imu, as_velocity);
+    measured = analysis::series_of(h.measured);
+    commands = analysis::series_of(h.command);
+    estimates = analysis::series_of(h.firmware);
+    imu_samples = analysis::series_of(h.imu);
+  } else {
+    measured = analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s);
+    commands = velocity_series(r.command, command);
+    estimates = velocity_series(r.firmware, firmware);
+    imu_samples = velocity_series(r.imu, imu);
+  }
   analysis::LocalVelocitySample first;
   const bool any = measured()(first);
   if (poses.error) return Error{read_error(*poses.error)};
   if (!any) return a;
-  a.followed = analysis::track_velocity(velocity_series(r.command, command), measured);
+  a.followed = analysis::track_velocity(commands, measured);
   // Dead time and response: on the command's onsets as the firmware's limiter shapes them, against the firmware's
   // own estimate where the telemetry carries it (no vision delay, no smoothing window), else against vision.
   analysis::DeadTimeOptions response;
   if (!r.firmware.empty()) response.measured_window_s = 0.0;
-  const auto followed = r.firmware.empty()
-                            ? analysis::estimate_dead_time(velocity_series(r.command, command), measured, response)
-                            : analysis::estimate_dead_time(velocity_series(r.command, command),
-                                                           velocity_series(r.firmware, firmware), response);
+  const auto followed = r.firmware.empty() ? analysis::estimate_dead_time(commands, measured, response)
+                                           : analysis::estimate_dead_time(commands, estimates, response);
   for (size_t axis = 0; axis < 3; ++axis) {
     a.followed.axes[axis].dead_time = followed[axis];
     a.followed.axes[axis].dead_time.basis = r.firmware.empty() ? kShapedCommand : kShapedCommandFirmware;
@@ -297,7 +333,7 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   analysis::VelocityOptions estimate;
   estimate.segments = false;
   if (!r.firmware.empty()) {
-    a.estimate = analysis::track_velocity(measured, velocity_series(r.firmware, firmware), estimate);
+    a.estimate = analysis::track_velocity(measured, estimates, estimate);
     // The vision delay: vision behind the firmware's estimate, on the estimate's onsets.
     analysis::DeadTimeOptions delay;
     delay.reference_is_command = false;
@@ -305,9 +341,8 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
     delay.min_dead_time_s = -0.05;
     delay.max_dead_time_s = 0.05;
     delay.error_window_s = 0.0;
-    const analysis::VelocitySeries body =
-        imu_velocity(velocity_series(r.imu, imu), velocity_series(r.firmware, firmware), delay.max_gap_s, 1.0);
-    const auto vision = analysis::estimate_dead_time(velocity_series(r.firmware, firmware), measured, delay, &body);
+    const analysis::VelocitySeries body = imu_velocity(imu_samples, estimates, delay.max_gap_s, 1.0);
+    const auto vision = analysis::estimate_dead_time(estimates, measured, delay, &body);
     for (size_t axis = 0; axis < 3; ++axis) {
       a.estimate->axes[axis].dead_time = vision[axis];
       a.estimate->axes[axis].dead_time.basis = kVisionDelay;
@@ -323,42 +358,56 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
                         " samples before it in the log");
     }
   }
+  if (held) {
+    a.rows.emplace();
+    (void)sample_rows(measured(), commands(),
+                      r.firmware.size() == r.command.size() ? estimates() : analysis::VelocityReader(),
+                      [&](const SampleRow& row) -> Status {
+                        a.rows->push_back(row);
+                        return Ok{};
+                      });
+  }
   a.analysed = true;
   return a;
 }
 
-Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a,
-                                        const RobotSeries& r) const {
+Status VelocityCollector::sample_rows(analysis::VelocityReader vision, analysis::VelocityReader commands,
+                                      analysis::VelocityReader estimates,
+                                      const std::function<Status(const SampleRow&)>& emit) {
   // The report's plots: command, vision-measured and firmware velocities every kSampleDt_s of the commands.
   // Firmware estimates are either in every telemetry sample (then in step with the commands) or not used.
   constexpr double kSampleDt_s = 0.05;
   constexpr double kMaxGap_s = 0.1;
-  auto st = db.prepare("INSERT INTO velocity_samples VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
-  if (!st) return st.error();
-  ReadStatus poses, command, firmware;
-  Interpolator vision(analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s)(), kMaxGap_s);
-  analysis::VelocityReader commands = velocity_series(r.command, command)();
-  analysis::VelocityReader estimates;
-  if (r.firmware.size() == r.command.size()) estimates = velocity_series(r.firmware, firmware)();
-  auto savepoint = analysis::Savepoint::begin(db.connection(), "velocity_samples");
-  if (!savepoint) return savepoint.error();
-  // Returning an error destroys the savepoint, which rolls back to where it began.
-  const auto fail = [](std::string msg) -> Status { return Error{std::move(msg)}; };
+  Interpolator seen(std::move(vision), kMaxGap_s);
   std::optional<double> next_t;
   for (analysis::LocalVelocitySample c, f; commands(c);) {
     const bool has_firmware = estimates && estimates(f);
     if (next_t && c.t_s < *next_t) continue;
     next_t = c.t_s + kSampleDt_s;
-    const std::optional<Vec3> seen = vision.at(c.t_s);
+    if (Status st = emit(SampleRow{c.t_s, c.vel, seen.at(c.t_s), has_firmware ? std::optional(f.vel) : std::nullopt});
+        !st) {
+      return st;
+    }
+  }
+  return Ok{};
+}
+
+Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a,
+                                        const RobotSeries& r) const {
+  auto st = db.prepare("INSERT INTO velocity_samples VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return st.error();
+  auto savepoint = analysis::Savepoint::begin(db.connection(), "velocity_samples");
+  if (!savepoint) return savepoint.error();
+  // Returning an error destroys the savepoint, which rolls back to where it began.
+  const auto insert = [&](const SampleRow& row) -> Status {
     analysis::Statement& q = *st;
     q.bind_int(1, match_id);
     q.bind_text(2, a.team);
     q.bind_int(3, a.id);
-    q.bind_real(4, c.t_s);
+    q.bind_real(4, row.t_s);
     for (int axis = 0; axis < 3; ++axis) {
-      q.bind_real(5 + 3 * axis, c.vel[axis]);
-      const std::optional<Vec3> fw = has_firmware ? std::optional(f.vel) : std::nullopt;
-      for (const auto& [column, value] : {std::pair{6, &seen}, std::pair{7, &fw}}) {
+      q.bind_real(5 + 3 * axis, row.command[axis]);
+      for (const auto& [column, value] : {std::pair{6, &row.vision}, std::pair{7, &row.firmware}}) {
         if (*value) {
           q.bind_real(column + 3 * axis, (**value)[axis]);
         } else {
@@ -368,10 +417,26 @@ Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t mat
     }
     const analysis::StepResult rc = q.step();
     q.reset();
-    if (rc != analysis::StepResult::kDone) return fail("velocity samples: " + db.connection().sqlite_message());
+    if (rc != analysis::StepResult::kDone) return Error{"velocity samples: " + db.connection().sqlite_message()};
+    return Ok{};
+  };
+  if (a.rows) {
+    for (const SampleRow& row : *a.rows) {
+      if (Status s = insert(row); !s) return s;
+    }
+    return savepoint->release();
+  }
+  ReadStatus poses, command, firmware;
+  if (Status s = sample_rows(
+          analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s)(),
+          velocity_series(r.command, command)(),
+          r.firmware.size() == r.command.size() ? velocity_series(r.firmware, firmware)() : analysis::VelocityReader(),
+          insert);
+      !s) {
+    return s;
   }
   for (const ReadStatus* s : {&poses, &command, &firmware}) {
-    if (s->error) return fail(read_error(*s->error));
+    if (s->error) return Error{read_error(*s->error)};
   }
   return savepoint->release();
 }

@@ -29,6 +29,10 @@ class VelocityCollector {
   void add_telemetry(std::span<const RobotTelemetry> samples);
   void add_detection(const DetectionFrame& frame);
   bool has_telemetry() const { return has_telemetry_; }
+  /// A robot with at most this many rows (poses, commands, firmware estimates and IMU samples together, 32 bytes
+  /// each) is read back once into memory and analysed there; a longer one is read back from the file in every pass
+  /// (the same results, more work).
+  void set_rows_held(size_t rows) { rows_held_ = rows; }
   struct Stored {
     int robots = 0;                  ///< robots analysed
     std::vector<std::string> notes;  ///< samples left out, per robot and series
@@ -49,6 +53,9 @@ class VelocityCollector {
   /// How far out of time order a row of one series may be (in rows of that series) and still take its place:
   /// about 10 s of telemetry, 17 s of vision. A row later than that is left out.
   static constexpr size_t kReorderRows = 1024;
+  /// The default of set_rows_held: about 48 minutes of an 11 v 11 robot's rows (100 Hz telemetry, 60 Hz vision),
+  /// 34 MB per worker with the vision velocity computed from the poses.
+  static constexpr size_t kRowsHeld = size_t{1} << 20;
 
   /// The collector's temporary file, written and read by offset (several threads read it at once).
   class SpoolFile {
@@ -97,6 +104,19 @@ class VelocityCollector {
                                                               FromRow from_row) const;
   analysis::VelocitySeries velocity_series(const Series& s, ReadStatus& status) const;
   analysis::PoseSeries pose_series(const Series& s, ReadStatus& status) const;
+  /// A series read back in time order into memory (SortedReader), as samples.
+  template <class Sample, class FromRow>
+  std::vector<Sample> read_all(const Series& s, ReadStatus& status, FromRow from_row) const;
+  /// One row of velocity_samples: a command and what vision and the firmware saw at its time.
+  struct SampleRow {
+    double t_s;
+    Vec3 command;
+    std::optional<Vec3> vision, firmware;
+  };
+  /// The rows of velocity_samples from the series read in step (`estimates` may be empty), each given to `emit`
+  /// until it returns an error.
+  static Status sample_rows(analysis::VelocityReader vision, analysis::VelocityReader commands,
+                            analysis::VelocityReader estimates, const std::function<Status(const SampleRow&)>& emit);
   struct Analysed;
   Result<Analysed> analyse(const std::pair<int, uint32_t>& key, const RobotSeries& r) const;
   Status store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a, const RobotSeries& r) const;
@@ -104,6 +124,7 @@ class VelocityCollector {
   std::unique_ptr<SpoolFile> file_ = std::make_unique<SpoolFile>();  // (a pointer: the collector moves)
   std::map<std::pair<int, uint32_t>, RobotSeries> robots_;           // (team, id)
   bool has_telemetry_ = false;
+  size_t rows_held_ = kRowsHeld;
 };
 
 }  // namespace kickscope::pipeline

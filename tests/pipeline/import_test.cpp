@@ -1,9 +1,11 @@
 // The import pipeline as a library: import_logs() stores what analyze_log() finds, logs in the order given
-// (sequentially and in parallel), and a log it cannot read is reported by name and leaves the others stored.
+// (sequentially and in parallel), a log it cannot read is reported by name and leaves the others stored, and the
+// velocity tracking stores the same whether a robot's series are held in memory or read from their file.
 #include "kickscope/pipeline/import.h"
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -95,6 +97,55 @@ TEST(import_logs, reports_an_unreadable_log_by_name_and_stores_the_others_in_ord
     EXPECT_EQ(said[1].rfind("problem " + missing + ": ", 0), 0u) << said[1];
     EXPECT_EQ(said[2], "stored " + b);
   }
+}
+
+/// Every row of `table`, each value as text (a real bit for bit, as its bytes in hex); NULL as "NULL".
+std::vector<std::string> rows_of(analysis::MatchDatabase& db, const std::string& table) {
+  std::vector<std::string> out;
+  auto q = db.prepare("SELECT * FROM " + table);
+  EXPECT_TRUE(q.ok()) << q.error().message;
+  if (!q.ok()) return out;
+  while (q->next()) {
+    std::string row;
+    for (int c = 0; c < q->column_count(); ++c) {
+      if (q->is_null(c)) {
+        row += "NULL";
+      } else if (q->type(c) == analysis::ColumnType::kReal) {
+        const double v = q->real(c);
+        uint64_t bits = 0;
+        std::memcpy(&bits, &v, sizeof v);
+        row += std::to_string(bits);
+      } else {
+        row += q->text(c);
+      }
+      row += "|";
+    }
+    out.push_back(row);
+  }
+  return out;
+}
+
+TEST(import_logs, velocity_tracking_is_the_same_from_memory_and_from_the_file) {
+  kickscope::testing::TempDir dir;
+  const std::string log = dir.file("m.log");
+  simulate(log, 44);
+  std::vector<std::vector<std::string>> tables;
+  for (size_t held : {size_t{0}, size_t{1} << 20}) {
+    auto db = analysis::MatchDatabase::open(dir.file("m" + std::to_string(held) + ".db"));
+    ASSERT_TRUE(db.ok()) << db.error().message;
+    ImportOptions options;
+    options.velocity_rows_held = held;
+    const std::vector<ImportSource> paths{{log, std::nullopt}};
+    auto logs = import_logs(*db, paths, options, ImportProgress{});
+    ASSERT_TRUE(logs.ok()) << logs.error().message;
+    for (const char* table : {"velocity_tracking", "velocity_segments", "velocity_samples"}) {
+      tables.push_back(rows_of(*db, table));
+    }
+  }
+  ASSERT_EQ(tables.size(), 6u);
+  EXPECT_GT(tables[0].size(), 30u);    // 6 robots, 2 comparisons, 3 axes
+  EXPECT_GT(tables[2].size(), 1000u);  // 6 robots, 20 s every 50 ms
+  for (size_t t = 0; t < 3; ++t) EXPECT_EQ(tables[t], tables[t + 3]) << t;
 }
 
 TEST(stored_match_line, gives_the_score_and_the_event_counts) {

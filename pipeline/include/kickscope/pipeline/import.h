@@ -64,6 +64,10 @@ struct ImportOptions {
   /// with more, up to `jobs` logs are analysed at once while the finished ones are stored one by one in the order
   /// given, their samples waiting in temporary files.
   int jobs = 1;
+  /// Velocity tracking: a robot with at most this many rows of telemetry and poses is read back into memory once
+  /// and analysed there, a longer one is read back from the temporary file in every pass (the same results;
+  /// nullopt: about 48 minutes of 11 v 11, 34 MB per worker).
+  std::optional<size_t> velocity_rows_held;
 };
 
 /// What the import says as it goes, in input order. Either may be empty.
