@@ -35,12 +35,25 @@ bool varies(double count_times_variance, double sum_sq) {
   return count_times_variance > 1e-9 * sum_sq;
 }
 
+/// The samples of a span in order, as a reader (without std::function).
+struct SpanReader {
+  std::span<const LocalVelocitySample> samples;
+  size_t i = 0;
+  bool operator()(LocalVelocitySample& out) {
+    if (i >= samples.size()) return false;
+    out = samples[i++];
+    return true;
+  }
+};
+
 /// A series interpolated linearly onto the grid t0 + k dt as it is read (k = 0, 1, ...), all three axes: NaN
-/// outside the series or across gaps between samples longer than max_gap_s.
+/// outside the series or across gaps between samples longer than max_gap_s. `Reader` is a VelocityReader or a
+/// SpanReader.
+template <class Reader>
 class GridCursor {
  public:
-  GridCursor(const VelocitySeries& series, double t0, double dt, double max_gap_s)
-      : read_(series()), t0_(t0), dt_(dt), max_gap_s_(max_gap_s) {
+  GridCursor(Reader read, double t0, double dt, double max_gap_s)
+      : read_(std::move(read)), t0_(t0), dt_(dt), max_gap_s_(max_gap_s) {
     have_a_ = read_(a_);
     have_b_ = have_a_ && read_(b_);
   }
@@ -67,7 +80,7 @@ class GridCursor {
   std::optional<double> last_time() const { return last_time_; }
 
  private:
-  VelocityReader read_;
+  Reader read_;
   double t0_, dt_, max_gap_s_;
   std::optional<double> last_time_;
   size_t k_ = 0;
@@ -258,6 +271,54 @@ std::unique_ptr<GridWindow> GridStore::window(size_t capacity) {
   if (size_ > chunks_written_ * kFileChunk) write_chunk();
   return std::make_unique<FileWindow>(*this, capacity, window_values_);
 }
+
+/// The grid of a series held in memory, computed again as it is read (the cursor of pass 0 over the same samples
+/// gives the same values): `capacity` points of each axis in `values`, no copy of the whole grid.
+class RegeneratedWindow final : public GridWindow {
+ public:
+  RegeneratedWindow(std::span<const LocalVelocitySample> samples, double t0, double dt, double max_gap_s, size_t n,
+                    size_t capacity, std::array<std::vector<double>, 3>& values)
+      : cursor_(SpanReader{samples}, t0, dt, max_gap_s), n_(n), capacity_(capacity), values_(values) {
+    for (auto& v : values_) v.resize(capacity);
+  }
+
+  const double* at(size_t axis, size_t lo, size_t hi) override {
+    assert(lo >= base_ && lo <= hi && hi <= n_ && hi - lo <= capacity_);
+    if (hi > base_ + filled_) {
+      if (hi > base_ + capacity_) {
+        const size_t drop = std::min(lo - base_, filled_);
+        for (auto& v : values_) {
+          std::copy(v.begin() + static_cast<std::ptrdiff_t>(drop), v.begin() + static_cast<std::ptrdiff_t>(filled_),
+                    v.begin());
+        }
+        filled_ -= drop;
+        base_ = lo;  // (beyond everything computed when filled_ was less than lo - base_)
+      }
+      const size_t from = base_ + filled_, until = std::min(n_, base_ + capacity_);
+      while (next_ < from) {  // points no window asked for
+        (void)cursor_.next();
+        ++next_;
+      }
+      double *x = values_[0].data(), *y = values_[1].data(), *z = values_[2].data();
+      for (size_t k = from; k < until; ++k) {
+        const Vec3 v = cursor_.next();
+        x[k - base_] = v.x();
+        y[k - base_] = v.y();
+        z[k - base_] = v.z();
+      }
+      next_ = until;
+      filled_ = until - base_;
+    }
+    return values_[axis].data() + (lo - base_);
+  }
+
+ private:
+  GridCursor<SpanReader> cursor_;
+  size_t n_, capacity_;
+  std::array<std::vector<double>, 3>& values_;
+  size_t base_ = 0, filled_ = 0;  // values_[a][i] is grid point base_ + i, for i < filled_
+  size_t next_ = 0;               // the cursor's next grid point
+};
 
 /// The block layout of the frequency-domain sums (LagSums): blocks of `block` reference points meet the
 /// nfft = block + 2 max_lag measured points within max_lag of them. Every pass reads its series in such blocks.
@@ -809,11 +870,6 @@ std::vector<LocalVelocitySample> local_velocity_from_poses(std::span<const PoseS
   return out;
 }
 
-TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
-                              std::span<const LocalVelocitySample> measured, const VelocityOptions& options) {
-  return track_velocity(series_of(reference), series_of(measured), options);
-}
-
 namespace {
 
 /// Pass 1's sums of one axis at zero lag.
@@ -849,12 +905,17 @@ double scale_of(size_t a) {
   return axis_scale(static_cast<Axis>(a));
 }
 
-/// What track_velocity's passes share: the grid t0 + k dt (k < n) both series are put on and stored, the block
-/// layout every pass reads it in, and per axis the results one pass hands to the next. track_velocity calls the
-/// passes in the order of the member functions below.
+/// Both series held in memory: the passes compute their grid again from the samples instead of storing it.
+struct HeldSeries {
+  std::span<const LocalVelocitySample> reference, measured;
+};
+
+/// What track_velocity's passes share: the grid t0 + k dt (k < n) both series are put on and stored (or, of
+/// series held in memory, computed again by every pass), the block layout every pass reads it in, and per axis the
+/// results one pass hands to the next. track_velocity calls the passes in the order of the member functions below.
 class TrackingPasses {
  public:
-  TrackingPasses(const VelocityOptions& options, double t0)
+  TrackingPasses(const VelocityOptions& options, double t0, std::optional<HeldSeries> held = std::nullopt)
       : options_(options),
         t0_(t0),
         dt_(options.grid_dt_s),
@@ -862,10 +923,13 @@ class TrackingPasses {
         m_lag_(static_cast<size_t>(max_lag_)),
         min_len_(std::max<size_t>(static_cast<size_t>(std::ceil(options.plateau_hold_s / dt_)), 2)),
         pass1_(fresh_pass1()),
+        held_(held),
         ref_grid_(options.window_points),
         meas_grid_(options.window_points) {}
 
-  bool put_on_grid(const VelocitySeries& reference, const VelocitySeries& measured);
+  /// `Reader`: VelocityReader, or SpanReader of held series (whose grid is not stored).
+  template <class Reader>
+  bool put_on_grid(Reader reference, Reader measured);
   void zero_lag_metrics(TrackingReport& report);
   void scan_lags_and_segments();
   void refine_latency(TrackingReport& report);
@@ -887,11 +951,22 @@ class TrackingPasses {
   const long max_lag_;
   const size_t m_lag_;
   const size_t min_len_;
+  /// A pass's windows onto the reference's and the measured series' grids (one pair at a time).
+  std::pair<std::unique_ptr<GridWindow>, std::unique_ptr<GridWindow>> windows() {
+    if (!held_) return {ref_grid_.window(capacity_), meas_grid_.window(capacity_)};
+    return {
+        std::make_unique<RegeneratedWindow>(held_->reference, t0_, dt_, options_.max_gap_s, n_, capacity_, ref_values_),
+        std::make_unique<RegeneratedWindow>(held_->measured, t0_, dt_, options_.max_gap_s, n_, capacity_,
+                                            meas_values_)};
+  }
+
   ErrorsAndLevels pass1_;
-  GridStore ref_grid_;
+  std::optional<HeldSeries> held_;
+  GridStore ref_grid_;  // (not used for held series)
   GridStore meas_grid_;
-  size_t n_ = 0;         ///< grid points
-  size_t block_ = 0;     ///< reference points per block (blocks_for)
+  std::array<std::vector<double>, 3> ref_values_, meas_values_;  // the regenerated windows' values
+  size_t n_ = 0;                                                 ///< grid points
+  size_t block_ = 0;                                             ///< reference points per block (blocks_for)
   size_t capacity_ = 0;  ///< points per window: the widest window is a block and max_lag + 2 on either side
   std::array<std::optional<LagSums>, 3> lag_sums_;  ///< axes whose reference varies enough for a latency
   std::array<std::vector<SegmentScan>, 3> segments_;
@@ -905,7 +980,8 @@ class TrackingPasses {
 // once kHeld points have followed it, as the formula for n can end the grid a point before the point where a
 // series was seen to end (rounding); if it ever ended it before a point taken, pass 1 reads the store again.
 // False when the grid is empty (the series end before t0).
-bool TrackingPasses::put_on_grid(const VelocitySeries& reference, const VelocitySeries& measured) {
+template <class Reader>
+bool TrackingPasses::put_on_grid(Reader reference, Reader measured) {
   {
     constexpr size_t kHeld = 4, kChunk = 4096;
     std::array<std::vector<double>, 3> rs, ms;  // the newest points, not yet taken by pass 1
@@ -917,7 +993,8 @@ bool TrackingPasses::put_on_grid(const VelocitySeries& reference, const Velocity
       }
       pass1_.points += count;
     };
-    GridCursor ref(reference, t0_, dt_, options_.max_gap_s), meas(measured, t0_, dt_, options_.max_gap_s);
+    GridCursor<Reader> ref(std::move(reference), t0_, dt_, options_.max_gap_s);
+    GridCursor<Reader> meas(std::move(measured), t0_, dt_, options_.max_gap_s);
     std::optional<size_t> grid_points;
     for (size_t k = 0; !grid_points || k < *grid_points; ++k) {  // (ends: every series ends)
       const Vec3 r = ref.next(), m = meas.next();
@@ -928,24 +1005,29 @@ bool TrackingPasses::put_on_grid(const VelocitySeries& reference, const Velocity
         grid_points = static_cast<size_t>(std::floor((t1 - t0_) / dt_)) + 1;
         if (k >= *grid_points) break;
       }
-      ref_grid_.push(r);
-      meas_grid_.push(m);
+      if (!held_) {
+        ref_grid_.push(r);
+        meas_grid_.push(m);
+      }
       for (size_t a = 0; a < 3; ++a) {
         rs[a].push_back(r(static_cast<Eigen::Index>(a)));
         ms[a].push_back(m(static_cast<Eigen::Index>(a)));
       }
       if (rs[0].size() == kChunk + kHeld) take(kChunk);
     }
-    ref_grid_.truncate(*grid_points);
-    meas_grid_.truncate(*grid_points);
+    if (!held_) {
+      ref_grid_.truncate(*grid_points);
+      meas_grid_.truncate(*grid_points);
+    }
     if (pass1_.points <= *grid_points) take(std::min(rs[0].size(), *grid_points - pass1_.points));
+    n_ = *grid_points;  // (every point before it was pushed)
   }
-  n_ = ref_grid_.size();
   block_ = blocks_for(n_, max_lag_).block;
-  capacity_ = std::max(options_.window_points, block_ + 2 * m_lag_ + 8);
+  // A window computed again holds a few blocks: it stays in the cache, and moving its margins costs little.
+  capacity_ = held_ ? 4 * (block_ + 2 * m_lag_ + 8) : std::max(options_.window_points, block_ + 2 * m_lag_ + 8);
   if (pass1_.points != n_) {
     pass1_ = fresh_pass1();
-    const auto ref = ref_grid_.window(capacity_), meas = meas_grid_.window(capacity_);
+    const auto [ref, meas] = windows();
     for (size_t start = 0; start < n_; start += block_) {
       const size_t end = std::min(n_, start + block_);
       for (size_t a = 0; a < 3; ++a) pass1_.add(a, ref->at(a, start, end), meas->at(a, start, end), end - start);
@@ -986,7 +1068,7 @@ void TrackingPasses::zero_lag_metrics(TrackingReport& report) {
 // one point: active ones are [first, next)). Then the lags the direct correlations must decide.
 void TrackingPasses::scan_lags_and_segments() {
   {
-    const auto ref = ref_grid_.window(capacity_), meas = meas_grid_.window(capacity_);
+    const auto [ref, meas] = windows();
     std::array<size_t, 3> first{}, next{};
     for (size_t start = 0; start < n_; start += block_) {
       const size_t end = std::min(n_, start + block_);
@@ -1017,7 +1099,7 @@ void TrackingPasses::scan_lags_and_segments() {
 // and its neighbours.
 void TrackingPasses::refine_latency(TrackingReport& report) {
   if (std::none_of(lags_.begin(), lags_.end(), [](const auto& l) { return !l.empty(); })) return;
-  const auto ref = ref_grid_.window(capacity_), meas = meas_grid_.window(capacity_);
+  const auto [ref, meas] = windows();
   const auto exact = direct_correlations(*ref, *meas, n_, max_lag_, block_, lags_);
   for (size_t a = 0; a < 3; ++a) {
     if (lags_[a].empty()) continue;
@@ -1041,7 +1123,7 @@ void TrackingPasses::refine_latency(TrackingReport& report) {
 // Pass 4: the error with the reference delayed by the (fractional) latency: ref(t - lag) against meas(t).
 void TrackingPasses::aligned_errors(TrackingReport& report) {
   if (std::none_of(lag_samples_.begin(), lag_samples_.end(), [](const auto& l) { return l.has_value(); })) return;
-  const auto ref = ref_grid_.window(capacity_), meas = meas_grid_.window(capacity_);
+  const auto [ref, meas] = windows();
   std::array<double, 3> sum{};
   std::array<long, 3> count{};
   const long ln = static_cast<long>(n_);
@@ -1087,19 +1169,37 @@ void TrackingPasses::add_segments(TrackingReport& report) const {
 
 }  // namespace
 
-TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySeries& measured,
-                              const VelocityOptions& options) {
+namespace {
+
+/// The passes of track_velocity in order, once pass 0 has put the series on the grid.
+TrackingReport finish_passes(TrackingPasses& passes) {
   TrackingReport report;
-  const auto ref_first = first_time(reference), meas_first = first_time(measured);
-  if (!ref_first || !meas_first) return report;
-  TrackingPasses passes(options, std::max(*ref_first, *meas_first));
-  if (!passes.put_on_grid(reference, measured)) return report;
   passes.zero_lag_metrics(report);
   passes.scan_lags_and_segments();
   passes.refine_latency(report);
   passes.aligned_errors(report);
   passes.add_segments(report);
   return report;
+}
+
+}  // namespace
+
+TrackingReport track_velocity(const VelocitySeries& reference, const VelocitySeries& measured,
+                              const VelocityOptions& options) {
+  const auto ref_first = first_time(reference), meas_first = first_time(measured);
+  if (!ref_first || !meas_first) return {};
+  TrackingPasses passes(options, std::max(*ref_first, *meas_first));
+  if (!passes.put_on_grid(reference(), measured())) return {};
+  return finish_passes(passes);
+}
+
+TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
+                              std::span<const LocalVelocitySample> measured, const VelocityOptions& options) {
+  if (reference.empty() || measured.empty()) return {};
+  TrackingPasses passes(options, std::max(reference.front().t_s, measured.front().t_s),
+                        HeldSeries{reference, measured});
+  if (!passes.put_on_grid(SpanReader{reference}, SpanReader{measured})) return {};
+  return finish_passes(passes);
 }
 
 }  // namespace kickscope::analysis

@@ -317,7 +317,7 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   const bool any = measured()(first);
   if (poses.error) return Error{read_error(*poses.error)};
   if (!any) return a;
-  a.followed = analysis::track_velocity(commands, measured);
+  a.followed = held ? analysis::track_velocity(h.command, h.measured) : analysis::track_velocity(commands, measured);
   // Dead time and response: on the command's onsets as the firmware's limiter shapes them, against the firmware's
   // own estimate where the telemetry carries it (no vision delay, no smoothing window), else against vision.
   analysis::DeadTimeOptions response;
@@ -333,7 +333,8 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   analysis::VelocityOptions estimate;
   estimate.segments = false;
   if (!r.firmware.empty()) {
-    a.estimate = analysis::track_velocity(measured, estimates, estimate);
+    a.estimate = held ? analysis::track_velocity(h.measured, h.firmware, estimate)
+                      : analysis::track_velocity(measured, estimates, estimate);
     // The vision delay: vision behind the firmware's estimate, on the estimate's onsets.
     analysis::DeadTimeOptions delay;
     delay.reference_is_command = false;

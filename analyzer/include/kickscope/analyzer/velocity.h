@@ -134,7 +134,9 @@ struct LagPeak {
 /// nullopt if no lag has a correlation. `ref` and `meas` have the same length.
 std::optional<LagPeak> correlation_peak(std::span<const double> ref, std::span<const double> meas, long max_lag);
 
-/// Compares `measured` with `reference` (both sorted by time). Segments come from the reference's levels.
+/// Compares `measured` with `reference` (both sorted by time). Segments come from the reference's levels. The
+/// same report as from their series (below), but the passes compute the grid again from the samples instead of
+/// storing it: nothing beyond the samples is held (window_points does not matter), no temporary file.
 TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
                               std::span<const LocalVelocitySample> measured, const VelocityOptions& options = {});
 /// The same report from series. Pass 0 puts both on the grid (into memory, or a temporary file beyond
