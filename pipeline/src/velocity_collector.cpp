@@ -271,13 +271,27 @@ struct VelocityCollector::Analysed {
 };
 
 template <class Sample, class FromRow>
-std::vector<Sample> VelocityCollector::read_all(const Series& s, ReadStatus& status, FromRow from_row) const {
-  std::vector<Sample> out;
+void VelocityCollector::read_all(const Series& s, ReadStatus& status, FromRow from_row,
+                                 std::vector<Sample>& out) const {
+  out.clear();
   out.reserve(s.size());
   SortedReader reader(s, *file_, status);
   for (Row w; reader.next(w);) out.push_back(from_row(w));
-  return out;
 }
+
+namespace {
+
+/// The series of a robot held in memory, kept by a worker from one robot to the next: fresh buffers of a
+/// 30-minute robot cost a page fault per 4 KiB, as much as reading them.
+struct HeldSeries {
+  std::vector<analysis::LocalVelocitySample> measured, command, firmware;
+};
+HeldSeries& held_series() {
+  thread_local HeldSeries h;
+  return h;
+}
+
+}  // namespace
 
 Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<int, uint32_t>& key,
                                                                const RobotSeries& r) const {
@@ -286,33 +300,28 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   a.id = static_cast<int64_t>(key.second);
   if (r.command.empty() || r.poses.size() < 10) return a;
   ReadStatus poses, command, firmware, imu;
-  // Held: every series read back once, the vision velocity computed once; else every pass reads the file.
-  const bool held = r.poses.size() + r.command.size() + r.firmware.size() + r.imu.size() <= rows_held_;
-  struct Held {
-    std::vector<analysis::LocalVelocitySample> measured, command, firmware, imu;
-  } h;
-  analysis::VelocitySeries measured, commands, estimates, imu_samples;
+  // Held: the series read back once, the vision velocity computed once (the IMU samples, read once, are not);
+  // else every pass reads the file.
+  const bool held = r.poses.size() + r.command.size() + r.firmware.size() <= rows_held_;
+  HeldSeries& h = held_series();
+  analysis::VelocitySeries measured, commands, estimates;
   if (held) {
     const auto as_velocity = [](const Row& w) { return analysis::LocalVelocitySample{w.t_s, Vec3(w.a, w.b, w.c)}; };
-    h.measured = analysis::local_velocity_from_poses(
-        read_all<analysis::PoseSample>(r.poses, poses,
-                                       [](const Row& w) {
-                                         return analysis::PoseSample{w.t_s, Vec2(w.a, w.b), w.c};
-                                       }),
-        kVelocityWindow_s);
-    h.command = read_all<analysis::LocalVelocitySample>(r.command, command, as_velocity);
-    h.firmware = read_all<analysis::LocalVelocitySample>(r.firmware, firmware, as_velocity);
-    h.imu = read_all<analysis::LocalVelocitySample>(r.imu, imu, as_velocity);
+    h.measured.clear();  // (local_velocity_from_poses of the poses as they are read, into a kept buffer)
+    analysis::VelocityReader velocity =
+        analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s)();
+    for (analysis::LocalVelocitySample v; velocity(v);) h.measured.push_back(v);
+    read_all(r.command, command, as_velocity, h.command);
+    read_all(r.firmware, firmware, as_velocity, h.firmware);
     measured = analysis::series_of(h.measured);
     commands = analysis::series_of(h.command);
     estimates = analysis::series_of(h.firmware);
-    imu_samples = analysis::series_of(h.imu);
   } else {
     measured = analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s);
     commands = velocity_series(r.command, command);
     estimates = velocity_series(r.firmware, firmware);
-    imu_samples = velocity_series(r.imu, imu);
   }
+  const analysis::VelocitySeries imu_samples = velocity_series(r.imu, imu);
   analysis::LocalVelocitySample first;
   const bool any = measured()(first);
   if (poses.error) return Error{read_error(*poses.error)};
@@ -361,6 +370,7 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   }
   if (held) {
     a.rows.emplace();
+    a.rows->reserve(r.command.size() / 4 + 16);  // (every 50 ms of 100 Hz commands, and some to spare)
     (void)sample_rows(measured(), commands(),
                       r.firmware.size() == r.command.size() ? estimates() : analysis::VelocityReader(),
                       [&](const SampleRow& row) -> Status {

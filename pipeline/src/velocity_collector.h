@@ -29,9 +29,9 @@ class VelocityCollector {
   void add_telemetry(std::span<const RobotTelemetry> samples);
   void add_detection(const DetectionFrame& frame);
   bool has_telemetry() const { return has_telemetry_; }
-  /// A robot with at most this many rows (poses, commands, firmware estimates and IMU samples together, 32 bytes
-  /// each) is read back once into memory and analysed there; a longer one is read back from the file in every pass
-  /// (the same results, more work).
+  /// A robot with at most this many rows (poses, commands and firmware estimates together, 32 bytes each) is read
+  /// back once into memory and analysed there; a longer one is read back from the file in every pass (the same
+  /// results, more work).
   void set_rows_held(size_t rows) { rows_held_ = rows; }
   struct Stored {
     int robots = 0;                  ///< robots analysed
@@ -53,8 +53,8 @@ class VelocityCollector {
   /// How far out of time order a row of one series may be (in rows of that series) and still take its place:
   /// about 10 s of telemetry, 17 s of vision. A row later than that is left out.
   static constexpr size_t kReorderRows = 1024;
-  /// The default of set_rows_held: about 48 minutes of an 11 v 11 robot's rows (100 Hz telemetry, 60 Hz vision),
-  /// 34 MB per worker with the vision velocity computed from the poses.
+  /// The default of set_rows_held: about an hour of an 11 v 11 robot's rows (100 Hz telemetry with the firmware's
+  /// estimate, 60 Hz vision), 32 MB per worker.
   static constexpr size_t kRowsHeld = size_t{1} << 20;
 
   /// The collector's temporary file, written and read by offset (several threads read it at once).
@@ -104,9 +104,9 @@ class VelocityCollector {
                                                               FromRow from_row) const;
   analysis::VelocitySeries velocity_series(const Series& s, ReadStatus& status) const;
   analysis::PoseSeries pose_series(const Series& s, ReadStatus& status) const;
-  /// A series read back in time order into memory (SortedReader), as samples.
+  /// A series read back in time order into `out` (SortedReader), as samples.
   template <class Sample, class FromRow>
-  std::vector<Sample> read_all(const Series& s, ReadStatus& status, FromRow from_row) const;
+  void read_all(const Series& s, ReadStatus& status, FromRow from_row, std::vector<Sample>& out) const;
   /// One row of velocity_samples: a command and what vision and the firmware saw at its time.
   struct SampleRow {
     double t_s;
