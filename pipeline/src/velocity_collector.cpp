@@ -405,47 +405,76 @@ Status VelocityCollector::sample_rows(analysis::VelocityReader vision, analysis:
 
 Status VelocityCollector::store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a,
                                         const RobotSeries& r) const {
-  auto st = db.prepare("INSERT INTO velocity_samples VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
-  if (!st) return st.error();
+  // The rows go kBatch at a time, as one statement (per row a fraction of a statement's own work), the last ones
+  // one by one; in order, so they are the same rows with the same rowids.
+  constexpr int kBatch = 64, kColumns = 13;
+  const std::string one_row = "(?,?,?,?,?,?,?,?,?,?,?,?,?)";
+  std::string rows_sql = one_row;
+  for (int i = 1; i < kBatch; ++i) rows_sql += "," + one_row;
+  auto batch = db.prepare("INSERT INTO velocity_samples VALUES " + rows_sql);
+  if (!batch) return batch.error();
+  auto single = db.prepare("INSERT INTO velocity_samples VALUES " + one_row);
+  if (!single) return single.error();
   auto savepoint = analysis::Savepoint::begin(db.connection(), "velocity_samples");
   if (!savepoint) return savepoint.error();
   // Returning an error destroys the savepoint, which rolls back to where it began.
-  const auto insert = [&](const SampleRow& row) -> Status {
-    analysis::Statement& q = *st;
-    q.bind_int(1, match_id);
-    q.bind_text(2, a.team);
-    q.bind_int(3, a.id);
-    q.bind_real(4, row.t_s);
+  const auto bind = [&](analysis::Statement& q, int first, const SampleRow& row) {
+    q.bind_int(first, match_id);
+    q.bind_static_text(first + 1, a.team);  // (a outlives the statements)
+    q.bind_int(first + 2, a.id);
+    q.bind_real(first + 3, row.t_s);
     for (int axis = 0; axis < 3; ++axis) {
-      q.bind_real(5 + 3 * axis, row.command[axis]);
-      for (const auto& [column, value] : {std::pair{6, &row.vision}, std::pair{7, &row.firmware}}) {
+      q.bind_real(first + 4 + 3 * axis, row.command[axis]);
+      for (const auto& [column, value] : {std::pair{5, &row.vision}, std::pair{6, &row.firmware}}) {
         if (*value) {
-          q.bind_real(column + 3 * axis, (**value)[axis]);
+          q.bind_real(first + column + 3 * axis, (**value)[axis]);
         } else {
-          q.bind_null(column + 3 * axis);
+          q.bind_null(first + column + 3 * axis);
         }
       }
     }
+  };
+  const auto run = [&](analysis::Statement& q) -> Status {
     const analysis::StepResult rc = q.step();
     q.reset();
     if (rc != analysis::StepResult::kDone) return Error{"velocity samples: " + db.connection().sqlite_message()};
     return Ok{};
   };
-  if (a.rows) {
-    for (const SampleRow& row : *a.rows) {
-      if (Status s = insert(row); !s) return s;
+  /// Inserts rows[0, n): whole batches, then the rest one by one.
+  const auto insert = [&](const SampleRow* rows, size_t n) -> Status {
+    size_t i = 0;
+    for (; i + kBatch <= n; i += kBatch) {
+      for (int k = 0; k < kBatch; ++k) bind(*batch, 1 + k * kColumns, rows[i + static_cast<size_t>(k)]);
+      if (Status s = run(*batch); !s) return s;
     }
+    for (; i < n; ++i) {
+      bind(*single, 1, rows[i]);
+      if (Status s = run(*single); !s) return s;
+    }
+    return Ok{};
+  };
+  if (a.rows) {
+    if (Status s = insert(a.rows->data(), a.rows->size()); !s) return s;
     return savepoint->release();
   }
   ReadStatus poses, command, firmware;
+  std::vector<SampleRow> pending;
+  pending.reserve(kBatch);
   if (Status s = sample_rows(
           analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s)(),
           velocity_series(r.command, command)(),
           r.firmware.size() == r.command.size() ? velocity_series(r.firmware, firmware)() : analysis::VelocityReader(),
-          insert);
+          [&](const SampleRow& row) -> Status {
+            pending.push_back(row);
+            if (pending.size() < kBatch) return Ok{};
+            Status st = insert(pending.data(), pending.size());
+            pending.clear();
+            return st;
+          });
       !s) {
     return s;
   }
+  if (Status s = insert(pending.data(), pending.size()); !s) return s;
   for (const ReadStatus* s : {&poses, &command, &firmware}) {
     if (s->error) return Error{read_error(*s->error)};
   }
