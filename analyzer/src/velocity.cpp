@@ -76,6 +76,37 @@ class GridCursor {
     for (int i = 0; i < 3; ++i) out(i) = a_.vel(i) + u * (b_.vel(i) - a_.vel(i));
     return out;
   }
+  /// The next `count` points into x, y and z (one array per axis): the values next() gives, computed an interval
+  /// between two samples at a time.
+  void fill(size_t count, double* x, double* y, double* z) {
+    for (size_t i = 0; i < count;) {
+      double t = t0_ + dt_ * static_cast<double>(k_);
+      while (have_b_ && b_.t_s < t) {
+        a_ = b_;
+        have_b_ = read_(b_);
+      }
+      if (!have_b_ || t < a_.t_s || b_.t_s - a_.t_s > max_gap_s_) {
+        const Vec3 v = next();  // (the samples are where next() moves them)
+        x[i] = v.x();
+        y[i] = v.y();
+        z[i] = v.z();
+        ++i;
+        continue;
+      }
+      // The points up to b_'s time (the grid's times do not decrease) lie in [a_, b_].
+      const double at = a_.t_s, bt = b_.t_s, span = bt - at;
+      const double a0 = a_.vel.x(), a1 = a_.vel.y(), a2 = a_.vel.z();
+      const double d0 = b_.vel.x() - a0, d1 = b_.vel.y() - a1, d2 = b_.vel.z() - a2;
+      do {
+        const double u = span > 0.0 ? (t - at) / span : 0.0;
+        x[i] = a0 + u * d0;
+        y[i] = a1 + u * d1;
+        z[i] = a2 + u * d2;
+        ++i;
+        t = t0_ + dt_ * static_cast<double>(++k_);
+      } while (i < count && t <= bt);
+    }
+  }
   /// The time of the series' last sample, once the grid has passed it.
   std::optional<double> last_time() const { return last_time_; }
 
@@ -299,12 +330,9 @@ class RegeneratedWindow final : public GridWindow {
         (void)cursor_.next();
         ++next_;
       }
-      double *x = values_[0].data(), *y = values_[1].data(), *z = values_[2].data();
-      for (size_t k = from; k < until; ++k) {
-        const Vec3 v = cursor_.next();
-        x[k - base_] = v.x();
-        y[k - base_] = v.y();
-        z[k - base_] = v.z();
+      if (until > from) {
+        cursor_.fill(until - from, values_[0].data() + (from - base_), values_[1].data() + (from - base_),
+                     values_[2].data() + (from - base_));
       }
       next_ = until;
       filled_ = until - base_;
