@@ -955,9 +955,9 @@ class TrackingPasses {
         ref_grid_(options.window_points),
         meas_grid_(options.window_points) {}
 
-  /// `Reader`: VelocityReader, or SpanReader of held series (whose grid is not stored).
-  template <class Reader>
-  bool put_on_grid(Reader reference, Reader measured);
+  bool put_on_grid(VelocityReader reference, VelocityReader measured);
+  /// The same for held series, whose grid is not stored.
+  bool put_held_on_grid();
   void zero_lag_metrics(TrackingReport& report);
   void scan_lags_and_segments();
   void refine_latency(TrackingReport& report);
@@ -1008,8 +1008,7 @@ class TrackingPasses {
 // once kHeld points have followed it, as the formula for n can end the grid a point before the point where a
 // series was seen to end (rounding); if it ever ended it before a point taken, pass 1 reads the store again.
 // False when the grid is empty (the series end before t0).
-template <class Reader>
-bool TrackingPasses::put_on_grid(Reader reference, Reader measured) {
+bool TrackingPasses::put_on_grid(VelocityReader reference, VelocityReader measured) {
   {
     constexpr size_t kHeld = 4, kChunk = 4096;
     std::array<std::vector<double>, 3> rs, ms;  // the newest points, not yet taken by pass 1
@@ -1021,8 +1020,8 @@ bool TrackingPasses::put_on_grid(Reader reference, Reader measured) {
       }
       pass1_.points += count;
     };
-    GridCursor<Reader> ref(std::move(reference), t0_, dt_, options_.max_gap_s);
-    GridCursor<Reader> meas(std::move(measured), t0_, dt_, options_.max_gap_s);
+    GridCursor<VelocityReader> ref(std::move(reference), t0_, dt_, options_.max_gap_s);
+    GridCursor<VelocityReader> meas(std::move(measured), t0_, dt_, options_.max_gap_s);
     std::optional<size_t> grid_points;
     for (size_t k = 0; !grid_points || k < *grid_points; ++k) {  // (ends: every series ends)
       const Vec3 r = ref.next(), m = meas.next();
@@ -1033,26 +1032,21 @@ bool TrackingPasses::put_on_grid(Reader reference, Reader measured) {
         grid_points = static_cast<size_t>(std::floor((t1 - t0_) / dt_)) + 1;
         if (k >= *grid_points) break;
       }
-      if (!held_) {
-        ref_grid_.push(r);
-        meas_grid_.push(m);
-      }
+      ref_grid_.push(r);
+      meas_grid_.push(m);
       for (size_t a = 0; a < 3; ++a) {
         rs[a].push_back(r(static_cast<Eigen::Index>(a)));
         ms[a].push_back(m(static_cast<Eigen::Index>(a)));
       }
       if (rs[0].size() == kChunk + kHeld) take(kChunk);
     }
-    if (!held_) {
-      ref_grid_.truncate(*grid_points);
-      meas_grid_.truncate(*grid_points);
-    }
+    ref_grid_.truncate(*grid_points);
+    meas_grid_.truncate(*grid_points);
     if (pass1_.points <= *grid_points) take(std::min(rs[0].size(), *grid_points - pass1_.points));
-    n_ = *grid_points;  // (every point before it was pushed)
   }
+  n_ = ref_grid_.size();
   block_ = blocks_for(n_, max_lag_).block;
-  // A window computed again holds a few blocks: it stays in the cache, and moving its margins costs little.
-  capacity_ = held_ ? 4 * (block_ + 2 * m_lag_ + 8) : std::max(options_.window_points, block_ + 2 * m_lag_ + 8);
+  capacity_ = std::max(options_.window_points, block_ + 2 * m_lag_ + 8);
   if (pass1_.points != n_) {
     pass1_ = fresh_pass1();
     const auto [ref, meas] = windows();
@@ -1061,6 +1055,32 @@ bool TrackingPasses::put_on_grid(Reader reference, Reader measured) {
       for (size_t a = 0; a < 3; ++a) pass1_.add(a, ref->at(a, start, end), meas->at(a, start, end), end - start);
       pass1_.points = end;
     }
+  }
+  return true;
+}
+
+// Pass 0 of held series: the grid ends at the end of the series that ends first (where put_on_grid finds it: the
+// first grid point after a series' last sample), so its points are known before; pass 1 takes them as they come.
+bool TrackingPasses::put_held_on_grid() {
+  const double t1 = std::min(held_->reference.back().t_s, held_->measured.back().t_s);
+  if (t1 <= t0_) return false;
+  n_ = static_cast<size_t>(std::floor((t1 - t0_) / dt_)) + 1;
+  block_ = blocks_for(n_, max_lag_).block;
+  // A window computed again holds a few blocks: it stays in the cache, and moving its margins costs little.
+  capacity_ = 4 * (block_ + 2 * m_lag_ + 8);
+  constexpr size_t kChunk = 4096;
+  GridCursor<SpanReader> ref(SpanReader{held_->reference}, t0_, dt_, options_.max_gap_s);
+  GridCursor<SpanReader> meas(SpanReader{held_->measured}, t0_, dt_, options_.max_gap_s);
+  std::array<std::vector<double>, 3> rs, ms;
+  for (auto* v : {&rs, &ms}) {
+    for (auto& axis : *v) axis.resize(kChunk);
+  }
+  for (size_t k = 0; k < n_; k += kChunk) {
+    const size_t count = std::min(kChunk, n_ - k);
+    ref.fill(count, rs[0].data(), rs[1].data(), rs[2].data());
+    meas.fill(count, ms[0].data(), ms[1].data(), ms[2].data());
+    for (size_t a = 0; a < 3; ++a) pass1_.add(a, rs[a].data(), ms[a].data(), count);
+    pass1_.points += count;
   }
   return true;
 }
@@ -1226,7 +1246,7 @@ TrackingReport track_velocity(std::span<const LocalVelocitySample> reference,
   if (reference.empty() || measured.empty()) return {};
   TrackingPasses passes(options, std::max(reference.front().t_s, measured.front().t_s),
                         HeldSeries{reference, measured});
-  if (!passes.put_on_grid(SpanReader{reference}, SpanReader{measured})) return {};
+  if (!passes.put_held_on_grid()) return {};
   return finish_passes(passes);
 }
 
