@@ -294,7 +294,8 @@ HeldSeries& held_series() {
 }  // namespace
 
 Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<int, uint32_t>& key,
-                                                               const RobotSeries& r) const {
+                                                               const RobotSeries& r,
+                                                               std::vector<SampleRow> rows) const {
   Analysed a;
   a.team = std::string(to_string(static_cast<TeamColor>(key.first)));
   a.id = static_cast<int64_t>(key.second);
@@ -369,8 +370,9 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
     }
   }
   if (held) {
-    a.rows.emplace();
-    a.rows->reserve(r.command.size() / 4 + 16);  // (every 50 ms of 100 Hz commands, and some to spare)
+    rows.clear();
+    rows.reserve(r.command.size() / 4 + 16);  // (every 50 ms of 100 Hz commands, and some to spare)
+    a.rows.emplace(std::move(rows));
     (void)sample_rows(measured(), commands(),
                       r.firmware.size() == r.command.size() ? estimates() : analysis::VelocityReader(),
                       [&](const SampleRow& row) -> Status {
@@ -507,21 +509,28 @@ Result<VelocityCollector::Stored> VelocityCollector::store(analysis::MatchDataba
   std::mutex mutex;
   std::condition_variable changed;
   std::vector<std::optional<Result<Analysed>>> done(robots.size());
+  // Row buffers stored, for the workers to fill again (fresh ones cost a page fault per 4 KiB).
+  std::vector<std::vector<SampleRow>> spare_rows;
   size_t next = 0, storing = 0;
   bool stop = false;
   const auto work = [&] {
     for (;;) {
       size_t i = 0;
+      std::vector<SampleRow> rows;
       {
         std::unique_lock lock(mutex);
         changed.wait(lock, [&] { return stop || next >= robots.size() || next < storing + ahead; });
         if (stop || next >= robots.size()) return;
         i = next++;
+        if (!spare_rows.empty()) {
+          rows = std::move(spare_rows.back());
+          spare_rows.pop_back();
+        }
       }
       // An exception cannot leave the worker: it becomes this robot's error (an environment failure).
       Result<Analysed> a = Error{"velocity analysis failed"};
       try {
-        a = analyse(robots[i]->first, robots[i]->second);
+        a = analyse(robots[i]->first, robots[i]->second, std::move(rows));
       } catch (const std::exception& e) {
         a = Error{std::string("velocity analysis failed: ") + e.what()};
       }
@@ -567,6 +576,10 @@ Result<VelocityCollector::Stored> VelocityCollector::store(analysis::MatchDataba
       st = analysis::store_velocity(db, match_id, a->team, a->id, "vision", "firmware", *a->estimate);
     if (st) st = store_samples(db, match_id, *a, robots[i]->second);
     if (!st) return st.error();
+    if (a->rows) {
+      std::lock_guard lock(mutex);
+      spare_rows.push_back(std::move(*a->rows));
+    }
     ++stored.robots;
     stored.notes.insert(stored.notes.end(), a->notes.begin(), a->notes.end());
   }

@@ -118,7 +118,9 @@ class VelocityCollector {
   static Status sample_rows(analysis::VelocityReader vision, analysis::VelocityReader commands,
                             analysis::VelocityReader estimates, const std::function<Status(const SampleRow&)>& emit);
   struct Analysed;
-  Result<Analysed> analyse(const std::pair<int, uint32_t>& key, const RobotSeries& r) const;
+  /// `rows`: a buffer for the robot's velocity_samples rows (what it holds is dropped).
+  Result<Analysed> analyse(const std::pair<int, uint32_t>& key, const RobotSeries& r,
+                           std::vector<SampleRow> rows) const;
   Status store_samples(analysis::MatchDatabase& db, int64_t match_id, const Analysed& a, const RobotSeries& r) const;
 
   std::unique_ptr<SpoolFile> file_ = std::make_unique<SpoolFile>();  // (a pointer: the collector moves)
