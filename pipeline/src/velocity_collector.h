@@ -53,9 +53,10 @@ class VelocityCollector {
   /// How far out of time order a row of one series may be (in rows of that series) and still take its place:
   /// about 10 s of telemetry, 17 s of vision. A row later than that is left out.
   static constexpr size_t kReorderRows = 1024;
-  /// The default of set_rows_held: about an hour of an 11 v 11 robot's rows (100 Hz telemetry with the firmware's
-  /// estimate, 60 Hz vision), 32 MB per worker.
-  static constexpr size_t kRowsHeld = size_t{1} << 20;
+  /// The default of set_rows_held: about 40 minutes of an 11 v 11 robot's rows (100 Hz telemetry with the
+  /// firmware's estimate, 60 Hz vision), 20 MB per worker (and its velocity_samples rows): a 40-minute import stays
+  /// well below 200 MB (30 minutes: 144 MB), a longer one is read from the file.
+  static constexpr size_t kRowsHeld = size_t{640} * 1024;
 
   /// The collector's temporary file, written and read by offset (several threads read it at once).
   class SpoolFile {

@@ -66,7 +66,7 @@ struct ImportOptions {
   int jobs = 1;
   /// Velocity tracking: a robot with at most this many rows of telemetry and poses is read back into memory once
   /// and analysed there, a longer one is read back from the temporary file in every pass (the same results;
-  /// nullopt: about an hour of 11 v 11, 40 MB per worker).
+  /// nullopt: about 40 minutes of 11 v 11, 20 MB per worker).
   std::optional<size_t> velocity_rows_held;
 };
 
