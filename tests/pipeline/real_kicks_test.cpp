@@ -264,6 +264,26 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The opponents' heuristic: the ball at robot r's front (bearing within kFrontConeRad of its heading), leaving
+// within `leave_cone_rad` of the heading, and >= kAwayM from the robot throughout 0.15-0.3 s later.
+bool kicked_by_geometry(const Recording& rec, TeamColor team, uint32_t id, const RobotSample& r, const BallSample& s,
+                        const Vec2& v, double leave_cone_rad) {
+  const Vec2 heading(std::cos(r.heading_rad), std::sin(r.heading_rad));
+  if (angle_between(s.pos_m - r.pos_m, heading) > kFrontConeRad || angle_between(v, heading) > leave_cone_rad) {
+    return false;
+  }
+  const auto& samples = rec.robots.at({team, id});
+  int checked = 0;
+  for (const auto& b : rec.ball) {
+    if (b.t_s < s.t_s + 0.15) continue;
+    if (b.t_s > s.t_s + 0.3) break;
+    const auto later = robot_at(samples, b.t_s);
+    if (later && (b.pos_m - later->pos_m).norm() < kAwayM) return false;
+    ++checked;
+  }
+  return checked > 0;
+}
+
 TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   if (!fs::exists(kDataset)) GTEST_SKIP() << "real data not available: " << kDataset;
   // A measurement of the analysis, not of input handling: the sanitizer pass covers the dataset reader through
@@ -287,25 +307,21 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   // Opponents (blue): ball at the robot's front, leaving along its heading, >= 0.3 m away 0.15-0.3 s later.
   const auto opponents = find_kicks(
       rec, rec.ball, [&](TeamColor team, uint32_t id, const RobotSample& r, const BallSample& s, const Vec2& v) {
-        if (team != TeamColor::kBlue) return false;
-        const Vec2 heading(std::cos(r.heading_rad), std::sin(r.heading_rad));
-        if (angle_between(s.pos_m - r.pos_m, heading) > kFrontConeRad || angle_between(v, heading) > kFrontConeRad) {
-          return false;
-        }
-        const auto& samples = rec.robots.at({team, id});
-        int checked = 0;
-        for (const auto& b : rec.ball) {
-          if (b.t_s < s.t_s + 0.15) continue;
-          if (b.t_s > s.t_s + 0.3) break;
-          const auto later = robot_at(samples, b.t_s);
-          if (later && (b.pos_m - later->pos_m).norm() < kAwayM) return false;
-          ++checked;
-        }
-        return checked > 0;
+        return team == TeamColor::kBlue && kicked_by_geometry(rec, team, id, r, s, v, kFrontConeRad);
+      });
+  // RobôCIn's kicks that no kick command covers: its free kicks and kick-offs (there the commands file holds no
+  // kick command of the kicker, only the keeper's armed chip) and a few kicks in play. Found by the opponents'
+  // heuristic, with the RobôCIn truth's leaving cone (its kicks at the corners leave 45-55 degrees off the
+  // heading).
+  const auto robocin_uncommanded = find_kicks(
+      rec, rec.ball, [&](TeamColor team, uint32_t id, const RobotSample& r, const BallSample& s, const Vec2& v) {
+        return team == TeamColor::kYellow && !commanded_kick(rec, id, r.t_s) &&
+               kicked_by_geometry(rec, team, id, r, s, v, kHeadingConeRad);
       });
 
   const Found yellow = match(robocin, reported);
   const Found blue = match(opponents, reported);
+  const Found uncommanded = match(robocin_uncommanded, reported);
   int in_stoppage = 0, near_no_truth = 0, in_play = 0, placement_truth = 0;
   int in_halt_or_timeout = 0;  // the goal: none (a placement is by robots, which may pass the ball)
   for (const auto& r : reported) {
@@ -316,7 +332,7 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
     const auto c = command_at(rec, r.t_s);
     // Both teams place the ball by robot, which may pass it: a kick of the truth during a placement is one.
     const bool placement = c && (*c == Command::kBallPlacementYellow || *c == Command::kBallPlacementBlue);
-    if (placement && (near(robocin) || near(opponents))) {
+    if (placement && (near(robocin) || near(robocin_uncommanded) || near(opponents))) {
       ++placement_truth;
       continue;
     }
@@ -327,19 +343,21 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
       continue;
     }
     ++in_play;
-    if (!near(robocin) && !near(opponents)) {
+    if (!near(robocin) && !near(robocin_uncommanded) && !near(opponents)) {
       ++near_no_truth;
       std::printf("real kicks: %.2f s %s %s near no truth kick\n", r.t_s, r.team.c_str(),
                   r.robot_id ? std::to_string(*r.robot_id).c_str() : "-");
     }
   }
-  for (const auto* f : {&yellow, &blue}) {
-    for (const auto& w : f->wrong) std::printf("real kicks: truth %s\n", w.c_str());
+  for (const auto& [label, f] : {std::pair{"", &yellow}, {"(no kick command) ", &uncommanded}, {"", &blue}}) {
+    for (const auto& w : f->wrong) std::printf("real kicks: truth %s%s\n", label, w.c_str());
   }
   std::printf("real kicks: %zu reported (%d during play)\n", reported.size(), in_play);
   std::printf("real kicks: RobôCIn truth %zu: right robot %d, another robot %d, missed %d; median time error %.0f ms\n",
               robocin.size(), yellow.right_robot, yellow.other_robot, yellow.missed,
               1000.0 * median(yellow.time_errors_s));
+  std::printf("real kicks: RobôCIn truth without a kick command %zu: right robot %d, another robot %d, missed %d\n",
+              robocin_uncommanded.size(), uncommanded.right_robot, uncommanded.other_robot, uncommanded.missed);
   std::printf("real kicks: opponents' truth %zu: found %d (right robot %d), missed %d\n", opponents.size(),
               blue.right_robot + blue.other_robot, blue.right_robot, blue.missed);
   std::printf(
@@ -373,13 +391,14 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
 
   // Today's levels as floors (see docs/analysis.md, "Real data").
   EXPECT_GE(robocin.size(), 25u);
+  EXPECT_GE(robocin_uncommanded.size(), 10u);
   EXPECT_GE(opponents.size(), 60u);
   EXPECT_GE(yellow.right_robot, 28);
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
+  EXPECT_GE(uncommanded.right_robot, 13);
   EXPECT_GE(blue.right_robot + blue.other_robot, 117);
-  EXPECT_LE(in_stoppage, 12);    // all in robot ball placements (see in_halt_or_timeout)
-  EXPECT_LE(near_no_truth, 20);  // 17 before the wide cone found two corner free kicks and the tracker a chip (1380.35
-                                 // s) that the command truth misses
+  EXPECT_LE(in_stoppage, 11);      // all in robot ball placements (see in_halt_or_timeout)
+  EXPECT_LE(near_no_truth, 11);    // 20 before RobôCIn's kicks without a kick command were in the truth
   EXPECT_GE(robocin_by_time, 30);  // ball only; the goal is 90 % of the RobôCIn truth
   EXPECT_EQ(in_halt_or_timeout, 0);
 }
