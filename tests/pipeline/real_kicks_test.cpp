@@ -39,6 +39,9 @@ constexpr double kAwayM = 0.3;
 // Velocity fits over this span on each side of a candidate onset; samples needed per fit.
 constexpr double kFitSpanS = 0.1;
 constexpr size_t kMinFitSamples = 3;
+// Where a span holds fewer samples, the fit takes the kMinFitSamples nearest ones within this span: a ball hidden
+// under a dribbling robot (up to 0.6 s on the shared recording before the kick), a frame or two missed at the kick.
+constexpr double kGapFitSpanS = 1.0;
 // Candidates closer than this in time are one kick (the windows of the recording overlap).
 constexpr double kSameKickS = 0.3;
 // A reported kick matches a truth kick within this time.
@@ -95,10 +98,9 @@ std::vector<BallSample> ball_path(const std::vector<BallSample>& detections) {
   return path;
 }
 
-// Least-squares velocity of the path's samples in [t0, t1]; none with too few samples.
-std::optional<Vec2> fit_velocity(const std::vector<BallSample>& path, double t0, double t1) {
-  auto lo = std::lower_bound(path.begin(), path.end(), t0, [](const BallSample& s, double t) { return s.t_s < t; });
-  auto hi = std::upper_bound(path.begin(), path.end(), t1, [](double t, const BallSample& s) { return t < s.t_s; });
+// Least-squares velocity of the path's samples [lo, hi); none with too few samples.
+std::optional<Vec2> fit_velocity(std::vector<BallSample>::const_iterator lo,
+                                 std::vector<BallSample>::const_iterator hi) {
   if (static_cast<size_t>(hi - lo) < kMinFitSamples) return std::nullopt;
   double mt = 0.0;
   Vec2 mp = Vec2::Zero();
@@ -110,6 +112,32 @@ std::optional<Vec2> fit_velocity(const std::vector<BallSample>& path, double t0,
   for (auto it = lo; it != hi; ++it) stt += (it->t_s - mt) * (it->t_s - mt), stp += (it->t_s - mt) * (it->pos_m - mp);
   if (stt <= 0.0) return std::nullopt;
   return Vec2(stp / stt);
+}
+
+// The ball's velocity on one side of path sample `i` (itself included): a fit over kFitSpanS, or, where the
+// cameras saw the ball fewer than kMinFitSamples times in that span (detections missed at the kick, the ball
+// hidden under the kicker's dribbler, one camera at a low frame rate), over the kMinFitSamples samples nearest
+// to it on that side when they span at most kGapFitSpanS.
+std::optional<Vec2> velocity_before(const std::vector<BallSample>& path, size_t i) {
+  const auto end = path.begin() + static_cast<std::ptrdiff_t>(i) + 1;
+  auto lo = std::lower_bound(path.begin(), end, path[i].t_s - kFitSpanS,
+                             [](const BallSample& s, double t) { return s.t_s < t; });
+  if (static_cast<size_t>(end - lo) < kMinFitSamples && i + 1 >= kMinFitSamples &&
+      path[i].t_s - path[i + 1 - kMinFitSamples].t_s <= kGapFitSpanS) {
+    lo = end - static_cast<std::ptrdiff_t>(kMinFitSamples);
+  }
+  return fit_velocity(lo, end);
+}
+
+std::optional<Vec2> velocity_after(const std::vector<BallSample>& path, size_t i) {
+  const auto begin = path.begin() + static_cast<std::ptrdiff_t>(i);
+  auto hi = std::upper_bound(begin, path.end(), path[i].t_s + kFitSpanS,
+                             [](double t, const BallSample& s) { return t < s.t_s; });
+  if (static_cast<size_t>(hi - begin) < kMinFitSamples && i + kMinFitSamples <= path.size() &&
+      path[i + kMinFitSamples - 1].t_s - path[i].t_s <= kGapFitSpanS) {
+    hi = begin + static_cast<std::ptrdiff_t>(kMinFitSamples);
+  }
+  return fit_velocity(begin, hi);
 }
 
 // The robot's sample nearest `t` within 50 ms.
@@ -136,9 +164,10 @@ bool commanded_kick(const Recording& rec, uint32_t robot_id, double t) {
 template <typename Accept>
 std::vector<TruthKick> find_kicks(const Recording& rec, const std::vector<BallSample>& path, Accept accept) {
   std::vector<TruthKick> kicks;
-  for (const auto& s : path) {
-    const auto before = fit_velocity(path, s.t_s - kFitSpanS, s.t_s);
-    const auto after = fit_velocity(path, s.t_s, s.t_s + kFitSpanS);
+  for (size_t i = 0; i < path.size(); ++i) {
+    const BallSample& s = path[i];
+    const auto before = velocity_before(path, i);
+    const auto after = velocity_after(path, i);
     if (!before || !after) continue;
     const double gain = after->norm() - before->norm();
     if (gain <= kMinGainMps || after->norm() <= kMinLeaveMps) continue;
@@ -393,13 +422,13 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(robocin.size(), 25u);
   EXPECT_GE(robocin_uncommanded.size(), 10u);
   EXPECT_GE(opponents.size(), 60u);
-  EXPECT_GE(yellow.right_robot, 28);
+  EXPECT_GE(yellow.right_robot, 30);  // of 34: 28 of 31 before the fits across detection gaps
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
-  EXPECT_GE(uncommanded.right_robot, 13);
-  EXPECT_GE(blue.right_robot + blue.other_robot, 117);
-  EXPECT_LE(in_stoppage, 11);      // all in robot ball placements (see in_halt_or_timeout)
-  EXPECT_LE(near_no_truth, 11);    // 20 before RobôCIn's kicks without a kick command were in the truth
-  EXPECT_GE(robocin_by_time, 30);  // ball only; the goal is 90 % of the RobôCIn truth
+  EXPECT_GE(uncommanded.right_robot, 16);
+  EXPECT_GE(blue.right_robot + blue.other_robot, 129);  // of 137: 117 of 122 before the fits across gaps
+  EXPECT_LE(in_stoppage, 2);                            // all in robot ball placements (see in_halt_or_timeout)
+  EXPECT_LE(near_no_truth, 3);     // 20 before the truth held RobôCIn's uncommanded kicks and fits across gaps
+  EXPECT_GE(robocin_by_time, 31);  // ball only; the goal is 90 % of the RobôCIn truth
   EXPECT_EQ(in_halt_or_timeout, 0);
 }
 
