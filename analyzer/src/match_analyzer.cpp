@@ -486,7 +486,10 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
                                         Kick& k) const {
   const EventConfig& ec = config.events;
   const Sample& s = window[o.index];
-  const LineFit before = fit_before(idx);
+  // As in evaluate_kicks: after a gap the motion before is that of the detections before the gap (a fit
+  // spanning the gap sees the kick as the incoming ball, which the restitution test would then compare with).
+  const bool gap_before = idx > 0 && window[idx].ball.t_s - window[idx - 1].ball.t_s > kMaxOnsetGapS;
+  const LineFit before = gap_before ? fit_before(idx - 1) : fit_before(idx);
   // The ball just before the kick, from the last detections up to the onset (at most one third of a fit window,
   // three detections): a ball received and kicked again within one fit window moved with the receiver there,
   // which the full before-fit (still the incoming ball) does not show.

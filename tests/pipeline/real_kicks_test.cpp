@@ -422,7 +422,7 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(robocin.size(), 25u);
   EXPECT_GE(robocin_uncommanded.size(), 10u);
   EXPECT_GE(opponents.size(), 60u);
-  EXPECT_GE(yellow.right_robot, 30);  // of 34: 28 of 31 before the fits across detection gaps
+  EXPECT_GE(yellow.right_robot, 31);  // of 34 (30 before the kicker test took the motion before a gap)
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
   EXPECT_GE(uncommanded.right_robot, 16);
   EXPECT_GE(blue.right_robot + blue.other_robot, 129);  // of 137: 117 of 122 before the fits across gaps
