@@ -57,6 +57,8 @@ struct AheadGuard {
 /// Longest time between a detection and the next one for the detection to be a kick onset: two missed
 /// frames at 60 Hz (emit_kick takes the ball as hidden before an onset after such a gap, too).
 constexpr double kMaxOnsetGapS = 0.05;
+// How far back a robot that held the ball may have hidden a kick from the cameras (a few frames around a gap).
+constexpr double kHiddenHeldS = 0.3;
 
 /// Shortest time over which a single step between two detections measures the ball's velocity: half a frame
 /// at 60 Hz. Cameras seeing the ball a few ms apart (3-5 % of the rows of real recordings, 4 ms apart in the
@@ -507,20 +509,44 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
   }
   // The kicker is the robot at the ball whose kick explains the motion; a second robot next to the ball (an
   // opponent contesting it, a teammate) may be nearer. Candidates in order of distance.
+  // The ball may have been hidden by the kicker: the onset then moves back along the path to where the ball
+  // touched the robot's front (robot radius plus ball radius from its centre, at most 1 m back). The hider is
+  // the robot nearest the ball, or one that held the ball within kHiddenHeldS before the onset (within
+  // kick_robot_distance_m, moving with it within control_max_speed_mps): a kick seen only after the frames it
+  // was hidden in may reappear 0.2-0.5 m out, next to another robot (real vision). A ball seen only coming at
+  // a robot was not held by it (a shot unseen on its way to the keeper rebounds from the keeper).
+  const bool hidden_before = o.index == 0 || k.t_s - window[o.index - 1].ball.t_s > 0.05;
+  const RobotEstimate* nearest = nearest_robot(s.robots, k.pos_m, nullptr);
+  const auto may_have_hidden = [&](const RobotEstimate& r) {
+    if (!hidden_before) return false;
+    if (&r == nearest) return true;
+    for (size_t i = o.index; i-- > 0 && k.t_s - window[i].ball.t_s <= kHiddenHeldS;) {
+      const Vec2 robot_then = r.pos_m - r.vel_mps * (k.t_s - window[i].ball.t_s);  // back along its velocity
+      if ((window[i].ball.measured_m - robot_then).norm() <= ec.kick_robot_distance_m &&
+          (fit_before(i).vel_mps - r.vel_mps).norm() <= ec.control_max_speed_mps) {
+        return true;
+      }
+    }
+    return false;
+  };
+  const auto back_along_path = [&](const RobotEstimate& r) {
+    const double along = (k.pos_m - r.pos_m).dot(k.dir) - field.max_robot_radius_m - field.ball_radius_m;
+    return std::clamp(along, 0.0, 1.0);
+  };
   std::vector<std::pair<double, const RobotEstimate*>> near;
-  for (const auto& r : s.robots) near.emplace_back((r.pos_m - k.pos_m).norm(), &r);
+  for (const auto& r : s.robots) {
+    double d = (r.pos_m - k.pos_m).norm();
+    if (may_have_hidden(r)) d = std::min(d, (k.pos_m - k.dir * back_along_path(r) - r.pos_m).norm());
+    near.emplace_back(d, &r);
+  }
   std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (size_t ri = 0; ri < near.size() && (ri == 0 || near[ri].first <= ec.kick_robot_distance_m); ++ri) {
     const RobotEstimate* r = near[ri].second;
-    double d = near[ri].first;
+    double d = (r->pos_m - k.pos_m).norm();
     Vec2 pos = k.pos_m;
     double t_s = k.t_s;
-    // The ball may have been hidden by the kicker: move the onset back along the path to the kicker.
-    const bool hidden_before = o.index == 0 || k.t_s - window[o.index - 1].ball.t_s > 0.05;
-    if (hidden_before && ri == 0) {
-      // Back to where the ball touched the kicker's front: robot radius plus ball radius from its centre.
-      const double along = (k.pos_m - r->pos_m).dot(k.dir) - field.max_robot_radius_m - field.ball_radius_m;
-      const double s_back = std::clamp(along, 0.0, 1.0);
+    if (may_have_hidden(*r)) {
+      const double s_back = back_along_path(*r);
       const Vec2 p = k.pos_m - k.dir * s_back;
       const double dp = (p - r->pos_m).norm();
       if (dp < d) {

@@ -425,7 +425,7 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(yellow.right_robot, 31);  // of 34 (30 before the kicker test took the motion before a gap)
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
   EXPECT_GE(uncommanded.right_robot, 16);
-  EXPECT_GE(blue.right_robot + blue.other_robot, 129);  // of 137: 117 of 122 before the fits across gaps
+  EXPECT_GE(blue.right_robot + blue.other_robot, 132);  // of 137 (129 before a robot that held a hidden ball)
   EXPECT_LE(in_stoppage, 2);                            // all in robot ball placements (see in_halt_or_timeout)
   EXPECT_LE(near_no_truth, 3);     // 20 before the truth held RobôCIn's uncommanded kicks and fits across gaps
   EXPECT_GE(robocin_by_time, 31);  // ball only; the goal is 90 % of the RobôCIn truth
