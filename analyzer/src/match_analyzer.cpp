@@ -585,7 +585,20 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       }
     }
     // Blocked at once: only when the fast step leaves along the heading of an oriented kicker.
-    const Vec2 heading(std::cos(r->orientation_rad), std::sin(r->orientation_rad));
+    // The heading the kicker had when the ball left, which lies between the candidate onset (where the
+    // velocity change began) and a refined onset up to 50 ms into the kick (a keeper turning at 250 deg/s
+    // turns 12 degrees there): of the two, the one nearer the ball's direction, for a robot alone at the ball
+    // (next to a second robot, a receiver turning to the ball would take a pass it did not kick).
+    const bool alone_at_ball = ri == 0 && (near.size() < 2 || near[1].first > ec.kick_robot_distance_m);
+    const RobotEstimate* at_start =
+        o.index > idx && alone_at_ball ? find_robot(window[idx].robots, r->team, r->id) : nullptr;
+    double heading_rad = r->orientation_rad;
+    if (at_start && at_start->oriented &&
+        std::cos(at_start->orientation_rad - std::atan2(k.dir.y(), k.dir.x())) >
+            std::cos(heading_rad - std::atan2(k.dir.y(), k.dir.x()))) {
+      heading_rad = at_start->orientation_rad;
+    }
+    const Vec2 heading(std::cos(heading_rad), std::sin(heading_rad));
     const bool use_blocked =
         blocked && r->oriented && blocked->vel_mps.norm() <= config.tracking.ball_max_speed_mps &&
         heading.dot(blocked->vel_mps.normalized()) >= std::cos(0.5 * ec.kick_max_heading_error_rad);
