@@ -1,6 +1,7 @@
 // Kicks and kickers on the shared real recording (RobôCIn vs TIGERs), measured against a truth built from the
-// recording's own files: RobôCIn's kick commands for its kicks, a geometric heuristic for the opponents'. Prints
-// the figures of the kick-detection goals and asserts today's levels as floors, so a regression fails.
+// recording's own files: RobôCIn's kick commands for its kicks, a geometric heuristic for the opponents' and for
+// RobôCIn's kicks no command covers (its set pieces). Prints the figures of the kick-detection goals and asserts
+// today's levels as floors, so a regression fails.
 #include <gtest/gtest.h>
 
 #include <algorithm>
