@@ -1,6 +1,7 @@
 // Kicks and kickers on the shared real recording (RobôCIn vs TIGERs), measured against a truth built from the
-// recording's own files: RobôCIn's kick commands for its kicks, a geometric heuristic for the opponents'. Prints
-// the figures of the kick-detection goals and asserts today's levels as floors, so a regression fails.
+// recording's own files: RobôCIn's kick commands for its kicks, a geometric heuristic for the opponents' and for
+// RobôCIn's kicks no command covers (its set pieces). Prints the figures of the kick-detection goals and asserts
+// today's levels as floors, so a regression fails.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -39,6 +40,9 @@ constexpr double kAwayM = 0.3;
 // Velocity fits over this span on each side of a candidate onset; samples needed per fit.
 constexpr double kFitSpanS = 0.1;
 constexpr size_t kMinFitSamples = 3;
+// Where a span holds fewer samples, the fit takes the kMinFitSamples nearest ones within this span: a ball hidden
+// under a dribbling robot (up to 0.6 s on the shared recording before the kick), a frame or two missed at the kick.
+constexpr double kGapFitSpanS = 1.0;
 // Candidates closer than this in time are one kick (the windows of the recording overlap).
 constexpr double kSameKickS = 0.3;
 // A reported kick matches a truth kick within this time.
@@ -95,10 +99,9 @@ std::vector<BallSample> ball_path(const std::vector<BallSample>& detections) {
   return path;
 }
 
-// Least-squares velocity of the path's samples in [t0, t1]; none with too few samples.
-std::optional<Vec2> fit_velocity(const std::vector<BallSample>& path, double t0, double t1) {
-  auto lo = std::lower_bound(path.begin(), path.end(), t0, [](const BallSample& s, double t) { return s.t_s < t; });
-  auto hi = std::upper_bound(path.begin(), path.end(), t1, [](double t, const BallSample& s) { return t < s.t_s; });
+// Least-squares velocity of the path's samples [lo, hi); none with too few samples.
+std::optional<Vec2> fit_velocity(std::vector<BallSample>::const_iterator lo,
+                                 std::vector<BallSample>::const_iterator hi) {
   if (static_cast<size_t>(hi - lo) < kMinFitSamples) return std::nullopt;
   double mt = 0.0;
   Vec2 mp = Vec2::Zero();
@@ -110,6 +113,32 @@ std::optional<Vec2> fit_velocity(const std::vector<BallSample>& path, double t0,
   for (auto it = lo; it != hi; ++it) stt += (it->t_s - mt) * (it->t_s - mt), stp += (it->t_s - mt) * (it->pos_m - mp);
   if (stt <= 0.0) return std::nullopt;
   return Vec2(stp / stt);
+}
+
+// The ball's velocity on one side of path sample `i` (itself included): a fit over kFitSpanS, or, where the
+// cameras saw the ball fewer than kMinFitSamples times in that span (detections missed at the kick, the ball
+// hidden under the kicker's dribbler, one camera at a low frame rate), over the kMinFitSamples samples nearest
+// to it on that side when they span at most kGapFitSpanS.
+std::optional<Vec2> velocity_before(const std::vector<BallSample>& path, size_t i) {
+  const auto end = path.begin() + static_cast<std::ptrdiff_t>(i) + 1;
+  auto lo = std::lower_bound(path.begin(), end, path[i].t_s - kFitSpanS,
+                             [](const BallSample& s, double t) { return s.t_s < t; });
+  if (static_cast<size_t>(end - lo) < kMinFitSamples && i + 1 >= kMinFitSamples &&
+      path[i].t_s - path[i + 1 - kMinFitSamples].t_s <= kGapFitSpanS) {
+    lo = end - static_cast<std::ptrdiff_t>(kMinFitSamples);
+  }
+  return fit_velocity(lo, end);
+}
+
+std::optional<Vec2> velocity_after(const std::vector<BallSample>& path, size_t i) {
+  const auto begin = path.begin() + static_cast<std::ptrdiff_t>(i);
+  auto hi = std::upper_bound(begin, path.end(), path[i].t_s + kFitSpanS,
+                             [](double t, const BallSample& s) { return t < s.t_s; });
+  if (static_cast<size_t>(hi - begin) < kMinFitSamples && i + kMinFitSamples <= path.size() &&
+      path[i + kMinFitSamples - 1].t_s - path[i].t_s <= kGapFitSpanS) {
+    hi = begin + static_cast<std::ptrdiff_t>(kMinFitSamples);
+  }
+  return fit_velocity(begin, hi);
 }
 
 // The robot's sample nearest `t` within 50 ms.
@@ -136,9 +165,10 @@ bool commanded_kick(const Recording& rec, uint32_t robot_id, double t) {
 template <typename Accept>
 std::vector<TruthKick> find_kicks(const Recording& rec, const std::vector<BallSample>& path, Accept accept) {
   std::vector<TruthKick> kicks;
-  for (const auto& s : path) {
-    const auto before = fit_velocity(path, s.t_s - kFitSpanS, s.t_s);
-    const auto after = fit_velocity(path, s.t_s, s.t_s + kFitSpanS);
+  for (size_t i = 0; i < path.size(); ++i) {
+    const BallSample& s = path[i];
+    const auto before = velocity_before(path, i);
+    const auto after = velocity_after(path, i);
     if (!before || !after) continue;
     const double gain = after->norm() - before->norm();
     if (gain <= kMinGainMps || after->norm() <= kMinLeaveMps) continue;
@@ -264,6 +294,26 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The opponents' heuristic: the ball at robot r's front (bearing within kFrontConeRad of its heading), leaving
+// within `leave_cone_rad` of the heading, and >= kAwayM from the robot throughout 0.15-0.3 s later.
+bool kicked_by_geometry(const Recording& rec, TeamColor team, uint32_t id, const RobotSample& r, const BallSample& s,
+                        const Vec2& v, double leave_cone_rad) {
+  const Vec2 heading(std::cos(r.heading_rad), std::sin(r.heading_rad));
+  if (angle_between(s.pos_m - r.pos_m, heading) > kFrontConeRad || angle_between(v, heading) > leave_cone_rad) {
+    return false;
+  }
+  const auto& samples = rec.robots.at({team, id});
+  int checked = 0;
+  for (const auto& b : rec.ball) {
+    if (b.t_s < s.t_s + 0.15) continue;
+    if (b.t_s > s.t_s + 0.3) break;
+    const auto later = robot_at(samples, b.t_s);
+    if (later && (b.pos_m - later->pos_m).norm() < kAwayM) return false;
+    ++checked;
+  }
+  return checked > 0;
+}
+
 TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   if (!fs::exists(kDataset)) GTEST_SKIP() << "real data not available: " << kDataset;
   // A measurement of the analysis, not of input handling: the sanitizer pass covers the dataset reader through
@@ -287,25 +337,21 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   // Opponents (blue): ball at the robot's front, leaving along its heading, >= 0.3 m away 0.15-0.3 s later.
   const auto opponents = find_kicks(
       rec, rec.ball, [&](TeamColor team, uint32_t id, const RobotSample& r, const BallSample& s, const Vec2& v) {
-        if (team != TeamColor::kBlue) return false;
-        const Vec2 heading(std::cos(r.heading_rad), std::sin(r.heading_rad));
-        if (angle_between(s.pos_m - r.pos_m, heading) > kFrontConeRad || angle_between(v, heading) > kFrontConeRad) {
-          return false;
-        }
-        const auto& samples = rec.robots.at({team, id});
-        int checked = 0;
-        for (const auto& b : rec.ball) {
-          if (b.t_s < s.t_s + 0.15) continue;
-          if (b.t_s > s.t_s + 0.3) break;
-          const auto later = robot_at(samples, b.t_s);
-          if (later && (b.pos_m - later->pos_m).norm() < kAwayM) return false;
-          ++checked;
-        }
-        return checked > 0;
+        return team == TeamColor::kBlue && kicked_by_geometry(rec, team, id, r, s, v, kFrontConeRad);
+      });
+  // RobôCIn's kicks that no kick command covers: its free kicks and kick-offs (there the commands file holds no
+  // kick command of the kicker, only the keeper's armed chip) and a few kicks in play. Found by the opponents'
+  // heuristic, with the RobôCIn truth's leaving cone (its kicks at the corners leave 45-55 degrees off the
+  // heading).
+  const auto robocin_uncommanded = find_kicks(
+      rec, rec.ball, [&](TeamColor team, uint32_t id, const RobotSample& r, const BallSample& s, const Vec2& v) {
+        return team == TeamColor::kYellow && !commanded_kick(rec, id, r.t_s) &&
+               kicked_by_geometry(rec, team, id, r, s, v, kHeadingConeRad);
       });
 
   const Found yellow = match(robocin, reported);
   const Found blue = match(opponents, reported);
+  const Found uncommanded = match(robocin_uncommanded, reported);
   int in_stoppage = 0, near_no_truth = 0, in_play = 0, placement_truth = 0;
   int in_halt_or_timeout = 0;  // the goal: none (a placement is by robots, which may pass the ball)
   for (const auto& r : reported) {
@@ -316,7 +362,7 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
     const auto c = command_at(rec, r.t_s);
     // Both teams place the ball by robot, which may pass it: a kick of the truth during a placement is one.
     const bool placement = c && (*c == Command::kBallPlacementYellow || *c == Command::kBallPlacementBlue);
-    if (placement && (near(robocin) || near(opponents))) {
+    if (placement && (near(robocin) || near(robocin_uncommanded) || near(opponents))) {
       ++placement_truth;
       continue;
     }
@@ -327,19 +373,21 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
       continue;
     }
     ++in_play;
-    if (!near(robocin) && !near(opponents)) {
+    if (!near(robocin) && !near(robocin_uncommanded) && !near(opponents)) {
       ++near_no_truth;
       std::printf("real kicks: %.2f s %s %s near no truth kick\n", r.t_s, r.team.c_str(),
                   r.robot_id ? std::to_string(*r.robot_id).c_str() : "-");
     }
   }
-  for (const auto* f : {&yellow, &blue}) {
-    for (const auto& w : f->wrong) std::printf("real kicks: truth %s\n", w.c_str());
+  for (const auto& [label, f] : {std::pair{"", &yellow}, {"(no kick command) ", &uncommanded}, {"", &blue}}) {
+    for (const auto& w : f->wrong) std::printf("real kicks: truth %s%s\n", label, w.c_str());
   }
   std::printf("real kicks: %zu reported (%d during play)\n", reported.size(), in_play);
   std::printf("real kicks: RobôCIn truth %zu: right robot %d, another robot %d, missed %d; median time error %.0f ms\n",
               robocin.size(), yellow.right_robot, yellow.other_robot, yellow.missed,
               1000.0 * median(yellow.time_errors_s));
+  std::printf("real kicks: RobôCIn truth without a kick command %zu: right robot %d, another robot %d, missed %d\n",
+              robocin_uncommanded.size(), uncommanded.right_robot, uncommanded.other_robot, uncommanded.missed);
   std::printf("real kicks: opponents' truth %zu: found %d (right robot %d), missed %d\n", opponents.size(),
               blue.right_robot + blue.other_robot, blue.right_robot, blue.missed);
   std::printf(
@@ -373,14 +421,15 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
 
   // Today's levels as floors (see docs/analysis.md, "Real data").
   EXPECT_GE(robocin.size(), 25u);
+  EXPECT_GE(robocin_uncommanded.size(), 10u);
   EXPECT_GE(opponents.size(), 60u);
-  EXPECT_GE(yellow.right_robot, 28);
+  EXPECT_GE(yellow.right_robot, 32);  // of 34 (30 before the two kicker-test changes after it)
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
-  EXPECT_GE(blue.right_robot + blue.other_robot, 117);
-  EXPECT_LE(in_stoppage, 12);    // all in robot ball placements (see in_halt_or_timeout)
-  EXPECT_LE(near_no_truth, 20);  // 17 before the wide cone found two corner free kicks and the tracker a chip (1380.35
-                                 // s) that the command truth misses
-  EXPECT_GE(robocin_by_time, 30);  // ball only; the goal is 90 % of the RobôCIn truth
+  EXPECT_GE(uncommanded.right_robot, 16);
+  EXPECT_GE(blue.right_robot + blue.other_robot, 132);  // of 137 (129 before a robot that held a hidden ball)
+  EXPECT_LE(in_stoppage, 2);                            // all in robot ball placements (see in_halt_or_timeout)
+  EXPECT_LE(near_no_truth, 3);     // 20 before the truth held RobôCIn's uncommanded kicks and fits across gaps
+  EXPECT_GE(robocin_by_time, 31);  // ball only; the goal is 90 % of the RobôCIn truth
   EXPECT_EQ(in_halt_or_timeout, 0);
 }
 
