@@ -56,7 +56,7 @@ double f1(int matched, int truth, int found) {
   return truth + found == 0 ? 1.0 : 2.0 * matched / static_cast<double>(truth + found);
 }
 
-void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
+void compare(const MatchResult& r, const std::vector<Json>& truth, uint64_t seed, Figures& f) {
   // One kick is one event: no robot kicks twice within half a fit window (seed 41 once gave one kick three
   // times, each also a shot).
   for (size_t i = 1; i < r.kicks.size(); ++i) {
@@ -104,9 +104,9 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
       }
     }
     if (!matched) {
-      std::printf("  extra kick: t %.3f %s/%u at (%.2f, %.2f) %.2f m/s\n", kick.t_s,
-                  std::string(to_string(kick.team)).c_str(), kick.robot_id.value_or(99), kick.pos_m.x(), kick.pos_m.y(),
-                  kick.speed_mps);
+      std::printf("  extra kick (seed %llu): t %.3f %s/%u at (%.2f, %.2f) %.2f m/s\n",
+                  static_cast<unsigned long long>(seed), kick.t_s, std::string(to_string(kick.team)).c_str(),
+                  kick.robot_id.value_or(99), kick.pos_m.x(), kick.pos_m.y(), kick.speed_mps);
       for (const auto& e : truth) {
         if (std::abs(e.at("t").get<double>() - kick.t_s) < 0.3 && e.at("type") != "possession")
           std::printf("      near: %s\n", e.dump().substr(0, 230).c_str());
@@ -114,7 +114,10 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, Figures& f) {
     }
   }
   for (size_t i = 0; i < t_kicks.size(); ++i) {
-    if (!kick_taken[i]) std::printf("  missed kick: %s\n", t_kicks[i]->dump().substr(0, 200).c_str());
+    if (!kick_taken[i]) {
+      std::printf("  missed kick (seed %llu): %s\n", static_cast<unsigned long long>(seed),
+                  t_kicks[i]->dump().substr(0, 200).c_str());
+    }
   }
   f.kicks_truth += static_cast<int>(t_kicks.size());
   f.kicks_found += static_cast<int>(r.kicks.size());
@@ -238,7 +241,7 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
     std::vector<Json> truth;
     std::ifstream in(run->truth_path);
     for (std::string line; std::getline(in, line);) truth.push_back(Json::parse(line));
-    compare(analyze(run->log_path), truth, f);
+    compare(analyze(run->log_path), truth, seed, f);
   }
   std::sort(f.attack_errors.begin(), f.attack_errors.end());
   const double median = f.attack_errors.empty() ? 0.0 : f.attack_errors[f.attack_errors.size() / 2];
