@@ -65,6 +65,10 @@ constexpr double kHiddenHeldS = 0.3;
 /// simulator's four-camera fields) differ by a centimetre of calibration, which over 2 ms reads as 5 m/s.
 constexpr double kMinStepS = 0.008;
 
+/// How many standard deviations of a single step's speed noise a kick seen in one step must gain beyond
+/// kick_min_dv_mps (which is ten times the noise of a fit over a window, far less than a step's).
+constexpr double kStepNoiseSigmas = 3.0;
+
 /// One moment of the world: the ball estimate and the robots predicted to its time.
 struct Sample {
   uint64_t seq = 0;
@@ -299,6 +303,25 @@ struct MatchAnalyzer::Impl {
   /// mixes the kick and the rebound, but the raw detections still show the kick as one fast step (BlockedStep)
   /// at least 1.2 times the after-fit's kick speed. Nothing when there is none.
   std::optional<BlockedStep> find_blocked_step(size_t idx, const Onset& o) const;
+  /// A kick into a robot standing one or two camera frames in front of the kicker (stopped or deflected there):
+  /// the ball sits at the front of oriented robot A (robot radius plus ball radius plus kFrontSlackM from its
+  /// centre, bearing within kick_max_heading_error_rad of its heading) and the next detection of the same camera
+  /// at least kMinStepS later and at most 45 ms later that lies within touch_distance_m of another robot B (one
+  /// that was not at the ball before) shows one step away from A: at least kick_min_speed_mps fast, gaining
+  /// kick_min_dv_mps plus kStepNoiseSigmas times the step's own speed noise along A's heading in A's frame,
+  /// within kick_max_heading_error_rad of it, and faster in A's frame than a rebound of the ball's motion before
+  /// (kick_max_restitution). What the ball does at B (stops, turns, is received) is B's: the fits after the onset
+  /// mix it with the kick and say nothing about the kicker. The kick is A's.
+  struct KickIntoRobot {
+    RobotEstimate kicker;  ///< A, at the step's first detection
+    size_t from, to;       ///< the step's detections (into the window): at A's front, at B
+    Vec2 vel_mps;          ///< of the step: a lower bound of the kick's speed (the ball met B before `to`)
+  };
+  std::optional<KickIntoRobot> kick_into_robot(size_t from) const;
+  /// The kick into a robot whose step starts within half a fit window of the candidate onset `idx` (the onset of
+  /// a run may lie at the rebound after it), the fastest such step (a step from a detection before the kick
+  /// spans more time than the kick's own); nothing when there is none.
+  std::optional<KickIntoRobot> find_kick_into_robot(size_t idx) const;
   /// The kicker of the kick `k` (time, place, direction and speed from onset `o` of candidate `idx`): the
   /// nearest robot within kick_robot_distance_m (of the ball, or of where it touched the kicker's front when it
   /// was hidden, or of the ball at the candidate onset when the refined onset lies beyond reach) that adds speed
@@ -389,7 +412,7 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
     const LineFit after = fit_after(*idx);
     // The velocity gained along the new direction: a kick or a deflection, never a ball being stopped.
     const double after_speed = after.vel_mps.norm();
-    const double score = after_speed > 1e-9 ? (after.vel_mps - before.vel_mps).dot(after.vel_mps / after_speed) : 0.0;
+    double score = after_speed > 1e-9 ? (after.vel_mps - before.vel_mps).dot(after.vel_mps / after_speed) : 0.0;
     // Onsets within the refractory time of the last candidate are the same kick seen by straddling windows,
     // unless the ball is then at another robot than the last kicker: a one-touch kick (or a block) right after
     // a kick is that robot's kick. The hold-off is per robot: a kicker recharges, the next robot need not.
@@ -398,9 +421,17 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
     // A detection followed by a gap (the ball hidden, or not seen) is no onset: the motion changed somewhere in
     // the gap, and the first detection after it stands for the change (emit_kick moves it back to the kicker).
     const bool gap_after = *idx + 1 < window.size() && window[*idx + 1].ball.t_s - t0 > kMaxOnsetGapS;
-    const bool is_candidate = !gap_after && after.n >= 3 && score >= ec.kick_min_dv_mps &&
-                              after.vel_mps.norm() >= ec.kick_min_speed_mps && !held_off;
-    const Vec2 dir = after_speed > 1e-9 ? Vec2(after.vel_mps / after_speed) : Vec2::UnitX();
+    const bool fits_kick =
+        !gap_after && after.n >= 3 && score >= ec.kick_min_dv_mps && after.vel_mps.norm() >= ec.kick_min_speed_mps;
+    // A kick into a robot one or two frames away: one step from the kicker's front to that robot, which the
+    // fits after it mix with what the robot did (a ball stopped there shows no motion after it at all).
+    const std::optional<KickIntoRobot> into = fits_kick || held_off ? std::nullopt : kick_into_robot(*idx);
+    const bool is_candidate = (fits_kick || into) && !held_off;
+    Vec2 dir = after_speed > 1e-9 ? Vec2(after.vel_mps / after_speed) : Vec2::UnitX();
+    if (into) {
+      dir = into->vel_mps.normalized();
+      score = (into->vel_mps - before.vel_mps).dot(dir);
+    }
     // A second change of direction while a candidate grows (a shot blocked right after the kick) is a second
     // event: the first is emitted, not swallowed by the larger one.
     const bool new_event = kick_candidate && is_candidate && dir.dot(kick_candidate->dir) < std::cos(0.5);
@@ -482,6 +513,66 @@ std::optional<MatchAnalyzer::Impl::BlockedStep> MatchAnalyzer::Impl::find_blocke
   const bool turned = v2.norm() < 0.5 * v1.norm() || v2.dot(v1) < std::cos(0.5) * v2.norm() * v1.norm();
   if (turned && v1.norm() >= 1.2 * kick_speed(o.after, o.span_s)) return BlockedStep{v1, best_j};
   return std::nullopt;
+}
+
+std::optional<MatchAnalyzer::Impl::KickIntoRobot> MatchAnalyzer::Impl::kick_into_robot(size_t from) const {
+  const EventConfig& ec = config.events;
+  const Sample& a = window[from];
+  const double front_m = field.max_robot_radius_m + field.ball_radius_m + kFrontSlackM;
+  const RobotEstimate* kicker = nullptr;
+  double best_d = front_m;
+  for (const auto& r : a.robots) {
+    const Vec2 rel = a.ball.measured_m - r.pos_m;
+    const double d = rel.norm();
+    if (!r.oriented || d > best_d || d < 1e-6) continue;
+    const Vec2 heading(std::cos(r.orientation_rad), std::sin(r.orientation_rad));
+    if (heading.dot(rel / d) < std::cos(ec.kick_max_heading_error_rad)) continue;
+    best_d = d;
+    kicker = &r;
+  }
+  if (!kicker) return std::nullopt;
+  const Vec2 heading(std::cos(kicker->orientation_rad), std::sin(kicker->orientation_rad));
+  // The ball just before: the last three detections within a third of a fit window, else the before-fit.
+  const bool short_fit = from >= 2 && a.ball.t_s - window[from - 2].ball.t_s <= ec.fit_window_s / 3.0 + 1e-6;
+  const LineFit before = short_fit ? fit_line(window, from - 2, from, a.ball.t_s) : fit_before(from);
+  const double w_in = (before.vel_mps - kicker->vel_mps).norm();
+  for (size_t e = from + 1; e < window.size() && window[e].ball.t_s - a.ball.t_s <= 0.045; ++e) {
+    const Sample& b = window[e];
+    const double dt = b.ball.t_s - a.ball.t_s;
+    if (b.ball.camera_id != a.ball.camera_id || dt < kMinStepS) continue;
+    const bool at_blocker = std::any_of(b.robots.begin(), b.robots.end(), [&](const RobotEstimate& r) {
+      if ((r.team == kicker->team && r.id == kicker->id) ||
+          (b.ball.measured_m - r.pos_m).norm() > ec.touch_distance_m) {
+        return false;
+      }
+      const RobotEstimate* then = find_robot(a.robots, r.team, r.id);
+      return !then || (a.ball.measured_m - then->pos_m).norm() > ec.touch_distance_m;  // not at the ball already
+    });
+    if (!at_blocker) continue;  // the ball in flight: the next detection of the camera
+    const Vec2 v = (b.ball.measured_m - a.ball.measured_m) / dt;
+    const Vec2 w = v - kicker->vel_mps;
+    // One step is noisier than a fit: its speed error is sqrt(2) times the position noise over dt.
+    const double step_noise_mps = std::sqrt(2.0) * config.tracking.ball_meas_noise_m / dt;
+    const bool kicked = v.norm() >= ec.kick_min_speed_mps &&
+                        w.dot(heading) >= ec.kick_min_dv_mps + kStepNoiseSigmas * step_noise_mps &&
+                        heading.dot(v.normalized()) >= std::cos(ec.kick_max_heading_error_rad) &&
+                        w.norm() >= ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps;
+    if (!kicked) return std::nullopt;
+    return KickIntoRobot{*kicker, from, e, v};
+  }
+  return std::nullopt;
+}
+
+std::optional<MatchAnalyzer::Impl::KickIntoRobot> MatchAnalyzer::Impl::find_kick_into_robot(size_t idx) const {
+  const double half_s = 0.5 * config.events.fit_window_s;
+  size_t first = idx;
+  while (first > 0 && window[idx].ball.t_s - window[first - 1].ball.t_s <= half_s) --first;
+  std::optional<KickIntoRobot> best;
+  for (size_t j = first; j < window.size() && window[j].ball.t_s - window[idx].ball.t_s <= half_s; ++j) {
+    auto into = kick_into_robot(j);
+    if (into && (!best || into->vel_mps.norm() > best->vel_mps.norm())) best = into;
+  }
+  return best;
 }
 
 bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::optional<BlockedStep>& blocked,
@@ -680,7 +771,24 @@ bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   for (size_t i = o.index; i < window.size() && window[i].ball.t_s - k.t_s <= 3 * ec.fit_window_s; ++i) {
     if (window[i].ball.z_m && *window[i].ball.z_m >= ec.chip_min_height_m) k.chipped = true;
   }
-  if (!s.robots.empty() && !choose_kicker(*idx, o, blocked, k)) return false;
+  const bool kicked = !s.robots.empty() && choose_kicker(*idx, o, blocked, k);
+  // A kick into a robot: the kicker is the robot whose front the ball left (the after-fit shows what the blocker
+  // did with it), and the kick is its step, unless the fits credit that robot with a kick at least as fast as
+  // the step (by the margin of find_blocked_step: a fit over a ball stopped at the blocker is slower).
+  const std::optional<KickIntoRobot> into = s.robots.empty() ? std::nullopt : find_kick_into_robot(*idx);
+  if (into && !(kicked && k.team == into->kicker.team && k.robot_id == into->kicker.id &&
+                1.2 * k.speed_mps >= into->vel_mps.norm())) {
+    const Vec2 heading(std::cos(into->kicker.orientation_rad), std::sin(into->kicker.orientation_rad));
+    k.team = into->kicker.team;
+    k.robot_id = into->kicker.id;
+    k.t_s = window[into->from].ball.t_s;
+    k.pos_m = window[into->from].ball.measured_m;
+    k.dir = heading;
+    k.speed_mps = into->vel_mps.norm();
+    k.blocked = true;
+  } else if (!kicked && !s.robots.empty()) {
+    return false;
+  }
   last_kick_s = cand.t_s;
   if (repeats_last_kick(k)) return true;
   for (const auto& r : s.robots) k.robots.push_back(RobotSnapshot{r.team, r.id, r.pos_m, r.vel_mps});

@@ -89,6 +89,30 @@ TEST(events_test, shot_blocked_within_two_frames_is_a_shot) {
   EXPECT_TRUE(r.passes.empty());
 }
 
+TEST(events_test, a_pass_stopped_by_an_opponent_within_one_frame_is_the_kickers_kick) {
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.headings_rad.assign(s.robots.size(), 0.0);
+  s.headings_rad[4] = std::acos(-1.0);  // B2 faces Y1
+  s.give_ball(0, Vec2(2.0, 0.0));       // Y1 faces +x, the ball at its front
+  // B2 stands 0.27 m in front of Y1: the kicked ball meets it after 0.055 m, within the next camera frame, and
+  // stops there (one step of the kick, then a ball at rest: no fit after the kick shows it).
+  s.robots[4].pos_m = Vec2(0.77, 0.0);
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(Vec2(2.0, 0.0), 3.5, 0.0);
+  s.run(a, 1.0);
+  const MatchResult r = a.finish();
+  ASSERT_EQ(r.kicks.size(), 1u);
+  const Kick& k = r.kicks[0];
+  EXPECT_EQ(k.team, TeamColor::kYellow);
+  EXPECT_EQ(k.robot_id, 1u);
+  EXPECT_TRUE(k.blocked);
+  EXPECT_NEAR(k.t_s, 1000.5, 0.04);
+  EXPECT_GE(k.speed_mps, 2.0);  // one step: a lower bound
+}
+
 TEST(events_test, completed_pass_and_interception) {
   AnalysisConfig cfg;
   MatchAnalyzer a(cfg);
