@@ -194,7 +194,8 @@ double speed_after_m(double v0_mps, double s_m, const BallModel& model) {
 /// Where the kick's straight path would cross the goal line at `attack_dir` (its y, field frame), if it gets
 /// there still faster than `min_arrival_mps` (a shot must beat the goalkeeper; a ball rolling slowly towards the
 /// goal is a pass). Chips: the height hides the ground path, so only the direction is checked; kicks blocked at
-/// once: the direction, and a lower bound of the speed of at least `min_arrival_mps`.
+/// once: their speed is a lower bound (one step between detections), and a kick whose lower bound still
+/// arrives faster than `min_arrival_mps` is a shot (a pass kicked into a robot at 3 m/s is not).
 std::optional<double> goal_line_crossing_y(const FieldGeometry& field, const Kick& kick, int attack_dir,
                                            double min_arrival_mps, const BallModel& model) {
   const double goal_x = attack_dir * field.half_length();
@@ -203,8 +204,6 @@ std::optional<double> goal_line_crossing_y(const FieldGeometry& field, const Kic
   if (s < 0) return std::nullopt;
   const double y = kick.pos_m.y() + s * kick.dir.y();
   if (kick.chipped) return y;
-  // Blocked at once: the measured speed is a lower bound; fast enough to arrive is enough.
-  if (kick.blocked) return kick.speed_mps >= min_arrival_mps ? std::optional<double>(y) : std::nullopt;
   return speed_after_m(kick.speed_mps, s, model) >= min_arrival_mps ? std::optional<double>(y) : std::nullopt;
 }
 
