@@ -58,11 +58,12 @@ std::string_view to_string(KickIntent intent) {
 // events.shot_wide_margin_m).
 constexpr double kShotGoalMarginM = 0.3;
 constexpr double kShotWideMarginM = 1.5;
-// A kick whose ball touches another robot before it has travelled this far never left the kicker's front
-// (kicked into a robot standing at the ball): no change of ball velocity anyone can see (a kick is a change of
-// ball velocity next to a robot; docs/analysis.md, Ground truth). Two ball diameters; a kicked ball moves 2-4 cm
-// in one 5 ms physics step.
-constexpr double kSmotheredKickM = 0.05;
+// A kick whose ball touches another robot before it has travelled this far never left the place where it sat
+// at the kicker's front (kicked into a robot standing at the ball): no change of ball velocity a camera can see
+// (a kick is a change of ball velocity next to a robot; docs/analysis.md, Ground truth). One ball diameter
+// (twice the SSL ball radius, 0.0215 m): a ball moved less overlaps where it sat; a kicked ball moves 2-4 cm in
+// one 5 ms physics step.
+constexpr double kSmotheredKickM = 2.0 * 0.0215;
 
 TruthRecorder::TruthRecorder(double half_length_m, double goal_width_m)
     : half_length_m_(half_length_m), goal_width_m_(goal_width_m) {}
@@ -116,6 +117,7 @@ void TruthRecorder::kick(const KickInfo& k) {
   j["intent"] = std::string(to_string(k.intent));
   if (k.target_robot) j["target_robot"] = *k.target_robot;
   if (k.target_m) j["target"] = xy(*k.target_m);
+  pending_event_ = events_.size();
   push(k.t_s, j.dump());
   if (k.intent == KickIntent::kPass) counts_.passes += 1;
   if (k.intent == KickIntent::kShot) counts_.shots += 1;
@@ -158,6 +160,12 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
   }
   if (toucher && !same_team) counts_.interceptions += 1;
   const bool smothered = toucher && !same_robot && (pos_m - k.pos_m).norm() < kSmotheredKickM;
+  if (smothered && pending_event_ < events_.size()) {
+    // Every smothered kick says so on its kick line, whatever its intent (a clear too).
+    Json kick_line = Json::parse(events_[pending_event_].json);
+    kick_line["smothered"] = true;
+    events_[pending_event_].json = kick_line.dump();
+  }
   if (k.intent == KickIntent::kShot) {
     // The shot definition applied to the true kick velocity: the straight path crosses the attacked goal
     // line between the posts plus kShotGoalMarginM ("aimed"), or beyond that up to kShotWideMarginM past a post

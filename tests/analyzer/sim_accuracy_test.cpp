@@ -83,14 +83,10 @@ void compare(const MatchResult& r, const std::vector<Json>& truth, uint64_t seed
     if (type == "pass" && !smothered) t_passes.push_back(&j);
     if (type == "possession") t_possessions.push_back(&j);
   }
-  // Kicks: the same robot within 0.1 s; a kick smothered by a robot at the kicker's front is none.
+  // Kicks: the same robot within 0.1 s; a kick smothered by a robot at the kicker's front (any intent) is none.
   std::vector<const Json*> t_kicks;
   for (const auto& j : truth) {
-    if (j.at("type") != "kick") continue;
-    const bool smothered = std::any_of(truth.begin(), truth.end(), [&](const Json& e) {
-      return e.value("smothered", false) && e.at("t") == j.at("t") && e.value("robot", -1) == j.value("robot", -2);
-    });
-    if (!smothered) t_kicks.push_back(&j);
+    if (j.at("type") == "kick" && !j.value("smothered", false)) t_kicks.push_back(&j);
   }
   std::vector<bool> kick_taken(t_kicks.size(), false);
   for (const Kick& kick : r.kicks) {

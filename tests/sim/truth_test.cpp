@@ -1,5 +1,6 @@
-// The ground-truth recorder's shot lines: the shot definition of docs/analysis.md ("Ground truth") applied to
-// hand-made kicks, with the outcome wide for shots past a post and out beside the goal.
+// The ground-truth recorder's shot and kick lines: the shot definition of docs/analysis.md ("Ground truth")
+// applied to hand-made kicks, with the outcome wide for shots past a post and out beside the goal, and smothered
+// kicks.
 #include "kickscope/sim/truth.h"
 
 #include <gtest/gtest.h>
@@ -71,6 +72,31 @@ TEST(truth_test, a_shot_past_a_post_by_up_to_1_5_m_is_wide_unless_a_teammate_rec
   EXPECT_DOUBLE_EQ(shots[0].at("goal_line_y").get<double>(), 1.0);
   EXPECT_EQ(truth.counts().shots, 6u);
   EXPECT_EQ(truth.counts().shots_on_target, 0u);  // the keeper's touch of a wide shot is no save
+}
+
+TEST(truth_test, a_kick_that_meets_another_robot_within_one_ball_diameter_is_smothered_whatever_its_intent) {
+  TruthRecorder truth(4.5, 1.0);
+  truth.set_live(true);
+  KickInfo clear = shot_at(10.0, Vec2(-3.0, 1.0));
+  clear.intent = KickIntent::kClear;
+  truth.kick(clear);
+  truth.touch(10.005, TeamColor::kBlue, 3, Vec2(2.47, 0.01));  // 0.032 m on: smothered
+  KickInfo pass = shot_at(20.0, Vec2(-3.0, 1.0));
+  pass.intent = KickIntent::kPass;
+  truth.kick(pass);
+  truth.touch(20.015, TeamColor::kBlue, 3, Vec2(2.452, 0.016));  // 0.0506 m on: a kick the camera sees
+  std::vector<Json> kicks, passes;
+  std::istringstream in(truth.to_jsonl());
+  for (std::string line; std::getline(in, line);) {
+    Json j = Json::parse(line);
+    if (j.at("type") == "kick") kicks.push_back(j);
+    if (j.at("type") == "pass") passes.push_back(j);
+  }
+  ASSERT_EQ(kicks.size(), 2u);
+  EXPECT_TRUE(kicks[0].value("smothered", false)) << kicks[0].dump();
+  EXPECT_FALSE(kicks[1].value("smothered", false)) << kicks[1].dump();
+  ASSERT_EQ(passes.size(), 1u);
+  EXPECT_FALSE(passes[0].value("smothered", false)) << passes[0].dump();
 }
 
 }  // namespace

@@ -102,6 +102,7 @@ class TruthRecorder {
   double goal_width_m_;
   std::vector<Event> events_;
   std::optional<KickInfo> pending_;
+  size_t pending_event_ = 0;  ///< index into events_ of the pending kick's line
   TeamColor possession_ = TeamColor::kUnknown;
   bool live_ = false;
   TruthCounts counts_;
