@@ -726,6 +726,8 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       }
       const double max_error = at_front ? ec.kick_front_max_heading_error_rad : ec.kick_max_heading_error_rad;
       if (heading.dot(dir) < std::cos(max_error)) continue;
+      // A kicker adds speed along its heading in its own frame; a push moves the ball with the robot.
+      if ((vel_out - r->vel_mps).dot(heading) < ec.kick_min_dv_mps) continue;
       // A robot other than the nearest kicked only with the ball at its front (not squeezed at its side).
       if (ri > 0 && heading.dot((pos - r->pos_m).normalized()) < std::cos(ec.kick_max_heading_error_rad)) continue;
     } else if (ri > 0) {
