@@ -820,10 +820,18 @@ void MatchAnalyzer::Impl::analyse_detection(const DetectionFrame& frame) {
   if (tracker_drives || m.skip_step_back(t, m.latest_detection_s)) return;
   m.robots.add_frame(t, frame.robots);
   // The robots say where the ball may have been kicked (the ball tracker opens its gates there).
-  std::vector<RobotEstimate> robots_now = m.robots.robots_at(t);
+  std::vector<RobotEstimate> robots_now;
+  if (!m.spare_robots.empty()) {
+    robots_now = std::move(m.spare_robots.back());
+    m.spare_robots.pop_back();
+  }
+  m.robots.robots_at(t, robots_now);
   auto ball = m.balls.add_frame(t, frame.balls, robots_now, frame.camera_id);
   m.result.stats.ball_candidates_rejected = m.balls.rejected();
-  if (!ball) return;
+  if (!ball) {
+    if (m.spare_robots.size() < 8) m.spare_robots.push_back(std::move(robots_now));
+    return;
+  }
   Sample s;
   s.ball = *ball;
   s.robots = std::move(robots_now);

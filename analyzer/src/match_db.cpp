@@ -352,8 +352,13 @@ class TrackedSampleWriter {
     changed_.wait(lock, [&] { return queue_.size() < kMaxQueued || error_.has_value(); });
     if (error_) return *error_;
     queue_.push_back(std::move(batch_));
-    batch_ = {};
-    batch_.tracked.reserve(kBatch);
+    if (spare_.empty()) {
+      batch_ = {};
+      batch_.tracked.reserve(kBatch);
+    } else {
+      batch_ = std::move(spare_.back());
+      spare_.pop_back();
+    }
     lock.unlock();
     changed_.notify_all();
     return Ok{};
@@ -371,7 +376,10 @@ class TrackedSampleWriter {
       const bool tracked_ok = insert_tracked(single_, multi_, match_id_, batch.tracked);
       const bool ok = tracked_ok && insert_offside(offside_, match_id_, batch.offside);
       const std::string message = ok ? std::string() : db_.message();
+      batch.tracked.clear();
+      batch.offside.clear();
       lock.lock();
+      spare_.push_back(std::move(batch));
       if (!ok) {
         error_ = Error{db_.path() + ": cannot store the match (" +
                        (tracked_ok ? "offside_samples" : "tracked_samples") + "): " + message};
@@ -390,6 +398,8 @@ class TrackedSampleWriter {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Batch> queue_;
+  std::vector<Batch>
+      spare_;  ///< inserted batches, emptied, for reuse (queued, inserted and filled: at most kMaxQueued + 2)
   std::optional<Error> error_;
   bool stop_ = false;
   bool abandon_ = false;
@@ -921,13 +931,15 @@ Result<std::string> sha256_file_rest(const std::string& path, Sha256& digest) {
     return Error{path + ": seek failed: " + std::strerror(errno)};
   }
   ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
-  std::vector<uint8_t> buf(size_t{1} << 22);
+  // Not zero-filled: a buffer of this size is mapped on demand, so a file already read to its end costs no page.
+  constexpr size_t kBufferBytes = size_t{1} << 22;
+  const auto buf = std::make_unique_for_overwrite<uint8_t[]>(kBufferBytes);
   for (;;) {
-    const ssize_t n = ::read(fd, buf.data(), buf.size());
+    const ssize_t n = ::read(fd, buf.get(), kBufferBytes);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) return Error{path + ": read error: " + std::strerror(errno)};
     if (n == 0) break;
-    digest.update(std::span<const uint8_t>(buf.data(), static_cast<size_t>(n)));
+    digest.update(std::span<const uint8_t>(buf.get(), static_cast<size_t>(n)));
   }
   return digest.hex();
 }

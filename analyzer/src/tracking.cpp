@@ -60,11 +60,10 @@ double KalmanCv::nis(const Vec2& pos_m) const {
   return innovation.dot(s.ldlt().solve(innovation));
 }
 
-double KalmanCv::update(const Vec2& pos_m) {
+void KalmanCv::update(const Vec2& pos_m) {
   const Vec2 innovation = pos_m - x_.head<2>();
   const Eigen::Matrix2d s = p_.topLeftCorner<2, 2>() + Eigen::Matrix2d::Identity() * r_;
   const Eigen::Matrix<double, 4, 2> k = p_.leftCols<2>() * s.inverse();
-  const double nis_value = innovation.dot(s.ldlt().solve(innovation));
   x_ += k * innovation;
   // P = (I - K H) P with H = [I 0], written out as predict() writes its products: row i of I - K H is
   // (e_i - [k_i0 k_i1 0 0]), so each element has the two terms of K and, in rows 2 and 3, P's own element.
@@ -78,7 +77,6 @@ double KalmanCv::update(const Vec2& pos_m) {
     }
   }
   p_ = 0.5 * (p_ + p_.transpose());
-  return nis_value;
 }
 
 void KalmanCv::inflate_velocity(double vel_sigma_mps) {
@@ -273,13 +271,27 @@ std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector
   return out;
 }
 
+namespace {
+
+/// The order of RobotTracker's tracks and of robots_at: by team, then id.
+template <class A, class B>
+bool before(const A& a, const B& b) {
+  return a.team != b.team ? a.team < b.team : a.id < b.id;
+}
+
+}  // namespace
+
 void RobotTracker::add_frame(double t_s, const std::vector<RobotDetection>& robots) {
   std::erase_if(tracks_, [&](const Track& tr) { return t_s - tr.last_update_s > config_.robot_timeout_s; });
   for (const auto& det : robots) {
     if (!det.id || det.team == TeamColor::kUnknown) continue;
-    auto it = std::find_if(tracks_.begin(), tracks_.end(),
-                           [&](const Track& tr) { return tr.team == det.team && tr.id == *det.id; });
-    if (it != tracks_.end()) {
+    const struct {
+      TeamColor team;
+      uint32_t id;
+    } key{det.team, *det.id};
+    auto it = std::lower_bound(tracks_.begin(), tracks_.end(), key,
+                               [](const Track& tr, const auto& k) { return before(tr, k); });
+    if (it != tracks_.end() && it->team == det.team && it->id == *det.id) {
       it->kf.predict(t_s);
       if ((det.pos_m - it->kf.pos_m()).norm() > config_.robot_gate_m) {
         // A jump no robot can make: a misdetection or a robot put elsewhere; restart the track.
@@ -301,24 +313,24 @@ void RobotTracker::add_frame(double t_s, const std::vector<RobotDetection>& robo
              det.orientation_rad.value_or(0.0),
              t_s,
              det.orientation_rad.has_value()};
-    tracks_.push_back(tr);
+    tracks_.insert(it, tr);
   }
 }
 
 std::vector<RobotEstimate> RobotTracker::robots_at(double t_s) const {
   std::vector<RobotEstimate> out;
+  robots_at(t_s, out);
+  return out;
+}
+
+void RobotTracker::robots_at(double t_s, std::vector<RobotEstimate>& out) const {
+  out.clear();
   out.reserve(tracks_.size());
   for (const auto& tr : tracks_) {
     if (t_s - tr.last_update_s > config_.robot_timeout_s) continue;
-    KalmanCv kf = tr.kf;
-    kf.predict(t_s);
-    out.push_back(
-        RobotEstimate{tr.team, tr.id, tr.last_update_s, kf.pos_m(), kf.vel_mps(), tr.orientation_rad, tr.oriented});
+    out.push_back(RobotEstimate{tr.team, tr.id, tr.last_update_s, tr.kf.pos_at(t_s), tr.kf.vel_mps(),
+                                tr.orientation_rad, tr.oriented});
   }
-  std::sort(out.begin(), out.end(), [](const RobotEstimate& a, const RobotEstimate& b) {
-    return a.team != b.team ? a.team < b.team : a.id < b.id;
-  });
-  return out;
 }
 
 }  // namespace kickscope::analysis

@@ -33,14 +33,20 @@ class KalmanCv {
   /// Predicts the state to t_s; times earlier than the filter's time leave it unchanged (out-of-order
   /// cameras are treated as simultaneous).
   void predict(double t_s);
-  /// Measurement update with a position; returns the normalised innovation squared before the update.
-  double update(const Vec2& pos_m);
+  /// Measurement update with a position (nis() gives the normalised innovation squared before it).
+  void update(const Vec2& pos_m);
   /// Normalised innovation squared of a measurement against the current prediction.
   double nis(const Vec2& pos_m) const;
   /// Makes the velocity uncertain again (after a kick the model does not hold).
   void inflate_velocity(double vel_sigma_mps);
 
   Vec2 pos_m() const { return x_.head<2>(); }
+  /// The position predict(t_s) would give, without predicting the covariance (the velocity stays vel_mps()).
+  Vec2 pos_at(double t_s) const {
+    const double dt = t_s - t_s_;
+    if (dt <= 0.0) return pos_m();
+    return Vec2(x_(0) + dt * x_(2), x_(1) + dt * x_(3));
+  }
   Vec2 vel_mps() const { return x_.tail<2>(); }
   double t_s() const { return t_s_; }
   double pos_sigma_m() const;
@@ -117,6 +123,8 @@ class RobotTracker {
   void add_frame(double t_s, const std::vector<RobotDetection>& robots);
   /// Robots seen within the timeout, predicted to t_s; yellow before blue, ascending id.
   std::vector<RobotEstimate> robots_at(double t_s) const;
+  /// The same into `out` (cleared first; its capacity is reused).
+  void robots_at(double t_s, std::vector<RobotEstimate>& out) const;
 
  private:
   struct Track {
@@ -128,7 +136,7 @@ class RobotTracker {
     bool oriented = false;
   };
   TrackingConfig config_;
-  std::vector<Track> tracks_;
+  std::vector<Track> tracks_;  ///< by team (yellow first), then ascending id: the order of robots_at
 };
 
 }  // namespace kickscope::analysis
