@@ -677,6 +677,7 @@ FieldKind classify_field(const FieldGeometry& field) {
 
 struct MessageDecoder::Impl {
   ::SSL_WrapperPacket wrapper;
+  std::vector<RobotDetection> blue_robots;  ///< scan_vision's blue robots, before they follow the yellow ones
   RoboCup2014Legacy::SSL_WrapperPacket legacy_wrapper;
   ::Referee referee;
   ::TrackerWrapperPacket tracker;
@@ -758,26 +759,37 @@ Status check_finite(const std::vector<RobotTelemetry>& samples) {
 
 }  // namespace
 
+namespace {
+
+bool scan_vision(std::span<const uint8_t> payload, VisionPacket& out, std::vector<RobotDetection>* blue);
+
+}  // namespace
+
 Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool legacy, VisionPacket& out) {
-  if (legacy) {
-    auto& w = impl_->legacy_wrapper;
-    if (auto s = parse(w, payload, "SSL_WrapperPacket (2010 legacy geometry)"); !s) return s;
-    if (w.has_detection()) {
-      if (!out.detection) out.detection.emplace();
-      detection_from_pb(w.detection(), *out.detection);
-      if (Status st = check_finite(*out.detection); !st) return st;
-    } else {
-      out.detection.reset();
-    }
-    if (w.has_geometry()) {
-      if (!out.geometry) out.geometry.emplace();
-      legacy_geometry_from_pb(w.geometry(), *out.geometry);
-    } else {
-      out.geometry.reset();
-    }
-    out.source.reset();
-    return Ok{};
+  if (!legacy) {
+    if (scan_vision(payload, out, &impl_->blue_robots)) return Ok{};
+    return decode_vision_parsed(payload, out);
   }
+  auto& w = impl_->legacy_wrapper;
+  if (auto s = parse(w, payload, "SSL_WrapperPacket (2010 legacy geometry)"); !s) return s;
+  if (w.has_detection()) {
+    if (!out.detection) out.detection.emplace();
+    detection_from_pb(w.detection(), *out.detection);
+    if (Status st = check_finite(*out.detection); !st) return st;
+  } else {
+    out.detection.reset();
+  }
+  if (w.has_geometry()) {
+    if (!out.geometry) out.geometry.emplace();
+    legacy_geometry_from_pb(w.geometry(), *out.geometry);
+  } else {
+    out.geometry.reset();
+  }
+  out.source.reset();
+  return Ok{};
+}
+
+Status MessageDecoder::decode_vision_parsed(std::span<const uint8_t> payload, VisionPacket& out) {
   auto& w = impl_->wrapper;
   if (auto s = parse(w, payload, "SSL_WrapperPacket"); !s) return s;
   if (w.has_detection()) {
@@ -826,9 +838,60 @@ bool detection_object_is_valid(WireReader& in) {
   return (seen & kRequired) == kRequired;
 }
 
-/// The fields of a detection frame except its balls and robots, which are only checked: false for anything the
-/// scan does not take. `seen` gets the bits frame_number, t_capture, t_sent, camera_id (the required fields).
-bool detection_frame_fields(WireReader& in, DetectionFrame& f, unsigned& seen) {
+/// A float field's value, false for NaN and infinities (the full decoder judges those).
+bool finite_float(WireReader& in, float& out) {
+  uint32_t bits = 0;
+  if (!in.fixed32(bits) || (bits & 0x7f800000u) == 0x7f800000u) return false;
+  out = std::bit_cast<float>(bits);
+  return true;
+}
+
+/// One ball (`robot` null) or robot of a detection frame read as the generated parser and detection_from_pb
+/// read it: each field by the schema's number and wire type (a field given twice: the last value), the
+/// required ones (confidence, x, y, pixel_x, pixel_y) there. False for anything else: an unknown field, a value
+/// that is not finite, an id or area beyond 32 bits.
+bool detection_object(WireReader& in, BallDetection* ball, RobotDetection* robot) {
+  constexpr unsigned kRequired = (1u << 1) | (1u << 3) | (1u << 4) | (1u << 6) | (1u << 7);
+  unsigned seen = 0;
+  float v[9] = {};
+  uint32_t number = 0;  // area or robot_id
+  while (!in.at_end()) {
+    uint32_t tag = 0;
+    if (!in.tag(tag)) return false;
+    const uint32_t field = tag >> 3, wire = tag & 7u;
+    if (field == 2 && wire == 0) {
+      if (!in.uint32(number)) return false;
+    } else if (wire == 5 && field >= 1 && field <= (robot != nullptr ? 8u : 7u) && field != 2) {
+      if (!finite_float(in, v[field])) return false;
+    } else {
+      return false;
+    }
+    seen |= 1u << field;
+  }
+  if ((seen & kRequired) != kRequired) return false;
+  const auto has = [&](uint32_t field) { return (seen >> field & 1u) != 0; };
+  if (ball != nullptr) {
+    ball->confidence = v[1];
+    ball->pos_m = mm_from(v[3], v[4]);
+    ball->z_m = has(5) ? std::optional<double>(mm_to_m(v[5])) : std::nullopt;
+    ball->area_px = has(2) ? std::optional<uint32_t>(number) : std::nullopt;
+    ball->pixel = Vec2(v[6], v[7]);
+  } else {
+    robot->id = has(2) ? std::optional<uint32_t>(number) : std::nullopt;
+    robot->confidence = v[1];
+    robot->pos_m = mm_from(v[3], v[4]);
+    robot->orientation_rad = has(5) ? std::optional<double>(v[5]) : std::nullopt;
+    robot->height_m = has(8) ? std::optional<double>(mm_to_m(v[8])) : std::nullopt;
+    robot->pixel = Vec2(v[6], v[7]);
+  }
+  return true;
+}
+
+/// The fields of a detection frame: false for anything the scan does not take. With `blue`, the balls and robots
+/// are read into `f` (the blue robots into `blue` first, cleared here, for the caller to append after the
+/// yellow ones); without, they are only checked. `seen` gets the bits frame_number, t_capture, t_sent,
+/// camera_id (the required fields).
+bool detection_frame_fields(WireReader& in, DetectionFrame& f, unsigned& seen, std::vector<RobotDetection>* blue) {
   while (!in.at_end()) {
     uint32_t tag = 0;
     if (!in.tag(tag)) return false;
@@ -854,8 +917,14 @@ bool detection_frame_fields(WireReader& in, DetectionFrame& f, unsigned& seen) {
     } else if (field == 4 && wire == 0) {
       ok = in.uint32(f.camera_id);
       seen |= 8u;
-    } else if (field >= 5 && field <= 7 && wire == 2) {
+    } else if (field >= 5 && field <= 7 && wire == 2 && blue == nullptr) {
       ok = in.nested([&] { return detection_object_is_valid(in); });
+    } else if (field == 5 && wire == 2) {
+      ok = in.nested([&] { return detection_object(in, &f.balls.emplace_back(), nullptr); });
+    } else if ((field == 6 || field == 7) && wire == 2) {
+      RobotDetection& r = field == 6 ? f.robots.emplace_back() : blue->emplace_back();
+      r.team = field == 6 ? TeamColor::kYellow : TeamColor::kBlue;
+      ok = in.nested([&] { return detection_object(in, nullptr, &r); });
     } else {
       ok = false;  // an unknown field or a wire type we do not expect: let the full parser judge
     }
@@ -864,48 +933,53 @@ bool detection_frame_fields(WireReader& in, DetectionFrame& f, unsigned& seen) {
   return true;
 }
 
-}  // namespace
-
-Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload, VisionPacket& out) {
-  if (payload.size() > static_cast<size_t>(INT32_MAX)) return decode_vision(payload, false, out);
+/// A type-4 packet of the usual shape (a detection frame, a source, no geometry) read from its wire format into
+/// `out` as decode_vision_parsed reads it; with `blue` null the frame's balls and robots are checked, not read
+/// (the frame-only decode). False for anything else, `out` then perhaps partly written: the packet is left to
+/// the generated parser, which also gives the errors (the scan takes only finite values, which pass
+/// check_finite).
+bool scan_vision(std::span<const uint8_t> payload, VisionPacket& out, std::vector<RobotDetection>* blue) {
+  if (payload.size() > static_cast<size_t>(INT32_MAX)) return false;
   WireReader in(payload);
-  DetectionFrame f;
+  if (!out.detection) out.detection.emplace();
+  DetectionFrame& f = *out.detection;
+  f.t_capture_camera_s.reset();
+  f.balls.clear();
+  f.robots.clear();
+  if (blue != nullptr) blue->clear();
   bool have_detection = false;
   unsigned seen = 0;
   std::optional<int> source;
   while (!in.at_end()) {
     uint32_t tag = 0;
-    if (!in.tag(tag)) return decode_vision(payload, false, out);
+    if (!in.tag(tag)) return false;
     if (tag == ((1u << 3) | 2u) && !have_detection) {
-      if (!in.nested([&] { return detection_frame_fields(in, f, seen); })) return decode_vision(payload, false, out);
+      if (!in.nested([&] { return detection_frame_fields(in, f, seen, blue); })) return false;
       have_detection = true;
     } else if (tag == (3u << 3)) {
       uint32_t v = 0;
-      if (!in.uint32(v)) return decode_vision(payload, false, out);
+      if (!in.uint32(v)) return false;
       source = static_cast<int>(v);
     } else {
-      return decode_vision(payload, false, out);  // geometry (or something unexpected): the full decode
+      return false;  // geometry (or something unexpected): the full decode
     }
   }
-  if ((have_detection && seen != 15u) || (source && !::SSL_Source_IsValid(*source))) {
-    return decode_vision(payload, false, out);
-  }
+  if ((have_detection && seen != 15u) || (source && !::SSL_Source_IsValid(*source))) return false;
   out.geometry.reset();
   if (have_detection) {
-    if (!out.detection) out.detection.emplace();
-    DetectionFrame& d = *out.detection;
-    d.camera_id = f.camera_id;
-    d.frame_number = f.frame_number;
-    d.t_capture_s = f.t_capture_s;
-    d.t_sent_s = f.t_sent_s;
-    d.t_capture_camera_s = f.t_capture_camera_s;
-    d.balls.clear();
-    d.robots.clear();
+    if (blue != nullptr) f.robots.insert(f.robots.end(), blue->begin(), blue->end());
   } else {
     out.detection.reset();
   }
   out.source = source;
-  return Ok{};
+  return true;
+}
+
+}  // namespace
+
+Status MessageDecoder::decode_vision_frame_only(std::span<const uint8_t> payload, VisionPacket& out) {
+  if (scan_vision(payload, out, nullptr)) return Ok{};
+  return decode_vision_parsed(payload, out);
 }
 
 namespace {
@@ -999,12 +1073,12 @@ enum class WireScan : uint8_t {
 /// protobuf's parser accepts (tags and varints up to ten bytes, groups whether they balance or not), so a
 /// sub-message is never taken for a string.
 WireScan wire_values_finite(std::span<const uint8_t> bytes, int depth) {
-  const auto finite32 = [](const char* q) {
+  const auto finite32 = [](const uint8_t* q) {
     uint32_t bits = 0;
     std::memcpy(&bits, q, 4);
     return (bits & 0x7f800000u) != 0x7f800000u;
   };
-  const auto finite64 = [](const char* q) {
+  const auto finite64 = [](const uint8_t* q) {
     uint64_t bits = 0;
     std::memcpy(&bits, q, 8);
     return (bits & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
@@ -1012,7 +1086,7 @@ WireScan wire_values_finite(std::span<const uint8_t> bytes, int depth) {
   if (depth > 100) return WireScan::kMaybe;  // (protobuf's own recursion limit)
   WireReader in(bytes);
   bool maybe = false;
-  std::string body;
+  std::span<const uint8_t> body;
   while (!in.at_end()) {
     uint32_t tag = 0;
     if (!in.tag(tag)) return WireScan::kNotMessage;
@@ -1043,8 +1117,7 @@ WireScan wire_values_finite(std::span<const uint8_t> bytes, int depth) {
           for (size_t q = 0; q < body.size(); q += 8) maybe = maybe || !finite64(body.data() + q);
         }
         if (maybe) break;
-        const std::span<const uint8_t> sub(reinterpret_cast<const uint8_t*>(body.data()), body.size());
-        if (wire_values_finite(sub, depth + 1) == WireScan::kMaybe) maybe = true;
+        if (wire_values_finite(body, depth + 1) == WireScan::kMaybe) maybe = true;
         break;
       }
       case 3:

@@ -18,7 +18,7 @@ namespace kickscope::ssl_log {
 class WireReader {
  public:
   explicit WireReader(std::span<const uint8_t> bytes)
-      : in_(bytes.data(), static_cast<int>(bytes.size())), end_(static_cast<int>(bytes.size())) {}
+      : in_(bytes.data(), static_cast<int>(bytes.size())), data_(bytes.data()), end_(static_cast<int>(bytes.size())) {}
   WireReader(const WireReader&) = delete;
   WireReader& operator=(const WireReader&) = delete;
 
@@ -46,6 +46,13 @@ class WireReader {
     int len = 0;
     return length(len) && in_.ReadString(&out, len);
   }
+  /// A length-delimited field's bytes, not copied: a view into the reader's bytes.
+  bool bytes(std::span<const uint8_t>& out) {
+    int len = 0;
+    if (!length(len)) return false;
+    out = std::span<const uint8_t>(data_ + in_.CurrentPosition(), static_cast<size_t>(len));
+    return in_.Skip(len);
+  }
   /// A length-delimited field read as a message by `body` (which reads until at_end()) up to its end. (The
   /// end is kept here rather than as a CodedInputStream limit, whose push and pop cost more than the reads of a
   /// small message: a read that runs past it makes the body end beyond it, and the answer false.)
@@ -70,7 +77,8 @@ class WireReader {
   }
 
   google::protobuf::io::CodedInputStream in_;
-  int end_;  ///< where the current (sub-)message ends, as a position of in_
+  const uint8_t* data_;  ///< the bytes in_ reads (position 0)
+  int end_;              ///< where the current (sub-)message ends, as a position of in_
 };
 
 }  // namespace kickscope::ssl_log

@@ -1,7 +1,7 @@
 // Fuzz target: every protobuf payload decoder (vision current and legacy, referee, tracker, telemetry) on
 // arbitrary bytes, and a re-encode of whatever decoded. The frame-only vision decoder must agree with the full
-// one (same error, or the same frame without its objects), so must the tracker's wire scan and protobuf's
-// parser, and the reusing MessageEncoder must give the bytes of the free encoders: a difference traps.
+// one (same error, or the same frame without its objects), so must the vision and tracker wire scans and
+// protobuf's parser, and the reusing MessageEncoder must give the bytes of the free encoders: a difference traps.
 #include <bit>
 #include <cstdint>
 #include <span>
@@ -16,6 +16,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   VisionPacket vision;
   const Status full = decoder.decode_vision(bytes, false, vision);
   if (full) (void)encode_vision(vision);
+  // The vision scan must give what protobuf's parser gives: the same packet or the same error.
+  // (Compared by encoding: a NaN pixel, which the parser takes, is not equal to itself.)
+  VisionPacket vision_parsed;
+  const Status vision_parsed_status = decoder.decode_vision_parsed(bytes, vision_parsed);
+  if (full.ok() != vision_parsed_status.ok()) __builtin_trap();
+  if (!full.ok() && full.error().message != vision_parsed_status.error().message) __builtin_trap();
+  if (full.ok() && encode_vision(vision) != encode_vision(vision_parsed)) __builtin_trap();
   VisionPacket quick;
   const Status frame_only = decoder.decode_vision_frame_only(bytes, quick);
   if (full.ok() != frame_only.ok()) __builtin_trap();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 
+#include <bit>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -395,6 +396,100 @@ TEST(ssl_messages_test, the_tracker_scan_decodes_what_the_parser_decodes) {
     ASSERT_TRUE(scan_decoder.decode_tracker(bytes(encode_tracker(*t)), q));
     EXPECT_EQ(q, *t);
   }
+}
+
+/// Whether two decoded detections hold the same values bit for bit (NaNs included, which == does not equate).
+bool same_bits(const std::optional<DetectionFrame>& a, const std::optional<DetectionFrame>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  if (!a) return true;
+  const auto d = [](double x, double y) { return std::bit_cast<uint64_t>(x) == std::bit_cast<uint64_t>(y); };
+  const auto o = [&](const std::optional<double>& x, const std::optional<double>& y) {
+    return x.has_value() == y.has_value() && (!x || d(*x, *y));
+  };
+  const auto v = [&](const Vec2& x, const Vec2& y) { return d(x.x(), y.x()) && d(x.y(), y.y()); };
+  bool same = a->camera_id == b->camera_id && a->frame_number == b->frame_number && d(a->t_capture_s, b->t_capture_s) &&
+              d(a->t_sent_s, b->t_sent_s) && o(a->t_capture_camera_s, b->t_capture_camera_s) &&
+              a->balls.size() == b->balls.size() && a->robots.size() == b->robots.size();
+  for (size_t i = 0; same && i < a->balls.size(); ++i) {
+    const BallDetection &x = a->balls[i], &y = b->balls[i];
+    same = d(x.confidence, y.confidence) && v(x.pos_m, y.pos_m) && o(x.z_m, y.z_m) && x.area_px == y.area_px &&
+           v(x.pixel, y.pixel);
+  }
+  for (size_t i = 0; same && i < a->robots.size(); ++i) {
+    const RobotDetection &x = a->robots[i], &y = b->robots[i];
+    same = x.team == y.team && x.id == y.id && d(x.confidence, y.confidence) && v(x.pos_m, y.pos_m) &&
+           o(x.orientation_rad, y.orientation_rad) && o(x.height_m, y.height_m) && v(x.pixel, y.pixel);
+  }
+  return same;
+}
+
+// decode_vision's wire scan against protobuf's parser: the same packet, bit for bit (compared by its encoding
+// and field by field), or the same error, on frames with and without the optional fields, with geometry, and on
+// every truncation and many single-byte changes of them.
+TEST(ssl_messages_test, the_vision_scan_decodes_what_the_parser_decodes) {
+  std::vector<std::string> packets;
+  VisionPacket full;
+  full.detection = sample_detection();
+  full.source = 2;
+  packets.push_back(encode_vision(full));
+  VisionPacket bare;
+  bare.detection = DetectionFrame{};
+  bare.detection->camera_id = 1;
+  bare.detection->t_capture_s = 1782900000.5;
+  packets.push_back(encode_vision(bare));
+  VisionPacket many = full;
+  for (int i = 0; i < 5; ++i) many.detection->robots.push_back(many.detection->robots[static_cast<size_t>(i % 3)]);
+  many.detection->balls.push_back({0.25, Vec2(-1.0, 0.5), std::nullopt, std::nullopt, Vec2(5, 6)});
+  packets.push_back(encode_vision(many));
+  VisionPacket geometry = full;
+  geometry.geometry = sample_geometry();
+  packets.push_back(encode_vision(geometry));
+  MessageDecoder scan_decoder, parse_decoder;
+  VisionPacket q;  // reused, as the import reuses its packets: nothing of an earlier packet may stay in it
+  const auto compare = [&](const std::string& b) {
+    VisionPacket a;
+    const Status parsed = parse_decoder.decode_vision_parsed(bytes(b), a);
+    const Status scanned = scan_decoder.decode_vision(bytes(b), false, q);
+    ASSERT_EQ(parsed.ok(), scanned.ok()) << ::testing::PrintToString(b);
+    if (!parsed.ok()) {
+      EXPECT_EQ(scanned.error().message, parsed.error().message);
+    } else {
+      EXPECT_EQ(encode_vision(q), encode_vision(a)) << ::testing::PrintToString(b);
+      EXPECT_TRUE(same_bits(q.detection, a.detection)) << ::testing::PrintToString(b);
+      EXPECT_EQ(q.source, a.source);
+    }
+  };
+  size_t variants = 0;
+  for (const std::string& p : packets) {
+    compare(p);
+    for (size_t n = 0; n < p.size(); ++n) compare(p.substr(0, n));
+    for (size_t i = 0; i < p.size(); ++i) {
+      for (const int v : {0x00, 0x01, 0x02, 0x05, 0x08, 0x0a, 0x12, 0x7f, 0x80, 0xff}) {
+        std::string m = p;
+        m[i] = static_cast<char>(v);
+        compare(m);
+        ++variants;
+      }
+    }
+    compare(p + p);  // every field twice: scalars take the last value, messages merge, repeated fields append
+  }
+  EXPECT_GT(variants, 1000u);
+  // A packet decodes after a larger one into the same VisionPacket; the yellow robots come first.
+  for (const VisionPacket* p : {&full, &many, &bare, &full}) {
+    VisionPacket a;
+    ASSERT_TRUE(scan_decoder.decode_vision(bytes(encode_vision(*p)), false, q));
+    ASSERT_TRUE(parse_decoder.decode_vision_parsed(bytes(encode_vision(*p)), a));
+    EXPECT_TRUE(same_bits(q.detection, a.detection));
+    ASSERT_EQ(q.detection->robots.size(), p->detection->robots.size());
+    ASSERT_EQ(q.detection->balls.size(), p->detection->balls.size());
+  }
+  // sample_detection's robots are yellow, blue, yellow: decoded, the yellow ones come first.
+  ASSERT_TRUE(scan_decoder.decode_vision(bytes(encode_vision(full)), false, q));
+  ASSERT_EQ(q.detection->robots.size(), 3u);
+  EXPECT_EQ(q.detection->robots[0].team, TeamColor::kYellow);
+  EXPECT_EQ(q.detection->robots[1].team, TeamColor::kYellow);
+  EXPECT_EQ(q.detection->robots[1].id, std::nullopt);
+  EXPECT_EQ(q.detection->robots[2].team, TeamColor::kBlue);
 }
 
 TEST(ssl_messages_test, telemetry_round_trips) {

@@ -24,8 +24,14 @@ class MessageDecoder {
   MessageDecoder(MessageDecoder&&) noexcept;
   MessageDecoder& operator=(MessageDecoder&&) noexcept;
 
-  /// Type 4 (`legacy` false) or type 2 (`legacy` true, 2010 geometry layout).
+  /// Type 4 (`legacy` false) or type 2 (`legacy` true, 2010 geometry layout). The type-4 packets a vision
+  /// system sends (a detection frame, no geometry) are read by a scan of their wire format; anything that scan
+  /// does not take (geometry, unknown fields, a value that is not finite, damage) goes through protobuf's
+  /// parser, so the packet and the errors are always those of decode_vision_parsed. After an error `out` is
+  /// unspecified.
   Status decode_vision(std::span<const uint8_t> payload, bool legacy, VisionPacket& out);
+  /// Type 4 through protobuf's generated parser only: what decode_vision must give (tests and the fuzzer).
+  Status decode_vision_parsed(std::span<const uint8_t> payload, VisionPacket& out);
   /// Type 4 with the detection's balls and robots checked but not built (`out.detection` gets the frame's
   /// number, camera and times, and no objects): for a consumer that uses none of them. Damaged objects are
   /// still errors: a packet with geometry, or anything the quick scan does not accept (a malformed or
