@@ -161,7 +161,7 @@ Result<LogReader> LogReader::open(const std::string& path, const ReaderOptions& 
     r.source_ = make_gzip_source(path, std::move(r.source_), options.inflater);
     if (options.background_inflate) r.source_ = make_threaded_source(std::move(r.source_));
   } else if (options.background_read) {
-    r.source_ = make_threaded_source(std::move(r.source_), 8, size_t{1} << 20, options.on_file_bytes);
+    r.source_ = make_threaded_source(std::move(r.source_), 8, size_t{256} << 10, options.on_file_bytes);
   }
 
   return start(std::move(r));

@@ -86,9 +86,10 @@ ReadOut read_with(Result<LogReader> opened) {
 }
 
 TEST(ssl_log_test, records_across_chunk_boundaries_read_alike_from_file_thread_memory_and_gzip) {
-  // Records are read in place from the source's chunks (1 MiB from a file or its reading thread, 4 MiB from the
-  // inflating thread, the whole buffer from memory) and assembled only when they straddle two: payloads of 0 B
-  // to 2.5 MiB cross boundaries, and padding records put record headers across a 1 MiB and a 4 MiB boundary.
+  // Records are read in place from the source's chunks (1 MiB from a file, 256 KiB from its reading thread or
+  // the inflating thread, the whole buffer from memory) and assembled only when they straddle two: payloads of
+  // 0 B to 2.5 MiB cross boundaries, and padding records put record headers across a 1 MiB and a 4 MiB
+  // boundary (both also boundaries of 256 KiB chunks).
   TempDir dir;
   std::vector<Rec> recs;
   int64_t t = 1'782'900'000'000'000'000;

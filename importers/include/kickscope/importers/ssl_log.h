@@ -45,10 +45,10 @@ struct ReaderOptions {
   /// Records claiming more payload bytes than this are treated as corruption (not allocated).
   int64_t max_record_size = kDefaultMaxRecordSize;
   Inflater inflater = Inflater::kIsal;
-  /// Decompress on a background thread (a bounded queue of 4 x 4 MiB), so that decoding and analysis on the
+  /// Decompress on a background thread (a bounded queue of 16 x 256 KiB), so that decoding and analysis on the
   /// calling thread overlap with it. Compressed files only.
   bool background_inflate = true;
-  /// Plain files: read on a background thread as well (the same kind of queue, 8 x 1 MiB), and hand each
+  /// Plain files: read on a background thread as well (the same kind of queue, 8 x 256 KiB), and hand each
   /// buffer read to `on_file_bytes` there, in file order from byte 0 (e.g. for a digest of the file).
   bool background_read = false;
   std::function<void(std::span<const uint8_t>)> on_file_bytes;
