@@ -48,6 +48,10 @@ struct SimRobot {
   firmware::RobotIntent intent;
   firmware::ActuatorOutputs out;
   SensorReading reading;
+  /// The IMU's acceleration readings since the last telemetry sample, each times its period (local frame, m/s):
+  /// the telemetry sends their mean, so that its samples account for every velocity change between them.
+  Vec2 accel_sum_mps = Vec2::Zero();
+  double accel_time_s = 0.0;
   bool new_command = false;
   double kicker_ready_s = 0.0;
   bool ball_contact = false;
@@ -541,6 +545,8 @@ void SslMatch::step_robots(int64_t step, double sim_t) {
       continue;
     }
     r.reading = r.sensors.read(r.body, cfg.robot, geometry.num_wheels, control_dt, sensor_rng);
+    r.accel_sum_mps += control_dt * Vec2(r.reading.accel_x_mps2, r.reading.accel_y_mps2);
+    r.accel_time_s += control_dt;
     firmware::RobotSensors s;
     s.t_s = static_cast<float>(sim_t);
     s.wheel_speed_radps = r.reading.wheel_speed_radps;
@@ -763,7 +769,7 @@ void SslMatch::write_telemetry(double sim_t, double t_unix, int64_t now_ns) {
   const double battery = battery_v(sim_t);
   std::vector<RobotTelemetry> samples;
   samples.reserve(robots.size());
-  for (const SimRobot& r : robots) {
+  for (SimRobot& r : robots) {
     RobotTelemetry s;
     s.t_s = t_unix;
     s.team = r.team;
@@ -775,7 +781,12 @@ void SslMatch::write_telemetry(double sim_t, double t_unix, int64_t now_ns) {
     s.num_wheels = geometry.num_wheels;
     for (int w = 0; w < geometry.num_wheels; ++w) s.wheel_speed_radps[w] = r.reading.wheel_speed_radps[w];
     s.gyro_z_radps = r.reading.gyro_z_radps;
-    s.accel_local_mps2 = Vec2(r.reading.accel_x_mps2, r.reading.accel_y_mps2);
+    // The mean acceleration since the previous sample (a sample of every reading would miss, or count twice,
+    // the single-step impulses of collisions and the motors' steps between the samples).
+    s.accel_local_mps2 = r.accel_time_s > 0.0 ? Vec2(r.accel_sum_mps / r.accel_time_s)
+                                              : Vec2(r.reading.accel_x_mps2, r.reading.accel_y_mps2);
+    r.accel_sum_mps = Vec2::Zero();
+    r.accel_time_s = 0.0;
     const firmware::ControllerTelemetry& ct = r.controller.telemetry();
     s.est_local_vel = Vec3(ct.est_vx_mps, ct.est_vy_mps, ct.est_omega_radps);
     s.battery_v = battery;

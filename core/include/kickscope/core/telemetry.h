@@ -25,7 +25,9 @@ struct RobotTelemetry {
   double cmd_dribbler_rpm = 0.0;
   int num_wheels = 4;
   std::array<double, kMaxWheels> wheel_speed_radps{};  ///< encoder readings
-  double gyro_z_radps = 0.0;
+  double gyro_z_radps = 0.0;                           ///< the rate at t_s
+  /// The mean acceleration since the robot's previous sample (what an integral of the samples needs; the
+  /// simulator's robots average their IMU's control-rate readings).
   Vec2 accel_local_mps2 = Vec2::Zero();
   /// The firmware's own velocity estimate (local vx m/s, vy m/s, omega rad/s); none when the firmware makes no
   /// such estimate (the RoboCupJunior robot has no wheel encoders).
