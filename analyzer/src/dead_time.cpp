@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <optional>
 #include <vector>
 
 #include "kickscope/core/units.h"
@@ -121,15 +120,14 @@ class Limiter {
 
 /// One onset: the reference and the measured signal around it.
 struct Event {
-  std::vector<float> ref;    // points [onset - ref_before, onset + ref_after]
-  std::vector<float> meas;   // points [onset - base_before, onset + meas_after]
-  std::vector<float> model;  // the compared signal where it is not the reference: points as `ref`
-  double level = 0.0;        // the reference's level before the onset
-  double step = 0.0;         // its largest move from there within the step window (signed)
+  std::vector<float> ref;   // points [onset - ref_before, onset + ref_after]
+  std::vector<float> meas;  // points [onset - base_before, onset + meas_after]
+  double level = 0.0;       // the reference's level before the onset
+  double step = 0.0;        // its largest move from there within the step window (signed)
 };
 
 struct Point {
-  Vec3 ref, meas, raw, model;
+  Vec3 ref, meas, raw;
   bool saturated = false;
 };
 
@@ -191,9 +189,8 @@ double quantile(std::vector<double> v, double q) {
 /// Onsets of one axis of the reference as the points arrive, and the events taken from them.
 class AxisEvents {
  public:
-  AxisEvents(size_t axis, const DeadTimeOptions& o, const Layout& l, bool model)
+  AxisEvents(size_t axis, const DeadTimeOptions& o, const Layout& l)
       : axis_(axis),
-        model_(model),
         tol_(o.quiet_tol * axis_scale(axis)),
         min_step_(o.min_step * axis_scale(axis)),
         still_tol_(o.still_tol * axis_scale(axis)),
@@ -253,10 +250,6 @@ class AxisEvents {
       if (std::isnan(q.ref(axis_))) return;
       if (i >= o - l_.base_before && i <= o + l_.step_window) sat = sat || q.saturated;
       e.ref.push_back(static_cast<float>(q.ref(axis_)));
-      if (model_) {
-        if (std::isnan(q.model(axis_))) return;
-        e.model.push_back(static_cast<float>(q.model(axis_)));
-      }
     }
     if (sat) {
       ++saturated;
@@ -276,7 +269,6 @@ class AxisEvents {
   }
 
   size_t axis_;
-  bool model_;
   double tol_, min_step_, still_tol_;
   bool command_;
   const Layout& l_;
@@ -322,7 +314,7 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
     for (long t = 0; t < n_tau; ++t) {
       const double tau = taus[static_cast<size_t>(t)];
       const double alpha = t == 0 ? 1.0 : 1.0 - std::exp(-o.grid_dt_s / tau);
-      const std::vector<float>& src = ev.model.empty() ? ev.ref : ev.model;
+      const std::vector<float>& src = ev.ref;
       double y = src[0] - ev.level;
       for (size_t i = 0; i < ref_len; ++i) {
         y += alpha * ((src[i] - ev.level) - y);
@@ -438,7 +430,7 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
 }  // namespace
 
 std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, const VelocitySeries& measured,
-                                           const DeadTimeOptions& options, const VelocitySeries* model) {
+                                           const DeadTimeOptions& options) {
   std::array<DeadTime, 3> out;
   for (DeadTime& d : out) d.reason = "too little excitation";
   const double t0 = std::max(first_time(reference), first_time(measured));
@@ -446,20 +438,15 @@ std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, cons
   const Layout l = layout_of(options);
   Cursor ref(reference, t0, options.grid_dt_s, options.max_gap_s, options.reference_is_command);
   Cursor meas(measured, t0, options.grid_dt_s, options.max_gap_s, false);
-  std::optional<Cursor> other;
-  if (model) other.emplace(*model, t0, options.grid_dt_s, options.max_gap_s, false);
   Limiter limiter(options.limiter, options.grid_dt_s);
   const bool shape = options.reference_is_command && options.shape;
-  const bool m = model != nullptr;
-  std::array<AxisEvents, 3> axes{AxisEvents(0, options, l, m), AxisEvents(1, options, l, m),
-                                 AxisEvents(2, options, l, m)};
+  std::array<AxisEvents, 3> axes{AxisEvents(0, options, l), AxisEvents(1, options, l), AxisEvents(2, options, l)};
   // The history the events read: the last `keep` points (enough for the widest event window), in a ring.
   const auto keep = static_cast<long>(l.ref_before + l.ref_after + l.quiet + l.step_window + 8);
   std::vector<Point> history(static_cast<size_t>(keep));
   long last = -1;  // the grid index of the newest point
   const auto at = [&](long i) -> const Point& {
-    static const Point kNone{Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN),
-                             false};
+    static const Point kNone{Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN), false};
     return i <= last - keep ? kNone : history[static_cast<size_t>(i % keep)];
   };
   double grid_t0 = t0;  // the grid's time at point grid_k0
@@ -469,17 +456,14 @@ std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, cons
     Point& p = history[static_cast<size_t>(k % keep)];
     const bool more_ref = ref.next(p.ref), more_meas = meas.next(p.meas);
     if (!more_ref || !more_meas) break;
-    p.model = Vec3::Constant(kNaN);
-    if (other && !other->next(p.model)) break;
     // Across a gap longer than the history (a sample far from the others), the grid starts again where every
     // series has resumed: the history is emptied and the onsets' levels are reset.
     const double t = grid_t0 + options.grid_dt_s * static_cast<double>(k - grid_k0);
     if (!(t > last_t)) break;  // times so large that the grid no longer advances
     last_t = t;
-    double resume = std::max(ref.resumes_at(), meas.resumes_at());
-    if (other) resume = std::max(resume, other->resumes_at());
+    const double resume = std::max(ref.resumes_at(), meas.resumes_at());
     if (resume - t > static_cast<double>(keep) * options.grid_dt_s) {
-      const Point none{Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN), false};
+      const Point none{Vec3::Constant(kNaN), Vec3::Constant(kNaN), Vec3::Constant(kNaN), false};
       std::fill(history.begin(), history.end(), none);
       last = k;
       for (size_t a = 0; a < 3; ++a) axes[a].add(k, kNaN, at);
@@ -487,7 +471,6 @@ std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, cons
       grid_k0 = k + 1;
       ref.restart(resume);
       meas.restart(resume);
-      if (other) other->restart(resume);
       continue;
     }
     p.raw = p.ref;

@@ -16,6 +16,7 @@
 
 #include "kickscope/analyzer/dead_time.h"
 #include "kickscope/analyzer/velocity_db.h"
+#include "kickscope/analyzer/vision_delay.h"
 
 namespace kickscope::pipeline {
 
@@ -186,7 +187,8 @@ namespace {
 
 constexpr const char* kShapedCommand = "limiter-shaped command";
 constexpr const char* kShapedCommandFirmware = "limiter-shaped command, firmware estimate";
-constexpr const char* kVisionDelay = "vision behind IMU";
+constexpr const char* kVisionDelay = "vision positions behind the IMU";
+constexpr const char* kVisionDelayAngular = "one vision delay per robot, in its forward and left rows";
 constexpr double kVelocityWindow_s = 0.1;  // least-squares slope over +-50 ms of 60 Hz vision (about 6 frames)
 
 /// A time-sorted series interpolated at increasing times: nullopt at or before its first sample, after its last,
@@ -213,43 +215,6 @@ class Interpolator {
   analysis::LocalVelocitySample a_, b_;  // b_ the first sample at or after t, a_ the one before it
   bool have_a_ = false, have_b_ = false;
 };
-
-/// The body's velocity from the IMU, pulled slowly towards the wheels' estimate: dv/dt = a - omega x v + (w - v) /
-/// time_constant_s, with a the local acceleration, omega the gyro's rate and w the firmware's estimate (a
-/// complementary filter: the IMU above 1 / time_constant_s, the wheels below). Restarts from w after a gap longer
-/// than max_gap_s. Unlike the wheels' estimate it does not run ahead of the body while the wheels slip. The series
-/// are read in step (their rows come from the same telemetry samples).
-analysis::VelocitySeries imu_velocity(analysis::VelocitySeries imu, analysis::VelocitySeries wheels, double max_gap_s,
-                                      double time_constant_s) {
-  return [imu = std::move(imu), wheels = std::move(wheels), max_gap_s, time_constant_s]() -> analysis::VelocityReader {
-    struct State {
-      analysis::VelocityReader imu, wheels;
-      analysis::LocalVelocitySample last;
-      Vec2 vel = Vec2::Zero();
-      bool have = false;
-    };
-    auto st = std::make_shared<State>();
-    st->imu = imu();
-    st->wheels = wheels();
-    return [st, max_gap_s, time_constant_s](analysis::LocalVelocitySample& out) {
-      analysis::LocalVelocitySample s, w;
-      if (!st->imu(s) || !st->wheels(w)) return false;
-      const double dt = s.t_s - st->last.t_s;
-      if (!st->have || dt > max_gap_s || dt < 0.0) {
-        st->vel = w.vel.head<2>();
-      } else {
-        const double omega = s.vel.z();
-        const Vec2 a = s.vel.head<2>() + omega * Vec2(st->vel.y(), -st->vel.x());
-        st->vel += dt * (a + (w.vel.head<2>() - st->vel) / time_constant_s);
-      }
-      st->last = s;
-      st->have = true;
-      out.t_s = s.t_s;
-      out.vel = Vec3(st->vel.x(), st->vel.y(), s.vel.z());
-      return true;
-    };
-  };
-}
 
 std::string read_error(const std::string& what) {
   return "reading back the samples: " + what;
@@ -345,19 +310,14 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   if (!r.firmware.empty()) {
     a.estimate = held ? analysis::track_velocity(h.measured, h.firmware, estimate)
                       : analysis::track_velocity(measured, estimates, estimate);
-    // The vision delay: vision behind the firmware's estimate, on the estimate's onsets.
-    analysis::DeadTimeOptions delay;
-    delay.reference_is_command = false;
-    delay.fit_response = false;
-    delay.min_dead_time_s = -0.05;
-    delay.max_dead_time_s = 0.05;
-    delay.error_window_s = 0.0;
-    const analysis::VelocitySeries body = imu_velocity(imu_samples, estimates, delay.max_gap_s, 1.0);
-    const auto vision = analysis::estimate_dead_time(estimates, measured, delay, &body);
-    for (size_t axis = 0; axis < 3; ++axis) {
-      a.estimate->axes[axis].dead_time = vision[axis];
-      a.estimate->axes[axis].dead_time.basis = kVisionDelay;
-    }
+    // The vision delay: vision's positions against the IMU's acceleration integrated in the field frame, one
+    // figure per robot (in the forward and the left row; the angular row has none).
+    analysis::DeadTime vision = analysis::estimate_vision_delay(pose_series(r.poses, poses), imu_samples);
+    vision.basis = kVisionDelay;
+    a.estimate->axes[0].dead_time = vision;
+    a.estimate->axes[1].dead_time = vision;
+    a.estimate->axes[2].dead_time.reason = kVisionDelayAngular;
+    a.estimate->axes[2].dead_time.basis = kVisionDelay;
   }
   for (const auto& [what, status] : {std::pair{"vision poses", &poses}, std::pair{"commands", &command},
                                      std::pair{"firmware estimates", &firmware}, std::pair{"IMU samples", &imu}}) {

@@ -2,6 +2,7 @@
 // 100 ms, imported, and the velocity tracking's dead times and latencies read back from the match database.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -144,16 +145,31 @@ TEST(dead_time_sim_test, dead_time_within_10_ms_of_the_link_delay) {
   }
 }
 
-// The goal for the vision delay (vision behind the IMU's velocity within 5 ms of the simulated camera delay
-// for 90 % of the robots). Not met yet (docs/velocity.md, "Dead time in match play"): the robots' figures spread
-// over about -10..+30 ms. Run with --gtest_also_run_disabled_tests to see them.
-TEST(dead_time_sim_test, DISABLED_vision_delay_within_5_ms_of_the_camera_delay) {
+// The goal for the vision delay: vision's positions behind the IMU integrated in the field frame
+// (estimate_vision_delay) within 5 ms of the simulated camera delay for 90 % of the robots.
+TEST(dead_time_sim_test, vision_delay_within_5_ms_of_the_camera_delay) {
   kickscope::testing::TempDir dir;
   for (double latency_s : latencies()) {
     const Imported m = simulate_and_import(dir, latency_s);
     const Figures f = figures(m.tables, latency_s, -0.005);
-    std::printf("L %3.0f ms: vision delay within 5 ms for %d of %d robots\n", latency_s * 1e3, f.delay_within,
-                f.robots);
+    std::vector<double> delays, spreads;
+    for (const VelocityRow& r : m.tables.rows) {
+      if (r.reference == "command" || r.axis != Axis::kForward) continue;
+      const DeadTime& d = r.metrics.dead_time;
+      if (std::isnan(d.dead_time_s)) continue;
+      delays.push_back(d.dead_time_s * 1e3);
+      spreads.push_back(d.spread_s * 1e3);
+    }
+    std::sort(delays.begin(), delays.end());
+    std::sort(spreads.begin(), spreads.end());
+    if (!delays.empty()) {
+      std::printf(
+          "L %3.0f ms: vision delay within 5 ms for %d of %d robots: %.1f .. %.1f ms, median %.1f ms, "
+          "spread %.1f .. %.1f ms\n",
+          latency_s * 1e3, f.delay_within, f.robots, delays.front(), delays.back(),
+          0.5 * (delays[(delays.size() - 1) / 2] + delays[delays.size() / 2]), spreads.front(), spreads.back());
+    }
+    ASSERT_EQ(f.robots, 12) << latency_s;
     EXPECT_GE(f.delay_within, (9 * f.robots + 9) / 10) << latency_s;
   }
 }

@@ -31,8 +31,7 @@ struct DeadTimeOptions {
   double max_dead_time_s = 0.35;
   /// A command's fitted dead time below -max_lead_s has the response before its cause: the model does not fit
   /// the robot (another limiter, a clock offset between the streams), and no value is stored ("response leads
-  /// the command"). Two grid steps: the fit's resolution with noise. (A measured reference, such as the IMU
-  /// against vision, may lead: that is the clock offset being measured.)
+  /// the command"). Two grid steps: the fit's resolution with noise. (A measured reference may lead.)
   double max_lead_s = 0.01;
   /// An onset: the (shaped) reference leaves a level it held within quiet_tol for quiet_s, and moves by at least
   /// min_step within step_window_s. m/s (rad/s for angular: times 5).
@@ -73,9 +72,8 @@ struct DeadTimeOptions {
 /// Dead time and response of `measured` (a velocity from local_velocity_series) following `reference` (both sorted
 /// by time), per axis (forward, left, angular), on the sharp onsets of the reference from a held level with the
 /// robot steady before them, all fitted together (DeadTimeOptions::trim_fraction). Reads each series once and holds
-/// about 2 s of the grid plus about 3 KB per event. With `model`, the events are the reference's onsets but the
-/// signal compared with `measured` is `model` (e.g. another measurement of the same quantity; sorted by time).
+/// about 2 s of the grid plus about 3 KB per event.
 std::array<DeadTime, 3> estimate_dead_time(const VelocitySeries& reference, const VelocitySeries& measured,
-                                           const DeadTimeOptions& options = {}, const VelocitySeries* model = nullptr);
+                                           const DeadTimeOptions& options = {});
 
 }  // namespace kickscope::analysis
