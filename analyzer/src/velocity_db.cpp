@@ -294,8 +294,13 @@ std::string format_velocity_tables(const VelocityTables& tables) {
   out +=
       "(speeds and errors in m/s, rad/s for angular; dead_time: one fit over `events` onsets, spread its "
       "bootstrap interquartile range, response the first-order time constant, rmse_dt the error with both "
-      "removed)\n";
+      "removed; vision firmware rows: dead_time is the vision delay, vision's positions behind the IMU over "
+      "`events` windows of 2 s, positive: vision later)\n";
   for (const std::string& b : bases) out += "dead time of " + b + "\n";
+  if (!tables.rows.empty() && std::none_of(tables.rows.begin(), tables.rows.end(),
+                                           [](const VelocityRow& r) { return r.reference == "vision"; })) {
+    out += "no vision delay: no telemetry with the firmware's estimate and IMU (nothing to compare vision with)\n";
+  }
   if (!tables.segments.empty()) {
     out += "\n";
     std::snprintf(line, sizeof line, "%-6s %-8s %-5s %-9s %-8s %9s %7s %7s %9s %9s %9s %9s\n", "match", "team", "robot",

@@ -787,12 +787,14 @@ cv::Mat velocity_metrics_chart(const MatchData& m) {
       if (key.team == TeamColor::kYellow)
         cv::rectangle(img, {x + 1, y + 8}, {x + 1 + std::max(w, 1), y + kRowPx - 8}, kInk, 1);
       std::string label = format_text("%.3f", r.rmse);
+      // (Against vision as the reference, the firmware rows' dead time is the vision delay.)
+      const char* dead = key.reference == "vision" ? ", vision delay " : ", dead ";
       if (std::isfinite(r.dead_time_s)) {
-        label += ", dead " + format_text("%.0f", 1000.0 * r.dead_time_s);
+        label += dead + format_text("%.0f", 1000.0 * r.dead_time_s);
         if (std::isfinite(r.response_s)) label += " + " + format_text("%.0f", 1000.0 * r.response_s);
         label += " ms";
       } else if (!r.dead_time_reason.empty()) {
-        label += ", dead n/a";
+        label += std::string(dead) + "n/a";
       }
       put_text(img, label, {x + 8 + std::max(w, 1), y + kRowPx / 2 + 7}, 0.55, kInk);
     }
@@ -803,8 +805,8 @@ cv::Mat velocity_metrics_chart(const MatchData& m) {
                                    {[](cv::Mat& im, cv::Point c) {
                                       cv::rectangle(im, c - cv::Point(14, 8), c + cv::Point(14, 8), kGrey, cv::FILLED);
                                     },
-                                    "bar: RMSE (scaled per axis); dead D + R ms: dead time + response; n/a: not "
-                                    "identified (why: in the report's table)"}};
+                                    "bar: RMSE (scaled per axis); dead D + R ms: dead time + response; vision delay: "
+                                    "behind the IMU; n/a: see the table"}};
   draw_legend(img, items, height - kLegendBandPx);
   return img;
 }

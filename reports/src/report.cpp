@@ -226,9 +226,13 @@ std::string tables_html(const MatchData& m) {
   h.str("");
   if (!m.velocity_metrics.empty()) {
     h << "<table class=\"sortable\"><caption>Velocity tracking (m/s; rad/s for angular; times in ms). Dead time: "
-         "median delay from a command onset to the first response (events: the onsets it rests on; spread: their "
-         "interquartile range); response: the extra delay of the half-step crossing; error: RMSE with the dead "
-         "time removed. &ldquo;not identified&rdquo; says why a value is missing.</caption><tr><th>team</th>"
+         "the delay from a command onset to the first response, one first-order-plus-dead-time fit over the onsets "
+         "(events: the onsets it rests on; spread: the bootstrap interquartile range); response: its time "
+         "constant; error: RMSE with both removed. For the firmware estimate against vision, the dead time column "
+         "is the vision delay in ms (vision's positions behind the IMU integrated; positive: vision later; events: "
+         "2 s windows with motion; one figure per robot, in the forward and left rows; none without the firmware's "
+         "estimate and IMU in the telemetry). &ldquo;not identified&rdquo; says why a value is missing."
+         "</caption><tr><th>team</th>"
          "<th>robot</th><th>signal</th><th>reference</th><th>axis</th><th>samples</th><th>RMSE</th>"
          "<th>max |error|</th><th>latency (ms)</th><th>dead time (ms)</th><th>spread (ms)</th><th>events</th>"
          "<th>response (ms)</th><th>error after dead time</th><th>compared with</th><th>not identified</th></tr>\n";
