@@ -8,8 +8,6 @@
 #include <optional>
 #include <vector>
 
-#include "kickscope/core/units.h"
-
 namespace kickscope::analysis {
 
 namespace {
