@@ -292,7 +292,10 @@ std::string format_velocity_tables(const VelocityTables& tables) {
     out += line;
   }
   out +=
-      "(speeds and errors in m/s, rad/s for angular; dead_time: one fit over `events` onsets, spread its "
+      "(speeds and errors in m/s, rad/s for angular; latency: the cross-correlation peak (in command rows the "
+      "link's delay plus the robot's slow response to commands it cannot follow: an upper bound on the link); "
+      "dead_time: one fit "
+      "over `events` onsets, spread its "
       "bootstrap interquartile range, response the first-order time constant, rmse_dt the error with both "
       "removed; vision firmware rows: dead_time is the vision delay, vision's positions behind the IMU over "
       "`events` windows of 2 s, positive: vision later)\n";
