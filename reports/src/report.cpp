@@ -225,7 +225,9 @@ std::string tables_html(const MatchData& m) {
   out << folded("Offside", h.str());
   h.str("");
   if (!m.velocity_metrics.empty()) {
-    h << "<table class=\"sortable\"><caption>Velocity tracking (m/s; rad/s for angular; times in ms). Dead time: "
+    h << "<table class=\"sortable\"><caption>Velocity tracking (m/s; rad/s for angular; times in ms). Latency: the "
+         "cross-correlation peak; in the command rows it adds the robot's slow response to commands it cannot "
+         "follow to the link's delay, so it is an upper bound on the link. Dead time: "
          "the delay from a command onset to the first response, one first-order-plus-dead-time fit over the onsets "
          "(events: the onsets it rests on; spread: the bootstrap interquartile range); response: its time "
          "constant; error: RMSE with both removed. For the firmware estimate against vision, the dead time column "
