@@ -726,6 +726,14 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       }
       const double max_error = at_front ? ec.kick_front_max_heading_error_rad : ec.kick_max_heading_error_rad;
       if (heading.dot(dir) < std::cos(max_error)) continue;
+      // A ball arriving at the robot (faster in its frame than a controlled ball) and leaving off its heading
+      // in its frame was deflected: the hull reverses only the motion along its normal and keeps the rest, while
+      // a kicker sends the ball along its heading in its own frame (a moving kicker adds its velocity). A ball
+      // slower than that may sit in the dribbler, off-centre on the kicker plate (the cone above applies).
+      if (w_in > ec.control_max_speed_mps && !use_blocked && w_out > 1e-9 &&
+          heading.dot((vel_out - r->vel_mps) / w_out) < std::cos(max_error)) {
+        continue;
+      }
       // A kicker adds speed along its heading in its own frame; a push moves the ball with the robot.
       if ((vel_out - r->vel_mps).dot(heading) < ec.kick_min_dv_mps) continue;
       // A robot other than the nearest kicked only with the ball at its front (not squeezed at its side).
