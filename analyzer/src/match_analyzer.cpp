@@ -696,7 +696,14 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
     const Vec2 vel_out = use_blocked ? blocked->vel_mps : o.after.vel_mps;
     const Vec2 dir = use_blocked ? heading : k.dir;
     const double w_out = (vel_out - r->vel_mps).norm();
-    if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) continue;
+    // The ball arriving at the robot nearest it and touching it: a motion that this robot's bounce explains (no
+    // gain over restitution, or leaving off its heading in its frame) is a deflection by it, not a kick by a
+    // robot farther away (whose front the deflected ball may cross).
+    const bool deflected_by_nearest = ri == 0 && d <= ec.touch_distance_m && w_in > ec.control_max_speed_mps;
+    if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) {
+      if (deflected_by_nearest) return false;
+      continue;
+    }
     if (r->oriented) {
       // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
       // A ball that sat at the front of a robot alone at the ball before the onset (in the dribbler: robot
@@ -732,6 +739,7 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       // slower than that may sit in the dribbler, off-centre on the kicker plate (the cone above applies).
       if (w_in > ec.control_max_speed_mps && !use_blocked && w_out > 1e-9 &&
           heading.dot((vel_out - r->vel_mps) / w_out) < std::cos(max_error)) {
+        if (deflected_by_nearest) return false;
         continue;
       }
       // A kicker adds speed along its heading in its own frame; a push moves the ball with the robot.
