@@ -697,7 +697,7 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
     const Vec2 dir = use_blocked ? heading : k.dir;
     const double w_out = (vel_out - r->vel_mps).norm();
     // The ball arriving at the robot nearest it and touching it: a motion that this robot's bounce explains (no
-    // gain over restitution, or leaving off its heading in its frame) is a deflection by it, not a kick by a
+    // gain over restitution, or leaving off its heading, in its frame or not) is a deflection by it, not a kick by a
     // robot farther away (whose front the deflected ball may cross).
     const bool deflected_by_nearest = ri == 0 && d <= ec.touch_distance_m && w_in > ec.control_max_speed_mps;
     if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) {
@@ -732,7 +732,10 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
         at_front = at_front && held >= 3;
       }
       const double max_error = at_front ? ec.kick_front_max_heading_error_rad : ec.kick_max_heading_error_rad;
-      if (heading.dot(dir) < std::cos(max_error)) continue;
+      if (heading.dot(dir) < std::cos(max_error)) {
+        if (deflected_by_nearest) return false;
+        continue;
+      }
       // A ball arriving at the robot (faster in its frame than a controlled ball) and leaving off its heading
       // in its frame was deflected: the hull reverses only the motion along its normal and keeps the rest, while
       // a kicker sends the ball along its heading in its own frame (a moving kicker adds its velocity). A ball
