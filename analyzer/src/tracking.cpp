@@ -273,6 +273,25 @@ std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector
 
 namespace {
 
+/// Detections of one robot less than this apart are one moment seen by two cameras, not motion: an SSL
+/// camera sends at most 100 frames a second (10 ms apart; 13-17 ms at the usual 60-75 Hz), and a second
+/// camera's view of a moment comes 0-5 ms after the first (the gaps between one robot's detections in the
+/// RobôCIn recording peak at 2-3 ms, the second views, and at 14 ms, its cameras' frame period, with the fewest
+/// at 5-7 ms; the simulator's cameras capture at the same instant). One camera never sends two frames this
+/// close, so the rule needs no camera id and holds for sources that name none.
+constexpr double kSecondViewS = 0.005;
+/// ... and at most this far from the first view (two cameras' calibrations disagree by a few centimetres: 4.7 cm
+/// for a robot at the field's edge at 1407.4 s of that recording); farther, it is another object.
+constexpr double kSecondViewM = 0.1;
+/// Two views of one moment farther apart than this differ by the cameras' calibration, not by noise: the
+/// simulator's independent 3 mm noise puts its two views up to 1.4 cm apart. Such an offset is kept for the
+/// track, and a detection of that robot alone that lies at the offset from the prediction is the other camera's
+/// view, moved back by it.
+constexpr double kViewOffsetMinM = 0.02;
+/// How long an offset between two cameras' views holds: calibration errors vary over metres of the field, which a
+/// robot does not cross in half a second.
+constexpr double kViewOffsetS = 0.5;
+
 /// The order of RobotTracker's tracks and of robots_at: by team, then id.
 template <class A, class B>
 bool before(const A& a, const B& b) {
@@ -292,27 +311,60 @@ void RobotTracker::add_frame(double t_s, const std::vector<RobotDetection>& robo
     auto it = std::lower_bound(tracks_.begin(), tracks_.end(), key,
                                [](const Track& tr, const auto& k) { return before(tr, k); });
     if (it != tracks_.end() && it->team == det.team && it->id == *det.id) {
-      it->kf.predict(t_s);
-      if ((det.pos_m - it->kf.pos_m()).norm() > config_.robot_gate_m) {
+      Track& tr = *it;
+      const double since_s = t_s - tr.last_update_s;
+      if (since_s >= 0.0 && since_s < kSecondViewS && (det.pos_m - tr.view_m).norm() <= kSecondViewM) {
+        // A second view of the moment of the last update: that update is made again, with the views' mean
+        // where they agree within noise, else with the view nearer the prediction (the camera the track has
+        // followed), keeping the other's offset from it. The offset between two calibrations is no motion.
+        const Vec2 pred = tr.prior.pos_m();
+        const bool nearer = (det.pos_m - pred).norm() < (tr.view_m - pred).norm();
+        const Vec2 ref = nearer ? det.pos_m : tr.view_m;
+        const Vec2 other = nearer ? tr.view_m : det.pos_m;
+        const bool offset = (other - ref).norm() >= kViewOffsetMinM;
+        tr.kf = tr.prior;
+        tr.kf.update(offset ? ref : Vec2(0.5 * (ref + other)));
+        tr.view_m = ref;
+        if (offset) {
+          tr.view_offset_m = other - ref;
+          tr.view_offset_s = tr.last_update_s;
+        }
+        continue;
+      }
+      tr.kf.predict(t_s);
+      tr.prior = tr.kf;
+      Vec2 pos_m = det.pos_m;
+      const Vec2 innovation = det.pos_m - tr.kf.pos_m();
+      if (tr.view_offset_s && t_s - *tr.view_offset_s <= kViewOffsetS &&
+          (innovation - tr.view_offset_m).norm() < innovation.norm()) {
+        pos_m -= tr.view_offset_m;  // the other camera alone, moved into the frame of the one followed
+      }
+      if ((pos_m - tr.kf.pos_m()).norm() > config_.robot_gate_m) {
         // A jump no robot can make: a misdetection or a robot put elsewhere; restart the track.
-        it->kf = KalmanCv(t_s, det.pos_m, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2);
+        tr.kf = KalmanCv(t_s, det.pos_m, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2);
+        tr.prior = tr.kf;
+        tr.view_offset_s.reset();
       } else {
-        it->kf.update(det.pos_m);
+        tr.kf.update(pos_m);
       }
+      tr.view_m = det.pos_m;
       if (det.orientation_rad) {
-        it->orientation_rad =
-            it->oriented ? unwrap_angle(it->orientation_rad, *det.orientation_rad) : *det.orientation_rad;
-        it->oriented = true;
+        tr.orientation_rad =
+            tr.oriented ? unwrap_angle(tr.orientation_rad, *det.orientation_rad) : *det.orientation_rad;
+        tr.oriented = true;
       }
-      it->last_update_s = t_s;
+      tr.last_update_s = t_s;
       continue;
     }
-    Track tr{det.team,
-             *det.id,
-             KalmanCv(t_s, det.pos_m, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2),
-             det.orientation_rad.value_or(0.0),
-             t_s,
-             det.orientation_rad.has_value()};
+    Track tr;
+    tr.team = det.team;
+    tr.id = *det.id;
+    tr.kf = KalmanCv(t_s, det.pos_m, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2);
+    tr.prior = tr.kf;
+    tr.orientation_rad = det.orientation_rad.value_or(0.0);
+    tr.last_update_s = t_s;
+    tr.oriented = det.orientation_rad.has_value();
+    tr.view_m = det.pos_m;
     tracks_.insert(it, tr);
   }
 }

@@ -120,6 +120,10 @@ class RobotTracker {
  public:
   explicit RobotTracker(const TrackingConfig& config) : config_(config) {}
 
+  /// Processes one camera frame's robots. A detection of a robot less than 5 ms after its last update is the
+  /// same moment seen by another camera: it redoes that update (mean of the views, or the view the track
+  /// follows where the cameras' calibrations disagree by more than noise) instead of moving the robot, and a
+  /// later detection of the other camera alone is moved back by the offset between the two.
   void add_frame(double t_s, const std::vector<RobotDetection>& robots);
   /// Robots seen within the timeout, predicted to t_s; yellow before blue, ascending id.
   std::vector<RobotEstimate> robots_at(double t_s) const;
@@ -128,12 +132,16 @@ class RobotTracker {
 
  private:
   struct Track {
-    TeamColor team;
-    uint32_t id;
+    TeamColor team = TeamColor::kUnknown;
+    uint32_t id = 0;
     KalmanCv kf;
     double orientation_rad = 0.0;
     double last_update_s = 0.0;
     bool oriented = false;
+    KalmanCv prior;                       ///< the filter predicted to last_update_s, before that update
+    Vec2 view_m = Vec2::Zero();           ///< the detection of last_update_s that the track follows (raw)
+    Vec2 view_offset_m = Vec2::Zero();    ///< another camera's view minus the followed one's, at one moment
+    std::optional<double> view_offset_s;  ///< when that offset was seen
   };
   TrackingConfig config_;
   std::vector<Track> tracks_;  ///< by team (yellow first), then ascending id: the order of robots_at
