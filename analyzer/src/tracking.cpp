@@ -317,13 +317,18 @@ void RobotTracker::add_frame(double t_s, const std::vector<RobotDetection>& robo
         // A second view of the moment of the last update: that update is made again, with the views' mean
         // where they agree within noise, else with the view nearer the prediction (the camera the track has
         // followed), keeping the other's offset from it. The offset between two calibrations is no motion.
-        const Vec2 pred = tr.prior.pos_m();
-        const bool nearer = (det.pos_m - pred).norm() < (tr.view_m - pred).norm();
+        // (A track born at that moment has no prediction: it follows its first view.)
+        const bool nearer = tr.prior && (det.pos_m - tr.prior->pos_m()).norm() < (tr.view_m - tr.prior->pos_m()).norm();
         const Vec2 ref = nearer ? det.pos_m : tr.view_m;
         const Vec2 other = nearer ? tr.view_m : det.pos_m;
         const bool offset = (other - ref).norm() >= kViewOffsetMinM;
-        tr.kf = tr.prior;
-        tr.kf.update(offset ? ref : Vec2(0.5 * (ref + other)));
+        const Vec2 fused = offset ? ref : Vec2(0.5 * (ref + other));
+        if (tr.prior) {
+          tr.kf = *tr.prior;
+          tr.kf.update(fused);
+        } else {
+          tr.kf = KalmanCv(tr.last_update_s, fused, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2);
+        }
         tr.view_m = ref;
         if (offset) {
           tr.view_offset_m = other - ref;
@@ -342,7 +347,7 @@ void RobotTracker::add_frame(double t_s, const std::vector<RobotDetection>& robo
       if ((pos_m - tr.kf.pos_m()).norm() > config_.robot_gate_m) {
         // A jump no robot can make: a misdetection or a robot put elsewhere; restart the track.
         tr.kf = KalmanCv(t_s, det.pos_m, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2);
-        tr.prior = tr.kf;
+        tr.prior.reset();
         tr.view_offset_s.reset();
       } else {
         tr.kf.update(pos_m);
@@ -360,7 +365,6 @@ void RobotTracker::add_frame(double t_s, const std::vector<RobotDetection>& robo
     tr.team = det.team;
     tr.id = *det.id;
     tr.kf = KalmanCv(t_s, det.pos_m, config_.robot_meas_noise_m, config_.robot_accel_noise_mps2);
-    tr.prior = tr.kf;
     tr.orientation_rad = det.orientation_rad.value_or(0.0);
     tr.last_update_s = t_s;
     tr.oriented = det.orientation_rad.has_value();

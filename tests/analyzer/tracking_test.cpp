@@ -2,6 +2,7 @@
 // robot orientation unwrapping.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -175,6 +176,48 @@ TEST(tracking_test, robots_are_tracked_by_id_with_unwrapped_orientation) {
   EXPECT_NEAR(robots[0].orientation_rad, angle, 1e-9);
   EXPECT_NEAR(robots[0].vel_mps.x(), 1.0, 0.1);
   EXPECT_TRUE(tracker.robots_at(119 / 60.0 + 2.0).empty());  // timed out
+}
+
+TEST(tracking_test, a_second_cameras_view_of_a_robot_is_the_same_moment_not_a_move) {
+  // Camera A every 14 ms; camera B, whose calibration puts the robot 4.7 cm further in -x, sees it 2 ms before A
+  // in every third frame and alone in every seventh (as at the RobôCIn recording's field edge). The robot drives
+  // at 0.3 m/s along y.
+  TrackingConfig cfg;
+  RobotTracker tracker(cfg);
+  const Vec2 offset(-0.047, 0.0);
+  const auto robot_at = [](double t, const Vec2& shift) {
+    RobotDetection r;
+    r.team = TeamColor::kYellow;
+    r.id = 1;
+    r.confidence = 0.9;
+    r.pos_m = Vec2(0.0, -4.4 + 0.3 * t) + shift;
+    r.orientation_rad = 1.8;
+    return r;
+  };
+  double worst_vx = 0.0;
+  for (int i = 0; i < 100; ++i) {
+    const double t = 0.014 * i;
+    const bool b_alone = i % 7 == 3;
+    if (b_alone || i % 3 == 0) tracker.add_frame(t - 0.002, {robot_at(t - 0.002, offset)});
+    if (!b_alone) tracker.add_frame(t, {robot_at(t, Vec2::Zero())});
+    const auto robots = tracker.robots_at(t);
+    ASSERT_EQ(robots.size(), 1u);
+    if (i >= 10) {
+      worst_vx = std::max(worst_vx, std::abs(robots[0].vel_mps.x()));
+      EXPECT_NEAR(robots[0].vel_mps.y(), 0.3, 0.1) << i;
+    }
+  }
+  // Each view alone would read as 4.7 cm in 2 ms (23 m/s) or in 12 ms (4 m/s).
+  EXPECT_LT(worst_vx, 0.1);
+
+  // Two views of one instant that agree within noise: their mean.
+  RobotTracker two(cfg);
+  RobotDetection a = robot_at(0.0, Vec2::Zero()), b = robot_at(0.0, Vec2(0.01, 0.0));
+  two.add_frame(0.0, {a});
+  two.add_frame(0.001, {b});
+  const auto robots = two.robots_at(0.001);
+  ASSERT_EQ(robots.size(), 1u);
+  EXPECT_NEAR(robots[0].pos_m.x(), 0.005, 1e-3);
 }
 
 }  // namespace

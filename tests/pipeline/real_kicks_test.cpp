@@ -423,7 +423,7 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(robocin.size(), 25u);
   EXPECT_GE(robocin_uncommanded.size(), 10u);
   EXPECT_GE(opponents.size(), 60u);
-  EXPECT_GE(yellow.right_robot, 32);  // of 34 (30 before the two kicker-test changes after it)
+  EXPECT_GE(yellow.right_robot, 33);  // of 34 (32 before a second camera's view of a robot was that moment)
   EXPECT_LE(1000.0 * median(yellow.time_errors_s), 10.0);
   EXPECT_GE(uncommanded.right_robot, 16);
   EXPECT_GE(blue.right_robot + blue.other_robot, 132);  // of 137 (129 before a robot that held a hidden ball)

@@ -138,9 +138,9 @@ class RobotTracker {
     double orientation_rad = 0.0;
     double last_update_s = 0.0;
     bool oriented = false;
-    KalmanCv prior;                       ///< the filter predicted to last_update_s, before that update
-    Vec2 view_m = Vec2::Zero();           ///< the detection of last_update_s that the track follows (raw)
-    Vec2 view_offset_m = Vec2::Zero();    ///< another camera's view minus the followed one's, at one moment
+    std::optional<KalmanCv> prior;      ///< the filter predicted to last_update_s, before that update (none: born then)
+    Vec2 view_m = Vec2::Zero();         ///< the detection of last_update_s that the track follows (raw)
+    Vec2 view_offset_m = Vec2::Zero();  ///< another camera's view minus the followed one's, at one moment
     std::optional<double> view_offset_s;  ///< when that offset was seen
   };
   TrackingConfig config_;
