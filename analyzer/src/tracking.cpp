@@ -284,7 +284,7 @@ constexpr double kSecondViewS = 0.005;
 /// for a robot at the field's edge at 1407.4 s of that recording); farther, it is another object.
 constexpr double kSecondViewM = 0.1;
 /// Two views of one moment farther apart than this differ by the cameras' calibration, not by noise: the
-/// simulator's independent 3 mm noise puts its two views up to 1.4 cm apart. Such an offset is kept for the
+/// simulator's two views of one instant, with independent noise, lie up to 1.4 cm apart. Such an offset is kept for the
 /// track, and a detection of that robot alone that lies at the offset from the prediction is the other camera's
 /// view, moved back by it.
 constexpr double kViewOffsetMinM = 0.02;
