@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "kickscope/core/units.h"
+#include "quantile.h"
 
 namespace kickscope::analysis {
 
@@ -176,14 +177,6 @@ std::vector<double> slope_kernel(double window_s, double dt) {
   }
   for (double& x : w) x /= sum;
   return w;
-}
-
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 /// Onsets of one axis of the reference as the points arrive, and the events taken from them.

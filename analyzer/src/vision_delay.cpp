@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include "quantile.h"
+
 namespace kickscope::analysis {
 
 namespace {
@@ -17,14 +19,6 @@ namespace {
 struct Event {
   double a, b, c, n;
 };
-
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 /// The scratch of one window, kept between windows so that a match allocates it once.
 struct Window {
