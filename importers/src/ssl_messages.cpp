@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "google/protobuf/arena.h"
@@ -763,6 +764,30 @@ namespace {
 
 bool scan_vision(std::span<const uint8_t> payload, VisionPacket& out, std::vector<RobotDetection>* blue);
 
+/// The detection and geometry of a parsed wrapper (current or 2010 legacy) into out; a detection with a value that
+/// is not finite is an error.
+template <class Wrapper>
+Status vision_from_wrapper(const Wrapper& w, VisionPacket& out) {
+  if (w.has_detection()) {
+    if (!out.detection) out.detection.emplace();
+    detection_from_pb(w.detection(), *out.detection);
+    if (Status st = check_finite(*out.detection); !st) return st;
+  } else {
+    out.detection.reset();
+  }
+  if (w.has_geometry()) {
+    if (!out.geometry) out.geometry.emplace();
+    if constexpr (std::is_same_v<Wrapper, ::SSL_WrapperPacket>) {
+      geometry_from_pb(w.geometry(), *out.geometry);
+    } else {
+      legacy_geometry_from_pb(w.geometry(), *out.geometry);
+    }
+  } else {
+    out.geometry.reset();
+  }
+  return Ok{};
+}
+
 }  // namespace
 
 Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool legacy, VisionPacket& out) {
@@ -772,19 +797,7 @@ Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool lega
   }
   auto& w = impl_->legacy_wrapper;
   if (auto s = parse(w, payload, "SSL_WrapperPacket (2010 legacy geometry)"); !s) return s;
-  if (w.has_detection()) {
-    if (!out.detection) out.detection.emplace();
-    detection_from_pb(w.detection(), *out.detection);
-    if (Status st = check_finite(*out.detection); !st) return st;
-  } else {
-    out.detection.reset();
-  }
-  if (w.has_geometry()) {
-    if (!out.geometry) out.geometry.emplace();
-    legacy_geometry_from_pb(w.geometry(), *out.geometry);
-  } else {
-    out.geometry.reset();
-  }
+  if (Status st = vision_from_wrapper(w, out); !st) return st;
   out.source.reset();
   return Ok{};
 }
@@ -792,19 +805,7 @@ Status MessageDecoder::decode_vision(std::span<const uint8_t> payload, bool lega
 Status MessageDecoder::decode_vision_parsed(std::span<const uint8_t> payload, VisionPacket& out) {
   auto& w = impl_->wrapper;
   if (auto s = parse(w, payload, "SSL_WrapperPacket"); !s) return s;
-  if (w.has_detection()) {
-    if (!out.detection) out.detection.emplace();
-    detection_from_pb(w.detection(), *out.detection);
-    if (Status st = check_finite(*out.detection); !st) return st;
-  } else {
-    out.detection.reset();
-  }
-  if (w.has_geometry()) {
-    if (!out.geometry) out.geometry.emplace();
-    geometry_from_pb(w.geometry(), *out.geometry);
-  } else {
-    out.geometry.reset();
-  }
+  if (Status st = vision_from_wrapper(w, out); !st) return st;
   out.source = w.has_source() ? std::optional<int>(w.source()) : std::nullopt;
   return Ok{};
 }
