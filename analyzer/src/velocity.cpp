@@ -142,6 +142,46 @@ class SpanWindow final : public GridWindow {
   std::array<std::span<const double>, 3> axes_;
 };
 
+/// A window that keeps up to `capacity` points of each axis in `values` and slides forward: the points before the
+/// requested lo are dropped when the next ones do not fit; fill() supplies the points [from, until) at
+/// values[a][from - base].
+class SlidingWindow : public GridWindow {
+ public:
+  SlidingWindow(size_t size, size_t capacity, std::array<std::vector<double>, 3>& values)
+      : size_(size), capacity_(capacity), values_(values) {
+    for (auto& v : values_) v.resize(capacity);
+  }
+
+  const double* at(size_t axis, size_t lo, size_t hi) final {
+    assert(lo >= base_ && lo <= hi && hi <= size_ && hi - lo <= capacity_);
+    if (hi > base_ + filled_) {
+      if (hi > base_ + capacity_) {
+        const size_t drop = std::min(lo - base_, filled_);
+        for (auto& v : values_) {
+          std::copy(v.begin() + static_cast<std::ptrdiff_t>(drop), v.begin() + static_cast<std::ptrdiff_t>(filled_),
+                    v.begin());
+        }
+        filled_ -= drop;
+        base_ = lo;  // (beyond everything filled when filled_ was less than lo - base_)
+      }
+      const size_t from = base_ + filled_, until = std::min(size_, base_ + capacity_);
+      fill(from, until);
+      filled_ = until - base_;
+    }
+    return values_[axis].data() + (lo - base_);
+  }
+
+ protected:
+  /// Points [from, until) of every axis into values_[a][from - base_ ...]; from only grows from call to call.
+  virtual void fill(size_t from, size_t until) = 0;
+  double* slot(size_t axis, size_t point) { return values_[axis].data() + (point - base_); }
+
+ private:
+  size_t size_, capacity_;
+  std::array<std::vector<double>, 3>& values_;
+  size_t base_ = 0, filled_ = 0;  // values_[a][i] is grid point base_ + i, for i < filled_
+};
+
 /// Buffers of grid values that a thread keeps from one GridStore to the next (every robot's two comparisons need
 /// the same few megabytes; fresh ones cost zeroing and a page fault per 4 KiB). A buffer taken keeps its old
 /// contents: a store reads only what it wrote.
@@ -256,42 +296,22 @@ class GridStore {
 };
 
 /// A window onto a store in a file: `capacity` points of each axis in memory.
-class GridStore::FileWindow final : public GridWindow {
+class GridStore::FileWindow final : public SlidingWindow {
  public:
   /// `values` (the store's, reused by every pass) holds `capacity` points per axis.
   FileWindow(const GridStore& store, size_t capacity, std::array<std::vector<double>, 3>& values)
-      : store_(store), capacity_(capacity), values_(values) {
-    for (auto& v : values_) v.resize(capacity);
-  }
-
-  const double* at(size_t axis, size_t lo, size_t hi) override {
-    assert(lo >= base_ && lo <= hi && hi <= store_.size() && hi - lo <= capacity_);
-    if (hi > base_ + filled_) {
-      if (hi > base_ + capacity_) {
-        const size_t drop = std::min(lo - base_, filled_);
-        for (auto& v : values_) {
-          std::copy(v.begin() + static_cast<std::ptrdiff_t>(drop), v.begin() + static_cast<std::ptrdiff_t>(filled_),
-                    v.begin());
-        }
-        filled_ -= drop;
-        base_ = lo;  // (beyond everything read when filled_ was less than lo - base_)
-      }
-      const size_t until = std::min(store_.size(), base_ + capacity_);
-      for (size_t from = base_ + filled_; from < until;) {
-        const size_t count = std::min(until, (from / kFileChunk + 1) * kFileChunk) - from;
-        for (size_t a = 0; a < 3; ++a) store_.read(a, from, count, values_[a].data() + (from - base_));
-        from += count;
-      }
-      filled_ = until - base_;
-    }
-    return values_[axis].data() + (lo - base_);
-  }
+      : SlidingWindow(store.size(), capacity, values), store_(store) {}
 
  private:
+  void fill(size_t from, size_t until) override {
+    while (from < until) {
+      const size_t count = std::min(until, (from / kFileChunk + 1) * kFileChunk) - from;
+      for (size_t a = 0; a < 3; ++a) store_.read(a, from, count, slot(a, from));
+      from += count;
+    }
+  }
+
   const GridStore& store_;
-  size_t capacity_;
-  std::array<std::vector<double>, 3>& values_;
-  size_t base_ = 0, filled_ = 0;  // values_[a][i] is grid point base_ + i, for i < filled_
 };
 
 std::unique_ptr<GridWindow> GridStore::window(size_t capacity) {
@@ -305,47 +325,24 @@ std::unique_ptr<GridWindow> GridStore::window(size_t capacity) {
 
 /// The grid of a series held in memory, computed again as it is read (the cursor of pass 0 over the same samples
 /// gives the same values): `capacity` points of each axis in `values`, no copy of the whole grid.
-class RegeneratedWindow final : public GridWindow {
+class RegeneratedWindow final : public SlidingWindow {
  public:
   RegeneratedWindow(std::span<const LocalVelocitySample> samples, double t0, double dt, double max_gap_s, size_t n,
                     size_t capacity, std::array<std::vector<double>, 3>& values)
-      : cursor_(SpanReader{samples}, t0, dt, max_gap_s), n_(n), capacity_(capacity), values_(values) {
-    for (auto& v : values_) v.resize(capacity);
-  }
-
-  const double* at(size_t axis, size_t lo, size_t hi) override {
-    assert(lo >= base_ && lo <= hi && hi <= n_ && hi - lo <= capacity_);
-    if (hi > base_ + filled_) {
-      if (hi > base_ + capacity_) {
-        const size_t drop = std::min(lo - base_, filled_);
-        for (auto& v : values_) {
-          std::copy(v.begin() + static_cast<std::ptrdiff_t>(drop), v.begin() + static_cast<std::ptrdiff_t>(filled_),
-                    v.begin());
-        }
-        filled_ -= drop;
-        base_ = lo;  // (beyond everything computed when filled_ was less than lo - base_)
-      }
-      const size_t from = base_ + filled_, until = std::min(n_, base_ + capacity_);
-      while (next_ < from) {  // points no window asked for
-        (void)cursor_.next();
-        ++next_;
-      }
-      if (until > from) {
-        cursor_.fill(until - from, values_[0].data() + (from - base_), values_[1].data() + (from - base_),
-                     values_[2].data() + (from - base_));
-      }
-      next_ = until;
-      filled_ = until - base_;
-    }
-    return values_[axis].data() + (lo - base_);
-  }
+      : SlidingWindow(n, capacity, values), cursor_(SpanReader{samples}, t0, dt, max_gap_s) {}
 
  private:
+  void fill(size_t from, size_t until) override {
+    while (next_ < from) {  // points no window asked for
+      (void)cursor_.next();
+      ++next_;
+    }
+    if (until > from) cursor_.fill(until - from, slot(0, from), slot(1, from), slot(2, from));
+    next_ = until;
+  }
+
   GridCursor<SpanReader> cursor_;
-  size_t n_, capacity_;
-  std::array<std::vector<double>, 3>& values_;
-  size_t base_ = 0, filled_ = 0;  // values_[a][i] is grid point base_ + i, for i < filled_
-  size_t next_ = 0;               // the cursor's next grid point
+  size_t next_ = 0;  // the cursor's next grid point
 };
 
 /// The block layout of the frequency-domain sums (LagSums): blocks of `block` reference points meet the
