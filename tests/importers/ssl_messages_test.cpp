@@ -340,6 +340,29 @@ TEST(ssl_messages_test, tracker_round_trips) {
 // decode_tracker's wire scan against protobuf's parser: the same frame (compared by its encoding, so NaN
 // visibilities count as equal) or the same error, on packets with and without every optional field, and on every
 // truncation and many single-byte changes of them.
+/// Calls check on each packet, every truncation of it, every one-byte change of it to a set of telling values (a
+/// zero, small varints and wire types, 0x7f, a continuation byte, 0xff), and the packet twice in a row (every field
+/// twice: scalars take the last value, messages merge, repeated fields append); returns the number of one-byte
+/// changes.
+template <class Check>
+size_t for_each_damaged(const std::vector<std::string>& packets, Check check) {
+  size_t variants = 0;
+  for (const std::string& p : packets) {
+    check(p);
+    for (size_t n = 0; n < p.size(); ++n) check(p.substr(0, n));
+    for (size_t i = 0; i < p.size(); ++i) {
+      for (const int v : {0x00, 0x01, 0x02, 0x05, 0x08, 0x0a, 0x12, 0x7f, 0x80, 0xff}) {
+        std::string m = p;
+        m[i] = static_cast<char>(v);
+        check(m);
+        ++variants;
+      }
+    }
+    check(p + p);
+  }
+  return variants;
+}
+
 TEST(ssl_messages_test, the_tracker_scan_decodes_what_the_parser_decodes) {
   TrackedFrame full;
   full.uuid = "tracker-uuid";
@@ -377,21 +400,7 @@ TEST(ssl_messages_test, the_tracker_scan_decodes_what_the_parser_decodes) {
       EXPECT_EQ(encode_tracker(q), encode_tracker(a)) << ::testing::PrintToString(b);
     }
   };
-  size_t variants = 0;
-  for (const std::string& p : packets) {
-    compare(p);
-    for (size_t n = 0; n < p.size(); ++n) compare(p.substr(0, n));
-    for (size_t i = 0; i < p.size(); ++i) {
-      for (const int v : {0x00, 0x01, 0x02, 0x05, 0x08, 0x0a, 0x12, 0x7f, 0x80, 0xff}) {
-        std::string m = p;
-        m[i] = static_cast<char>(v);
-        compare(m);
-        ++variants;
-      }
-    }
-    compare(p + p);  // every field twice: scalars take the last value, messages merge, repeated fields append
-  }
-  EXPECT_GT(variants, 1000u);
+  EXPECT_GT(for_each_damaged(packets, compare), 1000u);
   for (const TrackedFrame* t : {&full, &reversed, &bare, &full}) {
     ASSERT_TRUE(scan_decoder.decode_tracker(bytes(encode_tracker(*t)), q));
     EXPECT_EQ(q, *t);
@@ -459,21 +468,7 @@ TEST(ssl_messages_test, the_vision_scan_decodes_what_the_parser_decodes) {
       EXPECT_EQ(q.source, a.source);
     }
   };
-  size_t variants = 0;
-  for (const std::string& p : packets) {
-    compare(p);
-    for (size_t n = 0; n < p.size(); ++n) compare(p.substr(0, n));
-    for (size_t i = 0; i < p.size(); ++i) {
-      for (const int v : {0x00, 0x01, 0x02, 0x05, 0x08, 0x0a, 0x12, 0x7f, 0x80, 0xff}) {
-        std::string m = p;
-        m[i] = static_cast<char>(v);
-        compare(m);
-        ++variants;
-      }
-    }
-    compare(p + p);  // every field twice: scalars take the last value, messages merge, repeated fields append
-  }
-  EXPECT_GT(variants, 1000u);
+  EXPECT_GT(for_each_damaged(packets, compare), 1000u);
   // A packet decodes after a larger one into the same VisionPacket; the yellow robots come first.
   for (const VisionPacket* p : {&full, &many, &bare, &full}) {
     VisionPacket a;
