@@ -400,21 +400,12 @@ DeadTime fit_axis(const AxisEvents& a, const DeadTimeOptions& o, const Layout& l
   };
   const double dead = minimum([](size_t k) { return k; });
   if (o.reference_is_command && dead * o.grid_dt_s < -o.max_lead_s) return unidentified("response leads the command");
-  // The spread: the interquartile range of the minimum over bootstrap resamples of the kept events (a fixed
-  // linear congruential sequence, so the figures repeat).
-  std::vector<double> resampled;
-  uint64_t state = 0x9E3779B97F4A7C15ULL;
-  std::vector<size_t> pick(keep);
-  for (int b = 0; b < o.bootstrap; ++b) {
-    for (size_t& p : pick) {
-      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-      p = static_cast<size_t>((state >> 33) % keep);
-    }
-    resampled.push_back(minimum([&](size_t k) { return pick[k]; }) * o.grid_dt_s);
-  }
+  // The spread: the interquartile range of the minimum over bootstrap resamples of the kept events.
+  const double spread_s =
+      bootstrap_iqr(o.bootstrap, keep, [&](const auto& pick) { return minimum(pick) * o.grid_dt_s; });
   out.events = static_cast<int64_t>(keep);
   out.dead_time_s = dead * o.grid_dt_s;
-  out.spread_s = resampled.empty() ? 0.0 : quantile(resampled, 0.75) - quantile(resampled, 0.25);
+  out.spread_s = spread_s;
   // (A time constant at the largest candidate is no measurement: NaN.)
   if (n_tau == 1 || best_t + 1 < n_tau) out.response_s = taus[static_cast<size_t>(best_t)];
   out.rmse = std::sqrt(sq / (n * static_cast<double>(keep)));

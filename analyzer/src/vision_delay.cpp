@@ -202,21 +202,13 @@ DeadTime estimate_vision_delay(const PoseSeries& vision, const VelocitySeries& i
     around = std::clamp(delay, -o.max_delay_s, o.max_delay_s);
   }
   if (!(std::abs(delay) < o.max_delay_s)) return unidentified("at the search bound");
-  // The spread: the interquartile range of the delay over bootstrap resamples of the kept events (a fixed linear
-  // congruential sequence, so the figures repeat).
-  std::vector<double> resampled;
-  uint64_t state = 0x9E3779B97F4A7C15ULL;
-  std::vector<size_t> pick(keep);
-  for (int b = 0; b < o.bootstrap; ++b) {
-    for (size_t& k : pick) {
-      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-      k = order[static_cast<size_t>((state >> 33) % keep)];
-    }
-    resampled.push_back(linearised + pooled([&](size_t k) { return pick[k]; }, keep));
-  }
+  // The spread: the interquartile range of the delay over bootstrap resamples of the kept events.
+  const double spread_s = bootstrap_iqr(o.bootstrap, keep, [&](const auto& pick) {
+    return linearised + pooled([&](size_t k) { return order[pick(k)]; }, keep);
+  });
   out.events = static_cast<int64_t>(keep);
   out.dead_time_s = delay;
-  out.spread_s = resampled.empty() ? 0.0 : quantile(resampled, 0.75) - quantile(resampled, 0.25);
+  out.spread_s = spread_s;
   return out;
 }
 
