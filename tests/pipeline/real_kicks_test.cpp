@@ -409,13 +409,17 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
       kickscope::testing::run_kickscope("import '" + ball_only.string() + "' --db '" + ball_only_db + "'");
   ASSERT_EQ(imported_ball_only.exit_code, 0) << imported_ball_only.err;
   const auto reported_ball_only = reported_kicks(ball_only_db);
+  const auto found = [&](const TruthKick& k) {
+    return std::any_of(reported_ball_only.begin(), reported_ball_only.end(),
+                       [&](const ReportedKick& r) { return std::abs(r.t_s - k.t_s) <= kMatchS; });
+  };
   const auto found_by_time = [&](const std::vector<TruthKick>& truth) {
-    return std::count_if(truth.begin(), truth.end(), [&](const TruthKick& k) {
-      return std::any_of(reported_ball_only.begin(), reported_ball_only.end(),
-                         [&](const ReportedKick& r) { return std::abs(r.t_s - k.t_s) <= kMatchS; });
-    });
+    return std::count_if(truth.begin(), truth.end(), found);
   };
   const auto robocin_by_time = found_by_time(robocin);
+  for (const auto& k : robocin) {
+    if (!found(k)) std::printf("real kicks: ball only: truth %.2f s yellow %u missed\n", k.t_s, k.robot_id);
+  }
   std::printf("real kicks: ball only: %zu reported; RobôCIn truth found by time %td of %zu, opponents' %td of %zu\n",
               reported_ball_only.size(), robocin_by_time, robocin.size(), found_by_time(opponents), opponents.size());
 
