@@ -174,16 +174,28 @@ std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector
     det_used[p.det] = true;
     track_det[p.track] = p.det;
     Track& tr = tracks_[p.track];
+    const View view = take_view(tr, t_s, balls[p.det].pos_m);
+    tr.last_meas_m = view.pos_m;
+    if (view.kind == View::kOtherAgain) continue;  // the moment of the last update: no motion to add
+    if (view.kind == View::kFollowedAgain) {
+      tr.kf = *tr.prior;
+      tr.kf.predict(t_s);
+      tr.kf.update(view.pos_m);
+      tr.last_update_s = t_s;
+      tr.view_m = balls[p.det].pos_m;
+      continue;
+    }
     // A large innovation means the constant-velocity model broke (kick, bounce): re-open the velocity. Not
     // between detections less than half a frame apart: those are two cameras seeing the ball at once, whose
     // calibrations disagree by a centimetre or so (more for a ball in the air), and their difference over a
     // few milliseconds would read as a speed of metres per second.
-    if (t_s - tr.last_update_s > 0.5 * kFrameS && tr.kf.nis(balls[p.det].pos_m) > 16.0) tr.kf.inflate_velocity(3.0);
-    tr.kf.update(balls[p.det].pos_m);
+    if (t_s - tr.last_update_s > 0.5 * kFrameS && tr.kf.nis(view.pos_m) > 16.0) tr.kf.inflate_velocity(3.0);
+    tr.prior = tr.kf;
+    tr.kf.update(view.pos_m);
     // Confirmation counts detections in consecutive frames only.
     tr.hits = t_s - tr.last_update_s <= kConfirmGapS ? tr.hits + 1 : std::max(tr.hits, 1);
     tr.last_update_s = t_s;
-    tr.last_meas_m = balls[p.det].pos_m;
+    tr.view_m = balls[p.det].pos_m;
   }
 
   // The primary track as it stands, and whether it is stale (silent for longer than ball_switch_s).
@@ -210,6 +222,7 @@ std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector
     tr.hits = 1;
     tr.last_update_s = t_s;
     tr.last_meas_m = balls[i].pos_m;
+    tr.view_m = balls[i].pos_m;
     tr.id = next_id_++;
     // A ball appearing at a robot's front while the ball is lost (hidden by the robot, or gone from where it
     // was) is the ball leaving that robot: it is the ball at once, without waiting for confirmation.
@@ -264,7 +277,7 @@ std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector
       (tracks_[*primary].hits >= config_.ball_confirm_hits || tracks_[*primary].kicked)) {
     const Track& tr = tracks_[*primary];
     const BallDetection& det = balls[*track_det[*primary]];
-    out = BallEstimate{t_s, tr.kf.pos_m(), tr.kf.vel_mps(), det.pos_m, det.z_m, camera_id};
+    out = BallEstimate{t_s, tr.kf.pos_m(), tr.kf.vel_mps(), tr.last_meas_m, det.z_m, camera_id};
   }
   // Candidates that did not update the ball: false balls, second balls, candidates below the confidence.
   rejected_ += candidates.size() - (out ? 1 : 0);
@@ -291,6 +304,41 @@ constexpr double kViewOffsetMinM = 0.02;
 /// How long an offset between two cameras' views holds: calibration errors vary over metres of the field, which a
 /// robot does not cross in half a second.
 constexpr double kViewOffsetS = 0.5;
+
+}  // namespace
+
+BallTracker::View BallTracker::take_view(Track& tr, double t_s, const Vec2& pos_m) {
+  const bool offset_held = tr.view_offset_s && t_s - *tr.view_offset_s <= kViewOffsetS;
+  const bool calibrated = offset_held && tr.view_offset_hits >= 2;
+  const double since_s = t_s - tr.last_update_s;
+  if (tr.prior && since_s >= 0.0 && since_s < kSecondViewS && (pos_m - tr.view_m).norm() <= kSecondViewM) {
+    // The two views of one moment, the first moved on by the ball's motion in between (a ball at 6 m/s moves
+    // 2.4 cm in 4 ms): what is left is noise or the cameras' calibrations.
+    const Vec2 d = pos_m - (tr.view_m + tr.prior->vel_mps() * since_s);
+    // Independent noise (both views count) unless the difference lies nearer an offset the track holds.
+    const bool near_held =
+        offset_held && std::min((d - tr.view_offset_m).norm(), (d + tr.view_offset_m).norm()) < d.norm();
+    if (!near_held && d.norm() < kViewOffsetMinM) return {pos_m, View::kNewMoment};
+    // Which view is the followed camera's: the sign of the offset once known, else the view nearer the prediction.
+    const bool other = offset_held ? (d - tr.view_offset_m).norm() <= (d + tr.view_offset_m).norm()
+                                   : (pos_m - tr.prior->pos_at(t_s)).norm() >= (tr.view_m - tr.prior->pos_m()).norm();
+    const Vec2 offset = other ? d : Vec2(-d);
+    // One such moment may be a kick between the views (2 cm in 2.5 ms at 8 m/s); a calibration shows again.
+    const bool again = offset_held && (offset - tr.view_offset_m).norm() < kViewOffsetMinM;
+    tr.view_offset_hits = again ? tr.view_offset_hits + 1 : 1;
+    tr.view_offset_m = again ? Vec2(0.5 * (tr.view_offset_m + offset)) : offset;
+    tr.view_offset_s = t_s;
+    if (tr.view_offset_hits < 2) return {pos_m, View::kNewMoment};
+    return other ? View{pos_m - offset, View::kOtherAgain} : View{pos_m, View::kFollowedAgain};
+  }
+  if (calibrated) {
+    const Vec2 innovation = pos_m - tr.kf.pos_m();
+    if ((innovation - tr.view_offset_m).norm() < innovation.norm()) return {pos_m - tr.view_offset_m, View::kNewMoment};
+  }
+  return {pos_m, View::kNewMoment};
+}
+
+namespace {
 
 /// The order of RobotTracker's tracks and of robots_at: by team, then id.
 template <class A, class B>

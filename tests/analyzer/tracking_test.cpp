@@ -153,6 +153,44 @@ TEST(tracking_test, a_kick_after_a_missed_frame_stays_on_the_ball) {
   EXPECT_EQ(tracker.track_count(), 1u);
 }
 
+TEST(tracking_test, a_second_cameras_view_of_the_ball_is_moved_back_by_its_calibration_offset) {
+  // As at 1406.8-1407.1 s of the RobôCIn recording: the ball at rest; camera A every 14 ms; camera B, whose
+  // calibration puts the ball 2.3 cm further in +x, sees it 2 ms after A in every fourth frame and alone, 9 ms
+  // before A's next frame, in every fourth. Each lone view of B read as motion is 2.3 cm in 5 or 9 ms (2.6-4.6 m/s).
+  TrackingConfig cfg;
+  BallTracker tracker(cfg);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  const Vec2 ball(-0.134, -4.305), offset(0.023, 0.0);
+  const auto seen = [&](double t, const Vec2& shift) {
+    BallDetection d;
+    d.confidence = 0.9;
+    d.pos_m = ball + shift + Vec2(noise(rng), noise(rng));
+    return tracker.add_frame(t, {d});
+  };
+  std::vector<BallEstimate> out;
+  for (int i = 0; i < 80; ++i) {
+    const double t = 0.014 * i;
+    std::vector<std::optional<BallEstimate>> e;
+    if (i % 4 == 2) e.push_back(seen(t - 0.009, offset));
+    e.push_back(seen(t, Vec2::Zero()));
+    if (i % 4 == 0) e.push_back(seen(t + 0.002, offset));
+    for (const auto& x : e) {
+      if (x && i >= 16) out.push_back(*x);
+    }
+  }
+  ASSERT_GT(out.size(), 70u);
+  double worst_step_mps = 0.0, worst_vel_mps = 0.0;
+  for (size_t k = 1; k < out.size(); ++k) {
+    worst_vel_mps = std::max(worst_vel_mps, out[k].vel_mps.norm());
+    const double dt = out[k].t_s - out[k - 1].t_s;
+    if (dt >= 0.008) worst_step_mps = std::max(worst_step_mps, (out[k].measured_m - out[k - 1].measured_m).norm() / dt);
+  }
+  EXPECT_LT(worst_step_mps, 1.5);  // 2 mm of noise over 8 ms and more
+  EXPECT_LT(worst_vel_mps, 0.2);
+  EXPECT_EQ(tracker.track_count(), 1u);
+}
+
 TEST(tracking_test, robots_are_tracked_by_id_with_unwrapped_orientation) {
   TrackingConfig cfg;
   RobotTracker tracker(cfg);

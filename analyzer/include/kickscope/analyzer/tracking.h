@@ -86,7 +86,9 @@ class BallTracker {
   explicit BallTracker(const TrackingConfig& config) : config_(config) {}
 
   /// Processes one camera frame's ball candidates; returns the ball estimate when the primary track was
-  /// updated by one of them. `robots` (predicted to t_s) say where a ball may have been kicked.
+  /// updated by one of them. `robots` (predicted to t_s) say where a ball may have been kicked. A second camera
+  /// whose calibration puts the ball a few centimetres off is followed in the first camera's frame (take_view):
+  /// the estimate's `measured_m` is the detection moved back by that offset.
   std::optional<BallEstimate> add_frame(double t_s, const std::vector<BallDetection>& balls,
                                         const std::vector<RobotEstimate>& robots = {}, uint32_t camera_id = 0);
 
@@ -101,8 +103,25 @@ class BallTracker {
     double last_update_s = 0.0;
     uint64_t id = 0;
     Vec2 last_meas_m = Vec2::Zero();
-    bool kicked = false;  ///< born at a robot's front as the ball leaving it: the ball before confirmation
+    bool kicked = false;            ///< born at a robot's front as the ball leaving it: the ball before confirmation
+    std::optional<KalmanCv> prior;  ///< the filter predicted to last_update_s, before that update (none: born then)
+    Vec2 view_m = Vec2::Zero();     ///< the raw detection of last_update_s
+    Vec2 view_offset_m = Vec2::Zero();    ///< another camera's view minus the followed one's, at one moment
+    std::optional<double> view_offset_s;  ///< when that offset was last seen
+    int view_offset_hits = 0;             ///< consecutive moments that showed that offset (within noise)
   };
+  /// How a detection relates to the views the track has followed: a new moment, or the moment of the last update
+  /// seen again by the camera the track follows (redo that update with it) or by the other one (no new motion).
+  struct View {
+    enum Kind { kNewMoment, kFollowedAgain, kOtherAgain };
+    Vec2 pos_m;  ///< the detection in the frame of the camera the track follows
+    Kind kind = kNewMoment;
+  };
+  /// Classifies `pos_m` at t_s for `track` and keeps the offset between two cameras' views. A detection under
+  /// 5 ms after the last update and within 0.1 m of its view is that moment seen by a second camera; two views of
+  /// one moment further apart than noise, at the same offset in two moments within 0.5 s, are two calibrations:
+  /// from then on the other camera's views (alone, or of one moment) are moved back by that offset.
+  static View take_view(Track& track, double t_s, const Vec2& pos_m);
   /// Whether `pos_m` may be the detection of `track` at t_s: near its prediction, or, when its path since the
   /// last update passed a robot, within reach of a kick from that path.
   bool in_gate(const Track& track, double t_s, const Vec2& pos_m, const std::vector<RobotEstimate>& robots) const;
