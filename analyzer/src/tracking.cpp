@@ -123,11 +123,12 @@ bool BallTracker::in_gate(const Track& track, double t_s, const Vec2& pos_m,
   const double gate = std::min(config_.ball_max_gate_m, config_.ball_gate_m + config_.ball_max_speed_mps * silent_s);
   if ((pos_m - track.kf.pos_m()).norm() <= gate) return true;
   // Kicked on the way: the path from the last detection to the prediction passed a robot, and the ball left
-  // that path at most at the fastest plausible speed since the last update.
+  // that path at most at the fastest plausible speed since the last update. Where no robot is known (a source
+  // with the ball only), a robot may stand anywhere along it.
   const Vec2 from = track.last_meas_m, to = track.kf.pos_m();
-  const bool passed_robot = std::any_of(robots.begin(), robots.end(), [&](const RobotEstimate& r) {
-    return segment_distance(r.pos_m, from, to) <= kKickReachM;
-  });
+  const bool passed_robot = robots.empty() || std::any_of(robots.begin(), robots.end(), [&](const RobotEstimate& r) {
+                              return segment_distance(r.pos_m, from, to) <= kKickReachM;
+                            });
   if (!passed_robot || since_s <= kFrameS) return false;
   const double kick_gate =
       std::min(config_.ball_max_gate_m, config_.ball_gate_m + config_.ball_max_speed_mps * since_s);

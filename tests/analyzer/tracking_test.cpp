@@ -191,6 +191,25 @@ TEST(tracking_test, a_second_cameras_view_of_the_ball_is_moved_back_by_its_calib
   EXPECT_EQ(tracker.track_count(), 1u);
 }
 
+TEST(tracking_test, without_robots_a_kick_after_a_missed_frame_stays_on_the_ball) {
+  // As above, from a source with the ball only: no robot is known, so one may stand anywhere on the ball's path.
+  TrackingConfig cfg;
+  BallTracker tracker(cfg);
+  const auto at = [](double t) { return Vec2(0.1 + (t > 0.5 ? 6.0 * (t - 0.5) : 0.0), 0.0); };
+  for (int i = 0; i < 40; ++i) {
+    if (i == 31) continue;
+    const double t = i / 60.0;
+    BallDetection d;
+    d.confidence = 0.9;
+    d.pos_m = at(t);
+    const auto e = tracker.add_frame(t, {d});
+    if (i < 32) continue;
+    ASSERT_TRUE(e) << "frame " << i;
+    EXPECT_EQ(e->measured_m, d.pos_m);
+  }
+  EXPECT_EQ(tracker.track_count(), 1u);
+}
+
 TEST(tracking_test, robots_are_tracked_by_id_with_unwrapped_orientation) {
   TrackingConfig cfg;
   RobotTracker tracker(cfg);

@@ -7,10 +7,11 @@
 // object seen by two overlapping cameras updates one track.
 //
 // Kicks break the constant-velocity model: a ball at a robot may leave it at up to the fastest plausible ball
-// speed at any moment, so the gate of a track last seen at a robot grows with that speed times the time since
-// its last update (CMDragons and TIGERs open their gates the same way after a kick), and a detection at a
-// robot's front that the ball could have reached since its last update starts a track that takes over at once
-// (the kicked ball), falling back to the old track when the new one is not seen again while the old one is.
+// speed at any moment, so the gate of a track last seen at a robot (at any place, where no robot is known) grows
+// with that speed times the time since its last update (CMDragons and TIGERs open their gates the same way after a
+// kick), and a detection at a robot's front that the ball could have reached since its last update starts a track that
+// takes over at once (the kicked ball), falling back to the old track when the new one is not seen again while the old
+// one is.
 #pragma once
 
 #include <cstdint>
