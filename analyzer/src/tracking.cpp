@@ -287,7 +287,7 @@ std::optional<BallEstimate> BallTracker::add_frame(double t_s, const std::vector
 
 namespace {
 
-/// Detections of one robot less than this apart are one moment seen by two cameras, not motion: an SSL
+/// Detections of one robot (or of the ball) less than this apart are one moment seen by two cameras, not motion: an SSL
 /// camera sends at most 100 frames a second (10 ms apart; 13-17 ms at the usual 60-75 Hz), and a second
 /// camera's view of a moment comes 0-5 ms after the first (the gaps between one robot's detections in the
 /// RobôCIn recording peak at 2-3 ms, the second views, and at 14 ms, its cameras' frame period, with the fewest
