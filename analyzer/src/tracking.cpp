@@ -14,10 +14,8 @@ namespace kickscope::analysis {
 KalmanCv::KalmanCv(double t_s, const Vec2& pos_m, double meas_noise_m, double accel_noise_mps2)
     : t_s_(t_s), r_(meas_noise_m * meas_noise_m), q_(accel_noise_mps2 * accel_noise_mps2) {
   x_ << pos_m.x(), pos_m.y(), 0.0, 0.0;
-  p_.setZero();
-  p_(0, 0) = p_(1, 1) = r_;
   // Velocity unknown at birth: a few m/s covers a rolling ball and a driving robot.
-  p_(2, 2) = p_(3, 3) = 4.0;
+  px_ = py_ = AxisCov{r_, 0.0, 0.0, 4.0};
 }
 
 void KalmanCv::predict(double t_s) {
@@ -27,65 +25,63 @@ void KalmanCv::predict(double t_s) {
   const double q11 = q_ * dt * dt * dt / 3.0;
   const double q12 = q_ * dt * dt / 2.0;
   const double q22 = q_ * dt;
-  // x = F x and P = F P F^T + Q with F = [I dt I; 0 I], written out: every element of F's products has at most
-  // two terms that are not a product with 0 (each element of F is 0, 1 or dt), so these are the values the
-  // matrix products give, rounding included (up to the sign of an exact zero).
   x_(0) += dt * x_(2);
   x_(1) += dt * x_(3);
-  Eigen::Matrix4d a = p_;  // F P
-  for (int j = 0; j < 4; ++j) {
-    a(0, j) = p_(0, j) + dt * p_(2, j);
-    a(1, j) = p_(1, j) + dt * p_(3, j);
+  // P = F P F^T + Q with F = [1 dt; 0 1] per axis: A = F P, then A F^T.
+  for (AxisCov* c : {&px_, &py_}) {
+    const double a_pp = c->pp + dt * c->vp;
+    const double a_pv = c->pv + dt * c->vv;
+    c->pp = a_pp + dt * a_pv + q11;
+    c->pv = a_pv + q12;
+    c->vp = c->vp + dt * c->vv + q12;
+    c->vv += q22;
   }
-  for (int i = 0; i < 4; ++i) {  // (F P) F^T
-    p_(i, 0) = a(i, 0) + dt * a(i, 2);
-    p_(i, 1) = a(i, 1) + dt * a(i, 3);
-    p_(i, 2) = a(i, 2);
-    p_(i, 3) = a(i, 3);
-  }
-  p_(0, 0) += q11;
-  p_(1, 1) += q11;
-  p_(0, 2) += q12;
-  p_(2, 0) += q12;
-  p_(1, 3) += q12;
-  p_(3, 1) += q12;
-  p_(2, 2) += q22;
-  p_(3, 3) += q22;
   t_s_ = t_s;
 }
 
 double KalmanCv::nis(const Vec2& pos_m) const {
   const Vec2 innovation = pos_m - x_.head<2>();
-  const Eigen::Matrix2d s = p_.topLeftCorner<2, 2>() + Eigen::Matrix2d::Identity() * r_;
-  return innovation.dot(s.ldlt().solve(innovation));
+  // The innovation covariance is diagonal: S = diag(pp_x + r, pp_y + r).
+  const double ix = innovation.x();
+  const double iy = innovation.y();
+  return ix * (ix / (px_.pp + r_)) + iy * (iy / (py_.pp + r_));
 }
 
 void KalmanCv::update(const Vec2& pos_m) {
   const Vec2 innovation = pos_m - x_.head<2>();
-  const Eigen::Matrix2d s = p_.topLeftCorner<2, 2>() + Eigen::Matrix2d::Identity() * r_;
-  const Eigen::Matrix<double, 4, 2> k = p_.leftCols<2>() * s.inverse();
-  x_ += k * innovation;
-  // P = (I - K H) P with H = [I 0], written out as predict() writes its products: row i of I - K H is
-  // (e_i - [k_i0 k_i1 0 0]), so each element has the two terms of K and, in rows 2 and 3, P's own element.
-  const Eigen::Matrix4d p = p_;
-  for (int j = 0; j < 4; ++j) {
-    for (int i = 0; i < 4; ++i) {
-      const double m0 = (i == 0 ? 1.0 : 0.0) - k(i, 0);
-      const double m1 = (i == 1 ? 1.0 : 0.0) - k(i, 1);
-      const double two = m0 * p(0, j) + m1 * p(1, j);
-      p_(i, j) = i < 2 ? two : two + p(i, j);
-    }
-  }
-  p_ = 0.5 * (p_ + p_.transpose());
+  // S = diag(sx, sy), inverted as the 2x2 inverse does it: through the determinant.
+  const double sx = px_.pp + r_;
+  const double sy = py_.pp + r_;
+  const double inv_det = 1.0 / (sx * sy);
+  const double inv_sx = sy * inv_det;
+  const double inv_sy = sx * inv_det;
+  const auto axis = [](AxisCov& c, double inv_s, double innovation_m, double& pos, double& vel) {
+    // K = P H^T S^-1 (position and velocity gain), x += K innovation, P = (I - K H) P.
+    const double k_p = c.pp * inv_s;
+    const double k_v = c.vp * inv_s;
+    pos += k_p * innovation_m;
+    vel += k_v * innovation_m;
+    const double pp = (1.0 - k_p) * c.pp;
+    const double pv = (1.0 - k_p) * c.pv;
+    const double vp = -k_v * c.pp + c.vp;
+    const double vv = -k_v * c.pv + c.vv;
+    // P = (P + P^T) / 2, written in place in column order: vp first, then pv from the new vp.
+    c.pp = 0.5 * (pp + pp);
+    c.vp = 0.5 * (vp + pv);
+    c.pv = 0.5 * (pv + c.vp);
+    c.vv = 0.5 * (vv + vv);
+  };
+  axis(px_, inv_sx, innovation.x(), x_(0), x_(2));
+  axis(py_, inv_sy, innovation.y(), x_(1), x_(3));
 }
 
 void KalmanCv::inflate_velocity(double vel_sigma_mps) {
-  p_(2, 2) += vel_sigma_mps * vel_sigma_mps;
-  p_(3, 3) += vel_sigma_mps * vel_sigma_mps;
+  px_.vv += vel_sigma_mps * vel_sigma_mps;
+  py_.vv += vel_sigma_mps * vel_sigma_mps;
 }
 
 double KalmanCv::pos_sigma_m() const {
-  return std::sqrt(0.5 * (p_(0, 0) + p_(1, 1)));
+  return std::sqrt(0.5 * (px_.pp + py_.pp));
 }
 
 namespace {

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
+
+#include <Eigen/Dense>
 
 #include "kickscope/analyzer/tracking.h"
 #include "kickscope/core/units.h"
@@ -16,6 +19,123 @@ namespace {
 struct RollingBall {
   Vec2 at(double t) const { return Vec2(-3.0 + 2.0 * t, 0.5); }
 };
+
+/// The filter as 4x4 matrices (KalmanCv before it was split per axis): what KalmanCv must give bit for bit.
+struct KalmanCv4 {
+  Eigen::Vector4d x = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  double t_s = 0.0, r = 0.0, q = 0.0;
+
+  KalmanCv4(double t, const Vec2& pos, double meas_noise_m, double accel_noise_mps2)
+      : t_s(t), r(meas_noise_m * meas_noise_m), q(accel_noise_mps2 * accel_noise_mps2) {
+    x << pos.x(), pos.y(), 0.0, 0.0;
+    p(0, 0) = p(1, 1) = r;
+    p(2, 2) = p(3, 3) = 4.0;
+  }
+  void predict(double t) {
+    const double dt = t - t_s;
+    if (dt <= 0.0) return;
+    const double q11 = q * dt * dt * dt / 3.0;
+    const double q12 = q * dt * dt / 2.0;
+    const double q22 = q * dt;
+    x(0) += dt * x(2);
+    x(1) += dt * x(3);
+    Eigen::Matrix4d a = p;
+    for (int j = 0; j < 4; ++j) {
+      a(0, j) = p(0, j) + dt * p(2, j);
+      a(1, j) = p(1, j) + dt * p(3, j);
+    }
+    for (int i = 0; i < 4; ++i) {
+      p(i, 0) = a(i, 0) + dt * a(i, 2);
+      p(i, 1) = a(i, 1) + dt * a(i, 3);
+      p(i, 2) = a(i, 2);
+      p(i, 3) = a(i, 3);
+    }
+    p(0, 0) += q11;
+    p(1, 1) += q11;
+    p(0, 2) += q12;
+    p(2, 0) += q12;
+    p(1, 3) += q12;
+    p(3, 1) += q12;
+    p(2, 2) += q22;
+    p(3, 3) += q22;
+    t_s = t;
+  }
+  double nis(const Vec2& pos) const {
+    const Vec2 innovation = pos - x.head<2>();
+    const Eigen::Matrix2d s = p.topLeftCorner<2, 2>() + Eigen::Matrix2d::Identity() * r;
+    return innovation.dot(s.ldlt().solve(innovation));
+  }
+  void update(const Vec2& pos) {
+    const Vec2 innovation = pos - x.head<2>();
+    const Eigen::Matrix2d s = p.topLeftCorner<2, 2>() + Eigen::Matrix2d::Identity() * r;
+    const Eigen::Matrix<double, 4, 2> k = p.leftCols<2>() * s.inverse();
+    x += k * innovation;
+    const Eigen::Matrix4d old = p;
+    for (int j = 0; j < 4; ++j) {
+      for (int i = 0; i < 4; ++i) {
+        const double m0 = (i == 0 ? 1.0 : 0.0) - k(i, 0);
+        const double m1 = (i == 1 ? 1.0 : 0.0) - k(i, 1);
+        const double two = m0 * old(0, j) + m1 * old(1, j);
+        p(i, j) = i < 2 ? two : two + old(i, j);
+      }
+    }
+    p = 0.5 * (p + p.transpose());
+  }
+  void inflate_velocity(double sigma) {
+    p(2, 2) += sigma * sigma;
+    p(3, 3) += sigma * sigma;
+  }
+  double pos_sigma_m() const { return std::sqrt(0.5 * (p(0, 0) + p(1, 1))); }
+};
+
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+TEST(tracking_test, the_per_axis_kalman_filter_gives_the_4x4_filters_values_bit_for_bit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-6.0, 6.0);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::uniform_real_distribution<double> step(0.0, 0.05);
+  std::uniform_int_distribution<int> action(0, 9);
+  int compared = 0;
+  for (int run = 0; run < 200; ++run) {
+    double t = 100.0 + run;
+    const Vec2 start(pos(rng), pos(rng));
+    const double meas = run % 2 == 0 ? 0.004 : 0.01;
+    const double accel = run % 3 == 0 ? 20.0 : 4.0;
+    KalmanCv kf(t, start, meas, accel);
+    KalmanCv4 ref(t, start, meas, accel);
+    Vec2 truth = start;
+    const Vec2 vel(noise(rng) * 100.0, noise(rng) * 100.0);
+    for (int i = 0; i < 400; ++i) {
+      const int a = action(rng);
+      if (a == 0)
+        t -= 0.01;  // an out-of-order camera
+      else
+        t += step(rng);
+      truth += vel * 0.016;
+      const Vec2 z = truth + Vec2(noise(rng), noise(rng));
+      kf.predict(t);
+      ref.predict(t);
+      if (a == 1) {
+        kf.inflate_velocity(3.0);
+        ref.inflate_velocity(3.0);
+      }
+      ASSERT_TRUE(same_bits(kf.nis(z), ref.nis(z))) << run << " " << i;
+      if (a != 2) {
+        kf.update(z);
+        ref.update(z);
+      }
+      ASSERT_TRUE(same_bits(kf.pos_m().x(), ref.x(0)) && same_bits(kf.pos_m().y(), ref.x(1))) << run << " " << i;
+      ASSERT_TRUE(same_bits(kf.vel_mps().x(), ref.x(2)) && same_bits(kf.vel_mps().y(), ref.x(3))) << run << " " << i;
+      ASSERT_TRUE(same_bits(kf.pos_sigma_m(), ref.pos_sigma_m())) << run << " " << i;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 200 * 400);
+}
 
 TEST(tracking_test, kalman_filter_reduces_noise) {
   TrackingConfig cfg;

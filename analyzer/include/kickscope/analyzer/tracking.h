@@ -26,6 +26,12 @@
 namespace kickscope::analysis {
 
 /// Constant-velocity Kalman filter in the plane. Units: m, m/s, s.
+///
+/// The covariance of (x, y, vx, vy) never couples the axes (the model, the measurement noise and every
+/// initial covariance are per axis), so it is held as one 2x2 block (position, velocity) per axis. Each element
+/// is computed with the same operations, in the same order, as the 4x4 products would compute it; the terms those
+/// products add from the zero cross-axis elements are zeros and leave the sums unchanged, so the estimates are
+/// the 4x4 filter's bit for bit (tracking_test compares the two).
 class KalmanCv {
  public:
   KalmanCv() = default;
@@ -53,8 +59,15 @@ class KalmanCv {
   double pos_sigma_m() const;
 
  private:
+  /// One axis's covariance block: position-position, position-velocity, velocity-position, velocity-velocity
+  /// (held as four elements: the update's symmetrisation leaves pv and vp a rounding apart).
+  struct AxisCov {
+    double pp = 1.0, pv = 0.0, vp = 0.0, vv = 1.0;
+  };
+
   Eigen::Vector4d x_ = Eigen::Vector4d::Zero();
-  Eigen::Matrix4d p_ = Eigen::Matrix4d::Identity();
+  AxisCov px_;  ///< x and vx
+  AxisCov py_;  ///< y and vy
   double t_s_ = 0.0;
   double r_ = 1e-5;  ///< measurement variance, m^2
   double q_ = 1.0;   ///< acceleration spectral density, m^2/s^3
