@@ -579,11 +579,20 @@ void team_to_pb(const TeamInfo& o, ::Referee::TeamInfo* t) {
   if (o.bot_substitutions_left) t->set_bot_substitutions_left(*o.bot_substitutions_left);
 }
 
+/// The referee's clock fields in seconds, from their values on the wire (shared by referee_from_pb and the repeat
+/// of decode_referee, so that both give the same doubles).
+double referee_packet_t_s(uint64_t packet_timestamp_us) {
+  return us_to_s(static_cast<double>(packet_timestamp_us));
+}
+double referee_time_s(int64_t us) {
+  return us_to_s(static_cast<double>(us));
+}
+
 void referee_from_pb(const ::Referee& r, RefereeMessage& o) {
-  o.packet_t_s = us_to_s(static_cast<double>(r.packet_timestamp()));
+  o.packet_t_s = referee_packet_t_s(r.packet_timestamp());
   o.stage = static_cast<Stage>(r.stage());
   o.stage_time_left_s =
-      r.has_stage_time_left() ? std::optional<double>(us_to_s(static_cast<double>(r.stage_time_left()))) : std::nullopt;
+      r.has_stage_time_left() ? std::optional<double>(referee_time_s(r.stage_time_left())) : std::nullopt;
   o.command = static_cast<Command>(r.command());
   o.command_counter = r.command_counter();
   o.command_t_s = us_to_s(static_cast<double>(r.command_timestamp()));
@@ -595,10 +604,9 @@ void referee_from_pb(const ::Referee& r, RefereeMessage& o) {
   o.blue_team_on_positive_half =
       r.has_blue_team_on_positive_half() ? std::optional<bool>(r.blue_team_on_positive_half()) : std::nullopt;
   o.next_command = r.has_next_command() ? std::optional<Command>(static_cast<Command>(r.next_command())) : std::nullopt;
-  o.current_action_time_remaining_s =
-      r.has_current_action_time_remaining()
-          ? std::optional<double>(us_to_s(static_cast<double>(r.current_action_time_remaining())))
-          : std::nullopt;
+  o.current_action_time_remaining_s = r.has_current_action_time_remaining()
+                                          ? std::optional<double>(referee_time_s(r.current_action_time_remaining()))
+                                          : std::nullopt;
   o.game_events.resize(static_cast<size_t>(r.game_events_size()));
   for (int i = 0; i < r.game_events_size(); ++i)
     game_event_from_pb(r.game_events(i), o.game_events[static_cast<size_t>(i)]);
@@ -676,11 +684,28 @@ FieldKind classify_field(const FieldGeometry& field) {
   return FieldKind::kFromLog;
 }
 
+namespace {
+
+/// A top-level field of a serialised message: its tag and where its value's bytes lie (a length-delimited
+/// field's length included), as offsets into the message.
+struct WireField {
+  uint32_t tag = 0;
+  uint32_t begin = 0, end = 0;
+};
+
+}  // namespace
+
 struct MessageDecoder::Impl {
   ::SSL_WrapperPacket wrapper;
   std::vector<RobotDetection> blue_robots;  ///< scan_vision's blue robots, before they follow the yellow ones
   RoboCup2014Legacy::SSL_WrapperPacket legacy_wrapper;
   ::Referee referee;
+  /// The last referee packet decoded (see decode_referee): its bytes, its top-level fields and what it decoded
+  /// to; `referee_known` false when there is none or the last decode failed.
+  std::string referee_bytes;
+  std::vector<WireField> referee_fields, referee_next_fields;
+  RefereeMessage referee_decoded;
+  bool referee_known = false;
   ::TrackerWrapperPacket tracker;
   kickscope::pb::RobotTelemetryPacket telemetry;
 };
@@ -1133,7 +1158,117 @@ WireScan wire_values_finite(std::span<const uint8_t> bytes, int depth) {
 
 }  // namespace
 
+namespace {
+
+/// The top-level fields of `bytes` into `out`; false for a group, a wire type protobuf does not have, a field
+/// number 0 or bytes that end inside a field.
+bool split_fields(std::span<const uint8_t> bytes, std::vector<WireField>& out) {
+  out.clear();
+  WireReader in(bytes);
+  while (!in.at_end()) {
+    WireField f;
+    if (!in.tag(f.tag)) return false;
+    f.begin = static_cast<uint32_t>(in.position());
+    uint64_t v = 0;
+    uint32_t v32 = 0;
+    std::span<const uint8_t> body;
+    bool ok = false;
+    switch (f.tag & 7u) {
+      case 0:
+        ok = in.varint(v);
+        break;
+      case 1:
+        ok = in.fixed64(v);
+        break;
+      case 2:
+        ok = in.bytes(body);
+        break;
+      case 5:
+        ok = in.fixed32(v32);
+        break;
+      default:
+        break;
+    }
+    if (!ok) return false;
+    f.end = static_cast<uint32_t>(in.position());
+    out.push_back(f);
+  }
+  return true;
+}
+
+/// The referee's clock fields, which are all that changes from one packet to the next most of the time:
+/// packet_timestamp (1, uint64), stage_time_left (3, sint64) and current_action_time_remaining (15, int64), as
+/// varint tags.
+constexpr uint32_t kPacketTimestampTag = 1u << 3, kStageTimeLeftTag = 3u << 3, kActionTimeTag = 15u << 3;
+
+/// A varint's value when it drops no bits (at most 10 bytes, the 10th 0 or 1), else nullopt.
+std::optional<uint64_t> exact_varint(std::span<const uint8_t> b) {
+  if (b.empty() || b.size() > 10 || (b.size() == 10 && b[9] > 1u)) return std::nullopt;
+  uint64_t v = 0;
+  for (size_t i = 0; i < b.size(); ++i) v |= static_cast<uint64_t>(b[i] & 0x7fu) << (7 * i);
+  return v;
+}
+
+/// `decoded` (what `old_bytes` decoded to, fields `old_fields`) made into what `bytes` (fields `fields`) decodes
+/// to, when the two differ only in the values of the clock fields, each given once: the same fields in the same
+/// order, every other field's bytes identical. Then the generated parser would read the same message but for
+/// those three integers (no float differs, so the finite check answers as before), and referee_from_pb would
+/// convert them as done here. False (and `decoded` unchanged) otherwise.
+bool repeat_referee(std::span<const uint8_t> bytes, const std::vector<WireField>& fields, const std::string& old_bytes,
+                    const std::vector<WireField>& old_fields, RefereeMessage& decoded) {
+  if (fields.size() != old_fields.size()) return false;
+  std::optional<uint64_t> clock[3];
+  for (size_t i = 0; i < fields.size(); ++i) {
+    const WireField& f = fields[i];
+    const WireField& o = old_fields[i];
+    if (f.tag != o.tag) return false;
+    const int k = f.tag == kPacketTimestampTag ? 0 : f.tag == kStageTimeLeftTag ? 1 : f.tag == kActionTimeTag ? 2 : -1;
+    if (k >= 0) {
+      if (clock[k]) return false;  // given twice: the parser takes the last one; not worth the care
+      clock[k] = exact_varint(bytes.subspan(f.begin, f.end - f.begin));
+      if (!clock[k]) return false;
+      continue;
+    }
+    if (f.end - f.begin != o.end - o.begin ||
+        std::memcmp(bytes.data() + f.begin, old_bytes.data() + o.begin, f.end - f.begin) != 0) {
+      return false;
+    }
+  }
+  if (clock[0]) decoded.packet_t_s = referee_packet_t_s(*clock[0]);
+  if (clock[1]) {
+    const uint64_t z = *clock[1];
+    decoded.stage_time_left_s = referee_time_s(static_cast<int64_t>((z >> 1) ^ (~(z & 1u) + 1u)));  // zigzag
+  }
+  if (clock[2]) decoded.current_action_time_remaining_s = referee_time_s(static_cast<int64_t>(*clock[2]));
+  return true;
+}
+
+}  // namespace
+
 Status MessageDecoder::decode_referee(std::span<const uint8_t> payload, RefereeMessage& out) {
+  // A packet that repeats the last one but for the clock is made from that one's decoding (repeat_referee); the
+  // others are parsed in full.
+  Impl& m = *impl_;
+  const bool split = payload.size() <= static_cast<size_t>(INT32_MAX) && split_fields(payload, m.referee_next_fields);
+  if (split && m.referee_known &&
+      repeat_referee(payload, m.referee_next_fields, m.referee_bytes, m.referee_fields, m.referee_decoded)) {
+    out = m.referee_decoded;
+    m.referee_bytes.assign(reinterpret_cast<const char*>(payload.data()), payload.size());
+    std::swap(m.referee_fields, m.referee_next_fields);
+    return Ok{};
+  }
+  m.referee_known = false;
+  if (Status st = decode_referee_in_full(payload, out); !st) return st;
+  if (split) {
+    m.referee_decoded = out;
+    m.referee_bytes.assign(reinterpret_cast<const char*>(payload.data()), payload.size());
+    std::swap(m.referee_fields, m.referee_next_fields);
+    m.referee_known = true;
+  }
+  return Ok{};
+}
+
+Status MessageDecoder::decode_referee_in_full(std::span<const uint8_t> payload, RefereeMessage& out) {
   if (auto s = parse(impl_->referee, payload, "Referee"); !s) return s;
   // A ball placement position, a game event's location or any other float that is not a number would reach the
   // statistics and the stored rows as a camera packet's would: such a packet is rejected whole, like those. The

@@ -487,6 +487,63 @@ TEST(ssl_messages_test, the_vision_scan_decodes_what_the_parser_decodes) {
   EXPECT_EQ(q.detection->robots[2].team, TeamColor::kBlue);
 }
 
+// decode_referee's repeat of the last packet (only its clock changed) against protobuf's parser: the same message
+// or the same error, for a run of packets whose clock, score or events change, and for every damaged variant of a
+// packet decoded right after that packet or after one with another clock.
+TEST(ssl_messages_test, a_referee_packet_repeated_but_for_its_clock_decodes_as_the_parser_decodes_it) {
+  std::vector<RefereeMessage> run;
+  RefereeMessage r = sample_referee();
+  for (int i = 0; i < 6; ++i) {
+    r.packet_t_s += 1.0 / 60.0;
+    *r.stage_time_left_s -= 1.0 / 60.0;
+    *r.current_action_time_remaining_s = i % 2 == 0 ? -3.0 - i : 1e6 + i;  // negative: a 10-byte varint
+    run.push_back(r);
+  }
+  r.yellow.score = 3;  // something else changes: parsed in full
+  run.push_back(r);
+  r.packet_t_s = 0.0;
+  r.stage_time_left_s.reset();  // a clock field gone
+  run.push_back(r);
+  r.stage_time_left_s = 4e12;
+  run.push_back(r);
+  r.game_events.pop_back();
+  run.push_back(r);
+  run.push_back(run.front());
+  MessageDecoder repeating;
+  RefereeMessage out;
+  for (const auto& m : run) {
+    const std::string wire = encode_referee(m);
+    MessageDecoder fresh;
+    RefereeMessage a;
+    ASSERT_TRUE(fresh.decode_referee_in_full(bytes(wire), a));
+    ASSERT_TRUE(repeating.decode_referee(bytes(wire), out));
+    EXPECT_EQ(out, a);
+  }
+  std::vector<std::string> packets = {encode_referee(run[0]), encode_referee(run[7])};
+  RefereeMessage other_clock = run[0];
+  other_clock.packet_t_s += 5.0;
+  const std::string other = encode_referee(other_clock);
+  const auto compare = [&](const std::string& b) {
+    MessageDecoder fresh;
+    RefereeMessage a;
+    const Status parsed = fresh.decode_referee_in_full(bytes(b), a);
+    const std::string* primers[] = {&packets[0], &packets[1], &other};
+    for (const std::string* before : primers) {
+      MessageDecoder primed;
+      RefereeMessage q;
+      ASSERT_TRUE(primed.decode_referee(bytes(*before), q));
+      const Status repeated = primed.decode_referee(bytes(b), q);
+      ASSERT_EQ(parsed.ok(), repeated.ok()) << ::testing::PrintToString(b);
+      if (!parsed.ok()) {
+        EXPECT_EQ(repeated.error().message, parsed.error().message);
+      } else {
+        EXPECT_EQ(q, a) << ::testing::PrintToString(b);
+      }
+    }
+  };
+  EXPECT_GT(for_each_damaged(packets, compare), 1000u);
+}
+
 TEST(ssl_messages_test, telemetry_round_trips) {
   std::vector<RobotTelemetry> s(2);
   s[0].t_s = 1782900000.25;

@@ -38,8 +38,12 @@ class MessageDecoder {
   /// incomplete ball or robot included), goes through decode_vision, so geometry and errors come out exactly as
   /// there.
   Status decode_vision_frame_only(std::span<const uint8_t> payload, VisionPacket& out);
-  /// Type 3.
+  /// Type 3. A packet that differs from the last one decoded only in the clock's values (packet_timestamp,
+  /// stage_time_left, current_action_time_remaining) is not parsed again: that one's decoding with the new
+  /// clock is exactly what the parser would give. Anything else goes through protobuf's parser.
   Status decode_referee(std::span<const uint8_t> payload, RefereeMessage& out);
+  /// Type 3 through protobuf's parser, always (what decode_referee must equal).
+  Status decode_referee_in_full(std::span<const uint8_t> payload, RefereeMessage& out);
   /// Type 5. The packets a tracker sends are read by a scan of their wire format; anything that scan does not
   /// take (a kicked ball, a field twice, unknown fields, damage) goes through protobuf's parser, so the frame and
   /// the errors are always those of decode_tracker_parsed. After an error `out` is unspecified.
