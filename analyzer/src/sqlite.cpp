@@ -134,6 +134,10 @@ Result<Connection> Connection::open(const std::string& path, OpenMode mode, Thre
   int flags = mode == OpenMode::kReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
   if (mode == OpenMode::kReadWriteCreate) flags |= SQLITE_OPEN_CREATE;
   if (threading == Threading::kHandOver) flags |= SQLITE_OPEN_NOMUTEX;
+  // SQLite's memory statistics (sqlite3_memory_used, a soft heap limit) are never read: without them its
+  // allocator takes no global mutex for each allocation and free. The setting must come before SQLite
+  // initialises itself (at the first open); made later, it is refused and changes nothing.
+  [[maybe_unused]] static const int memstatus_off = sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0);
   sqlite3* raw = nullptr;
   const int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
   Connection c;
