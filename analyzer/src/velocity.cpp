@@ -393,24 +393,40 @@ class LagSums {
   /// Adds the block of reference points at `start` (the next multiple of the block length): `ref` holds them,
   /// `meas` the measured points around(start, start + block, n, max_lag).
   void add(size_t start, const double* ref, const double* meas) {
-    const size_t nfft = blocks_.nfft, block = blocks_.block, window = nfft;
-    const size_t meas_lo = around(start, start, n_, m_lag_).first;
-    bool ref_full = true, meas_full = true;
-    for (size_t j = 0; j < nfft; ++j) {
-      const double x = j < block && start + j < n_ ? ref[j] : kNaN;
+    const size_t nfft = blocks_.nfft, block = blocks_.block;
+    // The block's reference points in the grid: [0, ref_n); the measured points meas[start - max_lag + j] (the
+    // block's points and max_lag on either side) in the grid: j in [m_first, m_end), at meas[j - m_first]. Missing
+    // points are 0 in the values and squares, and 0 in the presence (computed only where a side is not complete).
+    const size_t ref_n = std::min(block, n_ - start);
+    const size_t m_first = start >= m_lag_ ? 0 : m_lag_ - start;
+    const size_t m_end = std::min(nfft, n_ + m_lag_ - start);
+    bool ref_full = ref_n == block, meas_full = m_first == 0 && m_end == nfft;
+    for (size_t j = 0; j < ref_n; ++j) {
+      const double x = ref[j];
       const bool have = !std::isnan(x);
-      ref_full = ref_full && (have || j >= block);
+      ref_full = ref_full && have;
       r0_[j] = have ? x : 0.0;
       r2_[j] = have ? x * x : 0.0;
-      wr_[j] = have ? 1.0 : 0.0;
-      // meas[start - max_lag + j]: the block's points and max_lag on either side.
-      const bool in = j < window && start + j >= m_lag_ && start + j - m_lag_ < n_;
-      const double y = in ? meas[start + j - m_lag_ - meas_lo] : kNaN;
-      const bool have_m = !std::isnan(y);
-      meas_full = meas_full && (have_m || j >= window);
-      m0_[j] = have_m ? y : 0.0;
-      m2_[j] = have_m ? y * y : 0.0;
-      wm_[j] = have_m ? 1.0 : 0.0;
+    }
+    std::fill(r0_.begin() + static_cast<std::ptrdiff_t>(ref_n), r0_.end(), 0.0);
+    std::fill(r2_.begin() + static_cast<std::ptrdiff_t>(ref_n), r2_.end(), 0.0);
+    std::fill_n(m0_.begin(), m_first, 0.0);
+    std::fill_n(m2_.begin(), m_first, 0.0);
+    for (size_t j = m_first; j < m_end; ++j) {
+      const double y = meas[j - m_first];
+      const bool have = !std::isnan(y);
+      meas_full = meas_full && have;
+      m0_[j] = have ? y : 0.0;
+      m2_[j] = have ? y * y : 0.0;
+    }
+    std::fill(m0_.begin() + static_cast<std::ptrdiff_t>(m_end), m0_.end(), 0.0);
+    std::fill(m2_.begin() + static_cast<std::ptrdiff_t>(m_end), m2_.end(), 0.0);
+    if (!ref_full) {
+      for (size_t j = 0; j < nfft; ++j) wr_[j] = j < ref_n && !std::isnan(ref[j]) ? 1.0 : 0.0;
+    }
+    if (!meas_full) {
+      for (size_t j = 0; j < nfft; ++j)
+        wm_[j] = j >= m_first && j < m_end && !std::isnan(meas[j - m_first]) ? 1.0 : 0.0;
     }
     const Spectrum fr = transform(r0_), fm = transform(m0_);
     mac(rm_, fr, fm);
