@@ -672,6 +672,14 @@ class PlateauScan {
     for (size_t n = 0; n < count; ++n) {
       const size_t k = k0 + n;
       const double x = v[n];
+      // A point equal to the one before it (a held command: about 40 % of them) extends the run, and takes that
+      // point's place at the back of both queues: what push does, without its loops.
+      if (lo_tail > lo_head && lo[lo_tail - 1].k + 1 == k && lo[lo_tail - 1].v == x) {
+        lo[lo_tail - 1].k = k;
+        hi[hi_tail - 1].k = k;
+        j = k + 1;
+        continue;
+      }
       for (;;) {
         if (i == j) {  // no run: x starts one, or is skipped
           lo_head = lo_tail = hi_head = hi_tail = 0;
