@@ -152,10 +152,23 @@ analysis::PoseSeries VelocityCollector::pose_series(const Series& s, ReadStatus&
   });
 }
 
+VelocityCollector::RobotSeries* VelocityCollector::robot(int team, uint32_t id, bool make) {
+  const bool slotted = team >= 0 && static_cast<size_t>(team) < kTeams && id < kIds;
+  if (slotted && slots_[static_cast<size_t>(team)][id] != nullptr) return slots_[static_cast<size_t>(team)][id];
+  if (!make) {
+    if (slotted) return nullptr;
+    auto it = robots_.find({team, id});
+    return it == robots_.end() ? nullptr : &it->second;
+  }
+  RobotSeries* r = &robots_[{team, id}];
+  if (slotted) slots_[static_cast<size_t>(team)][id] = r;
+  return r;
+}
+
 void VelocityCollector::add_telemetry(std::span<const RobotTelemetry> samples) {
   has_telemetry_ = has_telemetry_ || !samples.empty();
   for (const auto& s : samples) {
-    auto& r = robots_[{static_cast<int>(s.team), s.id}];
+    auto& r = *robot(static_cast<int>(s.team), s.id, true);
     r.command.push_back({s.t_s, s.cmd_local_vel.x(), s.cmd_local_vel.y(), s.cmd_local_vel.z()}, *file_);
     if (s.est_local_vel) {
       r.firmware.push_back({s.t_s, s.est_local_vel->x(), s.est_local_vel->y(), s.est_local_vel->z()}, *file_);
@@ -170,9 +183,9 @@ void VelocityCollector::add_detection(const DetectionFrame& frame) {
   constexpr double kSameFrame_s = 0.004;  // two overlapping cameras seeing one robot: one pose (their mean)
   for (const auto& d : frame.robots) {
     if (!d.id || !d.orientation_rad) continue;
-    auto it = robots_.find({static_cast<int>(d.team), *d.id});
-    if (it == robots_.end()) continue;
-    auto& poses = it->second.poses;
+    RobotSeries* r = robot(static_cast<int>(d.team), *d.id, false);
+    if (r == nullptr) continue;
+    auto& poses = r->poses;
     if (!poses.empty() && std::abs(poses.back().t_s - frame.t_capture_s) < kSameFrame_s) {
       Row& last = poses.back();
       last.a = 0.5 * (last.a + d.pos_m.x());

@@ -2,6 +2,7 @@
 // records (type 10100) against the robots' vision tracks, stored in the velocity tables of the match database.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -126,6 +127,12 @@ class VelocityCollector {
 
   std::unique_ptr<SpoolFile> file_ = std::make_unique<SpoolFile>();  // (a pointer: the collector moves)
   std::map<std::pair<int, uint32_t>, RobotSeries> robots_;           // (team, id)
+  /// The robots_ entries of teams below kTeams and ids below kIds, for add_telemetry and add_detection without a
+  /// search of the map per sample: every entry of such a robot is here (map nodes stay where they are).
+  static constexpr size_t kTeams = 3, kIds = 32;
+  std::array<std::array<RobotSeries*, kIds>, kTeams> slots_{};
+  /// The robot's entry (made if `make`, else nullptr where there is none).
+  RobotSeries* robot(int team, uint32_t id, bool make);
   bool has_telemetry_ = false;
   size_t rows_held_ = kRowsHeld;
 };
