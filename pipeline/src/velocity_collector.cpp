@@ -262,6 +262,7 @@ namespace {
 /// The series of a robot held in memory, kept by a worker from one robot to the next: fresh buffers of a
 /// 30-minute robot cost a page fault per 4 KiB, as much as reading them.
 struct HeldSeries {
+  std::vector<analysis::PoseSample> poses;
   std::vector<analysis::LocalVelocitySample> measured, command, firmware;
 };
 HeldSeries& held_series() {
@@ -279,16 +280,18 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
   a.id = static_cast<int64_t>(key.second);
   if (r.command.empty() || r.poses.size() < 10) return a;
   ReadStatus poses, command, firmware, imu;
-  // Held: the series read back once, the vision velocity computed once (the IMU samples, read once, are not);
-  // else every pass reads the file.
+  // Held: the series read back once (poses too: the vision delay reads them again), the vision velocity computed
+  // once (the IMU samples, read once, are not); else every pass reads the file.
   const bool held = r.poses.size() + r.command.size() + r.firmware.size() <= rows_held_;
   HeldSeries& h = held_series();
   analysis::VelocitySeries measured, commands, estimates;
   if (held) {
     const auto as_velocity = [](const Row& w) { return analysis::LocalVelocitySample{w.t_s, Vec3(w.a, w.b, w.c)}; };
-    h.measured.clear();  // (local_velocity_from_poses of the poses as they are read, into a kept buffer)
+    const auto as_pose = [](const Row& w) { return analysis::PoseSample{w.t_s, Vec2(w.a, w.b), w.c}; };
+    read_all(r.poses, poses, as_pose, h.poses);
+    h.measured.clear();  // (local_velocity_from_poses into a kept buffer)
     analysis::VelocityReader velocity =
-        analysis::local_velocity_series(pose_series(r.poses, poses), kVelocityWindow_s)();
+        analysis::local_velocity_series(analysis::series_of(h.poses), kVelocityWindow_s)();
     for (analysis::LocalVelocitySample v; velocity(v);) h.measured.push_back(v);
     read_all(r.command, command, as_velocity, h.command);
     read_all(r.firmware, firmware, as_velocity, h.firmware);
@@ -325,7 +328,8 @@ Result<VelocityCollector::Analysed> VelocityCollector::analyse(const std::pair<i
                       : analysis::track_velocity(measured, estimates, estimate);
     // The vision delay: vision's positions against the IMU's acceleration integrated in the field frame, one
     // figure per robot (in the forward and the left row; the angular row has none).
-    analysis::DeadTime vision = analysis::estimate_vision_delay(pose_series(r.poses, poses), imu_samples);
+    analysis::DeadTime vision =
+        analysis::estimate_vision_delay(held ? analysis::series_of(h.poses) : pose_series(r.poses, poses), imu_samples);
     vision.basis = kVisionDelay;
     a.estimate->axes[0].dead_time = vision;
     a.estimate->axes[1].dead_time = vision;
