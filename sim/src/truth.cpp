@@ -200,7 +200,11 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
     if (aimed_wide) j["aimed_wide"] = true;
     if (smothered) j["smothered"] = true;
     push(k.t_s, j.dump());
-    return;
+    // An attempt that by the definition is no shot (aimed past the margins, or wide and received by a
+    // teammate) and that a teammate receives first is a pass, as any other kick that reaches a teammate.
+    const bool received = same_team && !same_robot;
+    if (aimed || aimed_wide || outcome == "goal" || !received) return;
+    outcome = "complete";
   }
   // Every kick that is not a shot and reaches a teammate, and every kick meant as a pass, is a pass.
   const bool completed = outcome == "complete";
