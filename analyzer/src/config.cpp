@@ -69,6 +69,7 @@ void read_events(const Json& j, EventConfig& e) {
   non_negative(r, "shot_wide_margin_m", e.shot_wide_margin_m);
   non_negative(r, "shot_min_arrival_mps", e.shot_min_arrival_mps);
   positive(r, "pass_lane_m", e.pass_lane_m);
+  non_negative(r, "pass_aim_tol_rad", e.pass_aim_tol_rad);
   non_negative(r, "pass_lead_max_s", e.pass_lead_max_s);
   positive(r, "goal_match_window_s", e.goal_match_window_s);
   positive(r, "pass_max_s", e.pass_max_s);

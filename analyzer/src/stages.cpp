@@ -207,11 +207,13 @@ std::optional<double> goal_line_crossing_y(const FieldGeometry& field, const Kic
   return speed_after_m(kick.speed_mps, s, model) >= min_arrival_mps ? std::optional<double>(y) : std::nullopt;
 }
 
-/// The teammate a kick was aimed at: ahead along the path within the ball's reach, at most `lane_m` beside
-/// it, where it stands at the kick or where it will be when the ball gets there (its velocity at the kick
-/// over the ball's travel time, at most `lead_max_s`: receivers move to meet a pass, and passers aim ahead of
-/// a running receiver); the one nearest to the path's direction.
-std::optional<uint32_t> intended_receiver(const Kick& kick, double lane_m, double lead_max_s, const BallModel& model) {
+/// The teammate a kick was aimed at: ahead along the path within the ball's reach, at most `lane_m` plus
+/// `along * tan(aim_tol_rad)` beside it (a passer kicks once its heading is within its aim tolerance, so the
+/// path's miss grows with the distance), where it stands at the kick or where it will be when the ball gets
+/// there (its velocity at the kick over the ball's travel time, at most `lead_max_s`: receivers move to meet a
+/// pass, and passers aim ahead of a running receiver); the one nearest to the path's direction.
+std::optional<uint32_t> intended_receiver(const Kick& kick, double lane_m, double aim_tol_rad, double lead_max_s,
+                                          const BallModel& model) {
   std::optional<uint32_t> best;
   double best_angle = std::numeric_limits<double>::infinity();
   const double reach = reach_m(kick.speed_mps, model);
@@ -221,7 +223,9 @@ std::optional<uint32_t> intended_receiver(const Kick& kick, double lane_m, doubl
       const Vec2 d = p - kick.pos_m;
       const double along = d.dot(kick.dir);
       const double beside = std::abs(d.x() * kick.dir.y() - d.y() * kick.dir.x());
-      if (along < 0.2 || along > reach + lane_m || beside > lane_m) return std::numeric_limits<double>::infinity();
+      if (along < 0.2 || along > reach + lane_m || beside > lane_m + along * std::tan(aim_tol_rad)) {
+        return std::numeric_limits<double>::infinity();
+      }
       return std::atan2(beside, along);
     };
     // Along its track over the ball's travel time to it, at most lead_max_s.
@@ -320,7 +324,8 @@ Shot shot_of(size_t i, const Kick& k, ShotOutcome outcome, const FieldGeometry& 
 /// and kicks to nobody, are no passes).
 std::optional<Pass> pass_of(size_t i, const Kick& k, const Fate& fate, const EventConfig& ec, const BallModel& model) {
   const bool completed = fate.contact && fate.contact->team == k.team && k.robot_id && fate.contact->id != *k.robot_id;
-  const std::optional<uint32_t> target = intended_receiver(k, ec.pass_lane_m, ec.pass_lead_max_s, model);
+  const std::optional<uint32_t> target =
+      intended_receiver(k, ec.pass_lane_m, ec.pass_aim_tol_rad, ec.pass_lead_max_s, model);
   if (!completed && !target) return std::nullopt;
   Pass p;
   p.intended_receiver_id = target;

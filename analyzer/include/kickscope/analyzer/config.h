@@ -50,6 +50,7 @@ struct EventConfig {
   double shot_wide_margin_m = 1.5;          ///< beyond the posts: farther out is no shot, from the margin on wide
   double shot_min_arrival_mps = 3.0;        ///< the ball must still be this fast at the goal line to be a shot
   double pass_lane_m = 0.5;                 ///< a teammate this close beside a kick's path is its target
+  double pass_aim_tol_rad = 0.12;           ///< ... plus this angle's miss at its distance (a passer's aim)
   double pass_lead_max_s = 0.5;             ///< longest look-ahead of a receiver's motion for the target
   double goal_match_window_s = 15.0;        ///< a goal is matched to a kick at most this long before it
   double pass_max_s = 6.0;                  ///< reception later than this after the kick: no pass
