@@ -341,6 +341,10 @@ struct MatchAnalyzer::Impl {
   LineFit fit_before(size_t idx) const;
   LineFit fit_after(size_t idx) const { return fit_after(idx, config.events.fit_window_s); }
   LineFit fit_after(size_t idx, double span_s) const;
+  /// The after-fit over one fit window up to the first gap in the detections (longer than kMaxOnsetGapS): a fit
+  /// across the gap mixes the motion before it with a change the cameras did not see (a kick while the ball was
+  /// hidden), which the first detection after the gap stands for.
+  LineFit fit_after_to_gap(size_t idx) const;
   std::optional<size_t> index_of(uint64_t seq) const {
     if (window.empty() || seq < window.front().seq || seq > window.back().seq) return std::nullopt;
     return static_cast<size_t>(seq - window.front().seq);
@@ -369,6 +373,16 @@ LineFit MatchAnalyzer::Impl::fit_after(size_t idx, double span_s) const {
   const double t0 = window[idx].ball.t_s;
   size_t last = idx;
   while (last + 1 < window.size() && window[last + 1].ball.t_s - t0 <= span_s) ++last;
+  return fit_line(window, idx, last, t0);
+}
+
+LineFit MatchAnalyzer::Impl::fit_after_to_gap(size_t idx) const {
+  const double t0 = window[idx].ball.t_s;
+  size_t last = idx;
+  while (last + 1 < window.size() && window[last + 1].ball.t_s - t0 <= config.events.fit_window_s &&
+         window[last + 1].ball.t_s - window[last].ball.t_s <= kMaxOnsetGapS) {
+    ++last;
+  }
   return fit_line(window, idx, last, t0);
 }
 
@@ -413,6 +427,18 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
     // The velocity gained along the new direction: a kick or a deflection, never a ball being stopped.
     const double after_speed = after.vel_mps.norm();
     double score = after_speed > 1e-9 ? (after.vel_mps - before.vel_mps).dot(after.vel_mps / after_speed) : 0.0;
+    // The detections up to a gap inside the after-fit show no gain: the change came while the ball was not
+    // seen, and the first detection after the gap stands for it (the fit across the gap mixes both motions)
+    // where that detection can be an onset (no second gap right after it: a sparse camera's detections are
+    // each followed by one). The detections before the gap span one camera's step (kMinStepS): views of two
+    // cameras a few ms apart differ by their calibrations, not by the ball's motion.
+    const LineFit to_gap = fit_after_to_gap(*idx);
+    const size_t gap_at = *idx + static_cast<size_t>(to_gap.n) - 1;
+    const bool change_in_gap = to_gap.n >= 2 && to_gap.n < after.n && gap_at + 2 < window.size() &&
+                               window[gap_at + 2].ball.t_s - window[gap_at + 1].ball.t_s <= kMaxOnsetGapS &&
+                               window[gap_at].ball.t_s - t0 >= kMinStepS &&
+                               window[gap_at].ball.camera_id == window[*idx].ball.camera_id &&
+                               (to_gap.vel_mps - before.vel_mps).norm() < ec.kick_min_dv_mps;
     // Onsets within the refractory time of the last candidate are the same kick seen by straddling windows,
     // unless the ball is then at another robot than the last kicker: a one-touch kick (or a block) right after
     // a kick is that robot's kick. The hold-off is per robot: a kicker recharges, the next robot need not.
@@ -421,8 +447,8 @@ void MatchAnalyzer::Impl::evaluate_kicks(bool flush) {
     // A detection followed by a gap (the ball hidden, or not seen) is no onset: the motion changed somewhere in
     // the gap, and the first detection after it stands for the change (emit_kick moves it back to the kicker).
     const bool gap_after = *idx + 1 < window.size() && window[*idx + 1].ball.t_s - t0 > kMaxOnsetGapS;
-    const bool fits_kick =
-        !gap_after && after.n >= 3 && score >= ec.kick_min_dv_mps && after.vel_mps.norm() >= ec.kick_min_speed_mps;
+    const bool fits_kick = !gap_after && !change_in_gap && after.n >= 3 && score >= ec.kick_min_dv_mps &&
+                           after.vel_mps.norm() >= ec.kick_min_speed_mps;
     // A kick into a robot one or two frames away: one step from the kicker's front to that robot, which the
     // fits after it mix with what the robot did (a ball stopped there shows no motion after it at all).
     const std::optional<KickIntoRobot> into = fits_kick || held_off ? std::nullopt : kick_into_robot(*idx);
