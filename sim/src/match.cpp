@@ -615,6 +615,11 @@ void SslMatch::step_ball(double sim_t, double t_unix) {
   for (size_t i = 0; i < robots.size(); ++i) ball_meets_robot(i, sim_t, t_unix);
   collide_ball_with_walls(ball, cfg.ball, walls, field.goal_height_m);
   if (held_by < 0 && ball.vel_mps.norm() < 0.05) truth.ball_stopped(t_unix, ball.pos_m);
+  if (truth.settling_smothered()) {
+    const bool touched =
+        held_by >= 0 || std::any_of(robots.begin(), robots.end(), [](const SimRobot& r) { return r.ball_contact; });
+    truth.ball_step(t_unix, ball.vel_mps, !touched);
+  }
 }
 
 /// Robot i and the ball: a kick, a capture by the dribbler, or a collision with the hull; touches into the truth

@@ -64,6 +64,10 @@ constexpr double kShotWideMarginM = 1.5;
 // (twice the SSL ball radius, 0.0215 m): a ball moved less overlaps where it sat; a kicked ball moves 2-4 cm in
 // one 5 ms physics step.
 constexpr double kSmotheredKickM = 2.0 * 0.0215;
+// How long after its kick a smothered ball may take to get free of the robots and still count as deflected on:
+// the analyzer's "kick into a robot" step spans 45 ms (three frames of a 60-75 Hz camera); a ball still at the
+// robots after that was stopped, held or trapped there.
+constexpr double kSmotherSettleS = 0.045;
 
 TruthRecorder::TruthRecorder(double half_length_m, double goal_width_m)
     : half_length_m_(half_length_m), goal_width_m_(goal_width_m) {}
@@ -95,6 +99,7 @@ void TruthRecorder::touch(double t_s, TeamColor team, uint32_t robot, const Vec2
 }
 
 void TruthRecorder::kick(const KickInfo& k) {
+  smothered_.reset();  // a kick before the ball got free: the first one stays smothered
   if (!live_) {
     Json j = header(k.t_s, "kick");
     j["team"] = team_name(k.team);
@@ -160,6 +165,7 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
   }
   if (toucher && !same_team) counts_.interceptions += 1;
   const bool smothered = toucher && !same_robot && (pos_m - k.pos_m).norm() < kSmotheredKickM;
+  if (smothered && pending_event_ < events_.size()) smothered_ = Smothered{k.t_s, k.vel_mps, pending_event_};
   if (smothered && pending_event_ < events_.size()) {
     // Every smothered kick says so on its kick line, whatever its intent (a clear too).
     Json kick_line = Json::parse(events_[pending_event_].json);
@@ -254,6 +260,24 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
   if (smothered) j["smothered"] = true;
   if (offside) counts_.offside_passes += 1;
   push(k.t_s, j.dump());
+}
+
+void TruthRecorder::ball_step(double t_s, const Vec2& vel_mps, bool free) {
+  if (!smothered_) return;
+  if (t_s - smothered_->kick_t_s > kSmotherSettleS) {
+    smothered_.reset();
+    return;
+  }
+  if (!free) return;
+  const Smothered s = *smothered_;
+  smothered_.reset();
+  if (vel_mps.dot(s.kick_vel_mps) <= 0.0) return;  // stopped or sent back at the kicker
+  for (size_t i = s.kick_line; i < events_.size(); ++i) {
+    if (events_[i].json.find("\"smothered\"") == std::string::npos) continue;
+    Json line = Json::parse(events_[i].json);
+    line.erase("smothered");
+    events_[i].json = line.dump();
+  }
 }
 
 void TruthRecorder::goal(double t_s, TeamColor scoring, TeamColor kicking, std::optional<uint32_t> bot,

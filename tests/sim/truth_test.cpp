@@ -99,5 +99,40 @@ TEST(truth_test, a_kick_that_meets_another_robot_within_one_ball_diameter_is_smo
   EXPECT_FALSE(passes[0].value("smothered", false)) << passes[0].dump();
 }
 
+TEST(truth_test, a_smothered_kick_deflected_on_past_the_robot_is_a_kick_and_one_stopped_or_sent_back_is_not) {
+  TruthRecorder truth(4.5, 1.0);
+  truth.set_live(true);
+  const Vec2 kick_vel(-3.0, 1.0);
+  auto kick_into_robot = [&](double t_s) {
+    KickInfo pass = shot_at(t_s, kick_vel);
+    pass.intent = KickIntent::kPass;
+    truth.kick(pass);
+    truth.touch(t_s + 0.005, TeamColor::kBlue, 3, Vec2(2.48, 0.01));  // 0.022 m on
+  };
+  kick_into_robot(10.0);  // glances off and goes on along the kick: a kick
+  truth.ball_step(10.005, Vec2(-2.0, 2.0), false);
+  truth.ball_step(10.010, Vec2(-2.5, 1.5), true);
+  kick_into_robot(20.0);  // sent back at the kicker
+  truth.ball_step(20.010, Vec2(1.8, -0.6), true);
+  kick_into_robot(30.0);  // still at the robots after 45 ms (stopped or held there)
+  truth.ball_step(30.040, Vec2(-3.0, 1.0), false);
+  truth.ball_step(30.050, Vec2(-3.0, 1.0), true);
+  std::vector<Json> kicks, passes;
+  std::istringstream in(truth.to_jsonl());
+  for (std::string line; std::getline(in, line);) {
+    Json j = Json::parse(line);
+    if (j.at("type") == "kick") kicks.push_back(j);
+    if (j.at("type") == "pass") passes.push_back(j);
+  }
+  ASSERT_EQ(kicks.size(), 3u);
+  ASSERT_EQ(passes.size(), 3u);
+  EXPECT_FALSE(kicks[0].value("smothered", false)) << kicks[0].dump();
+  EXPECT_FALSE(passes[0].value("smothered", false)) << passes[0].dump();
+  EXPECT_TRUE(kicks[1].value("smothered", false)) << kicks[1].dump();
+  EXPECT_TRUE(passes[1].value("smothered", false)) << passes[1].dump();
+  EXPECT_TRUE(kicks[2].value("smothered", false)) << kicks[2].dump();
+  EXPECT_TRUE(passes[2].value("smothered", false)) << passes[2].dump();
+}
+
 }  // namespace
 }  // namespace kickscope::sim

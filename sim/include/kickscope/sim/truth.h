@@ -76,6 +76,12 @@ class TruthRecorder {
   void ball_out(double t_s, bool goal_line, TeamColor last_touch, const Vec2& pos_m);
   /// The ball came to rest (or play was stopped) while a kick was unresolved.
   void ball_stopped(double t_s, const Vec2& pos_m);
+  /// The ball at the end of a physics step (`free`: no robot touches or holds it). A kick that met another robot
+  /// within one ball diameter is smothered unless the ball, free of the robots within 45 ms of the kick, moves on
+  /// along the kick's direction (deflected on: a change of ball velocity the cameras see).
+  void ball_step(double t_s, const Vec2& vel_mps, bool free);
+  /// Whether `ball_step` has a smothered kick to settle (the simulator skips the call otherwise).
+  bool settling_smothered() const { return smothered_.has_value(); }
   void referee_command(double t_s, Command command, uint32_t counter, Stage stage);
   void stage(double t_s, Stage stage);
   void game_event(double t_s, const GameEvent& event);
@@ -97,12 +103,20 @@ class TruthRecorder {
   };
   void resolve_kick(double t_s, const std::string& outcome, std::optional<RobotSnapshot> toucher, const Vec2& pos_m);
   void push(double t_s, std::string json) { events_.push_back(Event{t_s, std::move(json)}); }
+  /// A kick marked smothered whose ball has not yet been seen free: its lines are those from `events_[kick_line]`
+  /// on that say "smothered" (any later kick settles it first).
+  struct Smothered {
+    double kick_t_s;
+    Vec2 kick_vel_mps;
+    size_t kick_line;
+  };
 
   double half_length_m_;
   double goal_width_m_;
   std::vector<Event> events_;
   std::optional<KickInfo> pending_;
   size_t pending_event_ = 0;  ///< index into events_ of the pending kick's line
+  std::optional<Smothered> smothered_;
   TeamColor possession_ = TeamColor::kUnknown;
   bool live_ = false;
   TruthCounts counts_;
