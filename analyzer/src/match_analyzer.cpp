@@ -106,6 +106,26 @@ LineFit fit_line(const std::deque<Sample>& s, size_t first, size_t last, double 
   return f;
 }
 
+/// Whether the detections first..last (inclusive) show the one motion of `f` (their fit, positions relative to
+/// `t0`): each lies on the line within three sigma of its residual, sigma = `noise_m` sqrt(1 - h) with h the
+/// detection's leverage in the fit (a fit of few detections absorbs part of their noise; the middle one of three
+/// equally spaced has sqrt(2/3)). Three that span a bounce (the last already rebounding) do not.
+bool on_one_line(const std::deque<Sample>& s, size_t first, size_t last, const LineFit& f, double t0, double noise_m) {
+  const double n = static_cast<double>(last - first + 1);
+  double mean_t = 0.0;
+  for (size_t i = first; i <= last; ++i) mean_t += (s[i].ball.t_s - t0) / n;
+  double stt = 0.0;
+  for (size_t i = first; i <= last; ++i) stt += (s[i].ball.t_s - t0 - mean_t) * (s[i].ball.t_s - t0 - mean_t);
+  if (stt <= 1e-12) return true;
+  for (size_t i = first; i <= last; ++i) {
+    const double t = s[i].ball.t_s - t0;
+    const double leverage = 1.0 / n + (t - mean_t) * (t - mean_t) / stt;
+    const double residual_m = (s[i].ball.measured_m - (f.pos_m + f.vel_mps * t)).norm();
+    if (residual_m > 3.0 * noise_m * std::sqrt(std::max(0.0, 1.0 - leverage))) return false;
+  }
+  return true;
+}
+
 const RobotEstimate* nearest_robot(const std::vector<RobotEstimate>& robots, const Vec2& p, double* dist) {
   const RobotEstimate* best = nullptr;
   double best_d = 1e18;
@@ -589,6 +609,9 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
   std::optional<LineFit> before_short;
   if (o.index >= 2 && k.t_s - window[o.index - 2].ball.t_s <= ec.fit_window_s / 3.0 + 1e-6) {
     before_short = fit_line(window, o.index - 2, o.index, k.t_s);
+    if (!on_one_line(window, o.index - 2, o.index, *before_short, k.t_s, config.tracking.ball_meas_noise_m)) {
+      before_short.reset();
+    }
   }
   // The step between the last two detections up to the onset, when one camera saw both within that third.
   std::optional<Vec2> rest_step;
