@@ -68,6 +68,10 @@ constexpr double kSmotheredKickM = 2.0 * 0.0215;
 // the analyzer's "kick into a robot" step spans 45 ms (three frames of a 60-75 Hz camera); a ball still at the
 // robots after that was stopped, held or trapped there.
 constexpr double kSmotherSettleS = 0.045;
+// How far the robot it met may turn a smothered kick's ball and still leave it the kicker's kick: the cone of the
+// real recording's kick truth (tests/pipeline/real_kicks_test.cpp: a commanded robot's ball leaving within 60
+// degrees of its heading). Turned farther, the ball leaves the other robot as its own ball does (a contest).
+const double kSmotherConeCos = std::cos(60.0 * M_PI / 180.0);
 
 TruthRecorder::TruthRecorder(double half_length_m, double goal_width_m)
     : half_length_m_(half_length_m), goal_width_m_(goal_width_m) {}
@@ -275,7 +279,8 @@ void TruthRecorder::ball_step(double t_s, const Vec2& vel_mps, bool free) {
   if (!free) return;
   const Smothered s = *smothered_;
   smothered_.reset();
-  if (vel_mps.dot(s.kick_vel_mps) <= 0.0) return;  // stopped or sent back at the kicker
+  // Stopped, sent back at the kicker or turned off it by the robot it met.
+  if (vel_mps.dot(s.kick_vel_mps) <= kSmotherConeCos * vel_mps.norm() * s.kick_vel_mps.norm()) return;
   for (size_t i = s.kick_line; i < events_.size(); ++i) {
     if (events_[i].json.find("\"smothered\"") == std::string::npos) continue;
     Json line = Json::parse(events_[i].json);
