@@ -12,6 +12,7 @@
 #include "google/protobuf/arena.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/message.h"
+#include "google/protobuf/wire_format_lite.h"
 #include "kickscope/core/units.h"
 #include "kickscope_telemetry.pb.h"
 #include "ssl_gc_referee_message.pb.h"
@@ -1201,11 +1202,13 @@ bool split_fields(std::span<const uint8_t> bytes, std::vector<WireField>& out) {
 /// varint tags.
 constexpr uint32_t kPacketTimestampTag = 1u << 3, kStageTimeLeftTag = 3u << 3, kActionTimeTag = 15u << 3;
 
-/// A varint's value when it drops no bits (at most 10 bytes, the 10th 0 or 1), else nullopt.
-std::optional<uint64_t> exact_varint(std::span<const uint8_t> b) {
-  if (b.empty() || b.size() > 10 || (b.size() == 10 && b[9] > 1u)) return std::nullopt;
+/// A clock field's value as protobuf's parser reads it (CodedInputStream, through WireReader), or nullopt unless
+/// the field's bytes are exactly one varint that drops no bits (a 10th byte of 0 or 1; readers may differ on more).
+std::optional<uint64_t> field_varint(std::span<const uint8_t> b) {
+  if (b.size() == 10 && b[9] > 1u) return std::nullopt;
+  WireReader in(b);
   uint64_t v = 0;
-  for (size_t i = 0; i < b.size(); ++i) v |= static_cast<uint64_t>(b[i] & 0x7fu) << (7 * i);
+  if (!in.varint(v) || !in.at_end()) return std::nullopt;
   return v;
 }
 
@@ -1225,7 +1228,7 @@ bool repeat_referee(std::span<const uint8_t> bytes, const std::vector<WireField>
     const int k = f.tag == kPacketTimestampTag ? 0 : f.tag == kStageTimeLeftTag ? 1 : f.tag == kActionTimeTag ? 2 : -1;
     if (k >= 0) {
       if (clock[k]) return false;  // given twice: the parser takes the last one; not worth the care
-      clock[k] = exact_varint(bytes.subspan(f.begin, f.end - f.begin));
+      clock[k] = field_varint(bytes.subspan(f.begin, f.end - f.begin));
       if (!clock[k]) return false;
       continue;
     }
@@ -1237,7 +1240,7 @@ bool repeat_referee(std::span<const uint8_t> bytes, const std::vector<WireField>
   if (clock[0]) decoded.packet_t_s = referee_packet_t_s(*clock[0]);
   if (clock[1]) {
     const uint64_t z = *clock[1];
-    decoded.stage_time_left_s = referee_time_s(static_cast<int64_t>((z >> 1) ^ (~(z & 1u) + 1u)));  // zigzag
+    decoded.stage_time_left_s = referee_time_s(google::protobuf::internal::WireFormatLite::ZigZagDecode64(z));
   }
   if (clock[2]) decoded.current_action_time_remaining_s = referee_time_s(static_cast<int64_t>(*clock[2]));
   return true;

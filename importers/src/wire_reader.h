@@ -24,6 +24,8 @@ class WireReader {
 
   /// Whether the current (sub-)message has no bytes left.
   bool at_end() const { return in_.CurrentPosition() >= end_; }
+  /// How many bytes have been read, from the start of the bytes.
+  size_t position() const { return static_cast<size_t>(in_.CurrentPosition()); }
 
   /// The next field's tag, (field number << 3) | wire type; false for a malformed tag or field number 0.
   bool tag(uint32_t& tag) {
