@@ -649,6 +649,9 @@ void SslMatch::ball_meets_robot(size_t i, double sim_t, double t_unix) {
   if (held_by < 0 && at_dribbler && r.out.dribbler_rpm > 0.0f &&
       (ball.vel_mps - contact_vel).norm() < kDribbleCaptureMps) {
     held_by = static_cast<int>(i);
+    // Contact unbroken since its own kick (a lost contact is a touch, which resolves the kick): the dribbler
+    // caught a kick slower than kDribbleCaptureMps before the ball left the kicker.
+    if (r.ball_contact) truth.kicker_caught(r.team, r.id);
     if (!r.ball_contact) note_touch(r, t_unix);
     if (r.ball_contact && r.truth_recontact) truth.touch(t_unix, r.team, r.id, ball.pos_m);
     r.truth_recontact = false;

@@ -127,6 +127,7 @@ void TruthRecorder::kick(const KickInfo& k) {
   if (k.target_robot) j["target_robot"] = *k.target_robot;
   if (k.target_m) j["target"] = xy(*k.target_m);
   pending_event_ = events_.size();
+  pending_caught_ = false;
   push(k.t_s, j.dump());
   if (k.intent == KickIntent::kPass) counts_.passes += 1;
   if (k.intent == KickIntent::kShot) counts_.shots += 1;
@@ -168,8 +169,9 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
     push(t_s, j.dump());
   }
   if (toucher && !same_team) counts_.interceptions += 1;
-  const bool smothered = toucher && !same_robot && (pos_m - k.pos_m).norm() < kSmotheredKickM;
-  if (smothered && pending_event_ < events_.size()) smothered_ = Smothered{k.t_s, k.vel_mps, pending_event_};
+  const bool met_robot = toucher && !same_robot && (pos_m - k.pos_m).norm() < kSmotheredKickM;
+  const bool smothered = met_robot || pending_caught_;
+  if (met_robot && pending_event_ < events_.size()) smothered_ = Smothered{k.t_s, k.vel_mps, pending_event_};
   if (smothered && pending_event_ < events_.size()) {
     // Every smothered kick says so on its kick line, whatever its intent (a clear too).
     Json kick_line = Json::parse(events_[pending_event_].json);
@@ -268,6 +270,10 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
   if (smothered) j["smothered"] = true;
   if (offside) counts_.offside_passes += 1;
   push(k.t_s, j.dump());
+}
+
+void TruthRecorder::kicker_caught(TeamColor team, uint32_t robot) {
+  if (pending_ && pending_->team == team && pending_->robot == robot) pending_caught_ = true;
 }
 
 void TruthRecorder::ball_step(double t_s, const Vec2& vel_mps, bool free) {

@@ -134,5 +134,30 @@ TEST(truth_test, a_smothered_kick_deflected_on_past_the_robot_is_a_kick_and_one_
   EXPECT_TRUE(passes[2].value("smothered", false)) << passes[2].dump();
 }
 
+TEST(truth_test, a_kick_its_own_kickers_dribbler_catches_before_the_ball_left_is_smothered_and_only_that_one) {
+  TruthRecorder truth(4.5, 1.0);
+  truth.set_live(true);
+  KickInfo pass = shot_at(10.0, Vec2(-2.5, 1.0));
+  pass.intent = KickIntent::kPass;
+  truth.kick(pass);
+  truth.kicker_caught(TeamColor::kBlue, 1);    // another robot's dribbler: not this kick's kicker
+  truth.kicker_caught(TeamColor::kYellow, 1);  // the kicker's, contact unbroken: the ball never left
+  truth.kick(shot_at(10.4, Vec2(3.0, 0.0)));   // kicked again: the first kick resolves as retouched
+  truth.touch(11.0, TeamColor::kBlue, 0, Vec2(4.4, 0.0));
+  std::vector<Json> kicks, passes;
+  std::istringstream in(truth.to_jsonl());
+  for (std::string line; std::getline(in, line);) {
+    Json j = Json::parse(line);
+    if (j.at("type") == "kick") kicks.push_back(j);
+    if (j.at("type") == "pass") passes.push_back(j);
+  }
+  ASSERT_EQ(kicks.size(), 2u);
+  ASSERT_EQ(passes.size(), 1u);
+  EXPECT_TRUE(kicks[0].value("smothered", false)) << kicks[0].dump();
+  EXPECT_TRUE(passes[0].value("smothered", false)) << passes[0].dump();
+  EXPECT_EQ(passes[0].value("outcome", ""), "retouched");
+  EXPECT_FALSE(kicks[1].value("smothered", false)) << kicks[1].dump();
+}
+
 }  // namespace
 }  // namespace kickscope::sim

@@ -80,6 +80,10 @@ class TruthRecorder {
   /// within one ball diameter is smothered unless the ball, free of the robots within 45 ms of the kick, moves on
   /// along the kick's direction (deflected on: a change of ball velocity the cameras see).
   void ball_step(double t_s, const Vec2& vel_mps, bool free);
+  /// The kicker's own dribbler caught the ball it kicked before the ball ever left the kicker (contact unbroken
+  /// since the kick): the ball never left the place where it sat, and the pending kick, if it is that robot's, is
+  /// smothered (no change of ball velocity a camera can see).
+  void kicker_caught(TeamColor team, uint32_t robot);
   /// Whether `ball_step` has a smothered kick to settle (the simulator skips the call otherwise).
   bool settling_smothered() const { return smothered_.has_value(); }
   void referee_command(double t_s, Command command, uint32_t counter, Stage stage);
@@ -115,7 +119,8 @@ class TruthRecorder {
   double goal_width_m_;
   std::vector<Event> events_;
   std::optional<KickInfo> pending_;
-  size_t pending_event_ = 0;  ///< index into events_ of the pending kick's line
+  size_t pending_event_ = 0;     ///< index into events_ of the pending kick's line
+  bool pending_caught_ = false;  ///< the pending kick's ball was caught again by its kicker (kicker_caught)
   std::optional<Smothered> smothered_;
   TeamColor possession_ = TeamColor::kUnknown;
   bool live_ = false;
