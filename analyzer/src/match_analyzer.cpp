@@ -358,6 +358,13 @@ struct MatchAnalyzer::Impl {
   void update_ball_regions(const Sample& s);
   void sample_running_play(const Sample& s);
   int current_attack_dir(TeamColor team) const;
+  /// The velocity of robot `r` (as tracked at window[idx]) at that detection: the least-squares line through its
+  /// tracked positions (predicted to each detection's time) within fit_window_s either side (at least three
+  /// distinct times; else its tracked velocity). The ball's touch does not change a robot's velocity (its mass is
+  /// some 50 times the ball's), while its filtered velocity lags its acceleration and moves by up to 0.5 m/s from
+  /// frame to frame (seed 24 at 8.87 s: 1.5 m/s tracked, 1.9 m/s driven); a push by another robot or a stop does,
+  /// which bends the fit.
+  Vec2 robot_velocity(size_t idx, const RobotEstimate& r) const;
   LineFit fit_before(size_t idx) const;
   LineFit fit_after(size_t idx) const { return fit_after(idx, config.events.fit_window_s); }
   LineFit fit_after(size_t idx, double span_s) const;
@@ -376,6 +383,31 @@ int MatchAnalyzer::Impl::current_attack_dir(TeamColor team) const {
   // The team defending +x attacks -x.
   const bool team_defends_pos = team == TeamColor::kBlue ? blue_pos : !blue_pos;
   return team_defends_pos ? -1 : 1;
+}
+
+Vec2 MatchAnalyzer::Impl::robot_velocity(size_t idx, const RobotEstimate& r) const {
+  const double t0 = window[idx].ball.t_s;
+  const double span_s = config.events.fit_window_s;
+  size_t first = idx;
+  while (first > 0 && t0 - window[first - 1].ball.t_s <= span_s) --first;
+  double n = 0.0, st = 0.0, stt = 0.0;
+  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
+  double last_t = -1e18;
+  int times = 0;
+  for (size_t i = first; i < window.size() && window[i].ball.t_s - t0 <= span_s; ++i) {
+    const RobotEstimate* q = find_robot(window[i].robots, r.team, r.id);
+    if (!q) continue;
+    const double t = window[i].ball.t_s - t0;  // the sample's robots are predicted to its time
+    if (t != last_t) ++times, last_t = t;
+    n += 1.0;
+    st += t;
+    stt += t * t;
+    sp += q->pos_m;
+    stp += t * q->pos_m;
+  }
+  const double den = n * stt - st * st;
+  if (times < 3 || den <= 1e-12) return r.vel_mps;
+  return (n * stp - st * sp) / den;
 }
 
 LineFit MatchAnalyzer::Impl::fit_before(size_t idx) const {
@@ -581,7 +613,9 @@ std::optional<MatchAnalyzer::Impl::KickIntoRobot> MatchAnalyzer::Impl::kick_into
   // The ball just before: the last three detections within a third of a fit window, else the before-fit.
   const bool short_fit = from >= 2 && a.ball.t_s - window[from - 2].ball.t_s <= ec.fit_window_s / 3.0 + 1e-6;
   const LineFit before = short_fit ? fit_line(window, from - 2, from, a.ball.t_s) : fit_before(from);
-  const double w_in = (before.vel_mps - kicker->vel_mps).norm();
+  // The kicker's velocity at the step: tracked, and fitted through its positions (see choose_kicker's bounce
+  // test); the step is a kick only in the frame of both.
+  const Vec2 kicker_vels[2] = {kicker->vel_mps, robot_velocity(from, *kicker)};
   for (size_t e = from + 1; e < window.size() && window[e].ball.t_s - a.ball.t_s <= 0.045; ++e) {
     const Sample& b = window[e];
     const double dt = b.ball.t_s - a.ball.t_s;
@@ -596,13 +630,16 @@ std::optional<MatchAnalyzer::Impl::KickIntoRobot> MatchAnalyzer::Impl::kick_into
     });
     if (!at_blocker) continue;  // the ball in flight: the next detection of the camera
     const Vec2 v = (b.ball.measured_m - a.ball.measured_m) / dt;
-    const Vec2 w = v - kicker->vel_mps;
     // One step is noisier than a fit: its speed error is sqrt(2) times the position noise over dt.
     const double step_noise_mps = std::sqrt(2.0) * config.tracking.ball_meas_noise_m / dt;
-    const bool kicked = v.norm() >= ec.kick_min_speed_mps &&
-                        w.dot(heading) >= ec.kick_min_dv_mps + kStepNoiseSigmas * step_noise_mps &&
-                        heading.dot(v.normalized()) >= std::cos(ec.kick_max_heading_error_rad) &&
-                        w.norm() >= ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps;
+    bool kicked =
+        v.norm() >= ec.kick_min_speed_mps && heading.dot(v.normalized()) >= std::cos(ec.kick_max_heading_error_rad);
+    for (const Vec2& kv : kicker_vels) {
+      const Vec2 w = v - kv;
+      const double w_in = (before.vel_mps - kv).norm();
+      kicked = kicked && w.dot(heading) >= ec.kick_min_dv_mps + kStepNoiseSigmas * step_noise_mps &&
+               w.norm() >= ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps;
+    }
     if (!kicked) return std::nullopt;
     return KickIntoRobot{*kicker, from, e, v};
   }
@@ -711,19 +748,24 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
     // In the robot's frame a bounce leaves the ball slower than it came (restitution below
     // kick_max_restitution); a kicker adds speed. This separates receptions that rebound off a moving robot
     // from kicks, one-touch kicks of a fast incoming ball included.
-    double w_in = (before.vel_mps - r->vel_mps).norm();
-    if (before_short) w_in = std::min(w_in, (before_short->vel_mps - r->vel_mps).norm());
-    // A ball received and kicked within two frames: too few detections after the reception for the short fit,
-    // but one camera's step between the last two shows it at rest at the robot (no faster than a controlled
-    // ball). Leaving faster than a controlled ball plus a kick's gain, it was kicked from rest: the incoming
-    // ball, stopped in between, is not what the kicker's restitution acts on.
-    if (!before_short && rest_step) {
-      const double w_rest = (*rest_step - r->vel_mps).norm();
-      const double w_out_now = (o.after.vel_mps - r->vel_mps).norm();
-      if (w_rest <= ec.control_max_speed_mps && w_out_now > ec.control_max_speed_mps + ec.kick_min_dv_mps) {
-        w_in = std::min(w_in, w_rest);
+    // The ball's speed arriving in the frame of a robot moving at `rv`.
+    const auto arriving_speed = [&](const Vec2& rv) {
+      double w = (before.vel_mps - rv).norm();
+      if (before_short) w = std::min(w, (before_short->vel_mps - rv).norm());
+      // A ball received and kicked within two frames: too few detections after the reception for the short
+      // fit, but one camera's step between the last two shows it at rest at the robot (no faster than a
+      // controlled ball). Leaving faster than a controlled ball plus a kick's gain, it was kicked from rest: the
+      // incoming ball, stopped in between, is not what the kicker's restitution acts on.
+      if (!before_short && rest_step) {
+        const double w_rest = (*rest_step - rv).norm();
+        const double w_out_now = (o.after.vel_mps - rv).norm();
+        if (w_rest <= ec.control_max_speed_mps && w_out_now > ec.control_max_speed_mps + ec.kick_min_dv_mps) {
+          w = std::min(w, w_rest);
+        }
       }
-    }
+      return w;
+    };
+    const double w_in = arriving_speed(r->vel_mps);
     // Blocked at once: only when the fast step leaves along the heading of an oriented kicker.
     // The heading the kicker had when the ball left, which lies between the candidate onset (where the
     // velocity change began) and a refined onset up to 50 ms into the kick (a keeper turning at 250 deg/s
@@ -749,7 +791,14 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
     // gain over restitution, or leaving off its heading, in its frame or not) is a deflection by it, not a kick by a
     // robot farther away (whose front the deflected ball may cross).
     const bool deflected_by_nearest = ri == 0 && d <= ec.touch_distance_m && w_in > ec.control_max_speed_mps;
-    if (w_out < ec.kick_max_restitution * w_in + 0.25 * ec.kick_min_dv_mps) {
+    // A bounce off the robot keeps at most kick_max_restitution of the ball's speed in its frame, a kicker adds
+    // speed. The robot's velocity at the contact lies between its tracked velocity (which lags its acceleration
+    // and is noisy) and the fit through its positions (robot_velocity; which a push by another robot bends): a
+    // motion that either explains as a bounce is one.
+    const auto bounce_in_frame = [&](const Vec2& rv) {
+      return (vel_out - rv).norm() < ec.kick_max_restitution * arriving_speed(rv) + 0.25 * ec.kick_min_dv_mps;
+    };
+    if (bounce_in_frame(r->vel_mps) || bounce_in_frame(robot_velocity(o.index, *r))) {
       if (deflected_by_nearest) return false;
       continue;
     }
