@@ -610,9 +610,14 @@ std::optional<MatchAnalyzer::Impl::KickIntoRobot> MatchAnalyzer::Impl::kick_into
   }
   if (!kicker) return std::nullopt;
   const Vec2 heading(std::cos(kicker->orientation_rad), std::sin(kicker->orientation_rad));
-  // The ball just before: the last three detections within a third of a fit window, else the before-fit.
-  const bool short_fit = from >= 2 && a.ball.t_s - window[from - 2].ball.t_s <= ec.fit_window_s / 3.0 + 1e-6;
-  const LineFit before = short_fit ? fit_line(window, from - 2, from, a.ball.t_s) : fit_before(from);
+  // The ball just before: the last three detections within a third of a fit window where they lie on their
+  // line (one motion; three spanning a bounce off the kicker, the last already rebounding, do not), else the
+  // before-fit.
+  bool short_fit = from >= 2 && a.ball.t_s - window[from - 2].ball.t_s <= ec.fit_window_s / 3.0 + 1e-6;
+  const LineFit short_before = short_fit ? fit_line(window, from - 2, from, a.ball.t_s) : LineFit{};
+  short_fit =
+      short_fit && on_one_line(window, from - 2, from, short_before, a.ball.t_s, config.tracking.ball_meas_noise_m);
+  const LineFit before = short_fit ? short_before : fit_before(from);
   // The kicker's velocity at the step: tracked, and fitted through its positions (see choose_kicker's bounce
   // test); the step is a kick only in the frame of both.
   const Vec2 kicker_vels[2] = {kicker->vel_mps, robot_velocity(from, *kicker)};
