@@ -850,8 +850,10 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       }
       // A kicker adds speed along its heading in its own frame; a push moves the ball with the robot.
       if ((vel_out - r->vel_mps).dot(heading) < ec.kick_min_dv_mps) continue;
-      // A robot other than the nearest kicked only with the ball at its front (not squeezed at its side).
-      if (ri > 0 && heading.dot((pos - r->pos_m).normalized()) < std::cos(ec.kick_max_heading_error_rad)) continue;
+      // A robot kicks only a ball at its front, where its kicker sits (bearing within kick_max_heading_error_rad
+      // of its heading), the nearest robot too: a ball squeezed at its side by a second robot or pushed along a
+      // wall leaves along its heading without a kick.
+      if (heading.dot((pos - r->pos_m).normalized()) < std::cos(ec.kick_max_heading_error_rad)) continue;
     } else if (ri > 0) {
       continue;  // without orientations, nothing says that the second robot kicked
     }
