@@ -268,10 +268,10 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   // Passes: 0.977 on these seeds, 0.969 and 0.976 on two other sets of 16 (docs/analysis.md, "Real data"); the
   // goal is 0.97.
   EXPECT_GE(f1(f.passes_matched, f.passes_truth, f.passes_found), 0.97);
-  // Kicks with the right kicker: 0.987 on these 16 seeds, 0.977 on 16 held-out ones (docs/analysis.md, "Real
-  // data"; kicks deflected on at once within 60 degrees of their direction by a robot at the ball count since the
-  // truth settles smothered kicks); the goal is 0.99.
-  EXPECT_GE(f1(f.kicks_matched, f.kicks_truth, f.kicks_found), 0.98);
+  // Kicks with the right kicker: 0.994 on these 16 seeds, 0.987 on 16 held-out ones and on a third set
+  // (docs/analysis.md, "Real data"; kicks deflected on at once within 60 degrees of their direction by a robot at
+  // the ball count since the truth settles smothered kicks); the goal is 0.99.
+  EXPECT_GE(f1(f.kicks_matched, f.kicks_truth, f.kicks_found), 0.99);
   EXPECT_LE(median, 0.15);
   EXPECT_GE(offside_agreement, 0.97);
 }
