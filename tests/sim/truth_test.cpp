@@ -30,14 +30,15 @@ KickInfo shot_at(double t_s, const Vec2& vel_mps) {
   return k;
 }
 
-std::vector<Json> shot_lines(const TruthRecorder& truth) {
-  std::vector<Json> shots;
+/// The truth's lines of one `type` ("shot", "kick", "pass"), in order.
+std::vector<Json> lines_of(const TruthRecorder& truth, const std::string& type) {
+  std::vector<Json> lines;
   std::istringstream in(truth.to_jsonl());
   for (std::string line; std::getline(in, line);) {
     Json j = Json::parse(line);
-    if (j.at("type") == "shot") shots.push_back(std::move(j));
+    if (j.at("type") == type) lines.push_back(std::move(j));
   }
-  return shots;
+  return lines;
 }
 
 TEST(truth_test, a_shot_past_a_post_by_up_to_1_5_m_is_wide_unless_a_teammate_receives_it) {
@@ -59,7 +60,7 @@ TEST(truth_test, a_shot_past_a_post_by_up_to_1_5_m_is_wide_unless_a_teammate_rec
   truth.kick(shot_at(60.0, Vec2(5.0, 0.5)));
   truth.ball_out(60.5, false, TeamColor::kYellow, Vec2(4.0, 3.0));
 
-  const std::vector<Json> shots = shot_lines(truth);
+  const std::vector<Json> shots = lines_of(truth, "shot");
   ASSERT_EQ(shots.size(), 6u);
   const char* outcomes[] = {"wide", "wide", "missed", "missed", "wide", "missed"};
   const bool aimed[] = {false, false, false, false, true, true};
@@ -85,13 +86,7 @@ TEST(truth_test, a_kick_that_meets_another_robot_within_one_ball_diameter_is_smo
   pass.intent = KickIntent::kPass;
   truth.kick(pass);
   truth.touch(20.015, TeamColor::kBlue, 3, Vec2(2.452, 0.016));  // 0.0506 m on: a kick the camera sees
-  std::vector<Json> kicks, passes;
-  std::istringstream in(truth.to_jsonl());
-  for (std::string line; std::getline(in, line);) {
-    Json j = Json::parse(line);
-    if (j.at("type") == "kick") kicks.push_back(j);
-    if (j.at("type") == "pass") passes.push_back(j);
-  }
+  const std::vector<Json> kicks = lines_of(truth, "kick"), passes = lines_of(truth, "pass");
   ASSERT_EQ(kicks.size(), 2u);
   EXPECT_TRUE(kicks[0].value("smothered", false)) << kicks[0].dump();
   EXPECT_FALSE(kicks[1].value("smothered", false)) << kicks[1].dump();
@@ -117,13 +112,7 @@ TEST(truth_test, a_smothered_kick_deflected_on_past_the_robot_is_a_kick_and_one_
   kick_into_robot(30.0);  // still at the robots after 45 ms (stopped or held there)
   truth.ball_step(30.040, Vec2(-3.0, 1.0), false);
   truth.ball_step(30.050, Vec2(-3.0, 1.0), true);
-  std::vector<Json> kicks, passes;
-  std::istringstream in(truth.to_jsonl());
-  for (std::string line; std::getline(in, line);) {
-    Json j = Json::parse(line);
-    if (j.at("type") == "kick") kicks.push_back(j);
-    if (j.at("type") == "pass") passes.push_back(j);
-  }
+  const std::vector<Json> kicks = lines_of(truth, "kick"), passes = lines_of(truth, "pass");
   ASSERT_EQ(kicks.size(), 3u);
   ASSERT_EQ(passes.size(), 3u);
   EXPECT_FALSE(kicks[0].value("smothered", false)) << kicks[0].dump();
@@ -144,13 +133,7 @@ TEST(truth_test, a_kick_its_own_kickers_dribbler_catches_before_the_ball_left_is
   truth.kicker_caught(TeamColor::kYellow, 1);  // the kicker's, contact unbroken: the ball never left
   truth.kick(shot_at(10.4, Vec2(3.0, 0.0)));   // kicked again: the first kick resolves as retouched
   truth.touch(11.0, TeamColor::kBlue, 0, Vec2(4.4, 0.0));
-  std::vector<Json> kicks, passes;
-  std::istringstream in(truth.to_jsonl());
-  for (std::string line; std::getline(in, line);) {
-    Json j = Json::parse(line);
-    if (j.at("type") == "kick") kicks.push_back(j);
-    if (j.at("type") == "pass") passes.push_back(j);
-  }
+  const std::vector<Json> kicks = lines_of(truth, "kick"), passes = lines_of(truth, "pass");
   ASSERT_EQ(kicks.size(), 2u);
   ASSERT_EQ(passes.size(), 1u);
   EXPECT_TRUE(kicks[0].value("smothered", false)) << kicks[0].dump();
