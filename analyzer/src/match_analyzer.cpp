@@ -353,6 +353,12 @@ struct MatchAnalyzer::Impl {
   /// the kick already emitted, or to one a frame later: by the same robot within kick_refractory_s it is that
   /// kick, counted once (no kicker recharges that fast; a blocker or a one-touch kicker is another robot).
   bool repeats_last_kick(const Kick& k) const;
+  /// Whether the ball met the field's boundary wall within the fits that judge a kick: from one fit window before
+  /// the candidate onset `idx` to one after the refined onset `onset` (a detection's centre within ball radius plus
+  /// kFrontSlackM of the wall). The motion then changed at the wall (a bounce, or a ball pushed into it by a robot
+  /// and squeezed out sideways between the robot and the wall), which the fits mix with what a robot did: no kick
+  /// is judged on them. A ball at the wall is out of play (a placing robot pulls it off with its dribbler).
+  bool met_wall(size_t idx, size_t onset) const;
   void update_contact(const Sample& s, bool flush);
   void finalize_contacts(double t_now, bool flush);
   void update_ball_regions(const Sample& s);
@@ -818,6 +824,23 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
   return false;
 }
 
+bool MatchAnalyzer::Impl::met_wall(size_t idx, size_t onset) const {
+  const Rect w = field.wall_area();
+  const double reach_m = field.ball_radius_m + kFrontSlackM;
+  const auto at_wall = [&](const Vec2& p) {
+    return std::min({p.x() - w.min_m.x(), w.max_m.x() - p.x(), p.y() - w.min_m.y(), w.max_m.y() - p.y()}) <= reach_m;
+  };
+  const double from_s = window[idx].ball.t_s - config.events.fit_window_s;
+  for (size_t i = idx + 1; i-- > 0 && window[i].ball.t_s >= from_s;) {
+    if (at_wall(window[i].ball.measured_m)) return true;
+  }
+  const double to_s = window[onset].ball.t_s + config.events.fit_window_s;
+  for (size_t i = idx + 1; i < window.size() && window[i].ball.t_s <= to_s; ++i) {
+    if (at_wall(window[i].ball.measured_m)) return true;
+  }
+  return false;
+}
+
 bool MatchAnalyzer::Impl::repeats_last_kick(const Kick& k) const {
   if (raw.kicks.empty()) return false;
   const Kick& prev = raw.kicks.back();
@@ -830,6 +853,7 @@ bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   if (!idx) return false;
   const Onset o = refine_onset(*idx);
   const std::optional<BlockedStep> blocked = find_blocked_step(*idx, o);
+  if (met_wall(*idx, o.index)) return false;
   const Sample& s = window[o.index];
   Kick k;
   k.t_s = s.ball.t_s;
