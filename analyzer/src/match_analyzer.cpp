@@ -359,6 +359,13 @@ struct MatchAnalyzer::Impl {
   /// and squeezed out sideways between the robot and the wall), which the fits mix with what a robot did: no kick
   /// is judged on them. A ball at the wall is out of play (a placing robot pulls it off with its dribbler).
   bool met_wall(size_t idx, size_t onset) const;
+  /// Whether the ball of onset `o` jumped instead of moving: a step between two detections within its after-fit
+  /// at least kick_min_speed_mps fast, after which the ball rests at once (the fit over one fit window from the step's
+  /// end, at least three detections, no faster than its noise) with no robot within touch_distance_m of where it rests,
+  /// inside the field's walls and goal lines. A rolling ball slows by friction over seconds and stops within one frame
+  /// only where it meets something (a robot, the wall, the goal frame); one that does not was moved with no path
+  /// in between (put there by hand after a failed placement, or a ghost seen once). No kick is judged on it.
+  bool jumped(const Onset& o) const;
   void update_contact(const Sample& s, bool flush);
   void finalize_contacts(double t_now, bool flush);
   void update_ball_regions(const Sample& s);
@@ -841,6 +848,37 @@ bool MatchAnalyzer::Impl::met_wall(size_t idx, size_t onset) const {
   return false;
 }
 
+bool MatchAnalyzer::Impl::jumped(const Onset& o) const {
+  const EventConfig& ec = config.events;
+  const double t0 = window[o.index].ball.t_s;
+  for (size_t i = o.index; i + 1 < window.size() && window[i + 1].ball.t_s - t0 <= o.span_s + 1e-9; ++i) {
+    const Sample& a = window[i];
+    const Sample& b = window[i + 1];
+    const double dt = b.ball.t_s - a.ball.t_s;
+    if (dt <= 0.0 || (b.ball.measured_m - a.ball.measured_m).norm() < ec.kick_min_speed_mps * dt) continue;
+    // At rest: the fit from the step's end no faster than kStepNoiseSigmas times its velocity noise (one
+    // detection's noise over the root of the sum of squared time offsets from the fit's mean time).
+    size_t last = i + 1;
+    while (last + 1 < window.size() && window[last + 1].ball.t_s - b.ball.t_s <= ec.fit_window_s) ++last;
+    if (last < i + 3) continue;
+    const LineFit rest = fit_line(window, i + 1, last, b.ball.t_s);
+    double mean_t = 0.0;
+    for (size_t j = i + 1; j <= last; ++j) mean_t += window[j].ball.t_s - b.ball.t_s;
+    mean_t /= static_cast<double>(rest.n);
+    double sxx = 0.0;
+    for (size_t j = i + 1; j <= last; ++j) sxx += std::pow(window[j].ball.t_s - b.ball.t_s - mean_t, 2);
+    if (sxx <= 0.0 || rest.vel_mps.norm() >= kStepNoiseSigmas * config.tracking.ball_meas_noise_m / std::sqrt(sxx)) {
+      continue;
+    }
+    const Vec2& p = b.ball.measured_m;
+    if (std::abs(p.x()) > field.half_length()) continue;  // in the goal: its frame stops the ball
+    double d = 1e18;
+    if (nearest_robot(b.robots, p, &d) && d <= ec.touch_distance_m) continue;
+    return true;
+  }
+  return false;
+}
+
 bool MatchAnalyzer::Impl::repeats_last_kick(const Kick& k) const {
   if (raw.kicks.empty()) return false;
   const Kick& prev = raw.kicks.back();
@@ -854,6 +892,7 @@ bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   const Onset o = refine_onset(*idx);
   const std::optional<BlockedStep> blocked = find_blocked_step(*idx, o);
   if (met_wall(*idx, o.index)) return false;
+  if (!window[o.index].robots.empty() && jumped(o)) return false;
   const Sample& s = window[o.index];
   Kick k;
   k.t_s = s.ball.t_s;
