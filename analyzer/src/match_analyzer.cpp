@@ -366,6 +366,11 @@ struct MatchAnalyzer::Impl {
   /// only where it meets something (a robot, the wall, the goal frame); one that does not was moved with no path
   /// in between (put there by hand after a failed placement, or a ghost seen once). No kick is judged on it.
   bool jumped(const Onset& o) const;
+  /// The velocity of robot `r` over the after-fit of onset `o`: a least-squares line through its positions in the
+  /// window's samples over that span (at least three), else its estimate at the onset. A ball pushed by the body
+  /// moves with the robot over that span; one robot velocity estimate (a difference of a few detections) can be
+  /// off by a large share of a placing robot's 1 m/s.
+  Vec2 robot_vel_over(const RobotEstimate& r, const Onset& o) const;
   void update_contact(const Sample& s, bool flush);
   void finalize_contacts(double t_now, bool flush);
   void update_ball_regions(const Sample& s);
@@ -809,6 +814,7 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       }
       // A kicker adds speed along its heading in its own frame; a push moves the ball with the robot.
       if ((vel_out - r->vel_mps).dot(heading) < ec.kick_min_dv_mps) continue;
+      if (!use_blocked && (vel_out - robot_vel_over(*r, o)).dot(heading) < ec.kick_min_dv_mps) continue;
       // A robot other than the nearest kicked only with the ball at its front (not squeezed at its side).
       if (ri > 0 && heading.dot((pos - r->pos_m).normalized()) < std::cos(ec.kick_max_heading_error_rad)) continue;
     } else if (ri > 0) {
@@ -877,6 +883,25 @@ bool MatchAnalyzer::Impl::jumped(const Onset& o) const {
     return true;
   }
   return false;
+}
+
+Vec2 MatchAnalyzer::Impl::robot_vel_over(const RobotEstimate& r, const Onset& o) const {
+  const double t0 = window[o.index].ball.t_s;
+  double n = 0.0, st = 0.0, stt = 0.0;
+  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
+  for (size_t i = o.index; i < window.size() && window[i].ball.t_s - t0 <= o.span_s + 1e-9; ++i) {
+    const RobotEstimate* at = find_robot(window[i].robots, r.team, r.id);
+    if (!at) continue;
+    const double t = window[i].ball.t_s - t0;
+    n += 1.0;
+    st += t;
+    stt += t * t;
+    sp += at->pos_m;
+    stp += t * at->pos_m;
+  }
+  const double den = n * stt - st * st;
+  if (n < 3.0 || den <= 1e-12) return r.vel_mps;
+  return (n * stp - st * sp) / den;
 }
 
 bool MatchAnalyzer::Impl::repeats_last_kick(const Kick& k) const {
