@@ -771,6 +771,17 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       if (deflected_by_nearest) return false;
       continue;
     }
+    // The same in the frame of the robot's motion over the after-fit span (robot_vel_over): a bounce off a robot
+    // driving at 1-2 m/s, whose one velocity estimate is off by a share of that, still leaves slower than it came.
+    if (!use_blocked && w_in > ec.control_max_speed_mps) {
+      const Vec2 v_robot = robot_vel_over(*r, o);
+      double w_in_fit = (before.vel_mps - v_robot).norm();
+      if (before_short) w_in_fit = std::min(w_in_fit, (before_short->vel_mps - v_robot).norm());
+      if ((vel_out - v_robot).norm() < ec.kick_max_restitution * w_in_fit + 0.25 * ec.kick_min_dv_mps) {
+        if (deflected_by_nearest) return false;
+        continue;
+      }
+    }
     if (r->oriented) {
       // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
       // A ball that sat at the front of a robot alone at the ball before the onset (in the dribbler: robot
