@@ -65,6 +65,49 @@ TEST(events_test, the_kicker_is_the_robot_with_the_ball_at_its_front_not_the_nea
   EXPECT_EQ(r.kicks[0].robot_id, 1u);
 }
 
+TEST(events_test, a_kick_from_the_boundary_wall_is_no_kick) {
+  // Y1 faces +x with the ball at its front; the same kick inside the field and with the ball at the boundary wall
+  // (Division B: 0.7 m beyond the touch line, y = 3.7 m), where the wall changes the ball's motion within the fits.
+  for (const bool at_wall : {false, true}) {
+    AnalysisConfig cfg;
+    MatchAnalyzer a(cfg);
+    Scenario s = base_scenario();
+    s.headings_rad.assign(s.robots.size(), std::nullopt);
+    s.headings_rad[0] = 0.0;
+    if (at_wall) s.robots[0].pos_m = Vec2(0.5, 3.7 - 0.0215 - 0.01);
+    s.give_ball(0, s.robots[0].pos_m + Vec2(1.0, 0.0));
+    s.referee(Command::kForceStart);
+    s.run(a, 0.5);
+    s.kick(s.robots[0].pos_m + Vec2(2.0, 0.0), 3.0);
+    s.run(a, 1.0);
+    const MatchResult r = a.finish();
+    EXPECT_EQ(r.kicks.size(), at_wall ? 0u : 1u) << "at the wall: " << at_wall;
+  }
+}
+
+TEST(events_test, a_ball_that_jumps_and_rests_away_from_any_robot_was_not_kicked) {
+  // Y1 faces +x with the ball at its front; the ball is put 0.15 m farther on within one frame and rests there (a
+  // ball moved by hand after a failed placement), as against a kick of the same first step that rolls on.
+  for (const bool jump : {false, true}) {
+    AnalysisConfig cfg;
+    MatchAnalyzer a(cfg);
+    Scenario s = base_scenario();
+    s.headings_rad.assign(s.robots.size(), std::nullopt);
+    s.headings_rad[0] = 0.0;
+    s.give_ball(0, Vec2(2.0, 0.0));
+    s.referee(Command::kForceStart);
+    s.run(a, 0.5);
+    if (jump) {
+      s.ball_m += Vec2(0.15, 0.0);
+    } else {
+      s.kick(Vec2(2.0, 0.0), 5.0);
+    }
+    s.run(a, 1.0);
+    const MatchResult r = a.finish();
+    EXPECT_EQ(r.kicks.size(), jump ? 0u : 1u) << "jump: " << jump;
+  }
+}
+
 TEST(events_test, shot_blocked_within_two_frames_is_a_shot) {
   AnalysisConfig cfg;
   MatchAnalyzer a(cfg);
