@@ -353,6 +353,24 @@ struct MatchAnalyzer::Impl {
   /// the kick already emitted, or to one a frame later: by the same robot within kick_refractory_s it is that
   /// kick, counted once (no kicker recharges that fast; a blocker or a one-touch kicker is another robot).
   bool repeats_last_kick(const Kick& k) const;
+  /// Whether the ball met the field's boundary wall within the fits that judge a kick: from one fit window before
+  /// the candidate onset `idx` to one after the refined onset `onset` (a detection's centre within ball radius plus
+  /// kFrontSlackM of the wall). The motion then changed at the wall (a bounce, or a ball pushed into it by a robot
+  /// and squeezed out sideways between the robot and the wall), which the fits mix with what a robot did: no kick
+  /// is judged on them. A ball at the wall is out of play (a placing robot pulls it off with its dribbler).
+  bool met_wall(size_t idx, size_t onset) const;
+  /// Whether the ball of onset `o` jumped instead of moving: a step between two detections within its after-fit
+  /// at least kick_min_speed_mps fast, after which the ball rests at once (the fit over one fit window from the step's
+  /// end, at least three detections, no faster than its noise) with no robot within touch_distance_m of where it rests,
+  /// inside the field's walls and goal lines. A rolling ball slows by friction over seconds and stops within one frame
+  /// only where it meets something (a robot, the wall, the goal frame); one that does not was moved with no path
+  /// in between (put there by hand after a failed placement, or a ghost seen once). No kick is judged on it.
+  bool jumped(const Onset& o) const;
+  /// The velocity of robot `r` over the after-fit of onset `o`: a least-squares line through its positions in the
+  /// window's samples over that span (at least three), else its estimate at the onset. A ball pushed by the body
+  /// moves with the robot over that span; one robot velocity estimate (a difference of a few detections) can be
+  /// off by a large share of a placing robot's 1 m/s.
+  Vec2 robot_vel_over(const RobotEstimate& r, const Onset& o) const;
   void update_contact(const Sample& s, bool flush);
   void finalize_contacts(double t_now, bool flush);
   void update_ball_regions(const Sample& s);
@@ -807,6 +825,17 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       if (deflected_by_nearest) return false;
       continue;
     }
+    // The same in the frame of the robot's motion over the after-fit span (robot_vel_over): a bounce off a robot
+    // driving at 1-2 m/s, whose one velocity estimate is off by a share of that, still leaves slower than it came.
+    if (!use_blocked && w_in > ec.control_max_speed_mps) {
+      const Vec2 v_robot = robot_vel_over(*r, o);
+      double w_in_fit = (before.vel_mps - v_robot).norm();
+      if (before_short) w_in_fit = std::min(w_in_fit, (before_short->vel_mps - v_robot).norm());
+      if ((vel_out - v_robot).norm() < ec.kick_max_restitution * w_in_fit + 0.25 * ec.kick_min_dv_mps) {
+        if (deflected_by_nearest) return false;
+        continue;
+      }
+    }
     if (r->oriented) {
       // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
       // A ball that sat at the front of a robot alone at the ball before the onset (in the dribbler: robot
@@ -850,6 +879,7 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       }
       // A kicker adds speed along its heading in its own frame; a push moves the ball with the robot.
       if ((vel_out - r->vel_mps).dot(heading) < ec.kick_min_dv_mps) continue;
+      if (!use_blocked && (vel_out - robot_vel_over(*r, o)).dot(heading) < ec.kick_min_dv_mps) continue;
       // A robot kicks only a ball at its front, where its kicker sits (bearing within kick_max_heading_error_rad
       // of its heading), the nearest robot too: a ball squeezed at its side by a second robot or pushed along a
       // wall leaves along its heading without a kick.
@@ -874,6 +904,73 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
   return false;
 }
 
+bool MatchAnalyzer::Impl::met_wall(size_t idx, size_t onset) const {
+  const Rect w = field.wall_area();
+  const double reach_m = field.ball_radius_m + kFrontSlackM;
+  const auto at_wall = [&](const Vec2& p) {
+    return std::min({p.x() - w.min_m.x(), w.max_m.x() - p.x(), p.y() - w.min_m.y(), w.max_m.y() - p.y()}) <= reach_m;
+  };
+  const double from_s = window[idx].ball.t_s - config.events.fit_window_s;
+  for (size_t i = idx + 1; i-- > 0 && window[i].ball.t_s >= from_s;) {
+    if (at_wall(window[i].ball.measured_m)) return true;
+  }
+  const double to_s = window[onset].ball.t_s + config.events.fit_window_s;
+  for (size_t i = idx + 1; i < window.size() && window[i].ball.t_s <= to_s; ++i) {
+    if (at_wall(window[i].ball.measured_m)) return true;
+  }
+  return false;
+}
+
+bool MatchAnalyzer::Impl::jumped(const Onset& o) const {
+  const EventConfig& ec = config.events;
+  const double t0 = window[o.index].ball.t_s;
+  for (size_t i = o.index; i + 1 < window.size() && window[i + 1].ball.t_s - t0 <= o.span_s + 1e-9; ++i) {
+    const Sample& a = window[i];
+    const Sample& b = window[i + 1];
+    const double dt = b.ball.t_s - a.ball.t_s;
+    if (dt <= 0.0 || (b.ball.measured_m - a.ball.measured_m).norm() < ec.kick_min_speed_mps * dt) continue;
+    // At rest: the fit from the step's end no faster than kStepNoiseSigmas times its velocity noise (one
+    // detection's noise over the root of the sum of squared time offsets from the fit's mean time).
+    size_t last = i + 1;
+    while (last + 1 < window.size() && window[last + 1].ball.t_s - b.ball.t_s <= ec.fit_window_s) ++last;
+    if (last < i + 3) continue;
+    const LineFit rest = fit_line(window, i + 1, last, b.ball.t_s);
+    double mean_t = 0.0;
+    for (size_t j = i + 1; j <= last; ++j) mean_t += window[j].ball.t_s - b.ball.t_s;
+    mean_t /= static_cast<double>(rest.n);
+    double sxx = 0.0;
+    for (size_t j = i + 1; j <= last; ++j) sxx += std::pow(window[j].ball.t_s - b.ball.t_s - mean_t, 2);
+    if (sxx <= 0.0 || rest.vel_mps.norm() >= kStepNoiseSigmas * config.tracking.ball_meas_noise_m / std::sqrt(sxx)) {
+      continue;
+    }
+    const Vec2& p = b.ball.measured_m;
+    if (std::abs(p.x()) > field.half_length()) continue;  // in the goal: its frame stops the ball
+    double d = 1e18;
+    if (nearest_robot(b.robots, p, &d) && d <= ec.touch_distance_m) continue;
+    return true;
+  }
+  return false;
+}
+
+Vec2 MatchAnalyzer::Impl::robot_vel_over(const RobotEstimate& r, const Onset& o) const {
+  const double t0 = window[o.index].ball.t_s;
+  double n = 0.0, st = 0.0, stt = 0.0;
+  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
+  for (size_t i = o.index; i < window.size() && window[i].ball.t_s - t0 <= o.span_s + 1e-9; ++i) {
+    const RobotEstimate* at = find_robot(window[i].robots, r.team, r.id);
+    if (!at) continue;
+    const double t = window[i].ball.t_s - t0;
+    n += 1.0;
+    st += t;
+    stt += t * t;
+    sp += at->pos_m;
+    stp += t * at->pos_m;
+  }
+  const double den = n * stt - st * st;
+  if (n < 3.0 || den <= 1e-12) return r.vel_mps;
+  return (n * stp - st * sp) / den;
+}
+
 bool MatchAnalyzer::Impl::repeats_last_kick(const Kick& k) const {
   if (raw.kicks.empty()) return false;
   const Kick& prev = raw.kicks.back();
@@ -886,6 +983,8 @@ bool MatchAnalyzer::Impl::emit_kick(const KickCandidate& cand) {
   if (!idx) return false;
   const Onset o = refine_onset(*idx);
   const std::optional<BlockedStep> blocked = find_blocked_step(*idx, o);
+  if (met_wall(*idx, o.index)) return false;
+  if (!window[o.index].robots.empty() && jumped(o)) return false;
   const Sample& s = window[o.index];
   Kick k;
   k.t_s = s.ball.t_s;
