@@ -366,6 +366,15 @@ struct MatchAnalyzer::Impl {
   /// only where it meets something (a robot, the wall, the goal frame); one that does not was moved with no path
   /// in between (put there by hand after a failed placement, or a ghost seen once). No kick is judged on it.
   bool jumped(const Onset& o) const;
+  /// A least-squares line through the tracked positions of robot `r` (team and id) at the window's samples from
+  /// `first` on while within `end_s` of time `t0_s`: its velocity, the samples with the robot and their distinct
+  /// times (robot_velocity and robot_vel_over ask for three of one or the other).
+  struct RobotLine {
+    Vec2 vel_mps = Vec2::Zero();
+    int samples = 0, times = 0;
+    bool fitted = false;  ///< false where the times do not spread (the velocity is then meaningless)
+  };
+  RobotLine robot_line(const RobotEstimate& r, size_t first, double t0_s, double end_s) const;
   /// The velocity of robot `r` over the after-fit of onset `o`: a least-squares line through its positions in the
   /// window's samples over that span (at least three), else its estimate at the onset. A ball pushed by the body
   /// moves with the robot over that span; one robot velocity estimate (a difference of a few detections) can be
@@ -403,20 +412,18 @@ int MatchAnalyzer::Impl::current_attack_dir(TeamColor team) const {
   return team_defends_pos ? -1 : 1;
 }
 
-Vec2 MatchAnalyzer::Impl::robot_velocity(size_t idx, const RobotEstimate& r) const {
-  const double t0 = window[idx].ball.t_s;
-  const double span_s = config.events.fit_window_s;
-  size_t first = idx;
-  while (first > 0 && t0 - window[first - 1].ball.t_s <= span_s) --first;
+MatchAnalyzer::Impl::RobotLine MatchAnalyzer::Impl::robot_line(const RobotEstimate& r, size_t first, double t0_s,
+                                                               double end_s) const {
   double n = 0.0, st = 0.0, stt = 0.0;
   Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
   double last_t = -1e18;
-  int times = 0;
-  for (size_t i = first; i < window.size() && window[i].ball.t_s - t0 <= span_s; ++i) {
+  RobotLine line;
+  for (size_t i = first; i < window.size() && window[i].ball.t_s - t0_s <= end_s; ++i) {
     const RobotEstimate* q = find_robot(window[i].robots, r.team, r.id);
     if (!q) continue;
-    const double t = window[i].ball.t_s - t0;  // the sample's robots are predicted to its time
-    if (t != last_t) ++times, last_t = t;
+    const double t = window[i].ball.t_s - t0_s;  // the sample's robots are predicted to its time
+    if (t != last_t) ++line.times, last_t = t;
+    ++line.samples;
     n += 1.0;
     st += t;
     stt += t * t;
@@ -424,8 +431,18 @@ Vec2 MatchAnalyzer::Impl::robot_velocity(size_t idx, const RobotEstimate& r) con
     stp += t * q->pos_m;
   }
   const double den = n * stt - st * st;
-  if (times < 3 || den <= 1e-12) return r.vel_mps;
-  return (n * stp - st * sp) / den;
+  line.fitted = den > 1e-12;
+  if (line.fitted) line.vel_mps = (n * stp - st * sp) / den;
+  return line;
+}
+
+Vec2 MatchAnalyzer::Impl::robot_velocity(size_t idx, const RobotEstimate& r) const {
+  const double t0 = window[idx].ball.t_s;
+  const double span_s = config.events.fit_window_s;
+  size_t first = idx;
+  while (first > 0 && t0 - window[first - 1].ball.t_s <= span_s) --first;
+  const RobotLine line = robot_line(r, first, t0, span_s);
+  return line.times >= 3 && line.fitted ? line.vel_mps : r.vel_mps;
 }
 
 LineFit MatchAnalyzer::Impl::fit_before(size_t idx) const {
@@ -953,22 +970,8 @@ bool MatchAnalyzer::Impl::jumped(const Onset& o) const {
 }
 
 Vec2 MatchAnalyzer::Impl::robot_vel_over(const RobotEstimate& r, const Onset& o) const {
-  const double t0 = window[o.index].ball.t_s;
-  double n = 0.0, st = 0.0, stt = 0.0;
-  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
-  for (size_t i = o.index; i < window.size() && window[i].ball.t_s - t0 <= o.span_s + 1e-9; ++i) {
-    const RobotEstimate* at = find_robot(window[i].robots, r.team, r.id);
-    if (!at) continue;
-    const double t = window[i].ball.t_s - t0;
-    n += 1.0;
-    st += t;
-    stt += t * t;
-    sp += at->pos_m;
-    stp += t * at->pos_m;
-  }
-  const double den = n * stt - st * st;
-  if (n < 3.0 || den <= 1e-12) return r.vel_mps;
-  return (n * stp - st * sp) / den;
+  const RobotLine line = robot_line(r, o.index, window[o.index].ball.t_s, o.span_s + 1e-9);
+  return line.samples >= 3 && line.fitted ? line.vel_mps : r.vel_mps;
 }
 
 bool MatchAnalyzer::Impl::repeats_last_kick(const Kick& k) const {
