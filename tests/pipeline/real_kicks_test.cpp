@@ -432,7 +432,8 @@ TEST(real_kicks, kicks_and_kickers_on_the_shared_recording_hold_todays_levels) {
   EXPECT_GE(uncommanded.right_robot, 16);
   EXPECT_GE(blue.right_robot + blue.other_robot, 132);  // of 137 (129 before a robot that held a hidden ball)
   EXPECT_LE(in_stoppage, 2);                            // all in robot ball placements (see in_halt_or_timeout)
-  EXPECT_LE(near_no_truth, 3);     // 20 before the truth held RobôCIn's uncommanded kicks and fits across gaps
+  EXPECT_LE(near_no_truth, 2);  // 3 before the nearest robot too needed the ball at its front; 20 before the truth held
+                                // RobôCIn's uncommanded kicks and fits across gaps
   EXPECT_GE(robocin_by_time, 33);  // ball only, of 34 (31 before the kick gate opened without robots); goal 90 %
   EXPECT_EQ(in_halt_or_timeout, 0);
 }
