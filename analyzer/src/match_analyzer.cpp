@@ -924,8 +924,12 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
 bool MatchAnalyzer::Impl::met_wall(size_t idx, size_t onset) const {
   const Rect w = field.wall_area();
   const double reach_m = field.ball_radius_m + kFrontSlackM;
+  // A geometry without a boundary beyond the lines (a log that sends a width of 0) names no wall: a ball at the
+  // field lines is in play there.
+  const bool side_walls = field.boundary_width_m > reach_m, end_walls = field.boundary_goal_line_m > reach_m;
   const auto at_wall = [&](const Vec2& p) {
-    return std::min({p.x() - w.min_m.x(), w.max_m.x() - p.x(), p.y() - w.min_m.y(), w.max_m.y() - p.y()}) <= reach_m;
+    return (end_walls && std::min(p.x() - w.min_m.x(), w.max_m.x() - p.x()) <= reach_m) ||
+           (side_walls && std::min(p.y() - w.min_m.y(), w.max_m.y() - p.y()) <= reach_m);
   };
   const double from_s = window[idx].ball.t_s - config.events.fit_window_s;
   for (size_t i = idx + 1; i-- > 0 && window[i].ball.t_s >= from_s;) {

@@ -85,6 +85,25 @@ TEST(events_test, a_kick_from_the_boundary_wall_is_no_kick) {
   }
 }
 
+TEST(events_test, a_geometry_without_a_boundary_has_no_wall_at_the_touch_line) {
+  // The kick of the test above from the touch line (y = 3.0 m), in a geometry whose boundary width is 0 (a log that
+  // sends none): no wall is known there and the kick counts.
+  AnalysisConfig cfg;
+  MatchAnalyzer a(cfg);
+  Scenario s = base_scenario();
+  s.field.boundary_width_m = 0.0;
+  s.field.boundary_goal_line_m = 0.0;
+  s.headings_rad.assign(s.robots.size(), std::nullopt);
+  s.headings_rad[0] = 0.0;
+  s.robots[0].pos_m = Vec2(0.5, 3.0 - 0.0215 - 0.01);
+  s.give_ball(0, s.robots[0].pos_m + Vec2(1.0, 0.0));
+  s.referee(Command::kForceStart);
+  s.run(a, 0.5);
+  s.kick(s.robots[0].pos_m + Vec2(2.0, 0.0), 3.0);
+  s.run(a, 1.0);
+  EXPECT_EQ(a.finish().kicks.size(), 1u);
+}
+
 TEST(events_test, a_ball_that_jumps_and_rests_away_from_any_robot_was_not_kicked) {
   // Y1 faces +x with the ball at its front; the ball is put 0.15 m farther on within one frame and rests there (a
   // ball moved by hand after a failed placement), as against a kick of the same first step that rolls on.

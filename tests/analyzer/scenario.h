@@ -37,6 +37,8 @@ class Scenario {
   explicit Scenario(ScenarioOptions options = {}) : o_(options), rng_(options.seed) {}
 
   std::vector<ScriptRobot> robots;
+  /// The geometry sent before the first frame.
+  FieldGeometry field = ssl_2024::division_b();
   /// Orientation of robots[i], sent with its detections when set (none: detections without orientation).
   std::vector<std::optional<double>> headings_rad;
   Vec2 ball_m = Vec2::Zero();
@@ -76,7 +78,7 @@ class Scenario {
     analyzer_ = &analyzer;
     if (!geometry_sent_) {
       GeometryPacket g;
-      g.field = ssl_2024::division_b();
+      g.field = field;
       analyzer.add_geometry(g);
       geometry_sent_ = true;
       send_referee();
