@@ -65,43 +65,32 @@ TEST(events_test, the_kicker_is_the_robot_with_the_ball_at_its_front_not_the_nea
   EXPECT_EQ(r.kicks[0].robot_id, 1u);
 }
 
-TEST(events_test, a_kick_from_the_boundary_wall_is_no_kick) {
-  // Y1 faces +x with the ball at its front; the same kick inside the field and with the ball at the boundary wall
-  // (Division B: 0.7 m beyond the touch line, y = 3.7 m), where the wall changes the ball's motion within the fits.
-  for (const bool at_wall : {false, true}) {
+TEST(events_test, a_kick_from_the_boundary_wall_is_no_kick_and_without_a_boundary_none_is_known) {
+  // Y1 faces +x with the ball at its front and kicks it along +x. Division B: the wall is 0.7 m beyond the touch
+  // line (y = 3.7 m), where it changes the ball's motion within the fits; a geometry whose boundary width is 0 (a
+  // log that sends none) names no wall, and a kick from its touch line (y = 3.0 m) counts.
+  struct Case {
+    const char* name;
+    double robot_y_m;
+    double boundary_m;
+    size_t kicks;
+  };
+  for (const Case& c : {Case{"in the field", 0.0, 0.7, 1}, Case{"at the wall", 3.7 - 0.0215 - 0.01, 0.7, 0},
+                        Case{"at the line, no boundary", 3.0 - 0.0215 - 0.01, 0.0, 1}}) {
     AnalysisConfig cfg;
     MatchAnalyzer a(cfg);
     Scenario s = base_scenario();
+    s.field.boundary_width_m = s.field.boundary_goal_line_m = c.boundary_m;
     s.headings_rad.assign(s.robots.size(), std::nullopt);
     s.headings_rad[0] = 0.0;
-    if (at_wall) s.robots[0].pos_m = Vec2(0.5, 3.7 - 0.0215 - 0.01);
+    if (c.robot_y_m != 0.0) s.robots[0].pos_m = Vec2(0.5, c.robot_y_m);
     s.give_ball(0, s.robots[0].pos_m + Vec2(1.0, 0.0));
     s.referee(Command::kForceStart);
     s.run(a, 0.5);
     s.kick(s.robots[0].pos_m + Vec2(2.0, 0.0), 3.0);
     s.run(a, 1.0);
-    const MatchResult r = a.finish();
-    EXPECT_EQ(r.kicks.size(), at_wall ? 0u : 1u) << "at the wall: " << at_wall;
+    EXPECT_EQ(a.finish().kicks.size(), c.kicks) << c.name;
   }
-}
-
-TEST(events_test, a_geometry_without_a_boundary_has_no_wall_at_the_touch_line) {
-  // The kick of the test above from the touch line (y = 3.0 m), in a geometry whose boundary width is 0 (a log that
-  // sends none): no wall is known there and the kick counts.
-  AnalysisConfig cfg;
-  MatchAnalyzer a(cfg);
-  Scenario s = base_scenario();
-  s.field.boundary_width_m = 0.0;
-  s.field.boundary_goal_line_m = 0.0;
-  s.headings_rad.assign(s.robots.size(), std::nullopt);
-  s.headings_rad[0] = 0.0;
-  s.robots[0].pos_m = Vec2(0.5, 3.0 - 0.0215 - 0.01);
-  s.give_ball(0, s.robots[0].pos_m + Vec2(1.0, 0.0));
-  s.referee(Command::kForceStart);
-  s.run(a, 0.5);
-  s.kick(s.robots[0].pos_m + Vec2(2.0, 0.0), 3.0);
-  s.run(a, 1.0);
-  EXPECT_EQ(a.finish().kicks.size(), 1u);
 }
 
 TEST(events_test, a_ball_that_jumps_and_rests_away_from_any_robot_was_not_kicked) {
