@@ -349,6 +349,23 @@ struct MatchAnalyzer::Impl {
   /// front. Sets k's team and robot, and its time and place where the kicker moves them (`blocked`: the step is
   /// the kick). False when no robot kicked.
   bool choose_kicker(size_t idx, const Onset& o, const std::optional<BlockedStep>& blocked, Kick& k) const;
+  /// Whether robot `b` held the ball at its front over the last kHeldS before window[onset] (at least three
+  /// detections, the robot as tracked at each): every detection at a bearing within kick_max_heading_error_rad
+  /// of its heading, and their mean distance from its centre no more than robot radius plus ball radius (the
+  /// ball touching its hull) plus three sigma of that mean's vision noise (ball and robot detections). A robot
+  /// whose hull stays farther than that from the ball did not touch it, so did not hold it.
+  bool touched_at_front(const RobotEstimate& b, size_t onset) const;
+  /// A kick by robot `r` (heading `heading`, the ball held at its front) into a second robot touching the ball at
+  /// `pos` at the onset, which turned it at once: a hull reverses only the ball's motion along its normal n (from
+  /// its centre to the ball) and keeps the rest, so the ball leaving (`vel_out`, direction `dir`) is turned from
+  /// the kicker's heading towards n, away from that robot. It is r's kick when it leaves faster in r's frame than
+  /// two robots squeezing the ball can give it ((1 + kick_max_restitution) times their closing speed plus
+  /// kick_min_dv_mps), no other robot held the ball at its front (touched_at_front: either may have kicked), and
+  /// the robot it met is not one whose own kick along its heading explains the motion (the ball at its front,
+  /// leaving within kick_max_heading_error_rad of its heading). The caller applies the front cone
+  /// (kick_front_max_heading_error_rad).
+  bool kick_glanced_off(const RobotEstimate& r, const Vec2& heading, const Vec2& pos, const Vec2& vel_out,
+                        const Vec2& dir, size_t onset) const;
   /// Candidates split from one motion (a kick blocked at once turns the ball twice) can refine to the onset of
   /// the kick already emitted, or to one a frame later: by the same robot within kick_refractory_s it is that
   /// kick, counted once (no kicker recharges that fast; a blocker or a one-touch kicker is another robot).
@@ -759,6 +776,7 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
   std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (size_t ri = 0; ri < near.size() && (ri == 0 || near[ri].first <= ec.kick_robot_distance_m); ++ri) {
     const RobotEstimate* r = near[ri].second;
+    bool glanced = false;  // kicked into a second robot whose hull turned the ball at once (kick_glanced_off)
     double d = (r->pos_m - k.pos_m).norm();
     Vec2 pos = k.pos_m;
     double t_s = k.t_s;
@@ -868,7 +886,10 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
                heading.dot(rel.normalized()) >= std::cos(ec.kick_max_heading_error_rad) && dir.dot(rel) > 0.0;
       };
       const bool alone = ri == 0 && (near.size() < 2 || near[1].first > ec.kick_robot_distance_m);
-      bool at_front = alone && w_in <= ec.control_max_speed_mps;
+      // Next to a second robot, only a kick turned at once by that robot's hull (kick_glanced_off) leaves off the
+      // heading; it needs the ball held at the front as a robot alone at the ball does.
+      const bool may_glance = !alone && !use_blocked && heading.dot(dir) < std::cos(ec.kick_max_heading_error_rad);
+      bool at_front = (alone || may_glance) && w_in <= ec.control_max_speed_mps;
       if (at_front && hidden_before) {
         at_front = at_front_of(pos, r->pos_m);
       } else if (at_front) {
@@ -880,6 +901,8 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
         }
         at_front = at_front && held >= 3;
       }
+      glanced = at_front && !alone && kick_glanced_off(*r, heading, pos, vel_out, dir, o.index);
+      at_front = at_front && (alone || glanced);
       const double max_error = at_front ? ec.kick_front_max_heading_error_rad : ec.kick_max_heading_error_rad;
       if (heading.dot(dir) < std::cos(max_error)) {
         if (deflected_by_nearest) return false;
@@ -915,10 +938,55 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       k.speed_mps = blocked->vel_mps.norm();
       k.t_s = window[blocked->index].ball.t_s;
       k.pos_m = window[blocked->index].ball.measured_m;
+    } else if (glanced) {
+      // Turned at once by the other robot: the kick went along the heading, at least as fast as the ball leaves.
+      k.blocked = true;
+      k.dir = heading;
     }
     return true;
   }
   return false;
+}
+
+bool MatchAnalyzer::Impl::touched_at_front(const RobotEstimate& b, size_t onset) const {
+  const EventConfig& ec = config.events;
+  double sum_m = 0.0;
+  int n = 0;
+  for (size_t i = onset; i-- > 0 && window[onset].ball.t_s - window[i].ball.t_s <= kHeldS;) {
+    const RobotEstimate* q = find_robot(window[i].robots, b.team, b.id);
+    if (!q || !q->oriented) return false;
+    const Vec2 rel = window[i].ball.measured_m - q->pos_m;
+    const Vec2 heading(std::cos(q->orientation_rad), std::sin(q->orientation_rad));
+    if (rel.norm() < 1e-6 || heading.dot(rel.normalized()) < std::cos(ec.kick_max_heading_error_rad)) return false;
+    sum_m += rel.norm();
+    ++n;
+  }
+  if (n < 3) return false;
+  const double sigma_m =
+      std::hypot(config.tracking.ball_meas_noise_m, config.tracking.robot_meas_noise_m) / std::sqrt(n);
+  return sum_m / n <= field.max_robot_radius_m + field.ball_radius_m + 3.0 * sigma_m;
+}
+
+bool MatchAnalyzer::Impl::kick_glanced_off(const RobotEstimate& r, const Vec2& heading, const Vec2& pos,
+                                           const Vec2& vel_out, const Vec2& dir, size_t onset) const {
+  const EventConfig& ec = config.events;
+  const Sample& s = window[onset];
+  bool met = false;
+  for (const RobotEstimate& b : s.robots) {
+    const Vec2 rel = pos - b.pos_m;
+    if ((b.team == r.team && b.id == r.id) || rel.norm() > ec.kick_robot_distance_m) continue;
+    if (touched_at_front(b, onset)) return false;  // a contest: either may have kicked
+    if (rel.norm() > ec.touch_distance_m || rel.norm() < 1e-6) continue;
+    if (b.oriented) {
+      const Vec2 b_heading(std::cos(b.orientation_rad), std::sin(b.orientation_rad));
+      const double c = std::cos(ec.kick_max_heading_error_rad);
+      if (b_heading.dot(rel.normalized()) >= c && b_heading.dot(dir) >= c) return false;  // its own kick
+    }
+    // Turned towards that robot's normal, and faster in the kicker's frame than a squeeze between the two.
+    const double squeeze_mps = (1.0 + ec.kick_max_restitution) * (r.vel_mps - b.vel_mps).norm() + ec.kick_min_dv_mps;
+    if ((dir - heading).dot(rel.normalized()) > 0.0 && (vel_out - r.vel_mps).norm() >= squeeze_mps) met = true;
+  }
+  return met;
 }
 
 bool MatchAnalyzer::Impl::met_wall(size_t idx, size_t onset) const {

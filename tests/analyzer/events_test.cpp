@@ -164,6 +164,43 @@ TEST(events_test, a_pass_stopped_by_an_opponent_within_one_frame_is_the_kickers_
   EXPECT_GE(k.speed_mps, 2.0);  // one step: a lower bound
 }
 
+TEST(events_test, a_shot_turned_at_once_by_an_opponent_at_the_ball_is_the_kickers_and_a_contest_is_nobodys) {
+  // Y1 faces the goal (+x) with the ball at its front; B2 faces the ball from 30 degrees to Y1's right. Y1 shoots
+  // and B2's hull turns the ball at once: it leaves at 5.5 m/s, 45 degrees off Y1's heading, away from B2. With
+  // B2's hull 2 cm from the ball (not touching it) only Y1 held the ball: Y1's shot, along its heading. With B2
+  // touching the ball at its front, both held it and either may have kicked: no one is credited.
+  struct Case {
+    const char* name;
+    double b2_from_ball_m;
+    size_t kicks;
+  };
+  for (const Case& c : {Case{"opponent 1.5 cm off the ball", 0.126, 1}, Case{"opponent touching it", 0.105, 0}}) {
+    AnalysisConfig cfg;
+    MatchAnalyzer a(cfg);
+    Scenario s = base_scenario();
+    s.headings_rad.assign(s.robots.size(), std::nullopt);
+    s.headings_rad[0] = 0.0;
+    s.give_ball(0, Vec2(2.0, 0.0));
+    const double side = -30.0 * std::acos(-1.0) / 180.0;
+    s.robots[4].pos_m = s.ball_m + c.b2_from_ball_m * Vec2(std::cos(side), std::sin(side));
+    s.headings_rad[4] = side + std::acos(-1.0);  // B2 faces the ball
+    s.referee(Command::kForceStart);
+    s.run(a, 0.5);
+    s.kick(s.ball_m + Vec2(1.0, 1.0), 5.5, 1.0);
+    s.run(a, 1.0);
+    const MatchResult r = a.finish();
+    ASSERT_EQ(r.kicks.size(), c.kicks) << c.name;
+    if (c.kicks == 0) continue;
+    const Kick& k = r.kicks[0];
+    EXPECT_EQ(k.team, TeamColor::kYellow);
+    EXPECT_EQ(k.robot_id, 1u);
+    EXPECT_TRUE(k.blocked);
+    EXPECT_NEAR(k.dir.x(), 1.0, 1e-6);  // along the heading
+    EXPECT_GE(k.speed_mps, 5.0);
+    EXPECT_EQ(r.shots.size(), 1u);
+  }
+}
+
 TEST(events_test, completed_pass_and_interception) {
   AnalysisConfig cfg;
   MatchAnalyzer a(cfg);
