@@ -355,14 +355,19 @@ struct MatchAnalyzer::Impl {
   /// ball touching its hull) plus three sigma of that mean's vision noise (ball and robot detections). A robot
   /// whose hull stays farther than that from the ball did not touch it, so did not hold it.
   bool touched_at_front(const RobotEstimate& b, size_t onset) const;
+  /// Whether the ball leaving robot `r` at `vel_out` may have been squeezed out between r and a second robot
+  /// touching it at `pos` (within touch_distance_m at window[onset]): two hulls closing on the ball give it at most
+  /// (1 + kick_max_restitution) times their closing speed in r's frame (each bounce off one hull returns at most
+  /// that share of the speed into it); a kick leaves faster than that by kick_min_dv_mps.
+  bool squeezed(const RobotEstimate& r, const Vec2& pos, const Vec2& vel_out, size_t onset) const;
   /// A kick by robot `r` (heading `heading`, the ball held at its front) into a second robot touching the ball at
   /// `pos` at the onset, which turned it at once: a hull reverses only the ball's motion along its normal n (from
   /// its centre to the ball) and keeps the rest, so the ball leaving (`vel_out`, direction `dir`) is turned from
   /// the kicker's heading towards n, away from that robot. It is r's kick when it leaves faster in r's frame than
-  /// two robots squeezing the ball can give it ((1 + kick_max_restitution) times their closing speed plus
-  /// kick_min_dv_mps), no other robot held the ball at its front (touched_at_front: either may have kicked), and
-  /// the robot it met is not one whose own kick along its heading explains the motion (the ball at its front,
-  /// leaving within kick_max_heading_error_rad of its heading). The caller applies the front cone
+  /// two robots squeezing the ball can give it ((1 + kick_max_restitution) times their relative speed, which bounds
+  /// their closing speed, plus kick_min_dv_mps), no other robot held the ball at its front (touched_at_front: either
+  /// may have kicked), and the robot it met is not one whose own kick along its heading explains the motion (the ball
+  /// at its front, leaving within kick_max_heading_error_rad of its heading). The caller applies the front cone
   /// (kick_front_max_heading_error_rad).
   bool kick_glanced_off(const RobotEstimate& r, const Vec2& heading, const Vec2& pos, const Vec2& vel_out,
                         const Vec2& dir, size_t onset) const;
@@ -871,6 +876,11 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
         continue;
       }
     }
+    // Squeezed out between the robot nearest the ball and another: theirs, not a kick by a robot farther away.
+    if (squeezed(*r, pos, vel_out, o.index)) {
+      if (ri == 0) return false;
+      continue;
+    }
     if (r->oriented) {
       // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
       // A ball that sat at the front of a robot alone at the ball before the onset (in the dribbler: robot
@@ -965,6 +975,19 @@ bool MatchAnalyzer::Impl::touched_at_front(const RobotEstimate& b, size_t onset)
   const double sigma_m =
       std::hypot(config.tracking.ball_meas_noise_m, config.tracking.robot_meas_noise_m) / std::sqrt(n);
   return sum_m / n <= field.max_robot_radius_m + field.ball_radius_m + 3.0 * sigma_m;
+}
+
+bool MatchAnalyzer::Impl::squeezed(const RobotEstimate& r, const Vec2& pos, const Vec2& vel_out, size_t onset) const {
+  const EventConfig& ec = config.events;
+  return std::any_of(window[onset].robots.begin(), window[onset].robots.end(), [&](const RobotEstimate& b) {
+    if ((b.team == r.team && b.id == r.id) || (pos - b.pos_m).norm() > ec.touch_distance_m) return false;
+    // Their closing speed: how fast the gap between their centres shrinks.
+    const Vec2 apart = b.pos_m - r.pos_m;
+    const double closing_mps =
+        apart.norm() > 1e-6 ? std::max(0.0, -(b.vel_mps - r.vel_mps).dot(apart.normalized())) : 0.0;
+    const double squeeze_mps = (1.0 + ec.kick_max_restitution) * closing_mps + ec.kick_min_dv_mps;
+    return (vel_out - r.vel_mps).norm() < squeeze_mps;
+  });
 }
 
 bool MatchAnalyzer::Impl::kick_glanced_off(const RobotEstimate& r, const Vec2& heading, const Vec2& pos,

@@ -201,6 +201,36 @@ TEST(events_test, a_shot_turned_at_once_by_an_opponent_at_the_ball_is_the_kicker
   }
 }
 
+TEST(events_test, a_ball_squeezed_out_between_two_robots_is_no_kick) {
+  // Y1 drives at 1.2 m/s (+x) with the ball at its front into the corner of B2, which stands at the ball's side
+  // (touching it, 0.11 m from its centre): their gap closes at about 0.9 m/s. The ball leaves along Y1's heading
+  // at 2.4 m/s, 1.2 m/s faster than Y1: no more than two hulls closing at that speed can give it ((1 + 0.8)
+  // times the closing speed plus 0.8), so no kick; at 5.5 m/s it is Y1's kick.
+  for (const double speed_mps : {2.4, 5.5}) {
+    AnalysisConfig cfg;
+    MatchAnalyzer a(cfg);
+    Scenario s = base_scenario();
+    s.headings_rad.assign(s.robots.size(), std::nullopt);
+    s.headings_rad[0] = 0.0;
+    s.headings_rad[4] = 0.5 * std::acos(-1.0);  // B2 faces +y
+    s.robots[4].pos_m = Vec2(0.23, -0.108);
+    s.referee(Command::kForceStart);
+    const double step_m = 1.2 / 60.0;
+    for (int i = 0; i <= 40; ++i) {
+      s.robots[0].pos_m = Vec2(0.1 + (i - 20) * step_m, 0.0);
+      if (i < 20) s.ball_m = s.robots[0].pos_m + Vec2(0.11, 0.0);
+      if (i == 20) s.kick(s.ball_m + Vec2(1.0, 0.0), speed_mps, 1.0);
+      s.run(a, 1.0 / 60.0);
+    }
+    s.run(a, 0.5);
+    const MatchResult r = a.finish();
+    ASSERT_EQ(r.kicks.size(), speed_mps > 5.0 ? 1u : 0u) << speed_mps << " m/s";
+    if (!r.kicks.empty()) {
+      EXPECT_EQ(r.kicks[0].robot_id, 1u);
+    }
+  }
+}
+
 TEST(events_test, completed_pass_and_interception) {
   AnalysisConfig cfg;
   MatchAnalyzer a(cfg);
