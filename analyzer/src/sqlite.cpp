@@ -2,11 +2,123 @@
 #include "kickscope/analyzer/sqlite.h"
 
 #include <sqlite3.h>
+#include <sys/mman.h>
 
+#include <cstddef>
+#include <cstring>
+#include <mutex>
 #include <optional>
 #include <utility>
 
 namespace kickscope::analysis {
+
+namespace {
+
+/// SQLite's page-cache lines of 16 KiB pages (the match database's page size: 16 KiB of page and pcache1's 264
+/// bytes of headers in SQLite 3.40) come from one reserved region instead of the allocating thread's heap. From
+/// the heap, every new line of an import's page cache grew the database thread's arena by one mprotect call and
+/// faulted in its four 4 KiB pages one by one (about 1300 calls and 5000 faults for the 21 MB of a 30-minute
+/// Division B match). Here the region is prefaulted 2 MiB at a time, in huge pages where the kernel gives them.
+/// Lines are reused (a free list), never returned to the system before exit; every other allocation, and any line
+/// once the region is used up, goes to SQLite's own allocator. Nothing SQLite decides depends on where its memory
+/// comes from: its page cache, its spills and its results are the same.
+class PageLines {
+ public:
+  static constexpr int kMinBytes = 16 * 1024 + 1;          ///< a smaller request is no 16 KiB page's line
+  static constexpr int kLineBytes = 17 * 1024;             ///< a 16 KiB page's line with room for larger headers
+  static constexpr size_t kChunkBytes = size_t{2} << 20;   ///< prefaulted at once: one huge page
+  static constexpr size_t kRegionBytes = size_t{1} << 30;  ///< address space only (MAP_NORESERVE)
+
+  /// Installs the allocator; must run before SQLite initialises itself. False (SQLite keeps its own allocator)
+  /// where the region cannot be reserved.
+  static bool install() {
+    static PageLines lines;
+    if (lines.begin_ == nullptr) return false;
+    if (sqlite3_config(SQLITE_CONFIG_GETMALLOC, &lines.system_) != SQLITE_OK) return false;
+    self_ = &lines;
+    sqlite3_mem_methods methods{&malloc_, &free_, &realloc_, &size_, &roundup_, &init_, &shutdown_, nullptr};
+    return sqlite3_config(SQLITE_CONFIG_MALLOC, &methods) == SQLITE_OK;
+  }
+
+ private:
+  PageLines() {
+    void* at = ::mmap(nullptr, kRegionBytes + kChunkBytes, PROT_READ | PROT_WRITE,
+                      MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (at == MAP_FAILED) return;
+    // Chunks aligned to huge pages.
+    const auto raw = reinterpret_cast<uintptr_t>(at);
+    begin_ = reinterpret_cast<char*>((raw + kChunkBytes - 1) & ~(kChunkBytes - 1));
+    end_ = begin_ + kRegionBytes;
+    next_ = begin_;
+    populated_ = begin_;
+    ::madvise(begin_, kRegionBytes, MADV_HUGEPAGE);
+  }
+
+  bool owns(const void* p) const { return static_cast<const char*>(p) >= begin_ && static_cast<const char*>(p) < end_; }
+
+  void* take() {
+    std::lock_guard lock(mutex_);
+    if (free_list_ != nullptr) {
+      void* line = free_list_;
+      std::memcpy(&free_list_, line, sizeof free_list_);
+      return line;
+    }
+    if (static_cast<size_t>(end_ - next_) < kLineBytes) return nullptr;
+    char* line = next_;
+    next_ += kLineBytes;
+    while (populated_ < next_) {
+      // One call maps a whole chunk (a kernel without MADV_POPULATE_WRITE refuses it: the pages then fault in
+      // when touched, as from the heap).
+      ::madvise(populated_, kChunkBytes, MADV_POPULATE_WRITE);
+      populated_ += kChunkBytes;
+    }
+    return line;
+  }
+
+  void give_back(void* line) {
+    std::lock_guard lock(mutex_);
+    std::memcpy(line, &free_list_, sizeof free_list_);
+    free_list_ = line;
+  }
+
+  static void* malloc_(int n) {
+    if (n >= kMinBytes && n <= kLineBytes) {
+      if (void* line = self_->take()) return line;
+    }
+    return self_->system_.xMalloc(n);
+  }
+  static void free_(void* p) {
+    if (self_->owns(p)) {
+      self_->give_back(p);
+    } else {
+      self_->system_.xFree(p);
+    }
+  }
+  static void* realloc_(void* p, int n) {
+    if (!self_->owns(p)) return self_->system_.xRealloc(p, n);
+    if (n <= kLineBytes) return p;
+    void* moved = self_->system_.xMalloc(n);
+    if (moved == nullptr) return nullptr;
+    std::memcpy(moved, p, kLineBytes);
+    self_->give_back(p);
+    return moved;
+  }
+  static int size_(void* p) { return self_->owns(p) ? kLineBytes : self_->system_.xSize(p); }
+  static int roundup_(int n) { return n >= kMinBytes && n <= kLineBytes ? kLineBytes : self_->system_.xRoundup(n); }
+  static int init_(void*) { return self_->system_.xInit(self_->system_.pAppData); }
+  static void shutdown_(void*) { self_->system_.xShutdown(self_->system_.pAppData); }
+
+  static inline PageLines* self_ = nullptr;
+  sqlite3_mem_methods system_{};
+  char* begin_ = nullptr;
+  char* end_ = nullptr;
+  char* next_ = nullptr;       ///< the first line never handed out
+  char* populated_ = nullptr;  ///< the end of the prefaulted chunks
+  void* free_list_ = nullptr;  ///< lines given back, each holding the next one's address in its first bytes
+  std::mutex mutex_;
+};
+
+}  // namespace
 
 Statement::Statement(Statement&& o) noexcept
     : stmt_(std::exchange(o.stmt_, nullptr)), path_(std::move(o.path_)), failure_(std::move(o.failure_)) {}
@@ -138,6 +250,7 @@ Result<Connection> Connection::open(const std::string& path, OpenMode mode, Thre
   // allocator takes no global mutex for each allocation and free. The setting must come before SQLite
   // initialises itself (at the first open); made later, it is refused and changes nothing.
   [[maybe_unused]] static const int memstatus_off = sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0);
+  [[maybe_unused]] static const bool page_lines = PageLines::install();
   sqlite3* raw = nullptr;
   const int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
   Connection c;
