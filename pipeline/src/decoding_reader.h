@@ -53,28 +53,39 @@ constexpr size_t kBatchRecords = 128;
 constexpr size_t kQueuedBatches = 8;
 constexpr size_t kKeptPayloadBytes = size_t{64} << 10;
 
-/// A hand-over of batches between two threads, holding at most `capacity` (nullptr ends the stream). A waiting
-/// consumer is woken once `wake_at` batches are there (or the stream ends), not for each one: every wake-up of
-/// the consumer can preempt the producer on its core.
+/// A hand-over of batches between two threads, holding at most `capacity` (nullptr ends the stream). Each side
+/// is woken only for several batches at once, not for each one: every wake-up costs the waking thread a system
+/// call and can preempt the other thread on its core. A waiting consumer is woken once `wake_at` batches are
+/// there (or the stream ends); a producer that found the queue full, once the consumer has taken `wake_at`
+/// batches out of it.
 class BatchQueue {
  public:
   BatchQueue(size_t capacity, size_t wake_at) : capacity_(capacity), wake_at_(std::min(wake_at, capacity)) {}
   void push(std::unique_ptr<DecodedBatch> batch) {
     std::unique_lock lock(mutex_);
-    changed_.wait(lock, [&] { return items_.size() < capacity_; });
+    if (items_.size() >= capacity_) {
+      producer_waits_ = true;
+      changed_.wait(lock, [&] { return items_.size() + wake_at_ <= capacity_; });
+      producer_waits_ = false;
+    }
     const bool last = batch == nullptr;
     items_.push_back(std::move(batch));
-    const bool wake = last || items_.size() >= wake_at_;
+    const bool wake = consumer_waits_ && (last || items_.size() >= wake_at_);
     lock.unlock();
     if (wake) changed_.notify_all();
   }
   std::unique_ptr<DecodedBatch> pop() {
     std::unique_lock lock(mutex_);
-    changed_.wait(lock, [&] { return !items_.empty(); });
+    if (items_.empty()) {
+      consumer_waits_ = true;
+      changed_.wait(lock, [&] { return !items_.empty(); });
+      consumer_waits_ = false;
+    }
     auto batch = std::move(items_.front());
     items_.pop_front();
+    const bool wake = producer_waits_ && items_.size() + wake_at_ <= capacity_;
     lock.unlock();
-    changed_.notify_all();
+    if (wake) changed_.notify_all();
     return batch;
   }
   /// A batch for reuse, or a fresh one when none is free (never waits).
@@ -92,6 +103,8 @@ class BatchQueue {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<std::unique_ptr<DecodedBatch>> items_;
+  bool producer_waits_ = false;
+  bool consumer_waits_ = false;
 };
 
 /// Reads and decodes the log (container, protobuf, conversion to SI) in batches: on its own thread for a plain
