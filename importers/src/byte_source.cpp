@@ -401,9 +401,15 @@ class ThreadedSource final : public ByteSource {
   uint64_t file_offset() const override { return file_offset_.load(std::memory_order_relaxed); }
 
  private:
+  // Each side wakes the other only when it waits, and a producer that found the queue full only once half of
+  // it is free again: a wake-up costs the waking thread a system call and can preempt the other thread.
   bool next_buffer() {
     std::unique_lock<std::mutex> lock(mu_);
-    cv_.wait(lock, [this] { return !queue_.empty() || finished_; });
+    if (queue_.empty() && !finished_) {
+      consumer_waits_ = true;
+      cv_.wait(lock, [this] { return !queue_.empty() || finished_; });
+      consumer_waits_ = false;
+    }
     if (queue_.empty()) {
       if (inner_fault_) fault_ = inner_fault_;
       return false;
@@ -412,8 +418,9 @@ class ThreadedSource final : public ByteSource {
     current_ = std::move(queue_.front());
     queue_.pop_front();
     current_pos_ = 0;
+    const bool wake = producer_waits_ && queue_.size() <= max_buffers_ / 2;
     lock.unlock();
-    cv_.notify_all();
+    if (wake) cv_.notify_all();
     return true;
   }
 
@@ -422,7 +429,11 @@ class ThreadedSource final : public ByteSource {
       Buffer buf;
       {
         std::unique_lock<std::mutex> lock(mu_);
-        cv_.wait(lock, [this] { return stop_ || queue_.size() < max_buffers_; });
+        if (!stop_ && queue_.size() >= max_buffers_) {
+          producer_waits_ = true;
+          cv_.wait(lock, [this] { return stop_ || queue_.size() <= max_buffers_ / 2; });
+          producer_waits_ = false;
+        }
         if (stop_) return;
         if (!spare_.empty()) {
           buf = std::move(spare_.back());
@@ -439,15 +450,17 @@ class ThreadedSource final : public ByteSource {
       buf.resize(filled);
       if (on_bytes_ && filled > 0) on_bytes_(std::span<const uint8_t>(buf.data(), filled));
       file_offset_.store(inner_->file_offset(), std::memory_order_relaxed);
-      std::lock_guard<std::mutex> lock(mu_);
+      std::unique_lock<std::mutex> lock(mu_);
       if (filled > 0) queue_.push_back(std::move(buf));
-      if (filled < buffer_size_) {
+      const bool last = filled < buffer_size_;
+      if (last) {
         inner_fault_ = inner_->fault();
         finished_ = true;
-        cv_.notify_all();
-        return;
       }
-      cv_.notify_all();
+      const bool wake = consumer_waits_;
+      lock.unlock();
+      if (wake) cv_.notify_all();
+      if (last) return;
     }
   }
 
@@ -462,6 +475,8 @@ class ThreadedSource final : public ByteSource {
   std::optional<SourceFault> inner_fault_;
   bool finished_ = false;
   bool stop_ = false;
+  bool producer_waits_ = false;
+  bool consumer_waits_ = false;
   std::atomic<uint64_t> file_offset_{0};
   Buffer current_;
   size_t current_pos_ = 0;
