@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "kickscope/analyzer/match_db.h"
+#include "kickscope/core/trace.h"
 #include "kickscope/pipeline/import.h"
 #include "options.h"
 
@@ -114,7 +115,9 @@ int cmd_import(const Args& args) {
   }
   if (sources.empty()) return rc;
   // A file that is not an empty or a kickscope database is refused before anything is written to it.
+  trace("database opening");
   auto db = analysis::MatchDatabase::open(db_path);
+  trace("database open");
   if (!db) {
     std::fprintf(stderr, "%s\n", db.error().message.c_str());
     return database_failure(db_path, kExitFailure);

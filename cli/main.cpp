@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "commands.h"
+#include "kickscope/core/trace.h"
 
 namespace {
 
@@ -72,7 +73,11 @@ int main(int argc, char** argv) {
   const char* const program = argv[1];
   const kickscope::cli::Args args(argv + 2, argv + argc);
   for (const auto& c : kSubcommands) {
-    if (c.name == name) return run_guarded(c.run, program, args);
+    if (c.name != name) continue;
+    kickscope::trace("main");
+    const int rc = run_guarded(c.run, program, args);
+    kickscope::trace("command done");
+    return rc;
   }
   std::fprintf(stderr, "kickscope: unknown command '%s'\n\n", argv[1]);
   print_usage(stderr);

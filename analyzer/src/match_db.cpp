@@ -22,6 +22,8 @@
 
 #include <openssl/evp.h>
 
+#include "kickscope/core/trace.h"
+
 namespace kickscope::analysis {
 
 namespace {
@@ -832,6 +834,7 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCom
     Status streamed = tracked_->finish();
     tracked_.reset();
     if (!streamed) return streamed.error();
+    trace("samples stored");
   }
   Connection& db = db_->db_;
   // One table after the other, in this order; the first failure ends the match.
@@ -853,6 +856,7 @@ Result<int64_t> MatchWriter::finish_events(const MatchResult& r, const BeforeCom
   for (const auto& table : tables) {
     if (Status st = table(); !st) return st.error();
   }
+  trace("events stored");
   if (before_commit) {
     if (Status hook = before_commit(id); !hook) return hook.error();
   }

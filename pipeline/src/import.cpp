@@ -18,6 +18,7 @@
 
 #include "kickscope/analyzer/referee_stats_db.h"
 #include "kickscope/analyzer/robot_commands_db.h"
+#include "kickscope/core/trace.h"
 #include "kickscope/importers/ssl_log.h"
 #include "log_analysis.h"
 
@@ -114,6 +115,7 @@ Result<ImportedLog> store_job(analysis::MatchDatabase& db, ImportJob& job, const
   const analysis::MatchSource source{name, analysed && job.digest ? *job.digest : std::string(), KICKSCOPE_VERSION};
   auto writer = db.begin_match(source);
   if (!writer) return writer.error();
+  trace("match begun");
   if (!analysed && job.dataset) {
     analyze_dataset(job, *config, &*writer);
     if (job.result) job.digest = sha256_files(job.dataset_files);
@@ -121,6 +123,7 @@ Result<ImportedLog> store_job(analysis::MatchDatabase& db, ImportJob& job, const
     analyze(job, *config, &*writer, plain ? &plain_digest : nullptr);
     // The reader read the file to its end, or stopped early (a corrupt record): then the rest is read here.
     job.digest = plain ? analysis::sha256_file_rest(f, plain_digest) : digest.get();
+    trace("digest done");
   }
   if (progress.note) {
     for (const auto& n : job.notes) progress.note(n);
@@ -140,8 +143,13 @@ Result<ImportedLog> store_job(analysis::MatchDatabase& db, ImportJob& job, const
     if (Status st = job.samples->replay(*writer); !st) return Error{f + ": " + st.error().message};
     job.samples.reset();
   }
-  auto id = writer->finish(*job.result, [&](int64_t match_id) { return store_extras(db, match_id, job, progress); });
+  auto id = writer->finish(*job.result, [&](int64_t match_id) {
+    Status st = store_extras(db, match_id, job, progress);
+    trace("extras stored");
+    return st;
+  });
   if (!id) return id.error();
+  trace("committed");
   log.match_id = *id;
   log.outcome = job.problems.empty() ? LogOutcome::kStored : LogOutcome::kStoredWithProblems;
   if (progress.stored) progress.stored(log, *job.result);

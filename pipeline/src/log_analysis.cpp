@@ -13,6 +13,7 @@
 #include "decoding_reader.h"
 #include "kickscope/analyzer/match_analyzer.h"
 #include "kickscope/core/text.h"
+#include "kickscope/core/trace.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
 
@@ -105,7 +106,11 @@ void analyze(ImportJob& job, const analysis::AnalysisConfig& config, SampleTarge
   VisionPacket redecoded;
   TrackedFrame tracked;
   std::vector<Problem> late_problems;
+  trace("analysis started");
+  bool first_batch = true;
   while (auto batch = decoded.next()) {
+    if (first_batch) trace("first batch");
+    first_batch = false;
     for (size_t i = 0; i < batch->used; ++i) {
       const DecodedRecord& d = batch->records[i];
       switch (d.kind) {
@@ -156,7 +161,9 @@ void analyze(ImportJob& job, const analysis::AnalysisConfig& config, SampleTarge
              std::back_inserter(all), [](const Problem& a, const Problem& b) { return a.offset < b.offset; });
   for (auto& p : all) job.problems.push_back(std::move(p.message));
   if (sink_error) throw std::runtime_error(sink_error->message);  // the database failed: an environment failure
+  trace("log read");
   job.result = analyzer.finish();
+  trace("analysis finished");
   add_clock_problems(path, *job.result, job.problems);
 }
 
