@@ -452,9 +452,21 @@ Result<MatchDatabase> MatchDatabase::open(const std::string& path, DbAccess acce
   // BEGIN IMMEDIATE: the write lock is taken first. A deferred BEGIN would read (a shared lock) and then ask for
   // the write lock while another import, holding it, waits for the shared lock to commit: SQLite then fails one of
   // them at once with "database is locked" instead of letting it wait (two imports creating one database).
+  // A new (empty) file gets its schema without fsyncs: its four (journal, directory, journal header, database)
+  // were 10-20 ms of a 0.3 s import, all waiting. Should the system crash before the first match's commit syncs
+  // the file, the file may be damaged where it would have been empty: it held nothing, and nothing is lost. Every
+  // later transaction syncs as before (SQLite's setting, FULL in Debian's build), and the first commit syncs the
+  // schema's pages too.
+  std::string sync_off, sync_back;
+  if (contents->empty) {
+    auto synchronous = c.query_int("PRAGMA synchronous");
+    if (!synchronous) return c.error("cannot set up");
+    sync_off = "PRAGMA synchronous=OFF";
+    sync_back = "PRAGMA synchronous=" + std::to_string(*synchronous);
+  }
   for (const std::string& sql :
-       {std::string(kCacheSize), std::string("PRAGMA foreign_keys=ON"), std::string("BEGIN IMMEDIATE"),
-        std::string(match_tables_sql()), version_sql, std::string("COMMIT")}) {
+       {std::string(kCacheSize), std::string("PRAGMA foreign_keys=ON"), sync_off, std::string("BEGIN IMMEDIATE"),
+        std::string(match_tables_sql()), version_sql, std::string("COMMIT"), sync_back}) {
     if (!c.exec(sql)) return c.error("cannot set up");
   }
   return db;
