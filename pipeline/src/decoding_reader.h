@@ -181,6 +181,9 @@ class DecodingReader {
 
   /// Decodes records into `batch` until it is full (true) or the log has ended (false).
   bool fill(DecodedBatch& batch) {
+    // A batch's slots are made once, in place: grown one by one, the vector moved every record it held at each
+    // doubling and touched twice the memory (a record is 1.2 KB).
+    if (batch.records.capacity() < kBatchRecords) batch.records.reserve(kBatchRecords);
     while (batch.used < kBatchRecords) {
       if (!reader_.next(rec_)) {
         if (reader_.end() != ssl_log::ReadEnd::kEndOfFile && reader_.error()) {
