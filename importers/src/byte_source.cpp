@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <isa-l/igzip_lib.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -15,6 +16,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <new>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -332,30 +334,42 @@ class IsalGzipSource final : public ByteSource {
   bool done_ = false;
 };
 
-// Producer/consumer over a bounded queue: the producer thread owns `inner_` until it stops.
-/// An allocator whose default construction leaves bytes as they are: a read buffer grown by resize() is written
-/// by the read that follows, so zeroing it first (megabytes per buffer, at every start) would be wasted.
-template <class T>
-struct UninitializedAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UninitializedAllocator<U>;
-  };
-  UninitializedAllocator() = default;
-  template <class U>
-  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
+/// The buffers of a ThreadedSource: `count` slots of `size` bytes in one anonymous mapping that the kernel may
+/// back with 2 MiB pages (MADV_HUGEPAGE). In 4 KiB pages the first fill of a plain log's 2 MiB of buffers cost
+/// 512 page faults, each several microseconds in a virtual machine. The bytes are not zeroed before they are read
+/// into (the kernel's fresh pages are zero anyway).
+class BufferSlots {
+ public:
+  BufferSlots(size_t count, size_t size) : size_(size) {
+    constexpr size_t kHuge = size_t{2} << 20;
+    bytes_ = (count * size + kHuge - 1) / kHuge * kHuge;
+    void* at = ::mmap(nullptr, bytes_ + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (at == MAP_FAILED) throw std::bad_alloc();
+    map_ = static_cast<uint8_t*>(at);
+    // The slots start at a 2 MiB boundary, so that whole huge pages hold them.
+    const auto raw = reinterpret_cast<uintptr_t>(map_);
+    base_ = reinterpret_cast<uint8_t*>((raw + kHuge - 1) & ~(kHuge - 1));
+    ::madvise(base_, bytes_, MADV_HUGEPAGE);
   }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
+  BufferSlots(const BufferSlots&) = delete;
+  BufferSlots& operator=(const BufferSlots&) = delete;
+  ~BufferSlots() { ::munmap(map_, bytes_ + (size_t{2} << 20)); }
+  uint8_t* slot(size_t i) const { return base_ + i * size_; }
+
+ private:
+  size_t size_;
+  size_t bytes_ = 0;
+  uint8_t* map_ = nullptr;
+  uint8_t* base_ = nullptr;
 };
 
+// Producer/consumer over a bounded queue: the producer thread owns `inner_` until it stops.
 class ThreadedSource final : public ByteSource {
-  using Buffer = std::vector<uint8_t, UninitializedAllocator<uint8_t>>;
+  /// A slot's bytes in use.
+  struct Buffer {
+    uint8_t* data = nullptr;
+    size_t size = 0;
+  };
 
  public:
   ThreadedSource(std::unique_ptr<ByteSource> inner, size_t buffers, size_t buffer_size,
@@ -363,7 +377,10 @@ class ThreadedSource final : public ByteSource {
       : inner_(std::move(inner)),
         max_buffers_(std::max<size_t>(buffers, 2)),
         buffer_size_(buffer_size),
-        on_bytes_(std::move(on_bytes)) {
+        on_bytes_(std::move(on_bytes)),
+        slots_(max_buffers_ + 2, buffer_size_) {
+    // Queued, being read and being filled: at most max_buffers_ + 2 at once.
+    for (size_t i = 0; i < max_buffers_ + 2; ++i) spare_.push_back(Buffer{slots_.slot(i), 0});
     producer_ = std::thread([this] { produce(); });
   }
   ~ThreadedSource() override {
@@ -380,11 +397,11 @@ class ThreadedSource final : public ByteSource {
   size_t read(uint8_t* dst, size_t n) override {
     size_t done = 0;
     while (done < n) {
-      if (current_pos_ == current_.size()) {
+      if (current_pos_ == current_.size) {
         if (!next_buffer()) break;
       }
-      const size_t k = std::min(n - done, current_.size() - current_pos_);
-      std::memcpy(dst + done, current_.data() + current_pos_, k);
+      const size_t k = std::min(n - done, current_.size - current_pos_);
+      std::memcpy(dst + done, current_.data + current_pos_, k);
       current_pos_ += k;
       done += k;
     }
@@ -392,9 +409,9 @@ class ThreadedSource final : public ByteSource {
   }
 
   std::span<const uint8_t> next_chunk() override {
-    if (current_pos_ == current_.size() && !next_buffer()) return {};
-    const std::span<const uint8_t> rest(current_.data() + current_pos_, current_.size() - current_pos_);
-    current_pos_ = current_.size();
+    if (current_pos_ == current_.size && !next_buffer()) return {};
+    const std::span<const uint8_t> rest(current_.data + current_pos_, current_.size - current_pos_);
+    current_pos_ = current_.size;
     return rest;
   }
 
@@ -414,8 +431,8 @@ class ThreadedSource final : public ByteSource {
       if (inner_fault_) fault_ = inner_fault_;
       return false;
     }
-    if (!current_.empty() || current_.capacity() > 0) spare_.push_back(std::move(current_));
-    current_ = std::move(queue_.front());
+    if (current_.data != nullptr) spare_.push_back(current_);
+    current_ = queue_.front();
     queue_.pop_front();
     current_pos_ = 0;
     const bool wake = producer_waits_ && queue_.size() <= max_buffers_ / 2;
@@ -435,23 +452,20 @@ class ThreadedSource final : public ByteSource {
           producer_waits_ = false;
         }
         if (stop_) return;
-        if (!spare_.empty()) {
-          buf = std::move(spare_.back());
-          spare_.pop_back();
-        }
+        buf = spare_.back();  // never empty here: see the constructor
+        spare_.pop_back();
       }
-      buf.resize(buffer_size_);
       size_t filled = 0;
-      while (filled < buf.size()) {
-        const size_t got = inner_->read(buf.data() + filled, buf.size() - filled);
+      while (filled < buffer_size_) {
+        const size_t got = inner_->read(buf.data + filled, buffer_size_ - filled);
         if (got == 0) break;
         filled += got;
       }
-      buf.resize(filled);
-      if (on_bytes_ && filled > 0) on_bytes_(std::span<const uint8_t>(buf.data(), filled));
+      buf.size = filled;
+      if (on_bytes_ && filled > 0) on_bytes_(std::span<const uint8_t>(buf.data, filled));
       file_offset_.store(inner_->file_offset(), std::memory_order_relaxed);
       std::unique_lock<std::mutex> lock(mu_);
-      if (filled > 0) queue_.push_back(std::move(buf));
+      if (filled > 0) queue_.push_back(buf);
       const bool last = filled < buffer_size_;
       if (last) {
         inner_fault_ = inner_->fault();
@@ -468,6 +482,7 @@ class ThreadedSource final : public ByteSource {
   const size_t max_buffers_;
   const size_t buffer_size_;
   const std::function<void(std::span<const uint8_t>)> on_bytes_;
+  BufferSlots slots_;
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<Buffer> queue_;

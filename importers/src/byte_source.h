@@ -76,11 +76,11 @@ std::unique_ptr<ByteSource> make_file_source(const std::string& path, UniqueFd f
 /// A source over bytes in memory (not owned).
 std::unique_ptr<ByteSource> make_memory_source(std::span<const uint8_t> data);
 /// Runs `inner` (a decompressor, or a plain file) on a background thread that fills a bounded queue of buffers
-/// (`buffers` x `buffer_size` bytes of memory at most); read() and next_chunk() consume them. Faults arrive
-/// after the data read before them. Not seekable. `on_bytes`, if set, sees every buffer on the background
-/// thread, in order, before it is queued; it must not throw. Buffers are reused; each is touched once (page
-/// faults cost more than the extra hand-overs of smaller buffers: 16 x 256 KiB took 6 % less CPU than 4 x 4 MiB
-/// for an import of a .log.gz).
+/// (`buffers` + 2 of `buffer_size` bytes, in one mapping rounded up to 2 MiB, in huge pages where the kernel
+/// gives them); read() and next_chunk() consume them. Faults arrive after the data read before them. Not
+/// seekable. `on_bytes`, if set, sees every buffer on the background thread, in order, before it is queued; it
+/// must not throw. Buffers are reused; each is touched once (page faults cost more than the extra hand-overs of
+/// smaller buffers: 16 x 256 KiB took 6 % less CPU than 4 x 4 MiB for an import of a .log.gz).
 std::unique_ptr<ByteSource> make_threaded_source(std::unique_ptr<ByteSource> inner, size_t buffers = 16,
                                                  size_t buffer_size = size_t{256} << 10,
                                                  std::function<void(std::span<const uint8_t>)> on_bytes = {});
