@@ -169,34 +169,39 @@ constexpr std::string_view kPendingSha256 = "pending";
 /// transaction is rolled back. A database created before keeps its foreign key, and with it the slower path:
 /// the same rows, more time. The trigger also holds for connections that leave foreign keys off (sqlite3's
 /// default).
-constexpr const char* kInsertTracked = "INSERT OR FAIL INTO tracked_samples VALUES (?,?,?,?,?,?,?,?)";
+/// Every row takes the match id from parameter 1, bound once per batch (bindings outlive a reset), and its own
+/// seven values from the parameters after it.
+constexpr const char* kInsertTracked = "INSERT OR FAIL INTO tracked_samples VALUES (?1,?,?,?,?,?,?,?)";
 
 /// Rows per multi-row INSERT of tracked samples: one statement step per 64 rows costs about half the time of
 /// 64 single-row steps (the per-statement VDBE overhead dominates such narrow rows).
 constexpr int kTrackedRowsPerInsert = 64;
 
-/// "INSERT OR FAIL INTO tracked_samples VALUES (?,?,?,?,?,?,?,?),... " with `rows` rows.
+/// "INSERT OR FAIL INTO tracked_samples VALUES (?1,?,?,?,?,?,?,?),(?1,?,...),... " with `rows` rows (see
+/// kInsertTracked): row r's own values are parameters 2 + 7 r to 8 + 7 r.
 std::string insert_tracked_sql(int rows) {
   std::string sql = "INSERT OR FAIL INTO tracked_samples VALUES ";
-  for (int r = 0; r < rows; ++r) sql += r == 0 ? "(?,?,?,?,?,?,?,?)" : ",(?,?,?,?,?,?,?,?)";
+  for (int r = 0; r < rows; ++r) sql += r == 0 ? "(?1,?,?,?,?,?,?,?)" : ",(?1,?,?,?,?,?,?,?)";
   return sql;
 }
 
-/// Binds one sample to the 8 parameters starting at `first` (1-based).
-void bind_tracked(Statement& stmt, int first, int64_t match_id, const TrackedSample& t) {
-  stmt.bind_int(first, match_id);
-  stmt.bind_real(first + 1, t.t_s);
+/// Parameters of one sample's own values in a row (the match id is parameter 1 of every row).
+constexpr int kTrackedParams = 7;
+
+/// Binds one sample's own values to the 7 parameters starting at `first` (1-based).
+void bind_tracked(Statement& stmt, int first, const TrackedSample& t) {
+  stmt.bind_real(first, t.t_s);
   if (t.team == TeamColor::kUnknown) {
-    stmt.bind_static_text(first + 2, "ball");
-    stmt.bind_null(first + 3);
+    stmt.bind_static_text(first + 1, "ball");
+    stmt.bind_null(first + 2);
   } else {
-    stmt.bind_static_text(first + 2, to_string(t.team));
-    stmt.bind_int(first + 3, t.id);
+    stmt.bind_static_text(first + 1, to_string(t.team));
+    stmt.bind_int(first + 2, t.id);
   }
-  stmt.bind_real(first + 4, t.pos_m.x());
-  stmt.bind_real(first + 5, t.pos_m.y());
-  stmt.bind_real(first + 6, t.vel_mps.x());
-  stmt.bind_real(first + 7, t.vel_mps.y());
+  stmt.bind_real(first + 3, t.pos_m.x());
+  stmt.bind_real(first + 4, t.pos_m.y());
+  stmt.bind_real(first + 5, t.vel_mps.x());
+  stmt.bind_real(first + 6, t.vel_mps.y());
 }
 
 /// Inserts samples, `kTrackedRowsPerInsert` at a time with `multi` (insert_tracked_sql of that many rows; may
@@ -205,16 +210,18 @@ void bind_tracked(Statement& stmt, int first, int64_t match_id, const TrackedSam
 bool insert_tracked(Statement& single, Statement& multi, int64_t match_id, std::span<const TrackedSample> samples) {
   size_t i = 0;
   if (multi) {
+    multi.bind_int(1, match_id);
     for (; i + kTrackedRowsPerInsert <= samples.size(); i += kTrackedRowsPerInsert) {
       multi.reset();
-      for (int r = 0; r < kTrackedRowsPerInsert; ++r) bind_tracked(multi, 1 + 8 * r, match_id, samples[i + r]);
+      for (int r = 0; r < kTrackedRowsPerInsert; ++r) bind_tracked(multi, 2 + kTrackedParams * r, samples[i + r]);
       if (multi.step() != StepResult::kDone) return false;
     }
     multi.reset();
   }
+  single.bind_int(1, match_id);
   for (; i < samples.size(); ++i) {
     single.reset();
-    bind_tracked(single, 1, match_id, samples[i]);
+    bind_tracked(single, 2, samples[i]);
     if (single.step() != StepResult::kDone) return false;
   }
   single.reset();
