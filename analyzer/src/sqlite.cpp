@@ -2,13 +2,14 @@
 #include "kickscope/analyzer/sqlite.h"
 
 #include <sqlite3.h>
-#include <sys/mman.h>
 
 #include <cstddef>
 #include <cstring>
 #include <mutex>
 #include <optional>
 #include <utility>
+
+#include "kickscope/core/huge_pages.h"
 
 namespace kickscope::analysis {
 
@@ -26,7 +27,6 @@ class PageLines {
  public:
   static constexpr int kMinBytes = 16 * 1024 + 1;          ///< a smaller request is no 16 KiB page's line
   static constexpr int kLineBytes = 17 * 1024;             ///< a 16 KiB page's line with room for larger headers
-  static constexpr size_t kChunkBytes = size_t{2} << 20;   ///< prefaulted at once: one huge page
   static constexpr size_t kRegionBytes = size_t{1} << 30;  ///< address space only (MAP_NORESERVE)
 
   /// Installs the allocator; must run before SQLite initialises itself. False (SQLite keeps its own allocator)
@@ -41,17 +41,11 @@ class PageLines {
   }
 
  private:
-  PageLines() {
-    void* at = ::mmap(nullptr, kRegionBytes + kChunkBytes, PROT_READ | PROT_WRITE,
-                      MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-    if (at == MAP_FAILED) return;
-    // Chunks aligned to huge pages.
-    const auto raw = reinterpret_cast<uintptr_t>(at);
-    begin_ = reinterpret_cast<char*>((raw + kChunkBytes - 1) & ~(kChunkBytes - 1));
-    end_ = begin_ + kRegionBytes;
+  PageLines() : region_(kRegionBytes, /*reserve_only=*/true) {
+    begin_ = reinterpret_cast<char*>(region_.data());
+    end_ = begin_ + region_.size();
     next_ = begin_;
     populated_ = begin_;
-    ::madvise(begin_, kRegionBytes, MADV_HUGEPAGE);
   }
 
   bool owns(const void* p) const { return static_cast<const char*>(p) >= begin_ && static_cast<const char*>(p) < end_; }
@@ -67,10 +61,8 @@ class PageLines {
     char* line = next_;
     next_ += kLineBytes;
     while (populated_ < next_) {
-      // One call maps a whole chunk (a kernel without MADV_POPULATE_WRITE refuses it: the pages then fault in
-      // when touched, as from the heap).
-      ::madvise(populated_, kChunkBytes, MADV_POPULATE_WRITE);
-      populated_ += kChunkBytes;
+      region_.populate(static_cast<size_t>(populated_ - begin_), HugePages::kPageBytes);
+      populated_ += HugePages::kPageBytes;
     }
     return line;
   }
@@ -110,6 +102,7 @@ class PageLines {
 
   static inline PageLines* self_ = nullptr;
   sqlite3_mem_methods system_{};
+  HugePages region_;  ///< empty where it could not be mapped: then SQLite keeps its own allocator
   char* begin_ = nullptr;
   char* end_ = nullptr;
   char* next_ = nullptr;       ///< the first line never handed out

@@ -3,7 +3,6 @@
 
 #include <fcntl.h>
 #include <isa-l/igzip_lib.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -20,6 +19,8 @@
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include "kickscope/core/huge_pages.h"
 
 namespace kickscope::ssl_log {
 
@@ -334,35 +335,6 @@ class IsalGzipSource final : public ByteSource {
   bool done_ = false;
 };
 
-/// The buffers of a ThreadedSource: `count` slots of `size` bytes in one anonymous mapping that the kernel may
-/// back with 2 MiB pages (MADV_HUGEPAGE). In 4 KiB pages the first fill of a plain log's 2 MiB of buffers cost
-/// 512 page faults, each several microseconds in a virtual machine. The bytes are not zeroed before they are read
-/// into (the kernel's fresh pages are zero anyway).
-class BufferSlots {
- public:
-  BufferSlots(size_t count, size_t size) : size_(size) {
-    constexpr size_t kHuge = size_t{2} << 20;
-    bytes_ = (count * size + kHuge - 1) / kHuge * kHuge;
-    void* at = ::mmap(nullptr, bytes_ + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (at == MAP_FAILED) throw std::bad_alloc();
-    map_ = static_cast<uint8_t*>(at);
-    // The slots start at a 2 MiB boundary, so that whole huge pages hold them.
-    const auto raw = reinterpret_cast<uintptr_t>(map_);
-    base_ = reinterpret_cast<uint8_t*>((raw + kHuge - 1) & ~(kHuge - 1));
-    ::madvise(base_, bytes_, MADV_HUGEPAGE);
-  }
-  BufferSlots(const BufferSlots&) = delete;
-  BufferSlots& operator=(const BufferSlots&) = delete;
-  ~BufferSlots() { ::munmap(map_, bytes_ + (size_t{2} << 20)); }
-  uint8_t* slot(size_t i) const { return base_ + i * size_; }
-
- private:
-  size_t size_;
-  size_t bytes_ = 0;
-  uint8_t* map_ = nullptr;
-  uint8_t* base_ = nullptr;
-};
-
 // Producer/consumer over a bounded queue: the producer thread owns `inner_` until it stops.
 class ThreadedSource final : public ByteSource {
   /// A slot's bytes in use.
@@ -378,9 +350,11 @@ class ThreadedSource final : public ByteSource {
         max_buffers_(std::max<size_t>(buffers, 2)),
         buffer_size_(buffer_size),
         on_bytes_(std::move(on_bytes)),
-        slots_(max_buffers_ + 2, buffer_size_) {
-    // Queued, being read and being filled: at most max_buffers_ + 2 at once.
-    for (size_t i = 0; i < max_buffers_ + 2; ++i) spare_.push_back(Buffer{slots_.slot(i), 0});
+        slots_((max_buffers_ + 2) * buffer_size_) {
+    // Queued, being read and being filled: at most max_buffers_ + 2 at once. In huge pages the first fill of a
+    // plain log's 2 MiB of buffers costs one page fault, not 512.
+    if (slots_.empty()) throw std::bad_alloc();
+    for (size_t i = 0; i < max_buffers_ + 2; ++i) spare_.push_back(Buffer{slots_.data() + i * buffer_size_, 0});
     producer_ = std::thread([this] { produce(); });
   }
   ~ThreadedSource() override {
@@ -482,7 +456,7 @@ class ThreadedSource final : public ByteSource {
   const size_t max_buffers_;
   const size_t buffer_size_;
   const std::function<void(std::span<const uint8_t>)> on_bytes_;
-  BufferSlots slots_;
+  HugePages slots_;  ///< the buffers' bytes
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<Buffer> queue_;
