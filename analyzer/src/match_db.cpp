@@ -16,12 +16,15 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <new>
 #include <span>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 
 #include <openssl/evp.h>
 
+#include "kickscope/core/huge_pages.h"
 #include "kickscope/core/trace.h"
 
 namespace kickscope::analysis {
@@ -303,8 +306,19 @@ class TrackedSampleWriter {
         single_(std::move(single)),
         multi_(std::move(multi)),
         offside_(std::move(offside)),
-        match_id_(match_id) {
-    batch_.tracked.reserve(kBatch);
+        match_id_(match_id),
+        memory_(kSlots * kBatch * (sizeof(TrackedSample) + sizeof(OffsideSample))) {
+    if (memory_.empty()) throw std::bad_alloc();
+    auto* tracked = reinterpret_cast<TrackedSample*>(memory_.data());
+    auto* offside_rows = reinterpret_cast<OffsideSample*>(memory_.data() + kSlots * kBatch * sizeof(TrackedSample));
+    std::uninitialized_default_construct_n(tracked, kSlots * kBatch);
+    std::uninitialized_default_construct_n(offside_rows, kSlots * kBatch);
+    for (size_t i = 0; i < kSlots; ++i) {
+      spare_.push_back(
+          Batch{std::span(tracked + i * kBatch, kBatch), 0, std::span(offside_rows + i * kBatch, kBatch), 0});
+    }
+    batch_ = spare_.back();
+    spare_.pop_back();
   }
   TrackedSampleWriter(const TrackedSampleWriter&) = delete;
   TrackedSampleWriter& operator=(const TrackedSampleWriter&) = delete;
@@ -320,19 +334,26 @@ class TrackedSampleWriter {
   }
 
   Status add(const TrackedSample& t) {
-    batch_.tracked.push_back(t);
-    if (batch_.tracked.size() < kBatch) return Ok{};
+    // A batch left full by a failed hand-over is handed over again (its error returned), never written past.
+    if (batch_.tracked_used == kBatch) {
+      if (Status st = hand_over(); !st) return st;
+    }
+    batch_.tracked[batch_.tracked_used++] = t;
+    if (batch_.tracked_used < kBatch) return Ok{};
     return hand_over();
   }
   Status add(const OffsideSample& o) {
-    batch_.offside.push_back(o);
-    if (batch_.offside.size() < kBatch) return Ok{};
+    if (batch_.offside_used == kBatch) {
+      if (Status st = hand_over(); !st) return st;
+    }
+    batch_.offside[batch_.offside_used++] = o;
+    if (batch_.offside_used < kBatch) return Ok{};
     return hand_over();
   }
 
   /// Inserts everything added and stops the thread; the first insert error, if any.
   Status finish() {
-    if (!batch_.tracked.empty() || !batch_.offside.empty()) {
+    if (batch_.tracked_used > 0 || batch_.offside_used > 0) {
       if (Status st = hand_over(); !st) return st;
     }
     {
@@ -348,10 +369,17 @@ class TrackedSampleWriter {
  private:
   static constexpr size_t kBatch = 4096;
   static constexpr size_t kMaxQueued = 4;
+  /// Batches that exist: queued, being inserted and being filled.
+  static constexpr size_t kSlots = kMaxQueued + 2;
+  static_assert(std::is_trivially_destructible_v<TrackedSample> && std::is_trivially_destructible_v<OffsideSample>);
 
+  /// Samples in fixed slots of memory_: a batch's first kBatch-sample fill (about 200 KB) faulted in 50 page by
+  /// page from the heap; in huge pages all six batches' 1.7 MB take one fault.
   struct Batch {
-    std::vector<TrackedSample> tracked;
-    std::vector<OffsideSample> offside;
+    std::span<TrackedSample> tracked;
+    size_t tracked_used = 0;
+    std::span<OffsideSample> offside;
+    size_t offside_used = 0;
   };
 
   Status hand_over() {
@@ -360,14 +388,10 @@ class TrackedSampleWriter {
     if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
     changed_.wait(lock, [&] { return queue_.size() < kMaxQueued || error_.has_value(); });
     if (error_) return *error_;
-    queue_.push_back(std::move(batch_));
-    if (spare_.empty()) {
-      batch_ = {};
-      batch_.tracked.reserve(kBatch);
-    } else {
-      batch_ = std::move(spare_.back());
-      spare_.pop_back();
-    }
+    queue_.push_back(batch_);
+    // Never empty here: at most kMaxQueued batches are queued and one is being inserted.
+    batch_ = spare_.back();
+    spare_.pop_back();
     lock.unlock();
     changed_.notify_all();
     return Ok{};
@@ -378,17 +402,17 @@ class TrackedSampleWriter {
     for (;;) {
       changed_.wait(lock, [&] { return !queue_.empty() || stop_; });
       if (abandon_ || queue_.empty()) return;
-      Batch batch = std::move(queue_.front());
+      Batch batch = queue_.front();
       queue_.pop_front();
       lock.unlock();
       changed_.notify_all();
-      const bool tracked_ok = insert_tracked(single_, multi_, match_id_, batch.tracked);
-      const bool ok = tracked_ok && insert_offside(offside_, match_id_, batch.offside);
+      const bool tracked_ok = insert_tracked(single_, multi_, match_id_, batch.tracked.first(batch.tracked_used));
+      const bool ok = tracked_ok && insert_offside(offside_, match_id_, batch.offside.first(batch.offside_used));
       const std::string message = ok ? std::string() : db_.message();
-      batch.tracked.clear();
-      batch.offside.clear();
+      batch.tracked_used = 0;
+      batch.offside_used = 0;
       lock.lock();
-      spare_.push_back(std::move(batch));
+      spare_.push_back(batch);
       if (!ok) {
         error_ = Error{db_.path() + ": cannot store the match (" +
                        (tracked_ok ? "offside_samples" : "tracked_samples") + "): " + message};
@@ -403,12 +427,12 @@ class TrackedSampleWriter {
   Statement multi_;
   Statement offside_;
   int64_t match_id_;
-  Batch batch_;  ///< filled by the caller's thread only
+  HugePages memory_;  ///< the samples of all kSlots batches
+  Batch batch_;       ///< filled by the caller's thread only
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Batch> queue_;
-  std::vector<Batch>
-      spare_;  ///< inserted batches, emptied, for reuse (queued, inserted and filled: at most kMaxQueued + 2)
+  std::vector<Batch> spare_;  ///< inserted batches, emptied, for reuse
   std::optional<Error> error_;
   bool stop_ = false;
   bool abandon_ = false;
