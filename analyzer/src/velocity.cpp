@@ -576,6 +576,45 @@ std::optional<LagPeak> pick_peak(const std::vector<long>& candidates, const std:
   return peak;
 }
 
+/// The points of the chunk [c, ce) into the sums of G lags: ref r (grid points from c), meas m (from mlo); each
+/// lag's points k in [max(0, -lag), min(n, n - lag)) within the chunk, added in order of k. The points all G lags
+/// share are added to all of them at once.
+template <size_t G>
+void add_lags(const double* r, const double* m, size_t c, size_t ce, size_t mlo, long n, const long* lags,
+              DirectSums* sums) {
+  std::array<DirectSums, G> s;
+  std::array<long, G> kb, ke;
+  long common_b = std::numeric_limits<long>::min(), common_e = std::numeric_limits<long>::max();
+  for (size_t g = 0; g < G; ++g) {
+    s[g] = sums[g];
+    kb[g] = std::max(static_cast<long>(c), -lags[g]);
+    ke[g] = std::min(static_cast<long>(ce), n - lags[g]);
+    common_b = std::max(common_b, kb[g]);
+    common_e = std::min(common_e, ke[g]);
+  }
+  const auto one = [&](size_t g, long k) {
+    s[g].add(r[static_cast<size_t>(k) - c], m[static_cast<size_t>(k + lags[g]) - mlo]);
+  };
+  if (common_b >= common_e) {  // (nothing shared: each lag alone)
+    for (size_t g = 0; g < G; ++g) {
+      for (long k = kb[g]; k < ke[g]; ++k) one(g, k);
+    }
+  } else {
+    for (size_t g = 0; g < G; ++g) {
+      for (long k = kb[g]; k < common_b; ++k) one(g, k);
+    }
+    for (long k = common_b; k < common_e; ++k) {
+      const double rk = r[static_cast<size_t>(k) - c];
+      if (std::isnan(rk)) continue;
+      for (size_t g = 0; g < G; ++g) s[g].add(rk, m[static_cast<size_t>(k + lags[g]) - mlo]);
+    }
+    for (size_t g = 0; g < G; ++g) {
+      for (long k = common_e; k < ke[g]; ++k) one(g, k);
+    }
+  }
+  for (size_t g = 0; g < G; ++g) sums[g] = s[g];
+}
+
 /// One pass: the direct correlations of `lags[axis]` (sorted) of each axis, index lag + max_lag (NaN elsewhere).
 std::array<std::vector<double>, 3> direct_correlations(GridWindow& ref, GridWindow& meas, size_t n, long max_lag,
                                                        size_t chunk, const std::array<std::vector<long>, 3>& lags) {
@@ -590,15 +629,25 @@ std::array<std::vector<double>, 3> direct_correlations(GridWindow& ref, GridWind
       if (lags[a].empty()) continue;
       const double* r = ref.at(a, c, ce);
       const double* m = meas.at(a, mlo, mhi);
-      for (size_t i = 0; i < lags[a].size(); ++i) {
-        const long lag = lags[a][i];
-        // k in [max(0, -lag), min(n, n - lag)), within the chunk
-        const long kb = std::max(static_cast<long>(c), -lag), ke = std::min(static_cast<long>(ce), ln - lag);
-        DirectSums s = sums[a][i];  // (a copy, as in track_velocity's pass 1)
-        for (long k = kb; k < ke; ++k) {
-          s.add(r[static_cast<size_t>(k) - c], m[static_cast<size_t>(k + lag) - mlo]);
+      // Up to four lags at a time over the points they share (independent sums: no chain of additions waits for
+      // another), each lag's own first and last points alone; every sum still adds its points in order of k.
+      for (size_t i = 0; i < lags[a].size();) {
+        const size_t g = std::min<size_t>(4, lags[a].size() - i);
+        switch (g) {
+          case 4:
+            add_lags<4>(r, m, c, ce, mlo, ln, &lags[a][i], &sums[a][i]);
+            break;
+          case 3:
+            add_lags<3>(r, m, c, ce, mlo, ln, &lags[a][i], &sums[a][i]);
+            break;
+          case 2:
+            add_lags<2>(r, m, c, ce, mlo, ln, &lags[a][i], &sums[a][i]);
+            break;
+          default:
+            add_lags<1>(r, m, c, ce, mlo, ln, &lags[a][i], &sums[a][i]);
+            break;
         }
-        sums[a][i] = s;
+        i += g;
       }
     }
   }
@@ -936,17 +985,32 @@ struct ErrorsAndLevels {
   void add(size_t a, const double* r, const double* m, size_t count) {
     if (find_levels) levels[a].add(points, r, count);
     ZeroLag z = zero[a];  // (a copy: the pointers might alias its sums, which would then live in memory)
-    for (size_t i = 0; i < count; ++i) {
-      const double rk = r[i], mk = m[i];
-      if (std::isnan(rk) || std::isnan(mk)) continue;
-      const double e = mk - rk;
-      z.sum2 += e * e;
-      z.max_abs = std::max(z.max_abs, std::abs(e));
-      z.sr += rk;
-      z.srr += rk * rk;
-      ++z.samples;
-    }
+    for (size_t i = 0; i < count; ++i) add_point(z, r[i], m[i]);
     zero[a] = z;
+  }
+  /// add() of the three axes, their points side by side (three independent chains of additions).
+  void add_all(const std::array<const double*, 3>& r, const std::array<const double*, 3>& m, size_t count) {
+    if (find_levels) {
+      for (size_t a = 0; a < 3; ++a) levels[a].add(points, r[a], count);
+    }
+    std::array<ZeroLag, 3> z = zero;
+    for (size_t i = 0; i < count; ++i) {
+      add_point(z[0], r[0][i], m[0][i]);
+      add_point(z[1], r[1][i], m[1][i]);
+      add_point(z[2], r[2][i], m[2][i]);
+    }
+    zero = z;
+  }
+
+ private:
+  static void add_point(ZeroLag& z, double rk, double mk) {
+    if (std::isnan(rk) || std::isnan(mk)) return;
+    const double e = mk - rk;
+    z.sum2 += e * e;
+    z.max_abs = std::max(z.max_abs, std::abs(e));
+    z.sr += rk;
+    z.srr += rk * rk;
+    ++z.samples;
   }
 };
 
@@ -1100,7 +1164,7 @@ bool TrackingPasses::put_held_on_grid() {
     const size_t count = std::min(kChunk, n_ - k);
     ref.fill(count, rs[0].data(), rs[1].data(), rs[2].data());
     meas.fill(count, ms[0].data(), ms[1].data(), ms[2].data());
-    for (size_t a = 0; a < 3; ++a) pass1_.add(a, rs[a].data(), ms[a].data(), count);
+    pass1_.add_all({rs[0].data(), rs[1].data(), rs[2].data()}, {ms[0].data(), ms[1].data(), ms[2].data()}, count);
     pass1_.points += count;
   }
   return true;
