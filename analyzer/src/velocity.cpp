@@ -107,6 +107,9 @@ class GridCursor {
       } while (i < count && t <= bt);
     }
   }
+  /// Moves on by `count` points without computing them (a value depends only on its point and the samples).
+  /// Not for a cursor whose last_time() is wanted.
+  void skip(size_t count) { k_ += count; }
   /// The time of the series' last sample, once the grid has passed it.
   std::optional<double> last_time() const { return last_time_; }
 
@@ -124,7 +127,7 @@ class GridWindow {
  public:
   virtual ~GridWindow() = default;
   /// The values of `axis` at [lo, hi): lo <= hi <= the grid's size, hi - lo within the capacity, and lo never
-  /// less than in an earlier call. Valid until the next call.
+  /// less than in an earlier call. Valid until a call with a larger hi.
   virtual const double* at(size_t axis, size_t lo, size_t hi) = 0;
 };
 
@@ -333,10 +336,7 @@ class RegeneratedWindow final : public SlidingWindow {
 
  private:
   void fill(size_t from, size_t until) override {
-    while (next_ < from) {  // points no window asked for
-      (void)cursor_.next();
-      ++next_;
-    }
+    if (next_ < from) cursor_.skip(from - next_);  // points no window asked for
     if (until > from) cursor_.fill(until - from, slot(0, from), slot(1, from), slot(2, from));
     next_ = until;
   }
@@ -981,6 +981,7 @@ struct ErrorsAndLevels {
   std::array<ZeroLag, 3> zero{};
   std::array<PlateauScan, 3> levels;
   bool find_levels = true;
+  std::array<bool, 3> axis_levels{true, true, true};  ///< (with find_levels) the axes whose levels are found
   size_t points = 0;
   void add(size_t a, const double* r, const double* m, size_t count) {
     if (find_levels) levels[a].add(points, r, count);
@@ -991,7 +992,9 @@ struct ErrorsAndLevels {
   /// add() of the three axes, their points side by side (three independent chains of additions).
   void add_all(const std::array<const double*, 3>& r, const std::array<const double*, 3>& m, size_t count) {
     if (find_levels) {
-      for (size_t a = 0; a < 3; ++a) levels[a].add(points, r[a], count);
+      for (size_t a = 0; a < 3; ++a) {
+        if (axis_levels[a]) levels[a].add(points, r[a], count);
+      }
     }
     std::array<ZeroLag, 3> z = zero;
     for (size_t i = 0; i < count; ++i) {
@@ -1064,14 +1067,23 @@ class TrackingPasses {
   const long max_lag_;
   const size_t m_lag_;
   const size_t min_len_;
-  /// A pass's windows onto the reference's and the measured series' grids (one pair at a time).
-  std::pair<std::unique_ptr<GridWindow>, std::unique_ptr<GridWindow>> windows() {
+  /// A pass's windows onto the reference's and the measured series' grids (one pair at a time); `held_capacity`
+  /// points per axis in a regenerated window (at least a block and its margins; default capacity_).
+  std::pair<std::unique_ptr<GridWindow>, std::unique_ptr<GridWindow>> windows(size_t held_capacity = 0) {
     if (!held_) return {ref_grid_.window(capacity_), meas_grid_.window(capacity_)};
+    const size_t capacity = held_capacity > 0 ? held_capacity : capacity_;
     return {
-        std::make_unique<RegeneratedWindow>(held_->reference, t0_, dt_, options_.max_gap_s, n_, capacity_, ref_values_),
-        std::make_unique<RegeneratedWindow>(held_->measured, t0_, dt_, options_.max_gap_s, n_, capacity_,
-                                            meas_values_)};
+        std::make_unique<RegeneratedWindow>(held_->reference, t0_, dt_, options_.max_gap_s, n_, capacity, ref_values_),
+        std::make_unique<RegeneratedWindow>(held_->measured, t0_, dt_, options_.max_gap_s, n_, capacity, meas_values_)};
   }
+  /// What the held reference's samples tell of each axis before the grid: whether they vary by at least the
+  /// latency search's threshold (their standard deviation; a guess of which axes zero_lag_metrics gives a search),
+  /// and whether their range allows a segment (two levels min_step apart: a level lies within the range of the
+  /// grid's values, which lie within the samples' range; half of min_step leaves room for any rounding).
+  struct ReferenceSurvey {
+    std::array<bool, 3> varies{}, segments{};
+  };
+  ReferenceSurvey survey_reference() const;
 
   ErrorsAndLevels pass1_;
   std::optional<HeldSeries> held_;
@@ -1082,6 +1094,10 @@ class TrackingPasses {
   size_t block_ = 0;                                             ///< reference points per block (blocks_for)
   size_t capacity_ = 0;  ///< points per window: the widest window is a block and max_lag + 2 on either side
   std::array<std::optional<LagSums>, 3> lag_sums_;  ///< axes whose reference varies enough for a latency
+  /// Held series: the latency search's sums taken in pass 0 for the axes reference_samples_vary guessed (the same
+  /// sums, in the same order, as pass 2 takes); zero_lag_metrics keeps those of the axes that get a search.
+  std::array<std::optional<LagSums>, 3> early_sums_;
+  std::array<bool, 3> early_{};  ///< the axes whose sums pass 0 took (kept by zero_lag_metrics)
   std::array<std::vector<SegmentScan>, 3> segments_;
   std::array<std::vector<long>, 3> candidates_, lags_;
   std::array<std::optional<double>, 3> lag_samples_;  ///< the latency in grid points, fractional
@@ -1153,6 +1169,32 @@ bool TrackingPasses::put_held_on_grid() {
   block_ = blocks_for(n_, max_lag_).block;
   // A window computed again holds a few blocks: it stays in the cache, and moving its margins costs little.
   capacity_ = 4 * (block_ + 2 * m_lag_ + 8);
+  const ReferenceSurvey survey = survey_reference();
+  pass1_.axis_levels = survey.segments;
+  const std::array<bool, 3>& guess = survey.varies;
+  if (guess[0] || guess[1] || guess[2]) {
+    // In the blocks of the latency search, so that the guessed axes' sums are taken here, not in pass 2.
+    for (size_t a = 0; a < 3; ++a) {
+      if (guess[a]) early_sums_[a].emplace(n_, max_lag_);
+    }
+    const auto [ref, meas] = windows();
+    for (size_t start = 0; start < n_; start += block_) {
+      const size_t end = std::min(n_, start + block_);
+      const auto [mlo, mhi] = around(start, end, n_, m_lag_);
+      std::array<const double*, 3> r{}, m{}, m_block{};
+      for (size_t a = 0; a < 3; ++a) {
+        r[a] = ref->at(a, start, end);
+        m[a] = meas->at(a, mlo, mhi);
+        m_block[a] = m[a] + (start - mlo);
+      }
+      pass1_.add_all(r, m_block, end - start);
+      pass1_.points = end;
+      for (size_t a = 0; a < 3; ++a) {
+        if (early_sums_[a]) early_sums_[a]->add(start, r[a], m[a]);
+      }
+    }
+    return true;
+  }
   constexpr size_t kChunk = 4096;
   GridCursor<SpanReader> ref(SpanReader{held_->reference}, t0_, dt_, options_.max_gap_s);
   GridCursor<SpanReader> meas(SpanReader{held_->measured}, t0_, dt_, options_.max_gap_s);
@@ -1170,6 +1212,28 @@ bool TrackingPasses::put_held_on_grid() {
   return true;
 }
 
+TrackingPasses::ReferenceSurvey TrackingPasses::survey_reference() const {
+  ReferenceSurvey out;
+  const std::span<const LocalVelocitySample> r = held_->reference;
+  const auto count = static_cast<double>(r.size());
+  Vec3 sum = Vec3::Zero(), sum_sq = Vec3::Zero();
+  Vec3 lo = r.front().vel, hi = r.front().vel;
+  for (const LocalVelocitySample& x : r) {
+    sum += x.vel;
+    sum_sq += x.vel.cwiseProduct(x.vel);
+    lo = lo.cwiseMin(x.vel);
+    hi = hi.cwiseMax(x.vel);
+  }
+  for (size_t a = 0; a < 3; ++a) {
+    const auto i = static_cast<Eigen::Index>(a);
+    const double mean = sum(i) / count;
+    out.varies[a] = std::sqrt(std::max(0.0, sum_sq(i) / count - mean * mean)) >= options_.min_variation * scale_of(a);
+    // (not a number anywhere: levels found as before)
+    out.segments[a] = !(hi(i) - lo(i) < 0.5 * options_.min_step * scale_of(a)) || !std::isfinite(sum(i));
+  }
+  return out;
+}
+
 // The metrics at zero lag from pass 1's sums; which axes get a latency search, and the segments between held
 // command levels.
 void TrackingPasses::zero_lag_metrics(TrackingReport& report) {
@@ -1178,7 +1242,8 @@ void TrackingPasses::zero_lag_metrics(TrackingReport& report) {
     const ZeroLag& z = pass1_.zero[a];
     m.max_abs_error = z.max_abs;
     m.samples = z.samples;
-    const std::vector<Plateau> plateaus = options_.segments ? pass1_.levels[a].finish() : std::vector<Plateau>();
+    const std::vector<Plateau> plateaus =
+        options_.segments && pass1_.axis_levels[a] ? pass1_.levels[a].finish() : std::vector<Plateau>();
     if (m.samples == 0) continue;
     const auto c = static_cast<double>(m.samples);
     m.rmse = std::sqrt(z.sum2 / c);
@@ -1186,7 +1251,13 @@ void TrackingPasses::zero_lag_metrics(TrackingReport& report) {
     m.latency_s = kNaN;
     m.peak_correlation = kNaN;
     m.rmse_aligned = m.rmse;
-    if (ref_sigma >= options_.min_variation * scale_of(a)) lag_sums_[a].emplace(n_, max_lag_);
+    if (ref_sigma >= options_.min_variation * scale_of(a)) {
+      if (early_sums_[a]) {
+        early_[a] = true;  // (taken in pass 0)
+      } else {
+        lag_sums_[a].emplace(n_, max_lag_);
+      }
+    }
     // Segments between held command levels.
     for (size_t p = 0; p + 1 < plateaus.size(); ++p) {
       const double step = plateaus[p + 1].level - plateaus[p].level;
@@ -1200,18 +1271,22 @@ void TrackingPasses::zero_lag_metrics(TrackingReport& report) {
 // Pass 2: the frequency-domain sums of the latency search; the segments (in order of k0, overlapping by at most
 // one point: active ones are [first, next)). Then the lags the direct correlations must decide.
 void TrackingPasses::scan_lags_and_segments() {
-  {
-    const auto [ref, meas] = windows();
+  const bool sums = std::any_of(lag_sums_.begin(), lag_sums_.end(), [](const auto& l) { return l.has_value(); });
+  const bool segments = std::any_of(segments_.begin(), segments_.end(), [](const auto& s) { return !s.empty(); });
+  if (sums || segments) {
+    // Only segments: a block where none lies is not read (a regenerated window then holds one block).
+    const auto [ref, meas] = windows(sums ? 0 : block_ + 8);
     std::array<size_t, 3> first{}, next{};
     for (size_t start = 0; start < n_; start += block_) {
       const size_t end = std::min(n_, start + block_);
-      const auto [mlo, mhi] = around(start, end, n_, m_lag_);
+      const auto [mlo, mhi] = sums ? around(start, end, n_, m_lag_) : std::pair{start, end};
       for (size_t a = 0; a < 3; ++a) {
-        if (!lag_sums_[a] && first[a] == segments_[a].size()) continue;
+        std::vector<SegmentScan>& segs = segments_[a];
+        // (segments are in order of k0: none from first on reaches into a block that they start after)
+        if (!lag_sums_[a] && (first[a] == segs.size() || segs[first[a]].k0 >= end)) continue;
         const double* r = ref->at(a, start, end);
         const double* m = meas->at(a, mlo, mhi);
         if (lag_sums_[a]) lag_sums_[a]->add(start, r, m);
-        std::vector<SegmentScan>& segs = segments_[a];
         for (size_t k = start; k < end && first[a] < segs.size(); ++k) {
           while (next[a] < segs.size() && segs[next[a]].k0 == k) ++next[a];
           for (size_t s = first[a]; s < next[a]; ++s) segs[s].add(k, r[k - start], m[k - mlo]);
@@ -1221,11 +1296,13 @@ void TrackingPasses::scan_lags_and_segments() {
     }
   }
   for (size_t a = 0; a < 3; ++a) {
-    if (!lag_sums_[a]) continue;
-    candidates_[a] = candidate_lags(lag_sums_[a]->correlations(), max_lag_);
-    lag_sums_[a].reset();
+    std::optional<LagSums>& taken = early_[a] ? early_sums_[a] : lag_sums_[a];
+    if (!taken) continue;
+    candidates_[a] = candidate_lags(taken->correlations(), max_lag_);
+    taken.reset();
     lags_[a] = lags_to_check(candidates_[a], max_lag_);
   }
+  for (auto& e : early_sums_) e.reset();
 }
 
 // Pass 3: the direct correlations of the lags that decide each peak, with parabolic refinement through the peak
