@@ -5,7 +5,6 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstring>
-#include <deque>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -62,30 +61,35 @@ void VelocityCollector::Series::push_back(const Row& row, SpoolFile& file) {
 class VelocityCollector::SortedReader {
  public:
   SortedReader(const Series& series, const SpoolFile& file, ReadStatus& status)
-      : series_(series), file_(file), status_(status) {}
+      : series_(series), file_(file), status_(status) {
+    buffer_.reserve(kCompactRows + kReorderRows + 2);
+  }
   SortedReader(const SortedReader&) = delete;
   SortedReader& operator=(const SortedReader&) = delete;
   ~SortedReader() { status_.left_out = std::max(status_.left_out, left_out_); }  // every full read counts the same
 
   bool next(Row& out) {
     Row row;
-    while (buffer_.size() <= kReorderRows && raw(row)) {
+    while (buffer_.size() - head_ <= kReorderRows && raw(row)) {
       if (!(row.t_s >= last_t_)) {  // (or not a time at all)
         ++left_out_;
         continue;
       }
       // After the rows of equal time; nearly every row comes in order and goes to the back.
-      if (buffer_.empty() || buffer_.back().t_s <= row.t_s) {
+      if (buffer_.size() == head_ || buffer_.back().t_s <= row.t_s) {
         buffer_.push_back(row);
       } else {
-        buffer_.insert(
-            std::upper_bound(buffer_.begin(), buffer_.end(), row.t_s, [](double t, const Row& r) { return t < r.t_s; }),
-            row);
+        buffer_.insert(std::upper_bound(buffer_.begin() + static_cast<std::ptrdiff_t>(head_), buffer_.end(), row.t_s,
+                                        [](double t, const Row& r) { return t < r.t_s; }),
+                       row);
       }
     }
-    if (buffer_.empty()) return false;
-    out = buffer_.front();
-    buffer_.pop_front();
+    if (buffer_.size() == head_) return false;
+    out = buffer_[head_++];
+    if (head_ >= kCompactRows) {  // the rows given go, a few thousand at a time
+      buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(head_));
+      head_ = 0;
+    }
     last_t_ = out.t_s;
     return true;
   }
@@ -121,7 +125,10 @@ class VelocityCollector::SortedReader {
   std::vector<Row> rows_;  // the chunk being read
   size_t chunk_ = 0, pos_ = 0;
   bool tail_read_ = false;
-  std::deque<Row> buffer_;  // sorted by time, equal times in log order
+  /// The rows waiting: buffer_[head_, end), sorted by time, equal times in log order (those before head_ were given).
+  static constexpr size_t kCompactRows = 2 * kReorderRows;  // (under 100 KiB with the rows waiting)
+  std::vector<Row> buffer_;
+  size_t head_ = 0;
   double last_t_ = -std::numeric_limits<double>::infinity();
   size_t left_out_ = 0;
 };
