@@ -111,6 +111,35 @@ TEST(velocity_streaming_test, without_segments_the_axes_are_the_same) {
   expect_same_report(without, axes_only);
 }
 
+TEST(velocity_streaming_test,
+     held_series_guess_from_their_samples_which_axes_are_searched_without_changing_the_report) {
+  // Held series (spans) guess before the grid which axes get a latency search, from the reference's samples; the
+  // grid covers only where both series are. Forward: the reference varies only before the measured series starts
+  // (the guess says yes, the grid does not vary). Left: it varies only where both are, by 0.06 m/s (its samples'
+  // deviation is under the 0.05 threshold, the grid's is over it). Angular: a range too small for any segment.
+  Series s;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  const auto reference = [](double t) {
+    const double square = std::fmod(t, 4.0) < 2.0 ? 1.0 : -1.0;
+    return Vec3(t < 100.0 ? square : 0.3, t < 100.0 ? 0.0 : 0.06 * square, 0.2 * std::sin(t));
+  };
+  for (int i = 0; i < 20000; ++i) {
+    const double t = 0.01 * i;
+    s.command.push_back({t, reference(t)});
+    if (t >= 100.0) s.measured.push_back({t + 0.0013, reference(t - 0.05) + Vec3(noise(rng), noise(rng), noise(rng))});
+  }
+  double sum = 0.0, sum_sq = 0.0;
+  for (const auto& c : s.command) sum += c.vel.y(), sum_sq += c.vel.y() * c.vel.y();
+  const double n = static_cast<double>(s.command.size());
+  ASSERT_LT(std::sqrt(sum_sq / n - (sum / n) * (sum / n)), 0.05);  // the left guess says no
+  const TrackingReport held = track_velocity(s.command, s.measured);
+  EXPECT_TRUE(std::isnan(held.axes[0].latency_s));  // no search where the guess said yes
+  EXPECT_NEAR(held.axes[1].latency_s, 0.05, 0.01);  // a search where it said no
+  EXPECT_TRUE(held.segments.empty());
+  expect_same_report(held, track_velocity(series_of(s.command), series_of(s.measured)));
+}
+
 /// The definition, directly: both series interpolated at t0 + k dt for k < floor((t1 - t0) / dt) + 1 (NaN
 /// outside a series and across gaps longer than max_gap_s; a point on a series' last sample takes its value).
 std::vector<double> on_grid(const std::vector<LocalVelocitySample>& s, int axis, double t0, double dt, size_t n,
