@@ -1094,7 +1094,7 @@ class TrackingPasses {
   size_t block_ = 0;                                             ///< reference points per block (blocks_for)
   size_t capacity_ = 0;  ///< points per window: the widest window is a block and max_lag + 2 on either side
   std::array<std::optional<LagSums>, 3> lag_sums_;  ///< axes whose reference varies enough for a latency
-  /// Held series: the latency search's sums taken in pass 0 for the axes reference_samples_vary guessed (the same
+  /// Held series: the latency search's sums taken in pass 0 for the axes survey_reference guessed vary (the same
   /// sums, in the same order, as pass 2 takes); zero_lag_metrics keeps those of the axes that get a search.
   std::array<std::optional<LagSums>, 3> early_sums_;
   std::array<bool, 3> early_{};  ///< the axes whose sums pass 0 took (kept by zero_lag_metrics)
@@ -1268,8 +1268,9 @@ void TrackingPasses::zero_lag_metrics(TrackingReport& report) {
   }
 }
 
-// Pass 2: the frequency-domain sums of the latency search; the segments (in order of k0, overlapping by at most
-// one point: active ones are [first, next)). Then the lags the direct correlations must decide.
+// Pass 2: the frequency-domain sums of the latency search (those pass 0 did not take); the segments (in order of
+// k0, overlapping by at most one point: active ones are [first, next)). Then the lags the direct correlations must
+// decide.
 void TrackingPasses::scan_lags_and_segments() {
   const bool sums = std::any_of(lag_sums_.begin(), lag_sums_.end(), [](const auto& l) { return l.has_value(); });
   const bool segments = std::any_of(segments_.begin(), segments_.end(), [](const auto& s) { return !s.empty(); });
