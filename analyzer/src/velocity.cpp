@@ -76,35 +76,23 @@ class GridCursor {
     for (int i = 0; i < 3; ++i) out(i) = a_.vel(i) + u * (b_.vel(i) - a_.vel(i));
     return out;
   }
-  /// The next `count` points into x, y and z (one array per axis): the values next() gives, computed an interval
-  /// between two samples at a time.
+  /// The next `count` points into x, y and z (one array per axis; an axis without an array is not computed): the
+  /// values next() gives, computed an interval between two samples at a time.
   void fill(size_t count, double* x, double* y, double* z) {
-    for (size_t i = 0; i < count;) {
-      double t = t0_ + dt_ * static_cast<double>(k_);
-      while (have_b_ && b_.t_s < t) {
-        a_ = b_;
-        have_b_ = read_(b_);
-      }
-      if (!have_b_ || t < a_.t_s || b_.t_s - a_.t_s > max_gap_s_) {
-        const Vec3 v = next();  // (the samples are where next() moves them)
-        x[i] = v.x();
-        y[i] = v.y();
-        z[i] = v.z();
-        ++i;
-        continue;
-      }
-      // The points up to b_'s time (the grid's times do not decrease) lie in [a_, b_].
-      const double at = a_.t_s, bt = b_.t_s, span = bt - at;
-      const double a0 = a_.vel.x(), a1 = a_.vel.y(), a2 = a_.vel.z();
-      const double d0 = b_.vel.x() - a0, d1 = b_.vel.y() - a1, d2 = b_.vel.z() - a2;
-      do {
-        const double u = span > 0.0 ? (t - at) / span : 0.0;
-        x[i] = a0 + u * d0;
-        y[i] = a1 + u * d1;
-        z[i] = a2 + u * d2;
-        ++i;
-        t = t0_ + dt_ * static_cast<double>(++k_);
-      } while (i < count && t <= bt);
+    switch ((x != nullptr ? 1 : 0) | (y != nullptr ? 2 : 0) | (z != nullptr ? 4 : 0)) {
+      case 1:
+        return fill_axes<true, false, false>(count, x, y, z);
+      case 2:
+        return fill_axes<false, true, false>(count, x, y, z);
+      case 4:
+        return fill_axes<false, false, true>(count, x, y, z);
+      case 5:
+        return fill_axes<true, false, true>(count, x, y, z);
+      case 0:
+        return skip(count);
+      default:  // (two axes of three cost nearly what three do)
+        return fill_axes<true, true, true>(count, x != nullptr ? x : scratch(count), y != nullptr ? y : scratch(count),
+                                           z != nullptr ? z : scratch(count));
     }
   }
   /// Moves on by `count` points without computing them (a value depends only on its point and the samples).
@@ -114,11 +102,47 @@ class GridCursor {
   std::optional<double> last_time() const { return last_time_; }
 
  private:
+  double* scratch(size_t count) {
+    if (scratch_.size() < count) scratch_.resize(count);
+    return scratch_.data();
+  }
+  template <bool X, bool Y, bool Z>
+  void fill_axes(size_t count, double* x, double* y, double* z) {
+    for (size_t i = 0; i < count;) {
+      double t = t0_ + dt_ * static_cast<double>(k_);
+      while (have_b_ && b_.t_s < t) {
+        a_ = b_;
+        have_b_ = read_(b_);
+      }
+      if (!have_b_ || t < a_.t_s || b_.t_s - a_.t_s > max_gap_s_) {
+        const Vec3 v = next();  // (the samples are where next() moves them)
+        if constexpr (X) x[i] = v.x();
+        if constexpr (Y) y[i] = v.y();
+        if constexpr (Z) z[i] = v.z();
+        ++i;
+        continue;
+      }
+      // The points up to b_'s time (the grid's times do not decrease) lie in [a_, b_].
+      const double at = a_.t_s, bt = b_.t_s, span = bt - at;
+      const double a0 = a_.vel.x(), a1 = a_.vel.y(), a2 = a_.vel.z();
+      const double d0 = b_.vel.x() - a0, d1 = b_.vel.y() - a1, d2 = b_.vel.z() - a2;
+      do {
+        const double u = span > 0.0 ? (t - at) / span : 0.0;
+        if constexpr (X) x[i] = a0 + u * d0;
+        if constexpr (Y) y[i] = a1 + u * d1;
+        if constexpr (Z) z[i] = a2 + u * d2;
+        ++i;
+        t = t0_ + dt_ * static_cast<double>(++k_);
+      } while (i < count && t <= bt);
+    }
+  }
+
   Reader read_;
   double t0_, dt_, max_gap_s_;
   std::optional<double> last_time_;
   size_t k_ = 0;
-  LocalVelocitySample a_, b_;  // the samples around the grid point, while have_b_
+  LocalVelocitySample a_, b_;    // the samples around the grid point, while have_b_
+  std::vector<double> scratch_;  // the values of an axis not wanted, where all three are computed
   bool have_a_ = false, have_b_ = false;
 };
 
@@ -330,18 +354,23 @@ std::unique_ptr<GridWindow> GridStore::window(size_t capacity) {
 /// gives the same values): `capacity` points of each axis in `values`, no copy of the whole grid.
 class RegeneratedWindow final : public SlidingWindow {
  public:
+  /// Only the `axes` given are computed (the others must not be asked for).
   RegeneratedWindow(std::span<const LocalVelocitySample> samples, double t0, double dt, double max_gap_s, size_t n,
-                    size_t capacity, std::array<std::vector<double>, 3>& values)
-      : SlidingWindow(n, capacity, values), cursor_(SpanReader{samples}, t0, dt, max_gap_s) {}
+                    size_t capacity, std::array<std::vector<double>, 3>& values, std::array<bool, 3> axes)
+      : SlidingWindow(n, capacity, values), cursor_(SpanReader{samples}, t0, dt, max_gap_s), axes_(axes) {}
 
  private:
   void fill(size_t from, size_t until) override {
     if (next_ < from) cursor_.skip(from - next_);  // points no window asked for
-    if (until > from) cursor_.fill(until - from, slot(0, from), slot(1, from), slot(2, from));
+    if (until > from) {
+      cursor_.fill(until - from, axes_[0] ? slot(0, from) : nullptr, axes_[1] ? slot(1, from) : nullptr,
+                   axes_[2] ? slot(2, from) : nullptr);
+    }
     next_ = until;
   }
 
   GridCursor<SpanReader> cursor_;
+  std::array<bool, 3> axes_;
   size_t next_ = 0;  // the cursor's next grid point
 };
 
@@ -1067,14 +1096,18 @@ class TrackingPasses {
   const long max_lag_;
   const size_t m_lag_;
   const size_t min_len_;
-  /// A pass's windows onto the reference's and the measured series' grids (one pair at a time); `held_capacity`
-  /// points per axis in a regenerated window (at least a block and its margins; default capacity_).
-  std::pair<std::unique_ptr<GridWindow>, std::unique_ptr<GridWindow>> windows(size_t held_capacity = 0) {
+  /// A pass's windows onto the reference's and the measured series' grids (one pair at a time), for the `axes`
+  /// it reads (of held series only those are computed); `held_capacity` points per axis in a regenerated window (at
+  /// least a block and its margins; default capacity_).
+  std::pair<std::unique_ptr<GridWindow>, std::unique_ptr<GridWindow>> windows(std::array<bool, 3> axes = {true, true,
+                                                                                                          true},
+                                                                              size_t held_capacity = 0) {
     if (!held_) return {ref_grid_.window(capacity_), meas_grid_.window(capacity_)};
     const size_t capacity = held_capacity > 0 ? held_capacity : capacity_;
-    return {
-        std::make_unique<RegeneratedWindow>(held_->reference, t0_, dt_, options_.max_gap_s, n_, capacity, ref_values_),
-        std::make_unique<RegeneratedWindow>(held_->measured, t0_, dt_, options_.max_gap_s, n_, capacity, meas_values_)};
+    return {std::make_unique<RegeneratedWindow>(held_->reference, t0_, dt_, options_.max_gap_s, n_, capacity,
+                                                ref_values_, axes),
+            std::make_unique<RegeneratedWindow>(held_->measured, t0_, dt_, options_.max_gap_s, n_, capacity,
+                                                meas_values_, axes)};
   }
   /// What the held reference's samples tell of each axis before the grid: whether they vary by at least the
   /// latency search's threshold (their standard deviation; a guess of which axes zero_lag_metrics gives a search),
@@ -1276,7 +1309,9 @@ void TrackingPasses::scan_lags_and_segments() {
   const bool segments = std::any_of(segments_.begin(), segments_.end(), [](const auto& s) { return !s.empty(); });
   if (sums || segments) {
     // Only segments: a block where none lies is not read (a regenerated window then holds one block).
-    const auto [ref, meas] = windows(sums ? 0 : block_ + 8);
+    std::array<bool, 3> axes{};
+    for (size_t a = 0; a < 3; ++a) axes[a] = lag_sums_[a].has_value() || !segments_[a].empty();
+    const auto [ref, meas] = windows(axes, sums ? 0 : block_ + 8);
     std::array<size_t, 3> first{}, next{};
     for (size_t start = 0; start < n_; start += block_) {
       const size_t end = std::min(n_, start + block_);
@@ -1310,7 +1345,7 @@ void TrackingPasses::scan_lags_and_segments() {
 // and its neighbours.
 void TrackingPasses::refine_latency(TrackingReport& report) {
   if (std::none_of(lags_.begin(), lags_.end(), [](const auto& l) { return !l.empty(); })) return;
-  const auto [ref, meas] = windows();
+  const auto [ref, meas] = windows({!lags_[0].empty(), !lags_[1].empty(), !lags_[2].empty()});
   const auto exact = direct_correlations(*ref, *meas, n_, max_lag_, block_, lags_);
   for (size_t a = 0; a < 3; ++a) {
     if (lags_[a].empty()) continue;
@@ -1334,7 +1369,8 @@ void TrackingPasses::refine_latency(TrackingReport& report) {
 // Pass 4: the error with the reference delayed by the (fractional) latency: ref(t - lag) against meas(t).
 void TrackingPasses::aligned_errors(TrackingReport& report) {
   if (std::none_of(lag_samples_.begin(), lag_samples_.end(), [](const auto& l) { return l.has_value(); })) return;
-  const auto [ref, meas] = windows();
+  const auto [ref, meas] =
+      windows({lag_samples_[0].has_value(), lag_samples_[1].has_value(), lag_samples_[2].has_value()});
   std::array<double, 3> sum{};
   std::array<long, 3> count{};
   const long ln = static_cast<long>(n_);
