@@ -76,9 +76,38 @@ class GridCursor {
     for (int i = 0; i < 3; ++i) out(i) = a_.vel(i) + u * (b_.vel(i) - a_.vel(i));
     return out;
   }
-  /// The next `count` points into x, y and z (one array per axis): the values next() gives, computed an interval
-  /// between two samples at a time.
+  /// The next `count` points into x, y and z (one array per axis; an axis without an array is not computed): the
+  /// values next() gives, computed an interval between two samples at a time.
   void fill(size_t count, double* x, double* y, double* z) {
+    switch ((x != nullptr ? 1 : 0) | (y != nullptr ? 2 : 0) | (z != nullptr ? 4 : 0)) {
+      case 1:
+        return fill_axes<true, false, false>(count, x, y, z);
+      case 2:
+        return fill_axes<false, true, false>(count, x, y, z);
+      case 4:
+        return fill_axes<false, false, true>(count, x, y, z);
+      case 5:
+        return fill_axes<true, false, true>(count, x, y, z);
+      case 0:
+        return skip(count);
+      default:  // (two axes of three cost nearly what three do)
+        return fill_axes<true, true, true>(count, x != nullptr ? x : scratch(count), y != nullptr ? y : scratch(count),
+                                           z != nullptr ? z : scratch(count));
+    }
+  }
+  /// Moves on by `count` points without computing them (a value depends only on its point and the samples).
+  /// Not for a cursor whose last_time() is wanted.
+  void skip(size_t count) { k_ += count; }
+  /// The time of the series' last sample, once the grid has passed it.
+  std::optional<double> last_time() const { return last_time_; }
+
+ private:
+  double* scratch(size_t count) {
+    if (scratch_.size() < count) scratch_.resize(count);
+    return scratch_.data();
+  }
+  template <bool X, bool Y, bool Z>
+  void fill_axes(size_t count, double* x, double* y, double* z) {
     for (size_t i = 0; i < count;) {
       double t = t0_ + dt_ * static_cast<double>(k_);
       while (have_b_ && b_.t_s < t) {
@@ -87,9 +116,9 @@ class GridCursor {
       }
       if (!have_b_ || t < a_.t_s || b_.t_s - a_.t_s > max_gap_s_) {
         const Vec3 v = next();  // (the samples are where next() moves them)
-        x[i] = v.x();
-        y[i] = v.y();
-        z[i] = v.z();
+        if constexpr (X) x[i] = v.x();
+        if constexpr (Y) y[i] = v.y();
+        if constexpr (Z) z[i] = v.z();
         ++i;
         continue;
       }
@@ -99,23 +128,21 @@ class GridCursor {
       const double d0 = b_.vel.x() - a0, d1 = b_.vel.y() - a1, d2 = b_.vel.z() - a2;
       do {
         const double u = span > 0.0 ? (t - at) / span : 0.0;
-        x[i] = a0 + u * d0;
-        y[i] = a1 + u * d1;
-        z[i] = a2 + u * d2;
+        if constexpr (X) x[i] = a0 + u * d0;
+        if constexpr (Y) y[i] = a1 + u * d1;
+        if constexpr (Z) z[i] = a2 + u * d2;
         ++i;
         t = t0_ + dt_ * static_cast<double>(++k_);
       } while (i < count && t <= bt);
     }
   }
-  /// The time of the series' last sample, once the grid has passed it.
-  std::optional<double> last_time() const { return last_time_; }
 
- private:
   Reader read_;
   double t0_, dt_, max_gap_s_;
   std::optional<double> last_time_;
   size_t k_ = 0;
-  LocalVelocitySample a_, b_;  // the samples around the grid point, while have_b_
+  LocalVelocitySample a_, b_;    // the samples around the grid point, while have_b_
+  std::vector<double> scratch_;  // the values of an axis not wanted, where all three are computed
   bool have_a_ = false, have_b_ = false;
 };
 
@@ -124,7 +151,7 @@ class GridWindow {
  public:
   virtual ~GridWindow() = default;
   /// The values of `axis` at [lo, hi): lo <= hi <= the grid's size, hi - lo within the capacity, and lo never
-  /// less than in an earlier call. Valid until the next call.
+  /// less than in an earlier call. Valid until a call with a larger hi.
   virtual const double* at(size_t axis, size_t lo, size_t hi) = 0;
 };
 
@@ -327,21 +354,23 @@ std::unique_ptr<GridWindow> GridStore::window(size_t capacity) {
 /// gives the same values): `capacity` points of each axis in `values`, no copy of the whole grid.
 class RegeneratedWindow final : public SlidingWindow {
  public:
+  /// Only the `axes` given are computed (the others must not be asked for).
   RegeneratedWindow(std::span<const LocalVelocitySample> samples, double t0, double dt, double max_gap_s, size_t n,
-                    size_t capacity, std::array<std::vector<double>, 3>& values)
-      : SlidingWindow(n, capacity, values), cursor_(SpanReader{samples}, t0, dt, max_gap_s) {}
+                    size_t capacity, std::array<std::vector<double>, 3>& values, std::array<bool, 3> axes)
+      : SlidingWindow(n, capacity, values), cursor_(SpanReader{samples}, t0, dt, max_gap_s), axes_(axes) {}
 
  private:
   void fill(size_t from, size_t until) override {
-    while (next_ < from) {  // points no window asked for
-      (void)cursor_.next();
-      ++next_;
+    if (next_ < from) cursor_.skip(from - next_);  // points no window asked for
+    if (until > from) {
+      cursor_.fill(until - from, axes_[0] ? slot(0, from) : nullptr, axes_[1] ? slot(1, from) : nullptr,
+                   axes_[2] ? slot(2, from) : nullptr);
     }
-    if (until > from) cursor_.fill(until - from, slot(0, from), slot(1, from), slot(2, from));
     next_ = until;
   }
 
   GridCursor<SpanReader> cursor_;
+  std::array<bool, 3> axes_;
   size_t next_ = 0;  // the cursor's next grid point
 };
 
@@ -576,6 +605,45 @@ std::optional<LagPeak> pick_peak(const std::vector<long>& candidates, const std:
   return peak;
 }
 
+/// The points of the chunk [c, ce) into the sums of G lags: ref r (grid points from c), meas m (from mlo); each
+/// lag's points k in [max(0, -lag), min(n, n - lag)) within the chunk, added in order of k. The points all G lags
+/// share are added to all of them at once.
+template <size_t G>
+void add_lags(const double* r, const double* m, size_t c, size_t ce, size_t mlo, long n, const long* lags,
+              DirectSums* sums) {
+  std::array<DirectSums, G> s;
+  std::array<long, G> kb, ke;
+  long common_b = std::numeric_limits<long>::min(), common_e = std::numeric_limits<long>::max();
+  for (size_t g = 0; g < G; ++g) {
+    s[g] = sums[g];
+    kb[g] = std::max(static_cast<long>(c), -lags[g]);
+    ke[g] = std::min(static_cast<long>(ce), n - lags[g]);
+    common_b = std::max(common_b, kb[g]);
+    common_e = std::min(common_e, ke[g]);
+  }
+  const auto one = [&](size_t g, long k) {
+    s[g].add(r[static_cast<size_t>(k) - c], m[static_cast<size_t>(k + lags[g]) - mlo]);
+  };
+  if (common_b >= common_e) {  // (nothing shared: each lag alone)
+    for (size_t g = 0; g < G; ++g) {
+      for (long k = kb[g]; k < ke[g]; ++k) one(g, k);
+    }
+  } else {
+    for (size_t g = 0; g < G; ++g) {
+      for (long k = kb[g]; k < common_b; ++k) one(g, k);
+    }
+    for (long k = common_b; k < common_e; ++k) {
+      const double rk = r[static_cast<size_t>(k) - c];
+      if (std::isnan(rk)) continue;
+      for (size_t g = 0; g < G; ++g) s[g].add(rk, m[static_cast<size_t>(k + lags[g]) - mlo]);
+    }
+    for (size_t g = 0; g < G; ++g) {
+      for (long k = common_e; k < ke[g]; ++k) one(g, k);
+    }
+  }
+  for (size_t g = 0; g < G; ++g) sums[g] = s[g];
+}
+
 /// One pass: the direct correlations of `lags[axis]` (sorted) of each axis, index lag + max_lag (NaN elsewhere).
 std::array<std::vector<double>, 3> direct_correlations(GridWindow& ref, GridWindow& meas, size_t n, long max_lag,
                                                        size_t chunk, const std::array<std::vector<long>, 3>& lags) {
@@ -590,15 +658,25 @@ std::array<std::vector<double>, 3> direct_correlations(GridWindow& ref, GridWind
       if (lags[a].empty()) continue;
       const double* r = ref.at(a, c, ce);
       const double* m = meas.at(a, mlo, mhi);
-      for (size_t i = 0; i < lags[a].size(); ++i) {
-        const long lag = lags[a][i];
-        // k in [max(0, -lag), min(n, n - lag)), within the chunk
-        const long kb = std::max(static_cast<long>(c), -lag), ke = std::min(static_cast<long>(ce), ln - lag);
-        DirectSums s = sums[a][i];  // (a copy, as in track_velocity's pass 1)
-        for (long k = kb; k < ke; ++k) {
-          s.add(r[static_cast<size_t>(k) - c], m[static_cast<size_t>(k + lag) - mlo]);
+      // Up to four lags at a time over the points they share (independent sums: no chain of additions waits for
+      // another), each lag's own first and last points alone; every sum still adds its points in order of k.
+      for (size_t i = 0; i < lags[a].size();) {
+        const size_t g = std::min<size_t>(4, lags[a].size() - i);
+        switch (g) {
+          case 4:
+            add_lags<4>(r, m, c, ce, mlo, ln, &lags[a][i], &sums[a][i]);
+            break;
+          case 3:
+            add_lags<3>(r, m, c, ce, mlo, ln, &lags[a][i], &sums[a][i]);
+            break;
+          case 2:
+            add_lags<2>(r, m, c, ce, mlo, ln, &lags[a][i], &sums[a][i]);
+            break;
+          default:
+            add_lags<1>(r, m, c, ce, mlo, ln, &lags[a][i], &sums[a][i]);
+            break;
         }
-        sums[a][i] = s;
+        i += g;
       }
     }
   }
@@ -932,21 +1010,39 @@ struct ErrorsAndLevels {
   std::array<ZeroLag, 3> zero{};
   std::array<PlateauScan, 3> levels;
   bool find_levels = true;
+  std::array<bool, 3> axis_levels{true, true, true};  ///< (with find_levels) the axes whose levels are found
   size_t points = 0;
   void add(size_t a, const double* r, const double* m, size_t count) {
     if (find_levels) levels[a].add(points, r, count);
     ZeroLag z = zero[a];  // (a copy: the pointers might alias its sums, which would then live in memory)
-    for (size_t i = 0; i < count; ++i) {
-      const double rk = r[i], mk = m[i];
-      if (std::isnan(rk) || std::isnan(mk)) continue;
-      const double e = mk - rk;
-      z.sum2 += e * e;
-      z.max_abs = std::max(z.max_abs, std::abs(e));
-      z.sr += rk;
-      z.srr += rk * rk;
-      ++z.samples;
-    }
+    for (size_t i = 0; i < count; ++i) add_point(z, r[i], m[i]);
     zero[a] = z;
+  }
+  /// add() of the three axes, their points side by side (three independent chains of additions).
+  void add_all(const std::array<const double*, 3>& r, const std::array<const double*, 3>& m, size_t count) {
+    if (find_levels) {
+      for (size_t a = 0; a < 3; ++a) {
+        if (axis_levels[a]) levels[a].add(points, r[a], count);
+      }
+    }
+    std::array<ZeroLag, 3> z = zero;
+    for (size_t i = 0; i < count; ++i) {
+      add_point(z[0], r[0][i], m[0][i]);
+      add_point(z[1], r[1][i], m[1][i]);
+      add_point(z[2], r[2][i], m[2][i]);
+    }
+    zero = z;
+  }
+
+ private:
+  static void add_point(ZeroLag& z, double rk, double mk) {
+    if (std::isnan(rk) || std::isnan(mk)) return;
+    const double e = mk - rk;
+    z.sum2 += e * e;
+    z.max_abs = std::max(z.max_abs, std::abs(e));
+    z.sr += rk;
+    z.srr += rk * rk;
+    ++z.samples;
   }
 };
 
@@ -1000,14 +1096,27 @@ class TrackingPasses {
   const long max_lag_;
   const size_t m_lag_;
   const size_t min_len_;
-  /// A pass's windows onto the reference's and the measured series' grids (one pair at a time).
-  std::pair<std::unique_ptr<GridWindow>, std::unique_ptr<GridWindow>> windows() {
+  /// A pass's windows onto the reference's and the measured series' grids (one pair at a time), for the `axes`
+  /// it reads (of held series only those are computed); `held_capacity` points per axis in a regenerated window (at
+  /// least a block and its margins; default capacity_).
+  std::pair<std::unique_ptr<GridWindow>, std::unique_ptr<GridWindow>> windows(std::array<bool, 3> axes = {true, true,
+                                                                                                          true},
+                                                                              size_t held_capacity = 0) {
     if (!held_) return {ref_grid_.window(capacity_), meas_grid_.window(capacity_)};
-    return {
-        std::make_unique<RegeneratedWindow>(held_->reference, t0_, dt_, options_.max_gap_s, n_, capacity_, ref_values_),
-        std::make_unique<RegeneratedWindow>(held_->measured, t0_, dt_, options_.max_gap_s, n_, capacity_,
-                                            meas_values_)};
+    const size_t capacity = held_capacity > 0 ? held_capacity : capacity_;
+    return {std::make_unique<RegeneratedWindow>(held_->reference, t0_, dt_, options_.max_gap_s, n_, capacity,
+                                                ref_values_, axes),
+            std::make_unique<RegeneratedWindow>(held_->measured, t0_, dt_, options_.max_gap_s, n_, capacity,
+                                                meas_values_, axes)};
   }
+  /// What the held reference's samples tell of each axis before the grid: whether they vary by at least the
+  /// latency search's threshold (their standard deviation; a guess of which axes zero_lag_metrics gives a search),
+  /// and whether their range allows a segment (two levels min_step apart: a level lies within the range of the
+  /// grid's values, which lie within the samples' range; half of min_step leaves room for any rounding).
+  struct ReferenceSurvey {
+    std::array<bool, 3> varies{}, segments{};
+  };
+  ReferenceSurvey survey_reference() const;
 
   ErrorsAndLevels pass1_;
   std::optional<HeldSeries> held_;
@@ -1018,6 +1127,10 @@ class TrackingPasses {
   size_t block_ = 0;                                             ///< reference points per block (blocks_for)
   size_t capacity_ = 0;  ///< points per window: the widest window is a block and max_lag + 2 on either side
   std::array<std::optional<LagSums>, 3> lag_sums_;  ///< axes whose reference varies enough for a latency
+  /// Held series: the latency search's sums taken in pass 0 for the axes survey_reference guessed vary (the same
+  /// sums, in the same order, as pass 2 takes); zero_lag_metrics keeps those of the axes that get a search.
+  std::array<std::optional<LagSums>, 3> early_sums_;
+  std::array<bool, 3> early_{};  ///< the axes whose sums pass 0 took (kept by zero_lag_metrics)
   std::array<std::vector<SegmentScan>, 3> segments_;
   std::array<std::vector<long>, 3> candidates_, lags_;
   std::array<std::optional<double>, 3> lag_samples_;  ///< the latency in grid points, fractional
@@ -1089,6 +1202,32 @@ bool TrackingPasses::put_held_on_grid() {
   block_ = blocks_for(n_, max_lag_).block;
   // A window computed again holds a few blocks: it stays in the cache, and moving its margins costs little.
   capacity_ = 4 * (block_ + 2 * m_lag_ + 8);
+  const ReferenceSurvey survey = survey_reference();
+  pass1_.axis_levels = survey.segments;
+  const std::array<bool, 3>& guess = survey.varies;
+  if (guess[0] || guess[1] || guess[2]) {
+    // In the blocks of the latency search, so that the guessed axes' sums are taken here, not in pass 2.
+    for (size_t a = 0; a < 3; ++a) {
+      if (guess[a]) early_sums_[a].emplace(n_, max_lag_);
+    }
+    const auto [ref, meas] = windows();
+    for (size_t start = 0; start < n_; start += block_) {
+      const size_t end = std::min(n_, start + block_);
+      const auto [mlo, mhi] = around(start, end, n_, m_lag_);
+      std::array<const double*, 3> r{}, m{}, m_block{};
+      for (size_t a = 0; a < 3; ++a) {
+        r[a] = ref->at(a, start, end);
+        m[a] = meas->at(a, mlo, mhi);
+        m_block[a] = m[a] + (start - mlo);
+      }
+      pass1_.add_all(r, m_block, end - start);
+      pass1_.points = end;
+      for (size_t a = 0; a < 3; ++a) {
+        if (early_sums_[a]) early_sums_[a]->add(start, r[a], m[a]);
+      }
+    }
+    return true;
+  }
   constexpr size_t kChunk = 4096;
   GridCursor<SpanReader> ref(SpanReader{held_->reference}, t0_, dt_, options_.max_gap_s);
   GridCursor<SpanReader> meas(SpanReader{held_->measured}, t0_, dt_, options_.max_gap_s);
@@ -1100,10 +1239,32 @@ bool TrackingPasses::put_held_on_grid() {
     const size_t count = std::min(kChunk, n_ - k);
     ref.fill(count, rs[0].data(), rs[1].data(), rs[2].data());
     meas.fill(count, ms[0].data(), ms[1].data(), ms[2].data());
-    for (size_t a = 0; a < 3; ++a) pass1_.add(a, rs[a].data(), ms[a].data(), count);
+    pass1_.add_all({rs[0].data(), rs[1].data(), rs[2].data()}, {ms[0].data(), ms[1].data(), ms[2].data()}, count);
     pass1_.points += count;
   }
   return true;
+}
+
+TrackingPasses::ReferenceSurvey TrackingPasses::survey_reference() const {
+  ReferenceSurvey out;
+  const std::span<const LocalVelocitySample> r = held_->reference;
+  const auto count = static_cast<double>(r.size());
+  Vec3 sum = Vec3::Zero(), sum_sq = Vec3::Zero();
+  Vec3 lo = r.front().vel, hi = r.front().vel;
+  for (const LocalVelocitySample& x : r) {
+    sum += x.vel;
+    sum_sq += x.vel.cwiseProduct(x.vel);
+    lo = lo.cwiseMin(x.vel);
+    hi = hi.cwiseMax(x.vel);
+  }
+  for (size_t a = 0; a < 3; ++a) {
+    const auto i = static_cast<Eigen::Index>(a);
+    const double mean = sum(i) / count;
+    out.varies[a] = std::sqrt(std::max(0.0, sum_sq(i) / count - mean * mean)) >= options_.min_variation * scale_of(a);
+    // (not a number anywhere: levels found as before)
+    out.segments[a] = !(hi(i) - lo(i) < 0.5 * options_.min_step * scale_of(a)) || !std::isfinite(sum(i));
+  }
+  return out;
 }
 
 // The metrics at zero lag from pass 1's sums; which axes get a latency search, and the segments between held
@@ -1114,7 +1275,8 @@ void TrackingPasses::zero_lag_metrics(TrackingReport& report) {
     const ZeroLag& z = pass1_.zero[a];
     m.max_abs_error = z.max_abs;
     m.samples = z.samples;
-    const std::vector<Plateau> plateaus = options_.segments ? pass1_.levels[a].finish() : std::vector<Plateau>();
+    const std::vector<Plateau> plateaus =
+        options_.segments && pass1_.axis_levels[a] ? pass1_.levels[a].finish() : std::vector<Plateau>();
     if (m.samples == 0) continue;
     const auto c = static_cast<double>(m.samples);
     m.rmse = std::sqrt(z.sum2 / c);
@@ -1122,7 +1284,13 @@ void TrackingPasses::zero_lag_metrics(TrackingReport& report) {
     m.latency_s = kNaN;
     m.peak_correlation = kNaN;
     m.rmse_aligned = m.rmse;
-    if (ref_sigma >= options_.min_variation * scale_of(a)) lag_sums_[a].emplace(n_, max_lag_);
+    if (ref_sigma >= options_.min_variation * scale_of(a)) {
+      if (early_sums_[a]) {
+        early_[a] = true;  // (taken in pass 0)
+      } else {
+        lag_sums_[a].emplace(n_, max_lag_);
+      }
+    }
     // Segments between held command levels.
     for (size_t p = 0; p + 1 < plateaus.size(); ++p) {
       const double step = plateaus[p + 1].level - plateaus[p].level;
@@ -1133,21 +1301,28 @@ void TrackingPasses::zero_lag_metrics(TrackingReport& report) {
   }
 }
 
-// Pass 2: the frequency-domain sums of the latency search; the segments (in order of k0, overlapping by at most
-// one point: active ones are [first, next)). Then the lags the direct correlations must decide.
+// Pass 2: the frequency-domain sums of the latency search (those pass 0 did not take); the segments (in order of
+// k0, overlapping by at most one point: active ones are [first, next)). Then the lags the direct correlations must
+// decide.
 void TrackingPasses::scan_lags_and_segments() {
-  {
-    const auto [ref, meas] = windows();
+  const bool sums = std::any_of(lag_sums_.begin(), lag_sums_.end(), [](const auto& l) { return l.has_value(); });
+  const bool segments = std::any_of(segments_.begin(), segments_.end(), [](const auto& s) { return !s.empty(); });
+  if (sums || segments) {
+    // Only segments: a block where none lies is not read (a regenerated window then holds one block).
+    std::array<bool, 3> axes{};
+    for (size_t a = 0; a < 3; ++a) axes[a] = lag_sums_[a].has_value() || !segments_[a].empty();
+    const auto [ref, meas] = windows(axes, sums ? 0 : block_ + 8);
     std::array<size_t, 3> first{}, next{};
     for (size_t start = 0; start < n_; start += block_) {
       const size_t end = std::min(n_, start + block_);
-      const auto [mlo, mhi] = around(start, end, n_, m_lag_);
+      const auto [mlo, mhi] = sums ? around(start, end, n_, m_lag_) : std::pair{start, end};
       for (size_t a = 0; a < 3; ++a) {
-        if (!lag_sums_[a] && first[a] == segments_[a].size()) continue;
+        std::vector<SegmentScan>& segs = segments_[a];
+        // (segments are in order of k0: none from first on reaches into a block that they start after)
+        if (!lag_sums_[a] && (first[a] == segs.size() || segs[first[a]].k0 >= end)) continue;
         const double* r = ref->at(a, start, end);
         const double* m = meas->at(a, mlo, mhi);
         if (lag_sums_[a]) lag_sums_[a]->add(start, r, m);
-        std::vector<SegmentScan>& segs = segments_[a];
         for (size_t k = start; k < end && first[a] < segs.size(); ++k) {
           while (next[a] < segs.size() && segs[next[a]].k0 == k) ++next[a];
           for (size_t s = first[a]; s < next[a]; ++s) segs[s].add(k, r[k - start], m[k - mlo]);
@@ -1157,18 +1332,20 @@ void TrackingPasses::scan_lags_and_segments() {
     }
   }
   for (size_t a = 0; a < 3; ++a) {
-    if (!lag_sums_[a]) continue;
-    candidates_[a] = candidate_lags(lag_sums_[a]->correlations(), max_lag_);
-    lag_sums_[a].reset();
+    std::optional<LagSums>& taken = early_[a] ? early_sums_[a] : lag_sums_[a];
+    if (!taken) continue;
+    candidates_[a] = candidate_lags(taken->correlations(), max_lag_);
+    taken.reset();
     lags_[a] = lags_to_check(candidates_[a], max_lag_);
   }
+  for (auto& e : early_sums_) e.reset();
 }
 
 // Pass 3: the direct correlations of the lags that decide each peak, with parabolic refinement through the peak
 // and its neighbours.
 void TrackingPasses::refine_latency(TrackingReport& report) {
   if (std::none_of(lags_.begin(), lags_.end(), [](const auto& l) { return !l.empty(); })) return;
-  const auto [ref, meas] = windows();
+  const auto [ref, meas] = windows({!lags_[0].empty(), !lags_[1].empty(), !lags_[2].empty()});
   const auto exact = direct_correlations(*ref, *meas, n_, max_lag_, block_, lags_);
   for (size_t a = 0; a < 3; ++a) {
     if (lags_[a].empty()) continue;
@@ -1192,7 +1369,8 @@ void TrackingPasses::refine_latency(TrackingReport& report) {
 // Pass 4: the error with the reference delayed by the (fractional) latency: ref(t - lag) against meas(t).
 void TrackingPasses::aligned_errors(TrackingReport& report) {
   if (std::none_of(lag_samples_.begin(), lag_samples_.end(), [](const auto& l) { return l.has_value(); })) return;
-  const auto [ref, meas] = windows();
+  const auto [ref, meas] =
+      windows({lag_samples_[0].has_value(), lag_samples_[1].has_value(), lag_samples_[2].has_value()});
   std::array<double, 3> sum{};
   std::array<long, 3> count{};
   const long ln = static_cast<long>(n_);
