@@ -145,7 +145,7 @@ function(kickscope_library name folder)
   kickscope_warnings(${name})
 endfunction()
 
-foreach(dir core firmware importers analyzer pipeline reports sim vision evaluation cli)
+foreach(dir core platform firmware importers analyzer pipeline reports sim vision evaluation cli)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -11,8 +11,8 @@
 
 #include "commands.h"
 #include "kickscope/analyzer/match_db.h"
-#include "kickscope/core/trace.h"
 #include "kickscope/pipeline/import.h"
+#include "kickscope/platform/trace.h"
 #include "options.h"
 
 namespace kickscope::cli {

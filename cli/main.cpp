@@ -5,7 +5,7 @@
 #include <string_view>
 
 #include "commands.h"
-#include "kickscope/core/trace.h"
+#include "kickscope/platform/trace.h"
 
 namespace {
 

@@ -18,7 +18,7 @@ add_library(kickscope_proto STATIC ${proto_srcs})
 target_link_libraries(kickscope_proto PUBLIC protobuf::libprotobuf ZLIB::ZLIB)
 target_include_directories(kickscope_proto PUBLIC ${proto_out})
 
-kickscope_library(kickscope_importers importers DEPS kickscope_core)
+kickscope_library(kickscope_importers importers DEPS kickscope_core kickscope_platform)
 target_link_libraries(kickscope_importers PRIVATE kickscope_proto ZLIB::ZLIB isal csv nlohmann_json::nlohmann_json)
 kickscope_pgo(kickscope_proto)
 kickscope_pgo(kickscope_importers)

@@ -24,8 +24,8 @@
 
 #include <openssl/evp.h>
 
-#include "kickscope/core/huge_pages.h"
-#include "kickscope/core/trace.h"
+#include "kickscope/platform/huge_pages.h"
+#include "kickscope/platform/trace.h"
 
 namespace kickscope::analysis {
 

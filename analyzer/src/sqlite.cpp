@@ -9,7 +9,7 @@
 #include <optional>
 #include <utility>
 
-#include "kickscope/core/huge_pages.h"
+#include "kickscope/platform/huge_pages.h"
 
 namespace kickscope::analysis {
 

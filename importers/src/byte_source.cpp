@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include "kickscope/core/huge_pages.h"
+#include "kickscope/platform/huge_pages.h"
 
 namespace kickscope::ssl_log {
 

@@ -18,8 +18,8 @@
 
 #include "kickscope/analyzer/referee_stats_db.h"
 #include "kickscope/analyzer/robot_commands_db.h"
-#include "kickscope/core/trace.h"
 #include "kickscope/importers/ssl_log.h"
+#include "kickscope/platform/trace.h"
 #include "log_analysis.h"
 
 namespace kickscope::pipeline {

@@ -13,9 +13,9 @@
 #include "decoding_reader.h"
 #include "kickscope/analyzer/match_analyzer.h"
 #include "kickscope/core/text.h"
-#include "kickscope/core/trace.h"
 #include "kickscope/importers/ssl_log.h"
 #include "kickscope/importers/ssl_messages.h"
+#include "kickscope/platform/trace.h"
 
 namespace kickscope::pipeline {
 

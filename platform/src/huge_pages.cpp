@@ -1,5 +1,5 @@
-// Anonymous memory in huge pages where the kernel gives them (see kickscope/core/huge_pages.h).
-#include "kickscope/core/huge_pages.h"
+// Anonymous memory in huge pages where the kernel gives them (see kickscope/platform/huge_pages.h).
+#include "kickscope/platform/huge_pages.h"
 
 #include <sys/mman.h>
 

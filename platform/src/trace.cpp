@@ -1,5 +1,5 @@
-// Phase timestamps under KICKSCOPE_TRACE (see kickscope/core/trace.h).
-#include "kickscope/core/trace.h"
+// Phase timestamps under KICKSCOPE_TRACE (see kickscope/platform/trace.h).
+#include "kickscope/platform/trace.h"
 
 #include <unistd.h>
 
