@@ -69,6 +69,16 @@ std::vector<Camera> make_cameras(const FieldGeometry& field, double overlap_m) {
   return cams;
 }
 
+Vec2 seen_on_ground(const Camera& camera, const Vec2& pos_m, double z_m) {
+  if (z_m <= 0.0) return pos_m;
+  const Vec3 cam = camera.calibration.derived_camera_world_t_m.value_or(Vec3::Zero());
+  const double h = cam.z();
+  if (h <= 0.0) return pos_m;
+  const double z = std::min(z_m, 0.99 * h);
+  const Vec2 c(cam.x(), cam.y());
+  return c + (pos_m - c) * (h / (h - z));
+}
+
 DetectionFrame detect(Camera& camera, double t_capture_s, double processing_s, const BallState& ball,
                       const std::vector<VisionRobot>& robots, const VisionNoise& noise, Rng& rng) {
   DetectionFrame f;
@@ -79,10 +89,10 @@ DetectionFrame detect(Camera& camera, double t_capture_s, double processing_s, c
   f.t_capture_camera_s = t_capture_s;
   f.balls.reserve(2);
   f.robots.reserve(robots.size());
-  if (camera.view_m.contains(ball.pos_m) && !rng.chance(noise.miss_rate)) {
+  const Vec2 seen = seen_on_ground(camera, ball.pos_m, ball.z_m);
+  if (camera.view_m.contains(seen) && !rng.chance(noise.miss_rate)) {
     BallDetection b;
-    b.pos_m =
-        Vec2(rng.normal(ball.pos_m.x(), noise.position_sigma_m), rng.normal(ball.pos_m.y(), noise.position_sigma_m));
+    b.pos_m = Vec2(rng.normal(seen.x(), noise.position_sigma_m), rng.normal(seen.y(), noise.position_sigma_m));
     b.confidence = rng.uniform(0.85, 1.0);
     b.area_px = 60u + rng.below(20);
     b.pixel = to_pixel(camera, b.pos_m);

@@ -40,7 +40,15 @@ struct VisionRobot {
   double theta_rad = 0.0;
 };
 
-/// One detection frame of `camera` (its frame number is incremented) for the true state at capture time.
+/// Where `camera` sees a ball at `pos_m` and height `z_m` above the ground: SSL-Vision reports no height, so it
+/// places the ball where the camera's ray through the ball meets the ground, cam + (ball - cam) H / (H - z)
+/// with the camera centre `cam` (its calibration's derived world position) at height H. A ball on the ground
+/// (z 0) is seen where it is; an airborne one farther from the camera (two cameras see a chip at two places,
+/// each moving away from its camera). Heights at or above the camera's are clamped just below it.
+Vec2 seen_on_ground(const Camera& camera, const Vec2& pos_m, double z_m);
+
+/// One detection frame of `camera` (its frame number is incremented) for the true state at capture time. The
+/// ball is seen at `seen_on_ground` (also for the test whether it lies in the camera's view).
 DetectionFrame detect(Camera& camera, double t_capture_s, double processing_s, const BallState& ball,
                       const std::vector<VisionRobot>& robots, const VisionNoise& noise, Rng& rng);
 
