@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <map>
 #include <set>
 #include <string>
 #include <string_view>
@@ -68,6 +69,12 @@ constexpr double kMinStepS = 0.008;
 /// How many standard deviations of a single step's speed noise a kick seen in one step must gain beyond
 /// kick_min_dv_mps (which is ten times the noise of a fit over a window, far less than a step's).
 constexpr double kStepNoiseSigmas = 3.0;
+// A chip fit (chip_along_heading) explains the detections when its residual RMS is within this many detection
+// sigmas (a fit of the right model leaves about one), over at least this many detections (p0, the gain and the
+// rise take three; the rest test the model).
+constexpr double kChipFitSigmas = 2.0;
+constexpr size_t kChipMinDetections = 5;
+constexpr double kGravityMps2 = 9.81;
 
 /// One moment of the world: the ball estimate and the robots predicted to its time.
 struct Sample {
@@ -371,6 +378,27 @@ struct MatchAnalyzer::Impl {
   /// (kick_front_max_heading_error_rad).
   bool kick_glanced_off(const RobotEstimate& r, const Vec2& heading, const Vec2& pos, const Vec2& vel_out,
                         const Vec2& dir, size_t onset) const;
+  /// A chip along a kicker's heading, as the cameras see it: SSL-Vision reports no height, so a ball at height z
+  /// under camera C at height H is seen at C + (b - C) H / (H - z), away from the camera (two cameras see it at
+  /// two places). A chip leaving at horizontal velocity robot_vel + a heading and vertical speed vz (in the air:
+  /// no friction, z = vz t - g t^2 / 2) from p0 is fitted to the detections of one fit window after the
+  /// onset `o`, each taken back along its camera's ray to the height the chip has then, over vz (0.05 m/s steps
+  /// up to ball_max_speed_mps) and the launch time (in quarters from the detection before the onset to the
+  /// onset: the ball left unseen in between); p0 and a are least squares. A chip when the best fit leaves a residual
+  /// RMS within kChipFitSigmas detection sigmas, gains kick_min_dv_mps along the heading and rises faster than
+  /// kick_min_dv_mps (a flat kick off the heading is no chip). Only with the camera centres of the geometry
+  /// packet's calibrations (every detection's camera known), at least kChipMinDetections detections, and no
+  /// robot but the kicker within touch_distance_m of one of them: a ball that met a second robot may have been
+  /// deflected off the heading by it, and one camera's view of that fits a steep chip (a chip clears the
+  /// robots near it, seen beside them).
+  struct ChipFit {
+    Vec2 vel_mps;  ///< horizontal, field frame
+    double vz_mps;
+    double launch_s;
+  };
+  std::optional<ChipFit> chip_along_heading(const Onset& o, const RobotEstimate& kicker, const Vec2& heading) const;
+  /// Camera centres (field frame, z the height) from the geometry packets' calibrations, by camera id.
+  std::map<uint32_t, Vec3> camera_centres;
   /// Candidates split from one motion (a kick blocked at once turns the ball twice) can refine to the onset of
   /// the kick already emitted, or to one a frame later: by the same robot within kick_refractory_s it is that
   /// kick, counted once (no kicker recharges that fast; a blocker or a one-touch kicker is another robot).
@@ -847,8 +875,8 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
     const bool use_blocked =
         blocked && r->oriented && blocked->vel_mps.norm() <= config.tracking.ball_max_speed_mps &&
         heading.dot(blocked->vel_mps.normalized()) >= std::cos(0.5 * ec.kick_max_heading_error_rad);
-    const Vec2 vel_out = use_blocked ? blocked->vel_mps : o.after.vel_mps;
-    const Vec2 dir = use_blocked ? heading : k.dir;
+    Vec2 vel_out = use_blocked ? blocked->vel_mps : o.after.vel_mps;
+    Vec2 dir = use_blocked ? heading : k.dir;
     const double w_out = (vel_out - r->vel_mps).norm();
     // The ball arriving at the robot nearest it and touching it: a motion that this robot's bounce explains (no
     // gain over restitution, or leaving off its heading, in its frame or not) is a deflection by it, not a kick by a
@@ -881,6 +909,7 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       if (ri == 0) return false;
       continue;
     }
+    std::optional<ChipFit> chip;
     if (r->oriented) {
       // A kicker sits at the robot's front and kicks along its heading; a ball pushed by the body does not.
       // A ball that sat at the front of a robot alone at the ball before the onset (in the dribbler: robot
@@ -914,7 +943,16 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       glanced = at_front && !alone && kick_glanced_off(*r, heading, pos, vel_out, dir, o.index);
       at_front = at_front && (alone || glanced);
       const double max_error = at_front ? ec.kick_front_max_heading_error_rad : ec.kick_max_heading_error_rad;
-      if (heading.dot(dir) < std::cos(max_error)) {
+      // Seen off the heading (beyond the cone of a flat kick): a chip along it, which each camera sees moving
+      // away from it, when the views fit one (and no second robot met the ball); its fitted motion then stands
+      // for the ball's. A chip takes precedence over the wide cone, which would keep the projected direction.
+      if (!use_blocked && heading.dot(dir) < std::cos(ec.kick_max_heading_error_rad)) {
+        chip = chip_along_heading(o, *r, heading);
+      }
+      if (chip) {
+        vel_out = chip->vel_mps;
+        dir = vel_out.normalized();
+      } else if (heading.dot(dir) < std::cos(max_error)) {
         if (deflected_by_nearest) return false;
         continue;
       }
@@ -941,6 +979,12 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
     k.robot_id = r->id;
     k.pos_m = pos;
     k.t_s = t_s;
+    if (chip) {
+      k.chipped = true;
+      k.dir = dir;
+      k.speed_mps = chip->vel_mps.norm();
+      k.chip_vz_mps = chip->vz_mps;
+    }
     if (use_blocked) {
       // The one step is short and noisy: the kicker kicks along its heading; the speed is a lower bound.
       k.blocked = true;
@@ -1010,6 +1054,64 @@ bool MatchAnalyzer::Impl::kick_glanced_off(const RobotEstimate& r, const Vec2& h
     if ((dir - heading).dot(rel.normalized()) > 0.0 && (vel_out - r.vel_mps).norm() >= squeeze_mps) met = true;
   }
   return met;
+}
+
+std::optional<MatchAnalyzer::Impl::ChipFit> MatchAnalyzer::Impl::chip_along_heading(const Onset& o,
+                                                                                    const RobotEstimate& kicker,
+                                                                                    const Vec2& heading) const {
+  const EventConfig& ec = config.events;
+  const Vec2 robot_vel_mps = kicker.vel_mps;
+  if (camera_centres.empty() || o.index == 0) return std::nullopt;
+  struct Seen {
+    double t_s;
+    Vec2 pos_m;
+    Vec3 camera_m;
+  };
+  std::vector<Seen> seen;
+  const double t_onset = window[o.index].ball.t_s;
+  for (size_t i = o.index; i < window.size() && window[i].ball.t_s - t_onset <= ec.fit_window_s + 1e-9; ++i) {
+    const auto cam = camera_centres.find(window[i].ball.camera_id);
+    if (cam == camera_centres.end()) return std::nullopt;
+    for (const RobotEstimate& r : window[i].robots) {
+      const bool other = r.team != kicker.team || r.id != kicker.id;
+      if (other && (r.pos_m - window[i].ball.measured_m).norm() <= ec.touch_distance_m) return std::nullopt;
+    }
+    seen.push_back(Seen{window[i].ball.t_s, window[i].ball.measured_m, cam->second});
+  }
+  if (seen.size() < kChipMinDetections) return std::nullopt;
+  const Vec2 normal(-heading.y(), heading.x());
+  const double t_before = window[o.index - 1].ball.t_s;
+  std::optional<ChipFit> best;
+  double best_ms = 1e18;  // mean squared residual (m^2)
+  for (int li = 0; li <= 4; ++li) {
+    const double launch_s = t_before + (t_onset - t_before) * li / 4.0;
+    for (double vz = 0.0; vz <= config.tracking.ball_max_speed_mps + 1e-9; vz += 0.05) {
+      // Each detection back along its camera's ray to the chip's height then, less the kicker's motion: on the
+      // line p0 + a heading t. Across the heading the line is p0's component (a mean), along it a line fit.
+      double sn = 0, snn = 0, st = 0, stt = 0, sh = 0, sth = 0, shh = 0;
+      for (const Seen& d : seen) {
+        const double t = d.t_s - launch_s;
+        const double z = std::max(0.0, vz * t - 0.5 * kGravityMps2 * t * t);
+        const double h_cam = d.camera_m.z();
+        const Vec2 c(d.camera_m.x(), d.camera_m.y());
+        const Vec2 b = c + (d.pos_m - c) * ((h_cam - std::min(z, 0.99 * h_cam)) / h_cam) - robot_vel_mps * t;
+        const double yn = b.dot(normal), yh = b.dot(heading);
+        sn += yn, snn += yn * yn, st += t, stt += t * t, sh += yh, sth += t * yh, shh += yh * yh;
+      }
+      const double n = static_cast<double>(seen.size());
+      const double var_t = stt - st * st / n;
+      if (var_t <= 1e-12) return std::nullopt;
+      const double a = (sth - st * sh / n) / var_t;
+      const double rss = (snn - sn * sn / n) + (shh - sh * sh / n) - a * (sth - st * sh / n);
+      if (rss / n < best_ms) best_ms = rss / n, best = ChipFit{robot_vel_mps + a * heading, vz, launch_s};
+    }
+  }
+  const double sigma = config.tracking.ball_meas_noise_m;
+  if (!best || best_ms > kChipFitSigmas * kChipFitSigmas * sigma * sigma) return std::nullopt;
+  if (best->vz_mps < ec.kick_min_dv_mps || (best->vel_mps - robot_vel_mps).dot(heading) < ec.kick_min_dv_mps) {
+    return std::nullopt;
+  }
+  return best;
 }
 
 bool MatchAnalyzer::Impl::met_wall(size_t idx, size_t onset) const {
@@ -1265,6 +1367,11 @@ MatchAnalyzer& MatchAnalyzer::operator=(MatchAnalyzer&&) noexcept = default;
 void MatchAnalyzer::add_geometry(const GeometryPacket& geometry) {
   if (geometry.field.length_m > 0 && geometry.field.width_m > 0) impl_->field = geometry.field;
   if (geometry.ball_model) impl_->ball_model = *geometry.ball_model;
+  for (const CameraCalibration& c : geometry.calibrations) {
+    if (c.derived_camera_world_t_m && c.derived_camera_world_t_m->z() > 0.0) {
+      impl_->camera_centres[c.camera_id] = *c.derived_camera_world_t_m;
+    }
+  }
 }
 
 void MatchAnalyzer::set_tracked_sink(std::function<void(const TrackedSample&)> sink) {

@@ -193,7 +193,10 @@ double speed_after_m(double v0_mps, double s_m, const BallModel& model) {
 
 /// Where the kick's straight path would cross the goal line at `attack_dir` (its y, field frame), if it gets
 /// there still faster than `min_arrival_mps` (a shot must beat the goalkeeper; a ball rolling slowly towards the
-/// goal is a pass). Chips: the height hides the ground path, so only the direction is checked; kicks blocked at
+/// goal is a pass). Chips: where only the height was seen (tracker packets) it hides the ground path, so only the
+/// direction is checked; a chip fitted to its camera views (chip_vz_mps > 0) has a measured horizontal speed,
+/// which goes through the ground model as a flat kick's (its flight has no friction, its bounces lose speed:
+/// the analysis has no hop model); kicks blocked at
 /// once: their speed is a lower bound (one step between detections), and a kick whose lower bound still
 /// arrives faster than `min_arrival_mps` is a shot (a pass kicked into a robot at 3 m/s is not).
 std::optional<double> goal_line_crossing_y(const FieldGeometry& field, const Kick& kick, int attack_dir,
@@ -203,7 +206,7 @@ std::optional<double> goal_line_crossing_y(const FieldGeometry& field, const Kic
   const double s = (goal_x - kick.pos_m.x()) / kick.dir.x();
   if (s < 0) return std::nullopt;
   const double y = kick.pos_m.y() + s * kick.dir.y();
-  if (kick.chipped) return y;
+  if (kick.chipped && kick.chip_vz_mps <= 0.0) return y;
   return speed_after_m(kick.speed_mps, s, model) >= min_arrival_mps ? std::optional<double>(y) : std::nullopt;
 }
 

@@ -213,6 +213,21 @@ TEST(stages_test, classify_kicks_a_slow_kick_towards_the_goal_is_no_shot) {
   EXPECT_TRUE(out.passes.empty());
 }
 
+TEST(stages_test, classify_kicks_a_fitted_chip_must_arrive_fast_as_a_kick_a_chip_seen_only_as_high_need_not) {
+  RawEvents raw = yellow_attacks_positive();
+  // 2 m/s along the ground from 2.5 m out arrives too slowly; a chip whose height alone was seen (tracker
+  // packets) keeps only the direction check, a chip fitted to its camera views (its rise measured) is judged by its
+  // measured horizontal speed as a flat kick is.
+  std::vector<Kick> kicks = {kick_at(10.0, TeamColor::kYellow, 1, Vec2(2.0, 0), Vec2(1, 0), 2.0),
+                             kick_at(20.0, TeamColor::kYellow, 1, Vec2(2.0, 0), Vec2(1, 0), 2.0)};
+  kicks[0].chipped = true;
+  kicks[1].chipped = true;
+  kicks[1].chip_vz_mps = 2.0;
+  const KickClassification out = classify_kicks(kicks, {}, {}, raw, kField, EventConfig{});
+  ASSERT_EQ(out.shots.size(), 1u);
+  EXPECT_EQ(out.shots.front().kick, 0u);
+}
+
 TEST(stages_test, decide_offside_a_receiver_beyond_the_second_last_defender_is_offside) {
   const std::vector<RobotSnapshot> robots = {
       {TeamColor::kYellow, 1, Vec2(0.5, 0), Vec2::Zero()},    {TeamColor::kYellow, 2, Vec2(3.0, 1.0), Vec2::Zero()},

@@ -44,6 +44,9 @@ struct Kick {
   double speed_mps = 0.0;    ///< initial ball speed
   Vec2 dir = Vec2::UnitX();  ///< unit direction of the ball after the kick
   bool chipped = false;
+  /// A chip's vertical speed at the kick where a fit to its camera views measured it (speed_mps then the
+  /// horizontal speed); 0 when not measured (a height seen in tracker packets only says "chipped").
+  double chip_vz_mps = 0.0;
   /// Stopped or turned by a robot within two camera frames: the speed is a lower bound (one step between
   /// detections), the direction the kicker's heading when known.
   bool blocked = false;
