@@ -260,16 +260,16 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   EXPECT_EQ(goal_recall, 1.0);
   if (kickscope::testing::kSanitized) return;
   // The accuracy target (docs/analysis.md, Ground truth): shots (wide ones included) and passes F1 >= 0.95.
-  // Measured (docs/analysis.md, "Real data"): shots 1.000 on these seeds (0.973 and 0.938 on the two other sets
+  // Measured (docs/analysis.md, "Real data"): shots 1.000 on these seeds (0.973 and 0.947 on the two other sets
   // below, 0.964 on a fourth). Wide shots as an outcome: 0.882 (15 in the truth, so one shot moves it by about
   // 0.07); the bound says the analyzer finds them at all.
   EXPECT_GE(f1(f.shots_matched, f.shots_truth, f.shots_found), 0.95);
   EXPECT_GT(f.wide_truth, 0);
   EXPECT_GE(f1(f.wide_matched, f.wide_truth, f.wide_found), 0.7);
-  // Passes: 0.983 on these seeds, 0.974 and 0.979 on two other sets of 16 (docs/analysis.md, "Real data"); the
+  // Passes: 0.985 on these seeds, 0.974 and 0.980 on two other sets of 16 (docs/analysis.md, "Real data"); the
   // goal is 0.97.
   EXPECT_GE(f1(f.passes_matched, f.passes_truth, f.passes_found), 0.97);
-  // Kicks with the right kicker: 0.997 on these 16 seeds, 0.990 on 16 held-out ones, 0.992 on a third set
+  // Kicks with the right kicker: 0.996 on these 16 seeds, 0.989 on 16 held-out ones, 0.990 on a third set
   // (docs/analysis.md, "Real data"; kicks deflected on at once within 60 degrees of their direction by a robot at
   // the ball count since the truth settles smothered kicks); the goal is 0.99.
   EXPECT_GE(f1(f.kicks_matched, f.kicks_truth, f.kicks_found), 0.99);
