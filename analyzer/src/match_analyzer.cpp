@@ -74,6 +74,11 @@ constexpr double kStepNoiseSigmas = 3.0;
 // rise take three; the rest test the model).
 constexpr double kChipFitSigmas = 2.0;
 constexpr size_t kChipMinDetections = 5;
+// A chip kicker's wedge lifts the ball at a fixed angle, 45 degrees in the simulator (robot_model's
+// kick_velocity); no chip leaves steeper than 60 degrees (rise at most tan(60 deg) times the horizontal gain):
+// a fit that needs a steeper rise explains a ball turned off the heading on the ground (by a second robot's
+// hull), whose one-camera view a steep chip also fits.
+constexpr double kChipMaxRiseOverGain = 1.7320508075688772;
 constexpr double kGravityMps2 = 9.81;
 
 /// One moment of the world: the ball estimate and the robots predicted to its time.
@@ -387,10 +392,10 @@ struct MatchAnalyzer::Impl {
   /// onset: the ball left unseen in between); p0 and a are least squares. A chip when the best fit leaves a residual
   /// RMS within kChipFitSigmas detection sigmas, gains kick_min_dv_mps along the heading and rises faster than
   /// kick_min_dv_mps (a flat kick off the heading is no chip). Only with the camera centres of the geometry
-  /// packet's calibrations (every detection's camera known), at least kChipMinDetections detections, and no
-  /// robot but the kicker within touch_distance_m of one of them: a ball that met a second robot may have been
-  /// deflected off the heading by it, and one camera's view of that fits a steep chip (a chip clears the
-  /// robots near it, seen beside them).
+  /// packet's calibrations (every detection's camera known), at least kChipMinDetections detections, and a rise
+  /// no steeper than a chip kicker's (kChipMaxRiseOverGain times the gain along the heading): a ball deflected
+  /// off the heading on the ground by a second robot fits only a steeper chip in one camera's view, while a chip
+  /// kicked past a robot next to the ball (a chipped clear under pressure) is seen beside it, as it flies over.
   struct ChipFit {
     Vec2 vel_mps;  ///< horizontal, field frame
     double vz_mps;
@@ -944,7 +949,7 @@ bool MatchAnalyzer::Impl::choose_kicker(size_t idx, const Onset& o, const std::o
       at_front = at_front && (alone || glanced);
       const double max_error = at_front ? ec.kick_front_max_heading_error_rad : ec.kick_max_heading_error_rad;
       // Seen off the heading (beyond the cone of a flat kick): a chip along it, which each camera sees moving
-      // away from it, when the views fit one (and no second robot met the ball); its fitted motion then stands
+      // away from it, when the views fit one (no steeper than a chip kicker lifts it); its fitted motion then stands
       // for the ball's. A chip takes precedence over the wide cone, which would keep the projected direction.
       if (!use_blocked && heading.dot(dir) < std::cos(ec.kick_max_heading_error_rad)) {
         chip = chip_along_heading(o, *r, heading);
@@ -1072,10 +1077,6 @@ std::optional<MatchAnalyzer::Impl::ChipFit> MatchAnalyzer::Impl::chip_along_head
   for (size_t i = o.index; i < window.size() && window[i].ball.t_s - t_onset <= ec.fit_window_s + 1e-9; ++i) {
     const auto cam = camera_centres.find(window[i].ball.camera_id);
     if (cam == camera_centres.end()) return std::nullopt;
-    for (const RobotEstimate& r : window[i].robots) {
-      const bool other = r.team != kicker.team || r.id != kicker.id;
-      if (other && (r.pos_m - window[i].ball.measured_m).norm() <= ec.touch_distance_m) return std::nullopt;
-    }
     seen.push_back(Seen{window[i].ball.t_s, window[i].ball.measured_m, cam->second});
   }
   if (seen.size() < kChipMinDetections) return std::nullopt;
@@ -1108,9 +1109,9 @@ std::optional<MatchAnalyzer::Impl::ChipFit> MatchAnalyzer::Impl::chip_along_head
   }
   const double sigma = config.tracking.ball_meas_noise_m;
   if (!best || best_ms > kChipFitSigmas * kChipFitSigmas * sigma * sigma) return std::nullopt;
-  if (best->vz_mps < ec.kick_min_dv_mps || (best->vel_mps - robot_vel_mps).dot(heading) < ec.kick_min_dv_mps) {
-    return std::nullopt;
-  }
+  const double gain_mps = (best->vel_mps - robot_vel_mps).dot(heading);
+  if (best->vz_mps < ec.kick_min_dv_mps || gain_mps < ec.kick_min_dv_mps) return std::nullopt;
+  if (best->vz_mps > kChipMaxRiseOverGain * gain_mps) return std::nullopt;
   return best;
 }
 

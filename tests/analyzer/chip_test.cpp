@@ -99,10 +99,22 @@ TEST(chip, a_flat_kick_along_the_heading_is_no_chip) {
   EXPECT_EQ(r.kicks.front().chip_vz_mps, 0.0);
 }
 
-TEST(chip, no_chip_is_fitted_to_a_ball_that_met_a_second_robot) {
-  // A blue robot beside the kicker's front, 0.12 m from where the ball leaves: the ball may have been deflected
-  // off the heading by it, which one camera's view cannot tell from a chip.
+TEST(chip, a_chip_past_a_second_robot_at_the_ball_is_its_kickers_chip) {
+  // A blue robot beside the kicker's front, 0.12 m from where the ball leaves (a chipped clear under pressure):
+  // the chip flies over it and is seen beside it; the fit still takes it for yellow 0's chip.
   const MatchResult r = chip_seen_by_one_camera(3.0, 0.5 + 0.007, Vec2(-2.6 + 0.1115 + 0.05, 2.7 - 0.11));
+  ASSERT_EQ(r.kicks.size(), 1u);
+  EXPECT_EQ(r.kicks.front().team, TeamColor::kYellow);
+  EXPECT_EQ(r.kicks.front().robot_id, 0u);
+  EXPECT_TRUE(r.kicks.front().chipped);
+  EXPECT_NEAR(r.kicks.front().chip_vz_mps, 3.0, 0.3);
+}
+
+TEST(chip, no_chip_is_fitted_steeper_than_a_chip_kicker_lifts_the_ball) {
+  // Rising at 5 m/s against 2.5 m/s along the heading (63 degrees): no chip kicker lifts a ball that steeply,
+  // so what one camera sees is taken for no chip (a ball turned off the heading on the ground fits such a
+  // chip); the motion off the heading is then no kick of yellow 0 along its heading either.
+  const MatchResult r = chip_seen_by_one_camera(5.0, 0.5 + 0.007);
   for (const Kick& k : r.kicks) EXPECT_FALSE(k.chipped);
 }
 
