@@ -269,7 +269,7 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   // Passes: 0.985 on these seeds, 0.974 and 0.980 on two other sets of 16 (docs/analysis.md, "Real data"); the
   // goal is 0.97.
   EXPECT_GE(f1(f.passes_matched, f.passes_truth, f.passes_found), 0.97);
-  // Kicks with the right kicker: 0.996 on these 16 seeds, 0.989 on 16 held-out ones, 0.990 on a third set
+  // Kicks with the right kicker: 0.996 on these 16 seeds, 0.990 on 16 held-out ones, 0.990 on a third set
   // (docs/analysis.md, "Real data"; kicks deflected on at once within 60 degrees of their direction by a robot at
   // the ball count since the truth settles smothered kicks); the goal is 0.99.
   EXPECT_GE(f1(f.kicks_matched, f.kicks_truth, f.kicks_found), 0.99);
