@@ -85,6 +85,7 @@ void TruthRecorder::touch(double t_s, TeamColor team, uint32_t robot, const Vec2
   push(t_s, j.dump());
   if (!live_) return;
   counts_.touches += 1;
+  if (deflected_shot_ && deflected_shot_->team == team) deflected_shot_.reset();
   const bool after_kick = pending_.has_value();
   if (pending_) resolve_kick(t_s, "", RobotSnapshot{team, robot, pos_m}, pos_m);
   if (team != possession_) {
@@ -104,6 +105,7 @@ void TruthRecorder::touch(double t_s, TeamColor team, uint32_t robot, const Vec2
 
 void TruthRecorder::kick(const KickInfo& k) {
   smothered_.reset();  // a kick before the ball got free: the first one stays smothered
+  deflected_shot_.reset();
   if (!live_) {
     Json j = header(k.t_s, "kick");
     j["team"] = team_name(k.team);
@@ -212,6 +214,7 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
     if (aimed_wide) j["aimed_wide"] = true;
     if (smothered) j["smothered"] = true;
     push(k.t_s, j.dump());
+    if (toucher && !same_team) deflected_shot_ = DeflectedShot{k.team, k.robot, events_.size() - 1};
     // An attempt that by the definition is no shot (aimed past the margins, or wide and received by a
     // teammate) and that a teammate receives first is a pass, as any other kick that reaches a teammate.
     const bool received = same_team && !same_robot;
@@ -298,6 +301,14 @@ void TruthRecorder::ball_step(double t_s, const Vec2& vel_mps, bool free) {
 void TruthRecorder::goal(double t_s, TeamColor scoring, TeamColor kicking, std::optional<uint32_t> bot,
                          const Vec2& pos_m, std::optional<Vec2> kick_pos_m) {
   if (pending_) resolve_kick(t_s, "goal", std::nullopt, pos_m);
+  if (deflected_shot_ && deflected_shot_->team == scoring && kicking == scoring && bot == deflected_shot_->robot) {
+    // The shot a defender deflected into its own goal scored.
+    Json shot_line = Json::parse(events_[deflected_shot_->shot_line].json);
+    if (shot_line.value("outcome", "") != "saved") counts_.shots_on_target += 1;
+    shot_line["outcome"] = "goal";
+    events_[deflected_shot_->shot_line].json = shot_line.dump();
+  }
+  deflected_shot_.reset();
   counts_.goals += 1;
   Json j = header(t_s, "goal");
   j["by_team"] = team_name(scoring);

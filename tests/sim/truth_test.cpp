@@ -1,6 +1,6 @@
 // The ground-truth recorder's shot and kick lines: the shot definition of docs/analysis.md ("Ground truth")
 // applied to hand-made kicks, with the outcome wide for shots past a post and out beside the goal, and smothered
-// kicks.
+// kicks, and shots deflected into the goal by a defender.
 #include "kickscope/sim/truth.h"
 
 #include <gtest/gtest.h>
@@ -140,6 +140,26 @@ TEST(truth_test, a_kick_its_own_kickers_dribbler_catches_before_the_ball_left_is
   EXPECT_TRUE(passes[0].value("smothered", false)) << passes[0].dump();
   EXPECT_EQ(passes[0].value("outcome", ""), "retouched");
   EXPECT_FALSE(kicks[1].value("smothered", false)) << kicks[1].dump();
+}
+
+TEST(truth_test, a_shot_a_defender_deflects_into_its_own_goal_scored_unless_its_team_touched_the_ball_since) {
+  TruthRecorder truth(4.5, 1.0);
+  truth.set_live(true);
+  // Along the goal line, 12 m past the post there: no shot by its path; the keeper turns it in.
+  truth.kick(shot_at(10.0, Vec2(0.1, -6.0)));
+  truth.touch(10.3, TeamColor::kBlue, 0, Vec2(4.45, 0.45));
+  truth.goal(10.35, TeamColor::kYellow, TeamColor::kYellow, 1, Vec2(4.52, 0.3), Vec2(2.5, 0.0));
+  // At the goal, blocked by a defender; a teammate of the shooter touches the ball before it goes in.
+  truth.kick(shot_at(20.0, Vec2(5.0, 0.5)));
+  truth.touch(20.2, TeamColor::kBlue, 3, Vec2(3.5, 0.1));
+  truth.touch(20.6, TeamColor::kYellow, 2, Vec2(3.9, 0.2));
+  truth.goal(21.0, TeamColor::kYellow, TeamColor::kYellow, 1, Vec2(4.52, 0.1), Vec2(2.5, 0.0));
+  const std::vector<Json> shots = lines_of(truth, "shot");
+  ASSERT_EQ(shots.size(), 2u);
+  EXPECT_EQ(shots[0].value("outcome", ""), "goal") << shots[0].dump();
+  EXPECT_FALSE(shots[0].value("aimed", true));
+  EXPECT_EQ(shots[1].value("outcome", ""), "blocked") << shots[1].dump();
+  EXPECT_EQ(truth.counts().shots_on_target, 1u);
 }
 
 }  // namespace

@@ -122,6 +122,16 @@ class TruthRecorder {
   size_t pending_event_ = 0;     ///< index into events_ of the pending kick's line
   bool pending_caught_ = false;  ///< the pending kick's ball was caught again by its kicker (kicker_caught)
   std::optional<Smothered> smothered_;
+  /// The last shot whose first touch was a defender's, while no robot of its team has touched the ball and no
+  /// robot has kicked it since: a goal of its team then is that shot's goal, deflected in by the defender (the
+  /// game controller credits the goal to the shot's kicker, and the cameras see the shot, the defender's touch and
+  /// the ball in the goal; docs/analysis.md, Ground truth).
+  struct DeflectedShot {
+    TeamColor team;
+    uint32_t robot;
+    size_t shot_line;  ///< index into events_ of its shot line
+  };
+  std::optional<DeflectedShot> deflected_shot_;
   TeamColor possession_ = TeamColor::kUnknown;
   bool live_ = false;
   TruthCounts counts_;
