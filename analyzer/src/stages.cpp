@@ -252,6 +252,19 @@ struct ScoringKick {
   std::optional<Vec2> event_kick_pos_m;
 };
 
+/// Whether a robot of the kick's team touched the ball after the kick and before `t_in_s` (its kicker only after
+/// kick_refractory_s: the contact of its own kick before that): a ball that then went in left that touch, not the
+/// kick, and the goal has no scoring kick (an opponent's touch in between, a keeper's or a defender's deflection,
+/// leaves the kick the scoring one).
+bool touched_by_its_team_before(const Kick& k, const RawEvents& raw, double t_in_s, const EventConfig& ec) {
+  for (const auto& t : raw.touches) {
+    if (t.team != k.team || t.t_start_s <= k.t_s || t.t_start_s >= t_in_s) continue;
+    const bool kicker = k.robot_id && t.robot_id == *k.robot_id;
+    if (!kicker || t.t_start_s - k.t_s >= ec.kick_refractory_s) return true;
+  }
+  return false;
+}
+
 ScoringKick scoring_kick(const RawEvents& raw, TeamColor team, double t_score_s, const EventConfig& ec) {
   const int dir = attack_dir(raw, team, t_score_s);
   // When the ball went in: the last crossing of the attacked goal line between the posts.
@@ -280,6 +293,7 @@ ScoringKick scoring_kick(const RawEvents& raw, TeamColor team, double t_score_s,
       sk.kick = i;  // the latest one wins
     }
   }
+  if (sk.kick && touched_by_its_team_before(raw.kicks[*sk.kick], raw, t_in, ec)) sk.kick.reset();
   return sk;
 }
 

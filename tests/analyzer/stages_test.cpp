@@ -118,6 +118,22 @@ TEST(stages_test, match_goals_credits_the_teams_last_kick_before_the_ball_went_i
   EXPECT_EQ(goals, expected);
 }
 
+TEST(stages_test, match_goals_credits_no_kick_whose_ball_its_team_touched_again_before_it_went_in) {
+  RawEvents raw = yellow_attacks_positive();
+  raw.kicks = {kick_at(17.0, TeamColor::kYellow, 2, Vec2(3, 0.5), Vec2(1, 0), 5.0),
+               kick_at(57.0, TeamColor::kYellow, 2, Vec2(3, 0.5), Vec2(1, 0), 5.0)};
+  raw.touches = {Touch{17.1, 17.12, TeamColor::kYellow, 2, Vec2(3.1, 0.5), false},  // its own kick's contact
+                 Touch{17.4, 17.45, TeamColor::kBlue, 0, Vec2(4.3, 0.3), false},    // the keeper deflects it in
+                 Touch{57.3, 57.8, TeamColor::kBlue, 3, Vec2(3.8, 0.4), true},      // intercepted ...
+                 Touch{58.5, 58.7, TeamColor::kYellow, 4, Vec2(3.9, 0.2), false}};  // ... and pushed in
+  raw.outs = {BallOut{17.6, Vec2(4.5, 0.2), 1, true}, BallOut{59.0, Vec2(4.5, 0.1), 1, true}};
+  raw.scores = {ScoreChange{18.0, TeamColor::kYellow, 1}, ScoreChange{60.0, TeamColor::kYellow, 1}};
+  const std::vector<Goal> goals = match_goals(raw, EventConfig{});
+  const std::vector<Goal> expected = {Goal{18.0, TeamColor::kYellow, 0, Vec2(3, 0.5), false},
+                                      Goal{60.0, TeamColor::kYellow, std::nullopt, std::nullopt, false}};
+  EXPECT_EQ(goals, expected);
+}
+
 TEST(stages_test, match_goals_takes_the_kick_nearest_the_goal_events_kick_location_and_revokes_on_a_decrement) {
   RawEvents raw = yellow_attacks_positive();
   raw.kicks = {kick_at(10.0, TeamColor::kYellow, 1, Vec2(1, 0), Vec2(1, 0), 4.0),
