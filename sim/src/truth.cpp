@@ -58,6 +58,10 @@ std::string_view to_string(KickIntent intent) {
 // events.shot_wide_margin_m).
 constexpr double kShotGoalMarginM = 0.3;
 constexpr double kShotWideMarginM = 1.5;
+// A shot still beats the goalkeeper at the goal line: the analyzer's events.shot_min_arrival_mps, with its ball
+// model (the default BallModel: slide, then roll) applied to the horizontal speed (a chip's too, as the analyzer
+// does with a chip fitted to its camera views).
+constexpr double kShotMinArrivalMps = 3.0;
 // A kick whose ball touches another robot before it has travelled this far never left the place where it sat
 // at the kicker's front (kicked into a robot standing at the ball): no change of ball velocity a camera can see
 // (a kick is a change of ball velocity next to a robot; docs/analysis.md, Ground truth). One ball diameter
@@ -72,6 +76,29 @@ constexpr double kSmotherSettleS = 0.045;
 // real recording's kick truth (tests/pipeline/real_kicks_test.cpp: a commanded robot's ball leaving within 60
 // degrees of its heading). Turned farther, the ball leaves the other robot as its own ball does (a contest).
 const double kSmotherConeCos = std::cos(60.0 * M_PI / 180.0);
+
+namespace {
+/// The ball's horizontal speed after rolling `s_m` from `v0_mps` with the two-phase `model` (0 once it stopped).
+double speed_after_m(double v0_mps, double s_m, const BallModel& model) {
+  const double v_switch = model.k_switch * v0_mps;
+  const double slide_m = (v0_mps * v0_mps - v_switch * v_switch) / (2.0 * std::abs(model.acc_slide_mps2));
+  if (s_m <= slide_m) return std::sqrt(std::max(0.0, v0_mps * v0_mps - 2.0 * std::abs(model.acc_slide_mps2) * s_m));
+  return std::sqrt(std::max(0.0, v_switch * v_switch - 2.0 * std::abs(model.acc_roll_mps2) * (s_m - slide_m)));
+}
+}  // namespace
+
+ShotPath shot_path(const KickInfo& k, double half_length_m, double goal_width_m) {
+  ShotPath p;
+  if (k.vel_mps.x() * k.attack_sign <= 1e-9) return p;
+  const double goal_x = k.attack_sign * half_length_m;
+  p.goal_line_y = k.pos_m.y() + (goal_x - k.pos_m.x()) / k.vel_mps.x() * k.vel_mps.y();
+  const double s_m = (Vec2(goal_x, *p.goal_line_y) - k.pos_m).norm();
+  if (speed_after_m(k.vel_mps.norm(), s_m, BallModel{}) < kShotMinArrivalMps) return p;
+  const double off_post_m = std::abs(*p.goal_line_y) - 0.5 * goal_width_m;
+  p.aimed = off_post_m <= kShotGoalMarginM;
+  p.past_post = !p.aimed && off_post_m <= kShotWideMarginM;
+  return p;
+}
 
 TruthRecorder::TruthRecorder(double half_length_m, double goal_width_m)
     : half_length_m_(half_length_m), goal_width_m_(goal_width_m) {}
@@ -134,6 +161,8 @@ void TruthRecorder::kick(const KickInfo& k) {
   if (k.intent == KickIntent::kPass) counts_.passes += 1;
   if (k.intent == KickIntent::kShot) counts_.shots += 1;
   pending_ = k;
+  const ShotPath path = shot_path(k, half_length_m_, goal_width_m_);
+  pending_attempt_ = k.intent == KickIntent::kShot || path.aimed || path.past_post;
   if (possession_ != k.team) {
     // A kick is a touch too: the kicker's team has the ball.
     possession_ = k.team;
@@ -147,8 +176,9 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
   std::string outcome = outcome_in;
   const bool same_team = toucher && toucher->team == k.team;
   const bool same_robot = same_team && toucher->id == k.robot;
+  const bool attempt = pending_attempt_;
   if (outcome.empty()) {
-    if (k.intent == KickIntent::kShot) {
+    if (attempt) {
       if (!toucher || same_team) {
         outcome = "missed";
       } else {
@@ -180,20 +210,15 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
     kick_line["smothered"] = true;
     events_[pending_event_].json = kick_line.dump();
   }
-  if (k.intent == KickIntent::kShot) {
-    // The shot definition applied to the true kick velocity: the straight path crosses the attacked goal
-    // line between the posts plus kShotGoalMarginM ("aimed"), or beyond that up to kShotWideMarginM past a post
-    // with no teammate receiving it first ("aimed_wide", outcome wide unless it scored); shots are fast enough
-    // to reach the line.
-    const double goal_x = k.attack_sign * half_length_m_;
-    bool aimed = false, aimed_wide = false;
-    std::optional<double> goal_line_y;
-    if (k.vel_mps.x() * k.attack_sign > 1e-9) {
-      goal_line_y = k.pos_m.y() + (goal_x - k.pos_m.x()) / k.vel_mps.x() * k.vel_mps.y();
-      const double off_post_m = std::abs(*goal_line_y) - 0.5 * goal_width_m_;
-      aimed = off_post_m <= kShotGoalMarginM;
-      aimed_wide = !aimed && off_post_m <= kShotWideMarginM && !(same_team && !same_robot);
-    }
+  const ShotPath path = shot_path(k, half_length_m_, goal_width_m_);
+  const bool aimed = path.aimed;
+  // Past a post with no teammate receiving it first: wide (unless it scored).
+  const bool aimed_wide = path.past_post && !(same_team && !same_robot);
+  const std::optional<double> goal_line_y = path.goal_line_y;
+  // A shot by the definition, whatever the kicker meant (a camera sees no intent): its path, or a goal. A kick
+  // meant as a shot that is none is written as an attempt (aimed false).
+  const bool is_shot = aimed || aimed_wide || outcome == "goal";
+  if (k.intent == KickIntent::kShot || is_shot) {
     if (aimed_wide && outcome != "goal") outcome = "wide";
     if (outcome == "goal" || outcome == "saved") counts_.shots_on_target += 1;
     Json j = header(k.t_s, "shot");
@@ -218,7 +243,7 @@ void TruthRecorder::resolve_kick(double t_s, const std::string& outcome_in, std:
     // An attempt that by the definition is no shot (aimed past the margins, or wide and received by a
     // teammate) and that a teammate receives first is a pass, as any other kick that reaches a teammate.
     const bool received = same_team && !same_robot;
-    if (aimed || aimed_wide || outcome == "goal" || !received) return;
+    if (is_shot || !received) return;
     outcome = "complete";
   }
   // Every kick that is not a shot and reaches a teammate, and every kick meant as a pass, is a pass.
@@ -326,7 +351,7 @@ void TruthRecorder::ball_out(double t_s, bool goal_line, TeamColor last_touch, c
     const bool beside_goal =
         goal_line && pos_m.x() * pending_->attack_sign > 0.0 && std::abs(pos_m.y()) > 0.5 * goal_width_m_;
     const char* shot_outcome = beside_goal ? "wide" : "missed";
-    resolve_kick(t_s, pending_->intent == KickIntent::kShot ? shot_outcome : "out", std::nullopt, pos_m);
+    resolve_kick(t_s, pending_attempt_ ? shot_outcome : "out", std::nullopt, pos_m);
   }
   counts_.ball_outs += 1;
   Json j = header(t_s, "ball_out");
@@ -338,7 +363,7 @@ void TruthRecorder::ball_out(double t_s, bool goal_line, TeamColor last_touch, c
 }
 
 void TruthRecorder::ball_stopped(double t_s, const Vec2& pos_m) {
-  if (pending_) resolve_kick(t_s, pending_->intent == KickIntent::kShot ? "missed" : "stopped", std::nullopt, pos_m);
+  if (pending_) resolve_kick(t_s, pending_attempt_ ? "missed" : "stopped", std::nullopt, pos_m);
 }
 
 void TruthRecorder::play_stopped(double t_s, const Vec2& ball_pos_m) {

@@ -1,6 +1,6 @@
 // The ground-truth recorder's shot and kick lines: the shot definition of docs/analysis.md ("Ground truth")
 // applied to hand-made kicks, with the outcome wide for shots past a post and out beside the goal, and smothered
-// kicks, and shots deflected into the goal by a defender.
+// kicks, shots deflected into the goal by a defender, and shots by their path whatever the kicker meant.
 #include "kickscope/sim/truth.h"
 
 #include <gtest/gtest.h>
@@ -160,6 +160,34 @@ TEST(truth_test, a_shot_a_defender_deflects_into_its_own_goal_scored_unless_its_
   EXPECT_FALSE(shots[0].value("aimed", true));
   EXPECT_EQ(shots[1].value("outcome", ""), "blocked") << shots[1].dump();
   EXPECT_EQ(truth.counts().shots_on_target, 1u);
+}
+
+TEST(truth_test, a_shot_is_a_kick_whose_path_is_one_whatever_its_intent_and_fast_enough_to_arrive_at_3_m_s) {
+  TruthRecorder truth(4.5, 1.0);
+  truth.set_live(true);
+  // Meant as a pass, but at the goal at 5 m/s: a shot the keeper saves, no pass.
+  KickInfo pass = shot_at(10.0, Vec2(5.0, 0.0));
+  pass.intent = KickIntent::kPass;
+  pass.target_robot = 3;
+  truth.kick(pass);
+  truth.touch(10.4, TeamColor::kBlue, 0, Vec2(4.4, 0.0));
+  // Meant as a clear, 1 m past the post, out over the goal line: a wide shot.
+  KickInfo clear = shot_at(20.0, Vec2(5.0, 3.0));
+  clear.intent = KickIntent::kClear;
+  truth.kick(clear);
+  truth.ball_out(20.5, true, TeamColor::kYellow, Vec2(4.5, 1.2));
+  // Meant as a shot, at 2.5 m/s: 2 m on it arrives at 1.8 m/s, an attempt and no shot.
+  truth.kick(shot_at(30.0, Vec2(2.5, 0.0)));
+  truth.ball_stopped(32.0, Vec2(4.4, 0.0));
+  const std::vector<Json> shots = lines_of(truth, "shot"), passes = lines_of(truth, "pass");
+  ASSERT_EQ(shots.size(), 3u);
+  EXPECT_EQ(shots[0].value("outcome", ""), "saved") << shots[0].dump();
+  EXPECT_TRUE(shots[0].value("aimed", false));
+  EXPECT_EQ(shots[1].value("outcome", ""), "wide") << shots[1].dump();
+  EXPECT_TRUE(shots[1].value("aimed_wide", false));
+  EXPECT_FALSE(shots[2].value("aimed", true)) << shots[2].dump();
+  EXPECT_EQ(shots[2].value("outcome", ""), "missed");
+  EXPECT_TRUE(passes.empty()) << passes[0].dump();
 }
 
 }  // namespace

@@ -58,6 +58,17 @@ struct TruthCounts {
   uint32_t referee_commands = 0;
 };
 
+/// A kick's straight path against the shot definition (docs/analysis.md, Ground truth): where it crosses the
+/// attacked goal line (field y; none when it heads away), and, when the ball model still gets it there at 3 m/s or
+/// faster, whether that is between the posts plus 0.3 m (`aimed`) or beyond that up to 1.5 m past a post
+/// (`past_post`: a wide shot unless a teammate receives it first).
+struct ShotPath {
+  std::optional<double> goal_line_y;
+  bool aimed = false;
+  bool past_post = false;
+};
+ShotPath shot_path(const KickInfo& kick, double half_length_m, double goal_width_m);
+
 /// Collects ground-truth events in time order of occurrence and writes them sorted by their time "t".
 class TruthRecorder {
  public:
@@ -119,8 +130,9 @@ class TruthRecorder {
   double goal_width_m_;
   std::vector<Event> events_;
   std::optional<KickInfo> pending_;
-  size_t pending_event_ = 0;     ///< index into events_ of the pending kick's line
-  bool pending_caught_ = false;  ///< the pending kick's ball was caught again by its kicker (kicker_caught)
+  size_t pending_event_ = 0;      ///< index into events_ of the pending kick's line
+  bool pending_caught_ = false;   ///< the pending kick's ball was caught again by its kicker (kicker_caught)
+  bool pending_attempt_ = false;  ///< the pending kick is meant as a shot or is one by its path (shot_path)
   std::optional<Smothered> smothered_;
   /// The last shot whose first touch was a defender's, while no robot of its team has touched the ball and no
   /// robot has kicked it since: a goal of its team then is that shot's goal, deflected in by the defender (the
