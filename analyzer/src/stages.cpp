@@ -138,6 +138,9 @@ std::optional<uint32_t> goalkeeper_at(const RawEvents& raw, TeamColor team, doub
 
 /// How long after a stoppage a ball out still counts as the kick's fate (six frames at 60 Hz).
 constexpr double kOutAfterStoppageS = 0.1;
+/// A touch that ended this close before a kick's onset lasted to it (the two are stamped with detection times; this
+/// absorbs their rounding, far under one camera frame).
+constexpr double kTouchAtOnsetS = 1e-3;
 
 /// What first happened to the ball after a kick.
 struct Fate {
@@ -160,6 +163,15 @@ Fate fate_of(const Kick& kick, const std::vector<Contact>& contacts, const RawEv
       f.out = o;
       end = std::min(end, o.t_s);
       break;
+    }
+  }
+  // An opponent whose touch of the ball lasted to the onset touched the kicked ball as it left (kicked into a
+  // robot at the ball): the first contact after the kick, as the one a physics step later would be.
+  for (const auto& c : contacts) {
+    if (c.t_s > kick.t_s) break;
+    if (!c.kick && c.team != kick.team && c.t_end_s >= kick.t_s - kTouchAtOnsetS) {
+      f.contact = c;
+      return f;
     }
   }
   for (const auto& c : contacts) {

@@ -182,6 +182,24 @@ TEST(stages_test, classify_kicks_makes_shots_with_outcomes_and_passes_and_drops_
   EXPECT_EQ(out.passes, passes);
 }
 
+TEST(stages_test, classify_kicks_a_shot_kicked_into_a_defender_touching_the_ball_is_blocked_by_it) {
+  RawEvents raw = yellow_attacks_positive();
+  raw.goalkeepers = {GoalkeeperChange{0.0, TeamColor::kBlue, 0}};
+  // At the goal; the ball then leaves over the goal line beside the post, touched by nobody after the onset.
+  const std::vector<Kick> kicks = {kick_at(10.0, TeamColor::kYellow, 1, Vec2(2.5, 0), Vec2(1, 0.2), 5.0),
+                                   kick_at(20.0, TeamColor::kYellow, 1, Vec2(2.5, 0), Vec2(1, 0.2), 5.0)};
+  const std::vector<Contact> contacts = {
+      Contact{9.6, 10.0, TeamColor::kBlue, 5, Vec2(2.6, 0.1), true, std::nullopt},    // lasted to the onset
+      Contact{19.6, 19.9, TeamColor::kBlue, 5, Vec2(2.6, 0.1), true, std::nullopt}};  // ended a frame before
+  raw.outs = {BallOut{10.5, Vec2(4.5, 0.6), 1, false}, BallOut{20.5, Vec2(4.5, 0.6), 1, false}};
+  const KickClassification out = classify_kicks(kicks, contacts, {}, raw, kField, EventConfig{});
+  const Zone at_center{Third::kAttacking, Lane::kCenter, false};
+  const std::vector<Shot> shots = {
+      Shot{0, TeamColor::kYellow, 1, 10.0, Vec2(2.5, 0), 5.0, ShotOutcome::kBlocked, at_center},
+      Shot{1, TeamColor::kYellow, 1, 20.0, Vec2(2.5, 0), 5.0, ShotOutcome::kWide, at_center}};
+  EXPECT_EQ(out.shots, shots);
+}
+
 TEST(stages_test, classify_kicks_a_kick_past_a_post_by_up_to_the_wide_margin_is_a_wide_shot_unless_a_teammate_gets_it) {
   RawEvents raw = yellow_attacks_positive();
   raw.goalkeepers = {GoalkeeperChange{0.0, TeamColor::kBlue, 0}};
