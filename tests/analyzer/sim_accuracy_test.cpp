@@ -260,8 +260,8 @@ TEST(sim_accuracy_test, against_ground_truth_on_several_seeds) {
   EXPECT_EQ(goal_recall, 1.0);
   if (kickscope::testing::kSanitized) return;
   // The accuracy target (docs/analysis.md, Ground truth): shots (wide ones included) and passes F1 >= 0.95.
-  // Measured (docs/analysis.md, "Real data"): shots 1.000 on these seeds (0.973 and 0.947 on the two other sets
-  // below, 0.964 on a fourth). Wide shots as an outcome: 0.882 (15 in the truth, so one shot moves it by about
+  // Measured (docs/analysis.md, "Real data"): shots 1.000 on these seeds (0.980 and 0.939 on the two other sets
+  // below, 0.978 on a fourth). Wide shots as an outcome: 0.909 (15 in the truth, so one shot moves it by about
   // 0.07); the bound says the analyzer finds them at all.
   EXPECT_GE(f1(f.shots_matched, f.shots_truth, f.shots_found), 0.95);
   EXPECT_GT(f.wide_truth, 0);
