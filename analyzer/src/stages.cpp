@@ -188,21 +188,6 @@ Fate fate_of(const Kick& kick, const std::vector<Contact>& contacts, const RawEv
   return f;
 }
 
-/// Distance the ball rolls from `v0_mps` until it stops, with the two-phase straight model; and the speed it
-/// has left after `s_m` (0 when it stops before).
-double reach_m(double v0_mps, const BallModel& model) {
-  const double v_switch = model.k_switch * v0_mps;
-  return (v0_mps * v0_mps - v_switch * v_switch) / (2.0 * std::abs(model.acc_slide_mps2)) +
-         v_switch * v_switch / (2.0 * std::abs(model.acc_roll_mps2));
-}
-
-double speed_after_m(double v0_mps, double s_m, const BallModel& model) {
-  const double v_switch = model.k_switch * v0_mps;
-  const double slide_m = (v0_mps * v0_mps - v_switch * v_switch) / (2.0 * std::abs(model.acc_slide_mps2));
-  if (s_m <= slide_m) return std::sqrt(std::max(0.0, v0_mps * v0_mps - 2.0 * std::abs(model.acc_slide_mps2) * s_m));
-  return std::sqrt(std::max(0.0, v_switch * v_switch - 2.0 * std::abs(model.acc_roll_mps2) * (s_m - slide_m)));
-}
-
 /// Where the kick's straight path would cross the goal line at `attack_dir` (its y, field frame), if it gets
 /// there still faster than `min_arrival_mps` (a shot must beat the goalkeeper; a ball rolling slowly towards the
 /// goal is a pass). Chips: where only the height was seen (tracker packets) it hides the ground path, so only the
@@ -231,7 +216,7 @@ std::optional<uint32_t> intended_receiver(const Kick& kick, double lane_m, doubl
                                           const BallModel& model) {
   std::optional<uint32_t> best;
   double best_angle = std::numeric_limits<double>::infinity();
-  const double reach = reach_m(kick.speed_mps, model);
+  const double reach = rolling_distance_m(kick.speed_mps, model);
   for (const auto& r : kick.robots) {
     if (r.team != kick.team || (kick.robot_id && r.id == *kick.robot_id)) continue;
     auto angle_at = [&](const Vec2& p) {

@@ -77,16 +77,6 @@ constexpr double kSmotherSettleS = 0.045;
 // degrees of its heading). Turned farther, the ball leaves the other robot as its own ball does (a contest).
 const double kSmotherConeCos = std::cos(60.0 * M_PI / 180.0);
 
-namespace {
-/// The ball's horizontal speed after rolling `s_m` from `v0_mps` with the two-phase `model` (0 once it stopped).
-double speed_after_m(double v0_mps, double s_m, const BallModel& model) {
-  const double v_switch = model.k_switch * v0_mps;
-  const double slide_m = (v0_mps * v0_mps - v_switch * v_switch) / (2.0 * std::abs(model.acc_slide_mps2));
-  if (s_m <= slide_m) return std::sqrt(std::max(0.0, v0_mps * v0_mps - 2.0 * std::abs(model.acc_slide_mps2) * s_m));
-  return std::sqrt(std::max(0.0, v_switch * v_switch - 2.0 * std::abs(model.acc_roll_mps2) * (s_m - slide_m)));
-}
-}  // namespace
-
 ShotPath shot_path(const KickInfo& k, double half_length_m, double goal_width_m) {
   ShotPath p;
   if (k.vel_mps.x() * k.attack_sign <= 1e-9) return p;

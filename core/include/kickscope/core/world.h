@@ -96,6 +96,12 @@ struct BallModel {
   bool operator==(const BallModel&) const = default;
 };
 
+/// Distance (m) a ball rolls from `v0_mps` until it stops under the two-phase straight `model`.
+double rolling_distance_m(double v0_mps, const BallModel& model);
+/// The ball's speed (m/s) after rolling `s_m` from `v0_mps` under the two-phase straight `model` (0 once it
+/// stopped before).
+double speed_after_m(double v0_mps, double s_m, const BallModel& model);
+
 struct ChipModel {
   double damping_xy_first_hop = 0.0;
   double damping_xy_other_hops = 0.0;
